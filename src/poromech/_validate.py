@@ -1,0 +1,57 @@
+"""Input checks shared by the public constructors.
+
+Every check raises ``ValueError`` naming the parameter, the value it got and
+the range it accepts, so that bad input fails early and readably instead of
+ending in a NaN or a traceback from deep inside scipy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+
+def finite(name: str, value) -> np.ndarray | float:
+    """Return ``value`` as a float (or float array) after checking it is finite."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def positive(name: str, value) -> float:
+    """A finite scalar > 0."""
+    v = finite(name, value)
+    if np.ndim(v) != 0 or not v > 0:
+        raise ValueError(f"{name} must be a positive number, got {value!r} (valid range: (0, inf))")
+    return v
+
+
+def in_open_interval(name: str, value, lo: float, hi: float) -> float:
+    """A finite scalar in the open interval (lo, hi)."""
+    v = finite(name, value)
+    if np.ndim(v) != 0 or not lo < v < hi:
+        raise ValueError(f"{name} must lie in ({lo:g}, {hi:g}), got {value!r}")
+    return v
+
+
+def loading(name: str, value):
+    """A load: a finite number, an array of finite numbers, or a function of time."""
+    if callable(value):
+        return value
+    return finite(name, value)
+
+
+def evaluate(name: str, f: float | Callable[[float], float], t: float) -> float:
+    """Evaluate a constant-or-callable load at time t, checking the result."""
+    if not callable(f):
+        return f
+    v = f(t)
+    if not np.ndim(v) == 0 or not math.isfinite(float(v)):
+        raise ValueError(f"{name}(t) must return a finite number, got {v!r} at t = {t:g}")
+    return float(v)

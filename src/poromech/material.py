@@ -1,0 +1,112 @@
+"""Material parameters and the paper's scales.
+
+With the default material (M = L = k0 = mu = 1) every input and output of
+poromech is exactly the paper's dimensionless group (Sec. III.D): x/L,
+t/T_pe, stresses over M, flux as mu q L/(k0 M).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import InitVar, dataclass
+
+from poromech import _validate
+
+#: Drained Poisson ratio used when neither Lambda nor poisson is given.
+DEFAULT_POISSON = 0.25
+
+
+@dataclass(frozen=True)
+class Material:
+    """A soft porous material, in SI units.
+
+    Parameters
+    ----------
+    phi0 : float
+        Relaxed porosity phi_{f,0} [-], in (0, 1).
+    M : float
+        Drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0.
+    Lambda : float, optional
+        Drained Lame first parameter Lambda = K - 2G/3 [Pa]; it sets only the
+        lateral stress on the confining walls. Give ``Lambda`` or ``poisson``,
+        not both; with neither, ``poisson = 0.25``.
+    k0 : float
+        Relaxed permeability k(phi0) [m^2], > 0.
+    mu : float
+        Dynamic viscosity of the pore fluid [Pa s], > 0.
+    L : float
+        Relaxed length of the sample [m], > 0.
+    poisson : float, optional
+        Drained Poisson ratio nu in (-1, 1/2); Lambda = M nu / (1 - nu).
+
+    Examples
+    --------
+    >>> Material(phi0=0.3, M=10e3, poisson=0.2, k0=1e-12, mu=1e-3, L=5e-3).T_pe
+    0.0025
+    """
+
+    phi0: float = 0.5
+    M: float = 1.0
+    Lambda: float | None = None
+    k0: float = 1.0
+    mu: float = 1.0
+    L: float = 1.0
+    poisson: InitVar[float | None] = None
+
+    def __post_init__(self, poisson):
+        _validate.in_open_interval("phi0", self.phi0, 0.0, 1.0)
+        for name in ("M", "k0", "mu", "L"):
+            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+        object.__setattr__(self, "phi0", float(self.phi0))
+        if poisson is not None and self.Lambda is not None:
+            raise ValueError(
+                f"give Lambda or poisson, not both (got Lambda={self.Lambda!r}, poisson={poisson!r})"
+            )
+        if self.Lambda is None:
+            nu = DEFAULT_POISSON if poisson is None else poisson
+            nu = _validate.in_open_interval("poisson", nu, -1.0, 0.5)
+            object.__setattr__(self, "Lambda", self.M * nu / (1.0 - nu))
+        else:
+            lam = _validate.finite("Lambda", self.Lambda)
+            if not -0.5 * self.M < lam < self.M:
+                raise ValueError(
+                    f"Lambda must lie in (-M/2, M) = ({-0.5 * self.M:g}, {self.M:g}) so that the "
+                    f"Poisson ratio lies in (-1, 1/2), got {self.Lambda!r}"
+                )
+            object.__setattr__(self, "Lambda", float(lam))
+
+    def replace(self, **changes) -> Material:
+        """A copy with some parameters changed (``dataclasses.replace``)."""
+        if "poisson" in changes and "Lambda" not in changes:
+            changes["Lambda"] = None
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def poisson_ratio(self) -> float:
+        """Drained Poisson ratio nu = Lambda / (M + Lambda) [-]."""
+        return self.Lambda / (self.M + self.Lambda)
+
+    @property
+    def T_pe(self) -> float:
+        """Poroelastic time scale T_pe = mu L^2 / (k0 M) [s] (Sec. III.D)."""
+        return self.mu * self.L**2 / (self.k0 * self.M)
+
+    @property
+    def stress_scale(self) -> float:
+        """Scale of stresses and pressures, M [Pa]."""
+        return self.M
+
+    @property
+    def length_scale(self) -> float:
+        """Scale of lengths and displacements, L [m]."""
+        return self.L
+
+    @property
+    def time_scale(self) -> float:
+        """Scale of times, T_pe [s]."""
+        return self.T_pe
+
+    @property
+    def flux_scale(self) -> float:
+        """Scale of fluxes and velocities, k0 M / (mu L) [m/s]."""
+        return self.k0 * self.M / (self.mu * self.L)

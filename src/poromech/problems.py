@@ -1,0 +1,123 @@
+"""The two problems of the paper: loads and boundary conditions, no numerics.
+
+Signs follow the paper: a compressive effective stress is negative; a
+positive pressure drop p(delta) - p(L) drives flow from the free edge toward
+the wall and compresses the sample against it. Tension is the reverse.
+Each load is a number, a numpy array (for vectorised steady states), or a
+function of time (for :func:`poromech.solve`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
+
+import numpy as np
+
+from poromech import _validate
+
+Loading = float | np.ndarray | Callable[[float], float]
+
+
+class Loads(NamedTuple):
+    """The loads at one instant; exactly one of pressure_drop and flux is set."""
+
+    load: float
+    pressure_drop: float | None
+    flux: float | None
+
+
+@dataclass(frozen=True)
+class Consolidation:
+    """Consolidation under an applied effective stress (paper Sec. IV).
+
+    The effective stress ``load`` = sigma'* is applied at the free edge
+    x = delta(t) (negative in compression); the fluid pressure is ambient at
+    both edges, p(delta) = p(L) = 0 (Eq. 37 with Delta p = 0).
+
+    Parameters
+    ----------
+    load : float, array or callable
+        sigma'* [Pa], or a function sigma'*(t).
+    """
+
+    load: Loading
+
+    def __post_init__(self):
+        object.__setattr__(self, "load", _validate.loading("load", self.load))
+
+    @property
+    def imposed(self) -> Literal["pressure_drop"]:
+        """Which condition holds at the wall: the pressure there is imposed."""
+        return "pressure_drop"
+
+    @property
+    def pressure_drop(self) -> float:
+        return 0.0
+
+    @property
+    def flux(self) -> None:
+        return None
+
+    def at(self, t: float) -> Loads:
+        """The loads at time t."""
+        return Loads(_validate.evaluate("load", self.load, t), 0.0, None)
+
+    @property
+    def is_constant(self) -> bool:
+        return not callable(self.load)
+
+
+@dataclass(frozen=True)
+class FluidDriven:
+    """Deformation driven by a fluid throughflow (paper Sec. V).
+
+    Give exactly one of ``pressure_drop`` (Delta p* = p(delta) - p(L), a
+    Dirichlet condition at the wall, Eq. 36) and ``flux`` (q*, the total
+    volume flux, a Neumann condition at the wall).
+
+    Parameters
+    ----------
+    pressure_drop : float, array or callable, optional
+        Delta p* [Pa].
+    flux : float, array or callable, optional
+        q* [m/s].
+    load : float, array or callable
+        Effective stress sigma'* at the free edge [Pa]; 0 leaves it unconstrained.
+    """
+
+    pressure_drop: Loading | None = None
+    flux: Loading | None = None
+    load: Loading = 0.0
+
+    def __post_init__(self):
+        if (self.pressure_drop is None) == (self.flux is None):
+            raise ValueError(
+                "give exactly one of pressure_drop and flux, got "
+                f"pressure_drop={self.pressure_drop!r}, flux={self.flux!r}"
+            )
+        for name in ("pressure_drop", "flux"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, _validate.loading(name, value))
+        object.__setattr__(self, "load", _validate.loading("load", self.load))
+
+    @property
+    def imposed(self) -> Literal["pressure_drop", "flux"]:
+        """Which condition holds at the wall."""
+        return "pressure_drop" if self.pressure_drop is not None else "flux"
+
+    def at(self, t: float) -> Loads:
+        """The loads at time t."""
+        load = _validate.evaluate("load", self.load, t)
+        if self.imposed == "pressure_drop":
+            return Loads(load, _validate.evaluate("pressure_drop", self.pressure_drop, t), None)
+        return Loads(load, None, _validate.evaluate("flux", self.flux, t))
+
+    @property
+    def is_constant(self) -> bool:
+        return not any(callable(v) for v in (self.load, self.pressure_drop, self.flux))
+
+
+Problem = Consolidation | FluidDriven
