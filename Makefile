@@ -1,0 +1,54 @@
+# poromech: `make run` runs the main job, `make test` runs lint and the whole test suite.
+# Both create the virtual environment .venv when it is missing and install the package into it
+# (editable); they need only Python >= 3.11 with pip and venv.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+OUT    ?= out
+
+# Stamp files: reinstall only when pyproject.toml changes or the venv is new.
+RUN_STAMP  := $(VENV)/.installed-run
+TEST_STAMP := $(VENV)/.installed-test
+
+.PHONY: help run test lint format clean distclean
+
+help:
+	@echo "make run        create .venv if needed, install poromech, run: poromech demo --out $(OUT)"
+	@echo "make test       create .venv if needed, install poromech[test], run ruff check and pytest"
+	@echo "make lint       ruff check and ruff format --check"
+	@echo "make format     ruff format (rewrites files)"
+	@echo "make clean      remove outputs and caches (keeps .venv)"
+	@echo "make distclean  clean, and remove .venv"
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+
+$(RUN_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e .
+	@touch $@
+
+$(TEST_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	@touch $@ $(RUN_STAMP)
+
+run: $(RUN_STAMP)
+	$(BIN)/poromech demo --out $(OUT)
+
+test: $(TEST_STAMP)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/python -m pytest
+
+lint: $(TEST_STAMP)
+	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff format --check src tests benchmarks examples
+
+format: $(TEST_STAMP)
+	$(BIN)/ruff format src tests benchmarks examples
+
+clean:
+	rm -rf $(OUT) build dist .pytest_cache .ruff_cache src/*.egg-info
+	find . -path ./$(VENV) -prune -o -type d -name __pycache__ -exec rm -rf {} +
+
+distclean: clean
+	rm -rf $(VENV)

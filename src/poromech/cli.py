@@ -1,0 +1,579 @@
+"""The ``poromech`` command line: parse, call the library, print.
+
+This is the only module that reads ``sys.argv``. Each subcommand is a pair of
+functions: ``_add_<name>(subparsers)`` builds its parser and ``_run_<name>(args)``
+does the work and returns the exit status. Options shared between subcommands
+(model, material, loading) are added by :func:`add_model_options`,
+:func:`add_material_options` and :func:`add_loading_options`, and turned into
+library objects by :func:`model_from_args` and :func:`problem_from_args`.
+
+Bad arguments, including a ``ValueError`` raised by the library, end with exit
+status 2 and one line on stderr, in argparse's style.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from poromech import __version__
+from poromech.material import Material
+from poromech.models import MODELS, Model, model
+from poromech.problems import Consolidation, FluidDriven, Problem
+from poromech.steady import steady_state
+
+PROG = "poromech"
+
+#: The profiles written by ``steady --fields``, in column order.
+FIELD_COLUMNS = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p")
+
+UNITS_NOTE = (
+    "Units: all options are in SI units (Pa, m, m^2, Pa s, m/s). With the default material "
+    "(M = L = k0 = mu = 1) every number is the paper's dimensionless group: lengths over L, "
+    "stresses and pressures over M, fluxes over k0 M/(mu L). Signs follow the paper: a "
+    "compressive effective stress is negative, and a positive pressure drop or flux drives "
+    "fluid from the free edge x = delta toward the permeable wall at x = L, compressing the "
+    "sample against it."
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr, with exit status 2."""
+
+    def error(self, message: str):
+        _error_line(self.prog, message)
+        self.exit(2)
+
+
+class _Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Show defaults, keep the descriptions' line breaks."""
+
+
+def _error_line(prog: str, message: str) -> None:
+    message = " ".join(str(message).split())
+    print(f"{prog}: error: {message} (see '{prog} --help')", file=sys.stderr)
+
+
+# --- argument types --------------------------------------------------------------------------
+
+
+def _real(text: str) -> float:
+    """A finite real number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _points(text: str) -> int:
+    """An integer number of points, at least 2."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid integer: {text!r}") from None
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 2, got {text!r}")
+    return value
+
+
+# --- shared option groups ----------------------------------------------------------------------
+
+
+def add_model_options(parser: argparse.ArgumentParser, default: str = "nonlinear-kKC"):
+    """Add ``--model`` and ``--phi0``; returns the argument group."""
+    group = parser.add_argument_group("model")
+    group.add_argument(
+        "--model",
+        choices=list(MODELS),
+        default=default,
+        help="one of the paper's five models (Sec. III.A): linear = linear poroelasticity; "
+        "nonlinear-k0 / nonlinear-kKC = Hencky elasticity, exact kinematics, constant / "
+        "Kozeny-Carman permeability; intermediate-k0 / intermediate-kKC = linear elasticity "
+        "with exact kinematics",
+    )
+    group.add_argument(
+        "--phi0",
+        type=_real,
+        default=0.5,
+        metavar="PHI0",
+        help="relaxed porosity phi_f,0 [-], in (0, 1)",
+    )
+    return group
+
+
+def add_material_options(parser: argparse.ArgumentParser):
+    """Add ``--M``, ``--Lambda`` | ``--poisson``, ``--k0``, ``--mu``, ``--L``."""
+    group = parser.add_argument_group(
+        "material", "SI units; the defaults give the paper's dimensionless groups"
+    )
+    group.add_argument(
+        "--M",
+        type=_real,
+        default=1.0,
+        metavar="M",
+        help="drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0",
+    )
+    lateral = group.add_mutually_exclusive_group()
+    lateral.add_argument(
+        "--Lambda",
+        type=_real,
+        default=None,
+        metavar="LAMBDA",
+        help="drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
+        "only the lateral stress sigma'_yy on the confining walls (default: from --poisson)",
+    )
+    lateral.add_argument(
+        "--poisson",
+        type=_real,
+        default=None,
+        metavar="NU",
+        help="drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
+        "(default: 0.25 unless --Lambda is given)",
+    )
+    group.add_argument(
+        "--k0",
+        type=_real,
+        default=1.0,
+        metavar="K0",
+        help="relaxed permeability k(phi0) [m^2], > 0",
+    )
+    group.add_argument(
+        "--mu", type=_real, default=1.0, metavar="MU", help="pore-fluid viscosity [Pa s], > 0"
+    )
+    group.add_argument(
+        "--L", type=_real, default=1.0, metavar="L", help="relaxed sample length [m], > 0"
+    )
+    return group
+
+
+def add_loading_options(parser: argparse.ArgumentParser):
+    """Add ``--load`` and the mutually exclusive ``--pressure-drop`` | ``--flux``.
+
+    Without ``--pressure-drop`` and ``--flux`` the problem is consolidation under
+    ``--load``; with either, it is fluid-driven deformation (with ``--load``
+    still applied at the free edge).
+    """
+    group = parser.add_argument_group(
+        "loading",
+        "without --pressure-drop or --flux: consolidation under --load (paper Sec. IV); "
+        "with one of them: fluid-driven deformation (Sec. V)",
+    )
+    group.add_argument(
+        "--load",
+        type=_real,
+        default=0.0,
+        metavar="SIGMA",
+        help="effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
+        "compression (pushes the sample against the wall), positive = tension",
+    )
+    drive = group.add_mutually_exclusive_group()
+    drive.add_argument(
+        "--pressure-drop",
+        type=_real,
+        default=None,
+        metavar="DP",
+        help="imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
+        "toward the wall at x = L and compresses the sample against it",
+    )
+    drive.add_argument(
+        "--flux",
+        type=_real,
+        default=None,
+        metavar="Q",
+        help="imposed total volume flux q* through the sample [m/s]; positive = flow from "
+        "the free edge toward the wall (compressive)",
+    )
+    return group
+
+
+def material_from_args(args: argparse.Namespace) -> Material:
+    """The Material described by the model and material options."""
+    return Material(
+        phi0=args.phi0,
+        M=args.M,
+        Lambda=args.Lambda,
+        poisson=args.poisson,
+        k0=args.k0,
+        mu=args.mu,
+        L=args.L,
+    )
+
+
+def model_from_args(args: argparse.Namespace) -> Model:
+    """The Model described by ``--model``, ``--phi0`` and the material options."""
+    return model(args.model, material=material_from_args(args))
+
+
+def problem_from_args(args: argparse.Namespace) -> Problem:
+    """The Consolidation or FluidDriven problem described by the loading options."""
+    if args.pressure_drop is None and args.flux is None:
+        return Consolidation(load=args.load)
+    return FluidDriven(pressure_drop=args.pressure_drop, flux=args.flux, load=args.load)
+
+
+# --- presentation helpers ------------------------------------------------------------------------
+
+
+def describe_model(m: Model) -> str:
+    """A short description of a model's parts."""
+    kin = "large-deformation kinematics" if m.exact else "linearised kinematics"
+    return (
+        f"{type(m.elasticity).__name__} elasticity, "
+        f"{type(m.permeability).__name__} permeability, {kin}"
+    )
+
+
+def describe_problem(problem: Problem) -> str:
+    if isinstance(problem, Consolidation):
+        return "consolidation under an applied effective stress (ambient pressure at both edges)"
+    what = "pressure drop" if problem.imposed == "pressure_drop" else "flux"
+    return f"fluid-driven deformation, imposed {what}"
+
+
+def _is_dimensionless(material: Material) -> bool:
+    return (material.M, material.L, material.k0, material.mu) == (1.0, 1.0, 1.0, 1.0)
+
+
+def _num(value: float) -> str:
+    return f"{float(value):.6g}"
+
+
+def _scalar(name: str, value) -> float:
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim != 0:
+        raise ValueError(f"{name} is not a scalar (shape {arr.shape})")
+    return float(arr)
+
+
+def steady_summary(state) -> dict:
+    """The scalar outputs of a steady state, as a JSON-ready dict."""
+    m = state.model
+    mat = m.material
+    return {
+        "model": m.name,
+        "kinematics": m.kinematics,
+        "problem": "consolidation" if isinstance(state.problem, Consolidation) else "fluid-driven",
+        "imposed": state.problem.imposed,
+        "material": {
+            "phi0": mat.phi0,
+            "M": mat.M,
+            "Lambda": mat.Lambda,
+            "k0": mat.k0,
+            "mu": mat.mu,
+            "L": mat.L,
+        },
+        "load": _scalar("load", state.load),
+        "delta": _scalar("delta", state.delta),
+        "flux": _scalar("flux", state.flux),
+        "pressure_drop": _scalar("pressure_drop", state.pressure_drop),
+        "units": {"delta": "m", "flux": "m/s", "pressure_drop": "Pa", "load": "Pa"},
+    }
+
+
+def format_steady_table(state) -> str:
+    """A readable table of delta*, q*, Delta p* and sigma'* of one steady state."""
+    s = steady_summary(state)
+    mat = state.model.material
+    rows = [
+        ("deflection of the free edge", "delta*", s["delta"], "m", s["delta"] / mat.L, "delta*/L"),
+        (
+            "total fluid flux",
+            "q*",
+            s["flux"],
+            "m/s",
+            s["flux"] / mat.flux_scale,
+            "mu q* L/(k0 M)",
+        ),
+        (
+            "pressure drop p(delta) - p(L)",
+            "Delta p*",
+            s["pressure_drop"],
+            "Pa",
+            s["pressure_drop"] / mat.M,
+            "Delta p*/M",
+        ),
+        (
+            "effective stress at free edge",
+            "sigma'*",
+            s["load"],
+            "Pa",
+            s["load"] / mat.M,
+            "sigma'*/M",
+        ),
+    ]
+    scaled = not _is_dimensionless(mat)
+    lines = [
+        f"Steady state of the {s['model']} model ({describe_model(state.model)})",
+        f"problem:  {describe_problem(state.problem)}",
+        f"material: phi0 = {_num(mat.phi0)}, M = {_num(mat.M)} Pa, Lambda = {_num(mat.Lambda)} Pa, "
+        f"k0 = {_num(mat.k0)} m^2, mu = {_num(mat.mu)} Pa s, L = {_num(mat.L)} m",
+        "",
+    ]
+    header = f"  {'quantity':<31}{'symbol':<10}{'value':>14}  {'unit':<5}"
+    if scaled:
+        header += f"  {'scaled':>12}  as"
+    lines.append(header)
+    for label, symbol, value, unit, value_scaled, scaled_as in rows:
+        line = f"  {label:<31}{symbol:<10}{_num(value):>14}  {unit:<5}"
+        if scaled:
+            line += f"  {_num(value_scaled):>12}  {scaled_as}"
+        lines.append(line)
+    if not scaled:
+        lines.append("  (default material: the values are the paper's dimensionless groups)")
+    return "\n".join(lines)
+
+
+def write_fields_csv(state, path: Path) -> None:
+    """Write the profiles of a steady state as CSV with a header line."""
+    columns = [np.ravel(getattr(state.fields, name)) for name in FIELD_COLUMNS]
+    np.savetxt(
+        path,
+        np.column_stack(columns),
+        delimiter=",",
+        header=",".join(FIELD_COLUMNS),
+        comments="",
+        fmt="%.17g",
+    )
+
+
+# --- steady ------------------------------------------------------------------------------------
+
+_STEADY_DESCRIPTION = """\
+Compute the exact steady state of one model under one loading and print the
+deflection delta* of the free edge, the total fluid flux q* and the pressure
+drop Delta p* (the one not imposed is computed). Steady states follow the
+paper's Sec. IV.A (consolidation, Eqs. 52-54) and Sec. V.A with Appendix D
+(fluid-driven deformation, Eqs. 56-66, D1-D7).
+
+examples:
+  poromech steady --model nonlinear-kKC --phi0 0.5 --pressure-drop 0.5
+  poromech steady --model linear --load -0.3 --json
+  poromech steady --model nonlinear-k0 --flux 0.2 --fields profiles.csv --points 201
+"""
+
+
+def _add_steady(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "steady",
+        help="print the exact steady state of one model (delta*, q*, Delta p*)",
+        description=_STEADY_DESCRIPTION,
+        epilog=UNITS_NOTE,
+        formatter_class=_Formatter,
+    )
+    add_model_options(p)
+    add_material_options(p)
+    add_loading_options(p)
+    out = p.add_argument_group("output")
+    out.add_argument(
+        "--json",
+        action="store_true",
+        help="print the results as one JSON object (SI units) instead of a table",
+    )
+    out.add_argument(
+        "--fields",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="also write the steady profiles as CSV with the header "
+        + ",".join(FIELD_COLUMNS)
+        + " (x Eulerian and X Lagrangian position [m], porosity [-], Jacobian [-], "
+        "displacement [m], axial and lateral effective stress [Pa], pressure [Pa])",
+    )
+    out.add_argument(
+        "--points",
+        type=_points,
+        default=101,
+        metavar="N",
+        help="number of points of the profiles, uniform across the sample",
+    )
+    p.set_defaults(func=_run_steady)
+    return p
+
+
+def _run_steady(args: argparse.Namespace) -> int:
+    state = steady_state(model_from_args(args), problem_from_args(args), points=args.points)
+    summary = steady_summary(state)
+    if args.fields is not None:
+        try:
+            write_fields_csv(state, args.fields)
+        except OSError as exc:
+            raise ValueError(
+                f"--fields: cannot write {str(args.fields)!r}: {exc.strerror}"
+            ) from None
+        summary["fields_file"] = str(args.fields)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_steady_table(state))
+        if args.fields is not None:
+            print(f"\nwrote the profiles ({args.points} points) to {args.fields}")
+    return 0
+
+
+# --- demo --------------------------------------------------------------------------------------
+
+_DEMO_DESCRIPTION = """\
+Compute the steady states of the paper's five models in fluid-driven
+deformation (imposed pressure drop, Sec. V.A) and in consolidation (imposed
+effective stress, Sec. IV.A), print delta* and q* as a table, and write a
+PNG of the porosity, displacement, effective stress and pressure against the
+Lagrangian coordinate X (compare the paper's Figs. 5 and 8).
+
+All numbers are in the paper's dimensionless units (default material).
+"""
+
+
+def _add_demo(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "demo",
+        help="steady states of the five models: a table and a PNG plot",
+        description=_DEMO_DESCRIPTION,
+        epilog=UNITS_NOTE,
+        formatter_class=_Formatter,
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help="directory for the PNG (created if missing)",
+    )
+    p.add_argument(
+        "--phi0", type=_real, default=0.5, metavar="PHI0", help="relaxed porosity [-], in (0, 1)"
+    )
+    p.add_argument(
+        "--pressure-drop",
+        type=_real,
+        default=0.5,
+        metavar="DP",
+        help="pressure drop Delta p*/M of the fluid-driven case [-]; positive compresses "
+        "the sample against the wall",
+    )
+    p.add_argument(
+        "--load",
+        type=_real,
+        default=-0.5,
+        metavar="SIGMA",
+        help="effective stress sigma'*/M of the consolidation case [-]; negative = compression",
+    )
+    p.add_argument("--points", type=_points, default=201, metavar="N", help="points per profile")
+    p.set_defaults(func=_run_demo)
+    return p
+
+
+DEMO_PNG = "steady_states.png"
+
+
+def _run_demo(args: argparse.Namespace) -> int:
+    material = Material(phi0=args.phi0)
+    fluid = FluidDriven(pressure_drop=args.pressure_drop)
+    consolidation = Consolidation(load=args.load)
+    states = {}
+    for name in MODELS:
+        m = model(name, material=material)
+        states[name] = (
+            steady_state(m, fluid, points=args.points),
+            steady_state(m, consolidation, points=args.points),
+        )
+
+    dp, load = _num(args.pressure_drop), _num(args.load)
+    col1 = f"fluid-driven, Delta p*/M = {dp}"
+    col2 = f"consolidation, sigma'*/M = {load}"
+    print(f"Steady states of the five models, phi0 = {_num(args.phi0)}")
+    print("(paper's dimensionless units: lengths / L, stresses / M, flux as mu q L/(k0 M))")
+    print()
+    print(f"{'':<18}{col1:<34}{col2}")
+    print(f"{'model':<18}{'delta*/L':<12}{'q*':<22}{'delta*/L':<12}")
+    for name, (fd, cs) in states.items():
+        print(f"{name:<18}{_num(fd.delta):<12}{_num(fd.flux):<22}{_num(cs.delta):<12}")
+
+    from poromech import plot
+
+    fields = plot.DEFAULT_FIELDS
+    plt = plot._pyplot()
+    fig, axes = plt.subplots(
+        2, len(fields), figsize=(3.2 * len(fields), 5.6), squeeze=False, layout="constrained"
+    )
+    plot.steady_profiles([fd for fd, _ in states.values()], fields, axes=axes[0])
+    plot.steady_profiles([cs for _, cs in states.values()], fields, axes=axes[1], legend=False)
+    axes[0][0].set_title(col1, loc="left", fontsize="medium")
+    axes[1][0].set_title(col2, loc="left", fontsize="medium")
+    fig.suptitle(f"Steady states of the five models, phi0 = {_num(args.phi0)}")
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        path = args.out / DEMO_PNG
+        fig.savefig(path, dpi=120)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot write to {str(args.out)!r}: {exc.strerror}") from None
+    finally:
+        plt.close(fig)
+    print()
+    print(f"wrote the steady profiles plot to {path}")
+    return 0
+
+
+# --- the parser and main ---------------------------------------------------------------------
+
+_DESCRIPTION = """\
+poromech: large deformations of soft porous materials (gels, tissues, soils,
+filter cakes) in uniaxial confined compression, after MacMinn, Dufresne &
+Wettlaufer, "Large deformations of a soft porous material".
+
+Run 'poromech COMMAND --help' for the options of each command.
+"""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``poromech`` parser with all its subcommands."""
+    parser = _Parser(
+        prog=PROG,
+        description=_DESCRIPTION,
+        epilog=UNITS_NOTE,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    subparsers = parser.add_subparsers(
+        title="commands", dest="command", metavar="COMMAND", required=True
+    )
+    for add in (_add_steady, _add_demo):
+        add(subparsers)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``poromech`` command line and return its exit status.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments, without the program name; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        0 on success, 2 for bad arguments (one line on stderr).
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version and argument errors
+        return exc.code if isinstance(exc.code, int) else 2
+    prog = f"{PROG} {args.command}"
+    try:
+        return args.func(args)
+    except ValueError as exc:
+        _error_line(prog, str(exc))
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

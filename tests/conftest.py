@@ -1,0 +1,27 @@
+"""Suite-wide test settings.
+
+* numpy floating-point trouble (invalid values, division by zero, overflow)
+  raises ``FloatingPointError`` in every test instead of passing silently as
+  a NaN or an inf; code that expects such values must say so with
+  ``np.errstate``. Underflow stays ignored.
+* matplotlib uses the non-interactive Agg backend (also in the scripts the
+  tests start, through ``MPLBACKEND``).
+"""
+
+import os
+
+import numpy as np
+import pytest
+
+os.environ["MPLBACKEND"] = "Agg"
+
+FP_ERRORS = {"invalid": "raise", "divide": "raise", "over": "raise", "under": "ignore"}
+
+
+@pytest.fixture(autouse=True)
+def _raise_on_floating_point_errors():
+    old = np.seterr(**FP_ERRORS)
+    try:
+        yield
+    finally:
+        np.seterr(**old)
