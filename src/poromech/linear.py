@@ -1,0 +1,536 @@
+"""The linear model's analytic solutions (paper Sec. III.C, Eqs. 42-49, 55, 67).
+
+Linear poroelasticity on the fixed domain 0 <= x <= L (the Eulerian
+interpretation, as the paper writes it) reduces to a linear diffusion
+equation for the porosity,
+
+    d phi/dt = d/dx [(1 - phi0) (k0/mu) d sigma'/dx],
+    sigma' = M (phi - phi0)/(1 - phi0)                         (Eqs. 43a, 48),
+
+that is, in the dimensionless variables xi = x/L, tau = t/T_pe and the
+normalised porosity change (the strain) w = (phi - phi0)/(1 - phi0) =
+sigma'/M,
+
+    dw/dtau = d^2 w/dxi^2,    w(xi, 0) = 0.
+
+The loads are a step at t = 0+. At the free edge w(0) = a = sigma'*/M; at
+the wall either w(1) = b = (sigma'* - Delta p*)/M (an imposed pressure drop;
+consolidation is Delta p* = 0, a = b) or dw/dxi(1) = -Q with
+Q = mu q* L/(k0 M) (an imposed flux, Eq. 49).
+
+Each solution is evaluated in one of two representations, both exact series
+truncated by an error bound:
+
+* for tau < ``SWITCH_TIME``, the method of images (sums of erfc and its
+  integrals, whose m-th term is of size exp(-m^2/tau));
+* for tau >= ``SWITCH_TIME``, the Fourier series (Eqs. 55, 67, and the
+  imposed-flux series derived in :func:`_neumann_fourier`), whose n-th term
+  is of size exp(-n^2 pi^2 tau).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy import special
+
+from poromech import _validate
+from poromech.material import Material
+from poromech.problems import Consolidation, FluidDriven, Problem
+
+#: Dimensionless time t/T_pe below which the short-time (image) series is used.
+SWITCH_TIME = 0.05
+#: Bound on the truncation error of either series, in units of the scales.
+TRUNCATION_TOL = 1e-13
+#: Refuse to sum more Fourier terms than this (only reachable by forcing the
+#: Fourier series at tiny times).
+MAX_FOURIER_TERMS = 20_000
+
+_SQRT_PI = math.sqrt(math.pi)
+
+Boundary = Literal["dirichlet", "neumann"]
+Method = Literal["auto", "short", "fourier"]
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSolution:
+    """The linear model's solution on a grid of times and positions.
+
+    All quantities are dimensional, in the units of ``material`` (with the
+    default :class:`~poromech.material.Material` they are the paper's
+    dimensionless groups: x/L, t/T_pe, stresses over M, ...).
+
+    Attributes
+    ----------
+    t : ndarray, shape (nt,)
+        Times [s].
+    x : ndarray, shape (nx,)
+        Positions on the fixed domain [0, L] [m] (Eulerian interpretation).
+    phi : ndarray, shape (nt, nx)
+        Porosity phi_f(x, t) [-].
+    u_s : ndarray, shape (nt, nx)
+        Solid displacement u_s(x, t) = -int_x^L (phi - phi0)/(1 - phi0) dx'
+        [m] (Eqs. 42, 46), so that u_s(L, t) = 0.
+    sigma_xx : ndarray, shape (nt, nx)
+        Axial effective stress sigma'_xx = M (phi - phi0)/(1 - phi0) [Pa] (Eq. 48).
+    p : ndarray, shape (nt, nx)
+        Fluid pressure p = sigma'_xx - sigma'_xx(L, t) [Pa] (Eq. 43b with p(L) = 0).
+    delta : ndarray, shape (nt,)
+        Deflection delta(t) = u_s(0, t) [m] (Eq. 46).
+    flux : ndarray, shape (nt,)
+        Total fluid flux q(t) [m/s] (Eq. 49). Under an imposed pressure (any
+        Dirichlet condition at the wall) the flux at t = 0 is the limit of a
+        response that diverges like t^(-1/2); it is returned as +-inf there
+        (0 if the wall strain vanishes).
+    pressure_drop : ndarray, shape (nt,)
+        Delta p(t) = p(0, t) - p(L, t) [Pa]; equal to the imposed value
+        unless the flux is imposed.
+    problem : Consolidation or FluidDriven
+        The problem solved.
+    material : Material
+        The material (its ``phi0`` is the relaxed porosity used).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    phi: np.ndarray
+    u_s: np.ndarray
+    sigma_xx: np.ndarray
+    p: np.ndarray
+    delta: np.ndarray
+    flux: np.ndarray
+    pressure_drop: np.ndarray
+    problem: Problem
+    material: Material
+
+
+class _Fields(NamedTuple):
+    """Dimensionless strain w, its gradient dw/dxi, and U = int_xi^1 w dxi'."""
+
+    w: np.ndarray
+    w_x: np.ndarray
+    U: np.ndarray
+
+
+def linear_solution(
+    problem: Problem,
+    phi0: float,
+    t: ArrayLike,
+    x: ArrayLike,
+    material: Material | None = None,
+) -> LinearSolution:
+    """Evaluate the linear model's analytic solution (Eqs. 42-49, 55, 67).
+
+    The material starts relaxed, phi = phi0, and the (constant) loads of
+    ``problem`` are applied as a step at t = 0+:
+
+    * ``Consolidation(load)``: phi(0, t) = phi(L, t) = phi* =
+      phi0 + (1 - phi0) load/M (Eq. 55).
+    * ``FluidDriven(pressure_drop=dp, load=s)``: phi(0, t) from s and
+      phi(L, t) from s - dp through Eq. 48 (Eq. 67 is the case s = 0).
+    * ``FluidDriven(flux=q, load=s)``: phi(0, t) from s and the Neumann
+      condition -(k0 M/((1 - phi0) mu)) dphi/dx (L, t) = q (Eq. 49); see
+      :func:`_neumann_fourier` for the series.
+
+    Parameters
+    ----------
+    problem : Consolidation or FluidDriven
+        The problem, with constant scalar loads [Pa, m/s].
+    phi0 : float
+        Relaxed porosity phi_{f,0}, in (0, 1); it replaces ``material.phi0``.
+    t : float or 1-D array
+        Times t >= 0 [s]; t = 0 gives the limit t -> 0+ (phi0 inside, the
+        boundary value at a Dirichlet boundary).
+    x : float or 1-D array
+        Positions 0 <= x <= L [m].
+    material : Material, optional
+        Defaults to ``Material(phi0=phi0)``: the paper's dimensionless groups.
+
+    Returns
+    -------
+    LinearSolution
+        Fields of shape (len(t), len(x)) and histories of shape (len(t),),
+        accurate to about ``TRUNCATION_TOL`` plus rounding (1e-12 in units of
+        the scales; the flux at tiny t, which grows like t^(-1/2), to that
+        relative accuracy).
+
+    Raises
+    ------
+    ValueError
+        If phi0 is not in (0, 1); if a load is a function of time or an
+        array; if t is negative or not finite or x lies outside [0, L]; or
+        if the loads would drive the porosity out of (0, 1) (the message
+        names the load, its value and the valid range).
+    """
+    phi0 = _validate.in_open_interval("phi0", phi0, 0.0, 1.0)
+    if material is None:
+        material = Material(phi0=phi0)
+    elif not isinstance(material, Material):
+        raise ValueError(f"material must be a poromech Material, got {material!r}")
+    elif material.phi0 != phi0:
+        material = material.replace(phi0=phi0)
+    if not isinstance(problem, Consolidation | FluidDriven):
+        raise ValueError(f"problem must be a Consolidation or a FluidDriven, got {problem!r}")
+    if not problem.is_constant:
+        raise ValueError(
+            "linear_solution needs constant loads (a step applied at t = 0+), but a load of "
+            f"{problem!r} is a function of time; use poromech.solve for time-dependent loads"
+        )
+
+    t_arr = _times(t)
+    x_arr = _positions(x, material.L)
+    kind, a, c = _boundary_data(problem, phi0, material)
+
+    tau = t_arr / material.T_pe
+    xi = np.clip(x_arr / material.L, 0.0, 1.0)
+    fields = _strain(kind, a, c, tau, xi)
+    # The edges: U(0) gives the deflection, w(1) and dw/dxi(1) the pressure and the flux.
+    edges = _strain(kind, a, c, tau, np.array([0.0, 1.0]))
+
+    phi = phi0 + (1.0 - phi0) * fields.w
+    if kind == "neumann" and (np.any(phi <= 0.0) or np.any(phi >= 1.0)):
+        lo, hi = float(phi.min()), float(phi.max())
+        raise ValueError(
+            f"flux = {problem.flux!r} with load = {problem.load!r} drives the porosity out of "
+            f"(0, 1) during the transient (phi reaches [{lo:g}, {hi:g}]); reduce |flux| or |load|"
+        )
+    M, L = material.M, material.L
+    sigma = M * fields.w
+    sigma_wall = M * edges.w[:, 1]
+    load = float(problem.load)
+    if kind == "neumann":
+        pressure_drop = load - sigma_wall
+    else:
+        dp = 0.0 if isinstance(problem, Consolidation) else float(problem.pressure_drop)
+        pressure_drop = np.full(tau.shape, dp)
+
+    return LinearSolution(
+        t=_frozen(t_arr),
+        x=_frozen(x_arr),
+        phi=_frozen(phi),
+        u_s=_frozen(-L * fields.U + 0.0),
+        sigma_xx=_frozen(sigma),
+        p=_frozen(sigma - sigma_wall[:, None]),
+        delta=_frozen(-L * edges.U[:, 0] + 0.0),
+        flux=_frozen(-material.flux_scale * edges.w_x[:, 1]),
+        pressure_drop=_frozen(pressure_drop),
+        problem=problem,
+        material=material,
+    )
+
+
+# --- input handling -----------------------------------------------------------------
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+def _times(t) -> np.ndarray:
+    arr = np.atleast_1d(_validate.finite("t", t))
+    if arr.ndim != 1:
+        raise ValueError(f"t must be a number or a 1-D array, got shape {arr.shape}")
+    if np.any(arr < 0.0):
+        raise ValueError(f"t must be >= 0 (valid range: [0, inf)), got min(t) = {arr.min():g}")
+    return arr
+
+
+def _positions(x, L: float) -> np.ndarray:
+    arr = np.atleast_1d(_validate.finite("x", x))
+    if arr.ndim != 1:
+        raise ValueError(f"x must be a number or a 1-D array, got shape {arr.shape}")
+    if np.any(arr < 0.0) or np.any(arr > L):
+        raise ValueError(
+            f"x must lie in [0, L] = [0, {L:g}], got values in [{arr.min():g}, {arr.max():g}]"
+        )
+    return arr
+
+
+def _scalar_load(name: str, value) -> float:
+    if np.ndim(value) != 0:
+        raise ValueError(
+            f"linear_solution needs a scalar {name}, got an array of shape {np.shape(value)}"
+        )
+    return float(value)
+
+
+def _boundary_data(problem: Problem, phi0: float, material: Material):
+    """Return (kind, a, c): w(0) = a and w(1) = c ("dirichlet") or w_xi(1) = -c ("neumann")."""
+    M = material.M
+    w_lo = -phi0 / (1.0 - phi0)  # w at which the porosity vanishes; w = 1 makes it 1
+    s = _scalar_load("load", problem.load)
+    a = s / M
+    if not w_lo < a < 1.0:
+        raise ValueError(
+            f"load = {s:g} gives a porosity phi0 + (1 - phi0) load/M = "
+            f"{phi0 + (1 - phi0) * a:g} outside (0, 1) (Eq. 48); valid range for load: "
+            f"({M * w_lo:g}, {M:g})"
+        )
+    if isinstance(problem, Consolidation):
+        return "dirichlet", a, a
+    if problem.imposed == "pressure_drop":
+        dp = _scalar_load("pressure_drop", problem.pressure_drop)
+        b = (s - dp) / M
+        if not w_lo < b < 1.0:
+            raise ValueError(
+                f"pressure_drop = {dp:g} with load = {s:g} gives a porosity at the wall "
+                f"{phi0 + (1 - phi0) * b:g} outside (0, 1) (Eq. 48); valid range for "
+                f"pressure_drop: ({s - M:g}, {s - M * w_lo:g})"
+            )
+        return "dirichlet", a, b
+    q = _scalar_load("flux", problem.flux)
+    Q = q / material.flux_scale
+    if not w_lo < a - Q < 1.0:
+        fs = material.flux_scale
+        raise ValueError(
+            f"flux = {q:g} with load = {s:g} gives a steady porosity at the wall "
+            f"{phi0 + (1 - phi0) * (a - Q):g} outside (0, 1) (Eqs. 48-49); valid range for "
+            f"flux: ({fs * (a - 1.0):g}, {fs * (a - w_lo):g})"
+        )
+    return "neumann", a, Q
+
+
+# --- the two representations -----------------------------------------------------------
+
+
+def _strain(
+    kind: Boundary, a: float, c: float, tau: np.ndarray, xi: np.ndarray, method: Method = "auto"
+) -> _Fields:
+    """Dimensionless solution on the grid tau (nt,) x xi (nx,).
+
+    ``method="auto"`` uses the short-time series for tau < SWITCH_TIME and
+    the Fourier series otherwise; "short" and "fourier" force one of them
+    (for tau > 0). Rows with tau = 0 hold the limit tau -> 0+.
+    """
+    tau = np.asarray(tau, dtype=float)
+    xi = np.asarray(xi, dtype=float)
+    shape = (tau.size, xi.size)
+    w, w_x, U = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    zero = tau == 0.0
+    if method == "auto":
+        groups = [("short", ~zero & (tau < SWITCH_TIME)), ("fourier", tau >= SWITCH_TIME)]
+    elif method in ("short", "fourier"):
+        groups = [(method, ~zero)]
+    else:
+        raise ValueError(f"method must be 'auto', 'short' or 'fourier', got {method!r}")
+    for name, rows in groups:
+        if np.any(rows):
+            fn = _SERIES[kind, name]
+            part = fn(a, c, tau[rows], xi)
+            w[rows], w_x[rows], U[rows] = part
+    if np.any(zero):
+        w0, wx0 = _initial_limit(kind, a, c, xi)
+        w[zero], w_x[zero] = w0, wx0
+    return _Fields(w, w_x, U)
+
+
+def _initial_limit(kind: Boundary, a: float, c: float, xi: np.ndarray):
+    """The limit tau -> 0+ of w and dw/dxi (U -> 0)."""
+    at0, at1 = xi == 0.0, xi == 1.0
+    w = np.zeros_like(xi)
+    w_x = np.zeros_like(xi)
+    w[at0] = a
+    # Near a Dirichlet boundary with a jump j the gradient behaves like
+    # -+ j/sqrt(pi tau) (a boundary layer of width sqrt(tau)).
+    w_x[at0] = -math.inf * a if a != 0.0 else 0.0
+    if kind == "dirichlet":
+        w[at1] = c
+        w_x[at1] = math.inf * c if c != 0.0 else 0.0
+    else:
+        w_x[at1] = -c
+    return w, w_x
+
+
+def _ierfc(z):
+    """First repeated integral of erfc, int_z^inf erfc(s) ds, for z >= 0."""
+    return np.exp(-z * z) * (1.0 / _SQRT_PI - z * special.erfcx(z))
+
+
+def _i2erfc(z):
+    """Second repeated integral of erfc, int_z^inf ierfc(s) ds, for z >= 0."""
+    return 0.25 * (special.erfc(z) - 2.0 * z * _ierfc(z))
+
+
+def _image_terms(amplitude: float, tau_max: float) -> int:
+    """Number of image pairs m = 0..M-1 for a truncation error below TRUNCATION_TOL.
+
+    Every term with index m >= 1 has arguments >= m/sqrt(tau) and is bounded
+    by 2 P exp(-m^2/tau) times the amplitude, with P = max(1, 1/sqrt(pi tau),
+    2 sqrt(tau), 4 tau) covering erfc, its derivative and its integrals
+    (erfc(z), ierfc(z), i2erfc(z) <= exp(-z^2)); the tail from M on is
+    geometric with ratio <= exp(-(2M + 1)/tau).
+    """
+    if amplitude == 0.0:
+        return 1
+    P = 2.0 * max(1.0, 1.0 / math.sqrt(math.pi * tau_max), 2.0 * math.sqrt(tau_max), 4 * tau_max)
+    m = 1
+    while True:
+        bound = amplitude * P * math.exp(-(m * m) / tau_max) / -math.expm1(-(2 * m + 1) / tau_max)
+        if bound <= TRUNCATION_TOL:
+            return m
+        m += 1
+
+
+def _fourier_terms(amplitude: float, tau_min: float, rate, gap) -> int:
+    """Number of Fourier terms N for a truncation error below TRUNCATION_TOL.
+
+    Every term n of w, dw/dxi and U is bounded by 2 A exp(-rate(n) tau); the
+    tail n > N is geometric with ratio exp(-gap(N) tau).
+    """
+    if amplitude == 0.0:
+        return 0
+    log_ratio = max(0.0, math.log(2 * amplitude / TRUNCATION_TOL))
+    n = max(1, int(math.sqrt(log_ratio / (math.pi**2 * tau_min))))
+    while True:
+        bound = 2 * amplitude * math.exp(-rate(n + 1) * tau_min)
+        bound /= -math.expm1(-gap(n) * tau_min)
+        if bound <= TRUNCATION_TOL:
+            return n
+        n += 1
+        if n > MAX_FOURIER_TERMS:
+            raise ValueError(
+                f"the Fourier series needs more than {MAX_FOURIER_TERMS} terms at "
+                f"t/T_pe = {tau_min:g}; use the short-time series there"
+            )
+
+
+def _g_series(tau: np.ndarray, xi: np.ndarray, amplitude: float):
+    """g(xi, tau): g(0) = 1, g(1) = 0, g(xi, 0) = 0; its gradient and antiderivative G.
+
+    g = sum_m [erfc((2m + xi)/s) - erfc((2m + 2 - xi)/s)], s = 2 sqrt(tau);
+    G = -s sum_m [ierfc((2m + xi)/s) + ierfc((2m + 2 - xi)/s)], G' = g.
+    """
+    s = 2.0 * np.sqrt(tau)[:, None]
+    gauss = 1.0 / np.sqrt(np.pi * tau)[:, None]
+    g = np.zeros((tau.size, xi.size))
+    g_x, G = np.zeros_like(g), np.zeros_like(g)
+    for m in range(_image_terms(amplitude, float(tau.max()))):
+        z1, z2 = (2 * m + xi) / s, (2 * m + 2 - xi) / s
+        g += special.erfc(z1) - special.erfc(z2)
+        g_x -= gauss * (np.exp(-z1 * z1) + np.exp(-z2 * z2))
+        G -= s * (_ierfc(z1) + _ierfc(z2))
+    return g, g_x, G
+
+
+def _dirichlet_short(a: float, b: float, tau: np.ndarray, xi: np.ndarray) -> _Fields:
+    """Short-time (method of images) solution with w(0) = a, w(1) = b.
+
+    By linearity w = a g(xi) + b g(1 - xi), with g from :func:`_g_series`.
+    """
+    nx = xi.size
+    g, g_x, G = _g_series(tau, np.concatenate([xi, 1.0 - xi, [0.0, 1.0]]), abs(a) + abs(b))
+    G0, G1 = G[:, 2 * nx : 2 * nx + 1], G[:, 2 * nx + 1 :]
+    w = a * g[:, :nx] + b * g[:, nx : 2 * nx]
+    w_x = a * g_x[:, :nx] - b * g_x[:, nx : 2 * nx]
+    # int_xi^1 g(xi') dxi' = G(1) - G(xi); int_xi^1 g(1 - xi') dxi' = G(1 - xi) - G(0).
+    U = a * (G1 - G[:, :nx]) + b * (G[:, nx : 2 * nx] - G0)
+    return _Fields(w, w_x, U)
+
+
+def _dirichlet_fourier(a: float, b: float, tau: np.ndarray, xi: np.ndarray) -> _Fields:
+    """Fourier series with w(0) = a, w(1) = b (Eqs. 55 and 67).
+
+    w = a + (b - a) xi + sum_n B_n exp(-(n pi)^2 tau) sin(n pi xi),
+    B_n = -2 [a - (-1)^n b]/(n pi); a = b is Eq. 55, a = 0 is Eq. 67.
+    """
+    N = _fourier_terms(
+        abs(a) + abs(b),
+        float(tau.min()),
+        rate=lambda n: (n * math.pi) ** 2,
+        gap=lambda n: (2 * n + 3) * math.pi**2,
+    )
+    n = np.arange(1, N + 1)
+    k = n * np.pi
+    sign = (-1.0) ** n
+    coef = -2.0 * (a - sign * b) / k * np.exp(-np.outer(tau, k**2))  # (nt, N)
+    kx = np.outer(k, xi)
+    w = a + (b - a) * xi + coef @ np.sin(kx)
+    w_x = (b - a) + (coef * k) @ np.cos(kx)
+    # int_xi^1 sin(k xi') dxi' = [cos(k xi) - (-1)^n]/k
+    U = a * (1 - xi) + 0.5 * (b - a) * (1 - xi**2) + (coef / k) @ (np.cos(kx) - sign[:, None])
+    return _Fields(np.broadcast_to(w, coef.shape[:1] + xi.shape).copy(), w_x, U)
+
+
+def _neumann_short(a: float, Q: float, tau: np.ndarray, xi: np.ndarray) -> _Fields:
+    """Short-time (method of images) solution with w(0) = a, dw/dxi(1) = -Q.
+
+    w = a h + Q k, where (odd images about xi = 0, even about xi = 1, period 4)
+
+    h = sum_m (-1)^m [erfc((2m + xi)/s) + erfc((2m + 2 - xi)/s)]
+        (h(0) = 1, h'(1) = 0),
+    k = -s sum_m (-1)^m [ierfc((2m + 1 - xi)/s) - ierfc((2m + 1 + xi)/s)]
+        (k(0) = 0, k'(1) = -1), with s = 2 sqrt(tau).
+    Their antiderivatives are
+    H = -s sum_m (-1)^m [ierfc((2m + xi)/s) - ierfc((2m + 2 - xi)/s)] and
+    K = -s^2 sum_m (-1)^m [i2erfc((2m + 1 - xi)/s) + i2erfc((2m + 1 + xi)/s)].
+    """
+    xs = np.concatenate([xi, [1.0]])
+    s = 2.0 * np.sqrt(tau)[:, None]
+    gauss = 1.0 / np.sqrt(np.pi * tau)[:, None]
+    shape = (tau.size, xs.size)
+    h, h_x, H = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    k, k_x, K = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    for m in range(_image_terms(abs(a) + abs(Q), float(tau.max()))):
+        sgn = -1.0 if m % 2 else 1.0
+        z1, z2 = (2 * m + xs) / s, (2 * m + 2 - xs) / s
+        h += sgn * (special.erfc(z1) + special.erfc(z2))
+        h_x += sgn * gauss * (np.exp(-z2 * z2) - np.exp(-z1 * z1))
+        H -= sgn * s * (_ierfc(z1) - _ierfc(z2))
+        y1, y2 = (2 * m + 1 - xs) / s, (2 * m + 1 + xs) / s
+        k -= sgn * s * (_ierfc(y1) - _ierfc(y2))
+        k_x -= sgn * (special.erfc(y1) + special.erfc(y2))
+        K -= sgn * s * s * (_i2erfc(y1) + _i2erfc(y2))
+    nx = xi.size
+    w = a * h[:, :nx] + Q * k[:, :nx]
+    w_x = a * h_x[:, :nx] + Q * k_x[:, :nx]
+    U = a * (H[:, nx:] - H[:, :nx]) + Q * (K[:, nx:] - K[:, :nx])
+    return _Fields(w, w_x, U)
+
+
+def _neumann_fourier(a: float, Q: float, tau: np.ndarray, xi: np.ndarray) -> _Fields:
+    """Fourier series with w(0) = a and an imposed flux, dw/dxi(1) = -Q.
+
+    Derivation. Eq. 49 with q imposed reads dw/dxi(1) = -Q, Q = mu q L/(k0 M).
+    The steady state is w* = a - Q xi. The remainder v = w - w* solves
+    v_tau = v_xixi with v(0) = 0, v_xi(1) = 0 and v(xi, 0) = -(a - Q xi).
+    Separating variables gives the eigenfunctions sin(lam_n xi) with
+    cos(lam_n) = 0, lam_n = (n - 1/2) pi, orthogonal on [0, 1] with norm 1/2.
+    With int_0^1 sin(lam xi) dxi = 1/lam and
+    int_0^1 xi sin(lam xi) dxi = sin(lam)/lam^2 = (-1)^(n+1)/lam^2,
+
+        w = a - Q xi + sum_n C_n exp(-lam_n^2 tau) sin(lam_n xi),
+        C_n = -2 a/lam_n + 2 Q (-1)^(n+1)/lam_n^2.
+
+    The slowest mode decays at the rate lam_1^2 = (pi/2)^2, that is with the
+    time scale 4 T_pe/pi^2. Integrating termwise,
+    int_xi^1 w = a (1 - xi) - Q (1 - xi^2)/2 + sum_n C_n e_n cos(lam_n xi)/lam_n.
+    """
+    N = _fourier_terms(
+        abs(a) + abs(Q),
+        float(tau.min()),
+        rate=lambda n: ((n - 0.5) * math.pi) ** 2,
+        gap=lambda n: (2 * n + 1) * math.pi**2,
+    )
+    n = np.arange(1, N + 1)
+    lam = (n - 0.5) * np.pi
+    alt = -((-1.0) ** n)  # (-1)^(n+1)
+    coef = (-2.0 * a / lam + 2.0 * Q * alt / lam**2) * np.exp(-np.outer(tau, lam**2))
+    lx = np.outer(lam, xi)
+    w = a - Q * xi + coef @ np.sin(lx)
+    w_x = -Q + (coef * lam) @ np.cos(lx)
+    U = a * (1 - xi) - 0.5 * Q * (1 - xi**2) + (coef / lam) @ np.cos(lx)
+    return _Fields(w, np.broadcast_to(w_x, w.shape).copy(), U)
+
+
+_SERIES = {
+    ("dirichlet", "short"): _dirichlet_short,
+    ("dirichlet", "fourier"): _dirichlet_fourier,
+    ("neumann", "short"): _neumann_short,
+    ("neumann", "fourier"): _neumann_fourier,
+}
