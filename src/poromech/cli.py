@@ -426,7 +426,7 @@ Compute the steady states of the paper's five models in fluid-driven
 deformation (imposed pressure drop, Sec. V.A) and in consolidation (imposed
 effective stress, Sec. IV.A), print delta* and q* as a table, and write a
 PNG of the porosity, displacement, effective stress and pressure against the
-Lagrangian coordinate X (compare the paper's Figs. 5 and 8).
+Lagrangian coordinate X (compare the paper's Figs. 2 and 7).
 
 All numbers are in the paper's dimensionless units (default material).
 """
@@ -498,24 +498,21 @@ def _run_demo(args: argparse.Namespace) -> int:
 
     from poromech import plot
 
-    fields = plot.DEFAULT_FIELDS
-    plt = plot._pyplot()
-    fig, axes = plt.subplots(
-        2, len(fields), figsize=(3.2 * len(fields), 5.6), squeeze=False, layout="constrained"
+    fig = plot.steady_profiles_grid(
+        {
+            col1: [fd for fd, _ in states.values()],
+            col2: [cs for _, cs in states.values()],
+        }
     )
-    plot.steady_profiles([fd for fd, _ in states.values()], fields, axes=axes[0])
-    plot.steady_profiles([cs for _, cs in states.values()], fields, axes=axes[1], legend=False)
-    axes[0][0].set_title(col1, loc="left", fontsize="medium")
-    axes[1][0].set_title(col2, loc="left", fontsize="medium")
     fig.suptitle(f"Steady states of the five models, phi0 = {_num(args.phi0)}")
+    path = args.out / DEMO_PNG
     try:
         args.out.mkdir(parents=True, exist_ok=True)
-        path = args.out / DEMO_PNG
         fig.savefig(path, dpi=120)
     except OSError as exc:
-        raise ValueError(f"--out: cannot write to {str(args.out)!r}: {exc.strerror}") from None
+        raise ValueError(f"--out: cannot write {str(path)!r}: {exc.strerror}") from None
     finally:
-        plt.close(fig)
+        plot.close(fig)
     print()
     print(f"wrote the steady profiles plot to {path}")
     return 0

@@ -7,7 +7,7 @@ is selected, so figures can always be saved.
 
 Styles follow the paper: the linear model in blue, the nonlinear-k0 model in
 red and the nonlinear-kKC model in green; the intermediate models are dashed,
-in the colour of their permeability law (Figs. 6 and 9). Quantities are shown
+in the colour of their permeability law (Figs. 3, 6, 8 and 11). Quantities are shown
 in the paper's dimensionless groups: lengths over L, stresses and pressures
 over M (with the default material these are the values themselves).
 """
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -94,7 +94,7 @@ def steady_profiles(
     title: str | None = None,
     legend: bool = True,
 ):
-    """Plot steady-state profiles against the Lagrangian coordinate X (paper Figs. 5, 8).
+    """Plot steady-state profiles against the Lagrangian coordinate X (paper Figs. 2, 7).
 
     Parameters
     ----------
@@ -163,3 +163,44 @@ def steady_profiles(
     if title:
         fig.suptitle(title)
     return fig
+
+
+def steady_profiles_grid(rows: Mapping[str, Sequence], fields: Sequence[str] = DEFAULT_FIELDS):
+    """Several groups of steady states, one row of :func:`steady_profiles` panels each.
+
+    Parameters
+    ----------
+    rows : mapping of str to sequence of SteadyState
+        Row title -> the states drawn in that row (for example one row per problem).
+    fields : sequence of str
+        The profiles, one column each (see :func:`steady_profiles`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If ``rows`` is empty, or as :func:`steady_profiles`.
+    """
+    if not rows:
+        raise ValueError("rows must hold at least one group of states, got an empty mapping")
+    plt = _pyplot()
+    fields = list(fields)
+    fig, axes = plt.subplots(
+        len(rows),
+        len(fields),
+        figsize=(3.2 * len(fields), 2.8 * len(rows)),
+        squeeze=False,
+        layout="constrained",
+    )
+    for i, (title, states) in enumerate(rows.items()):
+        steady_profiles(states, fields, axes=axes[i], legend=i == 0)
+        axes[i][0].set_title(title, loc="left", fontsize="medium")
+    return fig
+
+
+def close(fig) -> None:
+    """Release a figure made by this module (pyplot keeps figures until closed)."""
+    _pyplot().close(fig)
