@@ -169,7 +169,10 @@ class Hencky:
             )
         z = np.minimum(-s / self.M, np.inf)
         z = np.maximum(z, -1.0 / math.e)  # round-off at the tensile limit
-        out = np.exp(-lambertw(z, 0).real)
+        # The float nearest -1/e lies just below the branch point, where lambertw gives nan;
+        # W(-1/e) = -1 (J = e, the tensile limit).
+        w = np.where(z <= -1.0 / math.e, -1.0, lambertw(z, 0).real)
+        out = np.exp(-w)
         return float(out) if out.ndim == 0 else out
 
 
