@@ -36,7 +36,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import special
+from scipy import optimize, special
 
 from poromech import _validate
 from poromech.material import Material
@@ -51,6 +51,9 @@ TRUNCATION_TOL = 1e-13
 MAX_FOURIER_TERMS = 20_000
 
 _SQRT_PI = math.sqrt(math.pi)
+# Image arguments are capped here (erfc and its integrals vanish in double
+# precision long before) so that squaring them cannot overflow at tiny times.
+_Z_MAX = 1e10
 
 Boundary = Literal["dirichlet", "neumann"]
 Method = Literal["auto", "short", "fourier"]
@@ -187,17 +190,17 @@ def linear_solution(
 
     tau = t_arr / material.T_pe
     xi = np.clip(x_arr / material.L, 0.0, 1.0)
-    fields = _strain(kind, a, c, tau, xi)
-    # The edges: U(0) gives the deflection, w(1) and dw/dxi(1) the pressure and the flux.
-    edges = _strain(kind, a, c, tau, np.array([0.0, 1.0]))
+    # The edges are evaluated with the grid: U(0) gives the deflection, w(1) and
+    # dw/dxi(1) the pressure and the flux; grid points on an edge take their values.
+    every = _strain(kind, a, c, tau, np.concatenate([xi, [0.0, 1.0]]))
+    nx = xi.size
+    edges = _Fields(*(f[:, nx:] for f in every))
+    fields = _Fields(*(f[:, :nx].copy() for f in every))
+    for j, on_edge in enumerate((xi == 0.0, xi == 1.0)):
+        for f, e in zip(fields, edges, strict=True):
+            f[:, on_edge] = e[:, j : j + 1]
 
     phi = phi0 + (1.0 - phi0) * fields.w
-    if kind == "neumann" and (np.any(phi <= 0.0) or np.any(phi >= 1.0)):
-        lo, hi = float(phi.min()), float(phi.max())
-        raise ValueError(
-            f"flux = {problem.flux!r} with load = {problem.load!r} drives the porosity out of "
-            f"(0, 1) during the transient (phi reaches [{lo:g}, {hi:g}]); reduce |flux| or |load|"
-        )
     M, L = material.M, material.L
     sigma = M * fields.w
     sigma_wall = M * edges.w[:, 1]
@@ -293,7 +296,39 @@ def _boundary_data(problem: Problem, phi0: float, material: Material):
             f"{phi0 + (1 - phi0) * (a - Q):g} outside (0, 1) (Eqs. 48-49); valid range for "
             f"flux: ({fs * (a - 1.0):g}, {fs * (a - w_lo):g})"
         )
+    lo, hi = _wall_strain_range(a, Q)
+    if not (w_lo < lo and hi < 1.0):
+        raise ValueError(
+            f"flux = {q:g} with load = {s:g} drives the porosity to "
+            f"[{phi0 + (1 - phi0) * lo:g}, {phi0 + (1 - phi0) * hi:g}] during the transient, "
+            f"outside (0, 1) (Eqs. 48-49), although its steady value "
+            f"{phi0 + (1 - phi0) * (a - Q):g} is valid; reduce |flux| or |load|"
+        )
     return "neumann", a, Q
+
+
+def _wall_strain_range(a: float, Q: float) -> tuple[float, float]:
+    """Extremes over all times of w(1, tau) under an imposed flux (with 0 and a).
+
+    By the maximum principle the extremes of w over the domain and all times
+    lie on the parabolic boundary: the initial state (0), the free edge (a)
+    or the wall, where w(1, tau) need not be monotone (it overshoots its
+    steady value a - Q when a > 2Q/pi). It is sampled in tau and each
+    extreme refined by a bounded scalar minimisation.
+    """
+    tau = np.geomspace(1e-8, 40.0, 300)  # w(1) = a - Q to 1e-40 beyond tau = 40
+    wall = _strain("neumann", a, Q, tau, np.array([1.0])).w[:, 0]
+    extremes = [0.0, a, a - Q]
+    for sign in (1.0, -1.0):
+        i = int(np.argmin(sign * wall))
+        lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, tau.size - 1)]
+
+        def f(t, sign=sign):
+            return sign * _strain("neumann", a, Q, np.array([t]), np.array([1.0])).w[0, 0]
+
+        res = optimize.minimize_scalar(f, bounds=(lo, hi), method="bounded")
+        extremes += [float(wall[i]), sign * float(res.fun)]
+    return min(extremes), max(extremes)
 
 
 # --- the two representations -----------------------------------------------------------
@@ -408,10 +443,12 @@ def _g_series(tau: np.ndarray, xi: np.ndarray, amplitude: float):
     """
     s = 2.0 * np.sqrt(tau)[:, None]
     gauss = 1.0 / np.sqrt(np.pi * tau)[:, None]
+    inv_s = 1.0 / s
     g = np.zeros((tau.size, xi.size))
     g_x, G = np.zeros_like(g), np.zeros_like(g)
     for m in range(_image_terms(amplitude, float(tau.max()))):
-        z1, z2 = (2 * m + xi) / s, (2 * m + 2 - xi) / s
+        z1 = np.minimum((2 * m + xi) * inv_s, _Z_MAX)
+        z2 = np.minimum((2 * m + 2 - xi) * inv_s, _Z_MAX)
         g += special.erfc(z1) - special.erfc(z2)
         g_x -= gauss * (np.exp(-z1 * z1) + np.exp(-z2 * z2))
         G -= s * (_ierfc(z1) + _ierfc(z2))
@@ -473,16 +510,19 @@ def _neumann_short(a: float, Q: float, tau: np.ndarray, xi: np.ndarray) -> _Fiel
     xs = np.concatenate([xi, [1.0]])
     s = 2.0 * np.sqrt(tau)[:, None]
     gauss = 1.0 / np.sqrt(np.pi * tau)[:, None]
+    inv_s = 1.0 / s
     shape = (tau.size, xs.size)
     h, h_x, H = np.zeros(shape), np.zeros(shape), np.zeros(shape)
     k, k_x, K = np.zeros(shape), np.zeros(shape), np.zeros(shape)
     for m in range(_image_terms(abs(a) + abs(Q), float(tau.max()))):
         sgn = -1.0 if m % 2 else 1.0
-        z1, z2 = (2 * m + xs) / s, (2 * m + 2 - xs) / s
+        z1 = np.minimum((2 * m + xs) * inv_s, _Z_MAX)
+        z2 = np.minimum((2 * m + 2 - xs) * inv_s, _Z_MAX)
         h += sgn * (special.erfc(z1) + special.erfc(z2))
         h_x += sgn * gauss * (np.exp(-z2 * z2) - np.exp(-z1 * z1))
         H -= sgn * s * (_ierfc(z1) - _ierfc(z2))
-        y1, y2 = (2 * m + 1 - xs) / s, (2 * m + 1 + xs) / s
+        y1 = np.minimum((2 * m + 1 - xs) * inv_s, _Z_MAX)
+        y2 = np.minimum((2 * m + 1 + xs) * inv_s, _Z_MAX)
         k -= sgn * s * (_ierfc(y1) - _ierfc(y2))
         k_x -= sgn * (special.erfc(y1) + special.erfc(y2))
         K -= sgn * s * s * (_i2erfc(y1) + _i2erfc(y2))
@@ -522,9 +562,11 @@ def _neumann_fourier(a: float, Q: float, tau: np.ndarray, xi: np.ndarray) -> _Fi
     alt = -((-1.0) ** n)  # (-1)^(n+1)
     coef = (-2.0 * a / lam + 2.0 * Q * alt / lam**2) * np.exp(-np.outer(tau, lam**2))
     lx = np.outer(lam, xi)
+    # cos(lam xi) = (-1)^(n+1) sin(lam (1 - xi)) vanishes exactly at the wall.
+    cos = alt[:, None] * np.sin(np.outer(lam, 1.0 - xi))
     w = a - Q * xi + coef @ np.sin(lx)
-    w_x = -Q + (coef * lam) @ np.cos(lx)
-    U = a * (1 - xi) - 0.5 * Q * (1 - xi**2) + (coef / lam) @ np.cos(lx)
+    w_x = -Q + (coef * lam) @ cos
+    U = a * (1 - xi) - 0.5 * Q * (1 - xi**2) + (coef / lam) @ cos
     return _Fields(w, np.broadcast_to(w_x, w.shape).copy(), U)
 
 
