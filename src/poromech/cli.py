@@ -17,6 +17,7 @@ import argparse
 import json
 import math
 import sys
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -33,15 +34,6 @@ PROG = "poromech"
 #: The profiles written by ``steady --fields``, in column order.
 FIELD_COLUMNS = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p")
 
-UNITS_NOTE = (
-    "Units: all options are in SI units (Pa, m, m^2, Pa s, m/s). With the default material "
-    "(M = L = k0 = mu = 1) every number is the paper's dimensionless group: lengths over L, "
-    "stresses and pressures over M, fluxes over k0 M/(mu L). Signs follow the paper: a "
-    "compressive effective stress is negative, and a positive pressure drop or flux drives "
-    "fluid from the free edge x = delta toward the permeable wall at x = L, compressing the "
-    "sample against it."
-)
-
 
 class _Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line on stderr, with exit status 2."""
@@ -51,8 +43,35 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2)
 
 
-class _Formatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
-    """Show defaults, keep the descriptions' line breaks."""
+class _Formatter(argparse.RawDescriptionHelpFormatter):
+    """Keep the descriptions' line breaks; show the defaults that are values."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if (
+            "%(default)" not in text
+            and not any(action.default is v for v in (None, False, argparse.SUPPRESS))
+            and (action.option_strings or action.nargs in ("?", "*"))
+        ):
+            text += " (default: %(default)s)"
+        return text
+
+
+def _wrap(text: str) -> str:
+    return textwrap.fill(" ".join(text.split()), width=78)
+
+
+SIGNS_NOTE = (
+    "Signs follow the paper: a compressive effective stress is negative, and a positive "
+    "pressure drop or flux drives fluid from the free edge x = delta toward the permeable "
+    "wall at x = L, compressing the sample against it."
+)
+
+UNITS_NOTE = _wrap(
+    "Units: all options are in SI units (Pa, m, m^2, Pa s, m/s). With the default material "
+    "(M = L = k0 = mu = 1) every number is the paper's dimensionless group: lengths over L, "
+    "stresses and pressures over M, fluxes over k0 M/(mu L). " + SIGNS_NOTE
+)
 
 
 def _error_line(prog: str, message: str) -> None:
@@ -164,8 +183,10 @@ def add_loading_options(parser: argparse.ArgumentParser):
     """
     group = parser.add_argument_group(
         "loading",
-        "without --pressure-drop or --flux: consolidation under --load (paper Sec. IV); "
-        "with one of them: fluid-driven deformation (Sec. V)",
+        _wrap(
+            "without --pressure-drop or --flux: consolidation under --load (paper Sec. IV); "
+            "with one of them: fluid-driven deformation (Sec. V)"
+        ),
     )
     group.add_argument(
         "--load",
@@ -226,10 +247,19 @@ def problem_from_args(args: argparse.Namespace) -> Problem:
 def describe_model(m: Model) -> str:
     """A short description of a model's parts."""
     kin = "large-deformation kinematics" if m.exact else "linearised kinematics"
-    return (
-        f"{type(m.elasticity).__name__} elasticity, "
-        f"{type(m.permeability).__name__} permeability, {kin}"
-    )
+    elasticity = type(m.elasticity).__name__
+    permeability = type(m.permeability).__name__
+    elasticity = _LAW_NAMES.get(elasticity, elasticity)
+    permeability = _LAW_NAMES.get(permeability, permeability)
+    return f"{elasticity} elasticity, {permeability} permeability, {kin}"
+
+
+_LAW_NAMES = {
+    "LinearElastic": "linear",
+    "Hencky": "Hencky",
+    "Constant": "constant",
+    "KozenyCarman": "Kozeny-Carman",
+}
 
 
 def describe_problem(problem: Problem) -> str:
@@ -321,12 +351,12 @@ def format_steady_table(state) -> str:
     header = f"  {'quantity':<31}{'symbol':<10}{'value':>14}  {'unit':<5}"
     if scaled:
         header += f"  {'scaled':>12}  as"
-    lines.append(header)
+    lines.append(header.rstrip())
     for label, symbol, value, unit, value_scaled, scaled_as in rows:
         line = f"  {label:<31}{symbol:<10}{_num(value):>14}  {unit:<5}"
         if scaled:
             line += f"  {_num(value_scaled):>12}  {scaled_as}"
-        lines.append(line)
+        lines.append(line.rstrip())
     if not scaled:
         lines.append("  (default material: the values are the paper's dimensionless groups)")
     return "\n".join(lines)
@@ -437,7 +467,7 @@ def _add_demo(subparsers) -> argparse.ArgumentParser:
         "demo",
         help="steady states of the five models: a table and a PNG plot",
         description=_DEMO_DESCRIPTION,
-        epilog=UNITS_NOTE,
+        epilog=_wrap(SIGNS_NOTE),
         formatter_class=_Formatter,
     )
     p.add_argument(
@@ -465,7 +495,13 @@ def _add_demo(subparsers) -> argparse.ArgumentParser:
         metavar="SIGMA",
         help="effective stress sigma'*/M of the consolidation case [-]; negative = compression",
     )
-    p.add_argument("--points", type=_points, default=201, metavar="N", help="points per profile")
+    p.add_argument(
+        "--points",
+        type=_points,
+        default=201,
+        metavar="N",
+        help="number of points of each plotted profile",
+    )
     p.set_defaults(func=_run_demo)
     return p
 
@@ -492,19 +528,23 @@ def _run_demo(args: argparse.Namespace) -> int:
     print("(paper's dimensionless units: lengths / L, stresses / M, flux as mu q L/(k0 M))")
     print()
     print(f"{'':<18}{col1:<34}{col2}")
-    print(f"{'model':<18}{'delta*/L':<12}{'q*':<22}{'delta*/L':<12}")
+    print(f"{'model':<18}{'delta*/L':<12}{'q*':<22}delta*/L")
     for name, (fd, cs) in states.items():
-        print(f"{name:<18}{_num(fd.delta):<12}{_num(fd.flux):<22}{_num(cs.delta):<12}")
+        print(f"{name:<18}{_num(fd.delta):<12}{_num(fd.flux):<22}{_num(cs.delta)}")
 
     from poromech import plot
 
     fig = plot.steady_profiles_grid(
         {
-            col1: [fd for fd, _ in states.values()],
-            col2: [cs for _, cs in states.values()],
+            rf"fluid-driven, $\Delta p^\star/\mathcal{{M}} = {dp}$": [
+                fd for fd, _ in states.values()
+            ],
+            rf"consolidation, $\sigma'^\star/\mathcal{{M}} = {load}$": [
+                cs for _, cs in states.values()
+            ],
         }
     )
-    fig.suptitle(f"Steady states of the five models, phi0 = {_num(args.phi0)}")
+    fig.suptitle(rf"Steady states of the five models, $\phi_{{f,0}} = {_num(args.phi0)}$")
     path = args.out / DEMO_PNG
     try:
         args.out.mkdir(parents=True, exist_ok=True)

@@ -39,6 +39,9 @@ _FIELDS = {
 
 DEFAULT_FIELDS = ("phi", "u_s", "sigma_xx", "p")
 
+#: A panel whose values span less than this (relative) is drawn with a fixed range.
+FLAT_RTOL = 1e-9
+
 
 def _pyplot():
     """Import pyplot, choosing Agg first when no display is available."""
@@ -155,6 +158,7 @@ def steady_profiles(
             style = model_style(state.model)
             for i, (xr, yr) in enumerate(zip(X, Y, strict=True)):
                 ax.plot(xr, yr, **(style if i == 0 else {**style, "label": None}))
+        _widen_flat_limits(ax)
         ax.set_xlabel(r"Lagrangian coordinate $X/L$")
         ax.set_ylabel(ylabel)
         ax.set_xlim(0.0, 1.0)
@@ -163,6 +167,19 @@ def steady_profiles(
     if title:
         fig.suptitle(title)
     return fig
+
+
+def _widen_flat_limits(ax) -> None:
+    """Give a panel of uniform profiles a readable y-range instead of a round-off one."""
+    data = [np.asarray(line.get_ydata(), dtype=float) for line in ax.get_lines()]
+    if not data:
+        return
+    lo = min(float(np.min(d)) for d in data)
+    hi = max(float(np.max(d)) for d in data)
+    if hi - lo <= FLAT_RTOL * max(1.0, abs(lo), abs(hi)):
+        mid = 0.5 * (lo + hi)
+        half = 0.05 * max(abs(mid), 1.0)
+        ax.set_ylim(mid - half, mid + half)
 
 
 def steady_profiles_grid(rows: Mapping[str, Sequence], fields: Sequence[str] = DEFAULT_FIELDS):

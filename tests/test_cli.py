@@ -1,0 +1,332 @@
+"""The poromech command line: outputs against the library, help texts, errors."""
+
+import argparse
+import json
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from poromech import cli
+from poromech.material import Material
+from poromech.models import MODELS, model
+from poromech.problems import Consolidation, FluidDriven
+from poromech.steady import steady_state
+
+# 6 significant digits in the table
+TABLE_REL = 1e-5
+
+
+def run(capsys, *argv):
+    code = cli.main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def table_values(out: str) -> dict[str, float]:
+    """symbol -> value from the rows of the steady table (columns split by 2+ spaces)."""
+    values = {}
+    for line in out.splitlines():
+        parts = re.split(r"\s{2,}", line.strip())
+        if len(parts) >= 4 and parts[1] in ("delta*", "q*", "Delta p*", "sigma'*"):
+            values[parts[1]] = float(parts[2])
+    return values
+
+
+def table_scaled(out: str) -> dict[str, float]:
+    values = {}
+    for line in out.splitlines():
+        parts = re.split(r"\s{2,}", line.strip())
+        if len(parts) >= 6 and parts[1] in ("delta*", "q*", "Delta p*", "sigma'*"):
+            values[parts[1]] = float(parts[4])
+    return values
+
+
+LOADINGS = [
+    (["--pressure-drop", "0.3"], lambda: FluidDriven(pressure_drop=0.3)),
+    (["--flux", "0.05"], lambda: FluidDriven(flux=0.05)),
+    (["--load", "-0.2"], lambda: Consolidation(load=-0.2)),
+    (
+        ["--pressure-drop", "0.2", "--load", "-0.1"],
+        lambda: FluidDriven(pressure_drop=0.2, load=-0.1),
+    ),
+]
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+@pytest.mark.parametrize("loading", LOADINGS, ids=["dp", "flux", "consolidation", "dp+load"])
+def test_steady_table_matches_library(capsys, name, loading):
+    options, make_problem = loading
+    code, out, err = run(capsys, "steady", "--model", name, "--phi0", "0.4", *options)
+    assert code == 0, err
+    assert err == ""
+    state = steady_state(model(name, phi0=0.4), make_problem())
+    got = table_values(out)
+    assert got.keys() == {"delta*", "q*", "Delta p*", "sigma'*"}
+    for symbol, expected in [
+        ("delta*", state.delta),
+        ("q*", state.flux),
+        ("Delta p*", state.pressure_drop),
+        ("sigma'*", state.load),
+    ]:
+        assert got[symbol] == pytest.approx(float(expected), rel=TABLE_REL, abs=1e-12), symbol
+    assert name in out
+
+
+def test_steady_linear_closed_form_with_units(capsys):
+    """Independent of the library: the linear model's steady state (Eqs. 62-66).
+
+    delta* = Delta p L / (2 M) and q* = k0 Delta p / (mu L); checks that every
+    material option reaches the model.
+    """
+    M, L, k0, mu, dp = 2.0, 3.0, 5.0, 7.0, 0.4
+    argv = ["steady", "--model", "linear", "--M", M, "--L", L, "--k0", k0, "--mu", mu]
+    code, out, err = run(capsys, *map(str, argv), "--pressure-drop", str(dp), "--json")
+    assert code == 0, err
+    result = json.loads(out)
+    assert result["delta"] == pytest.approx(dp * L / (2 * M), rel=1e-10)
+    assert result["flux"] == pytest.approx(k0 * dp / (mu * L), rel=1e-10)
+    assert result["pressure_drop"] == pytest.approx(dp, rel=1e-12)
+    assert result["material"] == pytest.approx(
+        {"phi0": 0.5, "M": M, "Lambda": M * 0.25 / 0.75, "k0": k0, "mu": mu, "L": L}
+    )
+
+
+def test_steady_json_matches_library(capsys):
+    code, out, err = run(
+        capsys, "steady", "--model", "nonlinear-kKC", "--phi0", "0.5", "--pressure-drop", "0.5",
+        "--json",
+    )  # fmt: skip
+    assert code == 0, err
+    result = json.loads(out)
+    state = steady_state(model("nonlinear-kKC", phi0=0.5), FluidDriven(pressure_drop=0.5))
+    assert result["model"] == "nonlinear-kKC"
+    assert result["problem"] == "fluid-driven"
+    assert result["imposed"] == "pressure_drop"
+    for key in ("delta", "flux", "pressure_drop", "load"):
+        assert result[key] == pytest.approx(float(getattr(state, key)), rel=1e-12, abs=1e-15)
+    assert result["material"]["phi0"] == 0.5
+
+
+def test_steady_json_consolidation_and_flux_kinds(capsys):
+    code, out, _ = run(capsys, "steady", "--model", "linear", "--load", "-0.3", "--json")
+    assert code == 0
+    result = json.loads(out)
+    assert result["problem"] == "consolidation"
+    # linear consolidation (Eq. 54): delta* = -sigma'* L / M, no flow at steady state
+    assert result["delta"] == pytest.approx(0.3, rel=1e-12)
+    assert result["flux"] == pytest.approx(0.0, abs=1e-14)
+    code, out, _ = run(capsys, "steady", "--model", "nonlinear-k0", "--flux", "0.1", "--json")
+    assert code == 0
+    assert json.loads(out)["imposed"] == "flux"
+    assert json.loads(out)["flux"] == pytest.approx(0.1, rel=1e-10)
+
+
+def test_steady_dimensional_material_table(capsys):
+    """SI material: the table adds the paper's scaled values beside the SI ones."""
+    opts = ["--M", "1e4", "--poisson", "0.2", "--k0", "1e-12", "--mu", "1e-3", "--L", "5e-3"]
+    code, out, err = run(
+        capsys, "steady", "--model", "nonlinear-kKC", *opts, "--pressure-drop", "2000"
+    )
+    assert code == 0, err
+    material = Material(phi0=0.5, M=1e4, poisson=0.2, k0=1e-12, mu=1e-3, L=5e-3)
+    state = steady_state(
+        model("nonlinear-kKC", material=material), FluidDriven(pressure_drop=2000.0)
+    )
+    values, scaled = table_values(out), table_scaled(out)
+    assert values["delta*"] == pytest.approx(float(state.delta), rel=TABLE_REL)
+    assert values["q*"] == pytest.approx(float(state.flux), rel=TABLE_REL)
+    assert scaled["delta*"] == pytest.approx(float(state.delta) / 5e-3, rel=TABLE_REL)
+    assert scaled["Delta p*"] == pytest.approx(0.2, rel=TABLE_REL)
+    assert scaled["q*"] == pytest.approx(
+        float(state.flux) * 1e-3 * 5e-3 / (1e-12 * 1e4), rel=TABLE_REL
+    )
+
+
+@pytest.mark.parametrize("name", ["linear", "nonlinear-kKC"])
+def test_steady_fields_csv(capsys, tmp_path, name):
+    path = tmp_path / "profiles.csv"
+    code, out, err = run(
+        capsys, "steady", "--model", name, "--flux", "0.1", "--fields", str(path), "--points", "37"
+    )
+    assert code == 0, err
+    assert str(path) in out
+    header = path.read_text().splitlines()[0]
+    assert header.split(",") == ["x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p"]
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    assert data.shape == (37, 8)
+    state = steady_state(model(name), FluidDriven(flux=0.1), points=37)
+    for column, field in zip(data.T, header.split(","), strict=True):
+        np.testing.assert_allclose(column, getattr(state.fields, field), rtol=1e-15, atol=1e-300)
+
+
+def test_steady_fields_with_json_reports_the_file(capsys, tmp_path):
+    path = tmp_path / "f.csv"
+    code, out, _ = run(capsys, "steady", "--load", "-0.1", "--json", "--fields", str(path))
+    assert code == 0
+    assert json.loads(out)["fields_file"] == str(path)
+    assert path.exists()
+
+
+# --- help ------------------------------------------------------------------------------------
+
+
+def _subparsers(parser):
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices
+    return {}
+
+
+def test_help_lists_commands(capsys):
+    code, out, _ = run(capsys, "--help")
+    assert code == 0
+    for command in ("steady", "demo"):
+        assert command in out
+    assert "dimensionless" in out
+
+
+def test_every_option_is_documented():
+    parser = cli.build_parser()
+    commands = _subparsers(parser)
+    assert set(commands) >= {"steady", "demo"}
+    for name, sub in commands.items():
+        for action in sub._actions:
+            if isinstance(action, argparse._HelpAction):
+                continue
+            assert action.help and len(action.help) > 15, f"{name} {action.option_strings}"
+
+
+@pytest.mark.parametrize(
+    "option, words",
+    [
+        ("--load", ["[Pa]", "negative", "compression"]),
+        ("--pressure-drop", ["[Pa]", "positive", "p(delta) - p(L)"]),
+        ("--flux", ["[m/s]", "positive"]),
+        ("--phi0", ["(0, 1)"]),
+        ("--M", ["[Pa]"]),
+        ("--Lambda", ["[Pa]"]),
+        ("--poisson", ["(-1, 1/2)"]),
+        ("--k0", ["[m^2]"]),
+        ("--mu", ["[Pa s]"]),
+        ("--L", ["[m]"]),
+        ("--json", ["JSON"]),
+        ("--fields", ["CSV", "sigma_xx"]),
+        ("--points", ["points"]),
+        ("--model", list(MODELS)),
+    ],
+)
+def test_steady_help_gives_units_and_signs(capsys, option, words):
+    code, out, _ = run(capsys, "steady", "--help")
+    assert code == 0
+    text = " ".join(out.split())  # undo line wrapping
+    assert option in text
+    help_of = {a.dest: a.help for a in _subparsers(cli.build_parser())["steady"]._actions}
+    dest = option.lstrip("-").replace("-", "_")
+    for word in words:  # the choices of --model are listed by argparse, not in its help
+        assert word in (text if option == "--model" else help_of[dest]), (option, word)
+
+
+def test_demo_help(capsys):
+    code, out, _ = run(capsys, "demo", "--help")
+    assert code == 0
+    for option in ("--out", "--phi0", "--pressure-drop", "--load", "--points"):
+        assert option in out
+
+
+# --- errors ----------------------------------------------------------------------------------
+
+BAD = {
+    "unknown model": (["steady", "--model", "bogus"], "invalid choice"),
+    "non-numeric": (["steady", "--phi0", "abc"], "invalid number"),
+    "not finite": (["steady", "--pressure-drop", "nan"], "finite"),
+    "phi0 too large": (["steady", "--phi0", "1.5"], "phi0"),
+    "phi0 zero": (["steady", "--phi0", "0"], "phi0"),
+    "negative modulus": (["steady", "--M", "-1", "--load", "-0.1"], "M"),
+    "Lambda and poisson": (["steady", "--Lambda", "0.2", "--poisson", "0.2"], "not allowed"),
+    "both drives": (["steady", "--pressure-drop", "0.5", "--flux", "0.1"], "not allowed"),
+    "compression past the limit": (
+        ["steady", "--model", "nonlinear-k0", "--load", "-5"],
+        "load",
+    ),
+    "tension past Hencky's limit": (["steady", "--model", "nonlinear-k0", "--load", "0.5"], ""),
+    "pressure drop past the limit": (
+        ["steady", "--model", "nonlinear-kKC", "--pressure-drop", "50"],
+        "",
+    ),
+    "too few points": (["steady", "--points", "1"], "points"),
+    "unknown command": (["bogus"], "invalid choice"),
+    "no command": ([], "required"),
+    "unknown option": (["steady", "--bogus"], "unrecognized"),
+    "demo past the limit": (["demo", "--pressure-drop", "50"], ""),
+}
+
+
+@pytest.mark.parametrize("argv, fragment", BAD.values(), ids=BAD.keys())
+def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path, monkeypatch, argv, fragment):
+    monkeypatch.chdir(tmp_path)  # demo must not get as far as writing anything
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("poromech")
+    assert "error:" in lines[0]
+    assert fragment in lines[0]
+    assert "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unwritable_fields_file(capsys, tmp_path):
+    code, _, err = run(
+        capsys, "steady", "--load", "-0.1", "--fields", str(tmp_path / "missing" / "f.csv")
+    )
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1
+    assert "--fields" in err
+
+
+def test_console_exit_status_and_stderr():
+    """Through a real interpreter: the status reaches the shell, no traceback."""
+    run_ = subprocess.run(
+        [sys.executable, "-m", "poromech", "steady", "--phi0", "2"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert run_.returncode == 2
+    assert run_.stdout == ""
+    assert len(run_.stderr.strip().splitlines()) == 1
+    assert "phi0" in run_.stderr
+
+
+# --- demo ------------------------------------------------------------------------------------
+
+
+def test_demo_writes_png_and_table(capsys, tmp_path):
+    out_dir = tmp_path / "out"
+    code, out, err = run(capsys, "demo", "--out", str(out_dir), "--points", "41")
+    assert code == 0, err
+    png = out_dir / cli.DEMO_PNG
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert png.stat().st_size > 10_000
+    assert str(png) in out
+
+    rows = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if parts and parts[0] in MODELS:
+            rows[parts[0]] = [float(v) for v in parts[1:]]
+    assert rows.keys() == set(MODELS)
+    for name, (delta_fd, flux_fd, delta_c) in rows.items():
+        m = model(name, phi0=0.5)
+        fd = steady_state(m, FluidDriven(pressure_drop=0.5))
+        cs = steady_state(m, Consolidation(load=-0.5))
+        assert delta_fd == pytest.approx(float(fd.delta), rel=TABLE_REL)
+        assert flux_fd == pytest.approx(float(fd.flux), rel=TABLE_REL)
+        assert delta_c == pytest.approx(float(cs.delta), rel=TABLE_REL)
+    # independent: the linear model, Eqs. 54 and 62-66 (delta* = Delta p L/(2M), q* = k0
+    # Delta p/(mu L); delta* = -sigma'* L/M)
+    assert rows["linear"] == pytest.approx([0.25, 0.5, 0.5], rel=TABLE_REL)

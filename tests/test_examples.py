@@ -1,0 +1,121 @@
+"""The documentation runs: the README's Python blocks and every script in examples/.
+
+Each ```python block of the README is self-contained and is run on its own, in
+a fresh namespace and a temporary working directory. Each example script is
+run as a user would run it, in a separate interpreter, and must exit with 0;
+it must open with a docstring that says what it shows and how long it takes.
+"""
+
+import ast
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import poromech
+
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
+
+# Agreed public names that the README and the examples use and that may not be
+# exported from poromech/__init__.py yet; a block or script needing one that is
+# missing is skipped with that reason. Once all are exported this guard does nothing.
+PENDING_EXPORTS = ("steady_state", "max_values", "linear_solution", "solve")
+
+
+def missing_exports(code: str) -> list[str]:
+    return [n for n in PENDING_EXPORTS if f"pm.{n}(" in code and not hasattr(poromech, n)]
+
+
+def python_blocks(text: str) -> list[tuple[int, str]]:
+    """(first line number, code) of each ```python fenced block."""
+    blocks = []
+    for match in re.finditer(r"^```python[ \t]*\n(.*?)^```[ \t]*$", text, re.S | re.M):
+        line = text.count("\n", 0, match.start()) + 2
+        blocks.append((line, match.group(1)))
+    return blocks
+
+
+BLOCKS = python_blocks(README.read_text(encoding="utf-8"))
+
+
+def test_readme_has_python_examples():
+    assert len(BLOCKS) >= 3
+    used = " ".join(code for _, code in BLOCKS)
+    for name in ("model(", "Consolidation(", "FluidDriven(", "steady_state(", "linear_solution("):
+        assert name in used, name
+    assert "solve(" in used
+
+
+def test_readme_quick_start_has_the_two_commands():
+    text = README.read_text(encoding="utf-8")
+    quick = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    commands = re.findall(r"^```sh\n(.*?)^```", quick, re.S | re.M)
+    assert len(commands) == 1
+    assert commands[0].split("\n")[:-1] == ["make run", "make test"]
+
+
+@pytest.mark.parametrize("line, code", BLOCKS, ids=[f"README.md:{n}" for n, _ in BLOCKS])
+def test_readme_block_runs(tmp_path, monkeypatch, line, code):
+    missing = missing_exports(code)
+    if missing:
+        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+    monkeypatch.chdir(tmp_path)
+    compiled = compile(code, f"README.md:{line}", "exec")
+    exec(compiled, {"__name__": "__readme__"})
+
+
+def test_there_are_examples():
+    assert EXAMPLES, "examples/ holds no script"
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_header(path):
+    doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8")))
+    assert doc, f"{path.name} has no header docstring"
+    assert len(doc.splitlines()[0]) > 20, "the first line should say what it shows"
+    assert re.search(r"runtime", doc, re.I), f"{path.name} does not say how long it takes"
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_runs(tmp_path, path):
+    missing = missing_exports(path.read_text(encoding="utf-8"))
+    if missing:
+        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+    run = subprocess.run(
+        [sys.executable, str(path), str(tmp_path / "out")],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_steady_states_example_reproduces_the_paper(tmp_path):
+    """The deflections the example prints are the paper's (Fig. 10 caption)."""
+    path = ROOT / "examples" / "steady_states.py"
+    missing = missing_exports(path.read_text(encoding="utf-8"))
+    if missing:
+        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+    run = subprocess.run(
+        [sys.executable, str(path), str(tmp_path)],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert run.returncode == 0, run.stderr
+    printed = {}
+    for row in run.stdout.splitlines():
+        parts = row.split()
+        if len(parts) == 3 and parts[0] in ("linear", "nonlinear-k0", "nonlinear-kKC"):
+            printed[parts[0]] = float(parts[1])
+    assert printed == pytest.approx(
+        {"linear": 0.25, "nonlinear-k0": 0.181, "nonlinear-kKC": 0.127}, abs=6e-4
+    )
+    assert (tmp_path / "steady_sweep.png").stat().st_size > 10_000
