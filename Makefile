@@ -7,6 +7,9 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 OUT    ?= out
 
+# What ruff checks (the folders that exist).
+LINT_PATHS := $(wildcard src tests benchmarks examples)
+
 # Stamp files: reinstall only when pyproject.toml changes or the venv is new.
 RUN_STAMP  := $(VENV)/.installed-run
 TEST_STAMP := $(VENV)/.installed-test
@@ -36,15 +39,15 @@ run: $(RUN_STAMP)
 	$(BIN)/poromech demo --out $(OUT)
 
 test: $(TEST_STAMP)
-	$(BIN)/ruff check src tests benchmarks examples
+	$(BIN)/ruff check $(LINT_PATHS)
 	$(BIN)/python -m pytest
 
 lint: $(TEST_STAMP)
-	$(BIN)/ruff check src tests benchmarks examples
-	$(BIN)/ruff format --check src tests benchmarks examples
+	$(BIN)/ruff check $(LINT_PATHS)
+	$(BIN)/ruff format --check $(LINT_PATHS)
 
 format: $(TEST_STAMP)
-	$(BIN)/ruff format src tests benchmarks examples
+	$(BIN)/ruff format $(LINT_PATHS)
 
 clean:
 	rm -rf $(OUT) build dist .pytest_cache .ruff_cache src/*.egg-info

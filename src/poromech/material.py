@@ -60,7 +60,8 @@ class Material:
         object.__setattr__(self, "phi0", float(self.phi0))
         if poisson is not None and self.Lambda is not None:
             raise ValueError(
-                f"give Lambda or poisson, not both (got Lambda={self.Lambda!r}, poisson={poisson!r})"
+                "give Lambda or poisson, not both "
+                f"(got Lambda={self.Lambda!r}, poisson={poisson!r})"
             )
         if self.Lambda is None:
             nu = DEFAULT_POISSON if poisson is None else poisson
