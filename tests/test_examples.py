@@ -8,6 +8,7 @@ it must open with a docstring that says what it shows and how long it takes.
 
 import ast
 import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +16,7 @@ from pathlib import Path
 import pytest
 
 import poromech
+from poromech import cli
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
@@ -66,6 +68,36 @@ def test_readme_block_runs(tmp_path, monkeypatch, line, code):
     monkeypatch.chdir(tmp_path)
     compiled = compile(code, f"README.md:{line}", "exec")
     exec(compiled, {"__name__": "__readme__"})
+
+
+def readme_commands() -> list[str]:
+    """The ``poromech ...`` lines of the README's Command line section."""
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## Command line", 1)[1].split("\n## ", 1)[0]
+    lines = []
+    for block in re.findall(r"^```sh\n(.*?)^```", section, re.S | re.M):
+        for line in block.splitlines():
+            command = line.split("#", 1)[0].strip()
+            if command.startswith("poromech "):
+                lines.append(command)
+    return lines
+
+
+COMMANDS = readme_commands()
+
+
+def test_readme_shows_the_commands():
+    assert any(c.startswith("poromech steady ") for c in COMMANDS)
+    assert any(c.startswith("poromech demo") for c in COMMANDS)
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_readme_command_runs(tmp_path, monkeypatch, capsys, command):
+    monkeypatch.chdir(tmp_path)
+    code = cli.main(shlex.split(command)[1:])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert out
 
 
 def test_there_are_examples():
