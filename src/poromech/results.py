@@ -13,8 +13,8 @@ import numpy as np
 
 
 def _frozen_array(value) -> np.ndarray:
-    """A read-only float copy of ``value``."""
-    arr = np.array(value, dtype=float)
+    """A read-only float view of ``value`` (a copy only if it is not a float array)."""
+    arr = np.asarray(value, dtype=float).view()
     arr.setflags(write=False)
     return arr
 

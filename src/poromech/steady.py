@@ -62,12 +62,20 @@ QUAD_PANELS = 8
 QUAD_ORDER = 12
 #: Largest number of quadrature nodes evaluated at once (bounds the memory of vectorised calls).
 QUAD_MAX_NODES = 1 << 21
-#: Safeguarded Newton iterations: cap, and tolerance relative to the width of the bracket.
+#: Rows of fields computed at once are chosen to hold about this many values (cache-sized blocks).
+FIELD_CHUNK = 1 << 14
+#: Intervals of the table of G1 inverted for the first guesses of the field solve (Eq. D3).
+GUESS_TABLE = 32
+#: Newton iterations: cap of the safeguarded ones, of the plain ones that come first, and the
+#: tolerance relative to the width of the bracket.
 NEWTON_MAX_ITER = 100
+NEWTON_FAST_ITER = 8
 NEWTON_RTOL = 1e-13
-#: With method="auto", states whose edge values of ln J differ by less than this use quadrature,
-#: because the closed forms lose digits to cancellation as the two edges approach each other.
-CLOSED_FORM_MIN_SPAN = 2e-2
+#: With method="auto", the closed forms are used only where their estimated relative rounding
+#: error, eps * A / span**2 (span = |ln J(L) - ln J(delta)|, A the cancellation factor of the
+#: form), stays below this; nearly uniform states lose digits to cancellation in the closed
+#: forms, and quadrature, which integrates over the interval itself, keeps them.
+CLOSED_FORM_RTOL = 1e-12
 #: Points of the scan for the largest tensile J of a law that gives no ``max_stress``.
 TENSION_SCAN_POINTS = 481
 
@@ -87,24 +95,17 @@ def _i2_intermediate_k0(y, phi0):
 
 
 def _i1_intermediate_kc(y, phi0):
-    e = np.exp(-y)
-    phi = 1.0 - (1.0 - phi0) * e
-    inv = 1.0 / ((1.0 - phi0) * e)
-    log1m = math.log1p(-phi0) - y
-    return (1.0 - phi0) / phi0**3 * (0.5 * phi**2 + 2.0 * phi + inv + 3.0 * log1m)
+    # Eq. F4a in r = 1 - phi and y = ln J (ln(1 - phi) = ln(1 - phi0) - y), up to a constant.
+    r = (1.0 - phi0) * np.exp(-y)
+    return (1.0 - phi0) / phi0**3 * (r * (0.5 * r - 3.0) + 1.0 / r - 3.0 * y)
 
 
 def _i2_intermediate_kc(y, phi0):
     e = np.exp(-y)
     r = (1.0 - phi0) * e  # 1 - phi
     log1m = math.log1p(-phi0) - y
-    return (
-        -(r**3) / 3.0
-        + 0.5 * (4.0 - phi0) * r**2
-        - 3.0 * (2.0 - phi0) * r
-        + (1.0 - phi0) / r
-        + (4.0 - 3.0 * phi0) * log1m
-    ) / phi0**3
+    poly = r * (r * (0.5 * (4.0 - phi0) - r / 3.0) - 3.0 * (2.0 - phi0))
+    return (poly + (1.0 - phi0) / r + (4.0 - 3.0 * phi0) * log1m) / phi0**3
 
 
 def _i1_nonlinear_k0(y, phi0):
@@ -113,26 +114,29 @@ def _i1_nonlinear_k0(y, phi0):
 
 def _i2_nonlinear_k0(y, phi0):
     e = np.exp(-y)
-    return 0.25 * e**2 + (e - 0.5 * e**2) * y
+    e2 = e * e
+    return 0.25 * e2 + (e - 0.5 * e2) * y
 
 
 def _i1_nonlinear_kc(y, phi0):
-    e = np.exp(-y)
-    phi = 1.0 - (1.0 - phi0) * e
-    inv = 1.0 / ((1.0 - phi0) * e)
-    log1m = math.log1p(-phi0) - y
+    # Eq. F6a in r = 1 - phi and y = ln J, up to a constant.
+    r = (1.0 - phi0) * np.exp(-y)
+    ir = 1.0 / r
     return (
         (1.0 - phi0)
         / (4.0 * phi0**3)
-        * (
-            phi**2
-            + 2.0 * (phi**3 + 3.0 * phi**2 - 4.0 * phi - 2.0) * inv * y
-            + 6.0 * y**2
-            - 2.0 * phi
-            + 8.0 * inv
-            + 2.0 * log1m
-        )
+        * (r * r + 8.0 * ir + 2.0 * y * (3.0 * y + r * (6.0 - r) - 6.0 - 2.0 * ir))
     )
+
+
+def _di1_intermediate_kc(y, phi0):
+    r = (1.0 - phi0) * np.exp(-y)
+    phi = 1.0 - r
+    return phi * phi * phi * ((1.0 - phi0) / phi0**3) / r
+
+
+def _di1_nonlinear_kc(y, phi0):
+    return _di1_intermediate_kc(y, phi0) * (1.0 - y)
 
 
 def _i2_nonlinear_kc(y, phi0):
@@ -141,17 +145,14 @@ def _i2_nonlinear_kc(y, phi0):
     inv = 1.0 / ((1.0 - phi0) * e)
     log1m = math.log1p(-phi0) - y
     a = 4.0 - 3.0 * phi0
-    poly = (
-        2.0 * phi**4 + a * (3.0 + phi) * phi**2 - 6.0 * (3.0 - 2.0 * phi0) * phi - 6.0 * (1 - phi0)
-    )
+    # 2 phi^4 + a (3 + phi) phi^2 - 6 (3 - 2 phi0) phi - 6 (1 - phi0), in Horner form
+    poly = phi * (phi * (phi * (2.0 * phi + a) + 3.0 * a) - 6.0 * (3.0 - 2.0 * phi0))
+    poly -= 6.0 * (1.0 - phi0)
     return (
-        8.0 * phi**3
-        + 3.0 * a * phi**2
-        - 6.0 * (8.0 - 3.0 * phi0) * phi
+        phi * (phi * (8.0 * phi + 3.0 * a) - 6.0 * (8.0 - 3.0 * phi0))
         - 6.0 * (2.0 + 3.0 * phi0) * log1m
-        + 6.0 * poly * inv * y
-        + 72.0 * (1.0 - phi0) * inv
-        + 18.0 * a * y**2
+        + (6.0 * poly * y + 72.0 * (1.0 - phi0)) * inv
+        + 18.0 * a * y * y
     ) / (36.0 * phi0**3)
 
 
@@ -160,20 +161,51 @@ class ClosedForm:
     """The integrals I1, I2 of Eq. D1 in closed form for one pair of law types (App. F).
 
     ``I1(y, phi0)`` and ``I2(y, phi0)`` are the dimensionless integrals as
-    functions of ``y = ln J``, normalised by ``k0 * M`` of the laws.
+    functions of ``y = ln J``, normalised by ``k0 * M`` of the laws, and
+    ``dI1(y, phi0)`` is dI1/dy = k(phi) (d sigma'/dJ) J / (k0 M). ``I1_inverse``,
+    where given, is the inverse of ``I1`` in y.
+    ``cancellation(phi0)`` bounds the factor by which rounding errors grow when
+    the differences of the integrals between two close values are formed.
     """
 
     I1: Callable
     I2: Callable
+    dI1: Callable
     equation: str
+    cancellation: Callable[[float], float] = lambda phi0: 1.0
+    I1_inverse: Callable | None = None
+
+    def min_span(self, phi0: float) -> float:
+        """Smallest |ln J(L) - ln J(delta)| for which method="auto" uses this form."""
+        return math.sqrt(np.finfo(float).eps * self.cancellation(phi0) / CLOSED_FORM_RTOL)
 
 
 #: Closed forms of Appendix F, keyed on (elasticity type, permeability type).
 CLOSED_FORMS: dict[tuple[type, type], ClosedForm] = {
-    (LinearElastic, Constant): ClosedForm(_i1_intermediate_k0, _i2_intermediate_k0, "F3"),
-    (LinearElastic, KozenyCarman): ClosedForm(_i1_intermediate_kc, _i2_intermediate_kc, "F4"),
-    (Hencky, Constant): ClosedForm(_i1_nonlinear_k0, _i2_nonlinear_k0, "F5"),
-    (Hencky, KozenyCarman): ClosedForm(_i1_nonlinear_kc, _i2_nonlinear_kc, "F6"),
+    (LinearElastic, Constant): ClosedForm(
+        _i1_intermediate_k0,
+        _i2_intermediate_k0,
+        lambda y, phi0: np.exp(-y),
+        "F3",
+        I1_inverse=lambda i1, phi0: -np.log1p(-i1),
+    ),
+    (LinearElastic, KozenyCarman): ClosedForm(
+        _i1_intermediate_kc,
+        _i2_intermediate_kc,
+        _di1_intermediate_kc,
+        "F4",
+        lambda phi0: 8.0 / phi0**3,
+    ),
+    (Hencky, Constant): ClosedForm(
+        _i1_nonlinear_k0, _i2_nonlinear_k0, lambda y, phi0: (1.0 - y) * np.exp(-y), "F5"
+    ),
+    (Hencky, KozenyCarman): ClosedForm(
+        _i1_nonlinear_kc,
+        _i2_nonlinear_kc,
+        _di1_nonlinear_kc,
+        "F6",
+        lambda phi0: 8.0 / phi0**3,
+    ),
 }
 
 
@@ -213,25 +245,68 @@ class _Integrals:
     def first(self, ya, yb):
         raise NotImplementedError
 
+    def magnitude(self, ya, yb):
+        """Size of the terms whose differences form G1 and G2 (0: no cancellation)."""
+        return 0.0
+
     def both(self, ya, yb):
         raise NotImplementedError
 
-    def solve_first(self, ya, yb, target):
-        """y between ya and yb with G1(ya, y) = target (Eq. D3), by safeguarded Newton."""
+    def second(self, ya, yb):
+        return self.both(ya, yb)[1]
+
+    def _residual(self, ya, target):
+        """(f(y), f'(y)) with f(y) = G1(ya, y) - target, and the rounding level of f."""
+
+        def fun(y):
+            return self.first(ya, y) - target, self.g(y)
+
+        return fun, _ROUND * np.abs(target)
+
+    def solve_first(self, ya, yb, g1, s):
+        """y between ya and yb with G1(ya, y) = s G1(ya, yb) (Eq. D3), by safeguarded Newton.
+
+        ``ya``, ``yb`` and ``g1 = G1(ya, yb)`` are columns (n, 1), ``s`` a row of fractions.
+        """
         lo, hi = np.minimum(ya, yb), np.maximum(ya, yb)
-        frac = np.divide(target, self.first(ya, yb), out=np.zeros_like(target), where=target != 0)
-        y0 = ya + frac * (yb - ya)
-        if hasattr(self, "_antiderivative"):
-            c = self._antiderivative(ya) + target / self.scale
+        fun, ftol = self._residual(ya, s * g1)
+        nodes = np.linspace(0.0, 1.0, GUESS_TABLE + 1)
+        y_nodes = ya + nodes * (yb - ya)
+        frac = self.first(ya, y_nodes) / g1
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            slope = g1 / (self.g(y_nodes) * (yb - ya))  # d(node fraction)/d(frac)
+        y0 = ya + _inverse_table(frac, slope, s) * (yb - ya)
+        return _newton(fun, lo, hi, y0, NEWTON_RTOL * (hi - lo), ftol)
 
-            def fun(y):
-                return self._antiderivative(y) - c, self.g(y) / self.scale
-        else:
 
-            def fun(y):
-                return self.first(ya, y) - target, self.g(y)
+def _inverse_table(frac, slope, s):
+    """Invert, row by row, a table of an increasing F on [0, 1] with F(0) = 0, F(1) = 1.
 
-        return _newton(fun, lo, hi, y0, NEWTON_RTOL * (hi - lo))
+    ``frac[:, k] = F(k/K)`` and ``slope[:, k] = 1/F'(k/K)``; returns t with F(t) = s for
+    each fraction ``s``, by cubic Hermite interpolation of the inverse on each interval
+    of the table (linear where the slopes are unusable).
+    """
+    rows, K = frac.shape[0], frac.shape[1] - 1
+    start = (K + 1) * np.arange(rows)[:, None]  # flat index of each row's first node
+    frac = np.clip(frac, 0.0, 1.0).ravel()
+    slope = slope.ravel()
+    # Rows of keys kept apart by an offset of 2, so that one linear interpolation of the
+    # flat node index serves all rows.
+    offset = 2.0 * np.arange(rows)
+    pos = np.interp(s + offset[:, None], frac + np.repeat(offset, K + 1), np.arange(frac.size))
+    j = np.minimum(np.maximum(pos.astype(np.intp), start), start + (K - 1))  # left node
+    w = np.clip(pos - j, 0.0, 1.0)
+    h = frac.take(j + 1) - frac.take(j)
+    with np.errstate(invalid="ignore", over="ignore"):
+        # Hermite basis for the inverse, in units of one table interval (1/K).
+        hk = h * K
+        w2 = w * w
+        dt = w2 * (3.0 - 2.0 * w) + (w2 * w - 2.0 * w2 + w) * (slope.take(j) * hk)
+        dt += (w2 * w - w2) * (slope.take(j + 1) * hk)
+    bad = ~((dt >= 0.0) & (dt <= 1.0))  # also nan
+    if bad.any():
+        dt = np.where(bad, w, dt)
+    return (j - start + dt) / K
 
 
 class _Quadrature(_Integrals):
@@ -277,10 +352,13 @@ class _Closed(_Integrals):
         super().__init__(model)
         self.form = form
         self.scale = float(model.permeability.k0) * float(model.elasticity.M)
-        self.constant_k = isinstance(model.permeability, Constant)
 
-    def _antiderivative(self, y):
-        return self.form.I1(y, self.phi0)
+    def g(self, y):
+        return self.scale * self.form.dI1(y, self.phi0)
+
+    def magnitude(self, ya, yb):
+        f1, f2, phi0 = self.form.I1, self.form.I2, self.phi0
+        return self.scale * sum(np.abs(f(y, phi0)) for f in (f1, f2) for y in (ya, yb))
 
     def first(self, ya, yb):
         f = self.form.I1
@@ -292,41 +370,66 @@ class _Closed(_Integrals):
         g2 = self.scale * (f2(yb, self.phi0) - f2(ya, self.phi0))
         return g1, g2
 
-    def solve_first(self, ya, yb, target):
-        if not self.constant_k:
-            return super().solve_first(ya, yb, target)
-        # Constant permeability: G1 = k0 sigma', so the stress is linear in x and J follows
-        # from the law's inverse (the Lambert W function for Hencky, Eq. 59).
-        el = self.model.elasticity
-        s = el.stress(np.exp(ya)) + target / float(self.model.permeability.k0)
-        s_edges = el.stress(np.exp(np.stack(np.broadcast_arrays(ya, yb))))
-        s = np.clip(s, s_edges.min(axis=0), s_edges.max(axis=0))
-        max_stress = getattr(el, "max_stress", None)
-        if max_stress is not None:
-            s = np.minimum(s, max_stress)
-        return np.log(el.J_of_stress(s))
+    def second(self, ya, yb):
+        f2 = self.form.I2
+        return self.scale * (f2(yb, self.phi0) - f2(ya, self.phi0))
+
+    def _residual(self, ya, target):
+        i1, di1, phi0 = self.form.I1, self.form.dI1, self.phi0
+        i1a = i1(ya, phi0)
+        c = i1a + target / self.scale
+
+        def fun(y):
+            return i1(y, phi0) - c, di1(y, phi0)
+
+        return fun, _ROUND * (np.abs(i1a) + np.abs(c))
+
+    def solve_first(self, ya, yb, g1, s):
+        if self.form.I1_inverse is None:
+            return super().solve_first(ya, yb, g1, s)
+        y = self.form.I1_inverse(self.form.I1(ya, self.phi0) + s * g1 / self.scale, self.phi0)
+        return np.clip(y, np.minimum(ya, yb), np.maximum(ya, yb))
 
 
-def _newton(fun, lo, hi, y, tol):
+#: Rounding level of a residual, relative to the magnitude of the terms it is formed from.
+_ROUND = 16.0 * np.finfo(float).eps
+
+
+def _newton(fun, lo, hi, y, tol, ftol=0.0):
     """Solve f(y) = 0 elementwise for f increasing on [lo, hi], f(lo) <= 0 <= f(hi).
 
-    Newton steps, replaced by bisection whenever they leave the bracket; the
-    bracket shrinks at every iteration.
+    Plain Newton steps while they all stay in the bracket (the fast path, from a
+    good first guess); then, if needed, Newton steps replaced by bisection
+    whenever they leave the bracket, which shrinks at every iteration. An
+    element has converged when its step is below ``tol`` or its residual below
+    its rounding level ``ftol``.
     """
     y = np.clip(y, lo, hi)
     tol = np.maximum(tol, 4.0 * np.finfo(float).eps * np.abs(y))
+    for _ in range(NEWTON_FAST_ITER):
+        f, df = fun(y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = f / df
+        y_new = y - step
+        if not ((y_new >= lo) & (y_new <= hi)).all():  # False for nan
+            break
+        y = y_new
+        done = np.abs(step) <= tol
+        if done.all() or (done | (np.abs(f) <= ftol)).all():
+            return y
     for _ in range(NEWTON_MAX_ITER):
         f, df = fun(y)
-        lo = np.where(f < 0, y, lo)
-        hi = np.where(f > 0, y, hi)
+        below = f < 0
+        lo = np.where(below, y, lo)
+        hi = np.where(below, hi, y)
         with np.errstate(divide="ignore", invalid="ignore"):
             y_new = y - f / df
-        outside = ~np.isfinite(y_new) | (y_new < lo) | (y_new > hi)
-        y_new = np.where(outside, 0.5 * (lo + hi), y_new)
-        y_new = np.where(f == 0, y, y_new)
+        inside = (y_new >= lo) & (y_new <= hi)  # False for nan
+        if not inside.all():
+            y_new = np.where(inside, y_new, 0.5 * (lo + hi))
         done = np.abs(y_new - y) <= tol
         y = y_new
-        if done.all():
+        if done.all() or (done | (np.abs(f) <= ftol)).all():
             break
     return y
 
@@ -471,7 +574,7 @@ def _partition(closed, method: str, span):
         return np.zeros(span.shape, dtype=bool)
     if method == "closed":
         return np.ones(span.shape, dtype=bool)
-    return span >= CLOSED_FORM_MIN_SPAN
+    return span >= closed.form.min_span(closed.phi0)
 
 
 def _tension_limit(model: Model) -> float:
@@ -538,7 +641,8 @@ def _solve_flux(ig: _Integrals, model: Model, load, yd, q, s_min):
         g1, g2 = ig.both(yd, y)
         return mql - (g2 - g1), np.exp(-y) * ig.g(y)
 
-    yl = _newton(fun, lo, hi, guess, NEWTON_RTOL * (hi - lo))
+    ftol = _ROUND * (np.abs(mql) + ig.magnitude(lo, hi))
+    yl = _newton(fun, lo, hi, guess, NEWTON_RTOL * (hi - lo), ftol)
     return np.where(mql == 0, yd, yl)
 
 
@@ -583,8 +687,8 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
         dp = np.empty(n)
 
     delta = np.empty(n)
-    y = np.empty((n, s.size))
-    u = np.empty((n, s.size))
+    g1 = np.zeros(n)
+    g2 = np.zeros(n)
     zero = yl == yd
     # Uniform state without flow (Eqs. 52-53); a flow too weak to change J in floating
     # point keeps Darcy's law over the uniform length L J.
@@ -596,34 +700,51 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
             q[zero] = k * dp[zero] / (mu * L * Jz)
         else:
             dp[zero] = mu * q[zero] * L * Jz / k
-        y[zero] = yd[zero, None]
-        x = delta[zero, None] + s * (L - delta[zero, None])
-        u[zero] = -(1.0 - 1.0 / Jz[:, None]) * (L - x)
-    for mask, ig in ((use_closed & ~zero, closed), (~use_closed & ~zero, quad)):
-        if not mask.any():
-            continue
-        ya, yb = yd[mask], yl[mask]
-        g1, g2 = ig.both(ya, yb)
-        d = g2 - g1  # mu q L (Eq. D5)
-        dl = L * g2 / d  # Eq. D6
-        delta[mask] = dl
-        if imposed == "pressure_drop":
-            q[mask] = d / (mu * L)
-        else:
-            dp[mask] = load[mask] - model.elasticity.stress(np.exp(yb))
-        ya2, yb2 = ya[:, None], yb[:, None]
-        yx = ig.solve_first(ya2, yb2, s * g1[:, None])  # Eq. D3
-        yx = np.where(s == 0.0, ya2, np.where(s == 1.0, yb2, yx))
-        y[mask] = yx
-        _, g2x = ig.both(ya2, yx)
-        u[mask] = dl[:, None] - L * g2x / d[:, None]  # Eq. D4
-    x = delta[:, None] + s * (L - delta[:, None])
-    J = np.exp(y)
-    phi = 1.0 - (1.0 - phi0) / J
-    sxx = model.elasticity.stress(J)
-    syy = model.elasticity.lateral_stress(J)
-    p = sxx - (load - dp)[:, None]  # Eq. D7
-    return delta, q, dp, (x, x - u, phi, J, u, sxx, syy, p)
+    which = np.where(zero, 0, np.where(use_closed, 1, 2))
+    for code, ig in ((1, closed), (2, quad)):
+        mask = which == code
+        if mask.any():
+            g1[mask], g2[mask] = ig.both(yd[mask], yl[mask])
+            d = g2[mask] - g1[mask]  # mu q L (Eq. D5)
+            delta[mask] = L * g2[mask] / d  # Eq. D6
+            if imposed == "pressure_drop":
+                q[mask] = d / (mu * L)
+            else:
+                dp[mask] = load[mask] - model.elasticity.stress(np.exp(yl[mask]))
+
+    flds = np.empty((8, n, s.size))
+    at_free, at_wall = s == 0.0, s == 1.0
+    rows = max(1, FIELD_CHUNK // s.size)
+    for start in range(0, n, rows):
+        b = slice(start, min(start + rows, n))
+        x, X, phi, J, u, sxx, syy, p = flds[:, b]
+        np.multiply(s, (L - delta[b])[:, None], out=x)
+        x += delta[b, None]
+        y = np.empty_like(x)
+        wb = which[b]
+        codes = np.unique(wb)
+        for code in codes:
+            m = slice(None) if codes.size == 1 else wb == code
+            ya, yb = yd[b][m, None], yl[b][m, None]
+            if code == 0:
+                y[m] = ya
+                u[m] = -(1.0 - 1.0 / Jd[b][m, None]) * (L - x[m])
+                continue
+            ig = closed if code == 1 else quad
+            g1m, g2m, dlm = g1[b][m, None], g2[b][m, None], delta[b][m, None]
+            yx = ig.solve_first(ya, yb, g1m, s)  # Eq. D3
+            yx[:, at_free] = ya
+            yx[:, at_wall] = yb
+            y[m] = yx
+            u[m] = dlm - L * ig.second(ya, yx) / (g2m - g1m)  # Eq. D4
+        np.exp(y, out=J)
+        np.subtract(x, u, out=X)
+        np.divide(phi0 - 1.0, J, out=phi)
+        phi += 1.0
+        sxx[...] = model.elasticity.stress(J)
+        syy[...] = model.elasticity.lateral_stress(J)
+        np.subtract(sxx, (load[b] - dp[b])[:, None], out=p)  # Eq. D7
+    return delta, q, dp, tuple(flds)
 
 
 # --- linear kinematics --------------------------------------------------------------------------
@@ -718,7 +839,7 @@ def steady_state(
         model), available for exact kinematics with the shipped law types.
         ``"quadrature"``: Gauss-Legendre quadrature, for any law. ``"auto"``:
         the closed forms where they apply and the state is not too close to
-        uniform (see ``CLOSED_FORM_MIN_SPAN``), quadrature otherwise.
+        uniform (see ``CLOSED_FORM_RTOL``), quadrature otherwise.
         Ignored by the linear model, whose steady states are linear.
 
     Returns
@@ -766,6 +887,12 @@ def steady_state(
     solver = _exact if model.exact else _linear
     args = (method,) if model.exact else ()
     delta, q, dp, flds = solver(model, load_f, drive_f, imposed, s, *args)
+    if not all(np.all(np.isfinite(v)) for v in (delta, q, dp, *flds)):
+        raise ValueError(
+            f"the steady state of model {model.name!r} came out non-finite for load = "
+            f"{_short(load_f)} and {imposed} = {_short(drive_f)}; the laws must be finite, "
+            "with the axial stress increasing in J, over the states the sample visits"
+        )
     fields = SteadyFields(*(np.reshape(f, shape + (s.size,)) for f in flds))
     return SteadyState(
         model=model,
