@@ -71,10 +71,10 @@ GUESS_TABLE = 32
 NEWTON_MAX_ITER = 100
 NEWTON_FAST_ITER = 8
 NEWTON_RTOL = 1e-13
-#: With method="auto", the closed forms are used only where their estimated relative rounding
-#: error, eps * A / span**2 (span = |ln J(L) - ln J(delta)|, A the cancellation factor of the
-#: form), stays below this; nearly uniform states lose digits to cancellation in the closed
-#: forms, and quadrature, which integrates over the interval itself, keeps them.
+#: With method="auto", a state uses the closed forms only where their estimated relative
+#: rounding error stays below this: nearly uniform states, and states at small porosity with
+#: Kozeny-Carman permeability, lose digits to cancellation in the closed forms, while
+#: quadrature, which integrates over the interval itself, keeps them.
 CLOSED_FORM_RTOL = 1e-12
 #: Points of the scan for the largest tensile J of a law that gives no ``max_stress``.
 TENSION_SCAN_POINTS = 481
@@ -164,20 +164,13 @@ class ClosedForm:
     functions of ``y = ln J``, normalised by ``k0 * M`` of the laws, and
     ``dI1(y, phi0)`` is dI1/dy = k(phi) (d sigma'/dJ) J / (k0 M). ``I1_inverse``,
     where given, is the inverse of ``I1`` in y.
-    ``cancellation(phi0)`` bounds the factor by which rounding errors grow when
-    the differences of the integrals between two close values are formed.
     """
 
     I1: Callable
     I2: Callable
     dI1: Callable
     equation: str
-    cancellation: Callable[[float], float] = lambda phi0: 1.0
     I1_inverse: Callable | None = None
-
-    def min_span(self, phi0: float) -> float:
-        """Smallest |ln J(L) - ln J(delta)| for which method="auto" uses this form."""
-        return math.sqrt(np.finfo(float).eps * self.cancellation(phi0) / CLOSED_FORM_RTOL)
 
 
 #: Closed forms of Appendix F, keyed on (elasticity type, permeability type).
@@ -194,7 +187,6 @@ CLOSED_FORMS: dict[tuple[type, type], ClosedForm] = {
         _i2_intermediate_kc,
         _di1_intermediate_kc,
         "F4",
-        lambda phi0: 8.0 / phi0**3,
     ),
     (Hencky, Constant): ClosedForm(
         _i1_nonlinear_k0, _i2_nonlinear_k0, lambda y, phi0: (1.0 - y) * np.exp(-y), "F5"
@@ -204,7 +196,6 @@ CLOSED_FORMS: dict[tuple[type, type], ClosedForm] = {
         _i2_nonlinear_kc,
         _di1_nonlinear_kc,
         "F6",
-        lambda phi0: 8.0 / phi0**3,
     ),
 }
 
@@ -568,13 +559,21 @@ def _integrators(model: Model, method: str):
     return closed, _Quadrature(model)
 
 
-def _partition(closed, method: str, span):
-    """Boolean mask of the elements computed with the closed forms."""
+def _closed_is_accurate(closed, method: str, ya, yb):
+    """Boolean mask of the states between ya and yb to compute with the closed forms.
+
+    With method="auto", those whose estimated rounding error (the size of the terms of the
+    closed forms against the differences formed from them) stays below CLOSED_FORM_RTOL.
+    """
     if closed is None:
-        return np.zeros(span.shape, dtype=bool)
+        return np.zeros(ya.shape, dtype=bool)
     if method == "closed":
-        return np.ones(span.shape, dtype=bool)
-    return span >= closed.form.min_span(closed.phi0)
+        return np.ones(ya.shape, dtype=bool)
+    g1, g2 = closed.both(ya, yb)
+    size = np.minimum(np.abs(g2 - g1), np.abs(g1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        err = _ROUND * closed.magnitude(ya, yb) / size
+    return err <= CLOSED_FORM_RTOL
 
 
 def _tension_limit(model: Model) -> float:
@@ -646,13 +645,6 @@ def _solve_flux(ig: _Integrals, model: Model, load, yd, q, s_min):
     return np.where(mql == 0, yd, yl)
 
 
-def _flux_span_estimate(ig: _Integrals, yd, mql):
-    """|ln J(L) - ln J(delta)| to first order in the flux (to choose the method)."""
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        est = np.abs(mql * np.exp(yd) / ig.g(yd))
-    return np.where(np.isfinite(est), est, np.inf)
-
-
 def _exact(model: Model, load, drive, imposed: str, s, method: str):
     mat = model.material
     L, mu, phi0 = mat.L, mat.mu, model.phi0
@@ -673,17 +665,19 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
                 f"vanishes at the wall (valid range: pressure_drop < {m:g}; Eq. E2)"
             )
         yl = np.log(_J_of_stress(model, load - dp, "pressure_drop", dp, s_min))
-        use_closed = _partition(closed, method, np.abs(yl - yd))
+        use_closed = _closed_is_accurate(closed, method, yd, yl)
         q = np.empty(n)
     else:
         q = drive
-        mql = mu * q * L
-        span = _flux_span_estimate(closed or quad, yd, mql)
-        use_closed = _partition(closed, method, span)
-        yl = np.empty(n)
-        for mask, ig in ((use_closed, closed), (~use_closed, quad)):
-            if mask.any():
-                yl[mask] = _solve_flux(ig, model, load[mask], yd[mask], q[mask], s_min)
+        if closed is not None:
+            yl = _solve_flux(closed, model, load, yd, q, s_min)
+            use_closed = _closed_is_accurate(closed, method, yd, yl)
+        else:
+            yl = np.empty(n)
+            use_closed = np.zeros(n, dtype=bool)
+        redo = ~use_closed
+        if redo.any():
+            yl[redo] = _solve_flux(quad, model, load[redo], yd[redo], q[redo], s_min)
         dp = np.empty(n)
 
     delta = np.empty(n)
@@ -838,8 +832,8 @@ def steady_state(
         forms of Appendix F (Eqs. F3-F6, with Eqs. 57-61 for the nonlinear-k0
         model), available for exact kinematics with the shipped law types.
         ``"quadrature"``: Gauss-Legendre quadrature, for any law. ``"auto"``:
-        the closed forms where they apply and the state is not too close to
-        uniform (see ``CLOSED_FORM_RTOL``), quadrature otherwise.
+        the closed forms where they apply and their estimated rounding error
+        is small (see ``CLOSED_FORM_RTOL``), quadrature otherwise.
         Ignored by the linear model, whose steady states are linear.
 
     Returns
@@ -956,7 +950,7 @@ def max_values(model: Model, load=0.0, *, method: Method = "auto") -> MaxValues:
         yd = np.log(_edge_J(model, ld, s_min))
         y0 = np.full_like(yd, math.log1p(-model.phi0))
         closed, quad = _integrators(model, method)
-        use_closed = _partition(closed, method, np.abs(y0 - yd))
+        use_closed = _closed_is_accurate(closed, method, yd, y0)
         q = np.empty(ld.size)
         delta = np.empty(ld.size)
         for mask, ig in ((use_closed, closed), (~use_closed, quad)):
