@@ -6,6 +6,7 @@ uniaxial confined deformation, with exact steady states, the linear model's
 analytic solutions, and moving-boundary dynamics.
 """
 
+from poromech.analysis import relaxation_time
 from poromech.laws import (
     Constant,
     Elasticity,
@@ -14,9 +15,13 @@ from poromech.laws import (
     LinearElastic,
     Permeability,
 )
+from poromech.linear import LinearSolution, linear_solution
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven
+from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
+from poromech.solver import SolverError, State, solve
+from poromech.steady import max_values, steady_state
 
 __version__ = "0.1.0"
 
@@ -29,9 +34,22 @@ __all__ = [
     "Hencky",
     "KozenyCarman",
     "LinearElastic",
+    "LinearSolution",
     "MODELS",
     "Material",
+    "MaxValues",
     "Model",
     "Permeability",
+    "Solution",
+    "SolverError",
+    "State",
+    "SteadyFields",
+    "SteadyState",
+    "linear_solution",
+    "max_values",
     "model",
+    "read_netcdf",
+    "relaxation_time",
+    "solve",
+    "steady_state",
 ]

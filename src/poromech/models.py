@@ -49,9 +49,7 @@ class Model:
 
     def __post_init__(self):
         if self.kinematics not in ("exact", "linear"):
-            raise ValueError(
-                f"kinematics must be 'exact' or 'linear', got {self.kinematics!r}"
-            )
+            raise ValueError(f"kinematics must be 'exact' or 'linear', got {self.kinematics!r}")
         for attr in ("stress", "lateral_stress", "dstress"):
             if not callable(getattr(self.elasticity, attr, None)):
                 raise ValueError(

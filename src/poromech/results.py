@@ -6,7 +6,7 @@ changed in place after it is returned; derived quantities are new arrays.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import numpy as np
@@ -136,3 +136,166 @@ class MaxValues:
     def __post_init__(self):
         for name in ("flux", "pressure_drop", "delta"):
             object.__setattr__(self, name, _frozen_number(getattr(self, name)))
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """Result of :func:`poromech.solve`.
+
+    Time series have shape (nt,); profiles have shape (nt, N + 2), on the
+    nodes free edge, N cell centres, wall (cell values are cell averages).
+
+    Attributes
+    ----------
+    model, problem
+        What was solved.
+    t : ndarray
+        Output times [s].
+    delta, flux, pressure_drop, load : ndarray
+        Deflection delta(t) [m], total flux q(t) [m/s], pressure drop
+        p(delta) - p(L) [Pa] and applied effective stress sigma'*(t) [Pa].
+    x, X : ndarray
+        Eulerian and Lagrangian coordinates of the nodes [m].
+    phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f : ndarray
+        Porosity, Jacobian, solid displacement [m], axial and lateral effective
+        stress [Pa], pore pressure [Pa], solid and fluid velocities [m/s].
+    x_faces : ndarray
+        Eulerian positions of the cell faces, shape (nt, N + 1).
+    success, message, nfev, njev, nlu
+        How the solve went: scipy-style diagnostics.
+    """
+
+    profile_names = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p", "v_s", "v_f")
+    series_names = ("delta", "flux", "pressure_drop", "load")
+
+    model: object
+    problem: object
+    t: np.ndarray
+    delta: np.ndarray
+    flux: np.ndarray
+    pressure_drop: np.ndarray
+    load: np.ndarray
+    x: np.ndarray
+    X: np.ndarray
+    phi: np.ndarray
+    J: np.ndarray
+    u_s: np.ndarray
+    sigma_xx: np.ndarray
+    sigma_yy: np.ndarray
+    p: np.ndarray
+    v_s: np.ndarray
+    v_f: np.ndarray
+    x_faces: np.ndarray
+    success: bool = True
+    message: str = ""
+    nfev: int = 0
+    njev: int = 0
+    nlu: int = 0
+    attrs: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        for name in ("t", "x_faces", *self.profile_names, *self.series_names):
+            object.__setattr__(self, name, _frozen_array(getattr(self, name)))
+
+    @property
+    def cells(self) -> int:
+        return self.x_faces.shape[-1] - 1
+
+    @property
+    def final_state(self):
+        """The last output state, to start another run from (``solve(initial=...)``)."""
+        from poromech.solver import State
+
+        xf = self.x_faces[-1]
+        return State(
+            phi=self.phi[-1, 1:-1].copy(),
+            delta=float(self.delta[-1]),
+            faces=(xf - xf[0]) / (xf[-1] - xf[0]),
+            t=float(self.t[-1]),
+        )
+
+    def solid_volume(self) -> np.ndarray:
+        """Solid volume per unit area, sum of (1 - phi_i) dx_i, at each output time (Eq. 41)."""
+        dx = np.diff(self.x_faces, axis=-1)
+        return np.sum((1.0 - self.phi[:, 1:-1]) * dx, axis=-1)
+
+    def to_xarray(self):
+        """The solution as an xarray Dataset.
+
+        Dimensions ``t`` (output times), ``node`` (free edge, cell centres,
+        wall) and ``face``; every variable carries its units and a long name;
+        the model, the problem and the solver's diagnostics are attributes.
+        """
+        import xarray as xr
+
+        data = {}
+        for name in self.series_names:
+            data[name] = ("t", np.asarray(self.delta if name == "delta" else getattr(self, name)))
+        for name in self.profile_names:
+            data[name] = (("t", "node"), np.asarray(getattr(self, name)))
+        data["x_faces"] = (("t", "face"), np.asarray(self.x_faces))
+        ds = xr.Dataset(data, coords={"t": np.asarray(self.t)})
+        for name, (units, long_name) in _VARIABLES.items():
+            ds[name].attrs.update(units=units, long_name=long_name)
+        ds.attrs.update(_describe(self.model, self.problem))
+        ds.attrs.update(
+            success=int(self.success),
+            message=self.message,
+            nfev=self.nfev,
+            njev=self.njev,
+            nlu=self.nlu,
+        )
+        return ds
+
+    def to_netcdf(self, path) -> None:
+        """Write :meth:`to_xarray` to a NetCDF-4 file (read back with :func:`read_netcdf`)."""
+        self.to_xarray().to_netcdf(path, engine="h5netcdf")
+
+
+_VARIABLES = {
+    "t": ("s", "time"),
+    "delta": ("m", "deflection of the free edge"),
+    "flux": ("m/s", "total volume flux q"),
+    "pressure_drop": ("Pa", "pressure drop p(delta) - p(L)"),
+    "load": ("Pa", "applied effective stress at the free edge"),
+    "x": ("m", "Eulerian position"),
+    "X": ("m", "Lagrangian position"),
+    "phi": ("1", "porosity"),
+    "J": ("1", "Jacobian determinant"),
+    "u_s": ("m", "solid displacement"),
+    "sigma_xx": ("Pa", "axial effective stress"),
+    "sigma_yy": ("Pa", "lateral effective stress"),
+    "p": ("Pa", "pore pressure"),
+    "v_s": ("m/s", "solid velocity"),
+    "v_f": ("m/s", "fluid velocity"),
+    "x_faces": ("m", "Eulerian position of the cell faces"),
+}
+
+
+def _describe(model, problem) -> dict[str, Any]:
+    """NetCDF-safe attributes describing a model and a problem."""
+    mat = model.material
+    attrs: dict[str, Any] = {
+        "model": model.name,
+        "kinematics": model.kinematics,
+        "elasticity": repr(model.elasticity),
+        "permeability": repr(model.permeability),
+        "problem": type(problem).__name__,
+        "imposed": problem.imposed,
+    }
+    for name in ("phi0", "M", "Lambda", "k0", "mu", "L"):
+        attrs[f"material_{name}"] = float(getattr(mat, name))
+    for name in ("load", "pressure_drop", "flux"):
+        value = getattr(problem, name, None)
+        if value is None:
+            continue
+        attrs[name] = repr(value) if callable(value) else float(value)
+    return attrs
+
+
+def read_netcdf(path):
+    """Read a solution written by :meth:`Solution.to_netcdf` as an xarray Dataset."""
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        return ds.load()

@@ -1,0 +1,160 @@
+r"""Relaxation time scales (paper Figs. 5, 6, 10, 11).
+
+The deflection approaches its steady value exponentially at late times,
+:math:`|\delta(t)-\delta^\star| \propto e^{-t/\tau}`. :func:`relaxation_time`
+computes :math:`\tau` two ways:
+
+``"eigenvalue"``
+    The slowest eigenvalue of the finite-volume system linearised about its
+    steady state (found by Newton's method from the exact steady state), on
+    the invariant manifold of constant solid volume, on two grids and
+    extrapolated to zero cell size (the scheme is second order).
+``"fit"``
+    A least-squares fit of :math:`\ln|\delta(t)-\delta^\star_h|` against t over
+    the late part of a solved run, with :math:`\delta^\star_h` the steady
+    state of the same discretisation.
+
+For the linear model these give :math:`\tau = T_{pe}/\pi^2` with the
+pressure imposed at the wall and :math:`4T_{pe}/\pi^2` with the flux imposed
+there (the slowest mode is then :math:`\sin(\pi x/2L)`).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import scipy.linalg
+import scipy.sparse.linalg
+
+from poromech.discretization import FiniteVolume
+from poromech.grid import Grid
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven
+from poromech.solver import boundary_data, solve
+
+#: Grids (cells) on which the eigenvalue is computed and extrapolated.
+EIGEN_CELLS = (100, 200)
+#: Newton tolerance and iteration cap for the discrete steady state.
+NEWTON_TOL = 1e-13
+NEWTON_MAX_ITER = 50
+#: Window of relative deviations |delta - delta*|/|delta*| used by the fit.
+FIT_WINDOW = (1e-7, 1e-3)
+#: Cells and tolerance of the run that the fit uses.
+FIT_CELLS = 200
+FIT_RTOL = 1e-10
+
+
+def discrete_steady_state(fv: FiniteVolume, problem) -> np.ndarray:
+    """Steady state of the semi-discrete system on a fixed grid (Newton's method).
+
+    The edge equation is replaced by the solid-volume invariant (Eq. 41), which
+    fixes the one free constant of the steady equations.
+    """
+    from poromech.steady import steady_state
+
+    model, grid = fv.model, fv.grid
+    bc = boundary_data(model, problem)(0.0)
+    centers = grid.geometry(0.0).centers
+    try:
+        s = steady_state(model, problem, points=centers)
+        phi, delta = np.asarray(s.fields.phi, dtype=float), float(s.delta)
+    except ValueError:
+        phi, delta = np.full(grid.cells, model.phi0), 0.0
+    y = fv.pack(0.0, phi, delta)
+    L = model.material.L
+    solid = (1.0 - model.phi0) * L
+    n = grid.cells
+    for _ in range(NEWTON_MAX_ITER):
+        f = fv.rhs(0.0, y, bc)
+        J = fv.jacobian(0.0, y, bc).tolil()
+        if model.exact:
+            f[n] = (L - y[n]) - np.sum(y[:n]) - solid
+            J[n, :] = np.append(-np.ones(n), -1.0)
+        else:  # delta is u_s(0) = -sum(phi - phi0) dx/(1 - phi0) (Eq. 46)
+            h = grid.geometry(0.0).widths
+            f[n] = y[n] + np.sum(y[:n] - model.phi0 * L * h) / (1.0 - model.phi0)
+            J[n, :] = np.append(np.full(n, 1.0 / (1.0 - model.phi0)), 1.0)
+        dy = scipy.sparse.linalg.spsolve(J.tocsc(), -f)
+        y = y + dy
+        if np.max(np.abs(dy)) < NEWTON_TOL * L:
+            return y
+    raise RuntimeError("Newton's method for the discrete steady state did not converge")
+
+
+def _slowest_rate(model: Model, problem, cells: int) -> float:
+    fv = FiniteVolume(model, Grid(cells, grading=0.0))
+    y = discrete_steady_state(fv, problem)
+    bc = boundary_data(model, problem)(0.0)
+    J = fv.jacobian(0.0, y, bc).toarray()
+    n = cells
+    if model.exact:  # restrict to constant solid volume: d delta = -sum(d c)
+        reduced = J[:n, :n] - np.outer(J[:n, n], np.ones(n))
+    else:  # delta does not feed back under linear kinematics
+        reduced = J[:n, :n]
+    lam = scipy.linalg.eigvals(reduced)
+    return float(-np.max(lam.real))
+
+
+def relaxation_time(
+    model: Model,
+    problem: Consolidation | FluidDriven,
+    method: Literal["eigenvalue", "fit"] = "eigenvalue",
+) -> float:
+    """Relaxation time tau of the late exponential approach of delta(t) to delta*.
+
+    Parameters
+    ----------
+    model, problem
+        The problem must have constant loads.
+    method : {"eigenvalue", "fit"}
+        See the module docstring.
+
+    Returns
+    -------
+    float
+        tau [s] (tau/T_pe with the default material).
+    """
+    if not problem.is_constant:
+        raise ValueError("relaxation_time needs constant loads, got a function of time")
+    if method == "eigenvalue":
+        n1, n2 = EIGEN_CELLS
+        r1, r2 = _slowest_rate(model, problem, n1), _slowest_rate(model, problem, n2)
+        ratio = (n2 / n1) ** 2
+        return 1.0 / (r2 + (r2 - r1) / (ratio - 1.0))
+    if method == "fit":
+        return _fit(model, problem)
+    raise ValueError(f"unknown method {method!r}; valid methods are: 'eigenvalue', 'fit'")
+
+
+def _fit(model: Model, problem) -> float:
+    fv = FiniteVolume(model, Grid(FIT_CELLS, grading=0.0))
+    target = float(discrete_steady_state(fv, problem)[-1])
+    T = model.material.T_pe
+    t_all, d_all = [], []
+    state, t0 = None, 0.0
+    lo, hi = FIT_WINDOW
+    for _ in range(40):  # run in chunks of T_pe until the deviation is below the window
+        run = solve(
+            model,
+            problem,
+            T,
+            t_eval=np.linspace(0.0, T, 201)[1:],
+            cells=FIT_CELLS,
+            grading=0.0,
+            rtol=FIT_RTOL,
+            atol=FIT_RTOL * 1e-2,
+            initial=state,
+        )
+        t_all.append(t0 + run.t)
+        d_all.append(run.delta)
+        state, t0 = run.final_state, t0 + T
+        if abs(run.delta[-1] - target) < lo * abs(target):
+            break
+    t = np.concatenate(t_all)
+    dev = np.abs(np.concatenate(d_all) - target) / abs(target)
+    use = (dev > lo) & (dev < hi)
+    if use.sum() < 5:
+        raise RuntimeError("too few points in the late exponential decay to fit a time scale")
+    slope = np.polyfit(t[use], np.log(dev[use]), 1)[0]
+    return -1.0 / slope

@@ -1,0 +1,234 @@
+r"""Finite-volume semi-discretisation on the moving grid (paper Appendix C).
+
+The unknowns are the fluid volume per unit area in each cell,
+:math:`c_i = \phi_{f,i}\,\Delta x_i` with :math:`\Delta x_i = (L-\delta)\,h_i`,
+and the position of the free edge :math:`\delta`. Integrating Eq. 31a over a
+moving cell (Eq. C7, multiplied through by :math:`\Delta x_i`) gives
+
+.. math:: \dot c_i = F_{i-1/2} - F_{i+1/2}, \qquad
+          F = \phi_f\,(q - \dot x_f) + (1-\phi_f)\,w,
+
+with the Darcy flux :math:`w = \phi_f(v_f - v_s) = -(k/\mu)\,\partial_x\sigma'_{xx}`
+(Eqs. 10, 31d), the face velocity :math:`\dot x_f = (1-\xi_f)\dot\delta` (Eq. C1)
+and the edge velocity (Eqs. 31c, 35, C8)
+
+.. math:: \dot\delta = v_s(\delta) = q - w(\delta) = w(L) - w(\delta).
+
+At both edges the flux through the face is the Darcy flux. With these
+unknowns the solid volume :math:`(L-\delta) - \sum_i c_i` (Eq. 41) is a
+linear invariant of the semi-discrete system, which implicit linear multistep
+integrators conserve to round-off.
+
+Face values are centred (linear interpolation of the neighbouring cells) and
+gradients are centred differences between cell centres; at the edges the
+gradient comes from the quadratic through the boundary value and the first two
+cell averages. The scheme is second order on the smoothly graded grid. Under
+linear kinematics (Eq. 43a) the domain is fixed, ``L - delta`` is replaced by
+``L``, the advective terms vanish and the flux is :math:`(1-\phi_{f,0})\,w`;
+``delta`` then follows :math:`u_s(0,t)` (Eq. 46).
+
+Everything here is a function of plain arrays and the model's laws.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import scipy.sparse as sp
+
+from poromech.grid import Geometry, Grid
+from poromech.models import Model
+
+
+class Boundary(NamedTuple):
+    """Boundary data at one instant.
+
+    phi_left : porosity at the free edge (from the applied effective stress).
+    phi_right : porosity at the wall under an imposed pressure drop, else None.
+    flux : imposed total flux q at the wall, else None.
+    """
+
+    phi_left: float
+    phi_right: float | None
+    flux: float | None
+
+
+class Fluxes(NamedTuple):
+    """Everything the residual computes, for diagnostics and the Jacobian."""
+
+    phi: np.ndarray  # cell porosities
+    ell: float  # deformed length L - delta
+    phi_face: np.ndarray  # interior face porosities
+    w_face: np.ndarray  # interior Darcy fluxes
+    w_left: float  # Darcy flux at the free edge
+    w_right: float  # Darcy flux at the wall (= q)
+    q: float  # total flux
+    ddelta: float  # edge velocity
+    F: np.ndarray  # fluxes through all N + 1 faces, relative to the faces
+
+
+@dataclass(frozen=True, eq=False)
+class FiniteVolume:
+    """The semi-discrete system dy/dt = f(y) with y = (c_1, ..., c_N, delta)."""
+
+    model: Model
+    grid: Grid
+
+    @property
+    def size(self) -> int:
+        return self.grid.cells + 1
+
+    def length(self, delta: float) -> float:
+        """Length of the grid's domain: L - delta, or L under linear kinematics."""
+        L = self.model.material.L
+        return L - delta if self.model.exact else L
+
+    def pack(self, t: float, phi: np.ndarray, delta: float) -> np.ndarray:
+        """State vector at time t from cell porosities and the edge position."""
+        h = np.diff(self.grid.faces(t))
+        return np.concatenate([phi * self.length(delta) * h, [delta]])
+
+    def porosity(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Cell porosities from the state vector at time t."""
+        n = self.grid.cells
+        return y[:n] / (self.length(y[n]) * np.diff(self.grid.faces(t)))
+
+    def _edge_coefficient(self, phi: float) -> float:
+        # D(phi) = k(phi) sigma'_phi(phi) / mu: w = -D dphi/dx at an edge.
+        m = self.model
+        return float(m.k(phi) * m.dstress(phi)) / m.material.mu
+
+    def fluxes(self, t: float, y: np.ndarray, bc: Boundary, g: Geometry | None = None) -> Fluxes:
+        """Face fluxes of the state y at time t under boundary data bc."""
+        m = self.model
+        g = self.grid.geometry(t) if g is None else g
+        mu = m.material.mu
+        n = self.grid.cells
+        ell = self.length(y[n])
+        phi = y[:n] / (ell * g.widths)
+        lam = g.weights
+        phif = lam * phi[:-1] + (1.0 - lam) * phi[1:]
+        sig = m.stress(phi)
+        wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing)
+        a1, a2 = g.left
+        pa = bc.phi_left
+        w0 = -self._edge_coefficient(pa) * (a1 * (phi[0] - pa) + a2 * (phi[1] - pa)) / ell
+        if bc.flux is None:
+            b1, b2 = g.right
+            pb = bc.phi_right
+            grad = -(b1 * (phi[-1] - pb) + b2 * (phi[-2] - pb)) / ell
+            wn = -self._edge_coefficient(pb) * grad
+            q = wn
+        else:
+            wn = q = bc.flux
+        ddelta = wn - w0
+        F = np.empty(n + 1)
+        if m.exact:
+            omega = 1.0 - g.faces[1:-1]
+            F[1:-1] = phif * (q - ddelta * omega - ell * g.rates) + (1.0 - phif) * wf
+            F[0], F[-1] = w0, wn
+        else:
+            s = 1.0 - m.phi0
+            F[1:-1] = s * wf - phif * ell * g.rates
+            F[0], F[-1] = s * w0, s * wn
+        return Fluxes(phi, ell, phif, wf, w0, wn, q, ddelta, F)
+
+    def rhs(self, t: float, y: np.ndarray, bc: Boundary) -> np.ndarray:
+        """dy/dt at time t."""
+        fx = self.fluxes(t, y, bc)
+        out = np.empty_like(y)
+        out[:-1] = fx.F[:-1] - fx.F[1:]
+        out[-1] = fx.ddelta
+        return out
+
+    def jacobian(self, t: float, y: np.ndarray, bc: Boundary) -> sp.csc_matrix:
+        """Analytic Jacobian df/dy: tridiagonal, plus the four edge columns
+        (through q and d delta/dt) and the delta row and column."""
+        m = self.model
+        g = self.grid.geometry(t)
+        mu = m.material.mu
+        n = self.grid.cells
+        fx = self.fluxes(t, y, bc, g)
+        phi, ell, phif, wf = fx.phi, fx.ell, fx.phi_face, fx.w_face
+        exact = m.exact
+        lam = g.weights
+        d = ell * g.spacing
+        sig = m.stress(phi)
+        dsig = m.dstress(phi)
+        kf, dkf = m.k(phif), m.dk(phif)
+        dsig_diff = np.diff(sig)
+        # d w_f / d phi_left-cell and / d phi_right-cell (interior faces)
+        dw_l = -(dkf * lam * dsig_diff - kf * dsig[:-1]) / (mu * d)
+        dw_r = -(dkf * (1.0 - lam) * dsig_diff + kf * dsig[1:]) / (mu * d)
+        # edge fluxes: sensitivities to the first/last two cells
+        a1, a2 = g.left
+        da = self._edge_coefficient(bc.phi_left)
+        dw0 = np.array([-da * a1 / ell, -da * a2 / ell])  # wrt phi[0], phi[1]
+        if bc.flux is None:
+            b1, b2 = g.right
+            db = self._edge_coefficient(bc.phi_right)
+            dwn = np.array([db * b2 / ell, db * b1 / ell])  # wrt phi[n-2], phi[n-1]
+        else:
+            dwn = np.zeros(2)
+        # the four edge columns: d(ddelta) and d(q) over phi[0], phi[1], phi[n-2], phi[n-1]
+        ecols = np.array([0, 1, n - 2, n - 1])
+        d_dd = np.concatenate([-dw0, dwn])
+        d_q = np.concatenate([np.zeros(2), dwn])
+        if exact:
+            omega = 1.0 - g.faces[1:-1]
+            adv = fx.q - fx.ddelta * omega - ell * g.rates - wf
+            A = lam * adv + (1.0 - phif) * dw_l
+            B = (1.0 - lam) * adv + (1.0 - phif) * dw_r
+            s = 1.0
+        else:
+            s = 1.0 - m.phi0
+            A = s * dw_l - lam * ell * g.rates
+            B = s * dw_r - (1.0 - lam) * ell * g.rates
+        # local (tridiagonal) part of dF/dphi; row i of J_phi is dF_i - dF_{i+1}
+        rows = [np.arange(1, n), np.arange(n - 1), np.arange(1, n), np.arange(n - 1)]
+        cols = [np.arange(n - 1), np.arange(n - 1), np.arange(1, n), np.arange(1, n)]
+        vals = [A, -A, B, -B]
+        rows += [np.zeros(2, int), np.full(2, n - 1)]
+        cols += [np.array([0, 1]), np.array([n - 2, n - 1])]
+        vals += [s * dw0, -s * dwn]
+        if exact:
+            # global part through q and ddelta at the interior faces
+            gq = np.zeros(n)
+            gd = np.zeros(n)
+            gq[1:] += phif
+            gq[:-1] -= phif
+            gd[1:] += phif * omega
+            gd[:-1] -= phif * omega
+            coupling = np.outer(gq, d_q) - np.outer(gd, d_dd)
+            rows.append(np.repeat(np.arange(n), 4))
+            cols.append(np.tile(ecols, n))
+            vals.append(coupling.ravel())
+        jphi = sp.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+        )
+        scale = 1.0 / (ell * g.widths)  # d phi_j / d c_j
+        j_cc = jphi @ sp.diags(scale)
+        dd_row = np.zeros(n)
+        np.add.at(dd_row, ecols, d_dd)
+        if exact:
+            dphi_ddelta = phi / ell
+            dwn_x = fx.w_right / ell if bc.flux is None else 0.0
+            d_dd_x = dwn_x - fx.w_left / ell
+            d_q_x = dwn_x
+            dF_x = np.empty(n + 1)
+            dF_x[1:-1] = phif * (d_q_x - omega * d_dd_x + g.rates) + (1.0 - phif) * wf / ell
+            dF_x[0], dF_x[-1] = fx.w_left / ell, dwn_x
+            j_cd = jphi @ dphi_ddelta + (dF_x[:-1] - dF_x[1:])
+            j_dd = float(dd_row @ dphi_ddelta) + d_dd_x
+        else:
+            j_cd = np.zeros(n)
+            j_dd = 0.0
+        return sp.bmat(
+            [
+                [j_cc, sp.csc_matrix(j_cd[:, None])],
+                [sp.csr_matrix((dd_row * scale)[None, :]), sp.csr_matrix([[j_dd]])],
+            ],
+            format="csc",
+        )
