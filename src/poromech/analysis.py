@@ -34,7 +34,7 @@ from poromech.problems import Consolidation, FluidDriven
 from poromech.solver import boundary_data, solve
 
 #: Grids (cells) on which the eigenvalue is computed and extrapolated.
-EIGEN_CELLS = (100, 200)
+EIGEN_CELLS = (200, 400)
 #: Newton tolerance and iteration cap for the discrete steady state.
 NEWTON_TOL = 1e-13
 NEWTON_MAX_ITER = 50

@@ -32,7 +32,7 @@ import numpy as np
 from poromech import _validate
 
 #: Default number of cells.
-DEFAULT_CELLS = 200
+DEFAULT_CELLS = 500
 #: Default strength b of the initial tanh clustering toward both edges.
 DEFAULT_GRADING = 6.0
 #: Default relaxation time t_r of the clustering, in units of T_pe.

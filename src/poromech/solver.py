@@ -186,7 +186,10 @@ def solve(
     integrator = BDF(fun, 0.0, y0, t_end, rtol=rtol, atol=atol_vec, jac=jac)
     try:
         while integrator.status == "running":
-            message = integrator.step()
+            try:
+                message = integrator.step()
+            except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+                raise _Failure(f"time integration failed: {exc}", integrator.t) from None
             if integrator.status == "failed":
                 raise _Failure(f"time integration failed: {message}", integrator.t)
             t_old, t_new = integrator.t_old, integrator.t

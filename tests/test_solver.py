@@ -1,0 +1,265 @@
+"""Moving-boundary dynamics: verification against exact solutions and limits."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import poromech as pm
+from poromech.discretization import Boundary, FiniteVolume
+from poromech.grid import Grid
+
+PAPER_TIMES = np.array([0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0])
+PROBLEMS = {
+    "consolidation": pm.Consolidation(-0.5),
+    "pressure": pm.FluidDriven(pressure_drop=0.5),
+    "flux": pm.FluidDriven(flux=0.2),
+}
+
+
+@pytest.mark.parametrize("name", ["linear", "nonlinear-k0", "nonlinear-kKC", "intermediate-kKC"])
+@pytest.mark.parametrize("flux", [None, 0.3])
+def test_jacobian_matches_finite_differences(name, flux):
+    rng = np.random.default_rng(1)
+    fv = FiniteVolume(pm.model(name), Grid(12, 3.0, 0.05))
+    t = 0.01
+    y = fv.pack(t, 0.5 + 0.05 * rng.standard_normal(12), 0.05)
+    bc = Boundary(0.45, None, flux) if flux is not None else Boundary(0.45, 0.3, None)
+    J = fv.jacobian(t, y, bc).toarray()
+    fd = np.empty_like(J)
+    for j in range(y.size):
+        e = np.zeros_like(y)
+        e[j] = 1e-7 * max(1e-3, abs(y[j]))
+        fd[:, j] = (fv.rhs(t, y + e, bc) - fv.rhs(t, y - e, bc)) / (2 * e[j])
+    assert np.max(np.abs(J - fd)) < 1e-7 * np.max(np.abs(fd))
+
+
+@pytest.mark.parametrize("kind", list(PROBLEMS))
+def test_linear_model_matches_analytic_series_to_discretisation_error(kind):
+    problem = PROBLEMS[kind]
+    exact = pm.linear_solution(problem, 0.5, PAPER_TIMES, np.array([0.0, 1.0])).delta
+    errors = []
+    for cells in (100, 200):
+        sol = pm.solve(
+            pm.model("linear"), problem, 1.0, PAPER_TIMES, cells=cells, rtol=1e-9, atol=1e-11
+        )
+        errors.append(np.max(np.abs(sol.delta / exact - 1)))
+    assert errors[1] < 2e-3
+    assert errors[1] < errors[0] / 3  # the error is the grid's: it falls like N^-2
+    # the profile too, at the cell centres
+    sol = pm.solve(pm.model("linear"), problem, 0.1, [0.1], cells=200, rtol=1e-9, atol=1e-11)
+    ref = pm.linear_solution(problem, 0.5, [0.1], sol.x[0, 1:-1])
+    assert np.max(np.abs(sol.phi[0, 1:-1] - ref.phi[0])) < 1e-4
+
+
+def test_defaults_reach_1e4_in_delta_from_t_0001():
+    for kind, problem in PROBLEMS.items():
+        exact = pm.linear_solution(problem, 0.5, PAPER_TIMES, np.array([0.0, 1.0])).delta
+        sol = pm.solve(pm.model("linear"), problem, 1.0, PAPER_TIMES)
+        assert np.max(np.abs(sol.delta / exact - 1)) < 1e-4, kind
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["nonlinear-k0", "nonlinear-kKC"])
+def test_defaults_reach_1e4_against_converged_reference(name):
+    m = pm.model(name)
+    problem = PROBLEMS["consolidation"]
+    coarse = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=800, rtol=1e-10, atol=1e-12).delta
+    fine = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=1600, rtol=1e-10, atol=1e-12).delta
+    ref = (4 * fine - coarse) / 3  # second order: Richardson extrapolation
+    sol = pm.solve(m, problem, 1.0, PAPER_TIMES)
+    assert np.max(np.abs(sol.delta / ref - 1)) < 1e-4
+
+
+@pytest.mark.parametrize(
+    "name", ["linear", "nonlinear-k0", "nonlinear-kKC", "intermediate-k0", "intermediate-kKC"]
+)
+@pytest.mark.parametrize("kind", list(PROBLEMS))
+def test_every_model_tends_to_its_exact_steady_state(name, kind):
+    m, problem = pm.model(name), PROBLEMS[kind]
+    t_end = 25 * pm.relaxation_time(m, problem)
+    sol = pm.solve(m, problem, t_end, [t_end], cells=200, rtol=1e-9, atol=1e-11)
+    exact = pm.steady_state(m, problem)
+    assert sol.delta[-1] == pytest.approx(exact.delta, rel=2e-4)
+    assert sol.flux[-1] == pytest.approx(exact.flux, rel=2e-4, abs=1e-6)
+    assert sol.pressure_drop[-1] == pytest.approx(exact.pressure_drop, rel=2e-4, abs=1e-8)
+    assert np.max(np.abs(sol.v_s[-1])) < 1e-5
+
+
+@pytest.mark.parametrize("name", ["nonlinear-k0", "nonlinear-kKC", "intermediate-kKC"])
+@pytest.mark.parametrize("kind", list(PROBLEMS))
+def test_solid_volume_is_conserved_to_round_off(name, kind):
+    sol = pm.solve(pm.model(name), PROBLEMS[kind], 1.0, cells=100)
+    assert sol.t.size > 20
+    assert np.max(np.abs(sol.solid_volume() - 0.5)) < 1e-13
+    # the displacement closes: u_s(delta) = delta (Eq. 34)
+    assert np.max(np.abs(sol.u_s[:, 0] - sol.delta)) < 1e-13
+
+
+@pytest.mark.parametrize("name", ["nonlinear-k0", "nonlinear-kKC"])
+def test_spatial_convergence_is_second_order(name):
+    m, problem = pm.model(name), PROBLEMS["pressure"]
+    times = [0.01, 0.1]
+    d = [
+        pm.solve(m, problem, 0.1, times, cells=n, rtol=1e-11, atol=1e-13).delta
+        for n in (50, 100, 200)
+    ]
+    order = np.log2(np.abs(d[0] - d[1]) / np.abs(d[1] - d[2]))
+    assert np.all(order > 1.8) and np.all(order < 2.4), order
+
+
+def test_time_error_follows_the_tolerance():
+    m, problem = pm.model("nonlinear-kKC"), PROBLEMS["consolidation"]
+    ref = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=100, rtol=1e-12, atol=1e-14).delta
+    errors = []
+    for rtol in (1e-4, 1e-6, 1e-8):
+        sol = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=100, rtol=rtol, atol=rtol * 1e-2)
+        errors.append(np.max(np.abs(sol.delta / ref - 1)))
+        assert errors[-1] < 50 * rtol
+    assert errors[0] > errors[1] > errors[2]
+
+
+def test_paper_relaxation_rates():
+    def tau(name, problem):
+        return pm.relaxation_time(pm.model(name), problem)
+
+    c = PROBLEMS["consolidation"]
+    lin = tau("linear", c)
+    assert lin == pytest.approx(1 / np.pi**2, rel=1e-6)
+    assert 3.5 < lin / tau("nonlinear-k0", c) < 4.5  # "about 4 times faster"
+    assert lin / tau("nonlinear-kKC", c) < 0.5  # "less than half the rate"
+    f = PROBLEMS["pressure"]
+    assert tau("linear", f) == pytest.approx(1 / np.pi**2, rel=1e-6)
+    assert lin / tau("nonlinear-k0", f) > 2.0  # "more than twice the rate"
+    assert 0.75 < lin / tau("nonlinear-kKC", f) < 0.85  # "about 80% of the rate"
+    assert tau("linear", PROBLEMS["flux"]) == pytest.approx(4 / np.pi**2, rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["linear", "nonlinear-k0", "nonlinear-kKC"])
+@pytest.mark.parametrize("kind", ["consolidation", "pressure", "flux"])
+def test_fit_and_eigenvalue_time_scales_agree(name, kind):
+    m, problem = pm.model(name), PROBLEMS[kind]
+    eig = pm.relaxation_time(m, problem)
+    fit = pm.relaxation_time(m, problem, method="fit")
+    assert fit == pytest.approx(eig, rel=1e-3)
+
+
+def test_imposed_flux_and_pressure_drop_reach_the_same_steady_state():
+    m = pm.model("nonlinear-kKC")
+    q = pm.steady_state(m, PROBLEMS["pressure"]).flux
+    a = pm.solve(m, PROBLEMS["pressure"], 6.0, [6.0], cells=200)
+    b = pm.solve(m, pm.FluidDriven(flux=q), 8.0, [8.0], cells=200)
+    assert b.delta[-1] == pytest.approx(a.delta[-1], rel=1e-5)
+    assert b.pressure_drop[-1] == pytest.approx(0.5, rel=1e-4)
+    assert a.flux[-1] == pytest.approx(q, rel=1e-4)
+
+
+def test_ramped_load_ends_where_the_step_load_does():
+    m = pm.model("nonlinear-kKC")
+    ramp = pm.Consolidation(lambda t: -0.5 * min(t / 0.2, 1.0))
+    a = pm.solve(m, PROBLEMS["consolidation"], 6.0, [6.0], cells=100)
+    b = pm.solve(m, ramp, 6.0, [6.0], cells=100)
+    assert b.delta[-1] == pytest.approx(a.delta[-1], rel=1e-6)
+
+
+def test_loading_then_unloading_returns_to_the_relaxed_state():
+    m = pm.model("nonlinear-kKC")
+    cycle = pm.Consolidation(lambda t: -0.4 * np.sin(np.pi * t / 0.5) ** 2 if t < 0.5 else 0.0)
+    sol = pm.solve(m, cycle, 8.0, [0.25, 8.0], cells=100)
+    assert sol.delta[0] > 0.01
+    assert abs(sol.delta[-1]) < 1e-6
+    assert np.max(np.abs(sol.phi[-1] - 0.5)) < 1e-6
+
+
+def test_restart_from_a_previous_state():
+    m, problem = pm.model("nonlinear-k0"), PROBLEMS["pressure"]
+    whole = pm.solve(m, problem, 0.2, [0.2], cells=100, rtol=1e-9, atol=1e-11)
+    first = pm.solve(m, problem, 0.1, [0.1], cells=100, rtol=1e-9, atol=1e-11)
+    second = pm.solve(
+        m, problem, 0.1, [0.1], cells=100, rtol=1e-9, atol=1e-11, initial=first.final_state
+    )
+    assert second.delta[-1] == pytest.approx(whole.delta[-1], rel=1e-4)
+    assert np.max(np.abs(second.solid_volume() - 0.5)) < 1e-12
+
+
+def test_porosity_leaving_the_unit_interval_raises_with_the_partial_solution():
+    m = pm.model("nonlinear-kKC")
+    q = 1.5 * pm.max_values(m).flux
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, pm.FluidDriven(flux=q), 5.0, cells=60)
+    err = info.value
+    assert "porosity" in str(err) and err.t > 0
+    assert not err.partial.success and err.partial.t.size > 0
+    assert err.partial.t[-1] <= err.t
+
+
+def test_time_dependent_load_past_the_limit_raises_with_the_time():
+    m = pm.model("nonlinear-k0")  # Hencky carries at most M/e ~ 0.368 in tension
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, pm.Consolidation(lambda t: 0.2 + t), 1.0, cells=60)
+    err = info.value
+    assert 0.15 < err.t < 0.2
+    assert "M/e" in str(err)
+    assert err.partial.t.size > 0 and np.all(err.partial.load <= 1 / np.e)
+
+
+def test_failed_time_integration_raises_with_the_partial_solution():
+    class Breaks:
+        """A permeability that is undefined below phi = 0.45."""
+
+        def k(self, phi):
+            phi = np.asarray(phi, dtype=float)
+            return np.where(phi > 0.45, 1.0, np.nan)
+
+        def dk(self, phi):
+            return np.zeros_like(np.asarray(phi, dtype=float))
+
+    m = pm.Model(pm.Material(), pm.Hencky(), Breaks())
+    with np.errstate(invalid="ignore"):
+        with pytest.raises(pm.SolverError) as info:
+            pm.solve(m, pm.Consolidation(lambda t: -0.3 * min(t / 0.1, 1.0)), 1.0, cells=40)
+    assert info.value.partial is not None and not info.value.partial.success
+
+
+def test_loads_past_the_limits_fail_before_any_work():
+    with pytest.raises(ValueError, match="load"):
+        pm.solve(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)
+    with pytest.raises(ValueError, match="pressure_drop"):
+        pm.solve(pm.model("nonlinear-kKC"), pm.FluidDriven(pressure_drop=5.0), 1.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"t_end": 0.0}, "t_end"),
+        ({"t_end": np.nan}, "t_end"),
+        ({"t_end": 1.0, "t_eval": [0.5, 0.2]}, "t_eval"),
+        ({"t_end": 1.0, "t_eval": [0.5, 2.0]}, "t_eval"),
+        ({"t_end": 1.0, "cells": 2}, "cells"),
+        ({"t_end": 1.0, "rtol": -1.0}, "rtol"),
+    ],
+)
+def test_bad_arguments(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        pm.solve(pm.model("linear"), PROBLEMS["consolidation"], **kwargs)
+
+
+def test_netcdf_round_trip_is_exact(tmp_path):
+    sol = pm.solve(pm.model("nonlinear-kKC"), PROBLEMS["flux"], 0.1, [0.0, 0.01, 0.1], cells=40)
+    path = tmp_path / "run.nc"
+    sol.to_netcdf(path)
+    back = pm.read_netcdf(path)
+    xr.testing.assert_identical(back, sol.to_xarray())
+    assert back.attrs["model"] == "nonlinear-kKC" and back["phi"].attrs["units"] == "1"
+    np.testing.assert_array_equal(back["delta"].values, sol.delta)
+
+
+def test_fields_are_consistent():
+    m = pm.model("nonlinear-kKC")
+    sol = pm.solve(m, PROBLEMS["pressure"], 0.05, [0.05], cells=100)
+    np.testing.assert_allclose(sol.X, sol.x - sol.u_s)
+    np.testing.assert_allclose(sol.J, m.J_of_phi(sol.phi))
+    assert sol.p[0, -1] == 0.0 and sol.p[0, 0] == pytest.approx(0.5)
+    # total flux q = phi v_f + (1 - phi) v_s is uniform (Eq. 31)
+    q = sol.phi * sol.v_f + (1 - sol.phi) * sol.v_s
+    np.testing.assert_allclose(q, np.broadcast_to(sol.flux[:, None], q.shape), atol=1e-12)
+    assert sol.v_s[0, -1] == pytest.approx(0.0, abs=1e-12)  # the wall does not move
