@@ -60,9 +60,10 @@ def test_defaults_reach_1e4_in_delta_from_t_0001():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["nonlinear-k0", "nonlinear-kKC"])
-def test_defaults_reach_1e4_against_converged_reference(name):
+@pytest.mark.parametrize("kind", ["consolidation", "pressure"])
+def test_defaults_reach_1e4_against_converged_reference(name, kind):
     m = pm.model(name)
-    problem = PROBLEMS["consolidation"]
+    problem = PROBLEMS[kind]
     coarse = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=800, rtol=1e-10, atol=1e-12).delta
     fine = pm.solve(m, problem, 1.0, PAPER_TIMES, cells=1600, rtol=1e-10, atol=1e-12).delta
     ref = (4 * fine - coarse) / 3  # second order: Richardson extrapolation
