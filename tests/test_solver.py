@@ -264,3 +264,46 @@ def test_fields_are_consistent():
     q = sol.phi * sol.v_f + (1 - sol.phi) * sol.v_s
     np.testing.assert_allclose(q, np.broadcast_to(sol.flux[:, None], q.shape), atol=1e-12)
     assert sol.v_s[0, -1] == pytest.approx(0.0, abs=1e-12)  # the wall does not move
+
+
+def test_user_defined_laws_work_in_the_dynamics():
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class NeoHookean:
+        """sigma'_xx = (M/2)(J - 1/J); no closed-form inverse."""
+
+        M: float = 1.0
+
+        def stress(self, J):
+            J = np.asarray(J, dtype=float)
+            return 0.5 * self.M * (J - 1.0 / J)
+
+        def lateral_stress(self, J):
+            return 0.0 * np.asarray(J, dtype=float)
+
+        def dstress(self, J):
+            return 0.5 * self.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+
+    @dataclass(frozen=True)
+    class Exponential:
+        """k = k0 exp(beta (phi - phi0)/(1 - phi0))."""
+
+        k0: float = 1.0
+        beta: float = 3.0
+        phi0: float = 0.5
+
+        def k(self, phi):
+            return self.k0 * np.exp(self.beta * (np.asarray(phi) - self.phi0) / (1 - self.phi0))
+
+        def dk(self, phi):
+            return self.k(phi) * self.beta / (1 - self.phi0)
+
+    m = pm.Model(pm.Material(), NeoHookean(), Exponential())
+    problem = pm.FluidDriven(pressure_drop=0.4)
+    t_end = 25 * pm.relaxation_time(m, problem)
+    sol = pm.solve(m, problem, t_end, [t_end], cells=200, rtol=1e-9, atol=1e-11)
+    exact = pm.steady_state(m, problem)
+    assert sol.delta[-1] == pytest.approx(exact.delta, rel=2e-4)
+    assert sol.flux[-1] == pytest.approx(exact.flux, rel=2e-4)
+    assert np.max(np.abs(sol.solid_volume() - 0.5)) < 1e-13
