@@ -1,0 +1,94 @@
+"""Smoke tests of the benchmark scripts, on tiny configurations (no timing assertions)."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from poromech.solver import solve
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(name, BENCHMARKS / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up while the class is built
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def bench():
+    return _load("bench_dynamics")
+
+
+@pytest.fixture(scope="module")
+def results(bench):
+    return bench.run(quick=True)
+
+
+def test_richardson_removes_the_second_order_term(bench):
+    h = 0.1
+    exact, a, b = 0.3, 2.0, 0.7
+    coarse = exact + a * h**2 + b * h**4
+    fine = exact + a * (h / 2) ** 2 + b * (h / 2) ** 4
+    assert bench.richardson(coarse, fine) == pytest.approx(exact + b * h**4 * (1 / 4 - 1) / 3)
+
+
+def test_reference_converges_at_second_order(results):
+    ref = results["reference"]
+    assert ref.orders.shape == (len(ref.cells) - 2, ref.delta.size)
+    assert np.all((ref.orders > 1.8) & (ref.orders < 2.3))
+    # the extrapolation is closer to the finest grid than the grids are to each other
+    assert np.all(np.abs(ref.delta - ref.plain[-1]) < np.abs(ref.plain[-1] - ref.plain[-2]))
+
+
+def test_runge_kutta_baseline_matches_bdf_on_the_same_grid(bench):
+    cells, rtol, atol, grading, relax = 12, 1e-8, 1e-10, 6.0, 0.01
+    rk = bench.runge_kutta_delta(cells, rtol, atol, grading, relax)
+    m, problem = bench.case()
+    bdf = solve(
+        m, problem, bench.T_END, bench.T_EVAL, cells=cells, rtol=1e-10, atol=1e-12,
+        grading=grading, relax=relax,
+    ).delta  # fmt: skip
+    assert rk.steps > 0 and rk.nfev >= 6 * rk.steps
+    np.testing.assert_allclose(rk.delta, bdf, rtol=1e-6)
+
+
+def test_chosen_settings_and_report(bench, results, tmp_path):
+    measured = results["measured"]
+    chosen = results["chosen"]
+    assert chosen in measured
+    passing = [m for m in measured if m.passes]
+    if passing:
+        assert chosen.passes and chosen.seconds == min(m.seconds for m in passing)
+    for m in measured:
+        assert m.error.shape == bench.T_EVAL.shape and np.all(np.isfinite(m.error))
+    base = results["baseline"]
+    assert [r.cells for r in base.runs] == list(chosen.settings.grids)
+    # RK45 and BDF on the same grids: the same spatial error
+    assert base.max_error == pytest.approx(chosen.max_error, rel=0.2)
+
+    shares = dict(results["profile"])
+    top = [s for label, s in results["profile"] if not label.startswith(" ")]
+    assert sum(top) == pytest.approx(1.0)
+    assert all(0.0 <= s <= 1.0 for s in shares.values())
+
+    text = bench.report(results)
+    assert text.startswith("## Dynamics\n")
+    assert chosen.settings.label() in text
+
+    readme = tmp_path / "README.md"
+    steady = "# Benchmarks\n\nIntro.\n\n## Steady states\n\n| a | b |\n\nText.\n"
+    readme.write_text(steady)
+    bench.write_section(text, readme)
+    once = readme.read_text()
+    assert once.startswith(steady) and once.endswith(text)
+    bench.write_section(text, readme)  # replacing, not appending
+    assert readme.read_text() == once
+    readme.write_text(once + "\n## Later\n\nKept.\n")
+    bench.write_section("## Dynamics\n\nNew.\n", readme)
+    assert readme.read_text() == steady + "\n## Dynamics\n\nNew.\n\n## Later\n\nKept.\n"
