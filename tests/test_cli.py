@@ -183,7 +183,7 @@ def _subparsers(parser):
 def test_help_lists_commands(capsys):
     code, out, _ = run(capsys, "--help")
     assert code == 0
-    for command in ("steady", "demo"):
+    for command in ("steady", "run", "plot", "demo"):
         assert command in out
     assert "dimensionless" in out
 
@@ -191,7 +191,7 @@ def test_help_lists_commands(capsys):
 def test_every_option_is_documented():
     parser = cli.build_parser()
     commands = _subparsers(parser)
-    assert set(commands) >= {"steady", "demo"}
+    assert set(commands) >= {"steady", "run", "plot", "demo"}
     for name, sub in commands.items():
         for action in sub._actions:
             if isinstance(action, argparse._HelpAction):
@@ -261,6 +261,21 @@ BAD = {
     "no command": ([], "required"),
     "unknown option": (["steady", "--bogus"], "unrecognized"),
     "demo past the limit": (["demo", "--pressure-drop", "50"], ""),
+    "run pressure drop past the limit": (
+        ["run", "--model", "nonlinear-kKC", "--pressure-drop", "50"],
+        "pressure_drop",
+    ),
+    "run tension past Hencky's limit": (["run", "--model", "nonlinear-k0", "--load", "0.5"], ""),
+    "run phi0 out of range": (["run", "--phi0", "1"], "phi0"),
+    "run t-end zero": (["run", "--t-end", "0"], "> 0"),
+    "run negative rtol": (["run", "--rtol=-1e-6"], "> 0"),
+    "run too few cells": (["run", "--cells", "2"], ">= 3"),
+    "run times past t_end": (["run", "--t-end", "1", "--times", "0,2"], "--times"),
+    "run negative time": (["run", "--times=-1,0.5"], ">= 0"),
+    "run bad times": (["run", "--times", "0.1,,0.2"], "comma-separated"),
+    "run both drives": (["run", "--pressure-drop", "0.5", "--flux", "0.1"], "not allowed"),
+    "plot missing file": (["plot", "nothere.nc"], "no such file"),
+    "plot no file": (["plot"], "required"),
 }
 
 
@@ -330,3 +345,293 @@ def test_demo_writes_png_and_table(capsys, tmp_path):
     # independent: the linear model, Eqs. 54 and 62-66 (delta* = Delta p L/(2M), q* = k0
     # Delta p/(mu L); delta* = -sigma'* L/M)
     assert rows["linear"] == pytest.approx([0.25, 0.5, 0.5], rel=TABLE_REL)
+
+
+# --- run -------------------------------------------------------------------------------------
+
+#: Small runs: few cells, a short time.
+SMALL = ["--cells", "40", "--t-end", "0.1"]
+
+
+def default_times(t_end: float) -> np.ndarray:
+    """The documented default output times: 0 and 200 log-spaced from 1e-4 t_end to t_end."""
+    return np.concatenate([[0.0], np.geomspace(1e-4 * t_end, t_end, 200)])
+
+
+def summary_number(out: str, symbol: str) -> float:
+    """The value printed as '<symbol> = <number>' in the run summary."""
+    text = " ".join(out.split())
+    match = re.search(rf"(?<![\w*]){re.escape(symbol)} = (-?[0-9.eE+-]+)", text)
+    assert match, (symbol, text)
+    return float(match.group(1).rstrip("."))
+
+
+def test_run_writes_netcdf_matching_solve(capsys, tmp_path):
+    path = tmp_path / "run.nc"
+    argv = ["run", "--model", "nonlinear-kKC", "--phi0", "0.5", "--load", "-0.5", *SMALL]
+    code, out, err = run(capsys, *argv, "--out", str(path))
+    assert code == 0, err
+    assert err == ""  # no progress bar: stderr is not a terminal
+
+    from poromech.results import read_netcdf
+    from poromech.solver import solve
+
+    m = model("nonlinear-kKC", phi0=0.5)
+    problem = Consolidation(load=-0.5)
+    expected = solve(m, problem, 0.1, default_times(0.1), cells=40)
+    ds = read_netcdf(path)
+    np.testing.assert_allclose(ds["t"].values, expected.t, rtol=1e-15)
+    np.testing.assert_allclose(ds["delta"].values, expected.delta, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(ds["phi"].values, expected.phi, rtol=1e-12)
+    assert ds.attrs["model"] == "nonlinear-kKC"
+    assert ds.attrs["problem"] == "Consolidation"
+    assert ds.attrs["load"] == -0.5
+    assert ds.attrs["material_phi0"] == 0.5
+    assert ds.attrs["success"] == 1
+
+    # the summary: the final values, the work done, the steady state and the file
+    assert summary_number(out, "delta") == pytest.approx(expected.delta[-1], rel=TABLE_REL)
+    assert summary_number(out, "q") == pytest.approx(expected.flux[-1], rel=TABLE_REL, abs=1e-12)
+    state = steady_state(m, problem)
+    assert summary_number(out, "delta*") == pytest.approx(float(state.delta), rel=TABLE_REL)
+    text = " ".join(out.split())
+    assert f"{expected.nfev} evaluations of the right-hand side" in text
+    assert f"{expected.njev} of the Jacobian" in text
+    assert "40 cells" in text
+    assert f"201 output times to {path}" in text
+    # the deflection grows toward, and stays below, the exact steady state (Eq. 52)
+    assert np.all(np.diff(ds["delta"].values) > 0)
+    assert 0 < ds["delta"].values[-1] < float(state.delta)
+
+
+@pytest.mark.parametrize(
+    "name, options, make_problem",
+    [
+        ("linear", ["--flux", "0.2"], lambda: FluidDriven(flux=0.2)),
+        ("nonlinear-kKC", ["--flux", "0.2"], lambda: FluidDriven(flux=0.2)),
+        ("nonlinear-k0", ["--pressure-drop", "0.5"], lambda: FluidDriven(pressure_drop=0.5)),
+        (
+            "intermediate-kKC",
+            ["--pressure-drop", "0.3", "--load", "-0.1"],
+            lambda: FluidDriven(0.3, load=-0.1),
+        ),
+    ],
+    ids=["linear-flux", "kKC-flux", "k0-pressure-drop", "intermediate-pressure-drop+load"],
+)
+def test_run_fluid_driven_matches_solve(capsys, tmp_path, name, options, make_problem):
+    path = tmp_path / "fluid.nc"
+    times = [0.0, 0.003, 0.01, 0.1, 0.05]  # given unsorted: written sorted
+    argv = ["run", "--model", name, *options, *SMALL, "--times", ",".join(map(str, times))]
+    code, out, err = run(capsys, *argv, "--rtol", "1e-7", "--atol", "1e-9", "--out", str(path))
+    assert code == 0, err
+
+    from poromech.results import read_netcdf
+    from poromech.solver import solve
+
+    problem = make_problem()
+    expected = solve(model(name), problem, 0.1, sorted(times), cells=40, rtol=1e-7, atol=1e-9)
+    ds = read_netcdf(path)
+    np.testing.assert_array_equal(ds["t"].values, sorted(times))
+    for key in ("delta", "flux", "pressure_drop"):
+        np.testing.assert_allclose(ds[key].values, getattr(expected, key), rtol=1e-12, atol=1e-15)
+    assert ds.attrs["imposed"] == problem.imposed
+    if problem.imposed == "flux":  # the imposed flux is the flux of the solution (Eq. 40)
+        np.testing.assert_allclose(ds["flux"].values[1:], 0.2, rtol=1e-9)
+    else:
+        np.testing.assert_allclose(ds["pressure_drop"].values[1:], problem.pressure_drop)
+    assert summary_number(out, "delta") == pytest.approx(expected.delta[-1], rel=TABLE_REL)
+
+
+def test_run_linear_against_the_series(capsys, tmp_path):
+    """Independent of the solver: delta(t) of the linear model from its series (Eq. 67)."""
+    from poromech.linear import linear_solution
+    from poromech.results import read_netcdf
+
+    path = tmp_path / "lin.nc"
+    times = "0.01,0.03,0.1,0.3"
+    code, _, err = run(
+        capsys, "run", "--model", "linear", "--pressure-drop", "0.5", "--cells", "80",
+        "--t-end", "0.3", "--times", times, "--out", str(path),
+    )  # fmt: skip
+    assert code == 0, err
+    ds = read_netcdf(path)
+    t = [float(v) for v in times.split(",")]
+    series = linear_solution(FluidDriven(pressure_drop=0.5), 0.5, t, [0.0, 1.0])
+    np.testing.assert_allclose(ds["delta"].values, series.delta, rtol=2e-3)
+
+
+def test_run_default_t_end_is_the_poroelastic_time(capsys, tmp_path):
+    """SI material: t_end defaults to T_pe = mu L^2/(k0 M), and every option reaches the run."""
+    from poromech.results import read_netcdf
+
+    M, L, k0, mu = 2.0, 3.0, 5.0, 7.0
+    path = tmp_path / "si.nc"
+    opts = ["--M", M, "--L", L, "--k0", k0, "--mu", mu, "--cells", 40, "--load", -0.4]
+    code, out, err = run(capsys, "run", *map(str, opts), "--out", str(path))
+    assert code == 0, err
+    ds = read_netcdf(path)
+    T_pe = mu * L**2 / (k0 * M)
+    assert ds["t"].values[-1] == pytest.approx(T_pe, rel=1e-14)
+    np.testing.assert_allclose(ds["t"].values, default_times(T_pe), rtol=1e-14)
+    assert (ds.attrs["material_M"], ds.attrs["material_L"]) == (M, L)
+    assert (ds.attrs["material_k0"], ds.attrs["material_mu"]) == (k0, mu)
+    assert "(1 T_pe)" in out
+
+
+def test_run_progress_bar_only_on_a_terminal(capsys, tmp_path, monkeypatch):
+    path = str(tmp_path / "p.nc")
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    code, out, err = run(capsys, "run", "--flux", "0.1", *SMALL, "--out", path)
+    assert code == 0
+    assert "100%" in err and "t = 0.1 / 0.1" in err
+    assert "100%" not in out
+    code, out, err = run(capsys, "run", "--flux", "0.1", *SMALL, "--out", path, "--no-progress")
+    assert code == 0
+    assert err == ""
+
+
+def _one_error_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("poromech run: error:")
+    assert "Traceback" not in err
+    return lines[0]
+
+
+def test_run_failure_writes_the_partial_solution(capsys, tmp_path):
+    """A flux far above q_max (Eq. E1): the porosity vanishes at the wall during the run."""
+    from poromech.results import read_netcdf
+    from poromech.solver import SolverError, solve
+    from poromech.steady import max_values
+
+    m = model("nonlinear-kKC", phi0=0.5)
+    flux = 8 * float(max_values(m).flux)
+    path = tmp_path / "fail.nc"
+    argv = ["run", "--model", "nonlinear-kKC", "--flux", str(flux), "--cells", "40"]
+    code, out, err = run(capsys, *argv, "--t-end", "1", "--out", str(path))
+    assert code == 1
+    assert out == ""
+    line = _one_error_line(err)
+    assert "porosity" in line
+    partial = tmp_path / "fail.partial.nc"
+    assert str(partial) in line
+    assert not path.exists()
+
+    with pytest.raises(SolverError) as info:
+        solve(m, FluidDriven(flux=flux), 1.0, default_times(1.0), cells=40)
+    failure = info.value
+    assert f"t = {failure.t:.6g} s" in line
+    ds = read_netcdf(partial)
+    assert ds.attrs["success"] == 0
+    np.testing.assert_allclose(ds["t"].values, failure.partial.t, rtol=1e-15)
+    np.testing.assert_allclose(ds["delta"].values, failure.partial.delta, rtol=1e-12)
+    assert 0 < ds["t"].values[-1] <= failure.t < 1.0
+    # the deflection cannot have passed the largest steady one (Eq. E3) by much
+    assert ds["delta"].values[-1] > 0
+
+
+@pytest.mark.slow
+def test_run_failure_exit_status_reaches_the_shell(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "poromech", "run", "--model", "nonlinear-k0", "--flux", "20",
+         "--cells", "40", "--t-end", "1", "--out", "x.nc"],
+        capture_output=True, text=True, timeout=120, cwd=tmp_path,
+    )  # fmt: skip
+    assert result.returncode == 1
+    assert result.stdout == ""
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert (tmp_path / "x.partial.nc").exists()
+
+
+def test_run_unwritable_output_exit_2_before_solving(capsys, tmp_path):
+    code, out, err = run(capsys, "run", *SMALL, "--out", str(tmp_path / "missing" / "r.nc"))
+    assert code == 2
+    assert out == ""
+    assert "--out" in _one_error_line(err)
+    assert list(tmp_path.iterdir()) == []
+
+
+# --- plot ------------------------------------------------------------------------------------
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def run_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("plot") / "run.nc"
+    code = cli.main(["run", "--model", "intermediate-k0", "--pressure-drop", "0.5", *SMALL,
+                     "--out", str(path)])  # fmt: skip
+    assert code == 0
+    return path
+
+
+def test_plot_writes_png_beside_the_file(capsys, run_file):
+    png = run_file.with_suffix(".png")
+    code, out, err = run(capsys, "plot", str(run_file))
+    assert code == 0, err
+    assert png.read_bytes()[:8] == PNG
+    assert png.stat().st_size > 20_000
+    assert str(png) in out
+    assert "intermediate-k0" in out
+
+
+def test_plot_out_and_times(capsys, run_file, tmp_path):
+    png = tmp_path / "fig.png"
+    code, out, err = run(
+        capsys, "plot", str(run_file), "--out", str(png), "--times", "0,0.01,0.1", "--dpi", "40"
+    )
+    assert code == 0, err
+    assert png.read_bytes()[:8] == PNG
+
+
+def test_plot_of_a_failed_run(capsys, tmp_path):
+    """The partial file of a failed run can be drawn too."""
+    path = tmp_path / "f.nc"
+    code, _, _ = run(capsys, "run", "--model", "linear", "--flux", "10", "--cells", "40",
+                     "--t-end", "1", "--out", str(path))  # fmt: skip
+    assert code == 1
+    code, out, err = run(capsys, "plot", str(tmp_path / "f.partial.nc"), "--dpi", "40")
+    assert code == 0, err
+    assert (tmp_path / "f.partial.png").read_bytes()[:8] == PNG
+
+
+def test_plot_rejects_other_files(capsys, tmp_path):
+    import xarray as xr
+
+    other = tmp_path / "other.nc"
+    xr.Dataset({"a": ("x", [1.0, 2.0])}).to_netcdf(other, engine="h5netcdf")
+    junk = tmp_path / "junk.nc"
+    junk.write_text("not a NetCDF file")
+    for path, fragment in ((other, "not a solution"), (junk, "cannot read")):
+        code, out, err = run(capsys, "plot", str(path))
+        assert code == 2
+        assert out == ""
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("poromech plot: error:"), err
+        assert fragment in lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["junk.nc", "other.nc"]
+
+
+def test_plot_times_outside_the_run(capsys, run_file):
+    code, out, err = run(capsys, "plot", str(run_file), "--times", "5")
+    assert code == 2
+    assert "--times" in err and len(err.strip().splitlines()) == 1
+
+
+def test_run_and_plot_help(capsys):
+    code, out, _ = run(capsys, "run", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    for option in (
+        "--model", "--phi0", "--load", "--pressure-drop", "--flux", "--M", "--poisson",
+        "--k0", "--mu", "--L", "--t-end", "--times", "--cells", "--rtol", "--atol", "--out",
+        "--no-progress",
+    ):  # fmt: skip
+        assert option in text, option
+    for words in ("[s]", "T_pe", ".partial.nc", "NetCDF", "exit status"):
+        assert words in text, words
+    code, out, _ = run(capsys, "plot", "--help")
+    assert code == 0
+    text = " ".join(out.split())
+    for option in ("FILE.nc", "--out", "--times", "--dpi", "PNG", "Lagrangian"):
+        assert option in text, option

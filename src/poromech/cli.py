@@ -8,7 +8,9 @@ does the work and returns the exit status. Options shared between subcommands
 library objects by :func:`model_from_args` and :func:`problem_from_args`.
 
 Bad arguments, including a ``ValueError`` raised by the library, end with exit
-status 2 and one line on stderr, in argparse's style.
+status 2 and one line on stderr, in argparse's style. A time integration that
+fails (``SolverError``) ends ``run`` with exit status 1, one line on stderr and
+the partial solution written beside the requested output file.
 """
 
 from __future__ import annotations
@@ -24,9 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from poromech import __version__
+from poromech.grid import DEFAULT_CELLS
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven, Problem
+from poromech.results import read_netcdf
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
 from poromech.steady import steady_state
 
 PROG = "poromech"
@@ -558,6 +563,329 @@ def _run_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- run ---------------------------------------------------------------------------------------
+
+_RUN_DESCRIPTION = """\
+Integrate one model in time from its relaxed state (phi = phi0, delta = 0)
+under a step load at t = 0+ (paper Secs. IV.B and V.B, finite-volume method of
+Appendix C on a moving grid), write the solution to a NetCDF file (read it
+with poromech.read_netcdf or xarray; draw it with 'poromech plot') and print
+a summary: the final deflection, flux and pressure drop beside the exact
+steady state, and the work done.
+
+exit status: 0 on success; 1 if the integration fails (for example when the
+porosity would vanish under a flux above the model's largest steady flux):
+one line on stderr gives the time and the cause, and what was computed is
+written to the --out path with the suffix .partial.nc; 2 for bad arguments.
+
+examples:
+  poromech run --model nonlinear-kKC --phi0 0.5 --load -0.5 --t-end 1 --out run.nc
+  poromech run --model nonlinear-k0 --pressure-drop 0.5 --t-end 0.3 --out fluid.nc
+  poromech run --model linear --flux 0.2 --cells 100 --times 0,0.01,0.1,1 --out flux.nc
+"""
+
+#: Default output times: 0 and this many log-spaced times from 1e-4 t_end to t_end.
+DEFAULT_TIMES = 200
+FIRST_TIME = 1e-4
+
+
+def _positive(text: str) -> float:
+    """A finite real number > 0."""
+    value = _real(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return value
+
+
+def _cells(text: str) -> int:
+    """An integer number of cells, at least 3."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid integer: {text!r}") from None
+    if value < 3:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 3, got {text!r}")
+    return value
+
+
+def _times(text: str) -> np.ndarray:
+    """Comma-separated times >= 0, returned sorted and without repeats."""
+    items = [item.strip() for item in text.split(",")]
+    if not items or any(not item for item in items):
+        raise argparse.ArgumentTypeError(f"expected comma-separated times, got {text!r}")
+    values = np.array([_real(item) for item in items])
+    if np.any(values < 0):
+        raise argparse.ArgumentTypeError(f"times must be >= 0, got {text!r}")
+    return np.unique(values)
+
+
+def output_times(t_end: float, times: np.ndarray | None = None) -> np.ndarray:
+    """The output times of ``run``: ``times`` checked against t_end, or the default.
+
+    The default is t = 0 and :data:`DEFAULT_TIMES` log-spaced times from
+    ``FIRST_TIME * t_end`` to ``t_end``.
+    """
+    if times is None:
+        return np.concatenate([[0.0], np.geomspace(FIRST_TIME * t_end, t_end, DEFAULT_TIMES)])
+    if times[-1] > t_end:
+        raise ValueError(
+            f"--times must lie within [0, --t-end] = [0, {t_end:g}], got {times[-1]:g}"
+        )
+    return times
+
+
+def partial_path(out: Path) -> Path:
+    """Where ``run`` writes the partial solution of a failed integration."""
+    return out.with_suffix(".partial.nc")
+
+
+def _add_run(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "run",
+        help="integrate one model in time and write the solution to NetCDF",
+        description=_RUN_DESCRIPTION,
+        epilog=UNITS_NOTE,
+        formatter_class=_Formatter,
+    )
+    add_model_options(p)
+    add_material_options(p)
+    add_loading_options(p)
+    numerics = p.add_argument_group("time integration")
+    numerics.add_argument(
+        "--t-end",
+        type=_positive,
+        default=None,
+        metavar="T",
+        help="final time [s], > 0 (default: the poroelastic time T_pe = mu L^2/(k0 M), "
+        "which is 1 with the default material)",
+    )
+    numerics.add_argument(
+        "--times",
+        type=_times,
+        default=None,
+        metavar="T1,T2,...",
+        help="comma-separated output times [s] within [0, t_end] (default: t = 0 and "
+        f"{DEFAULT_TIMES} log-spaced times from {FIRST_TIME:g} t_end to t_end)",
+    )
+    numerics.add_argument(
+        "--cells",
+        type=_cells,
+        default=DEFAULT_CELLS,
+        metavar="N",
+        help="number of finite-volume cells, >= 3",
+    )
+    numerics.add_argument(
+        "--rtol",
+        type=_positive,
+        default=DEFAULT_RTOL,
+        metavar="RTOL",
+        help="relative tolerance of the BDF time integration, > 0",
+    )
+    numerics.add_argument(
+        "--atol",
+        type=_positive,
+        default=DEFAULT_ATOL,
+        metavar="ATOL",
+        help="absolute tolerance of the time integration, in units of porosity "
+        "(and of L for delta), > 0",
+    )
+    out = p.add_argument_group("output")
+    out.add_argument(
+        "--out",
+        type=Path,
+        default=Path("run.nc"),
+        metavar="FILE.nc",
+        help="NetCDF file for the solution (time series delta, flux, pressure_drop, load "
+        "and profiles x, X, phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f)",
+    )
+    out.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="do not show the progress bar (it is shown only when stderr is a terminal)",
+    )
+    p.set_defaults(func=_run_run)
+    return p
+
+
+def describe_loading(problem: Problem) -> str:
+    """The loads of a constant problem, in words with units."""
+    load = f"sigma'* = {_num(problem.load)} Pa"
+    if isinstance(problem, Consolidation):
+        return f"consolidation under an applied effective stress {load}"
+    if problem.imposed == "flux":
+        drive = f"an imposed flux q* = {_num(problem.flux)} m/s"
+    else:
+        drive = f"an imposed pressure drop Delta p* = {_num(problem.pressure_drop)} Pa"
+    extra = f" and an applied effective stress {load}" if problem.load != 0 else ""
+    return f"fluid-driven deformation under {drive}{extra}"
+
+
+def run_summary(solution, args: argparse.Namespace) -> str:
+    """The one-paragraph summary ``run`` prints after a successful integration."""
+    m, problem = solution.model, solution.problem
+    mat = m.material
+    t_end = float(solution.t[-1])
+    delta, flux, dp = (float(getattr(solution, k)[-1]) for k in ("delta", "flux", "pressure_drop"))
+    try:
+        state = steady_state(m, problem, points=2)
+    except ValueError:
+        steady = " This loading has no steady state."
+    else:
+        steady = (
+            f" The exact steady state has delta* = {_num(state.delta)} m, "
+            f"q* = {_num(state.flux)} m/s and Delta p* = {_num(state.pressure_drop)} Pa"
+        )
+        if float(state.delta) != 0.0:
+            steady += f"; delta/delta* = {_num(delta / float(state.delta))}"
+        steady += "."
+    text = (
+        f"Integrated the {m.name} model ({describe_model(m)}) in "
+        f"{describe_loading(problem)}, from the relaxed state (phi0 = {_num(mat.phi0)}) "
+        f"to t = {_num(t_end)} s ({_num(t_end / mat.T_pe)} T_pe) on {args.cells} cells with "
+        f"rtol = {args.rtol:g} and atol = {args.atol:g}: {solution.nfev} evaluations of the "
+        f"right-hand side, {solution.njev} of the Jacobian and {solution.nlu} LU "
+        f"factorisations. At t = {_num(t_end)} s: delta = {_num(delta)} m, q = {_num(flux)} "
+        f"m/s, Delta p = {_num(dp)} Pa.{steady} Wrote {solution.t.size} output times to "
+        f"{args.out}."
+    )
+    return textwrap.fill(text, width=78, break_on_hyphens=False, break_long_words=False)
+
+
+def _write_solution(solution, path: Path) -> None:
+    try:
+        solution.to_netcdf(path)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ValueError(f"--out: cannot write {str(path)!r}: {reason}") from None
+
+
+def _run_run(args: argparse.Namespace) -> int:
+    m = model_from_args(args)
+    problem = problem_from_args(args)
+    t_end = args.t_end if args.t_end is not None else m.material.T_pe
+    args.t_end = t_end
+    times = output_times(t_end, args.times)
+    folder = args.out.parent
+    if not folder.is_dir():
+        raise ValueError(f"--out: cannot write {str(args.out)!r}: no directory {str(folder)!r}")
+    progress = not args.no_progress and sys.stderr.isatty()
+    try:
+        solution = solve(
+            m,
+            problem,
+            t_end,
+            times,
+            cells=args.cells,
+            rtol=args.rtol,
+            atol=args.atol,
+            progress=progress,
+        )
+    except SolverError as exc:
+        line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
+        partial = exc.partial
+        if partial is not None and partial.t.size:
+            path = partial_path(args.out)
+            try:
+                partial.to_netcdf(path)
+            except OSError as err:
+                line += f"; could not write the partial solution to {path}: {err}"
+            else:
+                line += (
+                    f"; wrote the partial solution ({partial.t.size} output times, to "
+                    f"t = {float(partial.t[-1]):.6g} s) to {path}"
+                )
+        else:
+            line += "; no output time was reached, nothing written"
+        print(" ".join(line.split()), file=sys.stderr)
+        return 1
+    _write_solution(solution, args.out)
+    print(run_summary(solution, args))
+    return 0
+
+
+# --- plot --------------------------------------------------------------------------------------
+
+_PLOT_DESCRIPTION = """\
+Draw a solution written by 'poromech run' as a PNG: the deflection delta(t)
+of the free edge on a linear and on a logarithmic time axis (compare the
+paper's Figs. 5 and 10), and the porosity, displacement, effective stress and
+pressure against the Lagrangian coordinate X at a few times, light to dark
+(Figs. 4 and 9). Colours are the paper's: linear model blue, nonlinear-k0
+red, nonlinear-kKC green; the intermediate models dashed.
+
+examples:
+  poromech plot run.nc
+  poromech plot run.nc --out figures/run.png --times 0.01,0.1,1
+"""
+
+
+def _add_plot(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "plot",
+        help="draw a NetCDF file written by 'run' as a PNG (delta(t) and profiles)",
+        description=_PLOT_DESCRIPTION,
+        epilog=_wrap(
+            "Axes are in the paper's dimensionless groups: t/T_pe, lengths over L, "
+            "stresses and pressures over M."
+        ),
+        formatter_class=_Formatter,
+    )
+    p.add_argument("file", type=Path, metavar="FILE.nc", help="a NetCDF file written by 'run'")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="the PNG to write (default: FILE.nc with the suffix .png)",
+    )
+    p.add_argument(
+        "--times",
+        type=_times,
+        default=None,
+        metavar="T1,T2,...",
+        help="comma-separated times [s] of the profiles, each drawn at the nearest output "
+        "time (default: the paper's t/T_pe = 0, 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1 "
+        "within the run)",
+    )
+    p.add_argument(
+        "--dpi", type=_positive, default=120.0, metavar="DPI", help="resolution of the PNG"
+    )
+    p.set_defaults(func=_run_plot)
+    return p
+
+
+def _run_plot(args: argparse.Namespace) -> int:
+    from poromech import plot
+
+    if not args.file.is_file():
+        raise ValueError(f"cannot read {str(args.file)!r}: no such file")
+    try:
+        ds = read_netcdf(args.file)
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or " ".join(str(exc).split())
+        raise ValueError(f"cannot read {str(args.file)!r}: {reason}") from None
+    out = args.out if args.out is not None else args.file.with_suffix(".png")
+    needed = [name for name in ("t", "X", "delta", "phi") if name not in ds.variables]
+    needed += [name for name in ("model", "material_L") if name not in ds.attrs]
+    if needed:
+        raise ValueError(
+            f"{str(args.file)!r} is not a solution written by 'poromech run': it lacks "
+            + ", ".join(needed)
+        )
+    try:
+        fig = plot.solution_overview(ds, args.times)
+    except ValueError as exc:
+        raise ValueError(f"--times: {exc}" if args.times is not None else str(exc)) from None
+    try:
+        fig.savefig(out, dpi=args.dpi)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
+    finally:
+        plot.close(fig)
+    print(f"wrote the plot of {args.file} ({ds.attrs.get('model', '?')} model) to {out}")
+    return 0
+
+
 # --- the parser and main ---------------------------------------------------------------------
 
 _DESCRIPTION = """\
@@ -581,7 +909,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(
         title="commands", dest="command", metavar="COMMAND", required=True
     )
-    for add in (_add_steady, _add_demo):
+    for add in (_add_steady, _add_run, _add_plot, _add_demo):
         add(subparsers)
     return parser
 
@@ -597,7 +925,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        0 on success, 2 for bad arguments (one line on stderr).
+        0 on success, 1 if a time integration fails, 2 for bad arguments (each
+        failure is one line on stderr).
     """
     parser = build_parser()
     try:
