@@ -24,7 +24,7 @@ scheme stays conservative.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -105,23 +105,18 @@ class Grid:
         theta, _ = self.blend(t)
         return (1.0 - theta) * self._s + theta * self._clustered
 
+    @lru_cache(maxsize=8)  # noqa: B019 - grids are immutable; the integrator revisits times
     def geometry(self, t: float) -> Geometry:
-        """Faces, face rates and the stencil coefficients at time t."""
+        """Faces, face rates and the stencil coefficients at time t (read-only arrays)."""
         theta, dtheta = self.blend(t)
         faces = (1.0 - theta) * self._s + theta * self._clustered
         rates = dtheta * (self._clustered - self._s)[1:-1]
         h = np.diff(faces)
         centers = 0.5 * (faces[:-1] + faces[1:])
-        return Geometry(
-            faces,
-            rates,
-            h,
-            centers,
-            h[1:] / (h[:-1] + h[1:]),
-            np.diff(centers),
-            _edge_stencil(h[0], h[1]),
-            _edge_stencil(h[-1], h[-2]),
-        )
+        arrays = [faces, rates, h, centers, h[1:] / (h[:-1] + h[1:]), np.diff(centers)]
+        for a in arrays:
+            a.setflags(write=False)
+        return Geometry(*arrays, _edge_stencil(h[0], h[1]), _edge_stencil(h[-1], h[-2]))
 
 
 def _edge_stencil(h1: float, h2: float) -> tuple[float, float]:

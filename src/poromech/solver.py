@@ -72,6 +72,7 @@ class BoundaryData:
     def __init__(self, model: Model, problem: Consolidation | FluidDriven):
         self.model = model
         self.problem = problem
+        self._fv = FiniteVolume(model, Grid(3))
         self._cache = self._compute(0.0) if problem.is_constant else None
 
     def _compute(self, t: float) -> Boundary:
@@ -82,8 +83,8 @@ class BoundaryData:
             phi_right = m.phi_of_stress(
                 loads.load - loads.pressure_drop, "load - pressure_drop (the stress at the wall)"
             )
-            return Boundary(phi_left, phi_right, None)
-        return Boundary(phi_left, None, loads.flux)
+            return self._fv.boundary(phi_left, phi_right, None)
+        return self._fv.boundary(phi_left, None, loads.flux)
 
     def __call__(self, t: float) -> Boundary:
         return self._cache if self._cache is not None else self._compute(t)
