@@ -351,8 +351,8 @@ class _Run:
 
 
 def _runs(solutions, name: str) -> list[_Run]:
-    if hasattr(solutions, "data_vars") or hasattr(solutions, "profile_names"):
-        solutions = [solutions]
+    if not isinstance(solutions, Sequence) or hasattr(solutions, "data_vars"):
+        solutions = [solutions]  # one run (or something that _Run rejects)
     runs = [_Run(s, f"{name}[{i}]") for i, s in enumerate(solutions)]
     if not runs:
         raise ValueError(f"{name} must hold at least one solution, got an empty sequence")

@@ -1,0 +1,250 @@
+"""The figures of poromech.plot: what is drawn is the data, in the paper's styles.
+
+Each check reads the lines back from the figure and compares them with the
+result they were drawn from, scaled by hand into the paper's groups.
+"""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from matplotlib.colors import to_rgb
+
+from poromech import plot
+from poromech.material import Material
+from poromech.models import MODELS, model
+from poromech.problems import Consolidation, FluidDriven
+from poromech.results import read_netcdf
+from poromech.solver import solve
+from poromech.steady import steady_state
+
+T_END = 0.1
+CELLS = 40
+TIMES = np.concatenate([[0.0], np.geomspace(1e-4, T_END, 30)])
+
+PROBLEMS = {
+    "consolidation": Consolidation(load=-0.5),
+    "pressure-drop": FluidDriven(pressure_drop=0.5),
+    "flux": FluidDriven(flux=0.1),
+}
+
+#: The paper's colours and line styles (Figs. 5, 6, 10, 11).
+PAPER_STYLE = {
+    "linear": ("tab:blue", "-"),
+    "nonlinear-k0": ("tab:red", "-"),
+    "nonlinear-kKC": ("tab:green", "-"),
+    "intermediate-k0": ("tab:red", "--"),
+    "intermediate-kKC": ("tab:green", "--"),
+}
+
+
+@pytest.fixture(scope="module")
+def solutions():
+    return {
+        (name, kind): solve(model(name), problem, T_END, TIMES, cells=CELLS)
+        for name in MODELS
+        for kind, problem in PROBLEMS.items()
+    }
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+
+
+def as_data(solution, form, tmp_path):
+    """The solution itself, its Dataset, or the Dataset read back from NetCDF."""
+    if form == "solution":
+        return solution
+    if form == "dataset":
+        return solution.to_xarray()
+    path = tmp_path / "s.nc"
+    solution.to_netcdf(path)
+    return read_netcdf(path)
+
+
+def visible_axes(fig):
+    return [ax for ax in fig.axes if ax.get_visible()]
+
+
+def luminance(color) -> float:
+    r, g, b = to_rgb(color)
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b
+
+
+CASES = [(name, kind) for name in MODELS for kind in PROBLEMS]
+IDS = [f"{name}-{kind}" for name, kind in CASES]
+
+
+@pytest.mark.parametrize("name, kind", CASES, ids=IDS)
+def test_deflection_history_draws_delta_on_both_time_axes(solutions, name, kind, tmp_path):
+    sol = solutions[name, kind]
+    for form in ("solution", "dataset"):
+        fig = plot.deflection_history(as_data(sol, form, tmp_path))
+        linear_ax, log_ax = visible_axes(fig)
+        assert linear_ax.get_xscale() == "linear" and log_ax.get_xscale() == "log"
+        (line,) = linear_ax.get_lines()
+        np.testing.assert_array_equal(line.get_xdata(), sol.t)  # T_pe = 1
+        np.testing.assert_array_equal(line.get_ydata(), sol.delta)  # L = 1
+        (log_line,) = log_ax.get_lines()
+        np.testing.assert_array_equal(log_line.get_xdata(), sol.t[1:])  # t = 0 left out
+        np.testing.assert_array_equal(log_line.get_ydata(), sol.delta[1:])
+        color, linestyle = PAPER_STYLE[name]
+        assert to_rgb(line.get_color()) == to_rgb(color)
+        assert line.get_linestyle() == linestyle
+        assert line.get_label() == name
+
+
+@pytest.mark.parametrize("name, kind", CASES, ids=IDS)
+def test_profiles_draw_the_fields_against_X(solutions, name, kind, tmp_path):
+    sol = solutions[name, kind]
+    # the paper's times within t_end = 0.1, each at the nearest output time
+    wanted = [0.0, 0.001, 0.003, 0.01, 0.03, 0.1]
+    expected = [int(np.argmin(np.abs(sol.t - w))) for w in wanted]
+    for form in ("solution", "netcdf"):
+        fig = plot.profiles(as_data(sol, form, tmp_path))
+        axes = visible_axes(fig)
+        assert len(axes) == 4
+        for ax, field in zip(axes, ("phi", "u_s", "sigma_xx", "p"), strict=True):
+            lines = ax.get_lines()
+            assert len(lines) == len(expected), field
+            for line, i in zip(lines, expected, strict=True):
+                np.testing.assert_array_equal(line.get_xdata(), sol.X[i])
+                np.testing.assert_array_equal(line.get_ydata(), getattr(sol, field)[i])
+            # light to dark in the model's line style
+            shades = [luminance(line.get_color()) for line in lines]
+            assert np.all(np.diff(shades) < 0), field
+            assert {line.get_linestyle() for line in lines} == {PAPER_STYLE[name][1]}
+        labels = [t.get_text() for t in axes[-1].get_legend().get_texts()]
+        assert labels == [rf"$t/T_\mathrm{{pe}} = {sol.t[i]:.3g}$" for i in expected]
+
+
+@pytest.mark.parametrize("name, kind", CASES, ids=IDS)
+def test_overview_has_history_and_profiles(solutions, name, kind):
+    sol = solutions[name, kind]
+    fig = plot.solution_overview(sol.to_xarray(), fields=("phi", "p"))
+    axes = visible_axes(fig)
+    assert len(axes) == 4
+    assert [ax.get_xscale() for ax in axes[:2]] == ["linear", "log"]
+    np.testing.assert_array_equal(axes[0].get_lines()[0].get_ydata(), sol.delta)
+    np.testing.assert_array_equal(axes[3].get_lines()[-1].get_ydata(), sol.p[-1])
+    assert name in fig._suptitle.get_text()
+
+
+def test_overview_saves_a_png(solutions, tmp_path):
+    fig = plot.solution_overview(solutions["nonlinear-kKC", "flux"], title="a run")
+    assert fig._suptitle.get_text() == "a run"
+    path = tmp_path / "overview.png"
+    fig.savefig(path, dpi=40)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_scaled_into_the_paper_groups(tmp_path):
+    """SI material: lengths over L, stresses over M, times over T_pe, fluxes over k0 M/(mu L)."""
+    M, L, k0, mu = 2e3, 0.5, 1e-10, 1e-3
+    mat = Material(phi0=0.5, M=M, L=L, k0=k0, mu=mu)
+    T_pe = mu * L**2 / (k0 * M)
+    t = T_pe * np.array([0.0, 0.001, 0.01, 0.05])
+    sol = solve(model("nonlinear-k0", material=mat), FluidDriven(pressure_drop=0.3 * M), t[-1], t,
+                cells=CELLS)  # fmt: skip
+    for data in (sol, as_data(sol, "netcdf", tmp_path)):
+        fig = plot.deflection_history(data, "flux", time_scales=("linear",))
+        (line,) = visible_axes(fig)[0].get_lines()
+        np.testing.assert_allclose(line.get_xdata(), t / T_pe, rtol=1e-14)
+        np.testing.assert_allclose(line.get_ydata(), sol.flux * mu * L / (k0 * M), rtol=1e-14)
+        fig = plot.deflection_history(data, time_scales=("linear",))
+        np.testing.assert_allclose(fig.axes[0].get_lines()[0].get_ydata(), sol.delta / L)
+        fig = plot.profiles(data, times=[t[2]], fields=("u_s", "sigma_xx", "v_f", "phi"))
+        u, s, v, phi = (ax.get_lines()[0] for ax in visible_axes(fig))
+        np.testing.assert_allclose(u.get_xdata(), sol.X[2] / L, rtol=1e-14)
+        np.testing.assert_allclose(u.get_ydata(), sol.u_s[2] / L, rtol=1e-14)
+        np.testing.assert_allclose(s.get_ydata(), sol.sigma_xx[2] / M, rtol=1e-14)
+        np.testing.assert_allclose(v.get_ydata(), sol.v_f[2] * mu * L / (k0 * M), rtol=1e-14)
+        np.testing.assert_array_equal(phi.get_ydata(), sol.phi[2])
+
+
+def test_several_solutions_and_chosen_times(solutions):
+    runs = [solutions[name, "pressure-drop"] for name in MODELS]
+    fig = plot.deflection_history(runs, "pressure_drop", title="all five")
+    lines = fig.axes[0].get_lines()
+    assert [line.get_label() for line in lines] == list(MODELS)
+    for line, sol in zip(lines, runs, strict=True):
+        np.testing.assert_array_equal(line.get_ydata(), sol.pressure_drop)
+    sol = runs[0]
+    fig = plot.profiles(sol, times=[0.05, 0.0021, 0.05], fields=["J"])
+    lines = visible_axes(fig)[0].get_lines()
+    picked = [int(np.argmin(np.abs(sol.t - w))) for w in (0.0021, 0.05)]
+    assert len(lines) == 2  # the repeated time is drawn once, in time order
+    for line, i in zip(lines, picked, strict=True):
+        np.testing.assert_array_equal(line.get_ydata(), sol.J[i])
+
+
+def test_default_times_add_the_final_time():
+    sol = solve(model("linear"), Consolidation(-0.1), 0.7, [0.0, 0.01, 0.1, 0.3, 0.7],
+                cells=CELLS)  # fmt: skip
+    # 0, 0.01, 0.1 and 0.3 are the paper's; 0.7 is more than twice 0.3 and is added
+    np.testing.assert_array_equal(plot.default_times(sol), [0.0, 0.01, 0.1, 0.3, 0.7])
+
+
+def test_draws_into_given_axes(solutions):
+    import matplotlib.pyplot as plt
+
+    sol = solutions["linear", "consolidation"]
+    fig, axes = plt.subplots(1, 3)
+    assert plot.deflection_history(sol, axes=axes[:2]) is fig
+    assert plot.profiles(sol, fields=["p"], axes=axes[2:]) is fig
+    assert len(axes[2].get_lines()) == 6
+
+
+BAD = {
+    "unknown quantity": (lambda s: plot.deflection_history(s, "speed"), ValueError, "quantity"),
+    "unknown time scale": (
+        lambda s: plot.deflection_history(s, time_scales=["symlog"]),
+        ValueError,
+        "time_scales",
+    ),
+    "no solutions": (lambda s: plot.deflection_history([]), ValueError, "at least one"),
+    "too few axes": (lambda s: plot.profiles(s, axes=[None]), ValueError, "axes"),
+    "unknown field": (lambda s: plot.profiles(s, fields=["rho"]), ValueError, "fields"),
+    "time past the run": (lambda s: plot.profiles(s, times=[1.0]), ValueError, "times"),
+    "not a solution": (lambda s: plot.profiles(s.t), TypeError, "Solution"),
+    "a steady state": (
+        lambda s: plot.deflection_history(steady_state(s.model, s.problem)),
+        TypeError,
+        "Solution",
+    ),
+    "other dataset": (
+        lambda s: plot.profiles(s.to_xarray().drop_vars("X")),
+        ValueError,
+        "X",
+    ),
+}
+
+
+@pytest.mark.parametrize("call, error, fragment", BAD.values(), ids=BAD.keys())
+def test_bad_input(solutions, call, error, fragment):
+    with pytest.raises(error, match=fragment):
+        call(solutions["nonlinear-kKC", "consolidation"])
+
+
+def test_steady_figures_still_work():
+    states = [steady_state(model(name), FluidDriven(pressure_drop=0.5)) for name in MODELS]
+    fig = plot.steady_profiles(states, ["phi"])
+    lines = fig.axes[0].get_lines()
+    assert [line.get_label() for line in lines] == list(MODELS)
+    for line, (name, (color, style)) in zip(lines, PAPER_STYLE.items(), strict=True):
+        assert (to_rgb(line.get_color()), line.get_linestyle()) == (to_rgb(color), style), name
+    fig = plot.steady_profiles_grid({"a": states[:2], "b": states[2:]})
+    assert len(fig.axes) == 8
+
+
+def test_matplotlib_is_imported_only_when_drawing():
+    code = (
+        "import sys, poromech.plot; assert 'matplotlib' not in sys.modules; "
+        "import poromech.cli; assert 'matplotlib' not in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
