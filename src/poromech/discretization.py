@@ -214,11 +214,8 @@ class FiniteVolume:
             rows.append(np.repeat(np.arange(n), 4))
             cols.append(np.tile(ecols, n))
             vals.append(coupling.ravel())
-        jphi = sp.csr_matrix(
-            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-        )
+        rows_a, cols_a, vals_a = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
         scale = 1.0 / (ell * g.widths)  # d phi_j / d c_j
-        j_cc = jphi @ sp.diags(scale)
         dd_row = np.zeros(n)
         np.add.at(dd_row, ecols, d_dd)
         if exact:
@@ -229,15 +226,14 @@ class FiniteVolume:
             dF_x = np.empty(n + 1)
             dF_x[1:-1] = phif * (d_q_x - omega * d_dd_x + g.rates) + (1.0 - phif) * wf / ell
             dF_x[0], dF_x[-1] = fx.w_left / ell, dwn_x
-            j_cd = jphi @ dphi_ddelta + (dF_x[:-1] - dF_x[1:])
+            jphi_v = np.bincount(rows_a, weights=vals_a * dphi_ddelta[cols_a], minlength=n)
+            j_cd = jphi_v + (dF_x[:-1] - dF_x[1:])
             j_dd = float(dd_row @ dphi_ddelta) + d_dd_x
         else:
             j_cd = np.zeros(n)
             j_dd = 0.0
-        return sp.bmat(
-            [
-                [j_cc, sp.csc_matrix(j_cd[:, None])],
-                [sp.csr_matrix((dd_row * scale)[None, :]), sp.csr_matrix([[j_dd]])],
-            ],
-            format="csc",
-        )
+        # assemble [[J_phi diag(scale), j_cd], [dd_row * scale, j_dd]] in one go
+        all_rows = np.concatenate([rows_a, np.arange(n), np.full(5, n)])
+        all_cols = np.concatenate([cols_a, np.full(n, n), ecols, [n]])
+        all_vals = np.concatenate([vals_a * scale[cols_a], j_cd, d_dd * scale[ecols], [j_dd]])
+        return sp.csc_matrix((all_vals, (all_rows, all_cols)), shape=(n + 1, n + 1))
