@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import InitVar, dataclass
 
-from poromech import _validate
+from poromech import _validate, units
 
 #: Drained Poisson ratio used when neither Lambda nor poisson is given.
 DEFAULT_POISSON = 0.25
@@ -19,6 +19,10 @@ DEFAULT_POISSON = 0.25
 @dataclass(frozen=True)
 class Material:
     """A soft porous material, in SI units.
+
+    Each parameter may also be a pint Quantity or a string with units
+    (``M="10 kPa"``, ``k0="1e-12 m^2"``, ``mu="1 mPa s"``, ``L="5 mm"``),
+    converted to SI (see :mod:`poromech.units`); plain numbers are SI.
 
     Parameters
     ----------
@@ -39,10 +43,16 @@ class Material:
     poisson : float, optional
         Drained Poisson ratio nu in (-1, 1/2); Lambda = M nu / (1 - nu).
 
+    Raises
+    ------
+    ValueError
+        Naming the parameter, for a value out of range or a quantity of the
+        wrong dimension (a length given as a stress).
+
     Examples
     --------
     >>> Material(phi0=0.3, M=10e3, poisson=0.2, k0=1e-12, mu=1e-3, L=5e-3).T_pe
-    0.0025
+    2.5
     """
 
     phi0: float = 0.5
@@ -54,6 +64,10 @@ class Material:
     poisson: InitVar[float | None] = None
 
     def __post_init__(self, poisson):
+        # quantities and strings with units ("10 kPa") to SI numbers; plain numbers are SI
+        for name in ("phi0", "M", "Lambda", "k0", "mu", "L"):
+            object.__setattr__(self, name, units.to_si(name, getattr(self, name)))
+        poisson = units.to_si("poisson", poisson)
         _validate.in_open_interval("phi0", self.phi0, 0.0, 1.0)
         for name in ("M", "k0", "mu", "L"):
             object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))

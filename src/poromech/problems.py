@@ -4,7 +4,10 @@ Signs follow the paper: a compressive effective stress is negative; a
 positive pressure drop p(delta) - p(L) drives flow from the free edge toward
 the wall and compresses the sample against it. Tension is the reverse.
 Each load is a number, a numpy array (for vectorised steady states), or a
-function of time (for :func:`poromech.solve`).
+function of time (for :func:`poromech.solve`). A number or an array may
+also be given as a pint Quantity or a string with units (``"-5 kPa"``,
+``"1 um/s"``), converted to SI (:mod:`poromech.units`); plain numbers are SI.
+A function of time takes seconds and returns SI numbers.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
-from poromech import _validate
+from poromech import _validate, units
 
 Loading = float | np.ndarray | Callable[[float], float]
 
@@ -45,7 +48,8 @@ class Consolidation:
     load: Loading
 
     def __post_init__(self):
-        object.__setattr__(self, "load", _validate.loading("load", self.load))
+        load = units.to_si("load", self.load)
+        object.__setattr__(self, "load", _validate.loading("load", load))
 
     @property
     def imposed(self) -> Literal["pressure_drop"]:
@@ -100,8 +104,10 @@ class FluidDriven:
         for name in ("pressure_drop", "flux"):
             value = getattr(self, name)
             if value is not None:
+                value = units.to_si(name, value)
                 object.__setattr__(self, name, _validate.loading(name, value))
-        object.__setattr__(self, "load", _validate.loading("load", self.load))
+        load = units.to_si("load", self.load)
+        object.__setattr__(self, "load", _validate.loading("load", load))
 
     @property
     def imposed(self) -> Literal["pressure_drop", "flux"]:

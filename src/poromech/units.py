@@ -1,0 +1,309 @@
+"""Physical units: parameters given as quantities, results returned with units.
+
+poromech computes in SI units. Wherever a material parameter, a load or a
+time is accepted, it may also be given as a `pint <https://pint.readthedocs.io>`_
+Quantity or as a string with units, which is converted to SI here::
+
+    Material(phi0=0.3, M="10 kPa", k0="1e-12 m^2", mu="1 mPa s", L="5 mm")
+    Consolidation(load="-5 kPa")
+
+A plain number keeps meaning SI (with the default material, SI and the
+paper's dimensionless groups coincide). A quantity of the wrong dimension, a
+length given as a stress, raises ``ValueError`` naming the parameter, the
+value and the dimension expected. Quantities of any pint registry are
+accepted; those made here come from one shared registry, :data:`ureg`.
+
+:func:`with_units` attaches units to the numbers of a result.
+
+pint is imported only when a quantity or a string with units is met, so that
+work in plain SI numbers does not pay for it.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator, Mapping
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+#: The SI unit of each named parameter (a pint unit expression).
+SI_UNITS: dict[str, str] = {
+    "phi0": "dimensionless",
+    "poisson": "dimensionless",
+    "M": "Pa",
+    "Lambda": "Pa",
+    "k0": "m^2",
+    "mu": "Pa*s",
+    "L": "m",
+    "load": "Pa",
+    "pressure_drop": "Pa",
+    "flux": "m/s",
+    "t": "s",
+    "t_end": "s",
+    "t_eval": "s",
+    "times": "s",
+    "duration": "s",
+    "rtol": "dimensionless",
+    "atol": "dimensionless",
+}
+
+#: What each SI unit measures, in words, for error messages.
+DIMENSION_NAMES: dict[str, str] = {
+    "dimensionless": "a dimensionless number",
+    "Pa": "a stress or pressure",
+    "m^2": "an area (permeability)",
+    "Pa*s": "a dynamic viscosity",
+    "m": "a length",
+    "m/s": "a velocity (volume flux per unit area)",
+    "s": "a time",
+}
+
+#: How SI units are written in files and messages.
+UNIT_SYMBOLS: dict[str, str] = {
+    "dimensionless": "",
+    "Pa": "Pa",
+    "m^2": "m^2",
+    "Pa*s": "Pa s",
+    "m": "m",
+    "m/s": "m/s",
+    "s": "s",
+}
+
+
+class UnitsError(ValueError):
+    """A quantity of the wrong dimension for its parameter.
+
+    Attributes
+    ----------
+    parameter : str
+        The parameter's name.
+    value : str
+        The value given.
+    expected : str
+        What was expected, in words with the SI unit (``"a length [m]"``).
+    got : str
+        The dimension of the value given.
+    """
+
+    def __init__(self, parameter: str, value: str, unit: str, got: str):
+        self.parameter, self.value, self.expected, self.got = parameter, value, expected(unit), got
+        super().__init__(
+            f"{parameter} = {value!r} has the wrong units: expected {self.expected}, "
+            f"got a quantity of dimension {got}"
+        )
+
+
+@cache
+def registry():
+    """The shared pint ``UnitRegistry`` (created on first use)."""
+    import pint
+
+    return pint.UnitRegistry()
+
+
+def __getattr__(name: str):
+    # ``units.ureg`` and ``units.Quantity`` without importing pint on ``import poromech``
+    if name == "ureg":
+        return registry()
+    if name == "Quantity":
+        return registry().Quantity
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def is_quantity(value: Any) -> bool:
+    """True for a pint Quantity (of any registry)."""
+    pint = sys.modules.get("pint")
+    return pint is not None and isinstance(value, pint.Quantity)
+
+
+def expected(unit: str) -> str:
+    """``unit`` described in words, e.g. ``'a length [m]'``."""
+    words = DIMENSION_NAMES.get(unit, "a quantity")
+    symbol = UNIT_SYMBOLS.get(unit, unit)
+    return f"{words} [{symbol or '-'}]"
+
+
+def parse(name: str, text: str):
+    """A string such as ``"10 kPa"`` as a pint Quantity.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` if the text is neither a number nor a quantity.
+    """
+    import pint
+
+    try:
+        q = registry().Quantity(text.strip())
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError):
+        q = None
+    if not is_quantity(q):  # an empty string parses to a bare number
+        q = None
+    if q is None:
+        raise ValueError(
+            f"{name} = {text!r} is neither a number nor a quantity with units "
+            "(examples: '10 kPa', '1e-12 m^2', '1 mPa s', '5 mm')"
+        ) from None
+    return q
+
+
+def _convert(name: str, q, unit: str, shown) -> float | np.ndarray:
+    if not q.is_compatible_with(unit):
+        dim = "dimensionless" if q.dimensionless else str(q.dimensionality)
+        raise UnitsError(name, shown, unit, dim)
+    magnitude = np.asarray(q.to(unit).magnitude, dtype=float)
+    return float(magnitude) if magnitude.ndim == 0 else magnitude
+
+
+def to_si(name: str, value: Any, unit: str | None = None):
+    """``value`` in SI units, checked to have the dimension of parameter ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter, used in error messages and, without ``unit``, to look
+        up its SI unit in :data:`SI_UNITS`.
+    value : number, array, str, pint Quantity, sequence of these, callable or None
+        A number or array is taken to be in SI units and returned unchanged;
+        a string is a number (SI) or a quantity with units (``"-5 kPa"``); a
+        Quantity is converted; ``None`` and callables (loads as functions of
+        time, which must take seconds and return SI numbers) are returned
+        unchanged.
+    unit : str, optional
+        The SI unit (a pint expression such as ``"Pa"`` or ``"m/s"``).
+
+    Returns
+    -------
+    float, ndarray or the value unchanged
+
+    Raises
+    ------
+    UnitsError
+        A ``ValueError`` naming the parameter, the value and the dimension
+        expected, for a quantity of the wrong dimension.
+    ValueError
+        For a string that is neither a number nor a quantity.
+
+    Examples
+    --------
+    >>> to_si("L", "5 mm")
+    0.005
+    >>> to_si("load", -5000.0)
+    -5000.0
+    """
+    if unit is None:
+        try:
+            unit = SI_UNITS[name]
+        except KeyError:
+            raise ValueError(f"no SI unit is known for parameter {name!r}") from None
+    if value is None or (callable(value) and not is_quantity(value)):
+        return value
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            return _convert(name, parse(name, value), unit, value)
+        return number
+    if is_quantity(value):
+        return _convert(name, value, unit, str(value))
+    if isinstance(value, list | tuple) and any(isinstance(v, str) or is_quantity(v) for v in value):
+        return np.array([to_si(f"{name}[{i}]", v, unit) for i, v in enumerate(value)])
+    return value
+
+
+def quantity(value, unit: str):
+    """``value`` (SI, a number or an array) as a Quantity in ``unit`` of the shared registry."""
+    return registry().Quantity(value, unit)
+
+
+def _result_units() -> dict[str, str]:
+    from poromech.results import _VARIABLES
+
+    table = {k: ("dimensionless" if u == "1" else u) for k, (u, _) in _VARIABLES.items()}
+    table["load"] = "Pa"
+    return table
+
+
+class Quantities(Mapping):
+    """Named pint Quantities, read as a mapping or as attributes.
+
+    Returned by :func:`with_units`; ``q.delta`` and ``q["delta"]`` are the same.
+    """
+
+    def __init__(self, items: dict[str, Any]):
+        object.__setattr__(self, "_items", dict(items))
+
+    def __getitem__(self, key: str):
+        return self._items[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __getattr__(self, name: str):
+        try:
+            return self._items[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Quantities are read-only")
+
+    def __repr__(self) -> str:
+        return f"Quantities({', '.join(self._items)})"
+
+
+def with_units(result) -> Quantities:
+    """The numbers of a result as pint Quantities in SI units.
+
+    Parameters
+    ----------
+    result : SteadyState, Solution, MaxValues or LinearSolution
+        A result of :func:`~poromech.steady_state`, :func:`~poromech.solve`,
+        :func:`~poromech.max_values` or :func:`~poromech.linear_solution`.
+
+    Returns
+    -------
+    Quantities
+        Each scalar, series and profile of the result (the profiles of a
+        steady state included, under their own names) as a Quantity: times in
+        s, lengths in m, stresses and pressures in Pa, fluxes and velocities
+        in m/s, porosity and J dimensionless. With the default material the
+        magnitudes are the paper's dimensionless groups.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` holds none of the known quantities.
+
+    Examples
+    --------
+    >>> import poromech as pm
+    >>> mat = pm.Material(phi0=0.3, M="10 kPa", k0="1e-12 m^2", mu="1 mPa s", L="5 mm")
+    >>> state = pm.steady_state(pm.model("linear", material=mat), pm.Consolidation("-1 kPa"))
+    >>> with_units(state).delta.to("mm")  # doctest: +SKIP
+    <Quantity(0.5, 'millimeter')>
+    """
+    table = _result_units()
+    items: dict[str, Any] = {}
+    sources = [result]
+    fields = getattr(result, "fields", None)
+    if fields is not None and not isinstance(fields, dict):
+        sources.append(fields)
+    for source in sources:
+        for name, unit in table.items():
+            value = getattr(source, name, None)
+            if value is None or callable(value) or name in items:
+                continue
+            try:
+                arr = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                continue
+            items[name] = quantity(float(arr) if arr.ndim == 0 else arr, unit)
+    if not items:
+        raise ValueError(f"result = {result!r} holds none of the quantities of a poromech result")
+    return Quantities(items)
