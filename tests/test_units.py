@@ -280,11 +280,11 @@ def test_dimensional_solve_in_lab_units_is_the_dimensionless_one(
     error tolerance rather than at the last bit, and over hundreds of steps
     (tightening rtol does not help: the step sequences then part, with
     differences of the same size). Measured: states agree to 3e-10 (in the
-    paper's groups) and velocities, differences of fluxes across cells a
-    thousand times thinner than L (and the flux, a gradient at the edge), to
-    1e-9 of their largest value. Both
-    bounds below are a thousandth of the integrator's rtol = 1e-6 (1e-8 for
-    the velocities): a scale off by one part in a million would fail.
+    paper's groups); velocities, differences of fluxes across cells a
+    thousand times thinner than L, and the flux, a gradient at the edge, to
+    1e-9 of their largest value. The bounds below are a thousandth of the
+    integrator's rtol = 1e-6 (a hundredth for the fluxes): a scale off by one
+    part in a million would fail.
     """
     mat = lab()
     t = np.array([0.0, 1e-3, 1e-2, 0.1, 1.0])
