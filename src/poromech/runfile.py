@@ -268,28 +268,26 @@ class _Checker:
 
     def number(self, key: str, value: Any, unit: str, rule: str = "", test=None):
         """A finite number (SI) or a string with units; None after an issue."""
-        want = units.expected(unit)
+        want = units.expected(unit) + (f" {rule}" if rule else "")
         if unit == "dimensionless":
-            form = "a number"
+            form = f"a number{' ' + rule if rule else ''}"
         else:
-            form = f"a number in SI units or a string with units, {want}"
-        if rule:
-            form += f", {rule}"
+            form = (
+                f"{want} (a number in SI units or a string with units such as "
+                f"{json.dumps(units.EXAMPLES[unit])})"
+            )
         if isinstance(value, bool) or not isinstance(value, int | float | str):
             self.add(key, value, f"expected {form}")
             return None
         try:
             number = units.to_si(key, value, unit)
         except units.UnitsError as exc:
-            self.add(key, value, f"wrong units: expected {want}, got a quantity of {exc.got}")
+            self.add(key, value, f"wrong units: expected {want}, got {exc.got}")
             return None
         except ValueError:
             self.add(key, value, f"expected {form}")
             return None
-        if not math.isfinite(number):
-            self.add(key, value, f"expected {form} (finite)")
-            return None
-        if test is not None and not test(number):
+        if not math.isfinite(number) or (test is not None and not test(number)):
             self.add(key, value, f"expected {form}")
             return None
         return float(number)
@@ -297,7 +295,10 @@ class _Checker:
     def choice(self, key: str, value: Any, choices) -> str | None:
         choices = tuple(choices)
         if not isinstance(value, str) or value not in choices:
-            close = difflib.get_close_matches(value, choices, n=1) if isinstance(value, str) else []
+            close = []
+            if isinstance(value, str):
+                close = [c for c in choices if c.lower() == value.lower()]
+                close = close or difflib.get_close_matches(value, choices, n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
             self.add(key, value, f"expected one of {', '.join(choices)}{hint}")
             return None
@@ -633,7 +634,7 @@ def _read_run(c: _Checker, section: Any, material: Material | None) -> dict:
 def _read_times(c: _Checker, value: Any, t_end: float | None) -> OutputTimes | None:
     key = "run.times"
     if value is _MISSING:
-        return OutputTimes()
+        value = {}  # the default spacing, with its first time from t_end
     if isinstance(value, list):
         if not value:
             c.add(key, value, "expected a non-empty list of times")
@@ -970,7 +971,7 @@ name = "nonlinear-kKC"
 #     (p(delta) - p(L)) and `flux` (the volume flux q), with an optional
 #     `load` at the free edge (default 0) (Sec. V), e.g.
 #       type = "fluid-driven"
-#       pressure_drop = "3 kPa"
+#       pressure_drop = "3 kPa"       # or: flux = "2 um/s"
 type = "consolidation"
 # A load is a constant ("-5 kPa", applied as a step at t = 0+), a ramp from
 # `start` (default 0) to `end` over `duration`, or a table of [time, value]

@@ -60,6 +60,17 @@ DIMENSION_NAMES: dict[str, str] = {
     "s": "a time",
 }
 
+#: An example of a value with units of each SI unit, for messages.
+EXAMPLES: dict[str, str] = {
+    "dimensionless": "0.3",
+    "Pa": "10 kPa",
+    "m^2": "1e-12 m^2",
+    "Pa*s": "1 mPa s",
+    "m": "5 mm",
+    "m/s": "2 um/s",
+    "s": "30 s",
+}
+
 #: How SI units are written in files and messages.
 UNIT_SYMBOLS: dict[str, str] = {
     "dimensionless": "",
@@ -84,14 +95,13 @@ class UnitsError(ValueError):
     expected : str
         What was expected, in words with the SI unit (``"a length [m]"``).
     got : str
-        The dimension of the value given.
+        What the value given measures, in words (``"a stress or pressure"``).
     """
 
     def __init__(self, parameter: str, value: str, unit: str, got: str):
         self.parameter, self.value, self.expected, self.got = parameter, value, expected(unit), got
         super().__init__(
-            f"{parameter} = {value!r} has the wrong units: expected {self.expected}, "
-            f"got a quantity of dimension {got}"
+            f"{parameter} = {value!r} has the wrong units: expected {self.expected}, got {got}"
         )
 
 
@@ -125,6 +135,14 @@ def expected(unit: str) -> str:
     return f"{words} [{symbol or '-'}]"
 
 
+def describe(q) -> str:
+    """What a Quantity measures, in words: ``'a length'``, or its pint dimensionality."""
+    for unit, words in DIMENSION_NAMES.items():
+        if q.is_compatible_with(unit):
+            return words
+    return f"a quantity of dimension {q.dimensionality}"
+
+
 def parse(name: str, text: str):
     """A string such as ``"10 kPa"`` as a pint Quantity.
 
@@ -151,8 +169,7 @@ def parse(name: str, text: str):
 
 def _convert(name: str, q, unit: str, shown) -> float | np.ndarray:
     if not q.is_compatible_with(unit):
-        dim = "dimensionless" if q.dimensionless else str(q.dimensionality)
-        raise UnitsError(name, shown, unit, dim)
+        raise UnitsError(name, shown, unit, describe(q))
     magnitude = np.asarray(q.to(unit).magnitude, dtype=float)
     return float(magnitude) if magnitude.ndim == 0 else magnitude
 

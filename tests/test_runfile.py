@@ -1,0 +1,488 @@
+"""Run files: checked whole before any work, run as the API would, recorded beside the results."""
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from poromech import runfile
+from poromech.material import Material
+from poromech.models import MODELS, model
+from poromech.problems import Consolidation, FluidDriven
+from poromech.results import read_netcdf
+from poromech.runfile import Ramp, RunFileError, Table
+from poromech.solver import SolverError, solve
+from poromech.steady import max_values
+
+ROOT = Path(__file__).resolve().parents[1]
+
+# a small, quick study in laboratory units
+SMALL = """
+title = "small"
+
+[material]
+phi0 = 0.4
+M = "20 kPa"
+Lambda = "5 kPa"
+k0 = "2e-13 m^2"
+mu = "1 mPa s"
+L = "2 mm"
+
+[model]
+name = "nonlinear-k0"
+
+[problem]
+type = "fluid-driven"
+pressure_drop = "3 kPa"
+
+[run]
+t_end = "3 s"
+times = { spacing = "linear", count = 7 }
+cells = 30
+rtol = 1e-5
+atol = 1e-7
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "study.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def errors_of(text: str) -> dict[str, runfile.Issue]:
+    with pytest.raises(RunFileError) as info:
+        runfile.loads(text, source="test.toml")
+    exc = info.value
+    assert isinstance(exc, ValueError)
+    for issue in exc.errors:  # every error is in the message, by its key
+        assert str(issue) in str(exc)
+        assert issue.key in str(exc)
+    return {issue.key: issue for issue in exc.errors}
+
+
+# --- the example ---------------------------------------------------------------------------------
+
+
+def test_example_file_is_the_template():
+    assert (ROOT / "examples" / "study.toml").read_text(encoding="utf-8") == runfile.template()
+
+
+def test_template_is_valid_and_shows_every_key():
+    study = runfile.loads(runfile.template())
+    text = runfile.template()
+    data = tomllib.loads(text)
+    assert set(data) == set(runfile.SECTIONS)
+    for keys in (
+        runfile.MATERIAL_KEYS,
+        runfile.MODEL_KEYS,
+        runfile.PROBLEM_KEYS,
+        runfile.RUN_KEYS,
+        runfile.OUTPUT_KEYS,
+    ):
+        for key in keys:
+            assert f"{key} = " in text, key  # set, or shown in a comment
+    for word in ("ramp", "table", "log", "linear", "fluid-driven", *MODELS):
+        assert word in text
+    # its numbers, converted independently
+    mat = study.material
+    assert (mat.M, mat.k0, mat.mu, mat.L) == pytest.approx((1e4, 1e-12, 1e-3, 5e-3), rel=1e-15)
+    assert mat.T_pe == pytest.approx(2.5, rel=1e-14)  # the comment's T_pe
+    assert study.problem.load == Ramp(0.0, -5e3, 2.0)
+    assert study.t_end == 20.0 and study.t_eval[0] == 0 and study.t_eval[1] == 0.01
+
+
+# --- errors --------------------------------------------------------------------------------------
+
+MALFORMED = """
+titel = "typo"
+
+[material]
+phi0 = 1.5
+M = "10 kPa"
+L = "10 kPa"
+k0 = true
+Lx = 3
+
+[model]
+name = "nonlinear-kkc"
+
+[problem]
+type = "fluid-driven"
+pressure_drop = "3 kPa"
+flux = "1 um/s"
+load = { type = "ramp", end = "-1 kPa", duration = "5 m" }
+
+[run]
+t_end = "-1 s"
+cells = "many"
+rtol = -1
+times = ["0 s", "2 s", "1 s"]
+
+[output]
+netcdf = "out.txt"
+
+[runn]
+x = 1
+"""
+
+
+def test_malformed_file_reports_every_error_at_once():
+    errors = errors_of(MALFORMED)
+    expected = {
+        # unknown keys
+        "titel": "did you mean 'title'",
+        "runn": "unknown key",
+        "material.Lx": "unknown key",
+        # out-of-range values
+        "material.phi0": "(0, 1)",
+        "run.rtol": "> 0",
+        "run.t_end": "> 0",
+        "run.times[2]": "after 2 s",
+        # wrong types
+        "material.k0": "[m^2]",
+        "run.cells": "integer >= 3",
+        "output.netcdf": ".nc",
+        # wrong units
+        "material.L": "wrong units: expected a length [m]",
+        "problem.load.duration": "wrong units: expected a time [s]",
+        # an unknown model, and both drives
+        "model.name": "did you mean 'nonlinear-kKC'",
+        "problem.flux": "exactly one of problem.pressure_drop and problem.flux",
+    }
+    assert set(errors) == set(expected)
+    for key, fragment in expected.items():
+        assert fragment in errors[key].expected, (key, errors[key])
+    assert errors["material.L"].value == "10 kPa"
+    assert errors["run.cells"].value == "many"
+    assert "got a stress or pressure" in str(errors["material.L"])
+    message = str(pytest.raises(RunFileError, runfile.loads, MALFORMED, source="x.toml").value)
+    assert message.startswith("x.toml: 14 errors in the run file:")
+
+
+BAD = {
+    "unknown section": ("[materials]\nM = 1", "materials", "did you mean 'material'"),
+    "material not a table": ('material = "soft"', "material", "table"),
+    "Lambda and poisson": (
+        "[material]\nLambda = 0.1\npoisson = 0.2",
+        "material.poisson",
+        "not both",
+    ),
+    "Lambda out of range": ("[material]\nLambda = 2.0", "material.Lambda", "(-M/2, M)"),
+    "poisson range": ("[material]\npoisson = 0.5", "material.poisson", "(-1, 1/2)"),
+    "not a quantity": ('[material]\nmu = "water"', "material.mu", '"1 mPa s"'),
+    "no model": (None, "model", "[model]"),
+    "model by parts, unknown law": (
+        '[model]\nelasticity = "neo-hookean"',
+        "model.elasticity",
+        "hencky, linear",
+    ),
+    "name against parts": (
+        '[model]\nname = "linear"\nkinematics = "exact"',
+        "model.name",
+        "drop the name",
+    ),
+    "model name not a string": ("[model]\nname = 3", "model.name", "string"),
+    "unknown problem type": ('[problem]\ntype = "drained"\nload = -0.1', "problem.type", "one of"),
+    "consolidation with a flux": (
+        '[problem]\ntype = "consolidation"\nload = -0.1\nflux = 0.1',
+        "problem.flux",
+        "fluid-driven",
+    ),
+    "no load": ('[problem]\ntype = "consolidation"', "problem.load", "missing"),
+    "fluid-driven without a drive": (
+        '[problem]\ntype = "fluid-driven"',
+        "problem.pressure_drop",
+        "exactly one",
+    ),
+    "load past the limit": ("[problem]\nload = -5.0", "problem.load", "porosity"),
+    "history past the limit": (
+        '[problem]\nload = { type = "table", points = [[0, 0], [1, -0.1], [2, -5.0]] }',
+        "problem.load",
+        "at t = 2 s",
+    ),
+    "pressure drop past the limit": (
+        "[problem]\npressure_drop = 50.0",
+        "problem.pressure_drop",
+        "porosity",
+    ),
+    "history without type": ("[problem]\nload = { end = -0.1 }", "problem.load.type", "ramp"),
+    "history unknown key": (
+        '[problem]\nload = { type = "ramp", end = -0.1, duration = 1, over = 2 }',
+        "problem.load.over",
+        "unknown key",
+    ),
+    "table not from zero": (
+        '[problem]\nload = { type = "table", points = [[1, 0], [2, -0.1]] }',
+        "problem.load.points[0][0]",
+        "t = 0",
+    ),
+    "table pair": (
+        '[problem]\nload = { type = "table", points = [[0, 0], [1]] }',
+        "problem.load.points[1]",
+        "pair",
+    ),
+    "table units": (
+        '[problem]\nload = { type = "table", points = [[0, 0], ["1 s", "1 m"]] }',
+        "problem.load.points[1][1]",
+        "wrong units",
+    ),
+    "flux units": ('[problem]\nflux = "1 kPa"', "problem.flux", "a velocity"),
+    "times past t_end": (
+        "[run]\nt_end = 1\ntimes = [0, 2]",
+        "run.times[1]",
+        "within [0, run.t_end]",
+    ),
+    "times spacing": ('[run]\ntimes = { spacing = "cubic" }', "run.times.spacing", "log, linear"),
+    "times count": ("[run]\ntimes = { count = 1.5 }", "run.times.count", "integer >= 2"),
+    "times first": ("[run]\nt_end = 1\ntimes = { first = 2 }", "run.times.first", "below"),
+    "times of linear spacing": (
+        '[run]\ntimes = { spacing = "linear", first = 0.1 }',
+        "run.times.first",
+        "log",
+    ),
+    "cells as float": ("[run]\ncells = 100.0", "run.cells", "integer"),
+    "atol with units": ('[run]\natol = "1 m"', "run.atol", "dimensionless"),
+    "same output files": (
+        '[output]\nnetcdf = "a.nc"\ninputs = "a.nc"',
+        "output.inputs",
+        ".toml",
+    ),
+    "title not a string": ("title = 3", "title", "string"),
+}
+
+
+@pytest.mark.parametrize("text, key, fragment", BAD.values(), ids=BAD.keys())
+def test_each_kind_of_error_names_its_key(text, key, fragment):
+    base = {"model": '[model]\nname = "nonlinear-k0"', "problem": "[problem]\nload = -0.1"}
+    if text is not None:
+        section = text.split("]", 1)[0].lstrip("[") if text.startswith("[") else ""
+        base.pop(section, None)
+    else:
+        base.pop("model")
+    source = "\n\n".join([t for t in (text,) if t] + list(base.values()))
+    errors = errors_of(source)
+    assert key in errors, errors
+    assert fragment in str(errors[key]), errors[key]
+
+
+def test_syntax_and_unreadable_files(tmp_path):
+    with pytest.raises(RunFileError, match=r"line 2") as info:
+        runfile.loads("[model]\nname = \n")
+    assert info.value.errors[0].key == "(syntax)"
+    with pytest.raises(RunFileError, match="cannot be read"):
+        runfile.load(tmp_path / "missing.toml")
+
+
+# --- a valid file reproduces the API --------------------------------------------------------
+
+
+def test_valid_file_reproduces_the_api_exactly(tmp_path):
+    path = write(tmp_path, SMALL)
+    study = runfile.load(path)
+    solution = runfile.execute(study, tmp_path / "out")
+
+    mat = Material(phi0=0.4, M=2e4, Lambda=5e3, k0=2e-13, mu=1e-3, L=2e-3)
+    direct = solve(
+        model("nonlinear-k0", material=mat),
+        FluidDriven(pressure_drop=3e3),
+        3.0,
+        np.linspace(0.0, 3.0, 7),
+        cells=30,
+        rtol=1e-5,
+        atol=1e-7,
+    )
+    assert solution.success and solution.message == direct.message
+    for name in ("t", "x_faces", *direct.series_names, *direct.profile_names):
+        np.testing.assert_array_equal(getattr(solution, name), getattr(direct, name), name)
+    assert (solution.nfev, solution.njev, solution.nlu) == (direct.nfev, direct.njev, direct.nlu)
+
+    ds = read_netcdf(tmp_path / "out" / "study.nc")
+    np.testing.assert_array_equal(ds["delta"].values, direct.delta)
+    np.testing.assert_array_equal(ds["phi"].values, direct.phi)
+    inputs = (tmp_path / "out" / "study.inputs.toml").read_text(encoding="utf-8")
+    assert ds.attrs["inputs"] == inputs
+    assert ds.attrs["inputs_file"] == "study.inputs.toml"
+    assert ds["t"].attrs["units"] == "s"
+
+
+def test_loading_histories_reproduce_the_api(tmp_path):
+    text = """
+[model]
+name = "linear"
+[problem]
+load = { type = "table", points = [["0 s", 0], ["0.2 s", -0.2], ["0.5 s", -0.1]] }
+[run]
+t_end = 1
+times = [0, 0.1, 0.3, 0.6, 1]
+cells = 20
+"""
+    study = runfile.loads(text)
+    solution = runfile.execute(study, tmp_path)
+    times, values = [0.0, 0.2, 0.5], [0.0, -0.2, -0.1]
+    direct = solve(
+        model("linear"),
+        Consolidation(lambda t: float(np.interp(t, times, values))),
+        1.0,
+        [0, 0.1, 0.3, 0.6, 1],
+        cells=20,
+    )
+    np.testing.assert_array_equal(solution.delta, direct.delta)
+    np.testing.assert_array_equal(solution.load, [0.0, -0.1, -0.16666666666666669, -0.1, -0.1])
+    ramp = Ramp(1.0, 3.0, 2.0)
+    assert [ramp(t) for t in (-1.0, 0.0, 1.0, 2.0, 5.0)] == [1.0, 1.0, 2.0, 3.0, 3.0]
+    table = Table((0.0, 1.0), (0.0, -2.0))
+    assert [table(t) for t in (0.0, 0.25, 1.0, 9.0)] == [0.0, -0.5, -2.0, -2.0]
+
+
+def test_defaults_are_filled_in(tmp_path):
+    study = runfile.loads('[model]\nname = "linear"\n[problem]\nload = -0.1', stem="mine")
+    assert study.material == Material()
+    assert study.model == model("linear")
+    assert study.problem == Consolidation(-0.1)
+    assert study.t_end == Material().T_pe == 1.0
+    assert (study.cells, study.rtol, study.atol) == (500, 1e-6, 1e-8)
+    t = study.t_eval
+    assert t.size == 201 and t[0] == 0.0 and t[1] == pytest.approx(1e-4) and t[-1] == 1.0
+    assert (study.netcdf, study.inputs) == ("mine.nc", "mine.inputs.toml")
+    data = tomllib.loads(runfile.dumps(study))
+    assert set(data["material"]) == {"phi0", "M", "Lambda", "k0", "mu", "L"}
+    assert data["material"]["Lambda"] == f"{1 / 3!r} Pa"
+    assert data["run"] == {
+        "t_end": "1.0 s",
+        "times": {"spacing": "log", "count": 200, "first": "0.0001 s"},
+        "cells": 500,
+        "rtol": 1e-6,
+        "atol": 1e-8,
+    }
+    assert data["model"] == {
+        "name": "linear",
+        "elasticity": "linear",
+        "permeability": "constant",
+        "kinematics": "linear",
+    }
+
+
+@pytest.mark.parametrize("name, parts", list(runfile.MODEL_PARTS.items()))
+def test_models_by_parts_are_the_named_models(name, parts):
+    keys = ("elasticity", "permeability", "kinematics")
+    text = "[model]\n" + "\n".join(f'{k} = "{v}"' for k, v in zip(keys, parts, strict=True))
+    study = runfile.loads(text + '\n[material]\nphi0 = 0.3\n[problem]\nload = "-0.1 Pa"')
+    assert study.model == model(name, phi0=0.3)
+
+
+def test_a_custom_combination_of_parts():
+    text = '[model]\nelasticity = "hencky"\nkinematics = "linear"\npermeability = "constant"'
+    study = runfile.loads(text + "\n[problem]\nload = -0.1")
+    assert study.model.name == "custom"
+    assert type(study.model.elasticity).__name__ == "Hencky"
+    assert study.model.kinematics == "linear"
+    again = runfile.loads(runfile.dumps(study))
+    assert again == study
+
+
+# --- the resolved copy -----------------------------------------------------------------------
+
+VARIANTS = {
+    "template": runfile.template(),
+    "small": SMALL,
+    "flux with a ramp": """
+[material]
+phi0 = 0.3
+M = "0.01 MPa"
+poisson = 0.2
+k0 = "1 um^2"
+mu = "1 cP"
+L = "0.5 cm"
+[model]
+elasticity = "linear"
+permeability = "kozeny-carman"
+name = "my gel"
+[problem]
+flux = { type = "ramp", start = "0 um/s", end = "1 um/s", duration = "1 min" }
+load = "-100 Pa"
+[run]
+t_end = "10 min"
+times = ["0 s", "1 s", "1 min", "10 min"]
+[output]
+netcdf = "results/flux.nc"
+inputs = "results/flux.toml"
+""",
+    "constant as a table": """
+[model]
+name = "intermediate-kKC"
+[problem]
+type = "fluid-driven"
+pressure_drop = { type = "constant", value = "0.25 Pa" }
+load = { type = "table", points = [[0, 0], ["1 s", "-0.1 Pa"]] }
+""",
+}
+
+
+@pytest.mark.parametrize("text", VARIANTS.values(), ids=VARIANTS.keys())
+def test_resolved_copy_reloads_to_the_same_study(tmp_path, text):
+    study = runfile.loads(text)
+    resolved = runfile.dumps(study)
+    again = runfile.loads(resolved)
+    assert again == study
+    np.testing.assert_array_equal(again.t_eval, study.t_eval)
+    assert runfile.dumps(again) == resolved  # a fixed point
+    # every value with a unit names its SI unit
+    data = tomllib.loads(resolved)
+    assert all(v.endswith((" Pa", " m", " m^2", " Pa s")) for k, v in data["material"].items()
+               if k != "phi0")  # fmt: skip
+    assert data["run"]["t_end"].endswith(" s")
+
+
+def test_resolved_copy_written_beside_the_results_reloads(tmp_path):
+    path = write(tmp_path, SMALL)
+    study = runfile.load(path)
+    runfile.execute(study, tmp_path)
+    copy = tmp_path / "study.inputs.toml"
+    assert runfile.load(copy) == study
+    assert f"from {path}" in copy.read_text(encoding="utf-8")
+
+
+def test_what_a_run_file_cannot_say():
+    from poromech.laws.permeability import Constant
+    from poromech.models import Model
+
+    study = runfile.loads(SMALL)
+    odd = study.replace(problem=Consolidation(lambda t: -0.1 * t))
+    with pytest.raises(ValueError, match="Python function"):
+        runfile.dumps(odd)
+
+    class Stiff:
+        def stress(self, J):
+            return J - 1
+
+        lateral_stress = dstress = stress
+
+    custom = Model(study.material, Stiff(), Constant(1.0))
+    with pytest.raises(ValueError, match="not one a run file can name"):
+        runfile.dumps(study.replace(model=custom))
+
+
+def test_a_failed_run_writes_the_partial_solution(tmp_path):
+    m = model("nonlinear-kKC", phi0=0.5)
+    flux = 8 * float(max_values(m).flux)  # far above q_max (Eq. E1)
+    text = f"""
+[material]
+phi0 = 0.5
+[model]
+name = "nonlinear-kKC"
+[problem]
+flux = {flux!r}
+[run]
+t_end = 1
+cells = 40
+"""
+    study = runfile.loads(text)
+    with pytest.raises(SolverError) as info:
+        runfile.execute(study, tmp_path)
+    ds = read_netcdf(tmp_path / "study.partial.nc")
+    assert ds.attrs["success"] == 0
+    np.testing.assert_array_equal(ds["delta"].values, info.value.partial.delta)
+    assert not (tmp_path / "study.nc").exists()
+    assert runfile.load(tmp_path / "study.inputs.toml") == study
