@@ -8,7 +8,8 @@ does the work and returns the exit status. Options shared between subcommands
 library objects by :func:`model_from_args` and :func:`problem_from_args`.
 
 Bad arguments, including a ``ValueError`` raised by the library, end with exit
-status 2 and one line on stderr, in argparse's style. A time integration that
+status 2 and one line on stderr, in argparse's style (a run file with mistakes
+lists them all, one per line). A time integration that
 fails (``SolverError``) ends ``run`` with exit status 1, one line on stderr and
 the partial solution written beside the requested output file.
 """
@@ -25,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poromech import __version__
+from poromech import __version__, runfile, units
 from poromech.grid import DEFAULT_CELLS
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
@@ -73,7 +74,9 @@ SIGNS_NOTE = (
 )
 
 UNITS_NOTE = _wrap(
-    "Units: all options are in SI units (Pa, m, m^2, Pa s, m/s). With the default material "
+    "Units: plain numbers are SI units (Pa, m, m^2, Pa s, m/s, s); a value may also carry its "
+    "units, as in --load '-5 kPa', --k0 '1e-12 m^2', --mu '1 mPa s', --L '5 mm', "
+    "--t-end '2 min'. With the default material "
     "(M = L = k0 = mu = 1) every number is the paper's dimensionless group: lengths over L, "
     "stresses and pressures over M, fluxes over k0 M/(mu L). " + SIGNS_NOTE
 )
@@ -96,6 +99,37 @@ def _real(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
     return value
+
+
+def _quantity(unit: str, positive: bool = False):
+    """An argument type: a finite number in SI units, or a value with units, to SI.
+
+    A value of the wrong dimension (``--L "10 kPa"``) is an argument error.
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            try:
+                value = units.to_si("value", text, unit)
+            except units.UnitsError as exc:
+                raise argparse.ArgumentTypeError(
+                    f"wrong units in {text!r}: expected {exc.expected}, got {exc.got}"
+                ) from None
+            except ValueError:
+                raise argparse.ArgumentTypeError(
+                    f"invalid number or quantity: {text!r} (expected {units.expected(unit)}, "
+                    f"such as {units.EXAMPLES[unit]!r})"
+                ) from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        if positive and not value > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        return value
+
+    parse.__name__ = f"quantity in {unit}"
+    return parse
 
 
 def _points(text: str) -> int:
@@ -126,7 +160,7 @@ def add_model_options(parser: argparse.ArgumentParser, default: str = "nonlinear
     )
     group.add_argument(
         "--phi0",
-        type=_real,
+        type=_quantity("dimensionless"),
         default=0.5,
         metavar="PHI0",
         help="relaxed porosity phi_f,0 [-], in (0, 1)",
@@ -141,7 +175,7 @@ def add_material_options(parser: argparse.ArgumentParser):
     )
     group.add_argument(
         "--M",
-        type=_real,
+        type=_quantity("Pa"),
         default=1.0,
         metavar="M",
         help="drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0",
@@ -149,7 +183,7 @@ def add_material_options(parser: argparse.ArgumentParser):
     lateral = group.add_mutually_exclusive_group()
     lateral.add_argument(
         "--Lambda",
-        type=_real,
+        type=_quantity("Pa"),
         default=None,
         metavar="LAMBDA",
         help="drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
@@ -157,7 +191,7 @@ def add_material_options(parser: argparse.ArgumentParser):
     )
     lateral.add_argument(
         "--poisson",
-        type=_real,
+        type=_quantity("dimensionless"),
         default=None,
         metavar="NU",
         help="drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
@@ -165,16 +199,20 @@ def add_material_options(parser: argparse.ArgumentParser):
     )
     group.add_argument(
         "--k0",
-        type=_real,
+        type=_quantity("m^2"),
         default=1.0,
         metavar="K0",
         help="relaxed permeability k(phi0) [m^2], > 0",
     )
     group.add_argument(
-        "--mu", type=_real, default=1.0, metavar="MU", help="pore-fluid viscosity [Pa s], > 0"
+        "--mu",
+        type=_quantity("Pa*s"),
+        default=1.0,
+        metavar="MU",
+        help="pore-fluid viscosity [Pa s], > 0",
     )
     group.add_argument(
-        "--L", type=_real, default=1.0, metavar="L", help="relaxed sample length [m], > 0"
+        "--L", type=_quantity("m"), default=1.0, metavar="L", help="relaxed sample length [m], > 0"
     )
     return group
 
@@ -195,7 +233,7 @@ def add_loading_options(parser: argparse.ArgumentParser):
     )
     group.add_argument(
         "--load",
-        type=_real,
+        type=_quantity("Pa"),
         default=0.0,
         metavar="SIGMA",
         help="effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
@@ -204,7 +242,7 @@ def add_loading_options(parser: argparse.ArgumentParser):
     drive = group.add_mutually_exclusive_group()
     drive.add_argument(
         "--pressure-drop",
-        type=_real,
+        type=_quantity("Pa"),
         default=None,
         metavar="DP",
         help="imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
@@ -212,7 +250,7 @@ def add_loading_options(parser: argparse.ArgumentParser):
     )
     drive.add_argument(
         "--flux",
-        type=_real,
+        type=_quantity("m/s"),
         default=None,
         metavar="Q",
         help="imposed total volume flux q* through the sample [m/s]; positive = flow from "
@@ -573,6 +611,12 @@ with poromech.read_netcdf or xarray; draw it with 'poromech plot') and print
 a summary: the final deflection, flux and pressure drop beside the exact
 steady state, and the work done.
 
+Instead of the options, give a run file (FILE.toml, see 'poromech init'): it
+describes the material with units, the model, the problem with its loading
+history (constant, ramp or table), the run settings and the outputs. It is
+checked whole before any work, every mistake reported at once; the solution
+and a copy of the resolved inputs are written beside it.
+
 exit status: 0 on success; 1 if the integration fails (for example when the
 porosity would vanish under a flux above the model's largest steady flux):
 one line on stderr gives the time and the cause, and what was computed is
@@ -582,6 +626,8 @@ examples:
   poromech run --model nonlinear-kKC --phi0 0.5 --load -0.5 --t-end 1 --out run.nc
   poromech run --model nonlinear-k0 --pressure-drop 0.5 --t-end 0.3 --out fluid.nc
   poromech run --model linear --flux 0.2 --cells 100 --times 0,0.01,0.1,1 --out flux.nc
+  poromech run --M "10 kPa" --k0 "1e-12 m^2" --mu "1 mPa s" --L "5 mm" --load "-5 kPa"
+  poromech run study.toml
 """
 
 #: Default output times: 0 and this many log-spaced times from 1e-4 t_end to t_end.
@@ -613,7 +659,7 @@ def _times(text: str) -> np.ndarray:
     items = [item.strip() for item in text.split(",")]
     if not items or any(not item for item in items):
         raise argparse.ArgumentTypeError(f"expected comma-separated times, got {text!r}")
-    values = np.array([_real(item) for item in items])
+    values = np.array([_quantity("s")(item) for item in items])
     if np.any(values < 0):
         raise argparse.ArgumentTypeError(f"times must be >= 0, got {text!r}")
     return np.unique(values)
@@ -647,13 +693,22 @@ def _add_run(subparsers) -> argparse.ArgumentParser:
         epilog=UNITS_NOTE,
         formatter_class=_Formatter,
     )
+    p.add_argument(
+        "study",
+        nargs="?",
+        type=Path,
+        default=None,
+        metavar="FILE.toml",
+        help="a run file describing the whole run (see 'poromech init'), instead of the "
+        "options below; its outputs are written beside it",
+    )
     add_model_options(p)
     add_material_options(p)
     add_loading_options(p)
     numerics = p.add_argument_group("time integration")
     numerics.add_argument(
         "--t-end",
-        type=_positive,
+        type=_quantity("s", positive=True),
         default=None,
         metavar="T",
         help="final time [s], > 0 (default: the poroelastic time T_pe = mu L^2/(k0 M), "
@@ -703,19 +758,37 @@ def _add_run(subparsers) -> argparse.ArgumentParser:
         action="store_true",
         help="do not show the progress bar (it is shown only when stderr is a terminal)",
     )
-    p.set_defaults(func=_run_run)
+    defaults = {a.dest: a.default for a in p._actions if a.option_strings}
+    p.set_defaults(func=_run_run, run_defaults=defaults)
     return p
 
 
+def _load_text(symbol: str, value, unit: str) -> str:
+    """A constant load as ``symbol = value unit``; a history in words."""
+    if isinstance(value, runfile.Ramp):
+        return (
+            f"{symbol} ramped from {_num(value.start)} to {_num(value.end)} {unit} over "
+            f"{_num(value.duration)} s"
+        )
+    if isinstance(value, runfile.Table):
+        return (
+            f"{symbol} following a table of {len(value.times)} points to "
+            f"{_num(value.values[-1])} {unit} at t = {_num(value.times[-1])} s"
+        )
+    if callable(value):
+        return f"{symbol} a function of time"
+    return f"{symbol} = {_num(value)} {unit}"
+
+
 def describe_loading(problem: Problem) -> str:
-    """The loads of a constant problem, in words with units."""
-    load = f"sigma'* = {_num(problem.load)} Pa"
+    """The loads of a problem, in words with units."""
+    load = _load_text("sigma'*", problem.load, "Pa")
     if isinstance(problem, Consolidation):
         return f"consolidation under an applied effective stress {load}"
     if problem.imposed == "flux":
-        drive = f"an imposed flux q* = {_num(problem.flux)} m/s"
+        drive = f"an imposed flux {_load_text('q*', problem.flux, 'm/s')}"
     else:
-        drive = f"an imposed pressure drop Delta p* = {_num(problem.pressure_drop)} Pa"
+        drive = f"an imposed pressure drop {_load_text('Delta p*', problem.pressure_drop, 'Pa')}"
     extra = f" and an applied effective stress {load}" if problem.load != 0 else ""
     return f"fluid-driven deformation under {drive}{extra}"
 
@@ -726,13 +799,21 @@ def run_summary(solution, args: argparse.Namespace) -> str:
     mat = m.material
     t_end = float(solution.t[-1])
     delta, flux, dp = (float(getattr(solution, k)[-1]) for k in ("delta", "flux", "pressure_drop"))
+    final = problem
+    if not problem.is_constant:  # compare with the steady state under the final loads
+        loads = problem.at(t_end)
+        if isinstance(problem, Consolidation):
+            final = Consolidation(loads.load)
+        else:
+            final = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
     try:
-        state = steady_state(m, problem, points=2)
+        state = steady_state(m, final, points=2)
     except ValueError:
         steady = " This loading has no steady state."
     else:
         steady = (
-            f" The exact steady state has delta* = {_num(state.delta)} m, "
+            f" The exact steady state{'' if final is problem else ' under the final loads'} "
+            f"has delta* = {_num(state.delta)} m, "
             f"q* = {_num(state.flux)} m/s and Delta p* = {_num(state.pressure_drop)} Pa"
         )
         if float(state.delta) != 0.0:
@@ -760,6 +841,8 @@ def _write_solution(solution, path: Path) -> None:
 
 
 def _run_run(args: argparse.Namespace) -> int:
+    if args.study is not None:
+        return _run_study(args)
     m = model_from_args(args)
     problem = problem_from_args(args)
     t_end = args.t_end if args.t_end is not None else m.material.T_pe
@@ -800,6 +883,94 @@ def _run_run(args: argparse.Namespace) -> int:
         return 1
     _write_solution(solution, args.out)
     print(run_summary(solution, args))
+    return 0
+
+
+def _differs(value, default) -> bool:
+    if value is default:
+        return False
+    return value is None or default is None or bool(np.any(np.asarray(value) != default))
+
+
+def _run_study(args: argparse.Namespace) -> int:
+    """``run FILE.toml``: check the run file whole, run it, write beside it."""
+    ignored = {"help", "no_progress"}
+    given = [
+        "--" + dest.replace("_", "-")
+        for dest, default in args.run_defaults.items()
+        if dest not in ignored and _differs(getattr(args, dest), default)
+    ]
+    if given:
+        raise ValueError(
+            f"give a run file or the options, not both: {str(args.study)!r} was given with "
+            + ", ".join(given)
+        )
+    try:
+        study = runfile.load(args.study)
+    except runfile.RunFileError as exc:
+        print(f"{PROG} run: error: {exc}", file=sys.stderr)
+        return 2
+    folder = args.study.parent
+    progress = not args.no_progress and sys.stderr.isatty()
+    try:
+        solution = runfile.execute(study, folder, progress=progress)
+    except SolverError as exc:
+        line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
+        partial = runfile.partial_path(folder / study.netcdf)
+        if partial.exists():
+            line += f"; wrote the partial solution to {partial}"
+        print(" ".join(line.split()), file=sys.stderr)
+        return 1
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ValueError(f"cannot write the outputs of {str(args.study)!r}: {reason}") from None
+    args.cells, args.rtol, args.atol = study.cells, study.rtol, study.atol
+    args.out = folder / study.netcdf
+    print(run_summary(solution, args))
+    print(f"Wrote the resolved inputs to {folder / study.inputs}.")
+    return 0
+
+
+# --- init --------------------------------------------------------------------------------------
+
+_INIT_DESCRIPTION = """Write a commented example run file: every section and key, with its units,
+valid range and default. Edit it, then run it with 'poromech run FILE.toml'.
+
+examples:
+  poromech init
+  poromech init studies/gel.toml
+"""
+
+
+def _add_init(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "init",
+        help="write a commented example run file for 'poromech run FILE.toml'",
+        description=_INIT_DESCRIPTION,
+        formatter_class=_Formatter,
+    )
+    p.add_argument(
+        "path",
+        nargs="?",
+        type=Path,
+        default=Path("study.toml"),
+        metavar="FILE.toml",
+        help="where to write the example run file",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite FILE.toml if it exists already")
+    p.set_defaults(func=_run_init)
+    return p
+
+
+def _run_init(args: argparse.Namespace) -> int:
+    path = args.path
+    if path.exists() and not args.force:
+        raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
+    try:
+        path.write_text(runfile.template(), encoding="utf-8")
+    except OSError as exc:
+        raise ValueError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    print(f"wrote an example run file to {path}; edit it, then run: {PROG} run {path}")
     return 0
 
 
@@ -909,7 +1080,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(
         title="commands", dest="command", metavar="COMMAND", required=True
     )
-    for add in (_add_steady, _add_run, _add_plot, _add_demo):
+    for add in (_add_steady, _add_run, _add_plot, _add_demo, _add_init):
         add(subparsers)
     return parser
 
