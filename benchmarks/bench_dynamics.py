@@ -22,7 +22,7 @@ Measured, in one process:
    in the same way, checked against the same reference and timed once;
 4. a cProfile of poromech's run at the chosen settings, by where the time goes.
 
-Run: ``python benchmarks/bench_dynamics.py`` (about 6 minutes; most of it is
+Run: ``python benchmarks/bench_dynamics.py`` (about 4 minutes; most of it is
 the baseline) and ``--write`` to update the "Dynamics" section of
 benchmarks/README.md; ``--quick`` runs everything on tiny grids (seconds, the
 figures mean nothing).
@@ -33,11 +33,12 @@ from __future__ import annotations
 import argparse
 import cProfile
 import math
+import os
 import platform
 import pstats
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -64,6 +65,12 @@ TARGET_RATIO = 30.0
 REFERENCE_CELLS = (800, 1600, 3200, 6400)
 REFERENCE_RTOL = 1e-11
 REFERENCE_ATOL = 1e-13
+
+#: Tolerances of the baseline: its steps are stability-limited, so tight
+#: tolerances cost little, and at the poromech tolerances (1e-7 and looser) its
+#: own time error alone can pass 1e-6.
+BASELINE_RTOL = 1e-8
+BASELINE_ATOL = 1e-10
 
 REPEAT = 5
 README = Path(__file__).with_name("README.md")
@@ -98,11 +105,12 @@ CANDIDATES = (
     Settings(),
     Settings(extrapolate=True),
     Settings(cells=8000, rtol=3e-8, atol=3e-10),
+    Settings(cells=100, rtol=1e-7, atol=1e-9, relax=0.05, extrapolate=True),
+    Settings(cells=150, rtol=2e-7, atol=2e-9, relax=0.02, extrapolate=True),
+    Settings(cells=150, rtol=1e-7, atol=1e-9, relax=0.02, extrapolate=True),
+    Settings(cells=200, rtol=2e-7, atol=2e-9, relax=0.02, extrapolate=True),
     Settings(cells=200, rtol=1e-7, atol=1e-9, relax=0.02, extrapolate=True),
     Settings(cells=250, rtol=1e-7, atol=1e-9, extrapolate=True),
-    Settings(cells=250, rtol=1e-7, atol=1e-9, relax=0.02, extrapolate=True),
-    Settings(cells=250, rtol=1e-7, atol=1e-9, grading=7.0, extrapolate=True),
-    Settings(cells=300, rtol=1e-7, atol=1e-9, extrapolate=True),
     Settings(cells=300, rtol=3e-8, atol=3e-10, relax=0.02, extrapolate=True),
 )
 
@@ -180,6 +188,11 @@ def reference(cells: tuple[int, ...] = REFERENCE_CELLS) -> Reference:
 # ---------------------------------------------------------------- poromech
 
 
+#: Tolerances of the check that a strategy's grids alone meet the target.
+TIGHT_RTOL = 1e-10
+TIGHT_ATOL = 1e-12
+
+
 def poromech_delta(settings: Settings) -> np.ndarray:
     """delta at T_EVAL with these settings (extrapolated if asked)."""
     m, problem = case()
@@ -205,6 +218,7 @@ class Measured:
     settings: Settings
     error: np.ndarray  # relative error at T_EVAL
     seconds: float
+    spatial_error: float  # max relative error of the same grids at tight tolerances
 
     @property
     def max_error(self) -> float:
@@ -212,12 +226,17 @@ class Measured:
 
     @property
     def passes(self) -> bool:
-        return self.max_error <= TARGET_ERROR
+        """Meets the target, and not by a cancellation of time and space errors:
+        the same grids at tight tolerances meet it too."""
+        return self.max_error <= TARGET_ERROR and self.spatial_error <= TARGET_ERROR
 
 
 def measure(settings: Settings, ref: Reference, repeat: int = REPEAT) -> Measured:
     error = relative_error(poromech_delta(settings), ref.delta)
-    return Measured(settings, error, best_time(lambda: poromech_delta(settings), repeat))
+    tight = replace(settings, rtol=TIGHT_RTOL, atol=TIGHT_ATOL)
+    spatial = float(relative_error(poromech_delta(tight), ref.delta).max())
+    seconds = best_time(lambda: poromech_delta(settings), repeat)
+    return Measured(settings, error, seconds, spatial)
 
 
 def choose(measured: list[Measured]) -> Measured:
@@ -286,7 +305,7 @@ class Baseline:
 def baseline(settings: Settings, ref: Reference) -> Baseline:
     """RK45 on the grids of the chosen settings, combined the same way, timed once."""
     runs = tuple(
-        runge_kutta_delta(n, settings.rtol, settings.atol, settings.grading, settings.relax)
+        runge_kutta_delta(n, BASELINE_RTOL, BASELINE_ATOL, settings.grading, settings.relax)
         for n in settings.grids
     )
     deltas = [r.delta for r in runs]
@@ -299,7 +318,7 @@ def baseline(settings: Settings, ref: Reference) -> Baseline:
 #: (label, "file:function", only calls from) of the profile's parts, by cumulative time.
 PROFILE_PARTS = (
     ("FiniteVolume.rhs (residual)", "discretization.py:rhs", None),
-    ("  of which Grid.geometry", "grid.py:geometry", "fluxes"),
+    ("  of which Grid.geometry (cache misses)", "grid.py:geometry", "fluxes"),
     ("  of which _edge_coefficient", "discretization.py:_edge_coefficient", "fluxes"),
     ("FiniteVolume.jacobian", "discretization.py:jacobian", None),
     ("  of which sparse assembly (bmat)", "_construct.py:bmat", "jacobian"),
@@ -379,6 +398,7 @@ def run(quick: bool = False) -> dict:
         "profile": parts,
         "profiled_seconds": profiled,
         "quick": quick,
+        "load": os.getloadavg()[0],
     }
 
 
@@ -396,7 +416,7 @@ def report(results: dict) -> str:
     lines = [
         "## Dynamics",
         "",
-        "`python benchmarks/bench_dynamics.py` (about 6 minutes; `--write` updates this",
+        "`python benchmarks/bench_dynamics.py` (about 4 minutes; `--write` updates this",
         "section) times `poromech.solve` on nonlinear-kKC consolidation under",
         f"sigma'*/M = {LOAD:g} (phi0 = {PHI0:g}, default material) to t/T_pe = {T_END:g}, with",
         "delta(t) at the paper's output times t/T_pe = "
@@ -407,7 +427,8 @@ def report(results: dict) -> str:
         "than the paper's method (explicit Runge-Kutta on the same moving grid) on the same",
         "target.",
         "",
-        f"Measured on {machine()} (2 cores).",
+        f"Measured on {machine()} (2 cores); load average {results['load']:.1f} at the end",
+        "of the run (other work on the machine slows both methods).",
         "",
         "**Reference.** `poromech.solve` at rtol = "
         f"{REFERENCE_RTOL:g}, atol = {REFERENCE_ATOL:g} on "
@@ -429,16 +450,18 @@ def report(results: dict) -> str:
         "**poromech.** Each row is one strategy: plain, or Richardson (4 d_2N - d_N)/3 of two",
         "runs at N and 2N cells with the same settings (b = grading, t_r = relax in T_pe).",
         f"Time: best of {REPEAT} runs (both runs for Richardson). Error: the largest relative",
-        "error over the seven output times.",
+        'error over the seven output times; "grids alone": the same strategy at rtol =',
+        f"{TIGHT_RTOL:g}, atol = {TIGHT_ATOL:g}. A strategy meets the target if both are within",
+        "1e-6, so that no pass comes from time and space errors cancelling.",
         "",
-        "| settings | time [s] | max error | meets 1e-6 |",
-        "|---|---:|---:|:---:|",
+        "| settings | time [s] | max error | grids alone | meets 1e-6 |",
+        "|---|---:|---:|---:|:---:|",
     ]
     for m in results["measured"]:
         mark = " (chosen)" if m is chosen else (" (defaults)" if m is defaults else "")
         lines.append(
             f"| {m.settings.label()}{mark} | {m.seconds:.3f} | {m.max_error:.1e} "
-            f"| {'yes' if m.passes else 'no'} |"
+            f"| {m.spatial_error:.1e} | {'yes' if m.passes else 'no'} |"
         )
     lines += [
         "",
@@ -447,11 +470,12 @@ def report(results: dict) -> str:
         f"Defaults: {defaults.seconds:.3f} s, max error {defaults.max_error:.1e}.",
         "",
         "**Baseline (the paper's method).** The same semi-discretisation (`FiniteVolume.rhs`)",
-        "on the same moving grids with the same tolerances, marched by scipy's explicit",
-        "Runge-Kutta RK45 (Dormand-Prince) through `solve_ivp` from t = 0 to T_pe, combined",
-        "the same way; run once, in this process, over the whole interval (nothing",
-        "extrapolated). Its steps are held near the stability limit ~h_min^2/D of the",
-        "smallest cells:",
+        "on the same moving grids, marched by scipy's explicit Runge-Kutta RK45",
+        f"(Dormand-Prince) through `solve_ivp` at rtol = {BASELINE_RTOL:g}, atol = "
+        f"{BASELINE_ATOL:g} from t = 0 to T_pe, combined the same way; run once, in this",
+        "process, over the whole interval (nothing extrapolated). Its steps are held near",
+        "the stability limit ~h_min^2/D of the smallest cells, so the tight tolerances",
+        "cost it little (at the poromech tolerances its own time error can exceed 1e-6):",
         "",
         "| cells | time [s] | steps | rhs evaluations |",
         "|---:|---:|---:|---:|",
@@ -500,10 +524,14 @@ def print_table(results: dict) -> None:
     ref: Reference = results["reference"]
     print("reference orders:", np.round(ref.orders, 2).tolist())
     print(f"reference uncertainty (max): {ref.uncertainty.max():.1e}")
-    print(f"{'settings':<72}{'time [s]':>10}{'max err':>10}")
+    print(f"{'settings':<72}{'time [s]':>10}{'max err':>10}{'grids':>10}")
     for m in results["measured"]:
-        print(f"{m.settings.label():<72}{m.seconds:>10.3f}{m.max_error:>10.1e}")
+        print(
+            f"{m.settings.label():<72}{m.seconds:>10.3f}{m.max_error:>10.1e}"
+            f"{m.spatial_error:>10.1e}"
+        )
     chosen, base = results["chosen"], results["baseline"]
+    print(f"load average during the run: {os.getloadavg()[0]:.1f}")
     print(f"chosen: {chosen.settings.label()}  {chosen.seconds:.3f} s")
     for r in base.runs:
         print(f"baseline RK45 {r.cells} cells: {r.seconds:.2f} s, {r.steps} steps")

@@ -69,8 +69,8 @@ def test_chosen_settings_and_report(bench, results, tmp_path):
         assert m.error.shape == bench.T_EVAL.shape and np.all(np.isfinite(m.error))
     base = results["baseline"]
     assert [r.cells for r in base.runs] == list(chosen.settings.grids)
-    # RK45 and BDF on the same grids: the same spatial error
-    assert base.max_error == pytest.approx(chosen.max_error, rel=0.2)
+    # RK45 and BDF at tight tolerances on the same grids: the same spatial error
+    assert base.max_error == pytest.approx(chosen.spatial_error, rel=0.02)
 
     shares = dict(results["profile"])
     top = [s for label, s in results["profile"] if not label.startswith(" ")]
