@@ -486,3 +486,149 @@ cells = 40
     np.testing.assert_array_equal(ds["delta"].values, info.value.partial.delta)
     assert not (tmp_path / "study.nc").exists()
     assert runfile.load(tmp_path / "study.inputs.toml") == study
+
+
+# --- the command line ---------------------------------------------------------------------------
+
+
+def cli_run(capsys, *argv):
+    from poromech import cli
+
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli_run(capsys, "init")
+    assert code == 0 and err == ""
+    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == runfile.template()
+    assert "poromech run study.toml" in out
+    code, out, err = cli_run(capsys, "init")
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1 and "--force" in err
+    code, _, _ = cli_run(capsys, "init", tmp_path / "other.toml")
+    assert code == 0 and (tmp_path / "other.toml").is_file()
+    (tmp_path / "study.toml").write_text("changed", encoding="utf-8")
+    assert cli_run(capsys, "init", "--force")[0] == 0
+    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == runfile.template()
+
+
+def test_cli_run_of_a_run_file_matches_execute(capsys, tmp_path):
+    path = write(tmp_path, SMALL, "gel.toml")
+    code, out, err = cli_run(capsys, "run", path, "--no-progress")
+    assert code == 0, err
+    assert "Wrote the resolved inputs to" in out and "gel.inputs.toml" in out
+    ds = read_netcdf(tmp_path / "gel.nc")
+    expected = runfile.execute(runfile.load(path), tmp_path / "api")
+    np.testing.assert_array_equal(ds["delta"].values, expected.delta)
+    np.testing.assert_array_equal(ds["p"].values, expected.p)
+    assert runfile.load(tmp_path / "gel.inputs.toml") == runfile.load(path)
+
+
+def test_cli_run_of_the_init_template_with_a_ramp(capsys, tmp_path):
+    path = tmp_path / "study.toml"
+    assert cli_run(capsys, "init", path)[0] == 0
+    text = path.read_text(encoding="utf-8").replace("cells = 200 ", "cells = 30  ")
+    text = text.replace('count = 100, first = "10 ms"', 'count = 5, first = "1 s"')
+    path.write_text(text, encoding="utf-8")
+    code, out, err = cli_run(capsys, "run", path, "--no-progress")
+    assert code == 0, err
+    summary = " ".join(out.split())
+    assert "ramped from 0 to -5000 Pa over 2 s" in summary
+    assert "steady state under the final loads" in summary
+    ds = read_netcdf(tmp_path / "study.nc")
+    assert ds.sizes["t"] == 6
+    np.testing.assert_allclose(ds["load"].values, [0, -2500, -5000, -5000, -5000, -5000])
+
+
+def test_cli_run_file_errors_all_listed_exit_2(capsys, tmp_path):
+    path = write(tmp_path, MALFORMED, "bad.toml")
+    code, out, err = cli_run(capsys, "run", path)
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert lines[0] == f"poromech run: error: {path}: 14 errors in the run file:"
+    assert len(lines) == 15
+    for key in ("material.L", "model.name", "problem.flux", "run.cells", "titel"):
+        assert any(line.strip().startswith(key) for line in lines[1:]), key
+    assert "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
+
+
+def test_cli_run_file_and_options_exclude_each_other(capsys, tmp_path):
+    path = write(tmp_path, SMALL)
+    code, out, err = cli_run(capsys, "run", path, "--load", "-1 kPa", "--cells", "10")
+    assert code == 2 and out == ""
+    assert len(err.strip().splitlines()) == 1
+    assert "not both" in err and "--load" in err and "--cells" in err
+    code, _, err = cli_run(capsys, "run", tmp_path / "none.toml")
+    assert code == 2 and "cannot be read" in err
+
+
+def test_cli_run_file_failure_exit_1_with_the_partial_solution(capsys, tmp_path):
+    m = model("nonlinear-kKC", phi0=0.5)
+    flux = 8 * float(max_values(m).flux)
+    text = f'[material]\nphi0 = 0.5\n[model]\nname = "nonlinear-kKC"\n[problem]\nflux = {flux!r}'
+    path = write(tmp_path, text + "\n[run]\nt_end = 1\ncells = 40\n")
+    code, out, err = cli_run(capsys, "run", path)
+    assert code == 1 and out == ""
+    assert len(err.strip().splitlines()) == 1
+    assert "porosity" in err and str(tmp_path / "study.partial.nc") in err
+    assert (tmp_path / "study.inputs.toml").is_file()
+
+
+def test_cli_options_accept_units(capsys):
+    """--load "-5 kPa" etc. are the SI numbers: the same table as the plain options."""
+    with_units = [
+        "steady", "--model", "nonlinear-kKC", "--phi0", "30 %", "--M", "10 kPa",
+        "--poisson", "0.2", "--k0", "1 um^2", "--mu", "1 cP", "--L", "5 mm",
+        "--load", "-1 kPa", "--flux", "0.5 um/s", "--json",
+    ]  # fmt: skip
+    plain = [
+        "steady", "--model", "nonlinear-kKC", "--phi0", "0.3", "--M", "10000",
+        "--poisson", "0.2", "--k0", "1e-12", "--mu", "0.001", "--L", "0.005",
+        "--load", "-1000", "--flux", "5e-7", "--json",
+    ]  # fmt: skip
+    import json
+
+    code, out, err = cli_run(capsys, *with_units)
+    assert code == 0, err
+    a = json.loads(out)
+    code, out, _ = cli_run(capsys, *plain)
+    b = json.loads(out)
+    for key in ("delta", "flux", "pressure_drop", "load"):
+        assert a[key] == pytest.approx(b[key], rel=1e-12), key
+    for key, value in b["material"].items():
+        assert a["material"][key] == pytest.approx(value, rel=1e-14), key
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["steady", "--L", "10 kPa"], "--L: wrong units in '10 kPa': expected a length [m]"),
+        (["steady", "--load", "-5 mm"], "--load: wrong units in '-5 mm': expected a stress"),
+        (["steady", "--flux", "1 Pa"], "expected a velocity"),
+        (["steady", "--mu", "1 Pa"], "expected a dynamic viscosity [Pa s]"),
+        (["steady", "--phi0", "0.3 m"], "expected a dimensionless number"),
+        (["run", "--t-end", "5 m"], "--t-end: wrong units"),
+        (["run", "--t-end", "-1 s"], "> 0"),
+        (["run", "--times", "0,1 m"], "wrong units in '1 m'"),
+        (["steady", "--k0", "lots"], "invalid number or quantity"),
+    ],
+)
+def test_cli_inconsistent_units_one_line_exit_2(capsys, argv, fragment):
+    code, out, err = cli_run(capsys, *argv)
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert fragment in lines[0]
+
+
+def test_cli_times_with_units(capsys, tmp_path):
+    out = tmp_path / "r.nc"
+    argv = ["run", "--model", "linear", "--M", "2 Pa", "--load", "-0.2 Pa", "--cells", "10"]
+    code, _, err = cli_run(capsys, *argv, "--t-end", "2 min", "--times", "0,30 s,1 min,2 min",
+                           "--out", out)  # fmt: skip
+    assert code == 0, err
+    np.testing.assert_array_equal(read_netcdf(out)["t"].values, [0.0, 30.0, 60.0, 120.0])
