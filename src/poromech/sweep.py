@@ -109,6 +109,8 @@ DEFAULT_MODEL = "nonlinear-kKC"
 MAX_ATTEMPTS = 3
 #: Points in flight per worker process (keeps the workers busy while results are written).
 IN_FLIGHT_PER_WORKER = 2
+#: Seconds to wait for a Dask scheduler given by its address.
+CONNECT_TIMEOUT = 10.0
 #: Format tag and version of a store's ``sweep.json``.
 STORE_FORMAT = "poromech-sweep"
 STORE_VERSION = 1
@@ -533,6 +535,8 @@ class Store:
             )
         self.task = task
         self.points.mkdir(parents=True, exist_ok=True)
+        if not manifest.exists():
+            self.describe({}, {})
         for stale in self.points.glob(".tmp-*"):  # left by a process killed while writing
             stale.unlink(missing_ok=True)
         self._done = {p.stem for p in self.points.glob("*.nc")}
@@ -852,7 +856,7 @@ def _workers(workers) -> int:
 
 def _connect(address: str):
     try:
-        return _distributed().Client(address, timeout="10s")
+        return _distributed().Client(address, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError) as exc:
         raise OSError(f"cannot reach the Dask scheduler at {address!r}: {exc}") from exc
 
@@ -907,8 +911,7 @@ def _run_processes(fn, todo, record: _Recorder, workers: int) -> None:
     until each has either finished or killed a worker alone ``MAX_ATTEMPTS``
     times, which fails it (not stored: a rerun tries it again).
     """
-    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-    context = multiprocessing.get_context(method)
+    context = _process_context()
     pending = deque(todo)
     suspects: deque = deque()
     deaths: dict[str, int] = {}
@@ -922,8 +925,15 @@ def _run_processes(fn, todo, record: _Recorder, workers: int) -> None:
             while (pending or suspects or running) and not broken:
                 window = 1 if suspects else workers * IN_FLIGHT_PER_WORKER
                 while len(running) < window and (suspects or pending):
-                    key, p = (suspects or pending).popleft()
-                    running[pool.submit(_evaluate, fn, p)] = (key, p)
+                    source = suspects if suspects else pending
+                    try:
+                        fut = pool.submit(_evaluate, fn, source[0][1])
+                    except BrokenProcessPool:  # a worker died since the last wait
+                        broken = True
+                        break
+                    running[fut] = source.popleft()
+                if broken:
+                    break
                 done, _ = concurrent.futures.wait(
                     running, return_when=concurrent.futures.FIRST_COMPLETED
                 )
@@ -956,6 +966,30 @@ def _run_processes(fn, todo, record: _Recorder, workers: int) -> None:
             raise
         finally:
             pool.shutdown(wait=not running, cancel_futures=True)
+
+
+def _process_context():
+    """Start worker processes from a fork server that has this module imported.
+
+    Forking the parent directly is unsafe once it runs threads (a progress
+    bar's monitor, a Dask client); a fresh interpreter per worker would import
+    numpy and scipy each time. The fork server is started once per session,
+    with this module (and so numpy, scipy and poromech) preloaded.
+    """
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    from multiprocessing import forkserver
+
+    server = forkserver._forkserver  # the session's fork server, started on first use
+    if getattr(server, "_forkserver_pid", None) is None:
+        preload = list(getattr(server, "_preload_modules", ["__main__"]))
+        context.set_forkserver_preload([*preload, *(m for m in _PRELOAD if m not in preload)])
+    return context
+
+
+#: Modules that the worker processes' fork server imports once.
+_PRELOAD = ("poromech.sweep", "xarray")
 
 
 def _future_outcome(fut) -> Outcome:
@@ -1142,6 +1176,7 @@ def sweep_config_errors(table: Mapping[str, Any], prefix: str = "sweep") -> list
             except (TypeError, ValueError) as exc:
                 err("options", dict(options), f"valid options ({exc})")
     merged: dict[str, list] = {}
+    seen: set[str] = set()
     if "axes" not in table:
         err("axes", None, "a table of the swept parameters")
     for part in ("axes", "fixed"):
@@ -1153,9 +1188,10 @@ def sweep_config_errors(table: Mapping[str, Any], prefix: str = "sweep") -> list
             where = f"{part}.{k}"
             if k not in PARAMETERS:
                 err(where, v, f"a parameter: {', '.join(PARAMETERS)}")
-            elif k in merged:
+            elif k in seen:
                 err(where, v, "a parameter given once (it is in sweep.axes too)")
             else:
+                seen.add(k)
                 try:
                     ax, fx = split_parameters({k: v})
                 except ValueError as exc:
