@@ -82,6 +82,10 @@ def crash_always(a, b):
     return poly(a, b)
 
 
+def blas_threads(a):
+    return {"threads": float(os.environ.get("OPENBLAS_NUM_THREADS", "nan"))}
+
+
 def collide(a):
     return {"a": a}
 
@@ -345,6 +349,13 @@ def test_processes_give_the_serial_dataset(steady_serial):
     xr.testing.assert_identical(sweep(poly, progress=False, **USER_AXES), serial)
 
 
+def test_process_workers_run_one_blas_thread_each():
+    before = dict(os.environ)
+    ds = sweep(blas_threads, progress=False, a=[1, 2])
+    assert os.environ == before
+    np.testing.assert_array_equal(ds.threads, float(before.get("OPENBLAS_NUM_THREADS", 1)))
+
+
 def test_dask_gives_the_serial_dataset(steady_serial, client, cluster):
     xr.testing.assert_identical(
         sweep("steady", executor=client, progress=False, **STEADY_AXES), steady_serial
@@ -394,6 +405,18 @@ def test_point_that_always_kills_its_worker_fails_alone(tmp_path):
         xr.testing.assert_identical(ds[name].where(others, 0), serial[name].where(others, 0))
     # the other points are all there, the dead one is not stored (a rerun tries it again)
     assert len(list((tmp_path / "points").glob("*.nc"))) == 11
+
+
+@pytest.mark.slow
+def test_point_that_always_kills_its_dask_worker_fails_alone(tmp_path, client):
+    ds = sweep(crash_always, executor=client, store=tmp_path, progress=False, **USER_AXES)
+    assert ds.error.sel(a=1, b=1).item().startswith("KilledWorker:")
+    serial = sweep(poly, executor="serial", progress=False, **USER_AXES)
+    others = ~((ds.a == 1) & (ds.b == 1))
+    for name in ("total", "powers", "series", "error"):
+        xr.testing.assert_identical(ds[name].where(others, 0), serial[name].where(others, 0))
+    assert len(list((tmp_path / "points").glob("*.nc"))) == 11
+    client.wait_for_workers(2, timeout=60)
 
 
 # --- the store: written as points finish, resumed, never rewritten --------------------------

@@ -969,27 +969,46 @@ def _run_processes(fn, todo, record: _Recorder, workers: int) -> None:
 
 
 def _process_context():
-    """Start worker processes from a fork server that has this module imported.
+    """Worker processes forked from a server that has numpy, scipy and poromech loaded.
 
-    Forking the parent directly is unsafe once it runs threads (a progress
-    bar's monitor, a Dask client); a fresh interpreter per worker would import
+    Forking the parent itself is unsafe once it runs threads (a progress bar's
+    monitor, a Dask client), and a fresh interpreter per worker would import
     numpy and scipy each time. The fork server is started once per session,
-    with this module (and so numpy, scipy and poromech) preloaded.
+    with :data:`_PRELOAD` imported and one BLAS thread per process
+    (:data:`WORKER_ENV`, unless set already): the parallelism is the
+    processes', and BLAS threads competing for the same cores slow dense
+    linear algebra (the relaxation time's eigenvalues) several-fold.
     """
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
-    context = multiprocessing.get_context("forkserver")
     from multiprocessing import forkserver
 
-    server = forkserver._forkserver  # the session's fork server, started on first use
-    if getattr(server, "_forkserver_pid", None) is None:
-        preload = list(getattr(server, "_preload_modules", ["__main__"]))
-        context.set_forkserver_preload([*preload, *(m for m in _PRELOAD if m not in preload)])
+    context = multiprocessing.get_context("forkserver")
+    preload = list(getattr(forkserver._forkserver, "_preload_modules", None) or ["__main__"])
+    context.set_forkserver_preload([*preload, *(m for m in _PRELOAD if m not in preload)])
+    saved = {k: os.environ.get(k) for k in WORKER_ENV}
+    try:
+        for k, v in WORKER_ENV.items():
+            os.environ.setdefault(k, v)
+        forkserver.ensure_running()  # no-op once it runs
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
     return context
 
 
 #: Modules that the worker processes' fork server imports once.
 _PRELOAD = ("poromech.sweep", "xarray")
+#: Environment of the worker processes' fork server: one BLAS/OpenMP thread each.
+WORKER_ENV = {
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "VECLIB_MAXIMUM_THREADS": "1",
+}
 
 
 def _future_outcome(fut) -> Outcome:
