@@ -307,3 +307,13 @@ def test_user_defined_laws_work_in_the_dynamics():
     assert sol.delta[-1] == pytest.approx(exact.delta, rel=2e-4)
     assert sol.flux[-1] == pytest.approx(exact.flux, rel=2e-4)
     assert np.max(np.abs(sol.solid_volume() - 0.5)) < 1e-13
+
+
+def test_times_with_units():
+    gel = pm.Material(M="10 kPa", k0="1e-12 m^2", mu="1 mPa s", L="5 mm")
+    m = pm.model("nonlinear-k0", material=gel)
+    a = pm.solve(m, pm.Consolidation("-5 kPa"), "5 s", ["1 s", "5 s"], cells=50)
+    b = pm.solve(m, pm.Consolidation(-5e3), 5.0, [1.0, 5.0], cells=50)
+    np.testing.assert_array_equal(a.delta, b.delta)
+    with pytest.raises(ValueError, match="t_end"):
+        pm.solve(m, pm.Consolidation(-5e3), "5 m")

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.integrate import BDF
 from scipy.optimize import brentq
 
-from poromech import _validate
+from poromech import _validate, units
 from poromech.discretization import Boundary, FiniteVolume
 from poromech.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
 from poromech.models import Model
@@ -118,8 +118,9 @@ def solve(
         numerically on the fixed domain.
     problem : Consolidation or FluidDriven
         Loads may be constants (step loads at t = 0+) or functions of t.
-    t_end : float
-        Final time [s] (t/T_pe with the default material), > 0.
+    t_end : float or Quantity
+        Final time [s] (t/T_pe with the default material), > 0; a pint
+        Quantity or a string with units ("10 min") is converted.
     t_eval : array_like, optional
         Output times in [0, t_end], increasing. Default: every step taken.
     cells : int
@@ -151,7 +152,9 @@ def solve(
         model's limits, or the integration fails; ``.partial`` holds what was
         computed until then.
     """
-    t_end = _validate.positive("t_end", t_end)
+    t_end = _validate.positive("t_end", units.to_si("t_end", t_end))
+    if t_eval is not None:
+        t_eval = units.to_si("t_eval", t_eval)
     rtol = _validate.positive("rtol", rtol)
     atol = _validate.positive("atol", atol)
     if t_eval is not None:
