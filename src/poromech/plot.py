@@ -1265,6 +1265,8 @@ def save(fig, stem, formats: Sequence[str] = ("png", "pdf"), dpi: int = 130) -> 
             path = Path(f"{stem}.{fmt}")
             fig.savefig(path, dpi=dpi)
             paths.append(path)
+            # the layout is done: keep it for the other formats instead of solving it again
+            fig.set_layout_engine("none")
     finally:
         close(fig)
     return paths
@@ -1437,3 +1439,71 @@ def animate(
     finally:
         close(fig)
     return path
+
+
+def sweep_curves(
+    models: Sequence,
+    x,
+    values,
+    *,
+    xlabel: str,
+    ylabel: str,
+    ratio_label: str | None = None,
+    reference: str = "linear",
+    axes=None,
+    legend: bool = True,
+):
+    r"""Any swept quantity against a load, and its ratio to a reference model (Figs. 3, 6, 8, 11).
+
+    The general form of :func:`steady_sweep` and :func:`timescale_sweep`, for
+    values already in the units to be shown, such as the variables of a
+    :func:`poromech.sweep.sweep` Dataset.
+
+    Parameters
+    ----------
+    models : sequence of Model
+        One per curve, styled by :func:`model_style`.
+    x : array_like
+        The loads, shape (n,).
+    values : array_like
+        Shape ``(len(models), n)``; NaN where a point failed.
+    xlabel, ylabel : str
+        Axis labels (the ratio panel shares ``xlabel``).
+    ratio_label : str, optional
+        Label of the ratio axis; default ``ylabel`` over the reference's.
+    reference : str
+        Name of the model the ratios are taken to.
+    axes : pair of Axes, optional
+        Draw into these.
+    legend : bool
+        Label the models.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For shapes that do not match or an unknown reference.
+    """
+    models = list(models)
+    x = np.asarray(x, dtype=float)
+    values = np.asarray(values, dtype=float)
+    if x.ndim != 1 or values.shape != (len(models), x.size) or not models:
+        raise ValueError(
+            f"values must have shape (len(models), len(x)) = ({len(models)}, {x.size}), "
+            f"got {values.shape}"
+        )
+    ref = _reference_index([m.name for m in models], reference)
+    fig, axes = _axes(axes, 2, "panel", ncol=2)
+    _curves(
+        axes[0], axes[1], x, [(model_style(m), v) for m, v in zip(models, values, strict=True)], ref
+    )
+    axes[0].set_ylabel(ylabel)
+    axes[1].set_ylabel(ratio_label or f"ratio to {reference}")
+    for ax in axes[:2]:
+        ax.set_xlabel(xlabel)
+    if legend:
+        axes[0].legend(fontsize="small", frameon=False)
+    return fig
