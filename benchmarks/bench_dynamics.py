@@ -22,7 +22,7 @@ Measured, in one process:
    in the same way, checked against the same reference and timed once;
 4. a cProfile of poromech's run at the chosen settings, by where the time goes.
 
-Run: ``python benchmarks/bench_dynamics.py`` (about 4 minutes; most of it is
+Run: ``python benchmarks/bench_dynamics.py`` (5 to 10 minutes; most of it is
 the baseline) and ``--write`` to update the "Dynamics" section of
 benchmarks/README.md; ``--quick`` runs everything on tiny grids (seconds, the
 figures mean nothing).
@@ -416,7 +416,7 @@ def report(results: dict) -> str:
     lines = [
         "## Dynamics",
         "",
-        "`python benchmarks/bench_dynamics.py` (about 4 minutes; `--write` updates this",
+        "`python benchmarks/bench_dynamics.py` (5 to 10 minutes; `--write` updates this",
         "section) times `poromech.solve` on nonlinear-kKC consolidation under",
         f"sigma'*/M = {LOAD:g} (phi0 = {PHI0:g}, default material) to t/T_pe = {T_END:g}, with",
         "delta(t) at the paper's output times t/T_pe = "
