@@ -1034,7 +1034,7 @@ def relaxation_history(
     if steady is None:
         steady = []
         for data, run in zip(raw, runs, strict=True):
-            if hasattr(data, "model") and hasattr(data, "problem"):
+            if hasattr(data, "profile_names") and not hasattr(data, "data_vars"):
                 from poromech.steady import steady_state
 
                 steady.append(float(steady_state(data.model, data.problem, points=2).delta))
