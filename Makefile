@@ -1,4 +1,5 @@
-# poromech: `make run` runs the main job, `make test` runs lint and the whole test suite.
+# poromech: `make run` reproduces the paper (figures and report in out/),
+# `make test` runs lint and the whole test suite.
 # Both create the virtual environment .venv when it is missing and install the package into it
 # (editable); they need only Python >= 3.11 with pip and venv.
 
@@ -17,7 +18,7 @@ TEST_STAMP := $(VENV)/.installed-test
 .PHONY: help run test lint format clean distclean
 
 help:
-	@echo "make run        create .venv if needed, install poromech, run: poromech demo --out $(OUT)"
+	@echo "make run        create .venv if needed, install poromech, reproduce the paper: poromech reproduce --out $(OUT)"
 	@echo "make test       create .venv if needed, install poromech[test], run ruff check and pytest"
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
@@ -36,7 +37,8 @@ $(TEST_STAMP): pyproject.toml | $(BIN)/python
 	@touch $@ $(RUN_STAMP)
 
 run: $(RUN_STAMP)
-	$(BIN)/poromech demo --out $(OUT)
+	$(BIN)/poromech reproduce --out $(OUT)
+	@echo "The report is $(OUT)/report.html (open it in a browser; also $(OUT)/report.md)."
 
 test: $(TEST_STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)

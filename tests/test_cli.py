@@ -183,7 +183,7 @@ def _subparsers(parser):
 def test_help_lists_commands(capsys):
     code, out, _ = run(capsys, "--help")
     assert code == 0
-    for command in ("steady", "run", "plot", "demo"):
+    for command in ("steady", "run", "plot", "reproduce", "animate"):
         assert command in out
     assert "dimensionless" in out
 
@@ -191,7 +191,8 @@ def test_help_lists_commands(capsys):
 def test_every_option_is_documented():
     parser = cli.build_parser()
     commands = _subparsers(parser)
-    assert set(commands) >= {"steady", "run", "plot", "demo"}
+    assert set(commands) >= {"steady", "run", "plot", "reproduce", "animate"}
+    assert "demo" not in commands  # replaced by reproduce
     for name, sub in commands.items():
         for action in sub._actions:
             if isinstance(action, argparse._HelpAction):
@@ -229,10 +230,14 @@ def test_steady_help_gives_units_and_signs(capsys, option, words):
         assert word in (text if option == "--model" else help_of[dest]), (option, word)
 
 
-def test_demo_help(capsys):
-    code, out, _ = run(capsys, "demo", "--help")
+def test_reproduce_and_animate_help(capsys):
+    code, out, _ = run(capsys, "reproduce", "--help")
     assert code == 0
-    for option in ("--out", "--phi0", "--pressure-drop", "--load", "--points"):
+    for option in ("--out", "--fast", "--workers", "--no-progress"):
+        assert option in out
+    code, out, _ = run(capsys, "animate", "--help")
+    assert code == 0
+    for option in ("--out", "--model", "--load", "--pressure-drop", "--frames", "--fast"):
         assert option in out
 
 
@@ -260,7 +265,12 @@ BAD = {
     "unknown command": (["bogus"], "invalid choice"),
     "no command": ([], "required"),
     "unknown option": (["steady", "--bogus"], "unrecognized"),
-    "demo past the limit": (["demo", "--pressure-drop", "50"], ""),
+    "animate past the limit": (["animate", "--pressure-drop", "50"], ""),
+    "animate tension past Hencky's limit": (
+        ["animate", "--model", "nonlinear-k0", "--load", "0.5"],
+        "--load",
+    ),
+    "reproduce no workers": (["reproduce", "--workers", "0"], ">= 1"),
     "run pressure drop past the limit": (
         ["run", "--model", "nonlinear-kKC", "--pressure-drop", "50"],
         "pressure_drop",
@@ -281,7 +291,7 @@ BAD = {
 
 @pytest.mark.parametrize("argv, fragment", BAD.values(), ids=BAD.keys())
 def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path, monkeypatch, argv, fragment):
-    monkeypatch.chdir(tmp_path)  # demo must not get as far as writing anything
+    monkeypatch.chdir(tmp_path)  # animate must not get as far as writing anything
     code, out, err = run(capsys, *argv)
     assert code == 2
     assert out == ""
@@ -315,36 +325,6 @@ def test_console_exit_status_and_stderr():
     assert run_.stdout == ""
     assert len(run_.stderr.strip().splitlines()) == 1
     assert "phi0" in run_.stderr
-
-
-# --- demo ------------------------------------------------------------------------------------
-
-
-def test_demo_writes_png_and_table(capsys, tmp_path):
-    out_dir = tmp_path / "out"
-    code, out, err = run(capsys, "demo", "--out", str(out_dir), "--points", "41")
-    assert code == 0, err
-    png = out_dir / cli.DEMO_PNG
-    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert png.stat().st_size > 10_000
-    assert str(png) in out
-
-    rows = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if parts and parts[0] in MODELS:
-            rows[parts[0]] = [float(v) for v in parts[1:]]
-    assert rows.keys() == set(MODELS)
-    for name, (delta_fd, flux_fd, delta_c) in rows.items():
-        m = model(name, phi0=0.5)
-        fd = steady_state(m, FluidDriven(pressure_drop=0.5))
-        cs = steady_state(m, Consolidation(load=-0.5))
-        assert delta_fd == pytest.approx(float(fd.delta), rel=TABLE_REL)
-        assert flux_fd == pytest.approx(float(fd.flux), rel=TABLE_REL)
-        assert delta_c == pytest.approx(float(cs.delta), rel=TABLE_REL)
-    # independent: the linear model, Eqs. 54 and 62-66 (delta* = Delta p L/(2M), q* = k0
-    # Delta p/(mu L); delta* = -sigma'* L/M)
-    assert rows["linear"] == pytest.approx([0.25, 0.5, 0.5], rel=TABLE_REL)
 
 
 # --- run -------------------------------------------------------------------------------------

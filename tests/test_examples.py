@@ -88,7 +88,7 @@ COMMANDS = readme_commands()
 
 def test_readme_shows_the_commands():
     assert any(c.startswith("poromech steady ") for c in COMMANDS)
-    assert any(c.startswith("poromech demo") for c in COMMANDS)
+    assert any(c.startswith("poromech reproduce") for c in COMMANDS)
 
 
 @pytest.mark.parametrize("command", COMMANDS)

@@ -492,24 +492,115 @@ def _run_steady(args: argparse.Namespace) -> int:
     return 0
 
 
-# --- demo --------------------------------------------------------------------------------------
+# --- reproduce --------------------------------------------------------------------------------
 
-_DEMO_DESCRIPTION = """\
-Compute the steady states of the paper's five models in fluid-driven
-deformation (imposed pressure drop, Sec. V.A) and in consolidation (imposed
-effective stress, Sec. IV.A), print delta* and q* as a table, and write a
-PNG of the porosity, displacement, effective stress and pressure against the
-Lagrangian coordinate X (compare the paper's Figs. 2 and 7).
+_REPRODUCE_DESCRIPTION = """\
+Regenerate the paper's Figs. 1-11 (PNG and PDF, named after what they show,
+e.g. fig04_consolidation_dynamics.png) and its headline numbers for phi0 = 0.5
+in the paper's dimensionless units, and write DIR/report.md, DIR/report.html
+(standalone, figures embedded) and DIR/numbers.json (every compared number).
+Each row of the report's tables gives the paper's value, the interval its
+stated precision allows, ours, and whether they agree.
 
-All numbers are in the paper's dimensionless units (default material).
+The load sweeps of Figs. 3, 6, 8 and 11 (all five models) run on the local
+cores with a progress bar. The full reproduction takes about a minute on two
+cores; --fast does a coarse version (a few loads, small grids) in seconds.
+
+exit status: 0 when every comparison agrees with the paper, 1 otherwise (the
+report says which), 2 for bad arguments.
 """
 
 
-def _add_demo(subparsers) -> argparse.ArgumentParser:
+def _workers(text: str) -> int:
+    """A number of worker processes, at least 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1, got {text!r}")
+    return value
+
+
+def _add_reproduce(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
-        "demo",
-        help="steady states of the five models: a table and a PNG plot",
-        description=_DEMO_DESCRIPTION,
+        "reproduce",
+        help="regenerate the paper's figures and numbers, with a report",
+        description=_REPRODUCE_DESCRIPTION,
+        formatter_class=_Formatter,
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help="directory for the figures and the report (created if missing)",
+    )
+    p.add_argument(
+        "--fast",
+        action="store_true",
+        help="coarse version: a few loads per sweep and small grids (seconds, for tests)",
+    )
+    p.add_argument(
+        "--workers",
+        type=_workers,
+        default=None,
+        metavar="N",
+        help="worker processes for the sweeps and the figures (default: the usable cores)",
+    )
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="do not show the sweeps' progress bars (shown when stderr is a terminal)",
+    )
+    p.set_defaults(func=_run_reproduce)
+    return p
+
+
+def _run_reproduce(args: argparse.Namespace) -> int:
+    from poromech.reproduce import reproduce
+
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot create {str(args.out)!r}: {exc.strerror}") from None
+    progress = not args.no_progress and sys.stderr.isatty()
+    what = "coarse reproduction (--fast)" if args.fast else "reproduction"
+    print(f"poromech {what} of the paper's Figs. 1-11 into {args.out}")
+    result = reproduce(
+        args.out, fast=args.fast, workers=args.workers, progress=progress, echo=print
+    )
+    rows = json.loads(Path(result["numbers"]).read_text(encoding="utf-8"))["rows"]
+    agree = sum(r["agrees"] for r in rows)
+    print(f"{agree} of {len(rows)} comparisons with the paper agree within its precision")
+    for r in rows:
+        if not r["agrees"]:
+            print(
+                f"  differs: Fig. {r['figure']}, {r['quantity']}: paper {r['paper']}, "
+                f"ours {r['ours_text']}"
+            )
+    print(f"done in {result['seconds']:.0f} s")
+    print(f"report: {result['html']} (also {result['markdown']}, numbers in {result['numbers']})")
+    return 0 if agree == len(rows) else 1
+
+
+# --- animate ----------------------------------------------------------------------------------
+
+_ANIMATE_DESCRIPTION = """\
+Write animations of a consolidation run and of a fluid-driven run (phi0 = 0.5,
+the paper's dimensionless units): the sample between its free edge and the
+permeable wall, with material lines that move with the solid and the porosity
+as colour, beside the porosity, effective stress and pressure profiles.
+Writes DIR/consolidation.gif and DIR/fluid_driven.gif, and MP4 files too where
+ffmpeg is available.
+"""
+
+
+def _add_animate(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "animate",
+        help="GIF (and MP4) animations of a consolidation and a fluid-driven run",
+        description=_ANIMATE_DESCRIPTION,
         epilog=_wrap(SIGNS_NOTE),
         formatter_class=_Formatter,
     )
@@ -518,86 +609,64 @@ def _add_demo(subparsers) -> argparse.ArgumentParser:
         type=Path,
         default=Path("out"),
         metavar="DIR",
-        help="directory for the PNG (created if missing)",
+        help="directory for the animations (created if missing)",
     )
     p.add_argument(
-        "--phi0", type=_real, default=0.5, metavar="PHI0", help="relaxed porosity [-], in (0, 1)"
-    )
-    p.add_argument(
-        "--pressure-drop",
-        type=_real,
-        default=0.5,
-        metavar="DP",
-        help="pressure drop Delta p*/M of the fluid-driven case [-]; positive compresses "
-        "the sample against the wall",
+        "--model",
+        choices=list(MODELS),
+        default="nonlinear-kKC",
+        help="which of the paper's five models to animate",
     )
     p.add_argument(
         "--load",
         type=_real,
         default=-0.5,
         metavar="SIGMA",
-        help="effective stress sigma'*/M of the consolidation case [-]; negative = compression",
+        help="effective stress sigma'*/M of the consolidation run [-]; negative = compression",
     )
     p.add_argument(
-        "--points",
-        type=_points,
-        default=201,
-        metavar="N",
-        help="number of points of each plotted profile",
+        "--pressure-drop",
+        type=_real,
+        default=0.5,
+        metavar="DP",
+        help="pressure drop Delta p*/M of the fluid-driven run [-]; positive compresses the "
+        "sample against the wall",
     )
-    p.set_defaults(func=_run_demo)
+    p.add_argument(
+        "--frames",
+        type=_workers,
+        default=None,
+        metavar="N",
+        help="frames per animation (default 60, 12 with --fast)",
+    )
+    p.add_argument(
+        "--fast", action="store_true", help="few cells and frames at low resolution (for tests)"
+    )
+    p.set_defaults(func=_run_animate)
     return p
 
 
-DEMO_PNG = "steady_states.png"
+def _run_animate(args: argparse.Namespace) -> int:
+    from poromech.reproduce import animate
 
-
-def _run_demo(args: argparse.Namespace) -> int:
-    material = Material(phi0=args.phi0)
-    fluid = FluidDriven(pressure_drop=args.pressure_drop)
-    consolidation = Consolidation(load=args.load)
-    states = {}
-    for name in MODELS:
-        m = model(name, material=material)
-        states[name] = (
-            steady_state(m, fluid, points=args.points),
-            steady_state(m, consolidation, points=args.points),
-        )
-
-    dp, load = _num(args.pressure_drop), _num(args.load)
-    col1 = f"fluid-driven, Delta p*/M = {dp}"
-    col2 = f"consolidation, sigma'*/M = {load}"
-    print(f"Steady states of the five models, phi0 = {_num(args.phi0)}")
-    print("(paper's dimensionless units: lengths / L, stresses / M, flux as mu q L/(k0 M))")
-    print()
-    print(f"{'':<18}{col1:<34}{col2}")
-    print(f"{'model':<18}{'delta*/L':<12}{'q*':<22}delta*/L")
-    for name, (fd, cs) in states.items():
-        print(f"{name:<18}{_num(fd.delta):<12}{_num(fd.flux):<22}{_num(cs.delta)}")
-
-    from poromech import plot
-
-    fig = plot.steady_profiles_grid(
-        {
-            rf"fluid-driven, $\Delta p^\star/\mathcal{{M}} = {dp}$": [
-                fd for fd, _ in states.values()
-            ],
-            rf"consolidation, $\sigma'^\star/\mathcal{{M}} = {load}$": [
-                cs for _, cs in states.values()
-            ],
-        }
-    )
-    fig.suptitle(rf"Steady states of the five models, $\phi_{{f,0}} = {_num(args.phi0)}$")
-    path = args.out / DEMO_PNG
+    material = Material(phi0=0.5)
+    m = model(args.model, material=material)
+    m.phi_of_stress(args.load, "--load")  # loads past the model's limits: exit 2, nothing written
+    steady_state(m, FluidDriven(pressure_drop=args.pressure_drop), points=2)
     try:
         args.out.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=120)
     except OSError as exc:
-        raise ValueError(f"--out: cannot write {str(path)!r}: {exc.strerror}") from None
-    finally:
-        plot.close(fig)
-    print()
-    print(f"wrote the steady profiles plot to {path}")
+        raise ValueError(f"--out: cannot create {str(args.out)!r}: {exc.strerror}") from None
+    paths = animate(
+        args.out,
+        name=args.model,
+        load=args.load,
+        pressure_drop=args.pressure_drop,
+        fast=args.fast,
+        frames=args.frames,
+    )
+    for path in paths:
+        print(f"wrote {path}")
     return 0
 
 
@@ -1080,7 +1149,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(
         title="commands", dest="command", metavar="COMMAND", required=True
     )
-    for add in (_add_steady, _add_run, _add_plot, _add_demo, _add_init):
+    for add in (_add_steady, _add_run, _add_plot, _add_init, _add_reproduce, _add_animate):
         add(subparsers)
     return parser
 
