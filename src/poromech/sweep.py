@@ -24,7 +24,8 @@ its parts), the material (``phi0``, ``M``, ``Lambda``, ``poisson``, ``k0``,
 ``mu``, ``L``) and the problem (``problem``, ``load``, ``pressure_drop``,
 ``flux``); :func:`make_case` turns them into a Model and a problem. Every
 point is described by such plain values, never by closures, so that it can be
-sent to other processes and machines.
+sent to other processes and machines. A coordinate named like a Dataset method
+is read by item: ``ds["load"]``, not ``ds.load``.
 
 Tasks
 -----
@@ -58,7 +59,8 @@ With ``store`` a directory, each point is written there as soon as it
 finishes, as one NetCDF file (``points/<key>.nc``, written to a temporary name
 and renamed, so that a file is either complete or absent); ``sweep.json``
 records the task and the last sweep's parameters. One sweep at a time may
-write to a store.
+write to a store. Writing a point costs a few milliseconds, more than a
+steady state takes: a store pays off for the costlier tasks.
 A rerun with the same store computes only the points that are not there yet
 (its parameters may differ: any point already computed with the same
 parameter values is reused), so a sweep stopped by Ctrl-C or by a killed
