@@ -6,6 +6,7 @@ executors are held to give identical Datasets; interrupted, resumed and
 crashed sweeps are held to the Dataset of an uninterrupted one.
 """
 
+import importlib
 import json
 import math
 import os
@@ -15,7 +16,6 @@ import numpy as np
 import pytest
 import xarray as xr
 
-import poromech.sweep
 from poromech.linear import linear_solution
 from poromech.material import Material
 from poromech.models import model
@@ -370,7 +370,8 @@ def test_dask_gives_the_serial_dataset(steady_serial, client, cluster):
 
 def test_unreachable_scheduler_is_an_os_error(monkeypatch):
     pytest.importorskip("distributed")
-    monkeypatch.setattr(poromech.sweep, "CONNECT_TIMEOUT", 1.0)
+    # the module, even once poromech.sweep names the function
+    monkeypatch.setattr(importlib.import_module("poromech.sweep"), "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(OSError, match="cannot reach the Dask scheduler at 'tcp://127.0.0.1:1'"):
         sweep(poly, executor="tcp://127.0.0.1:1", progress=False, a=[1], b=1)
 
