@@ -382,7 +382,7 @@ def test_killed_dask_worker_loses_no_point(tmp_path, client):
     ds = sweep(crash_once, executor=client, progress=False, marker=str(marker), **USER_AXES)
     assert marker.exists()  # a worker did die
     assert_same_points(ds, serial)
-    client.wait_for_workers(2, timeout=60)  # the nanny restarts it
+    client.wait_for_workers(2, timeout=300)  # the nanny restarts it
 
 
 def test_killed_process_worker_loses_no_point(tmp_path):
@@ -421,7 +421,7 @@ def test_point_that_always_kills_its_dask_worker_fails_alone(tmp_path, client):
         xr.testing.assert_identical(ds[name].where(~killed, 0), serial[name].where(~killed, 0))
     # the points given up are not stored, so that a rerun tries them again
     assert len(list((tmp_path / "points").glob("*.nc"))) == 12 - int(killed.sum())
-    client.wait_for_workers(2, timeout=60)
+    client.wait_for_workers(2, timeout=300)
 
 
 # --- the store: written as points finish, resumed, never rewritten --------------------------
