@@ -22,6 +22,7 @@ from poromech.problems import Consolidation, FluidDriven
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.solver import SolverError, State, solve
 from poromech.steady import max_values, steady_state
+from poromech.sweep import sweep
 from poromech.units import with_units
 
 __version__ = "0.1.0"
@@ -53,5 +54,6 @@ __all__ = [
     "relaxation_time",
     "solve",
     "steady_state",
+    "sweep",
     "with_units",
 ]
