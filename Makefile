@@ -14,14 +14,16 @@ LINT_PATHS := $(wildcard src tests benchmarks examples)
 # Stamp files: reinstall only when pyproject.toml changes or the venv is new.
 RUN_STAMP  := $(VENV)/.installed-run
 TEST_STAMP := $(VENV)/.installed-test
+DOCS_STAMP := $(VENV)/.installed-docs
 
-.PHONY: help run test lint format clean distclean
+.PHONY: help run test lint format clean distclean docs
 
 help:
 	@echo "make run        create .venv if needed, install poromech, reproduce the paper: poromech reproduce --out $(OUT)"
 	@echo "make test       create .venv if needed, install poromech[test], run ruff check and pytest"
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
+	@echo "make docs       install poromech[docs], build the documentation site into site/"
 	@echo "make clean      remove outputs and caches (keeps .venv)"
 	@echo "make distclean  clean, and remove .venv"
 
@@ -43,6 +45,14 @@ run: $(RUN_STAMP)
 test: $(TEST_STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
 	$(BIN)/python -m pytest
+
+$(DOCS_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e ".[docs]"
+	@touch $@ $(RUN_STAMP)
+
+docs: $(DOCS_STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict
+	@echo "The documentation is site/index.html."
 
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
