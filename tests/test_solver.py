@@ -317,3 +317,14 @@ def test_times_with_units():
     np.testing.assert_array_equal(a.delta, b.delta)
     with pytest.raises(ValueError, match="t_end"):
         pm.solve(m, pm.Consolidation(-5e3), "5 m")
+
+
+def test_a_load_that_jumps_mid_run():
+    m = pm.model("nonlinear-k0")
+    jump = pm.Consolidation(lambda t: -0.3 if t < 0.5 else 0.1)
+    sol = pm.solve(m, jump, 2.0, [0.5, 2.0], cells=100)
+    before = pm.steady_state(m, pm.Consolidation(-0.3)).delta
+    after = pm.steady_state(m, pm.Consolidation(0.1)).delta
+    assert sol.delta[0] == pytest.approx(before, rel=2e-3)
+    assert sol.delta[1] == pytest.approx(after, rel=2e-3)
+    assert np.max(np.abs(sol.solid_volume() - 0.5)) < 1e-13

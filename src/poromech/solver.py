@@ -180,11 +180,15 @@ def solve(
     if t_eval is None or t_eval[0] == 0.0:
         record.add(0.0, y0)
 
+    # Newton trial states may be unphysical (a porosity below zero after a jump of the
+    # loads); their NaNs make the integrator shrink the step, so they must not raise.
     def fun(t, y):
-        return fv.rhs(t, y, boundaries(t))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return fv.rhs(t, y, boundaries(t))
 
     def jac(t, y):
-        return fv.jacobian(t, y, boundaries(t))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return fv.jacobian(t, y, boundaries(t))
 
     bar = _progress_bar(t_end) if progress else None
     integrator = BDF(fun, 0.0, y0, t_end, rtol=rtol, atol=atol_vec, jac=jac)
