@@ -14,6 +14,7 @@ LINT_PATHS := $(wildcard src tests benchmarks examples)
 # Stamp files: reinstall only when pyproject.toml changes or the venv is new.
 RUN_STAMP  := $(VENV)/.installed-run
 TEST_STAMP := $(VENV)/.installed-test
+BENCH_STAMP := $(VENV)/.installed-bench
 DOCS_STAMP := $(VENV)/.installed-docs
 
 .PHONY: help run test lint format clean distclean docs
@@ -67,3 +68,19 @@ clean:
 
 distclean: clean
 	rm -rf $(VENV)
+
+# `make bench` runs every benchmark (about half an hour), writes the tables of
+# benchmarks/README.md and the work-precision plots benchmarks/wp_*.png; it
+# installs the benchmark extra (FiPy) first.
+.PHONY: bench
+
+$(BENCH_STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e ".[bench]"
+	@touch $@ $(RUN_STAMP)
+
+bench: $(BENCH_STAMP)
+	$(BIN)/python benchmarks/bench_steady.py
+	$(BIN)/python benchmarks/bench_dynamics.py --write
+	$(BIN)/python benchmarks/bench_contenders.py --write
+	$(BIN)/python benchmarks/bench_scaling.py --write
+	$(BIN)/python benchmarks/bench_sweep.py --write

@@ -32,31 +32,35 @@ from __future__ import annotations
 
 import argparse
 import cProfile
-import math
 import os
-import platform
 import pstats
-import re
-import time
+import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
-import scipy
-from scipy.integrate import RK45, solve_ivp
 
-from poromech.discretization import FiniteVolume
-from poromech.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
+from poromech.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX
 from poromech.models import model
 from poromech.problems import Consolidation
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, boundary_data, solve
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, solve
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _common  # noqa: E402  (the helpers beside this file)
+from _common import (  # noqa: E402
+    Reference,
+    RungeKuttaRun,
+    machine,
+    relative_error,
+    richardson,
+)
 
 #: The case of the requirement.
 MODEL = "nonlinear-kKC"
 PHI0 = 0.5
 LOAD = -0.5
 T_END = 1.0
-T_EVAL = np.array([0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0])
+T_EVAL = _common.T_EVAL
 TARGET_ERROR = 1e-6
 TARGET_TIME = 0.2
 TARGET_RATIO = 30.0
@@ -73,7 +77,7 @@ BASELINE_RTOL = 1e-8
 BASELINE_ATOL = 1e-10
 
 REPEAT = 5
-README = Path(__file__).with_name("README.md")
+README = _common.README
 
 
 @dataclass(frozen=True)
@@ -129,60 +133,18 @@ def case():
 
 def best_time(fun, repeat: int = REPEAT) -> float:
     """Smallest wall time of one call over ``repeat`` calls [s]."""
-    best = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fun()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
-def relative_error(delta: np.ndarray, reference: np.ndarray) -> np.ndarray:
-    return np.abs(delta - reference) / np.abs(reference)
-
-
-def richardson(coarse: np.ndarray, fine: np.ndarray) -> np.ndarray:
-    """(4 d_2N - d_N)/3: removes the N^-2 term of a second-order scheme."""
-    return (4.0 * fine - coarse) / 3.0
+    return _common.best_time(fun, repeat)
 
 
 # ---------------------------------------------------------------- reference
 
 
-@dataclass(frozen=True)
-class Reference:
-    cells: tuple[int, ...]
-    plain: np.ndarray  # delta at T_EVAL on each grid, (ngrids, nt)
-    orders: np.ndarray  # observed order from each three successive grids, (ngrids - 2, nt)
-    delta: np.ndarray  # extrapolation of the two finest grids
-    uncertainty: np.ndarray  # relative, from the next coarser extrapolation
-    seconds: float
-
-
 def reference(cells: tuple[int, ...] = REFERENCE_CELLS) -> Reference:
-    """Grid- and tolerance-converged delta(t) by Richardson extrapolation.
-
-    The uncertainty is |R_fine - R_coarse| / (2^3 - 1) for the two finest
-    extrapolations R, assuming the remainder falls at least like N^-3
-    (the observed order of the remainder is about 3 on these grids).
-    """
+    """Grid- and tolerance-converged delta(t) by Richardson extrapolation
+    (see ``_common.reference``; the observed order of the remainder is about 3
+    on these grids)."""
     m, problem = case()
-    t0 = time.perf_counter()
-    plain = np.array(
-        [
-            solve(
-                m, problem, T_END, T_EVAL, cells=n, rtol=REFERENCE_RTOL, atol=REFERENCE_ATOL
-            ).delta
-            for n in cells
-        ]
-    )
-    seconds = time.perf_counter() - t0
-    diffs = np.diff(plain, axis=0)
-    orders = np.log2(np.abs(diffs[:-1] / diffs[1:]))
-    extrapolated = richardson(plain[:-1], plain[1:])
-    delta = extrapolated[-1]
-    uncertainty = np.abs(extrapolated[-1] - extrapolated[-2]) / 7.0 / np.abs(delta)
-    return Reference(tuple(cells), plain, orders, delta, uncertainty, seconds)
+    return _common.reference(m, problem, T_END, T_EVAL, cells, REFERENCE_RTOL, REFERENCE_ATOL)
 
 
 # ---------------------------------------------------------------- poromech
@@ -250,45 +212,12 @@ def choose(measured: list[Measured]) -> Measured:
 # ---------------------------------------------------------------- baseline
 
 
-@dataclass(frozen=True)
-class RungeKuttaRun:
-    cells: int
-    delta: np.ndarray
-    seconds: float
-    steps: int
-    nfev: int
-
-
 def runge_kutta_delta(
     cells: int, rtol: float, atol: float, grading: float, relax: float
 ) -> RungeKuttaRun:
-    """The paper's method: the same finite-volume system marched by RK45.
-
-    Same semi-discretisation (``FiniteVolume.rhs``), same moving grid and the
-    same tolerance scaling as ``poromech.solve``; explicit Dormand-Prince
-    Runge-Kutta 5(4) with error-controlled steps, which the stiffness of the
-    diffusion on the smallest cells holds near the stability limit.
-    """
+    """The paper's method on the case of this benchmark (``_common.runge_kutta_delta``)."""
     m, problem = case()
-    grid = Grid(cells, grading, relax * m.material.T_pe)
-    fv = FiniteVolume(m, grid)
-    bc = boundary_data(m, problem)
-    y0 = fv.pack(0.0, np.full(cells, m.phi0), 0.0)
-    atol_vec = atol * m.material.L * np.append(np.diff(grid.faces(0.0)), 1.0)
-
-    def fun(t, y):
-        return fv.rhs(t, y, bc(t))
-
-    t0 = time.perf_counter()
-    # Trial steps past the stability limit may drive a cell's porosity out of
-    # (0, 1) (a NaN stress); the error test rejects them and shrinks the step.
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        sol = solve_ivp(fun, (0.0, T_END), y0, method=RK45, t_eval=T_EVAL, rtol=rtol, atol=atol_vec)
-    seconds = time.perf_counter() - t0
-    if not sol.success:
-        raise RuntimeError(f"RK45 failed at {cells} cells: {sol.message}")
-    steps = int(sol.nfev) // 6  # 6 evaluations per (accepted or rejected) step, FSAL
-    return RungeKuttaRun(cells, sol.y[-1], seconds, steps, int(sol.nfev))
+    return _common.runge_kutta_delta(m, problem, T_END, T_EVAL, cells, rtol, atol, grading, relax)
 
 
 @dataclass(frozen=True)
@@ -364,21 +293,6 @@ def profile(settings: Settings, repeat: int = 5) -> tuple[list[tuple[str, float]
 # ---------------------------------------------------------------- report
 
 
-def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (
-        f"{cpu}, Python {platform.python_version()}, numpy {np.__version__}, "
-        f"scipy {scipy.__version__}"
-    )
-
-
 def run(quick: bool = False) -> dict:
     """Everything the report needs."""
     ref = reference(QUICK_REFERENCE_CELLS if quick else REFERENCE_CELLS)
@@ -402,8 +316,7 @@ def run(quick: bool = False) -> dict:
     }
 
 
-def _fmt_errors(err: np.ndarray) -> str:
-    return " ".join(f"{e:.1e}" for e in err)
+_fmt_errors = _common.fmt_errors
 
 
 def report(results: dict) -> str:
@@ -511,13 +424,7 @@ def report(results: dict) -> str:
 
 def write_section(text: str, path: Path = README) -> None:
     """Replace (or append) the Dynamics section of the README, leaving the rest."""
-    old = path.read_text()
-    pattern = re.compile(r"^## Dynamics\n.*?(?=^## |\Z)", re.S | re.M)
-    if pattern.search(old):
-        new = pattern.sub(lambda _: text + "\n", old, count=1).rstrip("\n") + "\n"
-    else:
-        new = old.rstrip("\n") + "\n\n" + text
-    path.write_text(new)
+    _common.write_section(text, "Dynamics", path)
 
 
 def print_table(results: dict) -> None:
