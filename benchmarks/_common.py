@@ -129,10 +129,11 @@ class RungeKuttaRun:
         times, elapsed = self.trace
         return float(np.interp(t, times, elapsed))
 
-    def projected_like(self, complete: RungeKuttaRun) -> float:
-        """This capped run's whole time, projected with a complete run's profile:
-        seconds x (complete's total / complete's time to the same t)."""
-        return self.seconds * complete.seconds / complete.seconds_to(self.t_reached)
+    def projected_like(self, other: RungeKuttaRun) -> float:
+        """This capped run's whole time, projected with another grid's run that
+        went further: seconds x (other's total / other's time to the same t);
+        other's total is measured if it is complete, else its own projection."""
+        return self.seconds * other.total_seconds / other.seconds_to(self.t_reached)
 
     @property
     def complete(self) -> bool:

@@ -336,13 +336,16 @@ def measure_rk45(m, problem, s: Settings, ref: Reference, target: float, cap: fl
             total += r.seconds
             parts.append(f"{r.cells} cells: {r.seconds:.1f} s measured, {r.steps} steps")
             continue
-        done = [c for c in runs if c.complete]
-        if done:
-            projected = r.projected_like(done[0])
-            how = f"projected with the {done[0].cells}-cell run's time profile"
+        further = [c for c in runs if c is not r and c.t_reached > r.t_reached]
+        if further:
+            other = further[0]
+            projected = r.projected_like(other)
+            how = f"projected with the {other.cells}-cell run's time profile" + (
+                "" if other.complete else " (itself projected)"
+            )
         else:
             projected = r.projected_seconds
-            how = "extrapolated at the last step size (an overestimate)"
+            how = "extrapolated at the last step size (an overestimate: the steps grow later)"
         total += projected
         parts.append(
             f"{r.cells} cells: stopped at the cap after {r.seconds:.0f} s at t = "
@@ -358,11 +361,17 @@ def measure_rk45(m, problem, s: Settings, ref: Reference, target: float, cap: fl
     )
     if not complete:
         reached = np.isfinite(res.error)
-        res.note = "; ".join(parts) + (
-            f"; error checked at the output times reached (t <= "
-            f"{T_EVAL[reached].max() if reached.any() else 0:g}): "
-            f"max {res.max_error:.1e}"
-        )
+        if reached.any():
+            check = (
+                f"error checked at the output times reached (t <= {T_EVAL[reached].max():g}): "
+                f"max {res.max_error:.1e}"
+            )
+        else:
+            check = (
+                "no output time reached on every grid; the same grids and semi-discretisation "
+                "meet the target under BDF (the dense-Jacobian row)"
+            )
+        res.note = "; ".join(parts) + "; " + check
     return res
 
 
@@ -536,8 +545,13 @@ def fipy_at(results: list[Result], target: float) -> Result | None:
 # ---------------------------------------------------------------- the floor
 
 
-def _per_call(fun, min_seconds: float = 0.05) -> float:
+#: Shortest batch of calls timed per operation of the floor [s].
+FLOOR_BATCH = 0.05
+
+
+def _per_call(fun, min_seconds: float | None = None) -> float:
     """Best per-call time of ``fun`` [s] over batches lasting ``min_seconds``."""
+    min_seconds = FLOOR_BATCH if min_seconds is None else min_seconds
     n = 1
     while True:
         t0 = time.perf_counter()
@@ -593,17 +607,24 @@ def floor_of_grid(m, problem, cells: int, s: Settings) -> dict:
 
 def floor(m, problem, s: Settings) -> dict:
     """The least work at these settings: the integrator's counts times the
-    costs of the operations alone (one solve per residual evaluation, as in
-    scipy's BDF Newton iteration)."""
+    costs of the operations alone: residuals, factorisations and solves (one
+    per residual evaluation, as in scipy's BDF Newton iteration). The analytic
+    Jacobians are counted apart (``jacobians``)."""
     grids = [floor_of_grid(m, problem, n, s) for n in s.grids]
-    sparse = banded = residuals = 0.0
+    sparse = banded = residuals = jacobians = 0.0
     for g in grids:
         c, k = g["costs"], g["counts"]
-        common = k["nfev"] * c["rhs"] + k["njev"] * c["jac"]
         residuals += k["nfev"] * c["rhs"]
-        sparse += common + k["nlu"] * c["splu"] + k["nfev"] * c["solve"]
-        banded += common + k["nlu"] * c["gttrf"] + k["nfev"] * c["gttrs"]
-    return {"grids": grids, "sparse": sparse, "banded": banded, "residuals": residuals}
+        jacobians += k["njev"] * c["jac"]
+        sparse += k["nfev"] * c["rhs"] + k["nlu"] * c["splu"] + k["nfev"] * c["solve"]
+        banded += k["nfev"] * c["rhs"] + k["nlu"] * c["gttrf"] + k["nfev"] * c["gttrs"]
+    return {
+        "grids": grids,
+        "sparse": sparse,
+        "banded": banded,
+        "residuals": residuals,
+        "jacobians": jacobians,
+    }
 
 
 def profile(m, problem, s: Settings, repeat: int = 5) -> tuple[list[tuple[str, float]], float]:
@@ -870,31 +891,34 @@ def report_floor(results: dict) -> str:
         "## Floor",
         "",
         "Written by `python benchmarks/bench_contenders.py --write`. The least work of a",
-        "run at each target, for poromech's chosen settings: the integrator's counts (residual",
-        "evaluations, Jacobians, LU factorisations, one linear solve per residual evaluation as",
-        "in scipy's BDF Newton iteration) times the cost of each operation alone, timed on",
-        "the state at t = 0.01 T_pe. *Sparse floor*: the residual, the analytic Jacobian,",
-        "SuperLU's factorisation (`splu`) and solve, as poromech uses them. *Banded floor*:",
-        "the same residuals and Jacobians, with LAPACK's tridiagonal `gttrf`/`gttrs` of the",
-        "tridiagonal part in place of SuperLU (the least a direct solver can do; the dense edge",
-        "columns and row would add O(N) work). Everything the floors leave out is step",
-        "control, error estimation, the BDF history and the Python between the operations.",
+        "run at each target, for poromech's chosen settings (the Contenders tables): the",
+        "integrator's own counts (residual evaluations, LU factorisations, and one linear",
+        "solve per residual evaluation as in scipy's BDF Newton iteration) times the cost of",
+        "each operation alone, timed in a loop on the state at t = 0.01 T_pe. *Sparse floor*:",
+        "the residuals, SuperLU's factorisations (`splu`) and solves, as poromech uses them.",
+        "*Banded floor*: the same residuals, with LAPACK's tridiagonal `gttrf`/`gttrs` of the",
+        "matrix's tridiagonal part in place of SuperLU (the least a direct solver can do; the",
+        "few dense edge columns and the edge row would add O(N) work). The analytic Jacobians",
+        "are not in the floors; their time at the same counts is a column of its own. What",
+        "the floors leave out is the Jacobians, step control, error estimation, the BDF",
+        "history and the Python between the operations.",
         "",
-        "| problem | target | poromech [s] | steps | residuals | Jacobians | LU | sparse floor [s]"
-        " | banded floor [s] | x sparse floor | x banded floor |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| problem | target | poromech [s] | steps | residuals | LU | Jacobians | Jacobians [s]"
+        " | sparse floor [s] | banded floor [s] | x sparse floor | x banded floor |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for c in results["cases"]:
         for target in TARGETS:
             e = c["targets"][target]
             f, r = e.get("floor"), e["chosen"]
             if f is None or r is None:
-                lines.append(f"| {c['case'].title} | {target:g} | - | | | | | | | | |")
+                lines.append(f"| {c['case'].title} | {target:g} | - | | | | | | | | | |")
                 continue
             k = {key: sum(g["counts"][key] for g in f["grids"]) for key in f["grids"][0]["counts"]}
             lines.append(
                 f"| {c['case'].title} | {target:g} | {r.seconds:.3f} | {k['steps']} | {k['nfev']} "
-                f"| {k['njev']} | {k['nlu']} | {f['sparse']:.3f} | {f['banded']:.3f} "
+                f"| {k['nlu']} | {k['njev']} | {f['jacobians']:.3f} | {f['sparse']:.3f} "
+                f"| {f['banded']:.3f} "
                 f"| {r.seconds / f['sparse']:.1f} | {r.seconds / f['banded']:.1f} |"
             )
     cons = results["cases"][0]
@@ -924,7 +948,8 @@ def report_floor(results: dict) -> str:
             f"{'met' if met_time else 'not met'} ({r.seconds * 1e3:.0f} ms); within 5x of the "
             f"(banded) floor: {'met' if met_floor else 'not met'} "
             f"({r.seconds / f['banded']:.1f}x; {r.seconds / f['sparse']:.1f}x the sparse floor). "
-            f"The residual evaluations alone take {f['residuals'] * 1e3:.0f} ms of it.",
+            f"The residual evaluations alone take {f['residuals'] * 1e3:.0f} ms of it, the "
+            f"Jacobians {f['jacobians'] * 1e3:.0f} ms.",
         ]
     if cons.get("profile") is not None:
         parts, seconds = cons["profile"]
@@ -967,17 +992,20 @@ def plot_case(c: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=90)
+    fig, ax = plt.subplots(figsize=(8.6, 4.4), dpi=90)
     seen = set()
 
-    def point(key, r, **kw):
-        if r is None or not math.isfinite(r.max_error):
+    def point(key, r, target=None):
+        if r is None:
+            return
+        error = r.max_error if r.measured else target
+        if error is None or not math.isfinite(error):
             return
         marker, color = MARKERS[key]
         label = CONTENDER_NAMES[key] if key not in seen else None
         seen.add(key)
         face = color if r.measured else "none"
-        ax.loglog(r.seconds, r.max_error, marker, color=color, mfc=face, ms=7, label=label, **kw)
+        ax.loglog(r.seconds, error, marker, color=color, mfc=face, ms=7, label=label)
 
     for target in TARGETS:
         e = c["targets"][target]
@@ -985,8 +1013,10 @@ def plot_case(c: dict, path: Path) -> None:
             if r.reached_all:
                 ax.loglog(r.seconds, r.max_error, ".", color="tab:blue", alpha=0.35)
         point("poromech", e["chosen"])
-        point("rk45", e["rk45"])
-        point("dense", e["dense"])
+        point("rk45", e["rk45"], target)
+        point("dense", e["dense"], target)
+        if e["fipy"] is not None and not e["fipy"].measured:
+            point("fipy", e["fipy"], target)
         ax.axhline(target, color="k", lw=0.6, ls=":")
     point("defaults", c["defaults"])
     fr = [r for r in c["fipy_runs"] if math.isfinite(r.max_error)]
@@ -998,14 +1028,15 @@ def plot_case(c: dict, path: Path) -> None:
     ax.set_ylabel("max relative error in delta(t)")
     ax.set_title(c["case"].title, fontsize=10)
     ax.grid(True, which="major", alpha=0.3)
-    ax.legend(fontsize=7, loc="lower left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     ax.text(
-        0.99,
-        0.99,
-        "open: extrapolated time\nsmall dots: poromech candidates",
+        1.02,
+        0.02,
+        "open markers: time extrapolated\n(drawn at the target)\n"
+        "small dots: poromech candidates\ndotted: the targets",
         transform=ax.transAxes,
-        ha="right",
-        va="top",
+        ha="left",
+        va="bottom",
         fontsize=7,
     )
     fig.tight_layout()

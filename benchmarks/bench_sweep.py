@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -71,17 +72,24 @@ def serial_in_child(quick: bool) -> tuple[np.ndarray, float]:
 
 
 def run(quick: bool = False) -> dict:
+    load_start = _common.load_average()
     tau1, t1 = serial_in_child(quick)
+    ds1p, t1p = fig6("processes", 1, quick)
     ds2, t2 = fig6("processes", 2, quick)
     tau2 = ds2["tau"].values.ravel()
     points = tau2.size
     failed = int(np.sum(ds2["error"].values != ""))
-    agree = bool(np.allclose(tau1, tau2, rtol=1e-12, atol=0.0, equal_nan=True))
+    agree = bool(
+        np.allclose(tau1, tau2, rtol=1e-12, atol=0.0, equal_nan=True)
+        and np.allclose(ds1p["tau"].values.ravel(), tau2, rtol=1e-12, atol=0.0, equal_nan=True)
+    )
     return {
         "points": points,
         "failed": failed,
         "serial": t1,
         "processes": t2,
+        "processes_1": t1p,
+        "load_start": load_start,
         "agree": agree,
         "quick": quick,
         "load": _common.load_average(),
@@ -99,15 +107,19 @@ def report(r: dict) -> str:
         "phi0=0.5, load=...)` at the loads of the full reproduction (|sigma'*|/M = 0.02 to",
         f"0.8 in steps of 0.02; {n} points, each an eigenvalue relaxation time on 200 and 400",
         "cells), on one core (executor `serial` in a child process with one BLAS thread) and",
-        "on two (executor `processes`, 2 workers with one BLAS thread each).",
+        "on two (executor `processes`, 2 workers with one BLAS thread each); the process",
+        "pool with one worker shows what the pool itself costs.",
         "",
-        f"Measured on {_common.machine()} (2 cores); load average {r['load']:.1f} at the",
-        "end of the run (other work on the machine takes from the second core).",
+        f"Measured on {_common.machine()} (2 cores); load average "
+        f"{r.get('load_start', math.nan):.1f} at the start and {r['load']:.1f} at the end of",
+        "the run: other work on the machine takes from the second core.",
         "",
         "| executor | cores | time [s] | runs / s |",
         "|---|---:|---:|---:|",
         f"| serial | 1 | {r['serial']:.1f} | {s1:.2f} |",
-        f"| processes | 2 | {r['processes']:.1f} | {s2:.2f} |",
+        f"| processes, 1 worker | 1 | {r.get('processes_1', math.nan):.1f} "
+        f"| {n / r.get('processes_1', math.nan):.2f} |",
+        f"| processes, 2 workers | 2 | {r['processes']:.1f} | {s2:.2f} |",
         "",
         f"Speed-up on two cores: {r['serial'] / r['processes']:.2f}. Points failed: "
         f"{r['failed']}; the two executors' relaxation times "

@@ -102,6 +102,7 @@ def test_poromech_result_needs_its_grids_alone_to_pass(bench):
 
 
 def test_quick_case_report_and_plot(bench, tmp_path, monkeypatch):
+    monkeypatch.setattr(bench, "FLOOR_BATCH", 0.002)
     monkeypatch.setattr(bench, "QUICK_REFERENCE_CELLS", (10, 20, 40, 80))
     monkeypatch.setattr(bench, "QUICK_FIPY_RUNS", ((6, 2), (8, 3)))
     quick = {t: (bench._s(10, 1e-5),) for t in bench.TARGETS}
@@ -125,7 +126,8 @@ def test_quick_case_report_and_plot(bench, tmp_path, monkeypatch):
     assert path.stat().st_size > 1000
 
 
-def test_floor_counts_and_costs(bench):
+def test_floor_counts_and_costs(bench, monkeypatch):
+    monkeypatch.setattr(bench, "FLOOR_BATCH", 0.002)
     m, problem = bench.CASES[0].setup()
     s = bench._s(10, 1e-4)
     f = bench.floor(m, problem, s)
@@ -153,3 +155,5 @@ def test_sweep_report():
          "load": 1.0}  # fmt: skip
     text = sweep.report(r)
     assert "| serial | 1 | 100.0 | 2.00 |" in text and "1.82" in text
+    r.update(processes_1=110.0, load_start=0.5)
+    assert "| processes, 1 worker | 1 | 110.0 | 1.82 |" in sweep.report(r)
