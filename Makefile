@@ -21,7 +21,7 @@ DOCS_STAMP := $(VENV)/.installed-docs
 
 help:
 	@echo "make run        create .venv if needed, install poromech, reproduce the paper: poromech reproduce --out $(OUT)"
-	@echo "make test       create .venv if needed, install poromech[test,docs], run ruff check and pytest"
+	@echo "make test       create .venv if needed, install poromech[test,docs,bench], run ruff check and pytest"
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
 	@echo "make docs       install poromech[docs], build the documentation site into site/"
@@ -36,7 +36,7 @@ $(RUN_STAMP): pyproject.toml | $(BIN)/python
 	@touch $@
 
 $(TEST_STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e ".[test,docs]"
+	$(BIN)/python -m pip install --quiet -e ".[test,docs,bench]"
 	@touch $@ $(RUN_STAMP)
 
 run: $(RUN_STAMP)
