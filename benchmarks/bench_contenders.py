@@ -37,22 +37,29 @@ tiny grids (a minute; the figures mean nothing).
 
 from __future__ import annotations
 
-import argparse
-import math
 import os
-import sys
-import time
-from dataclasses import dataclass, field, replace
-from pathlib import Path
 
-import numpy as np
-from scipy.integrate import BDF
+# One BLAS thread (set before numpy loads it): the dense LU of the dense-Jacobian
+# contender is the only multi-threaded part, and on two cores shared with other
+# work a second BLAS thread makes its time erratic (tens of times slower).
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
-from poromech.discretization import FiniteVolume
-from poromech.grid import Grid
-from poromech.models import model
-from poromech.problems import Consolidation, FluidDriven
-from poromech.solver import boundary_data, solve
+import argparse  # noqa: E402
+import math  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from dataclasses import dataclass, field, replace  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy.integrate import BDF  # noqa: E402
+
+from poromech.discretization import FiniteVolume  # noqa: E402
+from poromech.grid import Grid  # noqa: E402
+from poromech.models import model  # noqa: E402
+from poromech.problems import Consolidation, FluidDriven  # noqa: E402
+from poromech.solver import boundary_data, solve  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common  # noqa: E402  (the helpers beside this file)
@@ -618,8 +625,11 @@ def floor(m, problem, s: Settings) -> dict:
         jacobians += k["njev"] * c["jac"]
         sparse += k["nfev"] * c["rhs"] + k["nlu"] * c["splu"] + k["nfev"] * c["solve"]
         banded += k["nfev"] * c["rhs"] + k["nlu"] * c["gttrf"] + k["nfev"] * c["gttrs"]
+    # poromech's own time, measured now, next to the operations it is compared with
+    seconds = best_time(lambda: poromech_delta(m, problem, s), REPEAT)
     return {
         "grids": grids,
+        "seconds": seconds,
         "sparse": sparse,
         "banded": banded,
         "residuals": residuals,
@@ -901,7 +911,8 @@ def report_floor(results: dict) -> str:
         "few dense edge columns and the edge row would add O(N) work). The analytic Jacobians",
         "are not in the floors; their time at the same counts is a column of its own. What",
         "the floors leave out is the Jacobians, step control, error estimation, the BDF",
-        "history and the Python between the operations.",
+        "history and the Python between the operations. poromech's time here is measured",
+        f"again (best of {REPEAT}) right after the operations, so that both see the same load.",
         "",
         "| problem | target | poromech [s] | steps | residuals | LU | Jacobians | Jacobians [s]"
         " | sparse floor [s] | banded floor [s] | x sparse floor | x banded floor |",
@@ -911,6 +922,8 @@ def report_floor(results: dict) -> str:
         for target in TARGETS:
             e = c["targets"][target]
             f, r = e.get("floor"), e["chosen"]
+            if f is not None and r is not None:
+                r = replace(r, seconds=f["seconds"])
             if f is None or r is None:
                 lines.append(f"| {c['case'].title} | {target:g} | - | | | | | | | | | |")
                 continue
@@ -924,7 +937,7 @@ def report_floor(results: dict) -> str:
     cons = results["cases"][0]
     e4 = cons["targets"][1e-4]
     if e4.get("floor") is not None and e4["chosen"] is not None:
-        f, r = e4["floor"], e4["chosen"]
+        f, r = e4["floor"], replace(e4["chosen"], seconds=e4["floor"]["seconds"])
         lines += [
             "",
             f"Cost of the operations alone, {cons['case'].title}, 1e-4 settings "

@@ -66,6 +66,7 @@ def test_runge_kutta_cap_stops_and_extrapolates(bench, common):
 
 
 def test_fipy_converges_toward_poromech(bench, common):
+    pytest.importorskip("fipy")  # the benchmark extra: pip install -e ".[bench]"
     m, problem = bench.CASES[0].setup()
     ref = solve(m, problem, bench.T_END, bench.T_EVAL, cells=400, rtol=1e-9, atol=1e-11).delta
     errors = []
@@ -104,7 +105,8 @@ def test_poromech_result_needs_its_grids_alone_to_pass(bench):
 def test_quick_case_report_and_plot(bench, tmp_path, monkeypatch):
     monkeypatch.setattr(bench, "FLOOR_BATCH", 0.002)
     monkeypatch.setattr(bench, "QUICK_REFERENCE_CELLS", (10, 20, 40, 80))
-    monkeypatch.setattr(bench, "QUICK_FIPY_RUNS", ((6, 2), (8, 3)))
+    has_fipy = importlib.util.find_spec("fipy") is not None
+    monkeypatch.setattr(bench, "QUICK_FIPY_RUNS", ((6, 2), (8, 3)) if has_fipy else ())
     quick = {t: (bench._s(10, 1e-5),) for t in bench.TARGETS}
     monkeypatch.setattr(bench, "QUICK_CANDIDATES", quick)
     monkeypatch.setattr(bench, "TARGETS", (1e-3, 1e-4, 1e-6))
