@@ -1020,6 +1020,12 @@ def plot_case(c: dict, path: Path) -> None:
         face = color if r.measured else "none"
         ax.loglog(r.seconds, error, marker, color=color, mfc=face, ms=7, label=label)
 
+    fr = [r for r in c["fipy_runs"] if math.isfinite(r.max_error)]
+    if fr:
+        ax.loglog([r.seconds for r in fr], [r.max_error for r in fr], "-", color="tab:green", lw=1)
+        for r in fr:
+            point("fipy", r)
+    point("defaults", c["defaults"])
     for target in TARGETS:
         e = c["targets"][target]
         for r in e["measured"]:
@@ -1031,12 +1037,6 @@ def plot_case(c: dict, path: Path) -> None:
         if e["fipy"] is not None and not e["fipy"].measured:
             point("fipy", e["fipy"], target)
         ax.axhline(target, color="k", lw=0.6, ls=":")
-    point("defaults", c["defaults"])
-    fr = [r for r in c["fipy_runs"] if math.isfinite(r.max_error)]
-    if fr:
-        ax.loglog([r.seconds for r in fr], [r.max_error for r in fr], "-", color="tab:green", lw=1)
-        for r in fr:
-            point("fipy", r)
     ax.set_xlabel("wall time [s]")
     ax.set_ylabel("max relative error in delta(t)")
     ax.set_title(c["case"].title, fontsize=10)
