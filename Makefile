@@ -25,6 +25,7 @@ help:
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
 	@echo "make docs       install poromech[docs], build the documentation site into site/"
+	@echo "make bench      install the bench extra (FiPy) and run every benchmark (~30 min)"
 	@echo "make clean      remove outputs and caches (keeps .venv)"
 	@echo "make distclean  clean, and remove .venv"
 
