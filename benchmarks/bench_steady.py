@@ -47,37 +47,31 @@ def best_time(fun, repeat: int = REPEAT, number: int = 1) -> float:
 class NeoHookean:
     """sigma'_xx = (M/2)(J - 1/J); no J_of_stress, so the numerical inverse is used."""
 
-    M: float = 1.0
-    Lambda: float = 1.0 / 3.0
-
-    def stress(self, J):
+    def stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.M * (J - 1.0 / J)
+        return 0.5 * material.M * (J - 1.0 / J)
 
-    def lateral_stress(self, J):
+    def lateral_stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.Lambda * (J - 1.0 / J)
+        return 0.5 * material.Lambda * (J - 1.0 / J)
 
-    def dstress(self, J):
+    def dstress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.M * (1.0 + 1.0 / J**2)
+        return 0.5 * material.M * (1.0 + 1.0 / J**2)
 
 
 @dataclass(frozen=True)
 class ExponentialPermeability:
     """k = k0 exp(beta (phi - phi0)/(1 - phi0))."""
 
-    k0: float = 1.0
     beta: float = 3.0
-    phi0: float = 0.5
 
-    def k(self, phi):
-        return self.k0 * np.exp(
-            self.beta * (np.asarray(phi, dtype=float) - self.phi0) / (1 - self.phi0)
-        )
+    def k(self, phi, material):
+        phi0 = material.phi0
+        return material.k0 * np.exp(self.beta * (np.asarray(phi, dtype=float) - phi0) / (1 - phi0))
 
-    def dk(self, phi):
-        return self.beta / (1.0 - self.phi0) * self.k(phi)
+    def dk(self, phi, material):
+        return self.beta / (1.0 - material.phi0) * self.k(phi, material)
 
 
 def vectorised_rows():
@@ -103,7 +97,7 @@ def vectorised_rows():
 
 def quadrature_rows():
     mat = Material(phi0=0.5)
-    user = Model(mat, NeoHookean(), ExponentialPermeability(phi0=0.5), name="user")
+    user = Model(mat, NeoHookean(), ExponentialPermeability(), name="user")
     rows = []
     # Baseline: scipy's adaptive quad of the integrand k dsigma/dphi over the same interval.
     phi_l = float(user.phi_of_stress(-0.3))

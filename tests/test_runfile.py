@@ -176,7 +176,7 @@ BAD = {
     "model by parts, unknown law": (
         '[model]\nelasticity = "neo-hookean"',
         "model.elasticity",
-        "hencky, linear",
+        "linear, hencky",
     ),
     "name against parts": (
         '[model]\nname = "linear"\nkinematics = "exact"',
@@ -364,7 +364,7 @@ def test_defaults_are_filled_in(tmp_path):
     }
 
 
-@pytest.mark.parametrize("name, parts", list(runfile.MODEL_PARTS.items()))
+@pytest.mark.parametrize("name, parts", [(n, s.parts) for n, s in MODELS.items()])
 def test_models_by_parts_are_the_named_models(name, parts):
     keys = ("elasticity", "permeability", "kinematics")
     text = "[model]\n" + "\n".join(f'{k} = "{v}"' for k, v in zip(keys, parts, strict=True))
@@ -454,12 +454,12 @@ def test_what_a_run_file_cannot_say():
         runfile.dumps(odd)
 
     class Stiff:
-        def stress(self, J):
+        def stress(self, J, material):
             return J - 1
 
         lateral_stress = dstress = stress
 
-    custom = Model(study.material, Stiff(), Constant(1.0))
+    custom = Model(study.material, Stiff(), Constant())
     with pytest.raises(ValueError, match="not one a run file can name"):
         runfile.dumps(study.replace(model=custom))
 

@@ -207,11 +207,11 @@ def test_failed_time_integration_raises_with_the_partial_solution():
     class Breaks:
         """A permeability that is undefined below phi = 0.45."""
 
-        def k(self, phi):
+        def k(self, phi, material):
             phi = np.asarray(phi, dtype=float)
             return np.where(phi > 0.45, 1.0, np.nan)
 
-        def dk(self, phi):
+        def dk(self, phi, material):
             return np.zeros_like(np.asarray(phi, dtype=float))
 
     m = pm.Model(pm.Material(), pm.Hencky(), Breaks())
@@ -273,31 +273,28 @@ def test_user_defined_laws_work_in_the_dynamics():
     class NeoHookean:
         """sigma'_xx = (M/2)(J - 1/J); no closed-form inverse."""
 
-        M: float = 1.0
-
-        def stress(self, J):
+        def stress(self, J, material):
             J = np.asarray(J, dtype=float)
-            return 0.5 * self.M * (J - 1.0 / J)
+            return 0.5 * material.M * (J - 1.0 / J)
 
-        def lateral_stress(self, J):
+        def lateral_stress(self, J, material):
             return 0.0 * np.asarray(J, dtype=float)
 
-        def dstress(self, J):
-            return 0.5 * self.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+        def dstress(self, J, material):
+            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
 
     @dataclass(frozen=True)
     class Exponential:
         """k = k0 exp(beta (phi - phi0)/(1 - phi0))."""
 
-        k0: float = 1.0
         beta: float = 3.0
-        phi0: float = 0.5
 
-        def k(self, phi):
-            return self.k0 * np.exp(self.beta * (np.asarray(phi) - self.phi0) / (1 - self.phi0))
+        def k(self, phi, material):
+            phi0 = material.phi0
+            return material.k0 * np.exp(self.beta * (np.asarray(phi) - phi0) / (1 - phi0))
 
-        def dk(self, phi):
-            return self.k(phi) * self.beta / (1 - self.phi0)
+        def dk(self, phi, material):
+            return self.k(phi, material) * self.beta / (1 - material.phi0)
 
     m = pm.Model(pm.Material(), NeoHookean(), Exponential())
     problem = pm.FluidDriven(pressure_drop=0.4)

@@ -34,46 +34,40 @@ FIELDS = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p")
 class NeoHookean:
     """sigma'_xx = (M/2)(J - 1/J); no J_of_stress, so poromech inverts it numerically."""
 
-    M: float = 1.0
-    Lambda: float = 0.4
-
-    def stress(self, J):
+    def stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.M * (J - 1.0 / J)
+        return 0.5 * material.M * (J - 1.0 / J)
 
-    def lateral_stress(self, J):
+    def lateral_stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.Lambda * (J - 1.0 / J)
+        return 0.5 * material.Lambda * (J - 1.0 / J)
 
-    def dstress(self, J):
+    def dstress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return 0.5 * self.M * (1.0 + 1.0 / J**2)
+        return 0.5 * material.M * (1.0 + 1.0 / J**2)
 
 
 @dataclass(frozen=True)
 class ExponentialPermeability:
-    """k = k0 exp(beta (phi - phi0)/(1 - phi0))."""
+    """k = k0 exp(beta (phi - phi0)/(1 - phi0)); beta is the law's own shape parameter."""
 
-    k0: float = 1.0
     beta: float = 3.0
-    phi0: float = 0.5
 
-    def k(self, phi):
+    def k(self, phi, material):
         phi = np.asarray(phi, dtype=float)
-        return self.k0 * np.exp(self.beta * (phi - self.phi0) / (1.0 - self.phi0))
+        phi0 = material.phi0
+        return material.k0 * np.exp(self.beta * (phi - phi0) / (1.0 - phi0))
 
-    def dk(self, phi):
-        return self.beta / (1.0 - self.phi0) * self.k(phi)
+    def dk(self, phi, material):
+        return self.beta / (1.0 - material.phi0) * self.k(phi, material)
 
 
 def user_models(phi0=0.4):
     mat = Material(phi0=phi0, M=2.0, k0=0.5, mu=1.5, L=3.0)
     return {
-        "neo-exp": Model(mat, NeoHookean(M=2.0), ExponentialPermeability(0.5, 2.0, phi0), name="a"),
-        "neo-kc": Model(mat, NeoHookean(M=2.0), KozenyCarman(0.5, phi0), name="b"),
-        "hencky-exp": Model(
-            mat, Hencky(2.0, 0.5), ExponentialPermeability(0.5, -1.5, phi0), name="c"
-        ),
+        "neo-exp": Model(mat, NeoHookean(), ExponentialPermeability(2.0), name="a"),
+        "neo-kc": Model(mat, NeoHookean(), KozenyCarman(), name="b"),
+        "hencky-exp": Model(mat, Hencky(), ExponentialPermeability(-1.5), name="c"),
     }
 
 
@@ -152,13 +146,11 @@ def test_closed_form_registry():
     assert len(CLOSED_FORMS) == 4
     assert closed_form(model("nonlinear-kKC")) is CLOSED_FORMS[(Hencky, KozenyCarman)]
     assert closed_form(model("linear")) is None
-    # Kozeny-Carman normalised at another porosity than the material's: no closed form.
     m = model("nonlinear-kKC", phi0=0.5)
-    other = m.replace(permeability=KozenyCarman(1.0, 0.4))
-    assert closed_form(other) is None
+    assert closed_form(m.replace(permeability=Constant())) is CLOSED_FORMS[(Hencky, Constant)]
+    assert closed_form(user_models()["neo-kc"]) is None
     with pytest.raises(ValueError, match="method='closed'"):
-        steady_state(other, FluidDriven(pressure_drop=0.2), method="closed")
-    assert closed_form(m.replace(permeability=Constant(2.0))) is CLOSED_FORMS[(Hencky, Constant)]
+        steady_state(user_models()["neo-kc"], FluidDriven(pressure_drop=0.2), method="closed")
 
 
 def test_auto_keeps_accuracy_for_nearly_uniform_states():
@@ -394,8 +386,8 @@ def test_user_laws_satisfy_steady_equation(key, problem):
     assert f.sigma_xx[0] == pytest.approx(load, abs=1e-13)
     assert f.sigma_xx[-1] == pytest.approx(load - dp, abs=1e-13)
     assert f.p[0] == pytest.approx(dp, abs=1e-13) and f.p[-1] == pytest.approx(0.0, abs=1e-13)
-    np.testing.assert_allclose(f.sigma_xx, m.elasticity.stress(f.J), atol=1e-14)
-    np.testing.assert_allclose(f.sigma_yy, m.elasticity.lateral_stress(f.J), atol=1e-14)
+    np.testing.assert_allclose(f.sigma_xx, m.stress_of_J(f.J), atol=1e-14)
+    np.testing.assert_allclose(f.sigma_yy, m.lateral_stress_of_J(f.J), atol=1e-14)
     np.testing.assert_allclose(f.X, f.x - f.u_s)
 
 

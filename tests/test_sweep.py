@@ -159,7 +159,7 @@ def test_make_case_names_the_papers_models(parts, name):
 def test_make_case_builds_other_combinations_and_the_problems():
     mdl, problem = make_case(model="linear", elasticity="hencky", flux=0.1, load=-0.2, M=3.0)
     assert mdl.name == "custom" and mdl.kinematics == "linear"
-    assert type(mdl.elasticity).__name__ == "Hencky" and mdl.elasticity.M == 3.0
+    assert type(mdl.elasticity).__name__ == "Hencky" and mdl.material.M == 3.0
     assert problem == FluidDriven(flux=0.1, load=-0.2)
     assert make_case(pressure_drop=0.2)[1] == FluidDriven(pressure_drop=0.2)
     assert make_case(problem="consolidation", load=-0.1)[1] == Consolidation(-0.1)

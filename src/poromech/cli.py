@@ -290,19 +290,10 @@ def problem_from_args(args: argparse.Namespace) -> Problem:
 def describe_model(m: Model) -> str:
     """A short description of a model's parts."""
     kin = "large-deformation kinematics" if m.exact else "linearised kinematics"
-    elasticity = type(m.elasticity).__name__
-    permeability = type(m.permeability).__name__
-    elasticity = _LAW_NAMES.get(elasticity, elasticity)
-    permeability = _LAW_NAMES.get(permeability, permeability)
+    elasticity, permeability = (
+        getattr(law, "label", type(law).__name__) for law in (m.elasticity, m.permeability)
+    )
     return f"{elasticity} elasticity, {permeability} permeability, {kin}"
-
-
-_LAW_NAMES = {
-    "LinearElastic": "linear",
-    "Hencky": "Hencky",
-    "Constant": "constant",
-    "KozenyCarman": "Kozeny-Carman",
-}
 
 
 def describe_problem(problem: Problem) -> str:

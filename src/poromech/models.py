@@ -7,17 +7,20 @@ other combination, with user-defined laws, is assembled with :class:`Model`.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Literal
 
 import numpy as np
 
-from poromech.laws.elasticity import Elasticity, Hencky, LinearElastic, invert_stress
-from poromech.laws.permeability import Constant, KozenyCarman, Permeability
+from poromech.laws import elasticity_law, invert_stress, law_name, permeability_law
+from poromech.laws.elasticity import Elasticity
+from poromech.laws.permeability import Permeability
 from poromech.material import Material
 
 Kinematics = Literal["linear", "exact"]
+
+#: Parameters the Material owns; a law that carries one of them is refused.
+MATERIAL_PARAMETERS = tuple(f.name for f in fields(Material)) + ("poisson",)
 
 
 @dataclass(frozen=True)
@@ -27,11 +30,19 @@ class Model:
     Parameters
     ----------
     material : Material
-        Relaxed porosity, viscosity and length (and the scales).
+        Every physical parameter: porosity, moduli, permeability, viscosity and
+        length (and the scales). The laws are evaluated with it.
     elasticity : Elasticity
         Any object following the :class:`~poromech.laws.Elasticity` protocol.
     permeability : Permeability
         Any object following the :class:`~poromech.laws.Permeability` protocol.
+
+    Raises
+    ------
+    ValueError
+        For a law that lacks a method of its protocol, or that carries a
+        parameter the material owns (``M``, ``k0``, ...), which would give the
+        model two values of one parameter.
     kinematics : {"exact", "linear"}
         ``"exact"``: large-deformation kinematics on the moving domain
         [delta(t), L] (Eqs. 30-31). ``"linear"``: linear poroelasticity on the
@@ -50,16 +61,25 @@ class Model:
     def __post_init__(self):
         if self.kinematics not in ("exact", "linear"):
             raise ValueError(f"kinematics must be 'exact' or 'linear', got {self.kinematics!r}")
+        for law in (self.elasticity, self.permeability):
+            owned = [p for p in MATERIAL_PARAMETERS if hasattr(law, p)]
+            if owned:
+                raise ValueError(
+                    f"the law {law!r} carries {', '.join(owned)}, which the Material owns; "
+                    "give it in the Material and read it in the law's methods from the "
+                    "material they receive (see poromech.laws.Elasticity and Permeability)"
+                )
         for attr in ("stress", "lateral_stress", "dstress"):
             if not callable(getattr(self.elasticity, attr, None)):
                 raise ValueError(
-                    f"elasticity law {self.elasticity!r} has no method {attr}(J); see "
+                    f"elasticity law {self.elasticity!r} has no method {attr}(J, material); see "
                     "poromech.laws.Elasticity for what a law must provide"
                 )
         for attr in ("k", "dk"):
             if not callable(getattr(self.permeability, attr, None)):
                 raise ValueError(
-                    f"permeability law {self.permeability!r} has no method {attr}(phi); see "
+                    f"permeability law {self.permeability!r} has no method {attr}(phi, material); "
+                    "see "
                     "poromech.laws.Permeability for what a law must provide"
                 )
 
@@ -85,18 +105,51 @@ class Model:
         """phi = 1 - (1 - phi0)/J (Eq. 27)."""
         return 1.0 - (1.0 - self.phi0) / np.asarray(J, dtype=float)
 
+    @property
+    def parts(self) -> tuple[str | None, str | None, Kinematics]:
+        """(elasticity name, permeability name, kinematics); None for a user-defined law."""
+        return law_name(self.elasticity), law_name(self.permeability), self.kinematics
+
+    @property
+    def spec(self) -> ModelSpec | None:
+        """The paper's model with these parts (:data:`MODELS`), or None."""
+        return next((s for s in MODELS.values() if s.parts == self.parts), None)
+
+    # --- the laws evaluated with the material (Eqs. 27, 38) ---------------------------
+    def stress_of_J(self, J):
+        """Axial effective stress sigma'_xx(J) [Pa]."""
+        return self.elasticity.stress(J, self.material)
+
+    def lateral_stress_of_J(self, J):
+        """Lateral effective stress sigma'_yy(J) [Pa]."""
+        return self.elasticity.lateral_stress(J, self.material)
+
+    def dstress_dJ(self, J):
+        """d sigma'_xx / d J [Pa]."""
+        return self.elasticity.dstress(J, self.material)
+
+    def J_of_stress(self, s):
+        """J at which sigma'_xx = s (Eq. 38 for Hencky), closed form or numerical."""
+        return invert_stress(self.elasticity, s, self.material)
+
+    @property
+    def max_stress(self) -> float | None:
+        """The largest tensile stress the elasticity law gives [Pa], or None if it gives none."""
+        f = getattr(self.elasticity, "max_stress", None)
+        return None if f is None else float(f(self.material))
+
     def stress(self, phi):
         """Axial effective stress sigma'_xx(phi) [Pa]."""
-        return self.elasticity.stress(self.J_of_phi(phi))
+        return self.stress_of_J(self.J_of_phi(phi))
 
     def lateral_stress(self, phi):
         """Lateral effective stress sigma'_yy(phi) = sigma'_zz(phi) [Pa]."""
-        return self.elasticity.lateral_stress(self.J_of_phi(phi))
+        return self.lateral_stress_of_J(self.J_of_phi(phi))
 
     def dstress(self, phi):
         """d sigma'_xx / d phi = (d sigma'/dJ) J^2/(1 - phi0) [Pa]."""
         J = self.J_of_phi(phi)
-        return self.elasticity.dstress(J) * J**2 / (1.0 - self.phi0)
+        return self.dstress_dJ(J) * J**2 / (1.0 - self.phi0)
 
     def phi_of_stress(self, s, name: str = "stress"):
         """Porosity at which sigma'_xx = s (Eq. 38 for Hencky), checked to lie in (0, 1).
@@ -108,7 +161,7 @@ class Model:
             would leave (0, 1).
         """
         try:
-            J = invert_stress(self.elasticity, s)
+            J = self.J_of_stress(s)
         except ValueError as exc:
             raise ValueError(f"{name}: {exc}") from None
         phi = self.phi_of_J(J)
@@ -125,14 +178,15 @@ class Model:
     def k(self, phi):
         """Permeability [m^2]; frozen at k(phi0) under linear kinematics (Eq. 43a)."""
         if not self.exact:
-            return np.full_like(np.asarray(phi, dtype=float), float(self.permeability.k(self.phi0)))
-        return self.permeability.k(phi)
+            k0 = float(self.permeability.k(self.phi0, self.material))
+            return np.full_like(np.asarray(phi, dtype=float), k0)
+        return self.permeability.k(phi, self.material)
 
     def dk(self, phi):
         """d k / d phi [m^2]; zero under linear kinematics."""
         if not self.exact:
             return np.zeros_like(np.asarray(phi, dtype=float))
-        return self.permeability.dk(phi)
+        return self.permeability.dk(phi, self.material)
 
 
 def _short(v) -> str:
@@ -140,19 +194,49 @@ def _short(v) -> str:
     return f"{float(arr):g}" if arr.ndim == 0 else f"array(min={arr.min():g}, max={arr.max():g})"
 
 
-_Factory = Callable[[Material], tuple[Elasticity, Permeability, Kinematics]]
+@dataclass(frozen=True)
+class ModelSpec:
+    """One of the paper's models (Sec. III.A) as its parts, by registry name.
 
-#: The paper's five models (Sec. III.A), by name.
-MODELS: dict[str, _Factory] = {
-    "linear": lambda m: (LinearElastic(m.M, m.Lambda), Constant(m.k0), "linear"),
-    "nonlinear-k0": lambda m: (Hencky(m.M, m.Lambda), Constant(m.k0), "exact"),
-    "nonlinear-kKC": lambda m: (Hencky(m.M, m.Lambda), KozenyCarman(m.k0, m.phi0), "exact"),
-    "intermediate-k0": lambda m: (LinearElastic(m.M, m.Lambda), Constant(m.k0), "exact"),
-    "intermediate-kKC": lambda m: (
-        LinearElastic(m.M, m.Lambda),
-        KozenyCarman(m.k0, m.phi0),
-        "exact",
-    ),
+    Attributes
+    ----------
+    name : str
+        The paper's name.
+    elasticity, permeability : str
+        Keys of :data:`poromech.laws.ELASTICITY` and :data:`poromech.laws.PERMEABILITY`.
+    kinematics : {"exact", "linear"}
+    """
+
+    name: str
+    elasticity: str
+    permeability: str
+    kinematics: Kinematics
+
+    @property
+    def parts(self) -> tuple[str, str, Kinematics]:
+        return self.elasticity, self.permeability, self.kinematics
+
+    def build(self, material: Material) -> Model:
+        """The model with this spec's laws and kinematics for ``material``."""
+        return Model(
+            material,
+            elasticity_law(self.elasticity),
+            permeability_law(self.permeability),
+            self.kinematics,
+            name=self.name,
+        )
+
+
+#: The paper's five models (Sec. III.A), by name: the one place they are defined.
+MODELS: dict[str, ModelSpec] = {
+    s.name: s
+    for s in (
+        ModelSpec("linear", "linear", "constant", "linear"),
+        ModelSpec("nonlinear-k0", "hencky", "constant", "exact"),
+        ModelSpec("nonlinear-kKC", "hencky", "kozeny-carman", "exact"),
+        ModelSpec("intermediate-k0", "linear", "constant", "exact"),
+        ModelSpec("intermediate-kKC", "linear", "kozeny-carman", "exact"),
+    )
 }
 
 
@@ -179,5 +263,36 @@ def model(name: str, phi0: float | None = None, material: Material | None = None
     material = Material() if material is None else material
     if phi0 is not None:
         material = material.replace(phi0=phi0)
-    elasticity, permeability, kinematics = MODELS[name](material)
-    return Model(material, elasticity, permeability, kinematics, name=name)
+    return MODELS[name].build(material)
+
+
+def model_from_parts(
+    elasticity: str,
+    permeability: str,
+    kinematics: Kinematics,
+    material: Material | None = None,
+    name: str | None = None,
+) -> Model:
+    """A model from the registry names of its laws and its kinematics.
+
+    The result carries the paper's name when the parts are one of
+    :data:`MODELS`, else ``name`` (default ``"custom"``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown law name or kinematics (the message lists the valid ones).
+    """
+    material = Material() if material is None else material
+    parts = (elasticity, permeability, kinematics)
+    spec = next((s for s in MODELS.values() if s.parts == parts), None)
+    if spec is not None:
+        built = spec.build(material)
+        return built if name is None else built.replace(name=name)
+    return Model(
+        material,
+        elasticity_law(elasticity),
+        permeability_law(permeability),
+        kinematics,
+        name="custom" if name is None else name,
+    )

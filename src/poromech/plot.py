@@ -26,6 +26,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from poromech.laws import ELASTICITY, PERMEABILITY
+
 #: Colours of the paper's figures, keyed by permeability law / kinematics.
 LINEAR_COLOR = "tab:blue"
 CONSTANT_K_COLOR = "tab:red"
@@ -80,25 +82,24 @@ def model_style(model) -> dict:
     dict
         Keyword arguments for ``Axes.plot`` (``color``, ``linestyle``, ``label``).
     """
-    return _style(
-        model.exact,
-        type(model.elasticity).__name__,
-        type(model.permeability).__name__,
-        model.name,
-    )
+    elasticity, permeability, _ = model.parts
+    return _style(model.exact, elasticity, permeability, model.name)
 
 
-def _style(exact: bool, elasticity: str, permeability: str, label: str) -> dict:
-    """The paper's line style from the kinematics and the class names of the laws."""
+_LAW_OF_CLASS = {cls.__name__: name for name, cls in (*ELASTICITY.items(), *PERMEABILITY.items())}
+
+
+def _style(exact: bool, elasticity: str | None, permeability: str | None, label: str) -> dict:
+    """The paper's line style from the kinematics and the registry names of the laws."""
     if not exact:
         color = LINEAR_COLOR
-    elif permeability == "Constant":
+    elif permeability == "constant":
         color = CONSTANT_K_COLOR
-    elif permeability == "KozenyCarman":
+    elif permeability == "kozeny-carman":
         color = KOZENY_CARMAN_COLOR
     else:
         color = OTHER_COLOR
-    dashed = exact and elasticity == "LinearElastic"
+    dashed = exact and elasticity == "linear"
     return {"color": color, "linestyle": "--" if dashed else "-", "label": label}
 
 
@@ -307,8 +308,8 @@ class _Run:
         self.t = np.asarray(ds["t"].values, dtype=float)
         self._get = lambda key: np.asarray(ds[key].values, dtype=float)
         self.scales = {"L": L, "M": M, "flux": k0 * M / (mu * L), "T_pe": mu * L**2 / (k0 * M)}
-        law = str(attrs.get("elasticity", "")).split("(", 1)[0]
-        perm = str(attrs.get("permeability", "")).split("(", 1)[0]
+        law = _LAW_OF_CLASS.get(str(attrs.get("elasticity", "")).split("(", 1)[0])
+        perm = _LAW_OF_CLASS.get(str(attrs.get("permeability", "")).split("(", 1)[0])
         self.name = str(attrs["model"])
         self.exact = str(attrs["kinematics"]) != "linear"
         self.style = _style(self.exact, law, perm, self.name)

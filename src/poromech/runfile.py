@@ -41,10 +41,9 @@ import numpy as np
 
 from poromech import __version__, units
 from poromech.grid import DEFAULT_CELLS
-from poromech.laws.elasticity import Hencky, LinearElastic
-from poromech.laws.permeability import Constant, KozenyCarman
+from poromech.laws import ELASTICITY, PERMEABILITY, law_name
 from poromech.material import Material
-from poromech.models import MODELS, Model, model
+from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, boundary_data, solve
@@ -60,18 +59,7 @@ PROBLEM_KEYS = ("type", "load", "pressure_drop", "flux")
 RUN_KEYS = ("t_end", "times", "cells", "rtol", "atol")
 OUTPUT_KEYS = ("netcdf", "inputs")
 
-#: The names of the laws in a run file.
-ELASTICITY = {"hencky": Hencky, "linear": LinearElastic}
-PERMEABILITY = {"constant": Constant, "kozeny-carman": KozenyCarman}
 KINEMATICS = ("exact", "linear")
-#: The parts of the paper's five models: (elasticity, permeability, kinematics).
-MODEL_PARTS = {
-    "linear": ("linear", "constant", "linear"),
-    "nonlinear-k0": ("hencky", "constant", "exact"),
-    "nonlinear-kKC": ("hencky", "kozeny-carman", "exact"),
-    "intermediate-k0": ("linear", "constant", "exact"),
-    "intermediate-kKC": ("linear", "kozeny-carman", "exact"),
-}
 
 
 # --- loading histories -------------------------------------------------------------------------
@@ -435,7 +423,7 @@ def _read_model(c: _Checker, section: Any, material: Material | None) -> Model |
         if name is None or c.choice("model.name", name, MODELS) is None:
             return None
         return model(name, material=material) if material is not None else None
-    defaults = MODEL_PARTS.get(name or "", MODEL_PARTS["nonlinear-kKC"])
+    defaults = MODELS.get(name or "", MODELS["nonlinear-kKC"]).parts
     chosen = []
     for key, choices, default in zip(
         ("elasticity", "permeability", "kinematics"),
@@ -447,8 +435,8 @@ def _read_model(c: _Checker, section: Any, material: Material | None) -> Model |
     if len(c.issues) > before:
         return None
     parts = tuple(chosen)
-    if name in MODEL_PARTS and MODEL_PARTS[name] != parts:
-        e, p, k = MODEL_PARTS[name]
+    if name in MODELS and MODELS[name].parts != parts:
+        e, p, k = MODELS[name].parts
         c.add(
             "model.name",
             name,
@@ -458,27 +446,7 @@ def _read_model(c: _Checker, section: Any, material: Material | None) -> Model |
         return None
     if material is None:
         return None
-    matched = next((n for n, v in MODEL_PARTS.items() if v == parts), None)
-    label = name if name is not None else (matched or "custom")
-    if matched is not None:
-        return model(matched, material=material).replace(name=label)
-    return Model(
-        material,
-        _elasticity(parts[0], material),
-        _permeability(parts[1], material),
-        parts[2],
-        name=label,
-    )
-
-
-def _elasticity(name: str, material: Material):
-    return ELASTICITY[name](material.M, material.Lambda)
-
-
-def _permeability(name: str, material: Material):
-    if name == "constant":
-        return Constant(material.k0)
-    return KozenyCarman(material.k0, material.phi0)
+    return model_from_parts(*parts, material=material, name=name)
 
 
 _DRIVE_UNITS = {"load": "Pa", "pressure_drop": "Pa", "flux": "m/s"}
@@ -758,8 +726,8 @@ def _loading_value(value, unit: str):
 
 def _model_parts(m: Model) -> tuple[str, str, str]:
     names = []
-    for table, law in ((ELASTICITY, m.elasticity), (PERMEABILITY, m.permeability)):
-        name = next((k for k, cls in table.items() if type(law) is cls), None)
+    for law in (m.elasticity, m.permeability):
+        name = law_name(law)
         if name is None:
             raise ValueError(
                 f"the law {law!r} is not one a run file can name; run files know the "

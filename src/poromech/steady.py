@@ -29,7 +29,7 @@ imposed flux, Eq. D5 is solved for :math:`\phi_f(L)` instead.
 
 The integrals are evaluated in the variable :math:`y = \ln J`, in which the
 integrands of the shipped laws are entire functions: by the closed forms of
-Appendix F (normalised by :math:`k_0\mathcal{M}` of the laws) for the four shipped
+Appendix F (normalised by :math:`k_0\mathcal{M}` of the material) for the four shipped
 combinations of laws, and by composite Gauss-Legendre quadrature for any other
 law that follows the :class:`~poromech.laws.Elasticity` and
 :class:`~poromech.laws.Permeability` protocols. Everything vectorises over
@@ -49,7 +49,7 @@ from typing import Literal
 
 import numpy as np
 
-from poromech.laws.elasticity import JMAX_SEARCH, Hencky, LinearElastic, invert_stress
+from poromech.laws.elasticity import JMAX_SEARCH, Hencky, LinearElastic
 from poromech.laws.permeability import Constant, KozenyCarman
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
@@ -161,7 +161,7 @@ class ClosedForm:
     """The integrals I1, I2 of Eq. D1 in closed form for one pair of law types (App. F).
 
     ``I1(y, phi0)`` and ``I2(y, phi0)`` are the dimensionless integrals as
-    functions of ``y = ln J``, normalised by ``k0 * M`` of the laws, and
+    functions of ``y = ln J``, normalised by ``k0 * M`` of the material, and
     ``dI1(y, phi0)`` is dI1/dy = k(phi) (d sigma'/dJ) J / (k0 M). ``I1_inverse``,
     where given, is the inverse of ``I1`` in y.
     """
@@ -204,15 +204,12 @@ def closed_form(model: Model) -> ClosedForm | None:
     """The closed form of Appendix F that applies to ``model``, or None.
 
     A closed form applies to the exact kinematics with exactly the law types of
-    a registry key; for Kozeny-Carman permeability its ``phi0`` must also be the
-    material's (the normalisation k(phi0) = k0 of Eq. 12).
+    a registry key.
     """
     if not model.exact:
         return None
     form = CLOSED_FORMS.get((type(model.elasticity), type(model.permeability)))
     if form is None:
-        return None
-    if isinstance(model.permeability, KozenyCarman) and model.permeability.phi0 != model.phi0:
         return None
     return form
 
@@ -231,7 +228,7 @@ class _Integrals:
         """dG1/dy = k(phi) (d sigma'/dJ) J, positive where the stress increases with J."""
         J = np.exp(y)
         phi = 1.0 - (1.0 - self.phi0) / J
-        return self.model.k(phi) * self.model.elasticity.dstress(J) * J
+        return self.model.k(phi) * self.model.dstress_dJ(J) * J
 
     def first(self, ya, yb):
         raise NotImplementedError
@@ -342,7 +339,7 @@ class _Closed(_Integrals):
     def __init__(self, model: Model, form: ClosedForm):
         super().__init__(model)
         self.form = form
-        self.scale = float(model.permeability.k0) * float(model.elasticity.M)
+        self.scale = model.material.k0 * model.material.M
 
     def g(self, y):
         return self.scale * self.form.dI1(y, self.phi0)
@@ -507,13 +504,13 @@ def _loads(problem):
 def _compression_limit(model: Model) -> float:
     """The effective stress at which the porosity vanishes, sigma'_xx(phi = 0) [Pa]."""
     with np.errstate(all="ignore"):
-        return float(model.elasticity.stress(1.0 - model.phi0))
+        return float(model.stress_of_J(1.0 - model.phi0))
 
 
 def _J_of_stress(model: Model, s, name: str, value, s_min: float):
     """J at effective stress ``s`` (Eq. 38), naming ``name = value`` in errors."""
     el = model.elasticity
-    max_stress = getattr(el, "max_stress", None)
+    max_stress = model.max_stress
     if max_stress is not None and np.any(s > max_stress):
         v, si = _first(s > max_stress, value, s)
         raise ValueError(
@@ -523,7 +520,7 @@ def _J_of_stress(model: Model, s, name: str, value, s_min: float):
             f"{max_stress:g}])"
         )
     try:
-        J = np.asarray(invert_stress(el, s), dtype=float)
+        J = np.asarray(model.J_of_stress(s), dtype=float)
     except ValueError as exc:
         raise ValueError(f"{name} = {_short(value)}: {exc}") from None
     return J
@@ -553,7 +550,7 @@ def _integrators(model: Model, method: str):
             f"method='closed' needs a closed form, but model {model.name!r} has "
             f"({type(model.elasticity).__name__}, {type(model.permeability).__name__}) laws "
             f"and {model.kinematics} kinematics; closed forms exist for exact kinematics with "
-            f"{combos} (Kozeny-Carman with the material's phi0); use method='auto' or 'quadrature'"
+            f"{combos}; use method='auto' or 'quadrature'"
         )
     closed = None if form is None or method == "quadrature" else _Closed(model, form)
     return closed, _Quadrature(model)
@@ -578,17 +575,16 @@ def _closed_is_accurate(closed, method: str, ya, yb):
 
 def _tension_limit(model: Model) -> float:
     """The largest J the elasticity law reaches while its stress still increases."""
-    el = model.elasticity
-    max_stress = getattr(el, "max_stress", None)
+    max_stress = model.max_stress
     if max_stress is not None:
         try:
-            return min(float(invert_stress(el, max_stress)), JMAX_SEARCH)
+            return min(float(model.J_of_stress(max_stress)), JMAX_SEARCH)
         except ValueError:
             pass
     J = np.geomspace(1.0, JMAX_SEARCH, TENSION_SCAN_POINTS)
     with np.errstate(all="ignore"):
-        d = np.asarray(el.dstress(J), dtype=float)
-        s = np.asarray(el.stress(J), dtype=float)
+        d = np.asarray(model.dstress_dJ(J), dtype=float)
+        s = np.asarray(model.stress_of_J(J), dtype=float)
     bad = ~(np.isfinite(d) & np.isfinite(s) & (d > 0))
     if not bad.any():
         return JMAX_SEARCH
@@ -704,7 +700,7 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
             if imposed == "pressure_drop":
                 q[mask] = d / (mu * L)
             else:
-                dp[mask] = load[mask] - model.elasticity.stress(np.exp(yl[mask]))
+                dp[mask] = load[mask] - model.stress_of_J(np.exp(yl[mask]))
 
     flds = np.empty((8, n, s.size))
     at_free, at_wall = s == 0.0, s == 1.0
@@ -735,8 +731,8 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
         np.subtract(x, u, out=X)
         np.divide(phi0 - 1.0, J, out=phi)
         phi += 1.0
-        sxx[...] = model.elasticity.stress(J)
-        syy[...] = model.elasticity.lateral_stress(J)
+        sxx[...] = model.stress_of_J(J)
+        syy[...] = model.lateral_stress_of_J(J)
         np.subtract(sxx, (load[b] - dp[b])[:, None], out=p)  # Eq. D7
     return delta, q, dp, tuple(flds)
 
@@ -746,8 +742,8 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
 
 def _linear_constants(model: Model):
     """(M, k0, s_min, s_max) of the linear model: the law linearised at the relaxed state."""
-    M = float(model.elasticity.dstress(1.0))
-    k0 = float(np.asarray(model.permeability.k(model.phi0)))
+    M = float(model.dstress_dJ(1.0))
+    k0 = float(np.asarray(model.k(model.phi0)))
     phi0 = model.phi0
     return M, k0, -M * phi0 / (1.0 - phi0), M
 

@@ -97,10 +97,9 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech.analysis import relaxation_time
-from poromech.laws.elasticity import Hencky, LinearElastic
-from poromech.laws.permeability import Constant, KozenyCarman
+from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
-from poromech.models import MODELS, Model, model
+from poromech.models import MODELS, Model, model_from_parts
 from poromech.problems import Consolidation, FluidDriven, Problem
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, solve
 from poromech.steady import steady_state
@@ -139,18 +138,10 @@ PARAMETERS: dict[str, tuple[str, str]] = {
 _MATERIAL_PARAMETERS = ("phi0", "M", "Lambda", "poisson", "k0", "mu", "L")
 _CHOICES = {
     "model": tuple(MODELS),
-    "elasticity": ("linear", "hencky"),
-    "permeability": ("constant", "kozeny-carman"),
+    "elasticity": tuple(ELASTICITY),
+    "permeability": tuple(PERMEABILITY),
     "kinematics": ("exact", "linear"),
     "problem": ("consolidation", "fluid-driven"),
-}
-#: The paper's five models as (elasticity, permeability, kinematics).
-_PARTS = {
-    "linear": ("linear", "constant", "linear"),
-    "nonlinear-k0": ("hencky", "constant", "exact"),
-    "nonlinear-kKC": ("hencky", "kozeny-carman", "exact"),
-    "intermediate-k0": ("linear", "constant", "exact"),
-    "intermediate-kKC": ("linear", "kozeny-carman", "exact"),
 }
 _OUTPUTS = {
     "delta": ("m", "deflection of the free edge"),
@@ -195,22 +186,10 @@ def make_case(**parameters: Scalar) -> tuple[Model, Problem]:
         raise ValueError("; ".join(errors))
     material = Material(**{k: parameters[k] for k in _MATERIAL_PARAMETERS if k in parameters})
     base = parameters.get("model", DEFAULT_MODEL)
-    parts = list(_PARTS[base])
+    parts = list(MODELS[base].parts)
     for i, name in enumerate(("elasticity", "permeability", "kinematics")):
         parts[i] = parameters.get(name, parts[i])
-    named = [n for n, p in _PARTS.items() if p == tuple(parts)]
-    if named:
-        mdl = model(named[0], material=material)
-    else:
-        elasticity = {"linear": LinearElastic, "hencky": Hencky}[parts[0]](
-            material.M, material.Lambda
-        )
-        permeability = (
-            Constant(material.k0)
-            if parts[1] == "constant"
-            else KozenyCarman(material.k0, material.phi0)
-        )
-        mdl = Model(material, elasticity, permeability, parts[2], name="custom")
+    mdl = model_from_parts(*parts, material=material)
     load = parameters.get("load", 0.0)
     if _problem_kind(parameters) == "consolidation":
         return mdl, Consolidation(load)

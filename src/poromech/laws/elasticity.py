@@ -16,12 +16,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 from scipy.special import lambertw
-
-from poromech import _validate
 
 #: Iteration cap and tolerance of the generic numerical inverse.
 INVERSE_MAX_ITER = 200
@@ -34,29 +32,35 @@ JMAX_SEARCH = 1e6
 class Elasticity(Protocol):
     """What an elasticity law must provide to be used anywhere in poromech.
 
-    A user-defined law is any object (a frozen dataclass is best) with these
-    methods. All take and return numpy arrays (or floats) elementwise:
+    A law holds only its own shape parameters (exponents and the like); the
+    moduli belong to the :class:`~poromech.Material`, which every method receives,
+    so that a model's stiffness has one owner. A law must not carry a parameter
+    the material owns (``phi0``, ``M``, ``Lambda``, ``k0``, ``mu``, ``L``):
+    :class:`~poromech.Model` refuses such a law. A user-defined law is any object
+    (a frozen dataclass is best) with these methods, elementwise on numpy arrays
+    (or floats) of the Jacobian determinant ``J`` [-] (Eq. 27):
 
-    ``stress(J)``
-        Axial effective stress :math:`\\sigma'_{xx}` [Pa] at Jacobian ``J`` [-].
-        Must be increasing in ``J`` over the states the problem visits and
-        vanish at ``J = 1`` (the relaxed state).
-    ``lateral_stress(J)``
+    ``stress(J, material)``
+        Axial effective stress :math:`\\sigma'_{xx}` [Pa]. Must be increasing in
+        ``J`` over the states the problem visits and vanish at ``J = 1`` (the
+        relaxed state); read the moduli as ``material.M`` and ``material.Lambda``
+        [Pa].
+    ``lateral_stress(J, material)``
         Lateral effective stress :math:`\\sigma'_{yy}=\\sigma'_{zz}` [Pa].
-    ``dstress(J)``
+    ``dstress(J, material)``
         :math:`\\mathrm{d}\\sigma'_{xx}/\\mathrm{d}J` [Pa].
 
-    Optionally ``J_of_stress(s)``, the closed-form inverse of ``stress``; where a
-    law does not give one, :func:`invert_stress` inverts it numerically. A law
-    may also give ``max_stress`` [Pa], the largest tensile stress it can carry,
-    for clearer error messages.
+    Optionally ``J_of_stress(s, material)``, the closed-form inverse of ``stress``;
+    where a law does not give one, :func:`invert_stress` inverts it numerically. A
+    law may also give ``max_stress(material)`` [Pa], the largest tensile stress it
+    can carry, for clearer error messages.
     """
 
-    def stress(self, J): ...
+    def stress(self, J, material): ...
 
-    def lateral_stress(self, J): ...
+    def lateral_stress(self, J, material): ...
 
-    def dstress(self, J): ...
+    def dstress(self, J, material): ...
 
 
 @dataclass(frozen=True)
@@ -66,47 +70,39 @@ class LinearElastic:
     .. math:: \sigma'_{xx} = \mathcal{M}\,\frac{\partial u_s}{\partial x}
               = \mathcal{M}\,\frac{\phi_f-\phi_{f,0}}{1-\phi_{f,0}}
               = \mathcal{M}\left(1-\frac{1}{J}\right),
-              \qquad \sigma'_{yy} = \Lambda\left(1-\frac{1}{J}\right).
+              \qquad \sigma'_{yy} = \Lambda\left(1-\frac{1}{J}\right),
 
-    Parameters
-    ----------
-    M : float
-        Oedometric (p-wave) modulus :math:`\mathcal{M}=\mathcal{K}+\tfrac43\mathcal{G}` [Pa].
-    Lambda : float
-        Lame's first parameter :math:`\Lambda=\mathcal{K}-\tfrac23\mathcal{G}` [Pa].
+    with the oedometric modulus :math:`\mathcal{M}` and Lame's first parameter
+    :math:`\Lambda` [Pa] of the material. The law has no parameters of its own.
     """
 
-    M: float = 1.0
-    Lambda: float = 1.0 / 3.0
+    name: ClassVar[str] = "linear"
+    label: ClassVar[str] = "linear"
 
-    def __post_init__(self):
-        _validate.positive("M", self.M)
-        _validate.finite("Lambda", self.Lambda)
+    def max_stress(self, material) -> float:
+        """Tensile stress reached only as the porosity tends to one (J -> inf), M [Pa]."""
+        return material.M
 
-    @property
-    def max_stress(self) -> float:
-        """Tensile stress reached only as the porosity tends to one (J -> inf) [Pa]."""
-        return self.M
+    def stress(self, J, material):
+        return material.M * (1.0 - 1.0 / np.asarray(J, dtype=float))
 
-    def stress(self, J):
-        return self.M * (1.0 - 1.0 / np.asarray(J, dtype=float))
+    def lateral_stress(self, J, material):
+        return material.Lambda * (1.0 - 1.0 / np.asarray(J, dtype=float))
 
-    def lateral_stress(self, J):
-        return self.Lambda * (1.0 - 1.0 / np.asarray(J, dtype=float))
+    def dstress(self, J, material):
+        return material.M / np.asarray(J, dtype=float) ** 2
 
-    def dstress(self, J):
-        return self.M / np.asarray(J, dtype=float) ** 2
-
-    def J_of_stress(self, s):
+    def J_of_stress(self, s, material):
         """Inverse of :meth:`stress`: J = 1/(1 - s/M), for s < M."""
         s = np.asarray(s, dtype=float)
-        if np.any(s >= self.M):
+        M = material.M
+        if np.any(s >= M):
             bad = float(np.max(s))
             raise ValueError(
                 f"effective stress {bad:g} is at or beyond the largest tensile stress of "
-                f"linear elasticity, M = {self.M:g} (valid range: stress < M)"
+                f"linear elasticity, M = {M:g} (valid range: stress < M)"
             )
-        out = 1.0 / (1.0 - s / self.M)
+        out = 1.0 / (1.0 - s / M)
         return float(out) if out.ndim == 0 else out
 
 
@@ -117,57 +113,48 @@ class Hencky:
     .. math:: \sigma'_{xx} = \mathcal{M}\,\frac{\ln J}{J},
               \qquad \sigma'_{yy} = \Lambda\,\frac{\ln J}{J},
 
-    with the inverse through the principal branch of the Lambert W function
-    (Eqs. 38, 53), :math:`J = \exp[-\mathrm{W}_0(-\sigma'_{xx}/\mathcal{M})]`, valid
-    in compression and in tension up to the largest tensile stress
-    :math:`\mathcal{M}/e`, reached at :math:`J = e`.
-
-    Parameters
-    ----------
-    M : float
-        Oedometric modulus [Pa].
-    Lambda : float
-        Lame's first parameter [Pa].
+    with the moduli :math:`\mathcal{M}`, :math:`\Lambda` [Pa] of the material, and
+    the inverse through the principal branch of the Lambert W function (Eqs. 38,
+    53), :math:`J = \exp[-\mathrm{W}_0(-\sigma'_{xx}/\mathcal{M})]`, valid in
+    compression and in tension up to the largest tensile stress
+    :math:`\mathcal{M}/e`, reached at :math:`J = e`. The law has no parameters of
+    its own.
 
     References
     ----------
     Anand (1979); MacMinn, Dufresne & Wettlaufer, Sec. III.B.2.
     """
 
-    M: float = 1.0
-    Lambda: float = 1.0 / 3.0
+    name: ClassVar[str] = "hencky"
+    label: ClassVar[str] = "Hencky"
 
-    def __post_init__(self):
-        _validate.positive("M", self.M)
-        _validate.finite("Lambda", self.Lambda)
-
-    @property
-    def max_stress(self) -> float:
+    def max_stress(self, material) -> float:
         """Largest tensile stress Hencky elasticity carries, M/e, at J = e [Pa]."""
-        return self.M / math.e
+        return material.M / math.e
 
-    def stress(self, J):
+    def stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return self.M * np.log(J) / J
+        return material.M * np.log(J) / J
 
-    def lateral_stress(self, J):
+    def lateral_stress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return self.Lambda * np.log(J) / J
+        return material.Lambda * np.log(J) / J
 
-    def dstress(self, J):
+    def dstress(self, J, material):
         J = np.asarray(J, dtype=float)
-        return self.M * (1.0 - np.log(J)) / J**2
+        return material.M * (1.0 - np.log(J)) / J**2
 
-    def J_of_stress(self, s):
+    def J_of_stress(self, s, material):
         """Inverse of :meth:`stress` via the Lambert W function (Eq. 38)."""
         s = np.asarray(s, dtype=float)
-        if np.any(s > self.max_stress):
+        M, s_max = material.M, self.max_stress(material)
+        if np.any(s > s_max):
             bad = float(np.max(s))
             raise ValueError(
                 f"effective stress {bad:g} exceeds the largest tensile stress of Hencky "
-                f"elasticity, M/e = {self.max_stress:g} (valid range: stress <= M/e)"
+                f"elasticity, M/e = {s_max:g} (valid range: stress <= M/e)"
             )
-        z = np.minimum(-s / self.M, np.inf)
+        z = np.minimum(-s / M, np.inf)
         z = np.maximum(z, -1.0 / math.e)  # round-off at the tensile limit
         # The float nearest -1/e lies just below the branch point, where lambertw gives nan;
         # W(-1/e) = -1 (J = e, the tensile limit).
@@ -176,8 +163,8 @@ class Hencky:
         return float(out) if out.ndim == 0 else out
 
 
-def invert_stress(law: Elasticity, s):
-    """Jacobian J at which ``law.stress(J) == s``, elementwise.
+def invert_stress(law: Elasticity, s, material):
+    """Jacobian J at which ``law.stress(J, material) == s``, elementwise.
 
     Uses ``law.J_of_stress`` where the law gives it; otherwise a safeguarded
     Newton iteration in ln J, bracketed by bisection, on the range where the
@@ -189,41 +176,41 @@ def invert_stress(law: Elasticity, s):
         If ``s`` lies outside the range of stresses the law can carry.
     """
     if hasattr(law, "J_of_stress"):
-        return law.J_of_stress(s)
+        return law.J_of_stress(s, material)
     s_arr = np.atleast_1d(np.asarray(s, dtype=float))
     lo = np.zeros_like(s_arr)  # bracket in y = ln J
     hi = np.zeros_like(s_arr)
     ymax = math.log(JMAX_SEARCH)
     # Expand the bracket by doubling |y| until the stress crosses s.
-    f0 = float(law.stress(1.0))
+    f0 = float(law.stress(1.0, material))
     above = s_arr > f0
     step = 0.25
     while step <= ymax:
-        need_hi = above & (np.asarray(law.stress(np.exp(hi))) < s_arr)
-        need_lo = ~above & (np.asarray(law.stress(np.exp(lo))) > s_arr)
+        need_hi = above & (np.asarray(law.stress(np.exp(hi), material)) < s_arr)
+        need_lo = ~above & (np.asarray(law.stress(np.exp(lo), material)) > s_arr)
         if not (need_hi.any() or need_lo.any()):
             break
         hi = np.where(need_hi, step, hi)
         lo = np.where(need_lo, -step, lo)
         step *= 2.0
-    f_hi = np.asarray(law.stress(np.exp(hi)))
-    f_lo = np.asarray(law.stress(np.exp(lo)))
+    f_hi = np.asarray(law.stress(np.exp(hi), material))
+    f_lo = np.asarray(law.stress(np.exp(lo), material))
     bad = ~((f_lo <= s_arr) & (s_arr <= f_hi))
     if bad.any():
         v = float(s_arr[bad][0])
         raise ValueError(
             f"effective stress {v:g} is outside the range the elasticity law "
             f"{type(law).__name__} can carry for J in [{1 / JMAX_SEARCH:g}, {JMAX_SEARCH:g}] "
-            f"(stress({1 / JMAX_SEARCH:g}) = {float(law.stress(1 / JMAX_SEARCH)):g}, "
+            f"(stress({1 / JMAX_SEARCH:g}) = {float(law.stress(1 / JMAX_SEARCH, material)):g}, "
             f"largest stress found = {float(np.max(f_hi)):g})"
         )
     y = 0.5 * (lo + hi)
     for _ in range(INVERSE_MAX_ITER):
         J = np.exp(y)
-        r = np.asarray(law.stress(J)) - s_arr
+        r = np.asarray(law.stress(J, material)) - s_arr
         lo = np.where(r < 0, y, lo)
         hi = np.where(r > 0, y, hi)
-        slope = np.asarray(law.dstress(J)) * J
+        slope = np.asarray(law.dstress(J, material)) * J
         with np.errstate(divide="ignore", invalid="ignore"):
             y_new = y - r / slope
         outside = ~np.isfinite(y_new) | (y_new <= lo) | (y_new >= hi)

@@ -8,50 +8,47 @@ The permeability is a function of the true (Eulerian) porosity
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
-
-from poromech import _validate
 
 
 @runtime_checkable
 class Permeability(Protocol):
     """What a permeability law must provide to be used anywhere in poromech.
 
-    A user-defined law is any object with these two methods, elementwise on
-    numpy arrays of porosity ``phi`` in (0, 1):
+    A law holds only its own shape parameters; the relaxed permeability ``k0``
+    [m^2] and porosity ``phi0`` belong to the :class:`~poromech.Material`, which
+    every method receives (a law must not carry them: :class:`~poromech.Model`
+    refuses such a law). A user-defined law is any object with these two
+    methods, elementwise on numpy arrays of porosity ``phi`` in (0, 1):
 
-    ``k(phi)``
-        Permeability [m^2]; positive for 0 < phi < 1.
-    ``dk(phi)``
+    ``k(phi, material)``
+        Permeability [m^2]; positive for 0 < phi < 1, and equal to
+        ``material.k0`` at ``phi = material.phi0``.
+    ``dk(phi, material)``
         Its derivative d k / d phi [m^2].
     """
 
-    def k(self, phi): ...
+    def k(self, phi, material): ...
 
-    def dk(self, phi): ...
+    def dk(self, phi, material): ...
 
 
 @dataclass(frozen=True)
 class Constant:
-    """Constant permeability, k = k0 (the paper's k0 models).
+    """Constant permeability, k = k0 of the material (the paper's k0 models).
 
-    Parameters
-    ----------
-    k0 : float
-        Permeability [m^2].
+    The law has no parameters of its own.
     """
 
-    k0: float = 1.0
+    name: ClassVar[str] = "constant"
+    label: ClassVar[str] = "constant"
 
-    def __post_init__(self):
-        _validate.positive("k0", self.k0)
+    def k(self, phi, material):
+        return np.full_like(np.asarray(phi, dtype=float), material.k0)
 
-    def k(self, phi):
-        return np.full_like(np.asarray(phi, dtype=float), self.k0)
-
-    def dk(self, phi):
+    def dk(self, phi, material):
         return np.zeros_like(np.asarray(phi, dtype=float))
 
 
@@ -62,32 +59,25 @@ class KozenyCarman:
     .. math:: k(\phi_f) = k_0\,\frac{(1-\phi_{f,0})^2}{\phi_{f,0}^3}\,
               \frac{\phi_f^3}{(1-\phi_f)^2},
 
-    so that :math:`k(\phi_{f,0}) = k_0`; it vanishes as the porosity vanishes and
-    diverges as it tends to one.
-
-    Parameters
-    ----------
-    k0 : float
-        Relaxed permeability [m^2].
-    phi0 : float
-        Relaxed porosity [-], in (0, 1).
+    with the relaxed permeability :math:`k_0` [m^2] and porosity
+    :math:`\phi_{f,0}` of the material, so that :math:`k(\phi_{f,0}) = k_0`; it
+    vanishes as the porosity vanishes and diverges as it tends to one. The law
+    has no parameters of its own.
     """
 
-    k0: float = 1.0
-    phi0: float = 0.5
+    name: ClassVar[str] = "kozeny-carman"
+    label: ClassVar[str] = "Kozeny-Carman"
 
-    def __post_init__(self):
-        _validate.positive("k0", self.k0)
-        _validate.in_open_interval("phi0", self.phi0, 0.0, 1.0)
+    @staticmethod
+    def _c(material) -> float:
+        phi0 = material.phi0
+        return material.k0 * (1.0 - phi0) ** 2 / phi0**3
 
-    @property
-    def _c(self) -> float:
-        return self.k0 * (1.0 - self.phi0) ** 2 / self.phi0**3
-
-    def k(self, phi):
+    def k(self, phi, material):
         phi = np.asarray(phi, dtype=float)
-        return self._c * phi**3 / (1.0 - phi) ** 2
+        return self._c(material) * phi**3 / (1.0 - phi) ** 2
 
-    def dk(self, phi):
+    def dk(self, phi, material):
         phi = np.asarray(phi, dtype=float)
-        return self._c * (3.0 * phi**2 / (1.0 - phi) ** 2 + 2.0 * phi**3 / (1.0 - phi) ** 3)
+        c = self._c(material)
+        return c * (3.0 * phi**2 / (1.0 - phi) ** 2 + 2.0 * phi**3 / (1.0 - phi) ** 3)
