@@ -5,8 +5,9 @@ import pytest
 import xarray as xr
 
 import poromech as pm
-from poromech.discretization import Boundary, FiniteVolume
-from poromech.grid import Grid
+from poromech.finite_volume import Boundary, FiniteVolume, Grid
+
+LINEAR = pm.model("linear", phi0=0.5)
 
 PAPER_TIMES = np.array([0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0])
 PROBLEMS = {
@@ -36,7 +37,7 @@ def test_jacobian_matches_finite_differences(name, flux):
 @pytest.mark.parametrize("kind", list(PROBLEMS))
 def test_linear_model_matches_analytic_series_to_discretisation_error(kind):
     problem = PROBLEMS[kind]
-    exact = pm.linear_solution(problem, 0.5, PAPER_TIMES, np.array([0.0, 1.0])).delta
+    exact = pm.linear_solution(LINEAR, problem, PAPER_TIMES, [0.0, 1.0]).delta
     errors = []
     for cells in (100, 200):
         sol = pm.solve(
@@ -47,13 +48,13 @@ def test_linear_model_matches_analytic_series_to_discretisation_error(kind):
     assert errors[1] < errors[0] / 3  # the error is the grid's: it falls like N^-2
     # the profile too, at the cell centres
     sol = pm.solve(pm.model("linear"), problem, 0.1, [0.1], cells=200, rtol=1e-9, atol=1e-11)
-    ref = pm.linear_solution(problem, 0.5, [0.1], sol.x[0, 1:-1])
+    ref = pm.linear_solution(LINEAR, problem, [0.1], sol.X[0, 1:-1])
     assert np.max(np.abs(sol.phi[0, 1:-1] - ref.phi[0])) < 1e-4
 
 
 def test_defaults_reach_1e4_in_delta_from_t_0001():
     for kind, problem in PROBLEMS.items():
-        exact = pm.linear_solution(problem, 0.5, PAPER_TIMES, np.array([0.0, 1.0])).delta
+        exact = pm.linear_solution(LINEAR, problem, PAPER_TIMES, [0.0, 1.0]).delta
         sol = pm.solve(pm.model("linear"), problem, 1.0, PAPER_TIMES)
         assert np.max(np.abs(sol.delta / exact - 1)) < 1e-4, kind
 
@@ -249,9 +250,14 @@ def test_netcdf_round_trip_is_exact(tmp_path):
     path = tmp_path / "run.nc"
     sol.to_netcdf(path)
     back = pm.read_netcdf(path)
-    xr.testing.assert_identical(back, sol.to_xarray())
-    assert back.attrs["model"] == "nonlinear-kKC" and back["phi"].attrs["units"] == "1"
-    np.testing.assert_array_equal(back["delta"].values, sol.delta)
+    assert isinstance(back, pm.Solution) and back == sol
+    assert back.model == sol.model and back.problem == sol.problem
+    xr.testing.assert_identical(back.to_xarray(), sol.to_xarray())
+    ds = sol.to_xarray()
+    assert ds.attrs["model"] == "nonlinear-kKC" and ds["phi"].attrs["units"] == "1"
+    # equality sees a changed value
+    other = pm.solve(pm.model("nonlinear-kKC"), PROBLEMS["flux"], 0.1, [0.0, 0.01, 0.1], cells=41)
+    assert back != other
 
 
 def test_fields_are_consistent():

@@ -167,10 +167,11 @@ def test_with_units_of_a_solution_max_values_and_linear_solution():
     assert q.t.check("[time]") and q.v_f.check("[velocity]") and q.load.check("[pressure]")
     np.testing.assert_array_equal(q.delta.magnitude, sol.delta)
     np.testing.assert_array_equal(q.x_faces.magnitude, sol.x_faces)
+    np.testing.assert_array_equal(q.X_faces.magnitude, sol.X_faces)
     mv = units.with_units(max_values(m))
     assert set(mv) == {"flux", "pressure_drop", "delta"}
     assert mv.flux.check("[velocity]")
-    lin = linear_solution(Consolidation(-0.1), 0.3, [0.1], [0.0, 0.5, 1.0])
+    lin = linear_solution(model("linear", phi0=0.3), Consolidation(-0.1), [0.1], [0.0, 0.5, 1.0])
     ql = units.with_units(lin)
     assert ql.u_s.check("[length]") and ql.sigma_xx.check("[pressure]")
     # units match those that Solution.to_xarray writes

@@ -15,7 +15,7 @@ from poromech.laws import (
     LinearElastic,
     Permeability,
 )
-from poromech.linear import LinearSolution, linear_solution
+from poromech.linear import linear_solution
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven
@@ -36,7 +36,6 @@ __all__ = [
     "Hencky",
     "KozenyCarman",
     "LinearElastic",
-    "LinearSolution",
     "MODELS",
     "Material",
     "MaxValues",

@@ -27,11 +27,10 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
 
-from poromech.discretization import FiniteVolume
-from poromech.grid import Grid
+from poromech.finite_volume import Grid, System, semi_discretize
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
-from poromech.solver import boundary_data, solve
+from poromech.solver import solve
 
 #: Grids (cells) on which the eigenvalue is computed and extrapolated.
 EIGEN_CELLS = (200, 400)
@@ -45,7 +44,7 @@ FIT_CELLS = 200
 FIT_RTOL = 1e-10
 
 
-def discrete_steady_state(fv: FiniteVolume, problem) -> np.ndarray:
+def discrete_steady_state(system: System) -> np.ndarray:
     """Steady state of the semi-discrete system on a fixed grid (Newton's method).
 
     The edge equation is replaced by the solid-volume invariant (Eq. 41), which
@@ -53,25 +52,24 @@ def discrete_steady_state(fv: FiniteVolume, problem) -> np.ndarray:
     """
     from poromech.steady import steady_state
 
-    model, grid = fv.model, fv.grid
-    bc = boundary_data(model, problem)(0.0)
+    model, grid, problem = system.model, system.grid, system.problem
     centers = grid.geometry(0.0).centers
     try:
         s = steady_state(model, problem, points=centers)
         phi, delta = np.asarray(s.fields.phi, dtype=float), float(s.delta)
     except ValueError:
         phi, delta = np.full(grid.cells, model.phi0), 0.0
-    y = fv.pack(0.0, phi, delta)
+    y = system.pack(0.0, phi, delta)
     L = model.material.L
     solid = (1.0 - model.phi0) * L
     n = grid.cells
     for _ in range(NEWTON_MAX_ITER):
-        f = fv.rhs(0.0, y, bc)
-        J = fv.jacobian(0.0, y, bc).tolil()
+        f = system.fun(0.0, y)
+        J = system.jac(0.0, y).tolil()
         if model.exact:
             f[n] = (L - y[n]) - np.sum(y[:n]) - solid
             J[n, :] = np.append(-np.ones(n), -1.0)
-        else:  # delta is u_s(0) = -sum(phi - phi0) dx/(1 - phi0) (Eq. 46)
+        else:  # delta is u_s(0) = -sum(phi - phi0) dX/(1 - phi0) (Eq. 46)
             h = grid.geometry(0.0).widths
             f[n] = y[n] + np.sum(y[:n] - model.phi0 * L * h) / (1.0 - model.phi0)
             J[n, :] = np.append(np.full(n, 1.0 / (1.0 - model.phi0)), 1.0)
@@ -83,10 +81,9 @@ def discrete_steady_state(fv: FiniteVolume, problem) -> np.ndarray:
 
 
 def _slowest_rate(model: Model, problem, cells: int) -> float:
-    fv = FiniteVolume(model, Grid(cells, grading=0.0))
-    y = discrete_steady_state(fv, problem)
-    bc = boundary_data(model, problem)(0.0)
-    J = fv.jacobian(0.0, y, bc).toarray()
+    system = semi_discretize(model, problem, Grid(cells, grading=0.0))
+    y = discrete_steady_state(system)
+    J = system.jac(0.0, y).toarray()
     n = cells
     if model.exact:  # restrict to constant solid volume: d delta = -sum(d c)
         reduced = J[:n, :n] - np.outer(J[:n, n], np.ones(n))
@@ -128,8 +125,8 @@ def relaxation_time(
 
 
 def _fit(model: Model, problem) -> float:
-    fv = FiniteVolume(model, Grid(FIT_CELLS, grading=0.0))
-    target = float(discrete_steady_state(fv, problem)[-1])
+    system = semi_discretize(model, problem, Grid(FIT_CELLS, grading=0.0))
+    target = float(discrete_steady_state(system)[-1])
     T = model.material.T_pe
     t_all, d_all = [], []
     state, t0 = None, 0.0

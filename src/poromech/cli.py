@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from poromech import __version__, runfile, units
-from poromech.grid import DEFAULT_CELLS
+from poromech.finite_volume import DEFAULT_CELLS
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven, Problem

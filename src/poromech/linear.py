@@ -1,13 +1,14 @@
 """The linear model's analytic solutions (paper Sec. III.C, Eqs. 42-49, 55, 67).
 
-Linear poroelasticity on the fixed domain 0 <= x <= L (the Eulerian
-interpretation, as the paper writes it) reduces to a linear diffusion
-equation for the porosity,
+Linear poroelasticity on the fixed domain 0 <= X <= L (the paper writes it
+in x; read as the reference domain, its Lagrangian interpretation, the
+fields live on X and x = X + u_s, see :mod:`poromech.fields`) reduces to a
+linear diffusion equation for the porosity,
 
-    d phi/dt = d/dx [(1 - phi0) (k0/mu) d sigma'/dx],
+    d phi/dt = d/dX [(1 - phi0) (k0/mu) d sigma'/dX],
     sigma' = M (phi - phi0)/(1 - phi0)                         (Eqs. 43a, 48),
 
-that is, in the dimensionless variables xi = x/L, tau = t/T_pe and the
+that is, in the dimensionless variables xi = X/L, tau = t/T_pe and the
 normalised porosity change (the strain) w = (phi - phi0)/(1 - phi0) =
 sigma'/M,
 
@@ -31,17 +32,19 @@ truncated by an error bound:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy import optimize, special
 
-from poromech import _validate
-from poromech.material import Material
+from poromech import _validate, fields
+from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven, Problem
+from poromech.results import Solution
 
+#: Number of equally spaced reference positions when none are given.
+DEFAULT_POINTS = 101
 #: Dimensionless time t/T_pe below which the short-time (image) series is used.
 SWITCH_TIME = 0.05
 #: Bound on the truncation error of either series, in units of the scales.
@@ -59,58 +62,6 @@ Boundary = Literal["dirichlet", "neumann"]
 Method = Literal["auto", "short", "fourier"]
 
 
-@dataclass(frozen=True, eq=False)
-class LinearSolution:
-    """The linear model's solution on a grid of times and positions.
-
-    All quantities are dimensional, in the units of ``material`` (with the
-    default :class:`~poromech.material.Material` they are the paper's
-    dimensionless groups: x/L, t/T_pe, stresses over M, ...).
-
-    Attributes
-    ----------
-    t : ndarray, shape (nt,)
-        Times [s].
-    x : ndarray, shape (nx,)
-        Positions on the fixed domain [0, L] [m] (Eulerian interpretation).
-    phi : ndarray, shape (nt, nx)
-        Porosity phi_f(x, t) [-].
-    u_s : ndarray, shape (nt, nx)
-        Solid displacement u_s(x, t) = -int_x^L (phi - phi0)/(1 - phi0) dx'
-        [m] (Eqs. 42, 46), so that u_s(L, t) = 0.
-    sigma_xx : ndarray, shape (nt, nx)
-        Axial effective stress sigma'_xx = M (phi - phi0)/(1 - phi0) [Pa] (Eq. 48).
-    p : ndarray, shape (nt, nx)
-        Fluid pressure p = sigma'_xx - sigma'_xx(L, t) [Pa] (Eq. 43b with p(L) = 0).
-    delta : ndarray, shape (nt,)
-        Deflection delta(t) = u_s(0, t) [m] (Eq. 46).
-    flux : ndarray, shape (nt,)
-        Total fluid flux q(t) [m/s] (Eq. 49). Under an imposed pressure (any
-        Dirichlet condition at the wall) the flux at t = 0 is the limit of a
-        response that diverges like t^(-1/2); it is returned as +-inf there
-        (0 if the wall strain vanishes).
-    pressure_drop : ndarray, shape (nt,)
-        Delta p(t) = p(0, t) - p(L, t) [Pa]; equal to the imposed value
-        unless the flux is imposed.
-    problem : Consolidation or FluidDriven
-        The problem solved.
-    material : Material
-        The material (its ``phi0`` is the relaxed porosity used).
-    """
-
-    t: np.ndarray
-    x: np.ndarray
-    phi: np.ndarray
-    u_s: np.ndarray
-    sigma_xx: np.ndarray
-    p: np.ndarray
-    delta: np.ndarray
-    flux: np.ndarray
-    pressure_drop: np.ndarray
-    problem: Problem
-    material: Material
-
-
 class _Fields(NamedTuple):
     """Dimensionless strain w, its gradient dw/dxi, and U = int_xi^1 w dxi'."""
 
@@ -120,62 +71,71 @@ class _Fields(NamedTuple):
 
 
 def linear_solution(
+    model: Model,
     problem: Problem,
-    phi0: float,
     t: ArrayLike,
-    x: ArrayLike,
-    material: Material | None = None,
-) -> LinearSolution:
+    X: ArrayLike | None = None,
+) -> Solution:
     """Evaluate the linear model's analytic solution (Eqs. 42-49, 55, 67).
 
-    The material starts relaxed, phi = phi0, and the (constant) loads of
-    ``problem`` are applied as a step at t = 0+:
+    Takes the arguments of :func:`poromech.solve` and returns the same fields,
+    on the paper's Lagrangian interpretation of the linear model: the fields
+    live on the reference positions X in [0, L], and x = X + u_s
+    (:mod:`poromech.fields`). The material starts relaxed, phi = phi0, and the
+    (constant) loads of ``problem`` are applied as a step at t = 0+:
 
     * ``Consolidation(load)``: phi(0, t) = phi(L, t) = phi* =
       phi0 + (1 - phi0) load/M (Eq. 55).
     * ``FluidDriven(pressure_drop=dp, load=s)``: phi(0, t) from s and
       phi(L, t) from s - dp through Eq. 48 (Eq. 67 is the case s = 0).
     * ``FluidDriven(flux=q, load=s)``: phi(0, t) from s and the Neumann
-      condition -(k0 M/((1 - phi0) mu)) dphi/dx (L, t) = q (Eq. 49); see
+      condition -(k0 M/((1 - phi0) mu)) dphi/dX (L, t) = q (Eq. 49); see
       :func:`_neumann_fourier` for the series.
+
+    The stiffness and permeability are the model's, linearised at the relaxed
+    state: M = d sigma'_xx/dJ at J = 1 and k0 = k(phi0), the material's M and
+    k0 for the paper's linear model.
 
     Parameters
     ----------
+    model : Model
+        A model with linear kinematics (the linear model, ``pm.model("linear")``).
     problem : Consolidation or FluidDriven
         The problem, with constant scalar loads [Pa, m/s].
-    phi0 : float
-        Relaxed porosity phi_{f,0}, in (0, 1); it replaces ``material.phi0``.
     t : float or 1-D array
         Times t >= 0 [s]; t = 0 gives the limit t -> 0+ (phi0 inside, the
         boundary value at a Dirichlet boundary).
-    x : float or 1-D array
-        Positions 0 <= x <= L [m].
-    material : Material, optional
-        Defaults to ``Material(phi0=phi0)``: the paper's dimensionless groups.
+    X : float or 1-D array, optional
+        Reference positions 0 <= X <= L [m]. Default: 101 equally spaced
+        positions from 0 to L.
 
     Returns
     -------
-    LinearSolution
-        Fields of shape (len(t), len(x)) and histories of shape (len(t),),
+    Solution
+        Fields of shape (len(t), len(X)) and histories of shape (len(t),),
         accurate to about ``TRUNCATION_TOL`` plus rounding (1e-12 in units of
         the scales; the flux at tiny t, which grows like t^(-1/2), to that
-        relative accuracy).
+        relative accuracy). An analytic solution has no cells: its
+        ``x_faces`` and ``X_faces`` have shape (len(t), 0). Under an imposed
+        pressure the flux at t = 0 is the limit of a response that diverges
+        like t^(-1/2); it is returned as +-inf there (0 if the wall strain
+        vanishes), and so are the velocities.
 
     Raises
     ------
     ValueError
-        If phi0 is not in (0, 1); if a load is a function of time or an
-        array; if t is negative or not finite or x lies outside [0, L]; or
-        if the loads would drive the porosity out of (0, 1) (the message
-        names the load, its value and the valid range).
+        If the model does not have linear kinematics; if a load is a
+        function of time or an array; if t is negative or not finite or X
+        lies outside [0, L]; or if the loads would drive the porosity out of
+        (0, 1) (the message names the load, its value and the valid range).
     """
-    phi0 = _validate.in_open_interval("phi0", phi0, 0.0, 1.0)
-    if material is None:
-        material = Material(phi0=phi0)
-    elif not isinstance(material, Material):
-        raise ValueError(f"material must be a poromech Material, got {material!r}")
-    elif material.phi0 != phi0:
-        material = material.replace(phi0=phi0)
+    if not isinstance(model, Model):
+        raise ValueError(f"model must be a poromech Model (see poromech.model), got {model!r}")
+    if model.exact:
+        raise ValueError(
+            f"linear_solution solves the linear model, but model {model.name!r} has exact "
+            "kinematics; use poromech.solve, or model.replace(kinematics='linear')"
+        )
     if not isinstance(problem, Consolidation | FluidDriven):
         raise ValueError(f"problem must be a Consolidation or a FluidDriven, got {problem!r}")
     if not problem.is_constant:
@@ -183,56 +143,60 @@ def linear_solution(
             "linear_solution needs constant loads (a step applied at t = 0+), but a load of "
             f"{problem!r} is a function of time; use poromech.solve for time-dependent loads"
         )
+    phi0, mat = model.phi0, model.material
+    L, mu = mat.L, mat.mu
+    M = float(model.dstress_dJ(1.0))  # the law linearised at the relaxed state
+    k0 = float(model.k(phi0))
+    T_pe, flux_scale = mu * L**2 / (k0 * M), k0 * M / (mu * L)
 
     t_arr = _times(t)
-    x_arr = _positions(x, material.L)
-    kind, a, c = _boundary_data(problem, phi0, material)
+    X_arr = np.linspace(0.0, L, DEFAULT_POINTS) if X is None else _positions(X, L)
+    kind, a, c = _boundary_data(problem, phi0, M, flux_scale)
 
-    tau = t_arr / material.T_pe
-    xi = np.clip(x_arr / material.L, 0.0, 1.0)
+    tau = t_arr / T_pe
+    xi = np.clip(X_arr / L, 0.0, 1.0)
     # The edges are evaluated with the grid: U(0) gives the deflection, w(1) and
     # dw/dxi(1) the pressure and the flux; grid points on an edge take their values.
     every = _strain(kind, a, c, tau, np.concatenate([xi, [0.0, 1.0]]))
     nx = xi.size
     edges = _Fields(*(f[:, nx:] for f in every))
-    fields = _Fields(*(f[:, :nx].copy() for f in every))
+    series = _Fields(*(f[:, :nx].copy() for f in every))
     for j, on_edge in enumerate((xi == 0.0, xi == 1.0)):
-        for f, e in zip(fields, edges, strict=True):
+        for f, e in zip(series, edges, strict=True):
             f[:, on_edge] = e[:, j : j + 1]
 
-    phi = phi0 + (1.0 - phi0) * fields.w
-    M, L = material.M, material.L
-    sigma = M * fields.w
-    sigma_wall = M * edges.w[:, 1]
+    phi = phi0 + (1.0 - phi0) * series.w
     load = float(problem.load)
+    sigma_wall = M * edges.w[:, 1]
     if kind == "neumann":
         pressure_drop = load - sigma_wall
     else:
         dp = 0.0 if isinstance(problem, Consolidation) else float(problem.pressure_drop)
         pressure_drop = np.full(tau.shape, dp)
-
-    return LinearSolution(
-        t=_frozen(t_arr),
-        x=_frozen(x_arr),
-        phi=_frozen(phi),
-        u_s=_frozen(-L * fields.U + 0.0),
-        sigma_xx=_frozen(sigma),
-        p=_frozen(sigma - sigma_wall[:, None]),
-        delta=_frozen(-L * edges.U[:, 0] + 0.0),
-        flux=_frozen(-material.flux_scale * edges.w_x[:, 1]),
-        pressure_drop=_frozen(pressure_drop),
+    q = -flux_scale * edges.w_x[:, 1]  # Eq. 49
+    darcy = -flux_scale * series.w_x  # -(k0/mu) d sigma'/dX
+    u_s = -L * series.U + 0.0
+    with np.errstate(invalid="ignore"):  # inf - inf at t = 0 under an imposed pressure
+        out = fields.node_fields(model, np.broadcast_to(X_arr, phi.shape), phi, u_s, darcy, q)
+    out["sigma_xx"] = M * series.w  # Eq. 48
+    out["p"] = out["sigma_xx"] - sigma_wall[:, None]
+    none = np.empty((t_arr.size, 0))
+    return Solution(
+        model=model,
         problem=problem,
-        material=material,
+        t=t_arr,
+        delta=-L * edges.U[:, 0] + 0.0,
+        flux=q,
+        pressure_drop=pressure_drop,
+        load=np.full(t_arr.shape, load),
+        **out,
+        x_faces=none,
+        X_faces=none,
+        message="the linear model's analytic series (Eqs. 55, 67)",
     )
 
 
 # --- input handling -----------------------------------------------------------------
-
-
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=float)
-    a.setflags(write=False)
-    return a
 
 
 def _times(t) -> np.ndarray:
@@ -244,13 +208,13 @@ def _times(t) -> np.ndarray:
     return arr
 
 
-def _positions(x, L: float) -> np.ndarray:
-    arr = np.atleast_1d(_validate.finite("x", x))
+def _positions(X, L: float) -> np.ndarray:
+    arr = np.atleast_1d(_validate.finite("X", X))
     if arr.ndim != 1:
-        raise ValueError(f"x must be a number or a 1-D array, got shape {arr.shape}")
+        raise ValueError(f"X must be a number or a 1-D array, got shape {arr.shape}")
     if np.any(arr < 0.0) or np.any(arr > L):
         raise ValueError(
-            f"x must lie in [0, L] = [0, {L:g}], got values in [{arr.min():g}, {arr.max():g}]"
+            f"X must lie in [0, L] = [0, {L:g}], got values in [{arr.min():g}, {arr.max():g}]"
         )
     return arr
 
@@ -263,9 +227,8 @@ def _scalar_load(name: str, value) -> float:
     return float(value)
 
 
-def _boundary_data(problem: Problem, phi0: float, material: Material):
+def _boundary_data(problem: Problem, phi0: float, M: float, flux_scale: float):
     """Return (kind, a, c): w(0) = a and w(1) = c ("dirichlet") or w_xi(1) = -c ("neumann")."""
-    M = material.M
     w_lo = -phi0 / (1.0 - phi0)  # w at which the porosity vanishes; w = 1 makes it 1
     s = _scalar_load("load", problem.load)
     a = s / M
@@ -288,9 +251,9 @@ def _boundary_data(problem: Problem, phi0: float, material: Material):
             )
         return "dirichlet", a, b
     q = _scalar_load("flux", problem.flux)
-    Q = q / material.flux_scale
+    Q = q / flux_scale
     if not w_lo < a - Q < 1.0:
-        fs = material.flux_scale
+        fs = flux_scale
         raise ValueError(
             f"flux = {q:g} with load = {s:g} gives a steady porosity at the wall "
             f"{phi0 + (1 - phi0) * (a - Q):g} outside (0, 1) (Eqs. 48-49); valid range for "

@@ -6,7 +6,7 @@ changed in place after it is returned; derived quantities are new arrays.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -140,33 +140,41 @@ class MaxValues:
 
 @dataclass(frozen=True, eq=False)
 class Solution:
-    """Result of :func:`poromech.solve`.
+    """Result of :func:`poromech.solve` and :func:`poromech.linear_solution`.
 
-    Time series have shape (nt,); profiles have shape (nt, N + 2), on the
-    nodes free edge, N cell centres, wall (cell values are cell averages).
+    Time series have shape (nt,); profiles have shape (nt, nodes): for
+    :func:`~poromech.solve` the N + 2 nodes free edge, N cell centres, wall
+    (cell values are cell averages), for :func:`~poromech.linear_solution` the
+    positions asked for. Equal solutions compare equal (``==``), and
+    :func:`read_netcdf` gives back the solution :meth:`to_netcdf` wrote.
 
     Attributes
     ----------
     model, problem
-        What was solved.
+        What was solved (``problem`` is None when read from a file whose loads
+        were functions of time, which a file cannot hold).
     t : ndarray
         Output times [s].
     delta, flux, pressure_drop, load : ndarray
         Deflection delta(t) [m], total flux q(t) [m/s], pressure drop
         p(delta) - p(L) [Pa] and applied effective stress sigma'*(t) [Pa].
     x, X : ndarray
-        Eulerian and Lagrangian coordinates of the nodes [m].
+        Eulerian and Lagrangian coordinates of the nodes [m], x = X + u_s; X
+        runs over [0, L] for every model (:mod:`poromech.fields`).
     phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f : ndarray
         Porosity, Jacobian, solid displacement [m], axial and lateral effective
         stress [Pa], pore pressure [Pa], solid and fluid velocities [m/s].
-    x_faces : ndarray
-        Eulerian positions of the cell faces, shape (nt, N + 1).
+    x_faces, X_faces : ndarray
+        Eulerian and Lagrangian positions of the cell faces [m], shape (nt, N + 1);
+        shape (nt, 0) for an analytic solution, which has no cells.
     success, message, nfev, njev, nlu
-        How the solve went: scipy-style diagnostics.
+        How the solve went: scipy-style diagnostics (0 evaluations for an
+        analytic solution).
     """
 
     profile_names = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p", "v_s", "v_f")
     series_names = ("delta", "flux", "pressure_drop", "load")
+    face_names = ("x_faces", "X_faces")
 
     model: object
     problem: object
@@ -186,36 +194,70 @@ class Solution:
     v_s: np.ndarray
     v_f: np.ndarray
     x_faces: np.ndarray
+    X_faces: np.ndarray
     success: bool = True
     message: str = ""
     nfev: int = 0
     njev: int = 0
     nlu: int = 0
-    attrs: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        for name in ("t", "x_faces", *self.profile_names, *self.series_names):
+        for name in ("t", *self.face_names, *self.profile_names, *self.series_names):
             object.__setattr__(self, name, _frozen_array(getattr(self, name)))
+
+    def __eq__(self, other):
+        if not isinstance(other, Solution):
+            return NotImplemented
+        arrays = ("t", *self.face_names, *self.profile_names, *self.series_names)
+        return (
+            self.model == other.model
+            and self.problem == other.problem
+            and all(np.array_equal(getattr(self, k), getattr(other, k)) for k in arrays)
+            and (self.success, self.message, self.nfev, self.njev, self.nlu)
+            == (other.success, other.message, other.nfev, other.njev, other.nlu)
+        )
+
+    __hash__ = None
 
     @property
     def cells(self) -> int:
-        return self.x_faces.shape[-1] - 1
+        """Number of cells N (0 for an analytic solution)."""
+        return max(self.x_faces.shape[-1] - 1, 0)
 
     @property
     def final_state(self):
-        """The last output state, to start another run from (``solve(initial=...)``)."""
-        from poromech.solver import State
+        """The last output state, to start another run from (``solve(initial=...)``).
 
-        xf = self.x_faces[-1]
+        Raises
+        ------
+        ValueError
+            For a solution without cells (an analytic one) or without output times.
+        """
+        from poromech.fields import grid_coordinate
+        from poromech.finite_volume import State
+
+        if self.cells == 0 or self.t.size == 0:
+            raise ValueError(
+                "this solution has no cell states to start from (an analytic solution, or "
+                "no output times); start from a poromech.solve run"
+            )
+        faces = grid_coordinate(self.model, self.x_faces[-1], self.X_faces[-1])
         return State(
             phi=self.phi[-1, 1:-1].copy(),
             delta=float(self.delta[-1]),
-            faces=(xf - xf[0]) / (xf[-1] - xf[0]),
+            faces=(faces - faces[0]) / (faces[-1] - faces[0]),
             t=float(self.t[-1]),
         )
 
     def solid_volume(self) -> np.ndarray:
-        """Solid volume per unit area, sum of (1 - phi_i) dx_i, at each output time (Eq. 41)."""
+        """Solid volume per unit area, the integral of (1 - phi) dx, at each output time (Eq. 41).
+
+        The sum of (1 - phi_i) dx_i over the cells; for an analytic solution,
+        the trapezoidal rule over the nodes.
+        """
+        if self.cells == 0:
+            f = 1.0 - self.phi
+            return np.sum(0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(self.x, axis=-1), axis=-1)
         dx = np.diff(self.x_faces, axis=-1)
         return np.sum((1.0 - self.phi[:, 1:-1]) * dx, axis=-1)
 
@@ -230,10 +272,11 @@ class Solution:
 
         data = {}
         for name in self.series_names:
-            data[name] = ("t", np.asarray(self.delta if name == "delta" else getattr(self, name)))
+            data[name] = ("t", np.asarray(getattr(self, name)))
         for name in self.profile_names:
             data[name] = (("t", "node"), np.asarray(getattr(self, name)))
-        data["x_faces"] = (("t", "face"), np.asarray(self.x_faces))
+        for name in self.face_names:
+            data[name] = (("t", "face"), np.asarray(getattr(self, name)))
         ds = xr.Dataset(data, coords={"t": np.asarray(self.t)})
         for name, (units, long_name) in _VARIABLES.items():
             ds[name].attrs.update(units=units, long_name=long_name)
@@ -269,7 +312,10 @@ _VARIABLES = {
     "v_s": ("m/s", "solid velocity"),
     "v_f": ("m/s", "fluid velocity"),
     "x_faces": ("m", "Eulerian position of the cell faces"),
+    "X_faces": ("m", "Lagrangian position of the cell faces"),
 }
+_MATERIAL_ATTRS = ("phi0", "M", "Lambda", "k0", "mu", "L")
+_LOAD_ATTRS = ("load", "pressure_drop", "flux")
 
 
 def _describe(model, problem) -> dict[str, Any]:
@@ -280,12 +326,13 @@ def _describe(model, problem) -> dict[str, Any]:
         "kinematics": model.kinematics,
         "elasticity": repr(model.elasticity),
         "permeability": repr(model.permeability),
-        "problem": type(problem).__name__,
-        "imposed": problem.imposed,
     }
-    for name in ("phi0", "M", "Lambda", "k0", "mu", "L"):
+    for name in _MATERIAL_ATTRS:
         attrs[f"material_{name}"] = float(getattr(mat, name))
-    for name in ("load", "pressure_drop", "flux"):
+    if problem is None:
+        return attrs
+    attrs.update(problem=type(problem).__name__, imposed=problem.imposed)
+    for name in _LOAD_ATTRS:
         value = getattr(problem, name, None)
         if value is None:
             continue
@@ -293,9 +340,85 @@ def _describe(model, problem) -> dict[str, Any]:
     return attrs
 
 
-def read_netcdf(path):
-    """Read a solution written by :meth:`Solution.to_netcdf` as an xarray Dataset."""
+def read_netcdf(path, model=None) -> Solution:
+    """Read back the :class:`Solution` that :meth:`Solution.to_netcdf` wrote.
+
+    Parameters
+    ----------
+    path : str or path-like
+    model : Model, optional
+        The model, for a file whose laws are user-defined (a file names the
+        shipped laws only); by default rebuilt from the file.
+
+    Returns
+    -------
+    Solution
+        Equal to the one written. Its ``problem`` is None if a load was a
+        function of time (the file holds only its description, in the
+        Dataset's attributes: ``solution.to_xarray().attrs``).
+
+    Raises
+    ------
+    ValueError
+        If the file is not a poromech solution, or its laws are user-defined
+        and no ``model`` is given.
+    """
     import xarray as xr
 
     with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load()
+        ds = ds.load()
+    names = ("t", *Solution.series_names, *Solution.profile_names)
+    missing = [k for k in names if k not in ds.variables]
+    if missing or "model" not in ds.attrs:
+        raise ValueError(
+            f"{path} is not a poromech Solution: it lacks {', '.join(missing) or 'its model'}"
+        )
+    attrs = ds.attrs
+    model = _model_of(attrs, path) if model is None else model
+    n_t = ds.sizes["t"]
+    faces = {
+        k: ds[k].values if k in ds.variables else np.empty((n_t, 0)) for k in Solution.face_names
+    }
+    return Solution(
+        model=model,
+        problem=_problem_of(attrs),
+        **{k: ds[k].values for k in names},
+        **faces,
+        success=bool(attrs.get("success", 1)),
+        message=str(attrs.get("message", "")),
+        nfev=int(attrs.get("nfev", 0)),
+        njev=int(attrs.get("njev", 0)),
+        nlu=int(attrs.get("nlu", 0)),
+    )
+
+
+def _model_of(attrs, path):
+    from poromech.laws import ELASTICITY, PERMEABILITY
+    from poromech.material import Material
+    from poromech.models import Model
+
+    laws = []
+    for key, registry in (("elasticity", ELASTICITY), ("permeability", PERMEABILITY)):
+        text = str(attrs.get(key, ""))
+        cls = next((c for c in registry.values() if text == repr(c())), None)
+        if cls is None:
+            raise ValueError(
+                f"{path} holds a model with the user-defined {key} law {text}, which a file "
+                "cannot rebuild; pass the model: read_netcdf(path, model=...)"
+            )
+        laws.append(cls())
+    material = Material(**{k: float(attrs[f"material_{k}"]) for k in _MATERIAL_ATTRS})
+    return Model(material, *laws, str(attrs["kinematics"]), name=str(attrs["model"]))
+
+
+def _problem_of(attrs):
+    from poromech.problems import Consolidation, FluidDriven
+
+    kinds = {cls.__name__: cls for cls in (Consolidation, FluidDriven)}
+    cls = kinds.get(str(attrs.get("problem", "")))
+    loads = {k: attrs[k] for k in _LOAD_ATTRS if k in attrs}
+    if cls is None or any(isinstance(v, str) for v in loads.values()):
+        return None
+    if cls is Consolidation:
+        return Consolidation(float(loads["load"]))
+    return FluidDriven(**{k: float(v) for k, v in loads.items()})

@@ -40,13 +40,13 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from poromech import __version__, units
-from poromech.grid import DEFAULT_CELLS
+from poromech.finite_volume import DEFAULT_CELLS, BoundaryData
 from poromech.laws import ELASTICITY, PERMEABILITY, law_name
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, boundary_data, solve
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
 
 #: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
 DEFAULT_TIMES = 200
@@ -572,7 +572,7 @@ def _check_limits(c: _Checker, problem, the_model: Model, raw: dict) -> None:
         else:
             frozen = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
         try:
-            boundary_data(the_model, frozen)
+            BoundaryData(the_model, frozen)
         except ValueError as exc:
             message = str(exc)
             key = "problem.pressure_drop" if "pressure_drop" in message else "problem.load"

@@ -49,6 +49,7 @@ from typing import Literal
 
 import numpy as np
 
+from poromech.fields import coordinates
 from poromech.laws.elasticity import JMAX_SEARCH, Hencky, LinearElastic
 from poromech.laws.permeability import Constant, KozenyCarman
 from poromech.models import Model
@@ -728,7 +729,7 @@ def _exact(model: Model, load, drive, imposed: str, s, method: str):
             y[m] = yx
             u[m] = dlm - L * ig.second(ya, yx) / (g2m - g1m)  # Eq. D4
         np.exp(y, out=J)
-        np.subtract(x, u, out=X)
+        X[...] = coordinates(model, x, u)[1]
         np.divide(phi0 - 1.0, J, out=phi)
         phi += 1.0
         sxx[...] = model.stress_of_J(J)
@@ -793,7 +794,8 @@ def _linear(model: Model, load, drive, imposed: str, s):
     syy = model.lateral_stress(phi)
     p = dp[:, None] * (1.0 - s)  # Eq. 62
     X = np.broadcast_to(X, phi.shape)
-    return delta, q, dp, (X + u, X, phi, J, u, sxx, syy, p)
+    x, X = coordinates(model, X, u)
+    return delta, q, dp, (x, X, phi, J, u, sxx, syy, p)
 
 
 # --- public API ---------------------------------------------------------------------------------

@@ -279,7 +279,7 @@ def with_units(result) -> Quantities:
 
     Parameters
     ----------
-    result : SteadyState, Solution, MaxValues or LinearSolution
+    result : SteadyState, Solution or MaxValues
         A result of :func:`~poromech.steady_state`, :func:`~poromech.solve`,
         :func:`~poromech.max_values` or :func:`~poromech.linear_solution`.
 

@@ -38,7 +38,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.sparse as sp
 
-from poromech.grid import Geometry, Grid
+from poromech.finite_volume.grid import Geometry, Grid
 from poromech.models import Model
 
 
@@ -99,11 +99,11 @@ class FiniteVolume:
 
     def boundary(self, phi_left: float, phi_right: float | None, flux: float | None) -> Boundary:
         """Boundary data with the edge coefficients precomputed."""
-        d_right = None if phi_right is None else self._edge_coefficient(phi_right)
-        return Boundary(phi_left, phi_right, flux, self._edge_coefficient(phi_left), d_right)
+        d_right = None if phi_right is None else self.edge_coefficient(phi_right)
+        return Boundary(phi_left, phi_right, flux, self.edge_coefficient(phi_left), d_right)
 
-    def _edge_coefficient(self, phi: float) -> float:
-        # D(phi) = k(phi) sigma'_phi(phi) / mu: w = -D dphi/dx at an edge.
+    def edge_coefficient(self, phi: float) -> float:
+        """D(phi) = k(phi) sigma'_phi(phi) / mu [m^2/s]: w = -D dphi/dx at an edge."""
         m = self.model
         return float(m.k(phi) * m.dstress(phi)) / m.material.mu
 
@@ -121,13 +121,13 @@ class FiniteVolume:
         wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing)
         a1, a2 = g.left
         pa = bc.phi_left
-        da = self._edge_coefficient(pa) if bc.d_left is None else bc.d_left
+        da = self.edge_coefficient(pa) if bc.d_left is None else bc.d_left
         w0 = -da * (a1 * (phi[0] - pa) + a2 * (phi[1] - pa)) / ell
         if bc.flux is None:
             b1, b2 = g.right
             pb = bc.phi_right
             grad = -(b1 * (phi[-1] - pb) + b2 * (phi[-2] - pb)) / ell
-            db = self._edge_coefficient(pb) if bc.d_right is None else bc.d_right
+            db = self.edge_coefficient(pb) if bc.d_right is None else bc.d_right
             wn = -db * grad
             q = wn
         else:
@@ -173,11 +173,11 @@ class FiniteVolume:
         dw_r = -(dkf * (1.0 - lam) * dsig_diff + kf * dsig[1:]) / (mu * d)
         # edge fluxes: sensitivities to the first/last two cells
         a1, a2 = g.left
-        da = self._edge_coefficient(bc.phi_left) if bc.d_left is None else bc.d_left
+        da = self.edge_coefficient(bc.phi_left) if bc.d_left is None else bc.d_left
         dw0 = np.array([-da * a1 / ell, -da * a2 / ell])  # wrt phi[0], phi[1]
         if bc.flux is None:
             b1, b2 = g.right
-            db = self._edge_coefficient(bc.phi_right) if bc.d_right is None else bc.d_right
+            db = self.edge_coefficient(bc.phi_right) if bc.d_right is None else bc.d_right
             dwn = np.array([db * b2 / ell, db * b1 / ell])  # wrt phi[n-2], phi[n-1]
         else:
             dwn = np.zeros(2)

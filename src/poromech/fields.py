@@ -1,0 +1,91 @@
+r"""The one owner of the coordinates x <-> X and of the fields reconstructed from a state.
+
+Two coordinates describe the sample (paper Sec. II.A): the Eulerian position
+:math:`x` and the Lagrangian (reference) position :math:`X = x - u_s`, with
+the solid displacement :math:`u_s(L) = 0` at the wall. Under the exact
+kinematics the sample occupies :math:`[\delta(t), L]` in :math:`x`, and the
+computation lives on :math:`x`; the linear model is written on the fixed
+domain :math:`[0, L]`, which the paper reads as the reference domain (its
+Lagrangian interpretation, Sec. III.C): the computation lives on :math:`X`
+and :math:`x = X + u_s`. In both, the strain of the linear elasticity law is
+
+.. math:: \frac{\partial u_s}{\partial \zeta} = \frac{\phi_f - \phi_{f,0}}{1 - \phi_{f,0}}
+
+in the coordinate :math:`\zeta` the computation lives on (:math:`x` for the
+exact kinematics, Eq. 44 and :math:`1 - 1/J`; :math:`X` for the linear model,
+Eq. 46). :func:`coordinates` is the only place that turns one coordinate into
+the other; steady states, the linear model's series, the time integration and
+the plots all go through it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["coordinates", "grid_coordinate", "node_fields"]
+
+
+def coordinates(model, zeta, u_s):
+    """(x, X) from the coordinate ``zeta`` the model is computed on and the displacement.
+
+    Parameters
+    ----------
+    model : Model
+        Its kinematics decide what ``zeta`` is: the Eulerian x for exact
+        kinematics, the Lagrangian X for linear kinematics.
+    zeta, u_s : array_like
+        Positions [m] and the solid displacement there [m].
+
+    Returns
+    -------
+    (x, X) : tuple of ndarray
+        x = X + u_s in both cases.
+    """
+    zeta = np.asarray(zeta, dtype=float)
+    u_s = np.asarray(u_s, dtype=float)
+    if model.exact:
+        return zeta, zeta - u_s
+    return zeta + u_s, zeta
+
+
+def grid_coordinate(model, x, X):
+    """The coordinate the model is computed on: x (exact kinematics) or X (linear)."""
+    return x if model.exact else X
+
+
+def node_fields(model, zeta, phi, u_s, darcy, q) -> dict:
+    """Every field at a set of nodes, from the porosity, displacement and Darcy flux there.
+
+    Parameters
+    ----------
+    model : Model
+    zeta : ndarray
+        Node positions in the computational coordinate (see :func:`coordinates`) [m].
+    phi, u_s : ndarray
+        Porosity [-] and solid displacement [m] at the nodes; the last node is the wall.
+    darcy : ndarray
+        Darcy flux w = phi (v_f - v_s) = -(k/mu) d sigma'/dx at the nodes [m/s] (Eq. 10).
+    q : float or ndarray
+        Total flux q = phi v_f + (1 - phi) v_s, uniform in space [m/s] (Eq. 31b);
+        one per row of the fields.
+
+    Returns
+    -------
+    dict
+        x, X, phi, J, u_s, sigma_xx, sigma_yy, p (with p(L) = 0, Eq. D7), v_s, v_f.
+    """
+    x, X = coordinates(model, zeta, u_s)
+    sigma = model.stress(phi)
+    q = np.asarray(q, dtype=float)[..., None] if np.ndim(q) else q
+    return {
+        "x": x,
+        "X": X,
+        "phi": phi,
+        "J": model.J_of_phi(phi),
+        "u_s": u_s,
+        "sigma_xx": sigma,
+        "sigma_yy": model.lateral_stress(phi),
+        "p": sigma - sigma[..., -1:],
+        "v_s": q - darcy,
+        "v_f": q + (1.0 - phi) * darcy / phi,
+    }

@@ -1,0 +1,277 @@
+"""The semi-discrete system of a model and a problem: ``semi_discretize(...) -> System``.
+
+This is the method's public face (paper Appendix C): the residual
+dy/dt = f(t, y) of the finite-volume scheme on the moving grid, its analytic
+sparse Jacobian, the initial state, the tolerance scales of the unknowns, and
+the fields of a state. A driver (:func:`poromech.solve`), the relaxation time
+scales (:mod:`poromech.analysis`) and the benchmarks use it alone; none of
+them assemble the scheme themselves.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.optimize import brentq
+
+from poromech import fields
+from poromech.finite_volume.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
+from poromech.finite_volume.scheme import Boundary, FiniteVolume
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven
+
+__all__ = ["BoundaryData", "LoadLimitError", "State", "System", "default_grid", "semi_discretize"]
+
+
+class LoadLimitError(ValueError):
+    """A load, at time ``t``, lies past what the model can carry.
+
+    Attributes
+    ----------
+    t : float
+        The time at which the load was evaluated [s].
+    """
+
+    def __init__(self, message: str, t: float):
+        super().__init__(message)
+        self.t = t
+
+
+@dataclass(frozen=True)
+class State:
+    """A state to start a run from: cell porosities on a grid and the edge position.
+
+    ``Solution.final_state`` gives one; ``solve(..., initial=state)`` starts
+    from it, remapping conservatively onto the new grid if the grids differ.
+
+    Attributes
+    ----------
+    phi : ndarray
+        Cell porosities [-].
+    delta : float
+        Position of the free edge [m].
+    faces : ndarray
+        The cell faces in the grid's mapped coordinate, from 0 to 1.
+    t : float
+        The time of the state [s].
+    """
+
+    phi: np.ndarray
+    delta: float
+    faces: np.ndarray
+    t: float = 0.0
+
+
+class BoundaryData:
+    """Boundary data of a problem over time, with the load limits checked.
+
+    Calling it at time t gives the :class:`~poromech.finite_volume.scheme.Boundary`
+    of the scheme, or raises :class:`LoadLimitError` if a load at t lies past
+    the model's limits.
+    """
+
+    def __init__(self, model: Model, problem: Consolidation | FluidDriven):
+        self.model = model
+        self.problem = problem
+        self._fv = FiniteVolume(model, Grid(3))
+        self._cache = self._compute(0.0) if problem.is_constant else None
+
+    def _compute(self, t: float) -> Boundary:
+        loads = self.problem.at(t)
+        m = self.model
+        try:
+            phi_left = m.phi_of_stress(loads.load, "load")
+            if loads.flux is None:
+                phi_right = m.phi_of_stress(
+                    loads.load - loads.pressure_drop,
+                    "load - pressure_drop (the stress at the wall)",
+                )
+                return self._fv.boundary(phi_left, phi_right, None)
+        except ValueError as exc:
+            raise LoadLimitError(str(exc), t) from None
+        return self._fv.boundary(phi_left, None, loads.flux)
+
+    def __call__(self, t: float) -> Boundary:
+        return self._cache if self._cache is not None else self._compute(t)
+
+
+def default_grid(model: Model, cells: int = DEFAULT_CELLS) -> Grid:
+    """The default grid: ``cells`` cells, clustered toward the edges, relaxing over 0.01 T_pe."""
+    return Grid(cells, DEFAULT_GRADING, DEFAULT_RELAX * model.material.T_pe)
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """The semi-discrete system dy/dt = f(t, y), y = (c_1, ..., c_N, delta) (App. C).
+
+    Attributes
+    ----------
+    model, problem, grid
+        What was discretised, and on which grid.
+    scheme : FiniteVolume
+        The fluxes, residual and Jacobian as functions of plain arrays.
+    boundaries : BoundaryData
+        The boundary data over time.
+    y0 : ndarray
+        The initial state.
+    scale : ndarray
+        The size of each unknown for an absolute tolerance given in units of
+        porosity: the cell widths times L for the fluid volumes c_i, and L for delta.
+    """
+
+    model: Model
+    problem: Consolidation | FluidDriven
+    grid: Grid
+    scheme: FiniteVolume
+    boundaries: BoundaryData
+    y0: np.ndarray
+    scale: np.ndarray
+
+    @property
+    def size(self) -> int:
+        """Number of unknowns, N + 1."""
+        return self.scheme.size
+
+    def fun(self, t: float, y: np.ndarray) -> np.ndarray:
+        """The residual dy/dt at time t (Eqs. C7-C8)."""
+        return self.scheme.rhs(t, y, self.boundaries(t))
+
+    def jac(self, t: float, y: np.ndarray) -> sp.csc_matrix:
+        """The analytic Jacobian df/dy at time t (sparse: tridiagonal plus edge columns)."""
+        return self.scheme.jacobian(t, y, self.boundaries(t))
+
+    def pack(self, t: float, phi: np.ndarray, delta: float) -> np.ndarray:
+        """The state vector at time t from cell porosities and the edge position."""
+        return self.scheme.pack(t, phi, delta)
+
+    def porosity(self, t: float, y: np.ndarray) -> np.ndarray:
+        """Cell porosities of the state y at time t."""
+        return self.scheme.porosity(t, y)
+
+    def fields(self, t: float, y: np.ndarray) -> dict:
+        """Every field of the state y at time t; see :func:`reconstruct`."""
+        return reconstruct(self.scheme, t, y, self.boundaries(t), self.problem.at(t).load)
+
+
+def semi_discretize(
+    model: Model,
+    problem: Consolidation | FluidDriven,
+    grid: Grid | None = None,
+    *,
+    initial: State | None = None,
+) -> System:
+    """Discretise a model and a problem in space (paper Appendix C).
+
+    Parameters
+    ----------
+    model : Model
+        Any model; under linear kinematics the domain is the fixed [0, L] in X.
+    problem : Consolidation or FluidDriven
+        Loads may be constants or functions of time.
+    grid : Grid, optional
+        Default: :func:`default_grid`.
+    initial : State, optional
+        Start from this state instead of the relaxed one (phi = phi0, delta = 0).
+
+    Returns
+    -------
+    System
+
+    Raises
+    ------
+    ValueError
+        For loads past the model's limits at t = 0 (a :class:`LoadLimitError`), or
+        an initial state that is not a porosity per cell in (0, 1).
+    """
+    grid = default_grid(model) if grid is None else grid
+    scheme = FiniteVolume(model, grid)
+    boundaries = BoundaryData(model, problem)
+    boundaries(0.0)  # loads past the limits at the start: an error before any work
+    y0 = _initial_state(scheme, initial)
+    L = model.material.L
+    scale = L * np.append(np.diff(grid.faces(0.0)), 1.0)
+    y0.setflags(write=False)
+    scale.setflags(write=False)
+    return System(model, problem, grid, scheme, boundaries, y0, scale)
+
+
+def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
+    model, grid = fv.model, fv.grid
+    if initial is None:
+        return fv.pack(0.0, np.full(grid.cells, model.phi0), 0.0)
+    phi = np.asarray(initial.phi, dtype=float)
+    faces = np.asarray(initial.faces, dtype=float)
+    if phi.shape != (faces.size - 1,):
+        raise ValueError("initial.phi must hold one porosity per cell of initial.faces")
+    if not (np.all(phi > 0) and np.all(phi < 1)):
+        raise ValueError("initial.phi must lie in (0, 1)")
+    new_faces = grid.faces(0.0)
+    if faces.size == new_faces.size and np.allclose(faces, new_faces, rtol=0, atol=1e-14):
+        return fv.pack(0.0, phi, float(initial.delta))
+    # conservative remap: interpolate the cumulative fluid volume at the new faces
+    cumulative = np.concatenate([[0.0], np.cumsum(phi * np.diff(faces))])
+    new = np.diff(np.interp(new_faces, faces, cumulative)) / np.diff(new_faces)
+    return fv.pack(0.0, new, float(initial.delta))
+
+
+def wall_porosity(fv: FiniteVolume, right: tuple[float, float], phi: np.ndarray, ell, flux):
+    """Porosity at the wall under an imposed flux, from the wall-face stencil.
+
+    Solves -D(phi_b) dphi/dx|_L = q with the same second-order one-sided
+    gradient the scheme uses, D = k sigma'_phi / mu. NaN if no root lies in (0, 1).
+    """
+    b1, b2 = right
+
+    def residual(pb):
+        grad = -(b1 * (phi[-1] - pb) + b2 * (phi[-2] - pb)) / ell
+        return -fv.edge_coefficient(pb) * grad - flux
+
+    lo, hi = 1e-12, 1.0 - 1e-12
+    guess = float(phi[-1])
+    # bracket near the last cell, widening geometrically toward (0, 1)
+    for width in (1e-3, 1e-2, 1e-1, 1.0):
+        a, b = max(lo, guess - width), min(hi, guess + width)
+        with np.errstate(all="ignore"):
+            ra, rb = residual(a), residual(b)
+        if np.isfinite(ra) and np.isfinite(rb) and ra * rb <= 0:
+            return float(brentq(residual, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))
+    return math.nan
+
+
+def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: float) -> dict:
+    """Fields on the N + 2 nodes (free edge, cell centres, wall) of the state y at time t.
+
+    Returns the fields of :func:`poromech.fields.node_fields`, the cell faces
+    ``x_faces`` and ``X_faces`` [m], and the scalars ``delta``, ``flux``,
+    ``pressure_drop`` and ``load``.
+    """
+    m = fv.model
+    g = fv.grid.geometry(t)
+    phi0, L = m.phi0, m.material.L
+    fx = fv.fluxes(t, y, bc, g)
+    n = fv.grid.cells
+    delta = float(y[n])
+    ell = fx.ell
+    if bc.flux is None:
+        phi_wall = bc.phi_right
+    else:
+        phi_wall = wall_porosity(fv, g.right, fx.phi, ell, bc.flux)
+    phi = np.concatenate([[bc.phi_left], fx.phi, [phi_wall]])
+    z0 = delta if m.exact else 0.0  # the grid lives on x (exact) or on X (linear)
+    zeta = np.concatenate([[z0], z0 + ell * g.centers, [L]])
+    strain = (fx.phi - phi0) / (1.0 - phi0) * ell * g.widths  # integral of du/dzeta per cell
+    u_faces = -np.concatenate([np.cumsum(strain[::-1])[::-1], [0.0]])
+    u = np.concatenate([[u_faces[0]], u_faces[1:] - 0.5 * strain, [0.0]])
+    w_faces = np.concatenate([[fx.w_left], fx.w_face, [fx.w_right]])
+    darcy = np.concatenate([[fx.w_left], 0.5 * (w_faces[:-1] + w_faces[1:]), [fx.w_right]])
+    if bc.flux is not None:
+        pressure_drop = load - float(m.stress(phi_wall))
+    else:
+        pressure_drop = load - float(m.stress(bc.phi_right))
+    out = fields.node_fields(m, zeta, phi, u, darcy, float(fx.q))
+    out["x_faces"], out["X_faces"] = fields.coordinates(m, z0 + ell * g.faces, u_faces)
+    out.update(delta=delta, flux=float(fx.q), pressure_drop=float(pressure_drop), load=float(load))
+    return out
