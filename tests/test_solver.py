@@ -189,9 +189,12 @@ def test_porosity_leaving_the_unit_interval_raises_with_the_partial_solution():
     with pytest.raises(pm.SolverError) as info:
         pm.solve(m, pm.FluidDriven(flux=q), 5.0, cells=60)
     err = info.value
-    assert "porosity" in str(err) and err.t > 0
+    assert "porosity" in str(err) and err.t > 0 and err.kind == "porosity"
     assert not err.partial.success and err.partial.t.size > 0
     assert err.partial.t[-1] <= err.t
+    # the crossing is located inside the step: just before it the wall porosity is positive
+    dense = pm.solve(m, pm.FluidDriven(flux=q), err.t * (1 - 1e-6), cells=60)
+    assert dense.success and dense.phi[-1, 1:-1].min() > 0
 
 
 def test_time_dependent_load_past_the_limit_raises_with_the_time():
@@ -199,9 +202,29 @@ def test_time_dependent_load_past_the_limit_raises_with_the_time():
     with pytest.raises(pm.SolverError) as info:
         pm.solve(m, pm.Consolidation(lambda t: 0.2 + t), 1.0, cells=60)
     err = info.value
-    assert 0.15 < err.t < 0.2
-    assert "M/e" in str(err)
+    assert err.kind == "load" and "M/e" in str(err)
+    assert err.t == pytest.approx(1 / np.e - 0.2, rel=1e-8)  # located where the load passes M/e
     assert err.partial.t.size > 0 and np.all(err.partial.load <= 1 / np.e)
+
+
+def test_an_exception_from_a_law_is_classified_and_chained():
+    """A bug in a law is not relabelled as a load past its limits (regression)."""
+
+    class Buggy:
+        def k(self, phi, material):
+            if np.any(np.asarray(phi) < 0.49):
+                raise ValueError("a bug in the law")
+            return 1.0 + 0 * np.asarray(phi)
+
+        def dk(self, phi, material):
+            return 0 * np.asarray(phi)
+
+    m = pm.Model(pm.Material(), pm.Hencky(), Buggy())
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, pm.Consolidation(lambda t: -t), 1.0, cells=20)
+    err = info.value
+    assert err.kind == "model" and "ValueError: a bug in the law" in err.cause
+    assert isinstance(err.__cause__, ValueError) and "limits" not in err.cause
 
 
 def test_failed_time_integration_raises_with_the_partial_solution():
@@ -220,6 +243,7 @@ def test_failed_time_integration_raises_with_the_partial_solution():
         with pytest.raises(pm.SolverError) as info:
             pm.solve(m, pm.Consolidation(lambda t: -0.3 * min(t / 0.1, 1.0)), 1.0, cells=40)
     assert info.value.partial is not None and not info.value.partial.success
+    assert info.value.kind in ("integration", "porosity")
 
 
 def test_loads_past_the_limits_fail_before_any_work():
@@ -258,6 +282,35 @@ def test_netcdf_round_trip_is_exact(tmp_path):
     # equality sees a changed value
     other = pm.solve(pm.model("nonlinear-kKC"), PROBLEMS["flux"], 0.1, [0.0, 0.01, 0.1], cells=41)
     assert back != other
+
+
+def test_linear_run_ends_at_its_steady_fields_on_the_lagrangian_coordinate():
+    """Regression: the linear model's run and steady state share X in [0, L], x = X + u_s."""
+    m, problem = pm.model("linear"), pm.Consolidation(-0.5)
+    t_end = 25 * pm.relaxation_time(m, problem)
+    sol = pm.solve(m, problem, t_end, [t_end], cells=100, rtol=1e-10, atol=1e-12)
+    assert sol.X[-1, 0] == 0.0 and sol.X[-1, -1] == 1.0
+    steady = pm.steady_state(m, problem, points=sol.X[-1])
+    for name in ("x", "X", "phi", "u_s", "sigma_xx", "p"):
+        np.testing.assert_allclose(
+            getattr(sol, name)[-1], getattr(steady.fields, name), atol=1e-6, err_msg=name
+        )
+    assert sol.x[-1, 0] == pytest.approx(steady.delta, rel=1e-6)  # the free edge moved to delta*
+    # the fields reconstructed by the series agree with the run's too
+    series = pm.linear_solution(m, problem, [t_end], sol.X[-1])
+    np.testing.assert_allclose(series.x[-1], sol.x[-1], atol=1e-6)
+
+
+def test_residual_evaluations_stay_capped():
+    """A slow regression shows as more work: caps on the evaluations of typical runs."""
+    # measured here: 807, 1001 and 510 evaluations, 14-17 Jacobians; the caps leave ~25 %
+    for name, problem, cap in (
+        ("nonlinear-kKC", PROBLEMS["consolidation"], 1000),
+        ("nonlinear-k0", PROBLEMS["pressure"], 1250),
+        ("linear", PROBLEMS["flux"], 650),
+    ):
+        sol = pm.solve(pm.model(name), problem, 1.0, PAPER_TIMES, cells=100)
+        assert sol.nfev < cap and sol.njev < 25, (name, sol.nfev, sol.njev)
 
 
 def test_fields_are_consistent():

@@ -82,17 +82,17 @@ class BoundaryData:
     def _compute(self, t: float) -> Boundary:
         loads = self.problem.at(t)
         m = self.model
-        try:
+        phi_right = None
+        try:  # only the inversion of the stress says whether a load is past the limits
             phi_left = m.phi_of_stress(loads.load, "load")
             if loads.flux is None:
                 phi_right = m.phi_of_stress(
                     loads.load - loads.pressure_drop,
                     "load - pressure_drop (the stress at the wall)",
                 )
-                return self._fv.boundary(phi_left, phi_right, None)
         except ValueError as exc:
             raise LoadLimitError(str(exc), t) from None
-        return self._fv.boundary(phi_left, None, loads.flux)
+        return self._fv.boundary(phi_left, phi_right, loads.flux)
 
     def __call__(self, t: float) -> Boundary:
         return self._cache if self._cache is not None else self._compute(t)
