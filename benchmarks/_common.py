@@ -19,9 +19,8 @@ import numpy as np
 import scipy
 from scipy.integrate import RK45
 
-from poromech.discretization import FiniteVolume
-from poromech.grid import Grid
-from poromech.solver import boundary_data, solve
+from poromech.finite_volume import Grid, semi_discretize
+from poromech.solver import solve
 
 #: The paper's output times, t/T_pe.
 T_EVAL = np.array([0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0])
@@ -159,7 +158,7 @@ def runge_kutta_delta(
 ) -> RungeKuttaRun:
     """The paper's method: the same finite-volume system marched by RK45.
 
-    Same semi-discretisation (``FiniteVolume.rhs``), same moving grid and the
+    Same semi-discretisation (``semi_discretize(...).fun``), same moving grid and the
     same tolerance scaling as ``poromech.solve``; explicit Dormand-Prince
     Runge-Kutta 5(4) with error-controlled steps, which the stiffness of the
     diffusion on the smallest cells holds near the stability limit.
@@ -171,14 +170,8 @@ def runge_kutta_delta(
     complete run on another grid exists, ``projected_like`` is the better
     estimate.
     """
-    grid = Grid(cells, grading, relax * model.material.T_pe)
-    fv = FiniteVolume(model, grid)
-    bc = boundary_data(model, problem)
-    y0 = fv.pack(0.0, np.full(cells, model.phi0), 0.0)
-    atol_vec = atol * model.material.L * np.append(np.diff(grid.faces(0.0)), 1.0)
-
-    def fun(t, y):
-        return fv.rhs(t, y, bc(t))
+    system = semi_discretize(model, problem, Grid(cells, grading, relax * model.material.T_pe))
+    y0, atol_vec, fun = system.y0, atol * system.scale, system.fun
 
     t0 = time.perf_counter()
     # Trial steps past the stability limit may drive a cell's porosity out of

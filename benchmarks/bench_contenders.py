@@ -55,11 +55,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.integrate import BDF  # noqa: E402
 
-from poromech.discretization import FiniteVolume  # noqa: E402
-from poromech.grid import Grid  # noqa: E402
+from poromech.finite_volume import Grid, semi_discretize  # noqa: E402
 from poromech.models import model  # noqa: E402
 from poromech.problems import Consolidation, FluidDriven  # noqa: E402
-from poromech.solver import boundary_data, solve  # noqa: E402
+from poromech.solver import solve  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common  # noqa: E402  (the helpers beside this file)
@@ -256,18 +255,12 @@ def measure_defaults(m, problem, ref: Reference, repeat: int) -> Result:
 
 
 def dense_jacobian_run(m, problem, cells, rtol, atol, grading, relax, cap=math.inf):
-    """scipy BDF on ``FiniteVolume.rhs`` with jac=None: a dense finite-difference
+    """scipy BDF on the system's residual with jac=None: a dense finite-difference
     Jacobian (N + 1 residual evaluations each) and dense LU factorisations.
 
     Returns (delta at the output times, NaN past a cap; seconds; stats)."""
-    grid = Grid(cells, grading, relax * m.material.T_pe)
-    fv = FiniteVolume(m, grid)
-    bc = boundary_data(m, problem)
-    y0 = fv.pack(0.0, np.full(cells, m.phi0), 0.0)
-    atol_vec = atol * m.material.L * np.append(np.diff(grid.faces(0.0)), 1.0)
-
-    def fun(t, y):
-        return fv.rhs(t, y, bc(t))
+    system = semi_discretize(m, problem, Grid(cells, grading, relax * m.material.T_pe))
+    y0, atol_vec, fun = system.y0, atol * system.scale, system.fun
 
     t0 = time.perf_counter()
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -421,7 +414,7 @@ def fipy_delta(
     os.environ.setdefault("FIPY_SOLVERS", "scipy")
     import fipy as fp
 
-    bc = boundary_data(m, problem)(0.0)
+    bc = semi_discretize(m, problem, Grid(cells, grading)).boundaries(0.0)
     if bc.flux is not None:
         raise ValueError("fipy_delta handles imposed edge porosities only")
     pl, pr = bc.phi_left, bc.phi_right
@@ -575,7 +568,7 @@ def floor_of_grid(m, problem, cells: int, s: Settings) -> dict:
     """Counts of one poromech run and the cost of its elementary operations.
 
     The operations are timed at the state of t = 0.01 T_pe: the residual
-    (``FiniteVolume.rhs``), the analytic Jacobian, the sparse LU (``splu``) of
+    (``System.fun``), the analytic Jacobian, the sparse LU (``splu``) of
     I - c J and a solve with it, and, as the least a direct solver can do, a
     LAPACK tridiagonal factorisation (``gttrf``) and solve (``gttrs``) of its
     tridiagonal part (ignoring the few dense edge columns and the edge row,
@@ -588,21 +581,19 @@ def floor_of_grid(m, problem, cells: int, s: Settings) -> dict:
     kw = dict(cells=cells, rtol=s.rtol, atol=s.atol, grading=s.grading, relax=s.relax)
     run = solve(m, problem, T_END, T_EVAL, **kw)
     steps = len(solve(m, problem, T_END, **kw).t) - 1
-    grid = Grid(cells, s.grading, s.relax * m.material.T_pe)
-    fv = FiniteVolume(m, grid)
-    bc = boundary_data(m, problem)(0.0)
+    system = semi_discretize(m, problem, Grid(cells, s.grading, s.relax * m.material.T_pe))
     t = 0.01
     at = solve(m, problem, t, [t], **kw)
-    y = fv.pack(t, at.phi[0, 1:-1], float(at.delta[0]))
-    A = (sp.identity(cells + 1, format="csc") - 1e-3 * fv.jacobian(t, y, bc)).tocsc()
+    y = system.pack(t, at.phi[0, 1:-1], float(at.delta[0]))
+    A = (sp.identity(cells + 1, format="csc") - 1e-3 * system.jac(t, y)).tocsc()
     lu = splu(A)
     b = np.ones(cells + 1)
     dense = A.toarray()
     dl, d, du = np.diag(dense, -1).copy(), np.diag(dense).copy(), np.diag(dense, 1).copy()
     factors = lapack.dgttrf(dl, d, du)
     costs = {
-        "rhs": _per_call(lambda: fv.rhs(t, y, bc)),
-        "jac": _per_call(lambda: fv.jacobian(t, y, bc)),
+        "rhs": _per_call(lambda: system.fun(t, y)),
+        "jac": _per_call(lambda: system.jac(t, y)),
         "splu": _per_call(lambda: splu(A)),
         "solve": _per_call(lambda: lu.solve(b)),
         "gttrf": _per_call(lambda: lapack.dgttrf(dl, d, du)),
@@ -776,7 +767,7 @@ def report(results: dict) -> str:
         "  plain or Richardson (4 d_2N - d_N)/3 of N and 2N cells, that meets the target, and",
         f"  meets it too with the same grids at rtol = {TIGHT_RTOL:g} (no pass by cancelling",
         f"  errors); best of {REPEAT} runs;",
-        "* **the paper's method**: the same finite-volume system (`FiniteVolume.rhs`) on the",
+        "* **the paper's method**: the same finite-volume system (`semi_discretize`) on the",
         "  same moving grid, marched by explicit Runge-Kutta (scipy's RK45) at rtol = target/100;",
         f"  a fine-grid run past {RK_CAP:g} s is stopped and its whole time projected with",
         "  the time profile (wall time against t) of the complete coarse-grid run;",

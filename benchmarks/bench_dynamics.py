@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poromech.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX
+from poromech.finite_volume import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX
 from poromech.models import model
 from poromech.problems import Consolidation
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, solve
@@ -246,10 +246,10 @@ def baseline(settings: Settings, ref: Reference) -> Baseline:
 
 #: (label, "file:function", only calls from) of the profile's parts, by cumulative time.
 PROFILE_PARTS = (
-    ("FiniteVolume.rhs (residual)", "discretization.py:rhs", None),
+    ("FiniteVolume.rhs (residual)", "scheme.py:rhs", None),
     ("  of which Grid.geometry (cache misses)", "grid.py:geometry", "fluxes"),
-    ("  of which _edge_coefficient", "discretization.py:_edge_coefficient", "fluxes"),
-    ("FiniteVolume.jacobian", "discretization.py:jacobian", None),
+    ("  of which edge_coefficient", "scheme.py:edge_coefficient", "fluxes"),
+    ("FiniteVolume.jacobian", "scheme.py:jacobian", None),
     ("  of which sparse assembly (bmat)", "_construct.py:bmat", "jacobian"),
     ("LU factorisation (splu)", "linsolve.py:splu", None),
     ("LU solves (SuperLU.solve)", "~:<method 'solve' of 'SuperLU' objects>", None),

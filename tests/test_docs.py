@@ -10,6 +10,7 @@ API reference resolving); it is skipped, saying why, where mkdocs is not
 installed (``pip install -e ".[docs]"``).
 """
 
+import ast
 import importlib.util
 import os
 import re
@@ -78,6 +79,29 @@ def test_page_code_runs(page, tmp_path, monkeypatch):
         # padded so that a traceback names the page and its own line numbers
         compiled = compile("\n" * (line - 1) + code, str(page), "exec")
         exec(compiled, namespace)  # noqa: S102 - the documentation's own code
+
+
+def checks(code: str) -> bool:
+    """True if a block asserts or raises, or shows nothing (defines, imports, assigns)."""
+    tree = ast.parse(code)
+    if any(isinstance(n, ast.Assert | ast.Raise) for n in ast.walk(tree)):
+        return True
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
+    return not any(isinstance(c.func, ast.Name) and c.func.id == "print" for c in calls)
+
+
+def test_checks_tells_a_checked_block_from_one_that_only_prints():
+    assert checks("x = 1\nassert x == 1\n") and checks("def f():\n    return 1\n")
+    assert not checks("import poromech as pm\nprint(pm.model('linear'))\n")
+
+
+@pytest.mark.parametrize("page", CODE_PAGES, ids=page_id)
+def test_every_block_that_shows_a_result_checks_it(page):
+    """A page's numbers are asserted where they are shown, so a wrong page fails."""
+    unchecked = [
+        line for line, code in python_blocks(page.read_text(encoding="utf-8")) if not checks(code)
+    ]
+    assert not unchecked, f"{page_id(page)}: blocks at lines {unchecked} print without checking"
 
 
 def test_the_api_reference_covers_every_public_name():

@@ -22,14 +22,14 @@ ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 EXAMPLES = sorted((ROOT / "examples").glob("*.py"))
 
-# Agreed public names that the README and the examples use and that may not be
-# exported from poromech/__init__.py yet; a block or script needing one that is
-# missing is skipped with that reason. Once all are exported this guard does nothing.
-PENDING_EXPORTS = ("steady_state", "max_values", "linear_solution", "solve")
+
+def missing_names(code: str) -> list[str]:
+    """The ``pm.NAME`` attributes the code uses that poromech does not export."""
+    return sorted({n for n in re.findall(r"\bpm\.(\w+)", code) if not hasattr(poromech, n)})
 
 
-def missing_exports(code: str) -> list[str]:
-    return [n for n in PENDING_EXPORTS if f"pm.{n}(" in code and not hasattr(poromech, n)]
+def test_missing_names_finds_a_name_the_package_lacks():
+    assert missing_names("pm.solve(m)\npm.no_such_function(1)\n") == ["no_such_function"]
 
 
 def python_blocks(text: str) -> list[tuple[int, str]]:
@@ -62,9 +62,9 @@ def test_readme_quick_start_has_the_two_commands():
 
 @pytest.mark.parametrize("line, code", BLOCKS, ids=[f"README.md:{n}" for n, _ in BLOCKS])
 def test_readme_block_runs(tmp_path, monkeypatch, line, code):
-    missing = missing_exports(code)
+    missing = missing_names(code)
     if missing:
-        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+        pytest.fail(f"uses names poromech does not export: {', '.join(missing)}")
     monkeypatch.chdir(tmp_path)
     compiled = compile(code, f"README.md:{line}", "exec")
     exec(compiled, {"__name__": "__readme__"})
@@ -114,9 +114,9 @@ def test_example_header(path):
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
 def test_example_runs(tmp_path, path):
-    missing = missing_exports(path.read_text(encoding="utf-8"))
+    missing = missing_names(path.read_text(encoding="utf-8"))
     if missing:
-        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+        pytest.fail(f"uses names poromech does not export: {', '.join(missing)}")
     run = subprocess.run(
         [sys.executable, str(path), str(tmp_path / "out")],
         cwd=tmp_path,
@@ -131,9 +131,9 @@ def test_example_runs(tmp_path, path):
 def test_steady_states_example_reproduces_the_paper(tmp_path):
     """The deflections the example prints are the paper's (Fig. 10 caption)."""
     path = ROOT / "examples" / "steady_states.py"
-    missing = missing_exports(path.read_text(encoding="utf-8"))
+    missing = missing_names(path.read_text(encoding="utf-8"))
     if missing:
-        pytest.skip(f"poromech does not export {', '.join(missing)} yet")
+        pytest.fail(f"uses names poromech does not export: {', '.join(missing)}")
     run = subprocess.run(
         [sys.executable, str(path), str(tmp_path)],
         cwd=tmp_path,

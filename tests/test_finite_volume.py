@@ -109,7 +109,8 @@ def flux_errors(model, cells, grading):
     fx = fv.fluxes(0.0, y, bc)
 
     def darcy(x):
-        return np.array([-fv.edge_coefficient(p) * d for p, d in zip(phi_exact(x), dphi_exact(x))])
+        pairs = zip(phi_exact(x), dphi_exact(x), strict=True)
+        return np.array([-fv.edge_coefficient(p) * d for p, d in pairs])
 
     interior = np.max(np.abs(fx.w_face - darcy(xf[1:-1])))
     left = abs(fx.w_left - darcy(np.array([DELTA]))[0])
