@@ -127,3 +127,51 @@ class FluidDriven:
 
 
 Problem = Consolidation | FluidDriven
+
+
+# --- loading histories -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Ramp:
+    """A load going linearly from ``start`` at t = 0 to ``end`` at t = ``duration``, then held.
+
+    Values in SI units (Pa for stresses and pressure drops, m/s for fluxes),
+    ``duration`` in s. A Ramp is a function of time, to give as a problem's load.
+    """
+
+    start: float
+    end: float
+    duration: float
+
+    def __call__(self, t: float) -> float:
+        s = min(max(float(t) / self.duration, 0.0), 1.0)
+        return self.start + (self.end - self.start) * s
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """The times [s] where the history has a corner."""
+        return (0.0, self.duration)
+
+
+@dataclass(frozen=True)
+class Table:
+    """A piecewise-linear load through the points (t_i, value_i), held after the last.
+
+    ``times`` start at 0 and increase strictly [s]; ``values`` are SI.
+    A Table is a function of time, to give as a problem's load.
+    """
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __call__(self, t: float) -> float:
+        return float(np.interp(float(t), self.times, self.values))
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """The times [s] where the history has a corner."""
+        return self.times
+
+
+History = Ramp | Table

@@ -44,7 +44,7 @@ from poromech.grid import DEFAULT_CELLS
 from poromech.laws import ELASTICITY, PERMEABILITY, law_name
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
 from poromech.results import Solution
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, boundary_data, solve
 
@@ -60,51 +60,6 @@ RUN_KEYS = ("t_end", "times", "cells", "rtol", "atol")
 OUTPUT_KEYS = ("netcdf", "inputs")
 
 KINEMATICS = ("exact", "linear")
-
-
-# --- loading histories -------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Ramp:
-    """A load going linearly from ``start`` at t = 0 to ``end`` at t = ``duration``, then held.
-
-    Values in SI units (Pa for stresses and pressure drops, m/s for fluxes),
-    ``duration`` in s.
-    """
-
-    start: float
-    end: float
-    duration: float
-
-    def __call__(self, t: float) -> float:
-        s = min(max(float(t) / self.duration, 0.0), 1.0)
-        return self.start + (self.end - self.start) * s
-
-    @property
-    def breakpoints(self) -> tuple[float, ...]:
-        return (0.0, self.duration)
-
-
-@dataclass(frozen=True)
-class Table:
-    """A piecewise-linear load through the points (t_i, value_i), held after the last.
-
-    ``times`` start at 0 and increase strictly [s]; ``values`` are SI.
-    """
-
-    times: tuple[float, ...]
-    values: tuple[float, ...]
-
-    def __call__(self, t: float) -> float:
-        return float(np.interp(float(t), self.times, self.values))
-
-    @property
-    def breakpoints(self) -> tuple[float, ...]:
-        return self.times
-
-
-History = Ramp | Table
 
 
 @dataclass(frozen=True)

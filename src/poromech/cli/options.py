@@ -1,0 +1,261 @@
+"""The options shared between commands, each built once, and their conversion to library objects.
+
+A command adds the groups it needs: :func:`add_model_options` (``--model``,
+``--phi0``), :func:`add_material_options`, :func:`add_loading_options`;
+:func:`model_from_args` and :func:`problem_from_args` turn the parsed options
+into a Model and a problem. The argument types (numbers, quantities with
+units, counts, lists of times) are here too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import numpy as np
+
+from poromech import units
+from poromech.material import Material
+from poromech.models import MODELS, Model, model
+from poromech.problems import Consolidation, FluidDriven, Problem
+
+from .output import wrap
+
+#: The model of a command that names none.
+DEFAULT_MODEL = "nonlinear-kKC"
+
+
+# --- argument types --------------------------------------------------------------------------
+
+
+def real(text: str) -> float:
+    """A finite real number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def positive(text: str) -> float:
+    """A finite real number > 0."""
+    value = real(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+    return value
+
+
+def quantity(unit: str, positive: bool = False):
+    """An argument type: a finite number in SI units, or a value with units, to SI.
+
+    A value of the wrong dimension (``--L "10 kPa"``) is an argument error.
+    """
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            try:
+                value = units.to_si("value", text, unit)
+            except units.UnitsError as exc:
+                raise argparse.ArgumentTypeError(
+                    f"wrong units in {text!r}: expected {exc.expected}, got {exc.got}"
+                ) from None
+            except ValueError:
+                raise argparse.ArgumentTypeError(
+                    f"invalid number or quantity: {text!r} (expected {units.expected(unit)}, "
+                    f"such as {units.EXAMPLES[unit]!r})"
+                ) from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        if positive and not value > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got {text!r}")
+        return value
+
+    parse.__name__ = f"quantity in {unit}"
+    return parse
+
+
+def at_least(lo: int, what: str = "integer"):
+    """An argument type: an integer >= ``lo``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"invalid {what}: {text!r}") from None
+        if value < lo:
+            raise argparse.ArgumentTypeError(f"must be an integer >= {lo}, got {text!r}")
+        return value
+
+    parse.__name__ = f"integer >= {lo}"
+    return parse
+
+
+def times(text: str) -> np.ndarray:
+    """Comma-separated times >= 0, returned sorted and without repeats."""
+    items = [item.strip() for item in text.split(",")]
+    if not items or any(not item for item in items):
+        raise argparse.ArgumentTypeError(f"expected comma-separated times, got {text!r}")
+    values = np.array([quantity("s")(item) for item in items])
+    if np.any(values < 0):
+        raise argparse.ArgumentTypeError(f"times must be >= 0, got {text!r}")
+    return np.unique(values)
+
+
+# --- shared option groups ----------------------------------------------------------------------
+
+
+def add_model_choice(group, default: str = DEFAULT_MODEL, help: str | None = None):
+    """Add ``--model``: one of the paper's five models by name."""
+    return group.add_argument(
+        "--model",
+        choices=list(MODELS),
+        default=default,
+        help=help
+        or "one of the paper's five models (Sec. III.A): linear = linear poroelasticity; "
+        "nonlinear-k0 / nonlinear-kKC = Hencky elasticity, exact kinematics, constant / "
+        "Kozeny-Carman permeability; intermediate-k0 / intermediate-kKC = linear elasticity "
+        "with exact kinematics",
+    )
+
+
+def add_model_options(parser: argparse.ArgumentParser, default: str = DEFAULT_MODEL):
+    """Add ``--model`` and ``--phi0``; returns the argument group."""
+    group = parser.add_argument_group("model")
+    add_model_choice(group, default)
+    group.add_argument(
+        "--phi0",
+        type=quantity("dimensionless"),
+        default=0.5,
+        metavar="PHI0",
+        help="relaxed porosity phi_f,0 [-], in (0, 1)",
+    )
+    return group
+
+
+def add_material_options(parser: argparse.ArgumentParser):
+    """Add ``--M``, ``--Lambda`` | ``--poisson``, ``--k0``, ``--mu``, ``--L``."""
+    group = parser.add_argument_group(
+        "material", "SI units; the defaults give the paper's dimensionless groups"
+    )
+    group.add_argument(
+        "--M",
+        type=quantity("Pa"),
+        default=1.0,
+        metavar="M",
+        help="drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0",
+    )
+    lateral = group.add_mutually_exclusive_group()
+    lateral.add_argument(
+        "--Lambda",
+        type=quantity("Pa"),
+        default=None,
+        metavar="LAMBDA",
+        help="drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
+        "only the lateral stress sigma'_yy on the confining walls (default: from --poisson)",
+    )
+    lateral.add_argument(
+        "--poisson",
+        type=quantity("dimensionless"),
+        default=None,
+        metavar="NU",
+        help="drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
+        "(default: 0.25 unless --Lambda is given)",
+    )
+    group.add_argument(
+        "--k0",
+        type=quantity("m^2"),
+        default=1.0,
+        metavar="K0",
+        help="relaxed permeability k(phi0) [m^2], > 0",
+    )
+    group.add_argument(
+        "--mu",
+        type=quantity("Pa*s"),
+        default=1.0,
+        metavar="MU",
+        help="pore-fluid viscosity [Pa s], > 0",
+    )
+    group.add_argument(
+        "--L", type=quantity("m"), default=1.0, metavar="L", help="relaxed sample length [m], > 0"
+    )
+    return group
+
+
+def add_loading_options(parser: argparse.ArgumentParser):
+    """Add ``--load`` and the mutually exclusive ``--pressure-drop`` | ``--flux``.
+
+    Without ``--pressure-drop`` and ``--flux`` the problem is consolidation under
+    ``--load``; with either, it is fluid-driven deformation (with ``--load``
+    still applied at the free edge).
+    """
+    group = parser.add_argument_group(
+        "loading",
+        wrap(
+            "without --pressure-drop or --flux: consolidation under --load (paper Sec. IV); "
+            "with one of them: fluid-driven deformation (Sec. V)"
+        ),
+    )
+    group.add_argument(
+        "--load",
+        type=quantity("Pa"),
+        default=0.0,
+        metavar="SIGMA",
+        help="effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
+        "compression (pushes the sample against the wall), positive = tension",
+    )
+    drive = group.add_mutually_exclusive_group()
+    drive.add_argument(
+        "--pressure-drop",
+        type=quantity("Pa"),
+        default=None,
+        metavar="DP",
+        help="imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
+        "toward the wall at x = L and compresses the sample against it",
+    )
+    drive.add_argument(
+        "--flux",
+        type=quantity("m/s"),
+        default=None,
+        metavar="Q",
+        help="imposed total volume flux q* through the sample [m/s]; positive = flow from "
+        "the free edge toward the wall (compressive)",
+    )
+    return group
+
+
+# --- options -> library objects ----------------------------------------------------------------
+
+
+def material_from_args(args: argparse.Namespace) -> Material:
+    """The Material described by the model and material options."""
+    return Material(
+        phi0=args.phi0,
+        M=args.M,
+        Lambda=args.Lambda,
+        poisson=args.poisson,
+        k0=args.k0,
+        mu=args.mu,
+        L=args.L,
+    )
+
+
+def model_from_args(args: argparse.Namespace) -> Model:
+    """The Model described by ``--model``, ``--phi0`` and the material options."""
+    return model(args.model, material=material_from_args(args))
+
+
+def problem_from_args(args: argparse.Namespace) -> Problem:
+    """The Consolidation or FluidDriven problem described by the loading options."""
+    if args.pressure_drop is None and args.flux is None:
+        return Consolidation(load=args.load)
+    return FluidDriven(pressure_drop=args.pressure_drop, flux=args.flux, load=args.load)
+
+
+def progress_wanted(args: argparse.Namespace) -> bool:
+    """Show a progress bar: unless ``--no-progress``, and only on a terminal."""
+    return not args.no_progress and sys.stderr.isatty()

@@ -1,0 +1,91 @@
+"""``poromech plot``: draw a solution written by ``poromech run`` as a PNG."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from poromech.results import read_netcdf
+
+from .options import positive, times
+from .output import Formatter, wrap
+
+_PLOT_DESCRIPTION = """\
+Draw a solution written by 'poromech run' as a PNG: the deflection delta(t)
+of the free edge on a linear and on a logarithmic time axis (compare the
+paper's Figs. 5 and 10), and the porosity, displacement, effective stress and
+pressure against the Lagrangian coordinate X at a few times, light to dark
+(Figs. 4 and 9). Colours are the paper's: linear model blue, nonlinear-k0
+red, nonlinear-kKC green; the intermediate models dashed.
+
+examples:
+  poromech plot run.nc
+  poromech plot run.nc --out figures/run.png --times 0.01,0.1,1
+"""
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "plot",
+        help="draw a NetCDF file written by 'run' as a PNG (delta(t) and profiles)",
+        description=_PLOT_DESCRIPTION,
+        epilog=wrap(
+            "Axes are in the paper's dimensionless groups: t/T_pe, lengths over L, "
+            "stresses and pressures over M."
+        ),
+        formatter_class=Formatter,
+    )
+    p.add_argument("file", type=Path, metavar="FILE.nc", help="a NetCDF file written by 'run'")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="the PNG to write (default: FILE.nc with the suffix .png)",
+    )
+    p.add_argument(
+        "--times",
+        type=times,
+        default=None,
+        metavar="T1,T2,...",
+        help="comma-separated times [s] of the profiles, each drawn at the nearest output "
+        "time (default: the paper's t/T_pe = 0, 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1 "
+        "within the run)",
+    )
+    p.add_argument(
+        "--dpi", type=positive, default=120.0, metavar="DPI", help="resolution of the PNG"
+    )
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from poromech import plot
+
+    if not args.file.is_file():
+        raise ValueError(f"cannot read {str(args.file)!r}: no such file")
+    try:
+        ds = read_netcdf(args.file)
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or " ".join(str(exc).split())
+        raise ValueError(f"cannot read {str(args.file)!r}: {reason}") from None
+    out = args.out if args.out is not None else args.file.with_suffix(".png")
+    needed = [name for name in ("t", "X", "delta", "phi") if name not in ds.variables]
+    needed += [name for name in ("model", "material_L") if name not in ds.attrs]
+    if needed:
+        raise ValueError(
+            f"{str(args.file)!r} is not a solution written by 'poromech run': it lacks "
+            + ", ".join(needed)
+        )
+    try:
+        fig = plot.solution_overview(ds, args.times)
+    except ValueError as exc:
+        raise ValueError(f"--times: {exc}" if args.times is not None else str(exc)) from None
+    try:
+        fig.savefig(out, dpi=args.dpi)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
+    finally:
+        plot.close(fig)
+    print(f"wrote the plot of {args.file} ({ds.attrs.get('model', '?')} model) to {out}")
+    return 0

@@ -1,0 +1,88 @@
+"""``poromech reproduce``: the paper's figures and numbers, with a report."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from .options import at_least, progress_wanted
+from .output import Formatter
+
+_REPRODUCE_DESCRIPTION = """\
+Regenerate the paper's Figs. 1-11 (PNG and PDF, named after what they show,
+e.g. fig04_consolidation_dynamics.png) and its headline numbers for phi0 = 0.5
+in the paper's dimensionless units, and write DIR/report.md, DIR/report.html
+(standalone, figures embedded) and DIR/numbers.json (every compared number).
+Each row of the report's tables gives the paper's value, the interval its
+stated precision allows, ours, and whether they agree.
+
+The load sweeps of Figs. 3, 6, 8 and 11 (all five models) run on the local
+cores with a progress bar. The full reproduction takes about a minute on two
+cores; --fast does a coarse version (a few loads, small grids) in seconds.
+
+exit status: 0 when every comparison agrees with the paper, 1 otherwise (the
+report says which), 2 for bad arguments.
+"""
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "reproduce",
+        help="regenerate the paper's figures and numbers, with a report",
+        description=_REPRODUCE_DESCRIPTION,
+        formatter_class=Formatter,
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help="directory for the figures and the report (created if missing)",
+    )
+    p.add_argument(
+        "--fast",
+        action="store_true",
+        help="coarse version: a few loads per sweep and small grids (seconds, for tests)",
+    )
+    p.add_argument(
+        "--workers",
+        type=at_least(1),
+        default=None,
+        metavar="N",
+        help="worker processes for the sweeps and the figures (default: the usable cores)",
+    )
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="do not show the sweeps' progress bars (shown when stderr is a terminal)",
+    )
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    from poromech.reproduce import reproduce
+
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot create {str(args.out)!r}: {exc.strerror}") from None
+    progress = progress_wanted(args)
+    what = "coarse reproduction (--fast)" if args.fast else "reproduction"
+    print(f"poromech {what} of the paper's Figs. 1-11 into {args.out}")
+    result = reproduce(
+        args.out, fast=args.fast, workers=args.workers, progress=progress, echo=print
+    )
+    rows = json.loads(Path(result["numbers"]).read_text(encoding="utf-8"))["rows"]
+    agree = sum(r["agrees"] for r in rows)
+    print(f"{agree} of {len(rows)} comparisons with the paper agree within its precision")
+    for r in rows:
+        if not r["agrees"]:
+            print(
+                f"  differs: Fig. {r['figure']}, {r['quantity']}: paper {r['paper']}, "
+                f"ours {r['ours_text']}"
+            )
+    print(f"done in {result['seconds']:.0f} s")
+    print(f"report: {result['html']} (also {result['markdown']}, numbers in {result['numbers']})")
+    return 0 if agree == len(rows) else 1

@@ -1,0 +1,294 @@
+"""``poromech run``: integrate one model in time, from options or a run file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+
+from poromech import runfile
+from poromech.grid import DEFAULT_CELLS
+from poromech.problems import Consolidation, FluidDriven
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
+from poromech.steady import steady_state
+
+from .options import (
+    add_loading_options,
+    add_material_options,
+    add_model_options,
+    at_least,
+    model_from_args,
+    positive,
+    problem_from_args,
+    progress_wanted,
+    quantity,
+    times,
+)
+from .output import PROG, UNITS_NOTE, Formatter, describe_loading, describe_model, num
+
+_RUN_DESCRIPTION = """\
+Integrate one model in time from its relaxed state (phi = phi0, delta = 0)
+under a step load at t = 0+ (paper Secs. IV.B and V.B, finite-volume method of
+Appendix C on a moving grid), write the solution to a NetCDF file (read it
+with poromech.read_netcdf or xarray; draw it with 'poromech plot') and print
+a summary: the final deflection, flux and pressure drop beside the exact
+steady state, and the work done.
+
+Instead of the options, give a run file (FILE.toml, see 'poromech init'): it
+describes the material with units, the model, the problem with its loading
+history (constant, ramp or table), the run settings and the outputs. It is
+checked whole before any work, every mistake reported at once; the solution
+and a copy of the resolved inputs are written beside it.
+
+exit status: 0 on success; 1 if the integration fails (for example when the
+porosity would vanish under a flux above the model's largest steady flux):
+one line on stderr gives the time and the cause, and what was computed is
+written to the --out path with the suffix .partial.nc; 2 for bad arguments.
+
+examples:
+  poromech run --model nonlinear-kKC --phi0 0.5 --load -0.5 --t-end 1 --out run.nc
+  poromech run --model nonlinear-k0 --pressure-drop 0.5 --t-end 0.3 --out fluid.nc
+  poromech run --model linear --flux 0.2 --cells 100 --times 0,0.01,0.1,1 --out flux.nc
+  poromech run --M "10 kPa" --k0 "1e-12 m^2" --mu "1 mPa s" --L "5 mm" --load "-5 kPa"
+  poromech run study.toml
+"""
+
+
+def output_times(t_end: float, times: np.ndarray | None = None) -> np.ndarray:
+    """The output times of ``run``: ``times`` checked against t_end, or the default.
+
+    The default is a run file's (:class:`~poromech.runfile.OutputTimes`): t = 0
+    and ``DEFAULT_TIMES`` log-spaced times from ``FIRST_TIME * t_end`` to ``t_end``.
+    """
+    if times is None:
+        return runfile.OutputTimes().resolve(t_end)
+    if times[-1] > t_end:
+        raise ValueError(
+            f"--times must lie within [0, --t-end] = [0, {t_end:g}], got {times[-1]:g}"
+        )
+    return times
+
+
+def partial_path(out: Path) -> Path:
+    """Where ``run`` writes the partial solution of a failed integration."""
+    return out.with_suffix(".partial.nc")
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    p = subparsers.add_parser(
+        "run",
+        help="integrate one model in time and write the solution to NetCDF",
+        description=_RUN_DESCRIPTION,
+        epilog=UNITS_NOTE,
+        formatter_class=Formatter,
+    )
+    p.add_argument(
+        "study",
+        nargs="?",
+        type=Path,
+        default=None,
+        metavar="FILE.toml",
+        help="a run file describing the whole run (see 'poromech init'), instead of the "
+        "options below; its outputs are written beside it",
+    )
+    add_model_options(p)
+    add_material_options(p)
+    add_loading_options(p)
+    numerics = p.add_argument_group("time integration")
+    numerics.add_argument(
+        "--t-end",
+        type=quantity("s", positive=True),
+        default=None,
+        metavar="T",
+        help="final time [s], > 0 (default: the poroelastic time T_pe = mu L^2/(k0 M), "
+        "which is 1 with the default material)",
+    )
+    numerics.add_argument(
+        "--times",
+        type=times,
+        default=None,
+        metavar="T1,T2,...",
+        help="comma-separated output times [s] within [0, t_end] (default: t = 0 and "
+        f"{runfile.DEFAULT_TIMES} log-spaced times from {runfile.FIRST_TIME:g} t_end to t_end)",
+    )
+    numerics.add_argument(
+        "--cells",
+        type=at_least(3),
+        default=DEFAULT_CELLS,
+        metavar="N",
+        help="number of finite-volume cells, >= 3",
+    )
+    numerics.add_argument(
+        "--rtol",
+        type=positive,
+        default=DEFAULT_RTOL,
+        metavar="RTOL",
+        help="relative tolerance of the BDF time integration, > 0",
+    )
+    numerics.add_argument(
+        "--atol",
+        type=positive,
+        default=DEFAULT_ATOL,
+        metavar="ATOL",
+        help="absolute tolerance of the time integration, in units of porosity "
+        "(and of L for delta), > 0",
+    )
+    out = p.add_argument_group("output")
+    out.add_argument(
+        "--out",
+        type=Path,
+        default=Path("run.nc"),
+        metavar="FILE.nc",
+        help="NetCDF file for the solution (time series delta, flux, pressure_drop, load "
+        "and profiles x, X, phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f)",
+    )
+    out.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="do not show the progress bar (it is shown only when stderr is a terminal)",
+    )
+    defaults = vars(p.parse_args([]))  # every option at its default
+    del defaults["study"]
+    p.set_defaults(func=run, run_defaults=defaults)
+    return p
+
+
+def run_summary(solution, args: argparse.Namespace) -> str:
+    """The one-paragraph summary ``run`` prints after a successful integration."""
+    m, problem = solution.model, solution.problem
+    mat = m.material
+    t_end = float(solution.t[-1])
+    delta, flux, dp = (float(getattr(solution, k)[-1]) for k in ("delta", "flux", "pressure_drop"))
+    final = problem
+    if not problem.is_constant:  # compare with the steady state under the final loads
+        loads = problem.at(t_end)
+        if isinstance(problem, Consolidation):
+            final = Consolidation(loads.load)
+        else:
+            final = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
+    try:
+        state = steady_state(m, final, points=2)
+    except ValueError:
+        steady = " This loading has no steady state."
+    else:
+        steady = (
+            f" The exact steady state{'' if final is problem else ' under the final loads'} "
+            f"has delta* = {num(state.delta)} m, "
+            f"q* = {num(state.flux)} m/s and Delta p* = {num(state.pressure_drop)} Pa"
+        )
+        if float(state.delta) != 0.0:
+            steady += f"; delta/delta* = {num(delta / float(state.delta))}"
+        steady += "."
+    text = (
+        f"Integrated the {m.name} model ({describe_model(m)}) in "
+        f"{describe_loading(problem)}, from the relaxed state (phi0 = {num(mat.phi0)}) "
+        f"to t = {num(t_end)} s ({num(t_end / mat.T_pe)} T_pe) on {args.cells} cells with "
+        f"rtol = {args.rtol:g} and atol = {args.atol:g}: {solution.nfev} evaluations of the "
+        f"right-hand side, {solution.njev} of the Jacobian and {solution.nlu} LU "
+        f"factorisations. At t = {num(t_end)} s: delta = {num(delta)} m, q = {num(flux)} "
+        f"m/s, Delta p = {num(dp)} Pa.{steady} Wrote {solution.t.size} output times to "
+        f"{args.out}."
+    )
+    return textwrap.fill(text, width=78, break_on_hyphens=False, break_long_words=False)
+
+
+def _write_solution(solution, path: Path) -> None:
+    try:
+        solution.to_netcdf(path)
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ValueError(f"--out: cannot write {str(path)!r}: {reason}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.study is not None:
+        return _run_study(args)
+    m = model_from_args(args)
+    problem = problem_from_args(args)
+    t_end = args.t_end if args.t_end is not None else m.material.T_pe
+    args.t_end = t_end
+    t_eval = output_times(t_end, args.times)
+    folder = args.out.parent
+    if not folder.is_dir():
+        raise ValueError(f"--out: cannot write {str(args.out)!r}: no directory {str(folder)!r}")
+    progress = progress_wanted(args)
+    try:
+        solution = solve(
+            m,
+            problem,
+            t_end,
+            t_eval,
+            cells=args.cells,
+            rtol=args.rtol,
+            atol=args.atol,
+            progress=progress,
+        )
+    except SolverError as exc:
+        line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
+        partial = exc.partial
+        if partial is not None and partial.t.size:
+            path = partial_path(args.out)
+            try:
+                partial.to_netcdf(path)
+            except OSError as err:
+                line += f"; could not write the partial solution to {path}: {err}"
+            else:
+                line += (
+                    f"; wrote the partial solution ({partial.t.size} output times, to "
+                    f"t = {float(partial.t[-1]):.6g} s) to {path}"
+                )
+        else:
+            line += "; no output time was reached, nothing written"
+        print(" ".join(line.split()), file=sys.stderr)
+        return 1
+    _write_solution(solution, args.out)
+    print(run_summary(solution, args))
+    return 0
+
+
+def _differs(value, default) -> bool:
+    if value is default:
+        return False
+    return value is None or default is None or bool(np.any(np.asarray(value) != default))
+
+
+def _run_study(args: argparse.Namespace) -> int:
+    """``run FILE.toml``: check the run file whole, run it, write beside it."""
+    ignored = {"help", "no_progress"}
+    given = [
+        "--" + dest.replace("_", "-")
+        for dest, default in args.run_defaults.items()
+        if dest not in ignored and _differs(getattr(args, dest), default)
+    ]
+    if given:
+        raise ValueError(
+            f"give a run file or the options, not both: {str(args.study)!r} was given with "
+            + ", ".join(given)
+        )
+    try:
+        study = runfile.load(args.study)
+    except runfile.RunFileError as exc:
+        print(f"{PROG} run: error: {exc}", file=sys.stderr)
+        return 2
+    folder = args.study.parent
+    progress = progress_wanted(args)
+    try:
+        solution = runfile.execute(study, folder, progress=progress)
+    except SolverError as exc:
+        line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
+        partial = runfile.partial_path(folder / study.netcdf)
+        if partial.exists():
+            line += f"; wrote the partial solution to {partial}"
+        print(" ".join(line.split()), file=sys.stderr)
+        return 1
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ValueError(f"cannot write the outputs of {str(args.study)!r}: {reason}") from None
+    args.cells, args.rtol, args.atol = study.cells, study.rtol, study.atol
+    args.out = folder / study.netcdf
+    print(run_summary(solution, args))
+    print(f"Wrote the resolved inputs to {folder / study.inputs}.")
+    return 0
