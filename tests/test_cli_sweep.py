@@ -33,19 +33,56 @@ def test_sweep_file_matches_the_library(tmp_path, capsys):
 @pytest.mark.parametrize(
     "text, message",
     [
-        ("[sweep\n", "not valid TOML"),
-        ("[run]\nt_end = 1\n", "no [sweep] table"),
-        ('[sweep]\ntask = "nope"\n[sweep.axes]\nload = [-0.1]\n', "sweep.task"),
+        ("[sweep\n", "(syntax): missing; expected valid TOML"),
+        ("[run]\nt_end = 1\n", "sweep: missing; expected a [sweep] table"),
+        ('[sweep]\ntask = "nope"\n[sweep.axes]\nload = [-0.1]\n', 'sweep.task = "nope"'),
     ],
 )
-def test_bad_sweep_files_exit_2_with_one_line(tmp_path, capsys, text, message):
+def test_bad_sweep_files_exit_2_listing_the_mistakes(tmp_path, capsys, text, message):
     path = tmp_path / "bad.toml"
     path.write_text(text, encoding="utf-8")
     assert cli.main(["sweep", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert message in err and "Traceback" not in err
+    out, err = capsys.readouterr()
+    lines = err.splitlines()
+    assert out == "" and lines[0] == f"poromech sweep: error: {path}: 1 error in the run file:"
+    assert message in lines[1] and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
 
 
 def test_missing_file_exits_2(tmp_path, capsys):
     assert cli.main(["sweep", str(tmp_path / "none.toml")]) == 2
-    assert "cannot read" in capsys.readouterr().err
+    assert "cannot be read" in capsys.readouterr().err
+
+
+def test_sweep_file_takes_the_material_and_model_of_the_file(tmp_path, capsys):
+    """[material] and [model] are the defaults of every point; [sweep.axes] may carry units."""
+    text = """\
+[material]
+phi0 = 0.3
+M = "2 kPa"
+poisson = 0.2
+L = "5 mm"
+[model]
+name = "nonlinear-k0"
+[problem]
+type = "fluid-driven"
+pressure_drop = "100 Pa"
+[sweep]
+task = "steady"
+executor = "serial"
+[sweep.axes]
+M = ["1 kPa", "2 kPa"]
+"""
+    path = tmp_path / "gel.toml"
+    path.write_text(text, encoding="utf-8")
+    assert cli.main(["sweep", str(path), "--no-progress"]) == 0
+    assert "2 points (0 failed) over M" in capsys.readouterr().out
+    ds = xr.open_dataset(tmp_path / "gel.sweep.nc", engine="h5netcdf").load()
+    np.testing.assert_array_equal(ds["M"].values, [1e3, 2e3])
+    for i, M in enumerate([1e3, 2e3]):
+        material = pm.Material(phi0=0.3, M=M, poisson=0.2, L=5e-3)
+        ref = pm.steady_state(pm.model("nonlinear-k0", material=material), pm.FluidDriven(100.0))
+        assert ds["delta"].values[i] == pytest.approx(float(ref.delta), rel=1e-12)
+        assert ds["flux"].values[i] == pytest.approx(float(ref.flux), rel=1e-12)
+    assert float(ds["phi0"]) == 0.3 and str(ds["model"].values) == "nonlinear-k0"
+    assert float(ds["pressure_drop"]) == 100.0 and "Lambda" not in ds.coords

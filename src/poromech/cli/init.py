@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from poromech import runfile
+from poromech import config
 
 from .output import PROG, Formatter
 
@@ -43,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if path.exists() and not args.force:
         raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
     try:
-        path.write_text(runfile.template(), encoding="utf-8")
+        path.write_text(config.template(), encoding="utf-8")
     except OSError as exc:
         raise ValueError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
     print(f"wrote an example run file to {path}; edit it, then run: {PROG} run {path}")

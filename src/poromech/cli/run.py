@@ -9,7 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from poromech import runfile
+from poromech import config
+from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
 from poromech.grid import DEFAULT_CELLS
 from poromech.problems import Consolidation, FluidDriven
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
@@ -60,11 +61,11 @@ examples:
 def output_times(t_end: float, times: np.ndarray | None = None) -> np.ndarray:
     """The output times of ``run``: ``times`` checked against t_end, or the default.
 
-    The default is a run file's (:class:`~poromech.runfile.OutputTimes`): t = 0
+    The default is a run file's (:class:`~poromech.config.OutputTimes`): t = 0
     and ``DEFAULT_TIMES`` log-spaced times from ``FIRST_TIME * t_end`` to ``t_end``.
     """
     if times is None:
-        return runfile.OutputTimes().resolve(t_end)
+        return config.OutputTimes().resolve(t_end)
     if times[-1] > t_end:
         raise ValueError(
             f"--times must lie within [0, --t-end] = [0, {t_end:g}], got {times[-1]:g}"
@@ -112,7 +113,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         default=None,
         metavar="T1,T2,...",
         help="comma-separated output times [s] within [0, t_end] (default: t = 0 and "
-        f"{runfile.DEFAULT_TIMES} log-spaced times from {runfile.FIRST_TIME:g} t_end to t_end)",
+        f"{DEFAULT_TIMES} log-spaced times from {FIRST_TIME:g} t_end to t_end)",
     )
     numerics.add_argument(
         "--cells",
@@ -269,17 +270,17 @@ def _run_study(args: argparse.Namespace) -> int:
             + ", ".join(given)
         )
     try:
-        study = runfile.load(args.study)
-    except runfile.RunFileError as exc:
+        study = config.load(args.study, need="run")
+    except config.RunFileError as exc:
         print(f"{PROG} run: error: {exc}", file=sys.stderr)
         return 2
     folder = args.study.parent
     progress = progress_wanted(args)
     try:
-        solution = runfile.execute(study, folder, progress=progress)
+        solution = config.execute(study, folder, progress=progress)
     except SolverError as exc:
         line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
-        partial = runfile.partial_path(folder / study.netcdf)
+        partial = config.partial_path(folder / study.netcdf)
         if partial.exists():
             line += f"; wrote the partial solution to {partial}"
         print(" ".join(line.split()), file=sys.stderr)
@@ -291,4 +292,9 @@ def _run_study(args: argparse.Namespace) -> int:
     args.out = folder / study.netcdf
     print(run_summary(solution, args))
     print(f"Wrote the resolved inputs to {folder / study.inputs}.")
+    if study.sweep is not None:
+        print(
+            f"This was the single run of {args.study}; run its [sweep] with: "
+            f"{PROG} sweep {args.study}"
+        )
     return 0

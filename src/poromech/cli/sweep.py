@@ -3,20 +3,25 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
+from poromech import config
+
 from .options import progress_wanted
-from .output import Formatter
+from .output import PROG, Formatter
 
 _SWEEP_DESCRIPTION = """\
-Run the parameter sweep that the [sweep] table of a TOML file describes
-(see poromech.sweep.sweep_config_errors for its keys): one dimension per
+Run the parameter sweep that the [sweep] table of a run file describes (see
+'poromech init' and poromech.config.sweeps for its keys): one dimension per
 swept parameter (model, load, pressure_drop, flux, phi0, material
 parameters), a built-in task ("steady", "relaxation" or "dynamics"), and an
 executor: "serial", local "processes" (the default) or "dask" with a
-scheduler address. Points are written to the store directory as they finish,
-a rerun skips the points already done, and a point that fails is recorded
-with its error. The Dataset is written as NetCDF beside the file.
+scheduler address. The file's [material], [model] and constant loads of
+[problem] are the defaults of every point. The whole file is checked first,
+every mistake reported at once. Points are written to the store directory as
+they finish, a rerun skips the points already done, and a point that fails
+is recorded with its error. The Dataset is written as NetCDF beside the file.
 
 example FILE.toml:
   [sweep]
@@ -58,29 +63,16 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    import tomllib
-
-    from poromech.sweep import sweep_from_config
-
     path = args.path
     try:
-        with open(path, "rb") as f:
-            config = tomllib.load(f)
-    except OSError as exc:
-        raise ValueError(f"cannot read {str(path)!r}: {exc.strerror or exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{str(path)!r} is not valid TOML: {exc}") from None
-    if "sweep" not in config:
-        raise ValueError(f"{str(path)!r} has no [sweep] table")
+        study = config.load(path, need="sweep")
+    except config.RunFileError as exc:
+        print(f"{PROG} sweep: error: {exc}", file=sys.stderr)
+        return 2
     out = args.out or path.with_suffix(".sweep.nc")
     if not out.parent.exists():
         raise ValueError(f"--out: folder {str(out.parent)!r} does not exist")
-    ds = sweep_from_config(
-        config["sweep"],
-        base_dir=path.parent,
-        executor=args.scheduler,
-        progress=progress_wanted(args),
-    )
+    ds = study.sweep.run(path.parent, executor=args.scheduler, progress=progress_wanted(args))
     ds.to_netcdf(out, engine="h5netcdf")
     failed = int((ds["error"] != "").sum())
     print(f"swept {ds['error'].size} points ({failed} failed) over {', '.join(ds['error'].dims)}")

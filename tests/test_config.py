@@ -6,12 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from poromech import runfile
+from poromech import config
+from poromech.config import RunFileError, schema
 from poromech.material import Material
 from poromech.models import MODELS, model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
 from poromech.results import read_netcdf
-from poromech.runfile import Ramp, RunFileError, Table
 from poromech.solver import SolverError, solve
 from poromech.steady import max_values
 
@@ -51,9 +51,9 @@ def write(tmp_path: Path, text: str, name: str = "study.toml") -> Path:
     return path
 
 
-def errors_of(text: str) -> dict[str, runfile.Issue]:
+def errors_of(text: str) -> dict[str, config.Issue]:
     with pytest.raises(RunFileError) as info:
-        runfile.loads(text, source="test.toml")
+        config.loads(text, source="test.toml")
     exc = info.value
     assert isinstance(exc, ValueError)
     for issue in exc.errors:  # every error is in the message, by its key
@@ -66,23 +66,24 @@ def errors_of(text: str) -> dict[str, runfile.Issue]:
 
 
 def test_example_file_is_the_template():
-    assert (ROOT / "examples" / "study.toml").read_text(encoding="utf-8") == runfile.template()
+    assert (ROOT / "examples" / "study.toml").read_text(encoding="utf-8") == config.template()
 
 
 def test_template_is_valid_and_shows_every_key():
-    study = runfile.loads(runfile.template())
-    text = runfile.template()
+    study = config.loads(config.template())
+    text = config.template()
     data = tomllib.loads(text)
-    assert set(data) == set(runfile.SECTIONS)
+    assert set(data) == set(schema.SECTIONS) - {"sweep"}  # the [sweep] is shown commented
     for keys in (
-        runfile.MATERIAL_KEYS,
-        runfile.MODEL_KEYS,
-        runfile.PROBLEM_KEYS,
-        runfile.RUN_KEYS,
-        runfile.OUTPUT_KEYS,
+        schema.MATERIAL_KEYS,
+        schema.MODEL_KEYS,
+        schema.PROBLEM_KEYS,
+        schema.RUN_KEYS,
+        schema.OUTPUT_KEYS,
+        schema.SWEEP_KEYS,
     ):
-        for key in keys:
-            assert f"{key} = " in text, key  # set, or shown in a comment
+        for key in keys:  # set, or shown in a comment
+            assert f"{key} = " in text or f"[sweep.{key}]" in text, key
     for word in ("ramp", "table", "log", "linear", "fluid-driven", *MODELS):
         assert word in text
     # its numbers, converted independently
@@ -157,7 +158,7 @@ def test_malformed_file_reports_every_error_at_once():
     assert errors["material.L"].value == "10 kPa"
     assert errors["run.cells"].value == "many"
     assert "got a stress or pressure" in str(errors["material.L"])
-    message = str(pytest.raises(RunFileError, runfile.loads, MALFORMED, source="x.toml").value)
+    message = str(pytest.raises(RunFileError, config.loads, MALFORMED, source="x.toml").value)
     assert message.startswith("x.toml: 14 errors in the run file:")
 
 
@@ -269,10 +270,10 @@ def test_each_kind_of_error_names_its_key(text, key, fragment):
 
 def test_syntax_and_unreadable_files(tmp_path):
     with pytest.raises(RunFileError, match=r"line 2") as info:
-        runfile.loads("[model]\nname = \n")
+        config.loads("[model]\nname = \n")
     assert info.value.errors[0].key == "(syntax)"
     with pytest.raises(RunFileError, match="cannot be read"):
-        runfile.load(tmp_path / "missing.toml")
+        config.load(tmp_path / "missing.toml")
 
 
 # --- a valid file reproduces the API --------------------------------------------------------
@@ -280,8 +281,8 @@ def test_syntax_and_unreadable_files(tmp_path):
 
 def test_valid_file_reproduces_the_api_exactly(tmp_path):
     path = write(tmp_path, SMALL)
-    study = runfile.load(path)
-    solution = runfile.execute(study, tmp_path / "out")
+    study = config.load(path)
+    solution = config.execute(study, tmp_path / "out")
 
     mat = Material(phi0=0.4, M=2e4, Lambda=5e3, k0=2e-13, mu=1e-3, L=2e-3)
     direct = solve(
@@ -318,8 +319,8 @@ t_end = 1
 times = [0, 0.1, 0.3, 0.6, 1]
 cells = 20
 """
-    study = runfile.loads(text)
-    solution = runfile.execute(study, tmp_path)
+    study = config.loads(text)
+    solution = config.execute(study, tmp_path)
     times, values = [0.0, 0.2, 0.5], [0.0, -0.2, -0.1]
     direct = solve(
         model("linear"),
@@ -337,7 +338,7 @@ cells = 20
 
 
 def test_defaults_are_filled_in(tmp_path):
-    study = runfile.loads('[model]\nname = "linear"\n[problem]\nload = -0.1', stem="mine")
+    study = config.loads('[model]\nname = "linear"\n[problem]\nload = -0.1', stem="mine")
     assert study.material == Material()
     assert study.model == model("linear")
     assert study.problem == Consolidation(-0.1)
@@ -346,7 +347,7 @@ def test_defaults_are_filled_in(tmp_path):
     t = study.t_eval
     assert t.size == 201 and t[0] == 0.0 and t[1] == pytest.approx(1e-4) and t[-1] == 1.0
     assert (study.netcdf, study.inputs) == ("mine.nc", "mine.inputs.toml")
-    data = tomllib.loads(runfile.dumps(study))
+    data = tomllib.loads(config.dumps(study))
     assert set(data["material"]) == {"phi0", "M", "Lambda", "k0", "mu", "L"}
     assert data["material"]["Lambda"] == f"{1 / 3!r} Pa"
     assert data["run"] == {
@@ -368,24 +369,24 @@ def test_defaults_are_filled_in(tmp_path):
 def test_models_by_parts_are_the_named_models(name, parts):
     keys = ("elasticity", "permeability", "kinematics")
     text = "[model]\n" + "\n".join(f'{k} = "{v}"' for k, v in zip(keys, parts, strict=True))
-    study = runfile.loads(text + '\n[material]\nphi0 = 0.3\n[problem]\nload = "-0.1 Pa"')
+    study = config.loads(text + '\n[material]\nphi0 = 0.3\n[problem]\nload = "-0.1 Pa"')
     assert study.model == model(name, phi0=0.3)
 
 
 def test_a_custom_combination_of_parts():
     text = '[model]\nelasticity = "hencky"\nkinematics = "linear"\npermeability = "constant"'
-    study = runfile.loads(text + "\n[problem]\nload = -0.1")
+    study = config.loads(text + "\n[problem]\nload = -0.1")
     assert study.model.name == "custom"
     assert type(study.model.elasticity).__name__ == "Hencky"
     assert study.model.kinematics == "linear"
-    again = runfile.loads(runfile.dumps(study))
+    again = config.loads(config.dumps(study))
     assert again == study
 
 
 # --- the resolved copy -----------------------------------------------------------------------
 
 VARIANTS = {
-    "template": runfile.template(),
+    "template": config.template(),
     "small": SMALL,
     "flux with a ramp": """
 [material]
@@ -422,12 +423,12 @@ load = { type = "table", points = [[0, 0], ["1 s", "-0.1 Pa"]] }
 
 @pytest.mark.parametrize("text", VARIANTS.values(), ids=VARIANTS.keys())
 def test_resolved_copy_reloads_to_the_same_study(tmp_path, text):
-    study = runfile.loads(text)
-    resolved = runfile.dumps(study)
-    again = runfile.loads(resolved)
+    study = config.loads(text)
+    resolved = config.dumps(study)
+    again = config.loads(resolved)
     assert again == study
     np.testing.assert_array_equal(again.t_eval, study.t_eval)
-    assert runfile.dumps(again) == resolved  # a fixed point
+    assert config.dumps(again) == resolved  # a fixed point
     # every value with a unit names its SI unit
     data = tomllib.loads(resolved)
     assert all(v.endswith((" Pa", " m", " m^2", " Pa s")) for k, v in data["material"].items()
@@ -437,10 +438,10 @@ def test_resolved_copy_reloads_to_the_same_study(tmp_path, text):
 
 def test_resolved_copy_written_beside_the_results_reloads(tmp_path):
     path = write(tmp_path, SMALL)
-    study = runfile.load(path)
-    runfile.execute(study, tmp_path)
+    study = config.load(path)
+    config.execute(study, tmp_path)
     copy = tmp_path / "study.inputs.toml"
-    assert runfile.load(copy) == study
+    assert config.load(copy) == study
     assert f"from {path}" in copy.read_text(encoding="utf-8")
 
 
@@ -448,10 +449,10 @@ def test_what_a_run_file_cannot_say():
     from poromech.laws.permeability import Constant
     from poromech.models import Model
 
-    study = runfile.loads(SMALL)
+    study = config.loads(SMALL)
     odd = study.replace(problem=Consolidation(lambda t: -0.1 * t))
     with pytest.raises(ValueError, match="Python function"):
-        runfile.dumps(odd)
+        config.dumps(odd)
 
     class Stiff:
         def stress(self, J, material):
@@ -461,7 +462,7 @@ def test_what_a_run_file_cannot_say():
 
     custom = Model(study.material, Stiff(), Constant())
     with pytest.raises(ValueError, match="not one a run file can name"):
-        runfile.dumps(study.replace(model=custom))
+        config.dumps(study.replace(model=custom))
 
 
 def test_a_failed_run_writes_the_partial_solution(tmp_path):
@@ -478,14 +479,14 @@ flux = {flux!r}
 t_end = 1
 cells = 40
 """
-    study = runfile.loads(text)
+    study = config.loads(text)
     with pytest.raises(SolverError) as info:
-        runfile.execute(study, tmp_path)
+        config.execute(study, tmp_path)
     ds = read_netcdf(tmp_path / "study.partial.nc")
     assert ds.attrs["success"] == 0
     np.testing.assert_array_equal(ds["delta"].values, info.value.partial.delta)
     assert not (tmp_path / "study.nc").exists()
-    assert runfile.load(tmp_path / "study.inputs.toml") == study
+    assert config.load(tmp_path / "study.inputs.toml") == study
 
 
 # --- the command line ---------------------------------------------------------------------------
@@ -503,7 +504,7 @@ def test_cli_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path,
     monkeypatch.chdir(tmp_path)
     code, out, err = cli_run(capsys, "init")
     assert code == 0 and err == ""
-    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == runfile.template()
+    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == config.template()
     assert "poromech run study.toml" in out
     code, out, err = cli_run(capsys, "init")
     assert code == 2 and out == ""
@@ -512,7 +513,7 @@ def test_cli_init_writes_the_template_and_refuses_to_overwrite(capsys, tmp_path,
     assert code == 0 and (tmp_path / "other.toml").is_file()
     (tmp_path / "study.toml").write_text("changed", encoding="utf-8")
     assert cli_run(capsys, "init", "--force")[0] == 0
-    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == runfile.template()
+    assert (tmp_path / "study.toml").read_text(encoding="utf-8") == config.template()
 
 
 def test_cli_run_of_a_run_file_matches_execute(capsys, tmp_path):
@@ -521,10 +522,10 @@ def test_cli_run_of_a_run_file_matches_execute(capsys, tmp_path):
     assert code == 0, err
     assert "Wrote the resolved inputs to" in out and "gel.inputs.toml" in out
     ds = read_netcdf(tmp_path / "gel.nc")
-    expected = runfile.execute(runfile.load(path), tmp_path / "api")
+    expected = config.execute(config.load(path), tmp_path / "api")
     np.testing.assert_array_equal(ds["delta"].values, expected.delta)
     np.testing.assert_array_equal(ds["p"].values, expected.p)
-    assert runfile.load(tmp_path / "gel.inputs.toml") == runfile.load(path)
+    assert config.load(tmp_path / "gel.inputs.toml") == config.load(path)
 
 
 def test_cli_run_of_the_init_template_with_a_ramp(capsys, tmp_path):

@@ -1,0 +1,225 @@
+"""The run file's schema: its sections and keys, the error type, and the checker helpers.
+
+Every check adds an :class:`Issue` (the dotted key, the value found, what was
+expected) to a :class:`Checker` instead of raising, so that a run file's
+mistakes are all reported at once, in one :class:`RunFileError`. The TOML
+writing helpers live here too: an issue shows its value as TOML.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+from typing import Any, NamedTuple
+
+from poromech import units
+from poromech.laws import ELASTICITY, PERMEABILITY
+from poromech.models import MODELS
+
+#: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
+DEFAULT_TIMES = 200
+FIRST_TIME = 1e-4
+
+SECTIONS = ("title", "material", "model", "problem", "run", "output", "sweep")
+MATERIAL_KEYS = ("phi0", "M", "Lambda", "poisson", "k0", "mu", "L")
+MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics")
+PROBLEM_KEYS = ("type", "load", "pressure_drop", "flux")
+RUN_KEYS = ("t_end", "times", "cells", "rtol", "atol")
+OUTPUT_KEYS = ("netcdf", "inputs")
+SWEEP_KEYS = ("task", "options", "axes", "fixed", "executor", "scheduler", "workers", "store")
+
+KINEMATICS = ("exact", "linear")
+PROBLEM_TYPES = ("consolidation", "fluid-driven")
+
+#: The keys whose value is a choice by name, and the names.
+CHOICES: dict[str, tuple[str, ...]] = {
+    "model": tuple(MODELS),
+    "elasticity": tuple(ELASTICITY),
+    "permeability": tuple(PERMEABILITY),
+    "kinematics": KINEMATICS,
+    "problem": PROBLEM_TYPES,
+}
+
+#: The SI units of the loads.
+LOAD_UNITS = {"load": "Pa", "pressure_drop": "Pa", "flux": "m/s"}
+
+#: The ranges of the material parameters: name -> (rule in words, test).
+MATERIAL_RULES = {
+    "phi0": ("in (0, 1)", lambda v: 0 < v < 1),
+    "M": ("> 0", lambda v: v > 0),
+    "k0": ("> 0", lambda v: v > 0),
+    "mu": ("> 0", lambda v: v > 0),
+    "L": ("> 0", lambda v: v > 0),
+    "poisson": ("in (-1, 1/2)", lambda v: -1 < v < 0.5),
+    "Lambda": ("", None),
+}
+
+
+class Issue(NamedTuple):
+    """One mistake in a run file: its dotted key, the value found and what was expected."""
+
+    key: str
+    value: Any
+    expected: str
+
+    def __str__(self) -> str:
+        if self.value is MISSING:
+            return f"{self.key}: missing; expected {self.expected}"
+        return f"{self.key} = {show(self.value)}: {self.expected}"
+
+
+class RunFileError(ValueError):
+    """A run file that cannot be run; ``errors`` lists every mistake found.
+
+    Attributes
+    ----------
+    errors : list of Issue
+        Each with ``key`` (dotted, e.g. ``"material.L"``), ``value`` and ``expected``.
+    source : str
+        The file.
+    """
+
+    def __init__(self, errors: list[Issue], source: str = ""):
+        self.errors = list(errors)
+        self.source = source
+        where = f"{source}: " if source else ""
+        n = len(self.errors)
+        head = f"{where}{n} error{'s' if n != 1 else ''} in the run file"
+        super().__init__(head + ":\n" + "\n".join(f"  {e}" for e in self.errors))
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "<missing>"
+
+
+MISSING = _Missing()
+
+
+def show(value: Any, limit: int = 60) -> str:
+    text = toml_value(value) if is_tomlable(value) else repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class Checker:
+    """Collects issues while reading the sections."""
+
+    def __init__(self):
+        self.issues: list[Issue] = []
+
+    def add(self, key: str, value: Any, expected: str) -> None:
+        self.issues.append(Issue(key, value, expected))
+
+    def table(self, key: str, value: Any, allowed: tuple[str, ...]) -> dict:
+        """A TOML table with only ``allowed`` keys (unknown ones are reported)."""
+        if value is MISSING:
+            return {}
+        if not isinstance(value, dict):
+            self.add(key, value, "expected a table")
+            return {}
+        for k, v in value.items():
+            if k not in allowed:
+                close = difflib.get_close_matches(k, allowed, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                self.add(
+                    f"{key}.{k}" if key else k,
+                    v,
+                    f"unknown key; expected one of {', '.join(allowed)}{hint}",
+                )
+        return value
+
+    def number(self, key: str, value: Any, unit: str, rule: str = "", test=None):
+        """A finite number (SI) or a string with units; None after an issue."""
+        want = units.expected(unit) + (f" {rule}" if rule else "")
+        if unit == "dimensionless":
+            form = f"a number{' ' + rule if rule else ''}"
+        else:
+            form = (
+                f"{want} (a number in SI units or a string with units such as "
+                f"{json.dumps(units.EXAMPLES[unit])})"
+            )
+        if isinstance(value, bool) or not isinstance(value, int | float | str):
+            self.add(key, value, f"expected {form}")
+            return None
+        try:
+            number = units.to_si(key, value, unit)
+        except units.UnitsError as exc:
+            self.add(key, value, f"wrong units: expected {want}, got {exc.got}")
+            return None
+        except ValueError:
+            self.add(key, value, f"expected {form}")
+            return None
+        if not math.isfinite(number) or (test is not None and not test(number)):
+            self.add(key, value, f"expected {form}")
+            return None
+        return float(number)
+
+    def choice(self, key: str, value: Any, choices) -> str | None:
+        choices = tuple(choices)
+        if not isinstance(value, str) or value not in choices:
+            close = []
+            if isinstance(value, str):
+                close = [c for c in choices if c.lower() == value.lower()]
+                close = close or difflib.get_close_matches(value, choices, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            self.add(key, value, f"expected one of {', '.join(choices)}{hint}")
+            return None
+        return value
+
+    def integer(self, key: str, value: Any, lo: int) -> int | None:
+        if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+            self.add(key, value, f"expected an integer >= {lo}")
+            return None
+        return value
+
+    def string(self, key: str, value: Any, suffix: str = "") -> str | None:
+        if not isinstance(value, str) or not value.strip() or not value.endswith(suffix):
+            extra = f" ending in {suffix!r}" if suffix else ""
+            self.add(key, value, f"expected a non-empty file name{extra}")
+            return None
+        return value
+
+
+# --- writing TOML ---
+
+
+def is_tomlable(value: Any) -> bool:
+    if isinstance(value, bool | int | str):
+        return True
+    if isinstance(value, float):
+        return math.isfinite(value)
+    if isinstance(value, list | tuple):
+        return all(is_tomlable(v) for v in value)
+    if isinstance(value, dict):
+        return all(isinstance(k, str) and is_tomlable(v) for k, v in value.items())
+    return False
+
+
+def toml_key(key: str) -> str:
+    if key and all(ch.isalnum() or ch in "-_" for ch in key) and key.isascii():
+        return key
+    return toml_value(key)
+
+
+def toml_value(value: Any) -> str:
+    """A TOML value: strings, booleans, integers, finite floats, arrays, inline tables."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        items = ", ".join(f"{toml_key(k)} = {toml_value(v)}" for k, v in value.items())
+        return "{ " + items + " }" if items else "{}"
+    raise TypeError(f"cannot write {value!r} as TOML")
+
+
+def with_unit(value: float, unit: str) -> str:
+    symbol = units.UNIT_SYMBOLS[unit]
+    return f"{float(value)!r} {symbol}"

@@ -1,0 +1,344 @@
+"""Reading the sections of a run file into library objects, every mistake noted.
+
+Each ``read_*`` function takes the :class:`~poromech.config.schema.Checker`
+and one section as parsed from TOML, and returns the library object (a
+Material, a Model, a problem with its loading histories, the run settings),
+or None after noting what is wrong.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from poromech import units
+from poromech.grid import DEFAULT_CELLS
+from poromech.laws import ELASTICITY, PERMEABILITY
+from poromech.material import Material
+from poromech.models import MODELS, Model, model, model_from_parts
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, boundary_data
+
+from .schema import (
+    DEFAULT_TIMES,
+    FIRST_TIME,
+    KINEMATICS,
+    LOAD_UNITS,
+    MATERIAL_KEYS,
+    MATERIAL_RULES,
+    MISSING,
+    MODEL_KEYS,
+    OUTPUT_KEYS,
+    PROBLEM_KEYS,
+    PROBLEM_TYPES,
+    RUN_KEYS,
+    Checker,
+)
+
+
+@dataclass(frozen=True)
+class OutputTimes:
+    """The output times of a run.
+
+    ``spacing = "log"``: t = 0 and ``count`` log-spaced times from ``first``
+    to t_end; ``"linear"``: ``count`` equally spaced times from 0 to t_end;
+    ``"list"``: the given ``values``.
+    """
+
+    spacing: Literal["log", "linear", "list"] = "log"
+    count: int = DEFAULT_TIMES
+    first: float | None = None
+    values: tuple[float, ...] = ()
+
+    def resolve(self, t_end: float) -> np.ndarray:
+        """The times [s] for a run to ``t_end``."""
+        if self.spacing == "list":
+            return np.array(self.values, dtype=float)
+        if self.spacing == "linear":
+            return np.linspace(0.0, t_end, self.count)
+        first = FIRST_TIME * t_end if self.first is None else self.first
+        return np.concatenate([[0.0], np.geomspace(first, t_end, self.count)])
+
+
+def read_material(c: Checker, section: Any) -> tuple[Material | None, dict[str, float]]:
+    """The Material, and the parameters the file gives (SI), by name."""
+    t = c.table("material", section, MATERIAL_KEYS)
+    before = len(c.issues)
+    values: dict[str, float | None] = {}
+    for name, (rule, test) in MATERIAL_RULES.items():
+        if name in t:
+            values[name] = c.number(f"material.{name}", t[name], units.SI_UNITS[name], rule, test)
+    if "Lambda" in t and "poisson" in t:
+        c.add(
+            "material.poisson", t["poisson"], "give material.Lambda or material.poisson, not both"
+        )
+    if len(c.issues) > before:
+        return None, {}
+    try:
+        return Material(**values), values
+    except ValueError as exc:
+        key = "material.Lambda" if "Lambda" in str(exc) else "material"
+        c.add(key, t.get("Lambda", section) if key.endswith("Lambda") else section, str(exc))
+        return None, {}
+
+
+def read_model(
+    c: Checker, section: Any, material: Material | None, required: bool = True, why: str = ""
+) -> Model | None:
+    """The Model; a missing section is an issue if ``required`` (``why`` is added)."""
+    t = c.table("model", section, MODEL_KEYS)
+    if section is MISSING:
+        if required:
+            c.add("model", MISSING, f"a [model] table with a name ({', '.join(MODELS)}){why}")
+        return None
+    before = len(c.issues)
+    parts_given = [k for k in ("elasticity", "permeability", "kinematics") if k in t]
+    name = t.get("name")
+    if name is not None and not isinstance(name, str):
+        c.add("model.name", name, "expected a string")
+        name = None
+    if not parts_given:
+        if "name" not in t:
+            c.add("model.name", MISSING, "one of " + ", ".join(MODELS) + " (or the model's parts)")
+            return None
+        if name is None or c.choice("model.name", name, MODELS) is None:
+            return None
+        return model(name, material=material) if material is not None else None
+    defaults = MODELS.get(name or "", MODELS["nonlinear-kKC"]).parts
+    chosen = []
+    for key, choices, default in zip(
+        ("elasticity", "permeability", "kinematics"),
+        (ELASTICITY, PERMEABILITY, KINEMATICS),
+        defaults,
+        strict=True,
+    ):
+        chosen.append(c.choice(f"model.{key}", t.get(key, default), choices))
+    if len(c.issues) > before:
+        return None
+    parts = tuple(chosen)
+    if name in MODELS and MODELS[name].parts != parts:
+        e, p, k = MODELS[name].parts
+        c.add(
+            "model.name",
+            name,
+            f"the {name} model has elasticity = {e!r}, permeability = {p!r}, kinematics = "
+            f"{k!r}; drop the name, or the parts that differ",
+        )
+        return None
+    if material is None:
+        return None
+    return model_from_parts(*parts, material=material, name=name)
+
+
+def read_problem(
+    c: Checker, section: Any, the_model: Model | None, required: bool = True, why: str = ""
+):
+    """The problem with its loads; a missing section is an issue if ``required``."""
+    t = c.table("problem", section, PROBLEM_KEYS)
+    if section is MISSING:
+        if required:
+            c.add("problem", MISSING, f"a [problem] table with a type and its loads{why}")
+        return None
+    before = len(c.issues)
+    given = [k for k in ("pressure_drop", "flux") if k in t]
+    kind = t.get("type", "fluid-driven" if given else "consolidation")
+    kind = c.choice("problem.type", kind, PROBLEM_TYPES)
+    loads = {
+        k: read_loading(c, f"problem.{k}", t[k], LOAD_UNITS[k]) for k in PROBLEM_KEYS[1:] if k in t
+    }
+    if kind == "consolidation":
+        for k in given:
+            c.add(
+                f"problem.{k}",
+                t[k],
+                "not a load of consolidation (ambient pressure at both edges); "
+                'for a throughflow set problem.type = "fluid-driven"',
+            )
+        if "load" not in t:
+            c.add("problem.load", MISSING, "the effective stress applied at the free edge [Pa]")
+    elif kind == "fluid-driven" and len(given) != 1:
+        if given:
+            c.add(
+                "problem.flux",
+                t["flux"],
+                "give exactly one of problem.pressure_drop and problem.flux, not both",
+            )
+        else:
+            c.add(
+                "problem.pressure_drop",
+                MISSING,
+                "exactly one of problem.pressure_drop [Pa] and problem.flux [m/s]",
+            )
+    if len(c.issues) > before:
+        return None
+    if kind == "consolidation":
+        problem = Consolidation(load=loads["load"])
+    else:
+        problem = FluidDriven(
+            pressure_drop=loads.get("pressure_drop"),
+            flux=loads.get("flux"),
+            load=loads.get("load", 0.0),
+        )
+    if the_model is not None:
+        check_limits(c, problem, the_model, t)
+    return problem
+
+
+def read_loading(c: Checker, key: str, value: Any, unit: str):
+    """A constant, or a Ramp or Table history; None after an issue."""
+    if not isinstance(value, dict):
+        return c.number(key, value, unit)
+    kind = value.get("type", MISSING)
+    if kind is MISSING:
+        c.add(f"{key}.type", MISSING, "one of constant, ramp, table")
+        return None
+    kind = c.choice(f"{key}.type", kind, ("constant", "ramp", "table"))
+    allowed = {
+        "constant": ("type", "value"),
+        "ramp": ("type", "start", "end", "duration"),
+        "table": ("type", "points"),
+        None: tuple(value),
+    }[kind]
+    c.table(key, value, allowed)
+    before = len(c.issues)
+    if kind == "constant":
+        return c.number(f"{key}.value", value.get("value", MISSING), unit)
+    if kind == "ramp":
+        start = c.number(f"{key}.start", value.get("start", 0.0), unit)
+        end = c.number(f"{key}.end", value.get("end", MISSING), unit)
+        duration = c.number(
+            f"{key}.duration", value.get("duration", MISSING), "s", "> 0", lambda v: v > 0
+        )
+        return None if len(c.issues) > before else Ramp(start, end, duration)
+    if kind == "table":
+        points = value.get("points", MISSING)
+        want = "a list of at least two [time, value] pairs, times from 0 strictly increasing"
+        if not isinstance(points, list) or len(points) < 2:
+            c.add(f"{key}.points", points, f"expected {want}")
+            return None
+        times, values = [], []
+        for i, point in enumerate(points):
+            if not isinstance(point, list) or len(point) != 2:
+                c.add(f"{key}.points[{i}]", point, "expected a [time, value] pair")
+                continue
+            times.append(c.number(f"{key}.points[{i}][0]", point[0], "s", ">= 0", lambda v: v >= 0))
+            values.append(c.number(f"{key}.points[{i}][1]", point[1], unit))
+        if len(c.issues) > before:
+            return None
+        if times[0] != 0.0:
+            c.add(f"{key}.points[0][0]", points[0][0], "expected 0: the table starts at t = 0")
+        bad = [i for i in range(1, len(times)) if not times[i] > times[i - 1]]
+        for i in bad:
+            c.add(
+                f"{key}.points[{i}][0]",
+                points[i][0],
+                f"expected a time after the previous one ({times[i - 1]:g} s)",
+            )
+        return None if len(c.issues) > before else Table(tuple(times), tuple(values))
+    return None
+
+
+def check_limits(c: Checker, problem, the_model: Model, raw: dict) -> None:
+    """Loads the model cannot carry, at t = 0 and at each corner of a history."""
+    moments = {0.0}
+    for name in PROBLEM_KEYS[1:]:
+        history = getattr(problem, name, None)
+        if isinstance(history, Ramp | Table):
+            moments.update(history.breakpoints)
+    for t in sorted(moments):
+        loads = problem.at(t)
+        if isinstance(problem, Consolidation):
+            frozen = Consolidation(loads.load)
+        else:
+            frozen = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
+        try:
+            boundary_data(the_model, frozen)
+        except ValueError as exc:
+            message = str(exc)
+            key = "problem.pressure_drop" if "pressure_drop" in message else "problem.load"
+            when = "" if problem.is_constant else f" (at t = {t:g} s)"
+            c.add(key, raw.get(key.split(".")[1], 0.0), f"{message}{when}")
+            return
+
+
+def read_run(c: Checker, section: Any, material: Material | None) -> dict:
+    """The run settings: t_end, times, cells, rtol, atol."""
+    t = c.table("run", section, RUN_KEYS)
+    out: dict[str, Any] = {}
+    if "t_end" in t:
+        out["t_end"] = c.number("run.t_end", t["t_end"], "s", "> 0", lambda v: v > 0)
+    elif material is not None:
+        out["t_end"] = material.T_pe
+    else:
+        out["t_end"] = None
+    out["cells"] = c.integer("run.cells", t.get("cells", DEFAULT_CELLS), 3)
+    for name, default in (("rtol", DEFAULT_RTOL), ("atol", DEFAULT_ATOL)):
+        out[name] = c.number(
+            f"run.{name}", t.get(name, default), "dimensionless", "> 0", lambda v: v > 0
+        )
+    out["times"] = read_times(c, t.get("times", MISSING), out["t_end"])
+    return out
+
+
+def read_times(c: Checker, value: Any, t_end: float | None) -> OutputTimes | None:
+    """The output times: a list, or a spacing with a count (and a first time)."""
+    key = "run.times"
+    if value is MISSING:
+        value = {}  # the default spacing, with its first time from t_end
+    if isinstance(value, list):
+        if not value:
+            c.add(key, value, "expected a non-empty list of times")
+            return None
+        before = len(c.issues)
+        times = [
+            c.number(f"{key}[{i}]", v, "s", ">= 0", lambda v: v >= 0) for i, v in enumerate(value)
+        ]
+        if len(c.issues) > before:
+            return None
+        for i in range(1, len(times)):
+            if not times[i] > times[i - 1]:
+                c.add(f"{key}[{i}]", value[i], f"expected a time after {times[i - 1]:g} s")
+                return None
+        if t_end is not None and times[-1] > t_end:
+            c.add(
+                f"{key}[{len(times) - 1}]",
+                value[-1],
+                f"expected a time within [0, run.t_end] = [0, {t_end:g} s]",
+            )
+            return None
+        return OutputTimes("list", len(times), None, tuple(times))
+    if not isinstance(value, dict):
+        c.add(key, value, "expected a list of times or a table {spacing, count, first}")
+        return None
+    c.table(key, value, ("spacing", "count", "first"))
+    before = len(c.issues)
+    spacing = c.choice(f"{key}.spacing", value.get("spacing", "log"), ("log", "linear"))
+    count = c.integer(f"{key}.count", value.get("count", DEFAULT_TIMES), 2)
+    first = None
+    if spacing == "linear" and "first" in value:
+        c.add(f"{key}.first", value["first"], 'only for spacing = "log"')
+    if spacing == "log":
+        if "first" in value:
+            first = c.number(f"{key}.first", value["first"], "s", "> 0", lambda v: v > 0)
+            if first is not None and t_end is not None and not first < t_end:
+                c.add(
+                    f"{key}.first", value["first"], f"expected a time below run.t_end = {t_end:g} s"
+                )
+        elif t_end is not None:
+            first = FIRST_TIME * t_end
+    if len(c.issues) > before:
+        return None
+    return OutputTimes(spacing, count, first)
+
+
+def read_output(c: Checker, section: Any, stem: str) -> dict:
+    """The output file names, by default named after the run file."""
+    t = c.table("output", section, OUTPUT_KEYS)
+    netcdf = c.string("output.netcdf", t.get("netcdf", f"{stem}.nc"), ".nc")
+    inputs = c.string("output.inputs", t.get("inputs", f"{stem}.inputs.toml"), ".toml")
+    if netcdf is not None and inputs is not None and Path(netcdf) == Path(inputs):
+        c.add("output.inputs", inputs, "expected a file other than output.netcdf")
+    return {"netcdf": netcdf, "inputs": inputs}

@@ -1,0 +1,403 @@
+"""A study: a checked run file, its resolved inputs, and running it.
+
+:func:`load` reads a run file once and checks it whole into a :class:`Study`
+(its case: material, model, problem, run settings and outputs, and an
+optional :class:`~poromech.config.sweeps.Sweep`); :func:`dumps` writes the
+resolved inputs back as TOML, every default filled in and every unit
+explicit; :func:`execute` runs the study's case and writes its solution and
+the resolved inputs beside each other.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from poromech import __version__
+from poromech.grid import DEFAULT_CELLS
+from poromech.laws import ELASTICITY, PERMEABILITY, law_name
+from poromech.material import Material
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
+from poromech.results import Solution
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
+
+from .schema import (
+    FIRST_TIME,
+    LOAD_UNITS,
+    MISSING,
+    SECTIONS,
+    Checker,
+    Issue,
+    RunFileError,
+    toml_key,
+    toml_value,
+    with_unit,
+)
+from .sections import (
+    OutputTimes,
+    read_material,
+    read_model,
+    read_output,
+    read_problem,
+    read_run,
+)
+from .sweeps import Sweep, read_sweep
+
+
+@dataclass(frozen=True)
+class Study:
+    """A checked run file: its case (everything one run needs) and its sweep.
+
+    Attributes
+    ----------
+    material : Material
+    model : Model or None
+        None only in a file that has a [sweep] and no [model].
+    problem : Consolidation or FluidDriven or None
+        Constant loads are floats; histories are :class:`Ramp` or :class:`Table`.
+        None only in a file that has a [sweep] and no [problem].
+    t_end : float
+        Final time [s].
+    times : OutputTimes
+    cells : int
+    rtol, atol : float
+        Tolerances of the time integration (see :func:`poromech.solve`).
+    netcdf, inputs : str
+        File names of the solution and of the resolved inputs, relative to the
+        output folder of :func:`execute` (or absolute).
+    sweep : Sweep or None
+        The [sweep] section, its points' defaults taken from the case.
+    title : str
+    source : str
+        Where the study was read from (not compared).
+    """
+
+    material: Material
+    model: Model | None
+    problem: Consolidation | FluidDriven | None
+    t_end: float
+    times: OutputTimes = OutputTimes()
+    cells: int = DEFAULT_CELLS
+    rtol: float = DEFAULT_RTOL
+    atol: float = DEFAULT_ATOL
+    netcdf: str = "study.nc"
+    inputs: str = "study.inputs.toml"
+    sweep: Sweep | None = None
+    title: str = ""
+    source: str = field(default="", compare=False)
+
+    @property
+    def t_eval(self) -> np.ndarray:
+        """The output times [s]."""
+        return self.times.resolve(self.t_end)
+
+    def replace(self, **changes) -> Study:
+        """A copy with some settings changed (``dataclasses.replace``)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def has_case(self) -> bool:
+        """Whether the file describes a single run (a model and a problem)."""
+        return self.model is not None and self.problem is not None
+
+
+# --- reading ---
+
+
+Need = Literal["run", "sweep"] | None
+
+
+def load(path: str | Path, *, need: Need = None) -> Study:
+    """Read and check a run file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A TOML run file (see :func:`~poromech.config.template`).
+    need : {"run", "sweep"}, optional
+        What the file must describe: ``"run"``, a single run ([model] and
+        [problem]); ``"sweep"``, a [sweep]; by default a single run unless the
+        file has a [sweep].
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    RunFileError
+        Listing every mistake found, each by its dotted key, with the value and
+        what was expected (also a TOML syntax error, or a file that cannot be read).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        issue = Issue("(file)", str(path), f"cannot be read: {reason}")
+        raise RunFileError([issue], str(path)) from None
+    return loads(text, source=str(path), stem=path.stem, need=need)
+
+
+def loads(text: str, *, source: str = "", stem: str = "study", need: Need = None) -> Study:
+    """Check a run file given as text; see :func:`load`.
+
+    ``stem`` names the default output files (``stem.nc``, ``stem.inputs.toml``).
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise RunFileError([Issue("(syntax)", MISSING, f"valid TOML: {exc}")], source) from None
+    return from_dict(data, source=source, stem=stem, need=need)
+
+
+def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need = None) -> Study:
+    """Check a run file given as a parsed TOML document; see :func:`load`."""
+    c = Checker()
+    c.table("", data, SECTIONS)
+    title = data.get("title", "")
+    if not isinstance(title, str):
+        c.add("title", title, "expected a string")
+        title = ""
+    has_sweep = isinstance(data, dict) and "sweep" in data
+    required = need == "run" or (need is None and not has_sweep)
+    why = " (the [sweep] alone is run by 'poromech sweep')" if has_sweep else ""
+    material, given = read_material(c, data.get("material", MISSING))
+    the_model = read_model(c, data.get("model", MISSING), material, required, why)
+    problem_section = data.get("problem", MISSING)
+    problem = read_problem(c, problem_section, the_model, required, why)
+    run = read_run(c, data.get("run", MISSING), material)
+    out = read_output(c, data.get("output", MISSING), stem)
+    the_sweep = None
+    if has_sweep:
+        sections = problem_section if isinstance(problem_section, dict) else {}
+        the_sweep = read_sweep(c, data["sweep"], given, the_model, problem, sections)
+    elif need == "sweep":
+        c.add("sweep", MISSING, "a [sweep] table (see 'poromech sweep --help')")
+    if c.issues:
+        raise RunFileError(c.issues, source)
+    return Study(
+        material=material,
+        model=the_model,
+        problem=problem,
+        sweep=the_sweep,
+        title=title,
+        source=source,
+        **run,
+        **out,
+    )
+
+
+# --- writing ---
+
+
+def _loading_value(value, unit: str):
+    if isinstance(value, Ramp):
+        return {
+            "type": "ramp",
+            "start": with_unit(value.start, unit),
+            "end": with_unit(value.end, unit),
+            "duration": with_unit(value.duration, "s"),
+        }
+    if isinstance(value, Table):
+        points = [
+            [with_unit(t, "s"), with_unit(v, unit)]
+            for t, v in zip(value.times, value.values, strict=True)
+        ]
+        return {"type": "table", "points": points}
+    if callable(value):
+        raise ValueError(
+            f"a load {value!r} that is a Python function cannot be written to a run file; "
+            "use a Ramp or a Table"
+        )
+    return with_unit(value, unit)
+
+
+def _model_parts(m: Model) -> tuple[str, str, str]:
+    names = []
+    for law in (m.elasticity, m.permeability):
+        name = law_name(law)
+        if name is None:
+            raise ValueError(
+                f"the law {law!r} is not one a run file can name; run files know the "
+                f"elasticity laws {', '.join(ELASTICITY)} and the permeability laws "
+                f"{', '.join(PERMEABILITY)}"
+            )
+        names.append(name)
+    return names[0], names[1], m.kinematics
+
+
+def to_dict(study: Study) -> dict:
+    """The resolved inputs of a study's run as a TOML-ready dict: every default filled in, SI.
+
+    The [sweep] is not part of them (they are the inputs of one run).
+
+    Raises
+    ------
+    ValueError
+        For a study without a case (no model or no problem), or one that a
+        run file cannot write (see :func:`dumps`).
+    """
+    if not study.has_case:
+        missing = "[model]" if study.model is None else "[problem]"
+        raise ValueError(f"the study {study.source!r} has no single run: it has no {missing}")
+    mat = study.material
+    parts = _model_parts(study.model)
+    problem = study.problem
+    prob: dict[str, Any] = {
+        "type": "consolidation" if isinstance(problem, Consolidation) else "fluid-driven",
+        "load": _loading_value(problem.load, "Pa"),
+    }
+    if isinstance(problem, FluidDriven):
+        name = problem.imposed
+        prob[name] = _loading_value(getattr(problem, name), LOAD_UNITS[name])
+    times = study.times
+    if times.spacing == "list":
+        times_value: Any = [with_unit(v, "s") for v in times.values]
+    else:
+        times_value = {"spacing": times.spacing, "count": times.count}
+        if times.spacing == "log":
+            first = FIRST_TIME * study.t_end if times.first is None else times.first
+            times_value["first"] = with_unit(first, "s")
+    return {
+        "title": study.title,
+        "material": {
+            "phi0": float(mat.phi0),
+            "M": with_unit(mat.M, "Pa"),
+            "Lambda": with_unit(mat.Lambda, "Pa"),
+            "k0": with_unit(mat.k0, "m^2"),
+            "mu": with_unit(mat.mu, "Pa*s"),
+            "L": with_unit(mat.L, "m"),
+        },
+        "model": {
+            "name": study.model.name,
+            "elasticity": parts[0],
+            "permeability": parts[1],
+            "kinematics": parts[2],
+        },
+        "problem": prob,
+        "run": {
+            "t_end": with_unit(study.t_end, "s"),
+            "times": times_value,
+            "cells": int(study.cells),
+            "rtol": float(study.rtol),
+            "atol": float(study.atol),
+        },
+        "output": {"netcdf": study.netcdf, "inputs": study.inputs},
+    }
+
+
+def dumps(study: Study) -> str:
+    """The resolved inputs of a study as TOML text (read back by :func:`loads`).
+
+    Every default is filled in and every value with a unit is written in SI
+    units with the unit named, as the shortest decimal that reads back to
+    the same float, so that the text re-loads to an equal :class:`Study`.
+
+    Raises
+    ------
+    ValueError
+        For a study whose laws or loads a run file cannot name (user-defined
+        laws, loads given as Python functions).
+    """
+    data = to_dict(study)
+    lines = [
+        "# Resolved inputs of a poromech run: every default filled in, every unit explicit",
+        f"# (SI). Written by poromech {__version__}"
+        + (f" from {study.source}." if study.source else "."),
+        "# Run it again with `poromech run` on this file.",
+        "",
+        f"title = {toml_value(data['title'])}",
+    ]
+    comments = {
+        ("material", "Lambda"): "Lame first parameter (from the Poisson ratio if that was given)",
+        ("run", "times"): "output times",
+    }
+    for section in SECTIONS[1:]:
+        if section not in data:
+            continue
+        lines += ["", f"[{section}]"]
+        for key, value in data[section].items():
+            line = f"{toml_key(key)} = {toml_value(value)}"
+            comment = comments.get((section, key))
+            lines.append(f"{line}  # {comment}" if comment else line)
+    return "\n".join(lines) + "\n"
+
+
+# --- running ----------------------------------------------------------------------------------
+
+
+def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Solution:
+    """Run a study's case and write its solution and its resolved inputs into ``out_dir``.
+
+    The resolved inputs (:func:`dumps`) are written first, to ``study.inputs``;
+    then the solution of :func:`poromech.solve` to ``study.netcdf`` (NetCDF-4,
+    see :meth:`Solution.to_netcdf`), with the resolved inputs also stored as
+    its attribute ``inputs``. Both names are relative to ``out_dir``.
+
+    Parameters
+    ----------
+    study : Study
+        From :func:`load`.
+    out_dir : str or Path
+        Folder for the files (created if missing).
+    progress : bool
+        Show a progress bar on the terminal.
+
+    Returns
+    -------
+    Solution
+        The same as ``poromech.solve(study.model, study.problem, study.t_end,
+        study.t_eval, cells=study.cells, rtol=study.rtol, atol=study.atol)``.
+
+    Raises
+    ------
+    ValueError
+        For a study without a case (a file with a [sweep] and no [model] or
+        [problem]), before anything is written.
+    SolverError
+        If the integration fails; what was computed until then is written to
+        the NetCDF name with the suffix ``.partial.nc`` first.
+    OSError
+        If the files cannot be written.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    text = dumps(study)
+    (out_dir / study.inputs).write_text(text, encoding="utf-8")
+    netcdf = out_dir / study.netcdf
+    try:
+        solution = solve(
+            study.model,
+            study.problem,
+            study.t_end,
+            study.t_eval,
+            cells=study.cells,
+            rtol=study.rtol,
+            atol=study.atol,
+            progress=progress,
+        )
+    except SolverError as exc:
+        if exc.partial is not None and exc.partial.t.size:
+            _write(exc.partial, partial_path(netcdf), text, study.inputs)
+        raise
+    _write(solution, netcdf, text, study.inputs)
+    return solution
+
+
+def partial_path(netcdf: Path) -> Path:
+    """Where :func:`execute` writes the partial solution of a failed run."""
+    return netcdf.with_suffix(".partial.nc")
+
+
+def _write(solution: Solution, path: Path, text: str, inputs: str) -> None:
+    ds = solution.to_xarray()
+    ds.attrs["inputs"] = text
+    ds.attrs["inputs_file"] = inputs
+    ds.to_netcdf(path, engine="h5netcdf")

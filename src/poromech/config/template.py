@@ -1,0 +1,100 @@
+"""The commented example run file that ``poromech init`` writes."""
+
+_TEMPLATE = """\
+# A poromech run file: one time-dependent run of one model under one loading
+# history (MacMinn, Dufresne & Wettlaufer, "Large deformations of a soft porous
+# material"). Run it with
+#
+#     poromech run study.toml
+#
+# which checks the whole file first (every mistake is reported at once), then
+# writes beside it the solution as NetCDF (read it with poromech.read_netcdf or
+# xarray, draw it with `poromech plot`) and a copy of these inputs with every
+# default filled in and every unit made explicit.
+#
+# Values with units are strings: "10 kPa", "1e-12 m^2", "1 mPa s", "5 mm",
+# "30 s", "2 um/s". Plain numbers are SI units (with the default material,
+# M = k0 = mu = L = 1, they are the paper's dimensionless groups). Signs follow
+# the paper: a compressive effective stress is negative; a positive pressure
+# drop or flux drives fluid from the free edge toward the permeable wall at
+# x = L and compresses the sample against it. Keys left out take the default
+# shown in their comment.
+
+title = "Consolidation of a soft gel under a load applied over two seconds"
+
+[material]
+phi0 = 0.5              # relaxed porosity [-], in (0, 1) (default 0.5)
+M = "10 kPa"            # drained oedometric (p-wave) modulus, > 0 (default 1 Pa)
+poisson = 0.25          # drained Poisson ratio, in (-1, 1/2) (default 0.25);
+                        # or give the Lame parameter instead: Lambda = "2.5 kPa"
+k0 = "1e-12 m^2"        # relaxed permeability, > 0 (default 1 m^2)
+mu = "1 mPa s"          # pore-fluid viscosity, > 0 (default 1 Pa s)
+L = "5 mm"              # relaxed sample length, > 0 (default 1 m)
+
+[model]
+# One of the paper's five models (Sec. III.A): linear, nonlinear-k0,
+# nonlinear-kKC, intermediate-k0, intermediate-kKC. Or give its parts:
+#   elasticity = "hencky"            # or "linear"
+#   permeability = "kozeny-carman"   # or "constant"
+#   kinematics = "exact"             # or "linear" (linear poroelasticity)
+name = "nonlinear-kKC"
+
+[problem]
+# "consolidation": the effective stress `load` at the free edge, ambient
+#     pressure at both edges (paper Sec. IV);
+# "fluid-driven": a throughflow driven by exactly one of `pressure_drop`
+#     (p(delta) - p(L)) and `flux` (the volume flux q), with an optional
+#     `load` at the free edge (default 0) (Sec. V), e.g.
+#       type = "fluid-driven"
+#       pressure_drop = "3 kPa"       # or: flux = "2 um/s"
+type = "consolidation"
+# A load is a constant ("-5 kPa", applied as a step at t = 0+), a ramp from
+# `start` (default 0) to `end` over `duration`, or a table of [time, value]
+# points from t = 0, joined by straight lines; the last value is held, e.g.
+#   load = { type = "table", points = [["0 s", 0], ["5 s", "-5 kPa"], ["20 s", "-2 kPa"]] }
+load = { type = "ramp", start = "0 kPa", end = "-5 kPa", duration = "2 s" }
+
+[run]
+t_end = "20 s"          # final time, > 0 (default: the poroelastic time
+                        # T_pe = mu L^2/(k0 M), here 2.5 s)
+# Output times: a list of times within [0, t_end], such as ["0 s", "1 s", "10 s"],
+# or t = 0 and `count` times spaced "log" from `first` to t_end, or `count`
+# times spaced "linear" from 0 to t_end
+# (default: spacing = "log", count = 200, first = 1e-4 t_end).
+times = { spacing = "log", count = 100, first = "10 ms" }
+cells = 200             # finite-volume cells, >= 3 (default 500)
+rtol = 1e-6             # relative tolerance of the time integration, > 0
+atol = 1e-8             # absolute tolerance, in porosity (and L for delta), > 0
+
+[output]
+# File names relative to the folder of this file (default: named after it).
+netcdf = "study.nc"             # the solution
+inputs = "study.inputs.toml"    # the resolved inputs
+
+# A [sweep] table turns the file into a parameter sweep, run by
+#
+#     poromech sweep study.toml
+#
+# (`poromech run` still runs the single case above). Each point is the case
+# above with the swept parameters changed: the material, the model and the
+# constant loads above are the defaults of every point. A list is swept, a
+# single value is held fixed; values may carry units, e.g.
+#   [sweep]
+#   task = "steady"             # "steady", "relaxation" or "dynamics"
+#   executor = "processes"      # "serial", "processes" (default) or "dask"
+#   workers = 2                 # with "processes" (default: the usable cores)
+#   # scheduler = "tcp://host:8786"   (with executor = "dask")
+#   store = "study-sweep"       # optional: the folder of finished points
+#   [sweep.options]             # the task's options, e.g. for "dynamics":
+#   #   times = [0.01, 0.1, 1.0]
+#   [sweep.axes]
+#   model = ["linear", "nonlinear-k0", "nonlinear-kKC"]
+#   load = ["-1 kPa", "-2 kPa", "-5 kPa"]
+#   [sweep.fixed]               # optional: parameters held fixed
+#   phi0 = 0.3
+"""
+
+
+def template() -> str:
+    """A commented example run file, showing every section and key (``poromech init``)."""
+    return _TEMPLATE
