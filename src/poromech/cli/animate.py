@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from poromech.material import Material
 from poromech.models import model
 from poromech.problems import FluidDriven
 from poromech.steady import steady_state
 
-from .options import add_model_choice, at_least, real
+from .options import add_model_choice, add_out_dir, at_least, make_out_dir, real
 from .output import SIGNS_NOTE, Formatter, wrap
 
 _ANIMATE_DESCRIPTION = """\
@@ -31,13 +30,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         epilog=wrap(SIGNS_NOTE),
         formatter_class=Formatter,
     )
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("out"),
-        metavar="DIR",
-        help="directory for the animations (created if missing)",
-    )
+    add_out_dir(p, "the animations")
     add_model_choice(p, help="which of the paper's five models to animate")
     p.add_argument(
         "--load",
@@ -75,10 +68,7 @@ def run(args: argparse.Namespace) -> int:
     m = model(args.model, material=material)
     m.phi_of_stress(args.load, "--load")  # loads past the model's limits: exit 2, nothing written
     steady_state(m, FluidDriven(pressure_drop=args.pressure_drop), points=2)
-    try:
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"--out: cannot create {str(args.out)!r}: {exc.strerror}") from None
+    make_out_dir(args.out)
     paths = animate(
         args.out,
         name=args.model,

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -123,17 +124,63 @@ def add_model_choice(group, default: str = DEFAULT_MODEL, help: str | None = Non
     )
 
 
+#: The quantity options of the model, material and loading groups:
+#: flag -> (SI unit, default, metavar, help).
+QUANTITY_OPTIONS = {
+    "--phi0": ("dimensionless", 0.5, "PHI0", "relaxed porosity phi_f,0 [-], in (0, 1)"),
+    "--M": ("Pa", 1.0, "M", "drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0"),
+    "--Lambda": (
+        "Pa",
+        None,
+        "LAMBDA",
+        "drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
+        "only the lateral stress sigma'_yy on the confining walls (default: from --poisson)",
+    ),
+    "--poisson": (
+        "dimensionless",
+        None,
+        "NU",
+        "drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
+        "(default: 0.25 unless --Lambda is given)",
+    ),
+    "--k0": ("m^2", 1.0, "K0", "relaxed permeability k(phi0) [m^2], > 0"),
+    "--mu": ("Pa*s", 1.0, "MU", "pore-fluid viscosity [Pa s], > 0"),
+    "--L": ("m", 1.0, "L", "relaxed sample length [m], > 0"),
+    "--load": (
+        "Pa",
+        0.0,
+        "SIGMA",
+        "effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
+        "compression (pushes the sample against the wall), positive = tension",
+    ),
+    "--pressure-drop": (
+        "Pa",
+        None,
+        "DP",
+        "imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
+        "toward the wall at x = L and compresses the sample against it",
+    ),
+    "--flux": (
+        "m/s",
+        None,
+        "Q",
+        "imposed total volume flux q* through the sample [m/s]; positive = flow from "
+        "the free edge toward the wall (compressive)",
+    ),
+}
+
+
+def _add_quantities(group, *flags: str) -> None:
+    for flag in flags:
+        unit, default, metavar, text = QUANTITY_OPTIONS[flag]
+        group.add_argument(flag, type=quantity(unit), default=default, metavar=metavar, help=text)
+
+
 def add_model_options(parser: argparse.ArgumentParser, default: str = DEFAULT_MODEL):
     """Add ``--model`` and ``--phi0``; returns the argument group."""
     group = parser.add_argument_group("model")
     add_model_choice(group, default)
-    group.add_argument(
-        "--phi0",
-        type=quantity("dimensionless"),
-        default=0.5,
-        metavar="PHI0",
-        help="relaxed porosity phi_f,0 [-], in (0, 1)",
-    )
+    _add_quantities(group, "--phi0")
     return group
 
 
@@ -142,47 +189,9 @@ def add_material_options(parser: argparse.ArgumentParser):
     group = parser.add_argument_group(
         "material", "SI units; the defaults give the paper's dimensionless groups"
     )
-    group.add_argument(
-        "--M",
-        type=quantity("Pa"),
-        default=1.0,
-        metavar="M",
-        help="drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0",
-    )
-    lateral = group.add_mutually_exclusive_group()
-    lateral.add_argument(
-        "--Lambda",
-        type=quantity("Pa"),
-        default=None,
-        metavar="LAMBDA",
-        help="drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
-        "only the lateral stress sigma'_yy on the confining walls (default: from --poisson)",
-    )
-    lateral.add_argument(
-        "--poisson",
-        type=quantity("dimensionless"),
-        default=None,
-        metavar="NU",
-        help="drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
-        "(default: 0.25 unless --Lambda is given)",
-    )
-    group.add_argument(
-        "--k0",
-        type=quantity("m^2"),
-        default=1.0,
-        metavar="K0",
-        help="relaxed permeability k(phi0) [m^2], > 0",
-    )
-    group.add_argument(
-        "--mu",
-        type=quantity("Pa*s"),
-        default=1.0,
-        metavar="MU",
-        help="pore-fluid viscosity [Pa s], > 0",
-    )
-    group.add_argument(
-        "--L", type=quantity("m"), default=1.0, metavar="L", help="relaxed sample length [m], > 0"
-    )
+    _add_quantities(group, "--M")
+    _add_quantities(group.add_mutually_exclusive_group(), "--Lambda", "--poisson")
+    _add_quantities(group, "--k0", "--mu", "--L")
     return group
 
 
@@ -200,32 +209,28 @@ def add_loading_options(parser: argparse.ArgumentParser):
             "with one of them: fluid-driven deformation (Sec. V)"
         ),
     )
-    group.add_argument(
-        "--load",
-        type=quantity("Pa"),
-        default=0.0,
-        metavar="SIGMA",
-        help="effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
-        "compression (pushes the sample against the wall), positive = tension",
-    )
-    drive = group.add_mutually_exclusive_group()
-    drive.add_argument(
-        "--pressure-drop",
-        type=quantity("Pa"),
-        default=None,
-        metavar="DP",
-        help="imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
-        "toward the wall at x = L and compresses the sample against it",
-    )
-    drive.add_argument(
-        "--flux",
-        type=quantity("m/s"),
-        default=None,
-        metavar="Q",
-        help="imposed total volume flux q* through the sample [m/s]; positive = flow from "
-        "the free edge toward the wall (compressive)",
-    )
+    _add_quantities(group, "--load")
+    _add_quantities(group.add_mutually_exclusive_group(), "--pressure-drop", "--flux")
     return group
+
+
+def add_out_dir(parser, what: str):
+    """Add ``--out DIR`` (default ``out``), the directory for ``what``."""
+    return parser.add_argument(
+        "--out",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help=f"directory for {what} (created if missing)",
+    )
+
+
+def make_out_dir(path: Path) -> None:
+    """Create the ``--out`` directory; a failure is a ValueError naming the option."""
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot create {str(path)!r}: {exc.strerror}") from None
 
 
 # --- options -> library objects ----------------------------------------------------------------

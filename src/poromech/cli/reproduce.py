@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from .options import at_least, progress_wanted
+from .options import add_out_dir, at_least, make_out_dir, progress_wanted
 from .output import Formatter
 
 _REPRODUCE_DESCRIPTION = """\
@@ -33,13 +33,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         description=_REPRODUCE_DESCRIPTION,
         formatter_class=Formatter,
     )
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("out"),
-        metavar="DIR",
-        help="directory for the figures and the report (created if missing)",
-    )
+    add_out_dir(p, "the figures and the report")
     p.add_argument(
         "--fast",
         action="store_true",
@@ -64,10 +58,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from poromech.reproduce import reproduce
 
-    try:
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"--out: cannot create {str(args.out)!r}: {exc.strerror}") from None
+    make_out_dir(args.out)
     progress = progress_wanted(args)
     what = "coarse reproduction (--fast)" if args.fast else "reproduction"
     print(f"poromech {what} of the paper's Figs. 1-11 into {args.out}")

@@ -11,8 +11,8 @@ import numpy as np
 
 from poromech import config
 from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
+from poromech.config.sections import constant_at
 from poromech.grid import DEFAULT_CELLS
-from poromech.problems import Consolidation, FluidDriven
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
 from poromech.steady import steady_state
 
@@ -163,13 +163,8 @@ def run_summary(solution, args: argparse.Namespace) -> str:
     mat = m.material
     t_end = float(solution.t[-1])
     delta, flux, dp = (float(getattr(solution, k)[-1]) for k in ("delta", "flux", "pressure_drop"))
-    final = problem
-    if not problem.is_constant:  # compare with the steady state under the final loads
-        loads = problem.at(t_end)
-        if isinstance(problem, Consolidation):
-            final = Consolidation(loads.load)
-        else:
-            final = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
+    # compare with the steady state under the final loads
+    final = problem if problem.is_constant else constant_at(problem, t_end)
     try:
         state = steady_state(m, final, points=2)
     except ValueError:

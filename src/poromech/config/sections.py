@@ -85,14 +85,20 @@ def read_material(c: Checker, section: Any) -> tuple[Material | None, dict[str, 
         return None, {}
 
 
+def _absent(c: Checker, name: str, section: Any, required: bool, expected: str) -> bool:
+    """Whether a section is missing (an issue if it is ``required``)."""
+    if section is MISSING and required:
+        c.add(name, MISSING, expected)
+    return section is MISSING
+
+
 def read_model(
     c: Checker, section: Any, material: Material | None, required: bool = True, why: str = ""
 ) -> Model | None:
     """The Model; a missing section is an issue if ``required`` (``why`` is added)."""
     t = c.table("model", section, MODEL_KEYS)
-    if section is MISSING:
-        if required:
-            c.add("model", MISSING, f"a [model] table with a name ({', '.join(MODELS)}){why}")
+    expected = f"a [model] table with a name ({', '.join(MODELS)}){why}"
+    if _absent(c, "model", section, required, expected):
         return None
     before = len(c.issues)
     parts_given = [k for k in ("elasticity", "permeability", "kinematics") if k in t]
@@ -138,9 +144,8 @@ def read_problem(
 ):
     """The problem with its loads; a missing section is an issue if ``required``."""
     t = c.table("problem", section, PROBLEM_KEYS)
-    if section is MISSING:
-        if required:
-            c.add("problem", MISSING, f"a [problem] table with a type and its loads{why}")
+    expected = f"a [problem] table with a type and its loads{why}"
+    if _absent(c, "problem", section, required, expected):
         return None
     before = len(c.issues)
     given = [k for k in ("pressure_drop", "flux") if k in t]
@@ -241,6 +246,14 @@ def read_loading(c: Checker, key: str, value: Any, unit: str):
     return None
 
 
+def constant_at(problem, t: float):
+    """The problem with its loads held at their values at time ``t`` [s]."""
+    loads = problem.at(t)
+    if isinstance(problem, Consolidation):
+        return Consolidation(loads.load)
+    return FluidDriven(loads.pressure_drop, loads.flux, loads.load)
+
+
 def check_limits(c: Checker, problem, the_model: Model, raw: dict) -> None:
     """Loads the model cannot carry, at t = 0 and at each corner of a history."""
     moments = {0.0}
@@ -249,13 +262,8 @@ def check_limits(c: Checker, problem, the_model: Model, raw: dict) -> None:
         if isinstance(history, Ramp | Table):
             moments.update(history.breakpoints)
     for t in sorted(moments):
-        loads = problem.at(t)
-        if isinstance(problem, Consolidation):
-            frozen = Consolidation(loads.load)
-        else:
-            frozen = FluidDriven(loads.pressure_drop, loads.flux, loads.load)
         try:
-            boundary_data(the_model, frozen)
+            boundary_data(the_model, constant_at(problem, t))
         except ValueError as exc:
             message = str(exc)
             key = "problem.pressure_drop" if "pressure_drop" in message else "problem.load"
