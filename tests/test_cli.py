@@ -13,10 +13,18 @@ from poromech import cli
 from poromech.material import Material
 from poromech.models import MODELS, model
 from poromech.problems import Consolidation, FluidDriven
+from poromech.results import read_netcdf
 from poromech.steady import steady_state
 
 # 6 significant digits in the table
 TABLE_REL = 1e-5
+
+
+def file_dataset(path):
+    """The Dataset in a NetCDF file that poromech wrote: its variables and attributes."""
+    import xarray as xr
+
+    return xr.load_dataset(path, engine="h5netcdf")
 
 
 def run(capsys, *argv):
@@ -353,13 +361,12 @@ def test_run_writes_netcdf_matching_solve(capsys, tmp_path):
     assert code == 0, err
     assert err == ""  # no progress bar: stderr is not a terminal
 
-    from poromech.results import read_netcdf
     from poromech.solver import solve
 
     m = model("nonlinear-kKC", phi0=0.5)
     problem = Consolidation(load=-0.5)
     expected = solve(m, problem, 0.1, default_times(0.1), cells=40)
-    ds = read_netcdf(path)
+    ds = file_dataset(path)
     np.testing.assert_allclose(ds["t"].values, expected.t, rtol=1e-15)
     np.testing.assert_allclose(ds["delta"].values, expected.delta, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(ds["phi"].values, expected.phi, rtol=1e-12)
@@ -368,6 +375,7 @@ def test_run_writes_netcdf_matching_solve(capsys, tmp_path):
     assert ds.attrs["load"] == -0.5
     assert ds.attrs["material_phi0"] == 0.5
     assert ds.attrs["success"] == 1
+    assert read_netcdf(path) == expected  # the file gives back the solution, exactly
 
     # the summary: the final values, the work done, the steady state and the file
     assert summary_number(out, "delta") == pytest.approx(expected.delta[-1], rel=TABLE_REL)
@@ -405,12 +413,11 @@ def test_run_fluid_driven_matches_solve(capsys, tmp_path, name, options, make_pr
     code, out, err = run(capsys, *argv, "--rtol", "1e-7", "--atol", "1e-9", "--out", str(path))
     assert code == 0, err
 
-    from poromech.results import read_netcdf
     from poromech.solver import solve
 
     problem = make_problem()
     expected = solve(model(name), problem, 0.1, sorted(times), cells=40, rtol=1e-7, atol=1e-9)
-    ds = read_netcdf(path)
+    ds = file_dataset(path)
     np.testing.assert_array_equal(ds["t"].values, sorted(times))
     for key in ("delta", "flux", "pressure_drop"):
         np.testing.assert_allclose(ds[key].values, getattr(expected, key), rtol=1e-12, atol=1e-15)
@@ -425,7 +432,6 @@ def test_run_fluid_driven_matches_solve(capsys, tmp_path, name, options, make_pr
 def test_run_linear_against_the_series(capsys, tmp_path):
     """Independent of the solver: delta(t) of the linear model from its series (Eq. 67)."""
     from poromech.linear import linear_solution
-    from poromech.results import read_netcdf
 
     path = tmp_path / "lin.nc"
     times = "0.01,0.03,0.1,0.3"
@@ -434,22 +440,21 @@ def test_run_linear_against_the_series(capsys, tmp_path):
         "--t-end", "0.3", "--times", times, "--out", str(path),
     )  # fmt: skip
     assert code == 0, err
-    ds = read_netcdf(path)
+    ds = file_dataset(path)
     t = [float(v) for v in times.split(",")]
-    series = linear_solution(FluidDriven(pressure_drop=0.5), 0.5, t, [0.0, 1.0])
+    series = linear_solution(model("linear", phi0=0.5), FluidDriven(pressure_drop=0.5), t)
     np.testing.assert_allclose(ds["delta"].values, series.delta, rtol=2e-3)
 
 
 def test_run_default_t_end_is_the_poroelastic_time(capsys, tmp_path):
     """SI material: t_end defaults to T_pe = mu L^2/(k0 M), and every option reaches the run."""
-    from poromech.results import read_netcdf
 
     M, L, k0, mu = 2.0, 3.0, 5.0, 7.0
     path = tmp_path / "si.nc"
     opts = ["--M", M, "--L", L, "--k0", k0, "--mu", mu, "--cells", 40, "--load", -0.4]
     code, out, err = run(capsys, "run", *map(str, opts), "--out", str(path))
     assert code == 0, err
-    ds = read_netcdf(path)
+    ds = file_dataset(path)
     T_pe = mu * L**2 / (k0 * M)
     assert ds["t"].values[-1] == pytest.approx(T_pe, rel=1e-14)
     np.testing.assert_allclose(ds["t"].values, default_times(T_pe), rtol=1e-14)
@@ -480,7 +485,6 @@ def _one_error_line(err: str) -> str:
 
 def test_run_failure_writes_the_partial_solution(capsys, tmp_path):
     """A flux far above q_max (Eq. E1): the porosity vanishes at the wall during the run."""
-    from poromech.results import read_netcdf
     from poromech.solver import SolverError, solve
     from poromech.steady import max_values
 
@@ -501,7 +505,7 @@ def test_run_failure_writes_the_partial_solution(capsys, tmp_path):
         solve(m, FluidDriven(flux=flux), 1.0, default_times(1.0), cells=40)
     failure = info.value
     assert f"t = {failure.t:.6g} s" in line
-    ds = read_netcdf(partial)
+    ds = file_dataset(partial)
     assert ds.attrs["success"] == 0
     np.testing.assert_allclose(ds["t"].values, failure.partial.t, rtol=1e-15)
     np.testing.assert_allclose(ds["delta"].values, failure.partial.delta, rtol=1e-12)

@@ -360,8 +360,10 @@ def read_netcdf(path, model=None) -> Solution:
     Raises
     ------
     ValueError
-        If the file is not a poromech solution, or its laws are user-defined
-        and no ``model`` is given.
+        If the file is not a poromech solution (the message names what it
+        lacks), or its laws are user-defined and no ``model`` is given.
+    OSError
+        If the file cannot be read as NetCDF.
     """
     import xarray as xr
 
@@ -370,9 +372,7 @@ def read_netcdf(path, model=None) -> Solution:
     names = ("t", *Solution.series_names, *Solution.profile_names)
     missing = [k for k in names if k not in ds.variables]
     if missing or "model" not in ds.attrs:
-        raise ValueError(
-            f"{path} is not a poromech Solution: it lacks {', '.join(missing) or 'its model'}"
-        )
+        raise ValueError(f"it lacks {', '.join(missing) or 'the model attribute'}")
     attrs = ds.attrs
     model = _model_of(attrs, path) if model is None else model
     n_t = ds.sizes["t"]
