@@ -370,8 +370,8 @@ def test_dask_gives_the_serial_dataset(steady_serial, client, cluster):
 
 def test_unreachable_scheduler_is_an_os_error(monkeypatch):
     pytest.importorskip("distributed")
-    # the module, even once poromech.sweep names the function
-    monkeypatch.setattr(importlib.import_module("poromech.sweep"), "CONNECT_TIMEOUT", 1.0)
+    # the module that reads it, even once poromech.sweep names the function
+    monkeypatch.setattr(importlib.import_module("poromech.sweep.executors"), "CONNECT_TIMEOUT", 1.0)
     with pytest.raises(OSError, match="cannot reach the Dask scheduler at 'tcp://127.0.0.1:1'"):
         sweep(poly, executor="tcp://127.0.0.1:1", progress=False, a=[1], b=1)
 
