@@ -28,17 +28,10 @@ import numpy as np
 
 from poromech.models import MODELS
 from poromech.reproduce import FULL
-from poromech.sweep import sweep
+from poromech.sweep import WORKER_ENV, sweep
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _common  # noqa: E402  (the helpers beside this file)
-
-ONE_THREAD = {
-    "OMP_NUM_THREADS": "1",
-    "OPENBLAS_NUM_THREADS": "1",
-    "MKL_NUM_THREADS": "1",
-    "VECLIB_MAXIMUM_THREADS": "1",
-}
 
 
 def loads(quick: bool) -> list[float]:
@@ -64,7 +57,7 @@ def fig6(executor: str, workers: int | None, quick: bool):
 
 def serial_in_child(quick: bool) -> tuple[np.ndarray, float]:
     """The serial sweep in a child process with one BLAS thread: (tau, seconds)."""
-    env = {**os.environ, **ONE_THREAD}
+    env = {**os.environ, **WORKER_ENV}  # one BLAS thread, as the workers have
     args = [sys.executable, __file__, "--child"] + (["--quick"] if quick else [])
     out = subprocess.run(args, env=env, check=True, capture_output=True, text=True).stdout
     data = json.loads(out.strip().splitlines()[-1])
