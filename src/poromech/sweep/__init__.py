@@ -48,16 +48,8 @@ Executors
 local worker processes; a Dask scheduler address (``"tcp://host:8786"``) or a
 ``dask.distributed.Client`` on a Dask cluster (``pip install poromech[dask]``);
 any :class:`concurrent.futures.Executor` (a thread pool, an MPI pool) through
-its ``submit``. All of them are :class:`Executor` s (:mod:`poromech.sweep.executors`),
-which a user may also write.
-
-The package
------------
-:mod:`~poromech.sweep.points` (parameters, the grid, point keys, the case of a
-point), :mod:`~poromech.sweep.tasks` (the built-in tasks, a point's outputs),
-:mod:`~poromech.sweep.store` (the store and its format),
-:mod:`~poromech.sweep.executors`, :mod:`~poromech.sweep.dataset` (the result)
-and :mod:`~poromech.sweep.driver` (:func:`sweep`).
+its ``submit``; or an :class:`~poromech.sweep.executors.Executor`, the one
+interface they all follow, which a user may also implement.
 
 Failures, interruptions and the store
 -------------------------------------
@@ -83,6 +75,15 @@ a user task computes, use a new store. A worker process that dies is replaced
 and its points are tried again (the process pool isolates the point that
 kills it; Dask retries tasks from lost workers); a point that keeps killing
 its worker is recorded as failed but not stored, so that a rerun tries again.
+The store's format is given in :mod:`poromech.sweep.store`.
+
+The package
+-----------
+:mod:`~poromech.sweep.points` (parameters, the grid, point keys, the case of a
+point), :mod:`~poromech.sweep.tasks` (the built-in tasks, a point's outputs),
+:mod:`~poromech.sweep.store` (the store and its format),
+:mod:`~poromech.sweep.executors`, :mod:`~poromech.sweep.dataset` (the result)
+and :mod:`~poromech.sweep.driver` (:func:`sweep`).
 """
 
 from poromech.sweep._runfile_table import CONFIG_KEYS, sweep_config_errors, sweep_from_config
