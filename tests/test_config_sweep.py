@@ -1,8 +1,4 @@
-"""The [sweep] section of a run file: checked with the rest, run as poromech.sweep.sweep would.
-
-Ported from the tests of ``poromech.sweep.sweep_config_errors`` and
-``sweep_from_config``, which the [sweep] section of :mod:`poromech.config` replaces.
-"""
+"""The [sweep] section of a run file: checked with the rest, run as poromech.sweep.sweep would."""
 
 import numpy as np
 import pytest
