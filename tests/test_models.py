@@ -110,3 +110,12 @@ def test_the_five_models_are_specs_of_registered_parts():
         pm.model("nonlinear")
     with pytest.raises(ValueError, match="unknown elasticity law 'neo'"):
         model_from_parts("neo", "constant", "exact")
+
+
+def test_the_problems_by_name():
+    from poromech.problems import PROBLEMS
+
+    assert PROBLEMS == {"consolidation": pm.Consolidation, "fluid-driven": pm.FluidDriven}
+    assert pm.Consolidation(-0.1).name == "consolidation"
+    ramp = pm.FluidDriven(pressure_drop=lambda t: 0.5 * t, load=-0.1)
+    assert ramp.held_at(0.4) == pm.FluidDriven(pressure_drop=0.2, load=-0.1)

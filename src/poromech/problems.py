@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 
@@ -46,6 +46,7 @@ class Consolidation:
     """
 
     load: Loading
+    name: ClassVar[str] = "consolidation"
 
     def __post_init__(self):
         load = units.to_si("load", self.load)
@@ -98,6 +99,7 @@ class FluidDriven:
     pressure_drop: Loading | None = None
     flux: Loading | None = None
     load: Loading = 0.0
+    name: ClassVar[str] = "fluid-driven"
 
     def __post_init__(self):
         if (self.pressure_drop is None) == (self.flux is None):
@@ -136,6 +138,9 @@ class FluidDriven:
 
 
 Problem = Consolidation | FluidDriven
+
+#: The problems by name (run files, sweeps and the command line use these names).
+PROBLEMS: dict[str, type] = {cls.name: cls for cls in (Consolidation, FluidDriven)}
 
 
 # --- loading histories -------------------------------------------------------------------------

@@ -16,6 +16,7 @@ from typing import Any, NamedTuple
 from poromech import units
 from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.models import MODELS
+from poromech.problems import PROBLEMS
 
 #: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
 DEFAULT_TIMES = 200
@@ -30,7 +31,7 @@ OUTPUT_KEYS = ("netcdf", "inputs")
 SWEEP_KEYS = ("task", "options", "axes", "fixed", "executor", "scheduler", "workers", "store")
 
 KINEMATICS = ("exact", "linear")
-PROBLEM_TYPES = ("consolidation", "fluid-driven")
+PROBLEM_TYPES = tuple(PROBLEMS)
 
 #: The keys whose value is a choice by name, and the names.
 CHOICES: dict[str, tuple[str, ...]] = {

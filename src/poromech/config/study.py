@@ -251,7 +251,7 @@ def to_dict(study: Study) -> dict:
     parts = _model_parts(study.model)
     problem = study.problem
     prob: dict[str, Any] = {
-        "type": "consolidation" if isinstance(problem, Consolidation) else "fluid-driven",
+        "type": problem.name,
         "load": _loading_value(problem.load, "Pa"),
     }
     if isinstance(problem, FluidDriven):

@@ -22,7 +22,7 @@ import numpy as np
 from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
 from poromech.models import MATERIAL_PARAMETERS, MODELS, Kinematics, Model, model_from_parts
-from poromech.problems import Consolidation, FluidDriven, Problem
+from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Problem
 
 #: Model of a point that names none (the command line's default).
 DEFAULT_MODEL = "nonlinear-kKC"
@@ -33,7 +33,7 @@ CHOICES: dict[str, tuple[str, ...]] = {
     "elasticity": tuple(ELASTICITY),
     "permeability": tuple(PERMEABILITY),
     "kinematics": typing.get_args(Kinematics),
-    "problem": ("consolidation", "fluid-driven"),
+    "problem": tuple(PROBLEMS),
 }
 
 
