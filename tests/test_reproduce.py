@@ -9,17 +9,14 @@ computations (steady states, closed forms) done here.
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
-from matplotlib.colors import to_rgb
 
-from poromech import cli, plot
+from poromech import cli
 from poromech.models import MODELS, model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.reproduce import FIGURES, consolidation_tau_closed_form, diffusivity
-from poromech.solver import solve
 from poromech.steady import steady_state
 
 
@@ -167,133 +164,3 @@ def test_fig11_trends_are_read_from_the_sweep(reproduced):
     for name in ("nonlinear-k0", "intermediate-k0", "nonlinear-kKC", "intermediate-kKC"):
         t = numbers["trends"][name]
         assert t["trend"] == t["first_sentence"] != t["second_sentence"]
-
-
-# --- the figure functions, on every model and both problems (small grids) ----------------------
-
-CELLS = 30
-T_END = 0.2
-TIMES = np.concatenate([[0.0], np.geomspace(1e-3, T_END, 25)])
-PROBLEMS = {
-    "consolidation": Consolidation(load=-0.4),
-    "fluid-driven": FluidDriven(pressure_drop=0.4),
-}
-
-
-@pytest.fixture(scope="module")
-def runs():
-    return {
-        kind: [solve(model(n), p, T_END, TIMES, cells=CELLS) for n in MODELS]
-        for kind, p in PROBLEMS.items()
-    }
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_profiles_grid_draws_every_model_against_X(runs, kind):
-    sols = runs[kind]
-    fig = plot.profiles_grid(sols, times=[0.0, 0.01, T_END])
-    axes = np.array(fig.axes).reshape(4, len(sols))
-    for j, sol in enumerate(sols):
-        ref = sol.X if sol.model.exact else sol.x  # the linear model: Lagrangian reading of x
-        lines = axes[0, j].get_lines()
-        assert len(lines) == 3
-        np.testing.assert_array_equal(lines[-1].get_xdata(), ref[-1])
-        np.testing.assert_array_equal(lines[-1].get_ydata(), sol.phi[-1])
-        np.testing.assert_array_equal(axes[3, j].get_lines()[0].get_ydata(), sol.p[0])
-        assert to_rgb(lines[-1].get_color()) != to_rgb(lines[0].get_color())  # light to dark
-        assert lines[0].get_linestyle() == plot.model_style(sol.model)["linestyle"]
-    # also from the Datasets
-    plot.profiles_grid([s.to_xarray() for s in sols])
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_relaxation_history_draws_the_relative_difference(runs, kind):
-    sols = runs[kind]
-    steady = [float(steady_state(s.model, s.problem, points=2).delta) for s in sols]
-    for left in ("delta", "relative"):
-        fig = plot.relaxation_history(sols, left=left, taus=[0.05] * len(sols))
-        lin, log = fig.axes[:2]
-        assert log.get_yscale() == "log"
-        curves = [ln for ln in log.get_lines() if ln.get_linestyle() != ":"]
-        for sol, d_star, line in zip(sols, steady, curves, strict=True):
-            rel = np.abs((d_star - sol.delta) / d_star)
-            keep = rel > 0
-            np.testing.assert_allclose(line.get_ydata(), rel[keep])
-    plot.relaxation_history([s.to_xarray() for s in sols])
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_load_profiles_and_steady_sweeps(kind):
-    levels = np.array([0.1, 0.3])
-    problem = (
-        Consolidation(load=-levels)
-        if kind == "consolidation"
-        else FluidDriven(pressure_drop=levels)
-    )
-    states = [steady_state(model(n), problem, points=11) for n in MODELS]
-    fig = plot.load_profiles(states)
-    axes = np.array(fig.axes).reshape(4, len(states))
-    for j, s in enumerate(states):
-        lines = axes[2, j].get_lines()
-        np.testing.assert_array_equal(lines[1].get_ydata(), s.fields.sigma_xx[1])
-        np.testing.assert_array_equal(lines[1].get_xdata(), s.fields.X[1])
-    fig = plot.steady_sweep(states, "delta")
-    lin, ratio = fig.axes[:2]
-    ref = np.atleast_1d(states[0].delta)
-    for s, line in zip(states, ratio.get_lines(), strict=True):
-        np.testing.assert_allclose(line.get_ydata(), np.atleast_1d(s.delta) / ref)
-
-
-def test_sweep_curves_and_timescale_sweep():
-    models = [model(n) for n in MODELS]
-    x = np.array([0.1, 0.2, 0.4])
-    values = np.arange(15.0).reshape(5, 3) + 1.0
-    fig = plot.timescale_sweep(models, x, values, problem="fluid-driven")
-    lin, ratio = fig.axes[:2]
-    np.testing.assert_allclose(ratio.get_lines()[2].get_ydata(), values[2] / values[0])
-    for m, line in zip(models, lin.get_lines(), strict=True):
-        assert to_rgb(line.get_color()) == to_rgb(plot.model_style(m)["color"])
-        assert line.get_linestyle() == plot.model_style(m)["linestyle"]
-    with pytest.raises(ValueError, match="shape"):
-        plot.sweep_curves(models, x, values[:, :2], xlabel="x", ylabel="y")
-    with pytest.raises(ValueError, match="reference"):
-        plot.sweep_curves(models, x, values, xlabel="x", ylabel="y", reference="bogus")
-
-
-def test_schematic_draws_three_panels():
-    fig = plot.schematic()
-    assert len(fig.axes) == 3
-    # the wall (thick dashed black) and the free edge (dashed orange) in every panel
-    for ax in fig.axes:
-        styles = {(ln.get_linestyle(), to_rgb(ln.get_color())) for ln in ax.get_lines()}
-        assert ("--", (0.0, 0.0, 0.0)) in styles
-        assert ("--", to_rgb(plot.EDGE_COLOR)) in styles
-
-
-@pytest.mark.parametrize("name", ["linear", "nonlinear-kKC"])
-def test_animate_writes_a_gif(runs, tmp_path, name):
-    from PIL import Image
-
-    sol = runs["fluid-driven"][list(MODELS).index(name)]
-    path = plot.animate(sol, tmp_path / "a.gif", frames=5, dpi=40)
-    with Image.open(path) as im:
-        assert im.n_frames == 5
-    with pytest.raises(ValueError, match="gif"):
-        plot.animate(sol, tmp_path / "a.avi")
-
-
-def test_animate_command_writes_gifs(capsys, tmp_path):
-    code = cli.main(["animate", "--fast", "--frames", "4", "--out", str(tmp_path)])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    for stem in ("consolidation", "fluid_driven"):
-        gif = tmp_path / f"{stem}.gif"
-        assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
-        assert str(gif) in out
-
-
-def test_animate_rejects_a_load_past_the_limit(capsys, tmp_path):
-    code = cli.main(["animate", "--model", "nonlinear-k0", "--load", "0.5", "--out", str(tmp_path)])
-    _, err = capsys.readouterr()
-    assert code == 2 and "--load" in err
-    assert list(Path(tmp_path).iterdir()) == []

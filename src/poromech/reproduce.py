@@ -819,7 +819,7 @@ def figure(number: int, data: dict):
     if number == 1:
         return plot.schematic()
     if number in (2, 7):
-        return plot.load_profiles(data["states"])
+        return plot.steady_profiles(data["states"])
     if number == 3:  # the paper's three curves; the kKC variants have the same steady states
         keep = [m for m in models if m.name in ("linear", "nonlinear-k0", "intermediate-k0")]
         return plot.sweep_curves(
@@ -831,39 +831,33 @@ def figure(number: int, data: dict):
             ratio_label=r"$\delta^\star/\delta^\star_\mathrm{linear}$",
         )
     if number in (4, 9):
-        return plot.profiles_grid(data["runs"], times=data["times"])
+        return plot.profiles(data["runs"], times=data["times"])
     if number in (5, 10):
-        left = "delta" if number == 5 else "relative"
-        return plot.relaxation_history(data["runs"], left=left, taus=data["taus"])
+        left = "linear" if number == 5 else "relative"
+        return plot.relaxation_history(
+            data["runs"], panels=(left, "relative-log"), taus=data["taus"]
+        )
     if number in (6, 11):
         return plot.sweep_curves(
             models,
             data["x"],
             [data["tau"][m.name] for m in models],
-            xlabel=plot._LOAD_LABEL[data["kind"]],
+            xlabel=plot.LOAD_LABELS[data["kind"]],
             ylabel=r"$\tau/T_\mathrm{pe}$",
             ratio_label=r"$\tau/\tau_\mathrm{linear}$",
         )
     if number == 8:
-        plt = plot._pyplot()
-        fig, grid = plt.subplots(2, 2, figsize=(7.6, 5.6), layout="constrained", sharex=True)
-        for row, (var, label, short) in enumerate(
-            (
-                ("delta", r"$\delta^\star/L$", r"\delta^\star"),
-                ("flux", r"$q^\star\mu L/(k_0\mathcal{M})$", r"q^\star"),
-            )
-        ):
-            plot.sweep_curves(
-                models,
-                data["x"],
-                [data[var][m.name] for m in models],
-                xlabel=r"$\Delta p^\star/\mathcal{M}$",
-                ylabel=label,
-                ratio_label=rf"${short}/{short}_\mathrm{{linear}}$",
-                axes=grid[row],
-                legend=row == 0,
-            )
-        return fig
+        return plot.sweep_curves(
+            models,
+            data["x"],
+            [[data[var][m.name] for m in models] for var in ("delta", "flux")],
+            xlabel=r"$\Delta p^\star/\mathcal{M}$",
+            ylabel=[r"$\delta^\star/L$", r"$q^\star\mu L/(k_0\mathcal{M})$"],
+            ratio_label=[
+                r"$\delta^\star/\delta^\star_\mathrm{linear}$",
+                r"$q^\star/q^\star_\mathrm{linear}$",
+            ],
+        )
     raise ValueError(f"number must be one of the paper's figures 1-11, got {number!r}")
 
 
@@ -1305,8 +1299,6 @@ def animate(
     ValueError
         For an unknown model or loads past its limits.
     """
-    from matplotlib import animation as mpl_animation
-
     from poromech import plot
 
     out = Path(out)
@@ -1315,7 +1307,7 @@ def animate(
     frames = frames or (12 if fast else 60)
     cells = 30 if fast else 200
     if mp4 is None:
-        mp4 = mpl_animation.writers.is_available("ffmpeg")
+        mp4 = plot.mp4_available()
     written = []
     for stem, problem, t_end in (
         ("consolidation", Consolidation(load=load), T_END["consolidation"]),

@@ -1,0 +1,87 @@
+"""Figures of poromech results, by kind (the only package that imports matplotlib).
+
+matplotlib is imported lazily, inside the functions, so ``import poromech``
+and ``import poromech.plot`` stay free of it. Where there is no display (and
+no backend has been chosen through ``MPLBACKEND`` or ``matplotlib.use``), the
+non-interactive Agg backend is selected, so figures can always be saved.
+
+Styles follow the paper (:mod:`poromech.plot.style`): the linear model in
+blue, nonlinear-k0 in red, nonlinear-kKC in green, the intermediate models
+dashed. Quantities are shown in the paper's dimensionless groups
+(:mod:`poromech.plot.labels`), and profiles against each result's own
+Lagrangian coordinate X.
+
+Modules
+-------
+style
+    Colours and line styles of the models (:func:`model_style`).
+steady
+    Steady profiles at several loads (Figs. 2, 7): :func:`steady_profiles`.
+dynamics
+    Profiles at the paper's times (Figs. 4, 9): :func:`profiles`; the
+    approach to steady state (Figs. 5, 10): :func:`relaxation_history`; one
+    figure of a run: :func:`solution_overview`.
+sweeps
+    Swept quantities and their ratio to the linear model (Figs. 3, 6, 8, 11):
+    :func:`sweep_curves`.
+schematic
+    The problem (Fig. 1): :func:`schematic`.
+animation
+    Animations of a run: :func:`animate`.
+figures
+    :func:`save` and :func:`close`.
+"""
+
+from poromech.plot.animation import animate, mp4_available
+from poromech.plot.dynamics import HISTORY_PANELS, profiles, relaxation_history, solution_overview
+from poromech.plot.figures import close, save
+from poromech.plot.labels import (
+    DEFAULT_FIELDS,
+    LOAD_LABELS,
+    SERIES,
+    SOLUTION_FIELDS,
+    STEADY_FIELDS,
+)
+from poromech.plot.run import PAPER_TIMES, default_times
+from poromech.plot.schematic import schematic
+from poromech.plot.steady import steady_profiles
+from poromech.plot.style import (
+    CONSTANT_K_COLOR,
+    EDGE_COLOR,
+    FLUID_COLOR,
+    KOZENY_CARMAN_COLOR,
+    LINEAR_COLOR,
+    OTHER_COLOR,
+    POROSITY_CMAP,
+    model_style,
+)
+from poromech.plot.sweeps import sweep_curves
+
+__all__ = [
+    "CONSTANT_K_COLOR",
+    "DEFAULT_FIELDS",
+    "EDGE_COLOR",
+    "FLUID_COLOR",
+    "HISTORY_PANELS",
+    "KOZENY_CARMAN_COLOR",
+    "LINEAR_COLOR",
+    "LOAD_LABELS",
+    "OTHER_COLOR",
+    "PAPER_TIMES",
+    "POROSITY_CMAP",
+    "SERIES",
+    "SOLUTION_FIELDS",
+    "STEADY_FIELDS",
+    "animate",
+    "close",
+    "default_times",
+    "model_style",
+    "mp4_available",
+    "profiles",
+    "relaxation_history",
+    "save",
+    "schematic",
+    "solution_overview",
+    "steady_profiles",
+    "sweep_curves",
+]

@@ -1,0 +1,112 @@
+"""Swept quantities against a load and their ratio to a reference model (Figs. 3, 6, 8, 11)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from poromech.plot.figures import _grid
+from poromech.plot.style import model_style
+
+
+def sweep_curves(
+    models: Sequence,
+    x,
+    values,
+    *,
+    xlabel: str,
+    ylabel: str | Sequence[str],
+    ratio_label: str | Sequence[str] | None = None,
+    reference: str = "linear",
+    axes=None,
+    legend: bool = True,
+):
+    r"""Swept quantities against a load, and their ratio to a reference model (Figs. 3, 6, 8, 11).
+
+    One row per quantity: on the left the values against ``x`` on linear
+    axes, on the right their ratio to the reference model's on a logarithmic
+    axis. Each model is drawn in its style (:func:`~poromech.plot.model_style`).
+    The values are in the units to be shown, for example the variables of a
+    :func:`poromech.sweep.sweep` Dataset over their scales (Fig. 8 is two rows:
+    delta*/L and q* mu L/(k0 M) against Delta p*/M).
+
+    Parameters
+    ----------
+    models : sequence of Model
+        One per curve.
+    x : array_like
+        The loads, shape (n,).
+    values : array_like
+        Shape ``(len(models), n)`` for one quantity, or ``(rows, len(models), n)``;
+        NaN where a point failed.
+    xlabel : str
+        Label of the load axis (of both panels of a row).
+    ylabel : str or sequence of str
+        Label of each row's values.
+    ratio_label : str or sequence of str, optional
+        Label of each row's ratio axis; default "ratio to" the reference.
+    reference : str
+        Name of the model the ratios are taken to.
+    axes : array of Axes, optional
+        A ``rows x 2`` grid (or a pair for one row) to draw into.
+    legend : bool
+        Label the models (in the first panel).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For shapes that do not match, labels not one per row, or an unknown reference.
+    """
+    models = list(models)
+    x = np.asarray(x, dtype=float)
+    values = np.asarray(values, dtype=float)
+    one = values.ndim == 2
+    rows = values[None] if one else values
+    if x.ndim != 1 or rows.ndim != 3 or rows.shape[1:] != (len(models), x.size) or not models:
+        raise ValueError(
+            f"values must have shape (len(models), len(x)) = ({len(models)}, {x.size}) "
+            f"or (rows, {len(models)}, {x.size}), got {values.shape}"
+        )
+    nrow = rows.shape[0]
+    ylabels = _per_row(ylabel, nrow, "ylabel")
+    if ratio_label is None:
+        ratio_label = [f"ratio to {reference}"] * nrow
+    ratio_labels = _per_row(ratio_label, nrow, "ratio_label")
+    names = [m.name for m in models]
+    if reference not in names:
+        raise ValueError(
+            f"reference must name one of the models drawn ({', '.join(names)}), got {reference!r}"
+        )
+    ref = names.index(reference)
+    fig, grid = _grid(nrow, 2, axes, "rows x (values, ratio)", width=3.2, height=2.8, sharey=False)
+    styles = [model_style(m) for m in models]
+    for row, ax_lin, ax_ratio, label, rlabel in zip(
+        rows, grid[:, 0], grid[:, 1], ylabels, ratio_labels, strict=True
+    ):
+        base = row[ref]
+        for style, y in zip(styles, row, strict=True):
+            ax_lin.plot(x, y, **style)
+            ok = (base != 0) & np.isfinite(base) & np.isfinite(y)
+            ratio = np.full(y.shape, np.nan)
+            ratio[ok] = y[ok] / base[ok]
+            ax_ratio.plot(x, ratio, **style)
+        ax_ratio.set_yscale("log")
+        ax_lin.set_ylabel(label)
+        ax_ratio.set_ylabel(rlabel)
+    for ax in grid[-1]:
+        ax.set_xlabel(xlabel)
+    if legend:
+        grid[0, 0].legend(fontsize="small", frameon=False)
+    return fig
+
+
+def _per_row(labels, nrow: int, name: str) -> list[str]:
+    labels = [labels] if isinstance(labels, str) else list(labels)
+    if len(labels) != nrow:
+        raise ValueError(f"{name} must hold one label per row ({nrow}), got {len(labels)}")
+    return labels
