@@ -83,7 +83,10 @@ def sweep_curves(
             f"reference must name one of the models drawn ({', '.join(names)}), got {reference!r}"
         )
     ref = names.index(reference)
-    fig, grid = _grid(nrow, 2, axes, "rows x (values, ratio)", width=3.2, height=2.8, sharey=False)
+    width = 3.2 if nrow > 1 else 2.6  # one row: 6.4 x 2.8 in; Fig. 8: 7.6 x 5.6 in
+    fig, grid = _grid(
+        nrow, 2, axes, "rows x (values, ratio)", width=width, sharey=False, height=2.8
+    )
     styles = [model_style(m) for m in models]
     for row, ax_lin, ax_ratio, label, rlabel in zip(
         rows, grid[:, 0], grid[:, 1], ylabels, ratio_labels, strict=True
