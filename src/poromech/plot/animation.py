@@ -8,7 +8,7 @@ import numpy as np
 
 from poromech.plot.figures import _pyplot, close
 from poromech.plot.labels import LAGRANGIAN_LABEL, SOLUTION_FIELDS, _check_fields
-from poromech.plot.run import _Run
+from poromech.plot.run import _Run, _run
 from poromech.plot.style import EDGE_COLOR, POROSITY_CMAP
 
 
@@ -93,7 +93,7 @@ def animate(
     else:
         raise ValueError(f"path must end in .gif or .mp4, got {str(path)!r}")
     fields = _check_fields(fields, SOLUTION_FIELDS)
-    run = _Run(solution)
+    run = _run(solution)
     plt = _pyplot()
     L = run.scales["L"]
     idx = _frame_indices(run, frames)

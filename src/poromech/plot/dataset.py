@@ -22,8 +22,10 @@ def is_dataset(data) -> bool:
     return hasattr(data, "data_vars") and hasattr(data, "attrs")
 
 
-def read(run, ds, name: str) -> None:
-    """Fill a :class:`~poromech.plot.run._Run` from a Dataset; ValueError if it is not a run's."""
+def run_of(ds, name: str):
+    """The :class:`~poromech.plot.run._Run` of a Dataset; ValueError if it is not a run's."""
+    from poromech.plot.run import _Run
+
     required = ("t", "X", *SERIES)
     needed = ("model", "kinematics", "material_L", "material_M", "material_k0", "material_mu")
     missing = [v for v in required if v not in ds.variables]
@@ -40,19 +42,21 @@ def read(run, ds, name: str) -> None:
     attrs = ds.attrs
     L, M = float(attrs["material_L"]), float(attrs["material_M"])
     k0, mu = float(attrs["material_k0"]), float(attrs["material_mu"])
-    run.t = np.asarray(ds["t"].values, dtype=float)
-    run._get = lambda key: np.asarray(ds[key].values, dtype=float)
-    run.scales = {"L": L, "M": M, "flux": k0 * M / (mu * L), "T_pe": mu * L**2 / (k0 * M)}
     parts = (
         _law(attrs.get("elasticity")),
         _law(attrs.get("permeability")),
         str(attrs["kinematics"]),
     )
-    run.name = str(attrs["model"])
-    run.style = _style(parts, run.name)
-    run.consolidation = str(attrs.get("problem", "")) == "Consolidation"
-    run.imposed = str(attrs.get("imposed", ""))
-    run.loads = {key: attrs.get(key) for key in ("load", "pressure_drop", "flux")}
+    return _Run(
+        t=np.asarray(ds["t"].values, dtype=float),
+        get=lambda key: np.asarray(ds[key].values, dtype=float),
+        scales={"L": L, "M": M, "flux": k0 * M / (mu * L), "T_pe": mu * L**2 / (k0 * M)},
+        style=_style(parts, str(attrs["model"])),
+        name=str(attrs["model"]),
+        consolidation=str(attrs.get("problem", "")) == "Consolidation",
+        imposed=str(attrs.get("imposed", "")),
+        loads={key: attrs.get(key) for key in ("load", "pressure_drop", "flux")},
+    )
 
 
 def _law(text) -> str | None:

@@ -21,7 +21,7 @@ from poromech.plot.labels import (
     TIME_LABEL,
     _check_fields,
 )
-from poromech.plot.run import _indices, _Run, _runs
+from poromech.plot.run import _indices, _run, _runs
 
 #: The panels :func:`relaxation_history` can draw.
 HISTORY_PANELS = {
@@ -256,7 +256,7 @@ def solution_overview(
     ValueError, TypeError
         As :func:`profiles`.
     """
-    run = _Run(solution)
+    run = _run(solution)
     fields = _check_fields(fields, SOLUTION_FIELDS)
     plt = _pyplot()
     ncol = max(len(fields), 2)

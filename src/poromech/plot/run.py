@@ -1,6 +1,6 @@
 """A run as the figures see it: its arrays, its scales, its style, its output times.
 
-:class:`_Run` reads a :class:`~poromech.results.Solution`; the xarray Dataset
+:func:`_run` reads a :class:`~poromech.results.Solution`; the xarray Dataset
 of one (``Solution.to_xarray()``, :func:`poromech.read_netcdf`) is read by
 :mod:`poromech.plot.dataset`, so that a run written to NetCDF can be drawn
 later without the model objects.
@@ -8,7 +8,8 @@ later without the model objects.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -20,6 +21,7 @@ from poromech.results import Solution
 PAPER_TIMES = (0.0, 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0)
 
 
+@dataclass(frozen=True)
 class _Run:
     """A Solution (or its Dataset) seen through one interface: arrays, scales, style.
 
@@ -27,6 +29,8 @@ class _Run:
     ----------
     t : ndarray
         Output times [s].
+    get : callable
+        ``get(name)``: a field or series of the run as a float array, SI.
     scales : dict
         ``"L"``, ``"M"``, ``"flux"`` (k0 M/(mu L)) and ``"T_pe"``, SI.
     style : dict
@@ -40,40 +44,23 @@ class _Run:
     loads : dict
         The problem's ``load``, ``pressure_drop`` and ``flux`` (SI, a number,
         a callable or None).
+    solution : Solution or None
+        The Solution read (None for a Dataset).
     """
 
-    def __init__(self, data, name: str = "solution"):
-        from poromech.plot import dataset
-
-        self.solution = None
-        if dataset.is_dataset(data):
-            dataset.read(self, data, name)
-        elif isinstance(data, Solution):
-            self._from_solution(data)
-        else:
-            raise TypeError(
-                f"{name} must be a Solution or the xarray Dataset of one "
-                f"(Solution.to_xarray() or read_netcdf()), got {type(data).__name__}"
-            )
-        if self.t.size == 0:
-            raise ValueError(f"{name} holds no output times")
-
-    def _from_solution(self, sol) -> None:
-        mat = sol.model.material
-        self.solution = sol
-        self.t = np.asarray(sol.t, dtype=float)
-        self._get = lambda key: np.asarray(getattr(sol, key), dtype=float)
-        self.scales = {"L": mat.L, "M": mat.M, "flux": mat.flux_scale, "T_pe": mat.T_pe}
-        self.style = model_style(sol.model)
-        self.name = sol.model.name
-        self.consolidation = isinstance(sol.problem, Consolidation)
-        self.imposed = sol.problem.imposed
-        keys = ("load", "pressure_drop", "flux")
-        self.loads = {key: getattr(sol.problem, key, None) for key in keys}
+    t: np.ndarray
+    get: Callable[[str], np.ndarray]
+    scales: dict
+    style: dict
+    name: str
+    consolidation: bool
+    imposed: str
+    loads: dict
+    solution: Solution | None = None
 
     def values(self, key: str) -> np.ndarray:
         """A field or series of the run, SI."""
-        return self._get(key)
+        return self.get(key)
 
     def scale(self, name: str | None) -> float:
         """The scale of a quantity (see :mod:`poromech.plot.labels`); 1 for None."""
@@ -118,11 +105,45 @@ class _Run:
         return f"{self.name}: " + ", ".join(parts)
 
 
+def _run(data, name: str = "solution") -> _Run:
+    """Read a Solution, or the Dataset of one (:mod:`poromech.plot.dataset`)."""
+    from poromech.plot import dataset
+
+    if dataset.is_dataset(data):
+        run = dataset.run_of(data, name)
+    elif isinstance(data, Solution):
+        run = _run_of_solution(data)
+    else:
+        raise TypeError(
+            f"{name} must be a Solution or the xarray Dataset of one "
+            f"(Solution.to_xarray() or read_netcdf()), got {type(data).__name__}"
+        )
+    if run.t.size == 0:
+        raise ValueError(f"{name} holds no output times")
+    return run
+
+
+def _run_of_solution(sol: Solution) -> _Run:
+    mat = sol.model.material
+    keys = ("load", "pressure_drop", "flux")
+    return _Run(
+        t=np.asarray(sol.t, dtype=float),
+        get=lambda key: np.asarray(getattr(sol, key), dtype=float),
+        scales={"L": mat.L, "M": mat.M, "flux": mat.flux_scale, "T_pe": mat.T_pe},
+        style=model_style(sol.model),
+        name=sol.model.name,
+        consolidation=isinstance(sol.problem, Consolidation),
+        imposed=sol.problem.imposed,
+        loads={key: getattr(sol.problem, key, None) for key in keys},
+        solution=sol,
+    )
+
+
 def _runs(solutions, name: str) -> list[_Run]:
-    """One or several runs, each read by :class:`_Run`; ValueError for none."""
+    """One or several runs, each read by :func:`_run`; ValueError for none."""
     if not isinstance(solutions, Sequence):
         solutions = [solutions]  # one run (or something that _Run rejects)
-    runs = [_Run(s, f"{name}[{i}]") for i, s in enumerate(solutions)]
+    runs = [_run(s, f"{name}[{i}]") for i, s in enumerate(solutions)]
     if not runs:
         raise ValueError(f"{name} must hold at least one solution, got an empty sequence")
     return runs
@@ -144,7 +165,7 @@ def default_times(solution) -> np.ndarray:
     ndarray
         Increasing output times of the solution [s].
     """
-    run = _Run(solution)
+    run = _run(solution)
     return run.t[_default_indices(run)]
 
 
