@@ -256,7 +256,8 @@ def test_bad_input(solutions, call, error, fragment):
 def test_matplotlib_is_imported_only_when_drawing():
     code = (
         "import sys, poromech.plot; assert 'matplotlib' not in sys.modules; "
-        "import poromech.cli; assert 'matplotlib' not in sys.modules"
+        "import poromech.cli; assert 'matplotlib' not in sys.modules; "
+        "import poromech.reproduce; assert 'matplotlib' not in sys.modules"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=60)
 

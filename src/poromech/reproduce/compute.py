@@ -61,8 +61,7 @@ class Reproduction:
     def tau(self, kind: str, name: str, level: float) -> float:
         """tau/T_pe of a model at a load level (|sigma'*|/M or Delta p*/M) of the sweep."""
         ds = self.tau_sweeps[kind]
-        coord = "load" if kind == "consolidation" else "pressure_drop"
-        values = np.abs(ds[coord].values)
+        values = np.abs(ds[coord(kind)].values)
         i = int(np.argmin(np.abs(values - level)))
         if abs(values[i] - level) > 1e-9:
             raise KeyError(f"{kind} sweep has no load {level}")
@@ -75,10 +74,12 @@ class Reproduction:
 
 
 def coord(kind: str) -> str:
+    """The load coordinate of a sweep: ``"load"`` (consolidation) or ``"pressure_drop"``."""
     return "load" if kind == "consolidation" else "pressure_drop"
 
 
 def problem_of(kind: str, level: float):
+    """The problem at a load level: sigma'*/M = -level, or Delta p*/M = level."""
     if kind == "consolidation":
         return Consolidation(load=-level)
     return FluidDriven(pressure_drop=level)
