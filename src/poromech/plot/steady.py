@@ -10,6 +10,7 @@ from poromech.plot.columns import _Column, _draw_columns
 from poromech.plot.labels import DEFAULT_FIELDS, STEADY_FIELDS, _check_fields
 from poromech.plot.style import model_style
 from poromech.problems import Consolidation
+from poromech.results import SteadyState
 
 
 def steady_profiles(
@@ -52,7 +53,7 @@ def steady_profiles(
     ValueError
         For no states, an unknown field or a wrong grid of axes.
     """
-    states = [states] if hasattr(states, "fields") else list(states)
+    states = [states] if isinstance(states, SteadyState) else list(states)
     if not states:
         raise ValueError("states must hold at least one SteadyState, got an empty sequence")
     fields = _check_fields(fields, STEADY_FIELDS)

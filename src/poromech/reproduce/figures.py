@@ -24,9 +24,6 @@ from poromech.reproduce import captions
 from poromech.reproduce.compute import Reproduction, coord
 from poromech.reproduce.settings import FIG4_TIMES, FIG9_TIMES, PHI0, RUN_LEVEL, THREE
 
-#: The kinds of loading, by the figures that show them.
-_KINDS = ("consolidation", "fluid-driven")
-
 
 @dataclass(frozen=True)
 class FigureSpec:
@@ -177,7 +174,7 @@ def _timescale(data: dict):
     )
 
 
-C, F = _KINDS
+C, F = "consolidation", "fluid-driven"  # the two kinds of loading, as the sweeps name them
 
 #: Figs. 1-11 of the paper.
 FIGURES = (
