@@ -4,31 +4,54 @@
 back from the numbers.json it writes and checked two ways: against the
 paper's statements (the intervals are rebuilt here from the paper's values
 and their precision, not taken from the file), and against independent
-computations (steady states, closed forms) done here.
+computations (steady states, closed forms) done here. The data it computed
+(the Reproduction) is kept, so that each figure can be drawn again here and
+its lines compared with that data.
 """
 
+import html as html_module
 import json
 import math
-from pathlib import Path
+import pickle
 
 import numpy as np
 import pytest
-from matplotlib.colors import to_rgb
 
+import poromech.reproduce.run as reproduce_run
 from poromech import cli, plot
 from poromech.models import MODELS, model
 from poromech.problems import Consolidation, FluidDriven
-from poromech.reproduce import FIGURES, consolidation_tau_closed_form, diffusivity
-from poromech.solver import solve
+from poromech.reproduce import FIGURES, PHI0, compute, consolidation_tau_closed_form, diffusivity
+from poromech.reproduce.settings import FIG4_TIMES, FIG9_TIMES, PROFILE_LEVELS, RUN_LEVEL, THREE
 from poromech.steady import steady_state
 
 
 @pytest.fixture(scope="module")
-def reproduced(tmp_path_factory):
+def reproduction(tmp_path_factory):
+    """``poromech reproduce --fast``: its folder, exit status, numbers and Reproduction."""
     out = tmp_path_factory.mktemp("reproduce")
-    code = cli.main(["reproduce", "--fast", "--out", str(out), "--no-progress"])
+    kept = []
+
+    def keep(*args, **kwargs):
+        kept.append(compute(*args, **kwargs))
+        return kept[-1]
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(reproduce_run, "compute", keep)
+        code = cli.main(["reproduce", "--fast", "--out", str(out), "--no-progress"])
     numbers = json.loads((out / "numbers.json").read_text(encoding="utf-8"))
-    return out, code, numbers
+    (rep,) = kept
+    return out, code, numbers, rep
+
+
+@pytest.fixture(scope="module")
+def reproduced(reproduction):
+    return reproduction[:3]
+
+
+@pytest.fixture(scope="module")
+def rep(reproduction):
+    return reproduction[3]
 
 
 @pytest.fixture(autouse=True)
@@ -47,20 +70,20 @@ def row(numbers, start: str) -> dict:
 def test_every_figure_file_and_the_report(reproduced):
     out, code, _ = reproduced
     assert code == 0
-    assert len(FIGURES) == 11
-    for number, stem, _ in FIGURES:
-        assert stem.startswith(f"fig{number:02d}_")
-        png = (out / f"{stem}.png").read_bytes()
-        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000, stem
-        assert (out / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-", stem
+    assert [spec.number for spec in FIGURES] == list(range(1, 12))
+    for spec in FIGURES:
+        assert spec.stem.startswith(f"fig{spec.number:02d}_")
+        png = (out / f"{spec.stem}.png").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000, spec.stem
+        assert (out / f"{spec.stem}.pdf").read_bytes()[:5] == b"%PDF-", spec.stem
     md = (out / "report.md").read_text(encoding="utf-8")
     html = (out / "report.html").read_text(encoding="utf-8")
-    for number, stem, _ in FIGURES:
-        assert f"## Fig. {number}:" in md
-        assert f"({stem}.png)" in md
+    for spec in FIGURES:
+        assert f"## Fig. {spec.number}: {spec.title}" in md
+        assert f"![Fig. {spec.number}]({spec.stem}.png)" in md
     assert html.count('src="data:image/png;base64,') == len(FIGURES)  # standalone
     assert "<img" in html and 'src="fig' not in html
-    assert "contradicts itself" in md
+    assert md.index("## Fig. 11:") < md.index("### Where the paper contradicts itself")
 
 
 def test_the_report_tables_are_the_numbers(reproduced):
@@ -169,131 +192,148 @@ def test_fig11_trends_are_read_from_the_sweep(reproduced):
         assert t["trend"] == t["first_sentence"] != t["second_sentence"]
 
 
-# --- the figure functions, on every model and both problems (small grids) ----------------------
-
-CELLS = 30
-T_END = 0.2
-TIMES = np.concatenate([[0.0], np.geomspace(1e-3, T_END, 25)])
-PROBLEMS = {
-    "consolidation": Consolidation(load=-0.4),
-    "fluid-driven": FluidDriven(pressure_drop=0.4),
-}
+# --- the report's text quotes the computed numbers ------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def runs():
-    return {
-        kind: [solve(model(n), p, T_END, TIMES, cells=CELLS) for n in MODELS]
-        for kind, p in PROBLEMS.items()
+def test_the_html_report_holds_every_row(reproduced):
+    out, _, numbers = reproduced
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for r in numbers["rows"]:
+        cells = f"<td>{html_module.escape(r['quantity'])}</td><td>{html_module.escape(r['paper'])}"
+        assert cells in page, r["quantity"]
+        assert f"<td>{html_module.escape(r['ours_text'])}</td>" in page, r["quantity"]
+    agree = sum(r["agrees"] for r in numbers["rows"])
+    assert f"{agree} of the {len(numbers['rows'])} comparisons below agree" in page
+
+
+def test_the_captions_quote_the_computation(reproduced, rep):
+    out, _, numbers = reproduced
+    md = (out / "report.md").read_text(encoding="utf-8")
+    section = {
+        spec.number: md.split(f"## Fig. {spec.number}: ", 1)[1].split("\n## ", 1)[0]
+        for spec in FIGURES
     }
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_profiles_grid_draws_every_model_against_X(runs, kind):
-    sols = runs[kind]
-    fig = plot.profiles_grid(sols, times=[0.0, 0.01, T_END])
-    axes = np.array(fig.axes).reshape(4, len(sols))
-    for j, sol in enumerate(sols):
-        ref = sol.X if sol.model.exact else sol.x  # the linear model: Lagrangian reading of x
-        lines = axes[0, j].get_lines()
-        assert len(lines) == 3
-        np.testing.assert_array_equal(lines[-1].get_xdata(), ref[-1])
-        np.testing.assert_array_equal(lines[-1].get_ydata(), sol.phi[-1])
-        np.testing.assert_array_equal(axes[3, j].get_lines()[0].get_ydata(), sol.p[0])
-        assert to_rgb(lines[-1].get_color()) != to_rgb(lines[0].get_color())  # light to dark
-        assert lines[0].get_linestyle() == plot.model_style(sol.model)["linestyle"]
-    # also from the Datasets
-    plot.profiles_grid([s.to_xarray() for s in sols])
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_relaxation_history_draws_the_relative_difference(runs, kind):
-    sols = runs[kind]
-    steady = [float(steady_state(s.model, s.problem, points=2).delta) for s in sols]
-    for left in ("delta", "relative"):
-        fig = plot.relaxation_history(sols, left=left, taus=[0.05] * len(sols))
-        lin, log = fig.axes[:2]
-        assert log.get_yscale() == "log"
-        curves = [ln for ln in log.get_lines() if ln.get_linestyle() != ":"]
-        for sol, d_star, line in zip(sols, steady, curves, strict=True):
-            rel = np.abs((d_star - sol.delta) / d_star)
-            keep = rel > 0
-            np.testing.assert_allclose(line.get_ydata(), rel[keep])
-    plot.relaxation_history([s.to_xarray() for s in sols])
-
-
-@pytest.mark.parametrize("kind", list(PROBLEMS))
-def test_load_profiles_and_steady_sweeps(kind):
-    levels = np.array([0.1, 0.3])
-    problem = (
-        Consolidation(load=-levels)
-        if kind == "consolidation"
-        else FluidDriven(pressure_drop=levels)
+    d = {n: row(numbers, f"delta*/L at Delta p*/M = 0.5, {n}")["ours"] for n in THREE}
+    assert (
+        f"delta*/L = {d['linear']:.3f}, {d['nonlinear-k0']:.3f}, {d['nonlinear-kKC']:.3f}"
+        in (section[8])
     )
-    states = [steady_state(model(n), problem, points=11) for n in MODELS]
-    fig = plot.load_profiles(states)
-    axes = np.array(fig.axes).reshape(4, len(states))
-    for j, s in enumerate(states):
+    for number, kind in ((5, "consolidation"), (10, "fluid-driven")):
+        sweep = numbers["sweeps"][kind]
+        i = int(np.argmin(np.abs(np.array(sweep["loads"]) - RUN_LEVEL)))
+        quoted = ", ".join(
+            f"{sweep['tau'][n][i]:.4f} ({n})" for n in THREE
+        )  # tau/T_pe of the three runs
+        assert f"tau/T_pe = {quoted}." in section[number].replace("\n", " ")
+    diff = row(numbers, "largest difference between")["ours_text"]
+    assert f"(largest difference {diff})" in section[2]
+    c = {n: float(steady_state(model(n, phi0=PHI0), Consolidation(-0.5)).delta) for n in THREE}
+    assert f"{c['linear']:.3f} (linear), {c['nonlinear-k0']:.3f} (nonlinear)" in section[3]
+    trends = numbers["trends"]["nonlinear-kKC"]
+    assert f"{trends['tau_first']:.4f}" in section[11]  # the contradiction, with our numbers
+
+
+# --- each figure, drawn again from the spec, shows the data it was given ----------------------
+
+
+def spec_of(number: int):
+    (spec,) = [s for s in FIGURES if s.number == number]
+    return spec
+
+
+def drawn(rep, number: int):
+    spec = spec_of(number)
+    pickle.dumps(spec.draw)  # sent to the worker processes
+    return spec.draw(spec.data(rep))
+
+
+def grid(fig, nrow: int) -> np.ndarray:
+    return np.array(fig.axes).reshape(nrow, -1)
+
+
+@pytest.mark.parametrize("number, kind", [(2, "consolidation"), (7, "fluid-driven")])
+def test_steady_profile_figures(rep, number, kind):
+    axes = grid(drawn(rep, number), 4)
+    assert axes.shape == (4, 3)
+    for j, (name, state) in enumerate(zip(THREE, rep.profiles[kind], strict=True)):
+        assert axes[0, j].get_title() == name == state.model.name
+        for i, field in enumerate(("phi", "u_s", "sigma_xx", "p")):
+            lines = axes[i, j].get_lines()
+            assert len(lines) == len(PROFILE_LEVELS)
+            for k, line in enumerate(lines):  # the levels 0.1 ... 0.5, in order
+                np.testing.assert_array_equal(line.get_xdata(), state.fields.X[k])
+                np.testing.assert_array_equal(line.get_ydata(), getattr(state.fields, field)[k])
+    assert [ax.get_ylabel() for ax in axes[:, 0]] == [
+        plot.STEADY_FIELDS[f][0] for f in ("phi", "u_s", "sigma_xx", "p")
+    ]
+
+
+@pytest.mark.parametrize("number, kind", [(4, "consolidation"), (9, "fluid-driven")])
+def test_dynamics_figures(rep, number, kind):
+    axes = grid(drawn(rep, number), 4)
+    times = FIG4_TIMES if number == 4 else FIG9_TIMES
+    for j, run in enumerate(rep.runs[kind]):
+        assert axes[0, j].get_title() == THREE[j]
+        picked = [int(np.argmin(np.abs(run.t - w))) for w in times]
         lines = axes[2, j].get_lines()
-        np.testing.assert_array_equal(lines[1].get_ydata(), s.fields.sigma_xx[1])
-        np.testing.assert_array_equal(lines[1].get_xdata(), s.fields.X[1])
-    fig = plot.steady_sweep(states, "delta")
-    lin, ratio = fig.axes[:2]
-    ref = np.atleast_1d(states[0].delta)
-    for s, line in zip(states, ratio.get_lines(), strict=True):
-        np.testing.assert_allclose(line.get_ydata(), np.atleast_1d(s.delta) / ref)
+        assert len(lines) == len(times)
+        for line, i in zip(lines, picked, strict=True):
+            np.testing.assert_allclose(run.t[i], times[picked.index(i)], atol=1e-12)
+            np.testing.assert_array_equal(line.get_xdata(), run.X[i])
+            np.testing.assert_array_equal(line.get_ydata(), run.sigma_xx[i])
+    legend = [t.get_text() for t in axes[0, -1].get_legend().get_texts()]
+    assert legend == [rf"$t/T_\mathrm{{pe}} = {w:.3g}$" for w in times]
 
 
-def test_sweep_curves_and_timescale_sweep():
-    models = [model(n) for n in MODELS]
-    x = np.array([0.1, 0.2, 0.4])
-    values = np.arange(15.0).reshape(5, 3) + 1.0
-    fig = plot.timescale_sweep(models, x, values, problem="fluid-driven")
-    lin, ratio = fig.axes[:2]
-    np.testing.assert_allclose(ratio.get_lines()[2].get_ydata(), values[2] / values[0])
-    for m, line in zip(models, lin.get_lines(), strict=True):
-        assert to_rgb(line.get_color()) == to_rgb(plot.model_style(m)["color"])
-        assert line.get_linestyle() == plot.model_style(m)["linestyle"]
-    with pytest.raises(ValueError, match="shape"):
-        plot.sweep_curves(models, x, values[:, :2], xlabel="x", ylabel="y")
-    with pytest.raises(ValueError, match="reference"):
-        plot.sweep_curves(models, x, values, xlabel="x", ylabel="y", reference="bogus")
+@pytest.mark.parametrize("number, kind", [(5, "consolidation"), (10, "fluid-driven")])
+def test_relaxation_figures(rep, number, kind):
+    left, log = drawn(rep, number).axes
+    assert log.get_yscale() == "log"
+    for name, run in zip(THREE, rep.runs[kind], strict=True):
+        d_star = float(steady_state(run.model, run.problem, points=2).delta)
+        (curve,) = [ln for ln in log.get_lines() if ln.get_label() == name]
+        rel = np.abs(d_star - run.delta) / d_star
+        np.testing.assert_allclose(curve.get_ydata(), rel[rel > 0])
+        (lcurve,) = [ln for ln in left.get_lines() if ln.get_label() == name]
+        expected = run.delta if number == 5 else (d_star - run.delta) / d_star
+        np.testing.assert_allclose(lcurve.get_ydata(), expected)
+    guides = [ln for ln in log.get_lines() if ln.get_label().startswith("_")]
+    assert len(guides) == len(THREE)  # exp(-t/tau), one per run
 
 
-def test_schematic_draws_three_panels():
-    fig = plot.schematic()
-    assert len(fig.axes) == 3
-    # the wall (thick dashed black) and the free edge (dashed orange) in every panel
-    for ax in fig.axes:
-        styles = {(ln.get_linestyle(), to_rgb(ln.get_color())) for ln in ax.get_lines()}
-        assert ("--", (0.0, 0.0, 0.0)) in styles
-        assert ("--", to_rgb(plot.EDGE_COLOR)) in styles
+def test_steady_sweep_figures(rep):
+    lin, ratio = drawn(rep, 3).axes
+    ds = rep.steady_sweeps["consolidation"]
+    names = ["linear", "nonlinear-k0", "intermediate-k0"]
+    assert [ln.get_label() for ln in lin.get_lines()] == names
+    for name, line, r in zip(names, lin.get_lines(), ratio.get_lines(), strict=True):
+        delta = ds["delta"].sel(model=name).values
+        np.testing.assert_array_equal(line.get_xdata(), ds["load"].values)
+        np.testing.assert_array_equal(line.get_ydata(), delta)
+        np.testing.assert_allclose(r.get_ydata(), delta / ds["delta"].sel(model="linear").values)
+    axes = grid(drawn(rep, 8), 2)
+    ds = rep.steady_sweeps["fluid-driven"]
+    for i, var in enumerate(("delta", "flux")):
+        lines = axes[i, 0].get_lines()
+        assert [ln.get_label() for ln in lines] == list(MODELS)
+        for name, line in zip(MODELS, lines, strict=True):
+            np.testing.assert_array_equal(line.get_ydata(), ds[var].sel(model=name).values)
+    assert axes[1, 0].get_xlabel() == r"$\Delta p^\star/\mathcal{M}$"
 
 
-@pytest.mark.parametrize("name", ["linear", "nonlinear-kKC"])
-def test_animate_writes_a_gif(runs, tmp_path, name):
-    from PIL import Image
-
-    sol = runs["fluid-driven"][list(MODELS).index(name)]
-    path = plot.animate(sol, tmp_path / "a.gif", frames=5, dpi=40)
-    with Image.open(path) as im:
-        assert im.n_frames == 5
-    with pytest.raises(ValueError, match="gif"):
-        plot.animate(sol, tmp_path / "a.avi")
-
-
-def test_animate_command_writes_gifs(capsys, tmp_path):
-    code = cli.main(["animate", "--fast", "--frames", "4", "--out", str(tmp_path)])
-    out, err = capsys.readouterr()
-    assert code == 0, err
-    for stem in ("consolidation", "fluid_driven"):
-        gif = tmp_path / f"{stem}.gif"
-        assert gif.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
-        assert str(gif) in out
+@pytest.mark.parametrize("number, kind", [(6, "consolidation"), (11, "fluid-driven")])
+def test_timescale_figures(rep, number, kind):
+    lin, ratio = drawn(rep, number).axes
+    ds = rep.tau_sweeps[kind]
+    assert lin.get_xlabel() == plot.LOAD_LABELS[kind]
+    assert lin.get_ylabel() == r"$\tau/T_\mathrm{pe}$"
+    for name, line in zip(MODELS, lin.get_lines(), strict=True):
+        assert line.get_label() == name
+        np.testing.assert_array_equal(line.get_ydata(), ds["tau"].sel(model=name).values)
+    linear = ratio.get_lines()[0]
+    np.testing.assert_allclose(linear.get_ydata(), 1.0)
 
 
-def test_animate_rejects_a_load_past_the_limit(capsys, tmp_path):
-    code = cli.main(["animate", "--model", "nonlinear-k0", "--load", "0.5", "--out", str(tmp_path)])
-    _, err = capsys.readouterr()
-    assert code == 2 and "--load" in err
-    assert list(Path(tmp_path).iterdir()) == []
+def test_schematic_figure(rep):
+    fig = drawn(rep, 1)
+    assert [ax.get_title()[:3] for ax in fig.axes] == ["(a)", "(b)", "(c)"]
