@@ -7,6 +7,7 @@ analytic solutions, and moving-boundary dynamics.
 """
 
 from poromech.analysis import relaxation_time
+from poromech.finite_volume import semi_discretize
 from poromech.laws import (
     Constant,
     Elasticity,
@@ -51,6 +52,7 @@ __all__ = [
     "model",
     "read_netcdf",
     "relaxation_time",
+    "semi_discretize",
     "solve",
     "steady_state",
     "sweep",
