@@ -36,6 +36,13 @@ class Model:
         Any object following the :class:`~poromech.laws.Elasticity` protocol.
     permeability : Permeability
         Any object following the :class:`~poromech.laws.Permeability` protocol.
+    kinematics : {"exact", "linear"}
+        ``"exact"``: large-deformation kinematics on the moving domain
+        [delta(t), L] (Eqs. 30-31). ``"linear"``: linear poroelasticity on the
+        fixed reference domain X in [0, L] (Eqs. 42-43, read in X as the paper's
+        Lagrangian interpretation), with the permeability frozen at k(phi0).
+    name : str, optional
+        A label; the paper's names for the five models built by :func:`model`.
 
     Raises
     ------
@@ -43,13 +50,6 @@ class Model:
         For a law that lacks a method of its protocol, or that carries a
         parameter the material owns (``M``, ``k0``, ...), which would give the
         model two values of one parameter.
-    kinematics : {"exact", "linear"}
-        ``"exact"``: large-deformation kinematics on the moving domain
-        [delta(t), L] (Eqs. 30-31). ``"linear"``: linear poroelasticity on the
-        fixed domain [0, L] (Eqs. 42-43), with the permeability frozen at
-        k(phi0).
-    name : str, optional
-        A label; the paper's names for the five models built by :func:`model`.
     """
 
     material: Material
@@ -79,8 +79,7 @@ class Model:
             if not callable(getattr(self.permeability, attr, None)):
                 raise ValueError(
                     f"permeability law {self.permeability!r} has no method {attr}(phi, material); "
-                    "see "
-                    "poromech.laws.Permeability for what a law must provide"
+                    "see poromech.laws.Permeability for what a law must provide"
                 )
 
     def replace(self, **changes) -> Model:
