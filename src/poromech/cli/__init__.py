@@ -1,11 +1,13 @@
 """The ``poromech`` command line: parse, call the library, print.
 
 This is the only package that reads ``sys.argv``. Each command is one module
-with ``add_parser(subparsers)``, which builds its parser, and ``run(args)``,
-which does the work and returns the exit status; :data:`COMMANDS` maps the
-command names to these modules. The options shared between commands (model,
-material, loading) are built once in :mod:`poromech.cli.options`, and the
-shared printing in :mod:`poromech.cli.output`.
+with ``HELP``, ``DESCRIPTION`` and ``EPILOG`` (what its help says),
+``add_arguments(parser)``, which adds its options, and ``run(args)``, which
+does the work and returns the exit status; :data:`COMMANDS` maps the command
+names to these modules, and :func:`build_parser` makes a parser of each. The
+options shared between commands (model, material, loading, progress) are built
+once in :mod:`poromech.cli.options`, and the shared printing in
+:mod:`poromech.cli.output`.
 
 Bad arguments, including a ``ValueError`` raised by the library, end with exit
 status 2 and one line on stderr, in argparse's style (a run file with mistakes
@@ -23,11 +25,11 @@ from collections.abc import Sequence
 from poromech import __version__
 
 from . import animate, init, plot, reproduce, run, steady, sweep
-from .output import PROG, UNITS_NOTE, Parser, error_line
+from .output import PROG, UNITS_NOTE, Formatter, Parser, error_line
 
 __all__ = ["COMMANDS", "build_parser", "main"]
 
-#: The commands by name, in the order of the help, each a module with add_parser and run.
+#: The commands by name, in the order of the help, each a module with add_arguments and run.
 COMMANDS = {
     "steady": steady,
     "run": run,
@@ -59,8 +61,16 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(
         title="commands", dest="command", metavar="COMMAND", required=True
     )
-    for command in COMMANDS.values():
-        command.add_parser(subparsers)
+    for name, command in COMMANDS.items():
+        p = subparsers.add_parser(
+            name,
+            help=command.HELP,
+            description=command.DESCRIPTION,
+            epilog=command.EPILOG,
+            formatter_class=Formatter,
+        )
+        command.add_arguments(p)
+        p.set_defaults(func=command.run)
     return parser
 
 

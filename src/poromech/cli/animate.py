@@ -10,7 +10,7 @@ from poromech.problems import FluidDriven
 from poromech.steady import steady_state
 
 from .options import add_model_choice, add_out_dir, at_least, make_out_dir, real
-from .output import SIGNS_NOTE, Formatter, wrap
+from .output import SIGNS_NOTE, wrap
 
 _ANIMATE_DESCRIPTION = """\
 Write animations of a consolidation run and of a fluid-driven run (phi0 = 0.5,
@@ -22,14 +22,14 @@ ffmpeg is available.
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "animate",
-        help="GIF (and MP4) animations of a consolidation and a fluid-driven run",
-        description=_ANIMATE_DESCRIPTION,
-        epilog=wrap(SIGNS_NOTE),
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "GIF (and MP4) animations of a consolidation and a fluid-driven run"
+DESCRIPTION = _ANIMATE_DESCRIPTION
+EPILOG = wrap(SIGNS_NOTE)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     add_out_dir(p, "the animations")
     add_model_choice(p, help="which of the paper's five models to animate")
     p.add_argument(
@@ -57,8 +57,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument(
         "--fast", action="store_true", help="few cells and frames at low resolution (for tests)"
     )
-    p.set_defaults(func=run)
-    return p
 
 
 def run(args: argparse.Namespace) -> int:

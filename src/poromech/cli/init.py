@@ -7,7 +7,7 @@ from pathlib import Path
 
 from poromech import config
 
-from .output import PROG, Formatter
+from .output import PROG
 
 _INIT_DESCRIPTION = """Write a commented example run file: every section and key, with its units,
 valid range and default. Edit it, then run it with 'poromech run FILE.toml'.
@@ -18,13 +18,14 @@ examples:
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "init",
-        help="write a commented example run file for 'poromech run FILE.toml'",
-        description=_INIT_DESCRIPTION,
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "write a commented example run file for 'poromech run FILE.toml'"
+DESCRIPTION = _INIT_DESCRIPTION
+EPILOG = None
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     p.add_argument(
         "path",
         nargs="?",
@@ -34,8 +35,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         help="where to write the example run file",
     )
     p.add_argument("--force", action="store_true", help="overwrite FILE.toml if it exists already")
-    p.set_defaults(func=run)
-    return p
 
 
 def run(args: argparse.Namespace) -> int:

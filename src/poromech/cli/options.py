@@ -214,6 +214,15 @@ def add_loading_options(parser: argparse.ArgumentParser):
     return group
 
 
+def add_no_progress(parser, what: str = "the progress bar"):
+    """``--no-progress``: do not show ``what``, which is shown only when stderr is a terminal."""
+    parser.add_argument(
+        "--no-progress",
+        action="store_true",
+        help=f"do not show {what} (shown only when stderr is a terminal)",
+    )
+
+
 def add_out_dir(parser, what: str):
     """Add ``--out DIR`` (default ``out``), the directory for ``what``."""
     return parser.add_argument(

@@ -8,7 +8,7 @@ from pathlib import Path
 from poromech.results import read_netcdf
 
 from .options import positive, times
-from .output import Formatter, wrap
+from .output import wrap
 
 _PLOT_DESCRIPTION = """\
 Draw a solution written by 'poromech run' as a PNG: the deflection delta(t)
@@ -24,17 +24,17 @@ examples:
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "plot",
-        help="draw a NetCDF file written by 'run' as a PNG (delta(t) and profiles)",
-        description=_PLOT_DESCRIPTION,
-        epilog=wrap(
-            "Axes are in the paper's dimensionless groups: t/T_pe, lengths over L, "
-            "stresses and pressures over M."
-        ),
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "draw a NetCDF file written by 'run' as a PNG (delta(t) and profiles)"
+DESCRIPTION = _PLOT_DESCRIPTION
+EPILOG = wrap(
+    "Axes are in the paper's dimensionless groups: t/T_pe, lengths over L, "
+    "stresses and pressures over M."
+)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     p.add_argument("file", type=Path, metavar="FILE.nc", help="a NetCDF file written by 'run'")
     p.add_argument(
         "--out",
@@ -55,8 +55,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument(
         "--dpi", type=positive, default=120.0, metavar="DPI", help="resolution of the PNG"
     )
-    p.set_defaults(func=run)
-    return p
 
 
 def run(args: argparse.Namespace) -> int:

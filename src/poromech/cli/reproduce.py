@@ -6,8 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from .options import add_out_dir, at_least, make_out_dir, progress_wanted
-from .output import Formatter
+from .options import add_no_progress, add_out_dir, at_least, make_out_dir, progress_wanted
 
 _REPRODUCE_DESCRIPTION = """\
 Regenerate the paper's Figs. 1-11 (PNG and PDF, named after what they show,
@@ -26,13 +25,14 @@ report says which), 2 for bad arguments.
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "reproduce",
-        help="regenerate the paper's figures and numbers, with a report",
-        description=_REPRODUCE_DESCRIPTION,
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "regenerate the paper's figures and numbers, with a report"
+DESCRIPTION = _REPRODUCE_DESCRIPTION
+EPILOG = None
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     add_out_dir(p, "the figures and the report")
     p.add_argument(
         "--fast",
@@ -46,13 +46,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         metavar="N",
         help="worker processes for the sweeps and the figures (default: the usable cores)",
     )
-    p.add_argument(
-        "--no-progress",
-        action="store_true",
-        help="do not show the sweeps' progress bars (shown when stderr is a terminal)",
-    )
-    p.set_defaults(func=run)
-    return p
+    add_no_progress(p, "the sweeps' progress bars")
 
 
 def run(args: argparse.Namespace) -> int:

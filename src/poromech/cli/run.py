@@ -19,6 +19,7 @@ from .options import (
     add_loading_options,
     add_material_options,
     add_model_options,
+    add_no_progress,
     at_least,
     model_from_args,
     positive,
@@ -27,7 +28,13 @@ from .options import (
     quantity,
     times,
 )
-from .output import PROG, UNITS_NOTE, Formatter, describe_loading, describe_model, num
+from .output import (
+    PROG,
+    UNITS_NOTE,
+    describe_loading,
+    describe_model,
+    num,
+)
 
 _RUN_DESCRIPTION = """\
 Integrate one model in time from its relaxed state (phi = phi0, delta = 0)
@@ -77,14 +84,14 @@ def partial_path(out: Path) -> Path:
     return out.with_suffix(".partial.nc")
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "run",
-        help="integrate one model in time and write the solution to NetCDF",
-        description=_RUN_DESCRIPTION,
-        epilog=UNITS_NOTE,
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "integrate one model in time and write the solution to NetCDF"
+DESCRIPTION = _RUN_DESCRIPTION
+EPILOG = UNITS_NOTE
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     p.add_argument(
         "study",
         nargs="?",
@@ -145,15 +152,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         help="NetCDF file for the solution (time series delta, flux, pressure_drop, load "
         "and profiles x, X, phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f)",
     )
-    out.add_argument(
-        "--no-progress",
-        action="store_true",
-        help="do not show the progress bar (it is shown only when stderr is a terminal)",
-    )
+    add_no_progress(out)
     defaults = vars(p.parse_args([]))  # every option at its default
     del defaults["study"]
-    p.set_defaults(func=run, run_defaults=defaults)
-    return p
+    p.set_defaults(run_defaults=defaults)
 
 
 def run_summary(solution, args: argparse.Namespace) -> str:

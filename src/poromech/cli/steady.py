@@ -19,7 +19,13 @@ from .options import (
     model_from_args,
     problem_from_args,
 )
-from .output import UNITS_NOTE, Formatter, describe_model, describe_problem, is_dimensionless, num
+from .output import (
+    UNITS_NOTE,
+    describe_model,
+    describe_problem,
+    is_dimensionless,
+    num,
+)
 
 #: The profiles written by ``steady --fields``, in column order.
 FIELD_COLUMNS = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p")
@@ -38,14 +44,14 @@ examples:
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "steady",
-        help="print the exact steady state of one model (delta*, q*, Delta p*)",
-        description=_STEADY_DESCRIPTION,
-        epilog=UNITS_NOTE,
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "print the exact steady state of one model (delta*, q*, Delta p*)"
+DESCRIPTION = _STEADY_DESCRIPTION
+EPILOG = UNITS_NOTE
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     add_model_options(p)
     add_material_options(p)
     add_loading_options(p)
@@ -72,8 +78,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         metavar="N",
         help="number of points of the profiles, uniform across the sample",
     )
-    p.set_defaults(func=run)
-    return p
 
 
 def run(args: argparse.Namespace) -> int:

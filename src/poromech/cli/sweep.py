@@ -8,8 +8,8 @@ from pathlib import Path
 
 from poromech import config
 
-from .options import progress_wanted
-from .output import PROG, Formatter
+from .options import add_no_progress, progress_wanted
+from .output import PROG
 
 _SWEEP_DESCRIPTION = """\
 Run the parameter sweep that the [sweep] table of a run file describes (see
@@ -36,13 +36,14 @@ examples:
 """
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    p = subparsers.add_parser(
-        "sweep",
-        help="run the parameter sweep of a run file's [sweep] table",
-        description=_SWEEP_DESCRIPTION,
-        formatter_class=Formatter,
-    )
+#: What ``poromech --help`` says of the command.
+HELP = "run the parameter sweep of a run file's [sweep] table"
+DESCRIPTION = _SWEEP_DESCRIPTION
+EPILOG = None
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command's options."""
     p.add_argument("path", type=Path, metavar="FILE.toml", help="run file with a [sweep] table")
     p.add_argument(
         "--scheduler",
@@ -57,9 +58,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         metavar="FILE.nc",
         help="where to write the Dataset (default: FILE.sweep.nc beside the run file)",
     )
-    p.add_argument("--no-progress", action="store_true", help="do not show a progress bar")
-    p.set_defaults(func=run)
-    return p
+    add_no_progress(p)
 
 
 def run(args: argparse.Namespace) -> int:
