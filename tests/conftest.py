@@ -6,6 +6,8 @@
   ``np.errstate``. Underflow stays ignored.
 * matplotlib uses the non-interactive Agg backend (also in the scripts the
   tests start, through ``MPLBACKEND``).
+* ``cluster`` and ``client``: a local Dask cluster of two worker processes and
+  a client of it, one per test module that asks (skipped without distributed).
 """
 
 import os
@@ -25,3 +27,20 @@ def _raise_on_floating_point_errors():
         yield
     finally:
         np.seterr(**old)
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as lc:
+        yield lc
+
+
+@pytest.fixture(scope="module")
+def client(cluster):
+    from distributed import Client
+
+    with Client(cluster) as c:
+        yield c

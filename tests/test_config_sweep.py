@@ -187,15 +187,6 @@ def test_cli_run_of_a_file_with_a_sweep_runs_its_case(tmp_path, capsys):
     assert "2 errors" in err and "'poromech sweep'" in err
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as lc:
-        yield lc
-
-
 def test_scheduler_becomes_the_executor(cluster):
     text = sweep_file(
         f'task = "steady"\nexecutor = "dask"\nscheduler = "{cluster.scheduler_address}"\n'

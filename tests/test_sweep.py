@@ -99,23 +99,6 @@ def assert_same_points(ds, reference):
     xr.testing.assert_identical(ds, reference)
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as lc:
-        yield lc
-
-
-@pytest.fixture(scope="module")
-def client(cluster):
-    from distributed import Client
-
-    with Client(cluster) as c:
-        yield c
-
-
 # --- the driver: checks before any work, the progress bar, the Dataset ------------------------
 
 

@@ -64,23 +64,6 @@ def steady_serial():
     return sweep("steady", executor="serial", progress=False, **STEADY_AXES)
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as lc:
-        yield lc
-
-
-@pytest.fixture(scope="module")
-def client(cluster):
-    from distributed import Client
-
-    with Client(cluster) as c:
-        yield c
-
-
 def test_processes_give_the_serial_dataset(steady_serial):
     xr.testing.assert_identical(
         sweep("steady", executor="processes", workers=2, progress=False, **STEADY_AXES),
