@@ -1,0 +1,144 @@
+r"""The 1-D problem in the material coordinate: a nonlinear diffusion equation on a fixed domain.
+
+In the Lagrangian (reference) coordinate :math:`X \in [0, L]` the sample never
+moves. With :math:`J = \partial x/\partial X = (1-\phi_{f,0})/(1-\phi_f)` (Eq. 27),
+the conservation of fluid volume through a material surface, Darcy's law
+(Eq. 10) and the uniform total stress (Eq. 31d) give, for the exact kinematics,
+
+.. math:: \frac{\partial v}{\partial t} = \frac{\partial}{\partial X}
+          \left(\mathcal{D}(v)\,\frac{\partial v}{\partial X}\right), \qquad
+          w = -\mathcal{D}(v)\,\frac{\partial v}{\partial X},
+
+with :math:`v = J` and the diffusivity
+:math:`\mathcal{D} = k(\phi_f)\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}J)/(\mu J)`:
+there is no advective term, and the solid volume is conserved by construction.
+The Darcy flux :math:`w = \phi_f(v_f - v_s)` crosses the material surfaces; the
+free edge moves with :math:`\dot\delta = w(L) - w(0)` (Eqs. 31c, 35), and
+
+.. math:: \delta(t) = \int_0^L (1 - v)\,\mathrm{d}X, \qquad
+          u_s(X, t) = -\int_X^L (v - 1)\,\mathrm{d}X' .
+
+The linear model (Eqs. 42-49, read on X) is the same equation with
+:math:`v = 1 + (\phi_f-\phi_{f,0})/(1-\phi_{f,0})`, the linearised J, and
+:math:`\mathcal{D} = (1-\phi_{f,0})\,k_0\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}\phi_f)/\mu`,
+which is :math:`k_0\mathcal{M}/\mu` for linear elasticity. In both,
+
+.. math:: \mathcal{D}(v) = D_\phi(\phi_f)\,(1-\phi_{f,0})\,\frac{1}{v^3}
+          \quad\text{(exact)}, \qquad
+          \mathcal{D}(v) = D_\phi(\phi_f)\,(1-\phi_{f,0}) \quad\text{(linear)},
+
+where :math:`D_\phi = k\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}\phi_f)/\mu` is the
+diffusivity of the porosity in x used by the finite volumes.
+
+Boundary conditions: the effective stress at the free edge fixes v(0)
+(Eq. 37); at the wall either the stress fixes v(L) (an imposed pressure drop)
+or the flux does, :math:`w(L) = q` (an imposed flux). Everything here is a
+function of plain arrays and the model's laws.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven
+
+__all__ = ["Edges", "Lagrangian"]
+
+#: Relative step of the centred difference for d D/d v.
+DIFFUSIVITY_STEP = 1e-6
+
+
+class Edges(NamedTuple):
+    """Boundary data at one instant.
+
+    v_left : v at the free edge X = 0 (from the applied effective stress).
+    v_right : v at the wall X = L under an imposed pressure drop, else None.
+    flux : the imposed total flux q = w(L) at the wall, else None.
+    """
+
+    v_left: float
+    v_right: float | None
+    flux: float | None
+
+
+@dataclass(frozen=True)
+class Lagrangian:
+    """The model's problem written as v_t = (D(v) v_X)_X on X in [0, L].
+
+    Parameters
+    ----------
+    model : Model
+        Any model: exact kinematics (v = J) or linear (v = the linearised J).
+    """
+
+    model: Model
+
+    @property
+    def exact(self) -> bool:
+        return self.model.exact
+
+    @property
+    def length(self) -> float:
+        """L [m], the fixed length of the domain in X."""
+        return self.model.material.L
+
+    # --- the variable ------------------------------------------------------------------
+    def v_of_phi(self, phi):
+        """v from the porosity: J (Eq. 27), or 1 + (phi - phi0)/(1 - phi0) (linear)."""
+        phi0 = self.model.phi0
+        phi = np.asarray(phi, dtype=float)
+        if self.exact:
+            return (1.0 - phi0) / (1.0 - phi)
+        return 1.0 + (phi - phi0) / (1.0 - phi0)
+
+    def phi_of_v(self, v):
+        """The porosity from v (the inverse of :meth:`v_of_phi`)."""
+        phi0 = self.model.phi0
+        v = np.asarray(v, dtype=float)
+        if self.exact:
+            return 1.0 - (1.0 - phi0) / v
+        return phi0 + (1.0 - phi0) * (v - 1.0)
+
+    def v_of_stress(self, s, name: str = "stress"):
+        """v at which the effective stress is ``s`` (Eqs. 37-38), checked to keep phi in (0, 1)."""
+        return self.v_of_phi(self.model.phi_of_stress(s, name))
+
+    # --- the diffusivity ---------------------------------------------------------------
+    def diffusivity(self, v):
+        """D(v) [m^2/s], with w = -D(v) dv/dX."""
+        m = self.model
+        phi = self.phi_of_v(v)
+        d_phi = m.k(phi) * m.dstress(phi) / m.material.mu
+        scale = 1.0 - m.phi0
+        if self.exact:
+            return d_phi * scale / np.asarray(v, dtype=float) ** 3
+        return d_phi * scale
+
+    def ddiffusivity(self, v):
+        """dD/dv [m^2/s], by a centred difference (the laws give d sigma'/dJ, not its slope)."""
+        v = np.asarray(v, dtype=float)
+        h = DIFFUSIVITY_STEP * np.maximum(np.abs(v), 1.0)
+        return (self.diffusivity(v + h) - self.diffusivity(v - h)) / (2.0 * h)
+
+    # --- boundary data and observables -------------------------------------------------
+    def edges(self, problem: Consolidation | FluidDriven, t: float) -> Edges:
+        """The boundary data at time t, with the loads checked against the model's limits."""
+        loads = problem.at(t)
+        left = float(self.v_of_stress(loads.load, "load"))
+        if loads.flux is not None:
+            return Edges(left, None, float(loads.flux))
+        wall = loads.load - loads.pressure_drop
+        right = float(self.v_of_stress(wall, "load - pressure_drop (the stress at the wall)"))
+        return Edges(left, right, None)
+
+    def pressure_drop(self, load: float, v_wall: float) -> float:
+        """Delta p = p(delta) - p(L) from the stresses at the edges (Eq. 37)."""
+        return float(load - self.model.stress(self.phi_of_v(v_wall)))
+
+    def darcy(self, v, dv_dX):
+        """The Darcy flux w = phi (v_f - v_s) = -D(v) dv/dX [m/s] (Eq. 10)."""
+        return -self.diffusivity(v) * dv_dX

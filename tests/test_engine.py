@@ -1,0 +1,92 @@
+"""The engine's parts on their own: the Lagrangian formulation and the Chebyshev operators."""
+
+import numpy as np
+import pytest
+
+import poromech as pm
+from poromech.engine import Lagrangian
+from poromech.engine.chebyshev import Chebyshev
+
+MODELS = list(pm.MODELS)
+
+
+# --- Chebyshev collocation ------------------------------------------------------------------------
+
+
+def test_chebyshev_differentiates_and_integrates_spectrally():
+    c = Chebyshev(24, 2.0)
+    X = c.X
+    assert X[0] == 0.0 and X[-1] == pytest.approx(2.0) and np.all(np.diff(X) > 0)
+    f = np.exp(np.sin(X))
+    np.testing.assert_allclose(c.D1 @ f, np.cos(X) * f, atol=1e-11)
+    np.testing.assert_allclose(c.D2 @ f, (np.cos(X) ** 2 - np.sin(X)) * f, atol=1e-9)
+    assert c.weights @ np.cos(X) == pytest.approx(np.sin(2.0), abs=1e-14)
+    assert Chebyshev(7, 1.0).weights @ Chebyshev(7, 1.0).X ** 5 == pytest.approx(1 / 6, abs=1e-15)
+    with pytest.raises(ValueError, match="integer >= 2"):
+        Chebyshev(1, 1.0)
+
+
+def test_chebyshev_error_falls_exponentially_with_the_nodes():
+    errors = []
+    for n in (4, 6, 8):  # exp(3X): still far from round-off at these sizes
+        c = Chebyshev(n, 1.0)
+        errors.append(np.max(np.abs(c.D1 @ np.exp(3 * c.X) - 3 * np.exp(3 * c.X))))
+    assert errors[1] < 0.05 * errors[0] and errors[2] < 0.05 * errors[1], errors
+
+
+# --- the formulation ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_the_variable_is_j_or_the_linearised_j(name):
+    m = pm.model(name, phi0=0.3)
+    f = Lagrangian(m)
+    phi = np.array([0.1, 0.3, 0.6])
+    v = f.v_of_phi(phi)
+    np.testing.assert_allclose(f.phi_of_v(v), phi, rtol=1e-15)
+    expected = m.J_of_phi(phi) if m.exact else 1 + (phi - 0.3) / 0.7
+    np.testing.assert_allclose(v, expected, rtol=1e-15)
+
+
+def test_diffusivity_of_hencky_with_constant_permeability():
+    """D = k0 M (1 - ln J)/(mu J^3), written out from Eq. 32, and its derivative."""
+    mat = pm.Material(M=3.0, k0=2.0, mu=0.5)
+    f = Lagrangian(pm.model("nonlinear-k0", material=mat))
+    J = np.array([0.6, 1.0, 1.7])
+    D0 = 2.0 * 3.0 / 0.5
+    np.testing.assert_allclose(f.diffusivity(J), D0 * (1 - np.log(J)) / J**3, rtol=1e-14)
+    np.testing.assert_allclose(f.ddiffusivity(J), D0 * (3 * np.log(J) - 4) / J**4, rtol=1e-8)
+    linear = Lagrangian(pm.model("linear", material=mat))
+    np.testing.assert_allclose(linear.diffusivity(np.array([0.8, 1.2])), D0, rtol=1e-14)
+
+
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize(
+    "problem",
+    [pm.FluidDriven(pressure_drop=0.4), pm.FluidDriven(flux=0.08, load=-0.1)],
+    ids=["pressure-drop", "flux"],
+)
+def test_the_steady_state_has_a_uniform_darcy_flux(name, problem):
+    """At rest (v_s = 0) the Darcy flux -D(v) dv/dX is q* everywhere (Eq. D2 in X)."""
+    m = pm.model(name, phi0=0.5)
+    f = Lagrangian(m)
+    s = pm.steady_state(m, problem, points=4001)
+    X, v = s.fields.X, f.v_of_phi(s.fields.phi)
+    w = f.darcy(v[1:-1], (v[2:] - v[:-2]) / (X[2:] - X[:-2]))
+    np.testing.assert_allclose(w, s.flux, rtol=2e-6)
+    # delta* = integral of (1 - v) dX, by the trapezoidal rule
+    delta = np.sum(0.5 * ((1 - v[1:]) + (1 - v[:-1])) * np.diff(X))
+    assert delta == pytest.approx(s.delta, rel=1e-6)
+
+
+def test_edges_from_the_loads():
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    f = Lagrangian(m)
+    e = f.edges(pm.FluidDriven(pressure_drop=0.3, load=-0.1), 0.0)
+    assert e.v_left == pytest.approx(float(m.J_of_stress(-0.1)))
+    assert e.v_right == pytest.approx(float(m.J_of_stress(-0.4))) and e.flux is None
+    assert f.pressure_drop(-0.1, e.v_right) == pytest.approx(0.3)
+    ramp = f.edges(pm.FluidDriven(flux=lambda t: 0.1 * t), 2.0)
+    assert ramp.v_left == 1.0 and ramp.v_right is None and ramp.flux == pytest.approx(0.2)
+    with pytest.raises(ValueError, match="load"):
+        f.edges(pm.Consolidation(-2.0), 0.0)
