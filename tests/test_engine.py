@@ -22,7 +22,7 @@ def test_chebyshev_differentiates_and_integrates_spectrally():
     np.testing.assert_allclose(c.D2 @ f, (np.cos(X) ** 2 - np.sin(X)) * f, atol=1e-9)
     assert c.weights @ np.cos(X) == pytest.approx(np.sin(2.0), abs=1e-14)
     assert Chebyshev(7, 1.0).weights @ Chebyshev(7, 1.0).X ** 5 == pytest.approx(1 / 6, abs=1e-15)
-    with pytest.raises(ValueError, match="integer >= 2"):
+    with pytest.raises(ValueError, match="an integer >= 2"):
         Chebyshev(1, 1.0)
 
 
