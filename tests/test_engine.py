@@ -90,3 +90,75 @@ def test_edges_from_the_loads():
     assert ramp.v_left == 1.0 and ramp.v_right is None and ramp.flux == pytest.approx(0.2)
     with pytest.raises(ValueError, match="load"):
         f.edges(pm.Consolidation(-2.0), 0.0)
+
+
+# --- the slowest mode: relaxation times ----------------------------------------------------------
+
+PROBLEMS = {
+    "consolidation": pm.Consolidation(-0.5),
+    "pressure": pm.FluidDriven(pressure_drop=0.5),
+    "flux": pm.FluidDriven(flux=0.2),
+    "tension": pm.Consolidation(0.2),
+    "loaded flow": pm.FluidDriven(pressure_drop=0.3, load=-0.2),
+}
+
+
+def test_linear_relaxation_times_are_exact():
+    m = pm.model("linear", material=pm.Material(M=2.0, k0=3.0, L=1.5))
+    T = m.material.T_pe
+    assert pm.relaxation_time(m, pm.Consolidation(-0.3)) == pytest.approx(T / np.pi**2, rel=1e-12)
+    flux = pm.relaxation_time(m, pm.FluidDriven(flux=0.1))
+    assert flux == pytest.approx(4 * T / np.pi**2, rel=1e-12)
+
+
+def test_the_steady_profile_has_the_uniform_flux_of_the_steady_state():
+    from poromech.engine.modes import steady_profile
+
+    m = pm.model("nonlinear-kKC", phi0=0.4)
+    f = Lagrangian(m)
+    s = pm.steady_state(m, pm.FluidDriven(pressure_drop=0.3), points=2)
+    va, vb = f.v_of_phi(s.fields.phi)
+    c = Chebyshev(40, 1.0)
+    v = steady_profile(f, va, vb, c.X)
+    assert v[0] == pytest.approx(va) and v[-1] == pytest.approx(vb, rel=1e-13)
+    np.testing.assert_allclose(f.darcy(v, c.D1 @ v), s.flux, rtol=1e-8)
+    assert c.weights @ (1 - v) == pytest.approx(s.delta, rel=1e-10)  # delta* (Eq. D6)
+
+
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("kind", list(PROBLEMS))
+def test_spectral_relaxation_time_converges_and_matches_the_finite_volumes(name, kind):
+    from poromech.engine.modes import slowest_rate
+
+    m, problem = pm.model(name, phi0=0.5), PROBLEMS[kind]
+    if name == "nonlinear-k0" and kind == "tension":
+        problem = pm.Consolidation(0.1)
+    tau = pm.relaxation_time(m, problem)
+    f = Lagrangian(m)
+    v = f.v_of_phi(pm.steady_state(m, problem, points=2).fields.phi)
+    fine = 1 / slowest_rate(f, v[0], v[-1], problem.imposed == "flux", nodes=96)
+    assert tau == pytest.approx(fine, rel=1e-11)  # converged at the default nodes
+    fv = pm.relaxation_time(m, problem, method="eigenvalue")  # second order, extrapolated
+    assert fv == pytest.approx(tau, rel=2e-5)
+
+
+def test_consolidation_relaxation_time_is_the_uniform_states_diffusion_time():
+    """A uniform steady state: tau = (L - delta*)^2 / (pi^2 D(phi*)) with D of Eq. 31a."""
+    for name in MODELS:
+        m = pm.model(name, phi0=0.3)
+        s = pm.steady_state(m, pm.Consolidation(-0.4), points=2)
+        phi = float(s.fields.phi[0])
+        length = 1.0 - float(s.delta) if m.exact else 1.0
+        D = (1 - phi) * m.k(phi) * m.dstress(phi) if m.exact else 1.0
+        expected = length**2 / (np.pi**2 * float(D))
+        assert pm.relaxation_time(m, pm.Consolidation(-0.4)) == pytest.approx(expected, rel=1e-11)
+
+
+def test_relaxation_time_rejects_what_it_cannot_do():
+    m = pm.model("nonlinear-kKC")
+    with pytest.raises(ValueError, match="valid methods are: 'spectral', 'eigenvalue', 'fit'"):
+        pm.relaxation_time(m, pm.Consolidation(-0.1), method="guess")
+    with pytest.raises(ValueError, match="constant loads"):
+        pm.relaxation_time(m, pm.Consolidation(lambda t: -0.1))
+    with pytest.raises(ValueError, match="scalar loads"):
+        pm.relaxation_time(m, pm.Consolidation(np.array([-0.1, -0.2])))

@@ -2,8 +2,13 @@ r"""Relaxation time scales (paper Figs. 5, 6, 10, 11).
 
 The deflection approaches its steady value exponentially at late times,
 :math:`|\delta(t)-\delta^\star| \propto e^{-t/\tau}`. :func:`relaxation_time`
-computes :math:`\tau` two ways:
+computes :math:`\tau` three ways:
 
+``"spectral"`` (the default)
+    The slowest mode of the problem linearised about its exact steady state,
+    written in the material coordinate as a Sturm-Liouville problem and solved
+    by Chebyshev collocation (:mod:`poromech.engine.modes`) on more nodes
+    until two successive rates agree to 1e-11: about a millisecond.
 ``"eigenvalue"``
     The slowest eigenvalue of the finite-volume system linearised about its
     steady state (found by Newton's method from the exact steady state), on
@@ -27,6 +32,8 @@ import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
 
+from poromech.engine import Lagrangian
+from poromech.engine.modes import converged_rate
 from poromech.finite_volume import Grid, System, semi_discretize
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
@@ -93,35 +100,65 @@ def _slowest_rate(model: Model, problem, cells: int) -> float:
     return float(-np.max(lam.real))
 
 
+#: The ways :func:`relaxation_time` computes tau.
+METHODS = ("spectral", "eigenvalue", "fit")
+Method = Literal["spectral", "eigenvalue", "fit"]
+
+
 def relaxation_time(
     model: Model,
     problem: Consolidation | FluidDriven,
-    method: Literal["eigenvalue", "fit"] = "eigenvalue",
+    method: Method = "spectral",
 ) -> float:
     """Relaxation time tau of the late exponential approach of delta(t) to delta*.
 
     Parameters
     ----------
     model, problem
-        The problem must have constant loads.
-    method : {"eigenvalue", "fit"}
-        See the module docstring.
+        The problem must have constant scalar loads.
+    method : {"spectral", "eigenvalue", "fit"}
+        See the module docstring: the spectral Sturm-Liouville mode (default),
+        the finite volumes' slowest eigenvalue, or a fit to a solved run.
 
     Returns
     -------
     float
         tau [s] (tau/T_pe with the default material).
+
+    Raises
+    ------
+    ValueError
+        For an unknown method, loads that are functions of time or arrays, or
+        loads past the model's limits (as :func:`poromech.steady_state`).
     """
+    if method not in METHODS:
+        valid = ", ".join(repr(m) for m in METHODS)
+        raise ValueError(f"unknown method {method!r}; valid methods are: {valid}")
     if not problem.is_constant:
         raise ValueError("relaxation_time needs constant loads, got a function of time")
+    if method == "spectral":
+        return _spectral(model, problem)
     if method == "eigenvalue":
         n1, n2 = EIGEN_CELLS
         r1, r2 = _slowest_rate(model, problem, n1), _slowest_rate(model, problem, n2)
         ratio = (n2 / n1) ** 2
         return 1.0 / (r2 + (r2 - r1) / (ratio - 1.0))
-    if method == "fit":
-        return _fit(model, problem)
-    raise ValueError(f"unknown method {method!r}; valid methods are: 'eigenvalue', 'fit'")
+    return _fit(model, problem)
+
+
+def _spectral(model: Model, problem) -> float:
+    from poromech.steady import steady_state
+
+    state = steady_state(model, problem, points=2)
+    if state.shape != ():
+        raise ValueError(
+            f"relaxation_time needs scalar loads, got loads of shape {state.shape}; "
+            "sweep them with poromech.sweep('relaxation', ...)"
+        )
+    form = Lagrangian(model)
+    v = form.v_of_phi(state.fields.phi)
+    rate = converged_rate(form, float(v[0]), float(v[-1]), neumann=problem.imposed == "flux")
+    return 1.0 / rate
 
 
 def _fit(model: Model, problem) -> float:

@@ -11,7 +11,7 @@ What is computed
 * Figs. 2 and 7: exact steady states (:func:`~poromech.steady.steady_state`)
   at the paper's load levels.
 * Figs. 3 and 8: steady sweeps, and Figs. 6 and 11: relaxation-time sweeps
-  (:func:`~poromech.analysis.relaxation_time`, eigenvalue method), all five
+  (:func:`~poromech.analysis.relaxation_time`, spectral method), all five
   models, through :func:`poromech.sweep.sweep` on the local cores.
 * Figs. 4, 5, 9 and 10: time integrations (:func:`~poromech.solver.solve`) of
   the linear, nonlinear-k0 and nonlinear-kKC models after a step load.

@@ -88,7 +88,7 @@ def caption_4(_f: Facts) -> str:
 def caption_5(f: Facts) -> str:
     return (
         "delta(t)/L (left; dotted: delta*) and |delta* - delta|/delta* on a logarithmic "
-        "axis (right; dotted black: exp(-t/tau) with tau from the eigenvalue method). "
+        "axis (right; dotted black: exp(-t/tau) with tau from the slowest mode). "
         f"tau/T_pe = {f.tau['consolidation']['linear']:.4f} (linear), "
         f"{f.tau['consolidation']['nonlinear-k0']:.4f} (nonlinear-k0), "
         f"{f.tau['consolidation']['nonlinear-kKC']:.4f} (nonlinear-kKC)."

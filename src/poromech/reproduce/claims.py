@@ -150,7 +150,7 @@ def checks(rep: Reproduction) -> list[dict]:
                 row(
                     "checks",
                     fig,
-                    f"tau fitted to the run's late delta(t) / eigenvalue tau, {kind}, "
+                    f"tau fitted to the run's late delta(t) / tau of the slowest mode, {kind}, "
                     f"{run.model.name}",
                     "relaxes exponentially",
                     fitted / tau,
@@ -186,14 +186,14 @@ def checks(rep: Reproduction) -> list[dict]:
             row(
                 "checks",
                 6,
-                f"eigenvalue tau / (L - delta*)^2/(pi^2 D(phi*)), sigma'*/M = -0.5, {name}",
+                f"tau / (L - delta*)^2/(pi^2 D(phi*)), sigma'*/M = -0.5, {name}",
                 "uniform steady state: linear diffusion",
                 tau / closed,
-                1.0 - 1e-3,
-                1.0 + 1e-3,
-                "1e-3 relative",
+                1.0 - 1e-9,
+                1.0 + 1e-9,
+                "1e-9 relative",
                 1.0,
-                f"{tau / closed:.5f}",
+                f"{tau / closed:.10f}",
             )
         )
     return rows

@@ -93,9 +93,10 @@ def _sections(rep: Reproduction, nums: dict, files: dict) -> list[tuple]:
             f"Steady states exact (closed forms, App. F). Sweeps through poromech.sweep on "
             f"the local cores: Fig. 3 {len(s.consolidation_loads)}, Fig. 8 "
             f"{len(s.pressure_drops)}, Figs. 6 and 11 {len(s.tau_loads)} loads per model, "
-            "five models each. Relaxation times by the eigenvalue method (slowest eigenvalue "
-            "of the finite-volume system linearised about its steady state, extrapolated "
-            f"in the grid). Time integrations on {s.cells} moving cells (BDF, rtol 1e-6). "
+            "five models each. Relaxation times from the slowest mode of the problem "
+            "linearised about its exact steady state (a Sturm-Liouville problem in the "
+            "material coordinate, by Chebyshev collocation). "
+            f"Time integrations on {s.cells} moving cells (BDF, rtol 1e-6). "
             f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
             f"Python {platform.python_version()}.",
         )

@@ -18,7 +18,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from poromech.analysis import relaxation_time
+from poromech.analysis import METHODS, Method, relaxation_time
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, solve
 from poromech.steady import steady_state
 from poromech.sweep.points import PARAMETERS, Scalar, make_case
@@ -63,17 +63,18 @@ class Relaxation:
 
     Parameters
     ----------
-    method : {"eigenvalue", "fit"}
+    method : {"spectral", "eigenvalue", "fit"}
         See :func:`~poromech.analysis.relaxation_time`.
     """
 
-    method: Literal["eigenvalue", "fit"] = "eigenvalue"
+    method: Method = "spectral"
     name = "relaxation"
     parameters = frozenset(PARAMETERS)
 
     def __post_init__(self):
-        if self.method not in ("eigenvalue", "fit"):
-            raise ValueError(f"method must be 'eigenvalue' or 'fit', got {self.method!r}")
+        if self.method not in METHODS:
+            valid = ", ".join(repr(m) for m in METHODS)
+            raise ValueError(f"method must be one of {valid}, got {self.method!r}")
 
     def __call__(self, **parameters: Scalar) -> dict[str, Any]:
         mdl, problem = make_case(**parameters)
