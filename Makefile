@@ -85,3 +85,4 @@ bench: $(BENCH_STAMP)
 	$(BIN)/python benchmarks/bench_contenders.py --write
 	$(BIN)/python benchmarks/bench_scaling.py --write
 	$(BIN)/python benchmarks/bench_sweep.py --write
+	$(BIN)/python benchmarks/bench_relaxation.py --write

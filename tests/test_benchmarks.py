@@ -92,3 +92,19 @@ def test_chosen_settings_and_report(bench, results, tmp_path):
     readme.write_text(once + "\n## Later\n\nKept.\n")
     bench.write_section("## Dynamics\n\nNew.\n", readme)
     assert readme.read_text() == steady + "\n## Dynamics\n\nNew.\n\n## Later\n\nKept.\n"
+
+
+def test_relaxation_benchmark_measures_both_methods(monkeypatch):
+    relax = _load("bench_relaxation")
+    monkeypatch.setattr(relax, "CASES", relax.CASES[3:5])  # nonlinear-k0: consolidation, flow
+    monkeypatch.setattr(relax, "SWEEP_POINTS", 5)
+    rows = relax.rows()
+    assert [r["case"] for r in rows] == [
+        "nonlinear-k0, consolidation -0.5",
+        "nonlinear-k0, pressure drop 0.5",
+    ]
+    for r in rows:
+        assert r["spectral_err"] < 1e-11 and r["fv_err"] < 1e-5  # both against the reference
+        assert r["speedup"] > 1
+    text = relax.table(rows, relax.sweeps())
+    assert "| nonlinear-k0, consolidation -0.5 |" in text and text.count("points/s") == 3
