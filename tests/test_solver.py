@@ -384,3 +384,29 @@ def test_a_load_that_jumps_mid_run():
     assert sol.delta[0] == pytest.approx(before, rel=2e-3)
     assert sol.delta[1] == pytest.approx(after, rel=2e-3)
     assert np.max(np.abs(sol.solid_volume() - 0.5)) < 1e-13
+
+
+@pytest.mark.slow
+def test_the_located_failure_time_agrees_with_bisection_on_runs():
+    """Where the wall porosity reaches 0 under a flux above q_max: event location on the
+    dense output against a bisection on t_end of whole runs, each failing or not."""
+    m = pm.model("nonlinear-kKC")
+    problem = pm.FluidDriven(flux=1.5 * pm.max_values(m).flux)
+    kw = dict(cells=60, rtol=1e-9, atol=1e-11)
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, problem, 5.0, **kw)
+    located = info.value.t
+
+    def fails(t_end):
+        try:
+            pm.solve(m, problem, t_end, [t_end], **kw)
+        except pm.SolverError:
+            return True
+        return False
+
+    lo, hi = 0.5 * located, 2.0 * located
+    assert fails(hi) and not fails(lo)
+    while hi - lo > 1e-6 * located:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if fails(mid) else (mid, hi)
+    assert located == pytest.approx(0.5 * (lo + hi), rel=1e-5)
