@@ -293,3 +293,50 @@ def test_dimensional_solve_in_lab_units_is_the_dimensionless_one(
     b = solve(model(name, material=groups()), dimensionless(), 1.0, t, cells=40)
     assert a.nfev == b.nfev
     _compare_runs(a, b, mat, rtol=0, atol=1e-9, velocity_rtol=1e-8)
+
+
+# --- strings from untrusted files: a bounded parser -----------------------------------------------
+
+HOSTILE = [
+    "9**9**9 Pa",  # pint would evaluate the power tower
+    "1 Pa^99999",
+    "1 Pa**0.5**0.5",
+    "(" * 40 + "Pa" + ")" * 40,  # deep nesting
+    "1 Pa (",  # unbalanced
+    "Pa)",
+    "1/0 Pa",
+    "1e999 Pa",
+    "nan Pa",
+    "1 2 Pa",
+    "__import__('os').system('true')",
+    "1 Pa; 2",
+    "x" * 500,
+    "1 Hg mm",
+    "** Pa",
+]
+
+
+@pytest.mark.parametrize("text", HOSTILE, ids=range(len(HOSTILE)))
+def test_hostile_unit_strings_give_one_clear_error(text):
+    with pytest.raises(ValueError) as info:
+        units.to_si("load", text)
+    message = str(info.value)
+    assert message.startswith("load = ") and "neither a number nor a quantity" in message
+    assert "\n" not in message and len(message) < 400
+
+
+def test_the_grammar_keeps_what_labs_write():
+    for text, si in [
+        ("10 kPa", 1e4),
+        ("-5 kPa", -5e3),
+        ("1 mPa s", 1e-3),
+        ("1e5 kg/(m s^2)", 1e5),
+        ("2 MPa", 2e6),
+        ("3 N/m**2", 3.0),
+        ("0.5 bar", 5e4),
+    ]:
+        unit = "Pa*s" if "s" in text.split()[-1] and "kg" not in text else "Pa"
+        assert units.to_si("x", text, unit) == pytest.approx(si)
+    assert units.to_si("k0", "1e-12 m^2") == pytest.approx(1e-12)
+    assert units.to_si("flux", "2 um/s") == pytest.approx(2e-6)
+    assert units.to_si("L", "5 mm") == pytest.approx(5e-3)

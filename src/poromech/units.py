@@ -21,6 +21,7 @@ work in plain SI numbers does not pay for it.
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Iterator, Mapping
 from functools import cache
@@ -143,25 +144,92 @@ def describe(q) -> str:
     return f"a quantity of dimension {q.dimensionality}"
 
 
+#: Limits of the strings :func:`parse` accepts: characters, exponent digits, nesting.
+MAX_TEXT = 80
+MAX_EXPONENT_DIGITS = 2
+MAX_NESTING = 2
+
+_TOKEN = re.compile(
+    r"\s*(?:"
+    r"(?P<number>[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d{1,3})?)"
+    r"|(?P<name>%|[^\W\d_][^\W\d]*)"
+    r"|(?P<power>\*\*|\^)"
+    r"|(?P<op>[*/])"
+    r"|(?P<paren>[()])"
+    r")"
+)
+_EXPONENT = re.compile(rf"\s*[+-]?\d{{1,{MAX_EXPONENT_DIGITS}}}(?![\d.eE])")
+
+
+def _check_syntax(text: str) -> str | None:
+    """Why ``text`` is not a number with a unit expression, or None if it may be one.
+
+    The grammar is small and bounded: an optional leading number, then unit
+    names joined by spaces, ``*`` and ``/``, each with an optional integer
+    exponent (``^`` or ``**``) of at most two digits, in parentheses nested at
+    most twice, in at most ``MAX_TEXT`` characters. Nothing outside it ever
+    reaches pint's parser, which evaluates exponents and nesting unbounded.
+    """
+    if len(text) > MAX_TEXT:
+        return f"longer than {MAX_TEXT} characters"
+    pos, depth, first, after_term = 0, 0, True, False
+    while pos < len(text):
+        if text[pos:].strip() == "":
+            break
+        m = _TOKEN.match(text, pos)
+        if m is None or m.end() == pos:
+            return f"unexpected {text[pos:].strip()[:10]!r}"
+        kind = m.lastgroup
+        if kind == "number" and not first:
+            return "a number only at the start"
+        if kind == "power":
+            if not after_term:
+                return "an exponent must follow a unit"
+            e = _EXPONENT.match(text, m.end())
+            if e is None:
+                return f"exponents are integers of at most {MAX_EXPONENT_DIGITS} digits"
+            pos, first, after_term = e.end(), False, False
+            continue
+        if kind == "paren":
+            depth += 1 if m.group(kind) == "(" else -1
+            if depth > MAX_NESTING:
+                return f"parentheses nested more than {MAX_NESTING} deep"
+            if depth < 0:
+                return "unbalanced parentheses"
+        after_term = kind == "name" or (kind == "paren" and m.group(kind) == ")")
+        pos, first = m.end(), False
+    return "unbalanced parentheses" if depth else None
+
+
 def parse(name: str, text: str):
-    """A string such as ``"10 kPa"`` as a pint Quantity.
+    """A string such as ``"10 kPa"`` as a pint Quantity, through a bounded, safe parser.
 
     Raises
     ------
     ValueError
-        Naming ``name`` if the text is neither a number nor a quantity.
+        Naming ``name`` and the text if it is not a finite number with a unit
+        expression of the accepted grammar (see ``_check_syntax``), or if pint
+        cannot read it; never one of pint's own exceptions.
     """
     import pint
 
-    try:
-        q = registry().Quantity(text.strip())
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError):
-        q = None
-    if not is_quantity(q):  # an empty string parses to a bare number
-        q = None
+    shown = text if len(text) <= MAX_TEXT else text[:MAX_TEXT] + "..."
+    why = _check_syntax(text)
+    q = None
+    if why is None:
+        try:
+            q = registry().Quantity(text.strip())
+        except (pint.errors.PintError, Exception) as exc:  # every failure is ours to word
+            q, why = None, " ".join(str(exc).split())[:80] or type(exc).__name__
+        if not is_quantity(q):  # an empty string parses to a bare number
+            q = None
+        elif not np.all(np.isfinite(np.asarray(q.magnitude, dtype=float))):
+            why = "its number is not finite"
+            q = None
     if q is None:
+        reason = f" ({why})" if why else ""
         raise ValueError(
-            f"{name} = {text!r} is neither a number nor a quantity with units "
+            f"{name} = {shown!r} is neither a number nor a quantity with units{reason} "
             "(examples: '10 kPa', '1e-12 m^2', '1 mPa s', '5 mm')"
         ) from None
     return q
