@@ -639,3 +639,26 @@ def test_cli_times_with_units(capsys, tmp_path):
                            "--out", out)  # fmt: skip
     assert code == 0, err
     np.testing.assert_array_equal(file_dataset(out)["t"].values, [0.0, 30.0, 60.0, 120.0])
+
+
+def _table_file(points: list[tuple[float, float]]) -> str:
+    rows = ", ".join(f"[{t!r}, {v!r}]" for t, v in points)
+    return (
+        '[model]\nname = "nonlinear-kKC"\n[problem]\ntype = "consolidation"\n'
+        f'load = {{ type = "table", points = [{rows}] }}\n'
+    )
+
+
+def test_a_long_table_is_checked_in_one_pass_and_its_first_bad_point_named():
+    """100,001 points (once quadratic: minutes); a load past the limit at t = 900 s is named."""
+    n = 100_001
+    points = [(0.01 * i, -0.1 * min(i / 100, 1.0)) for i in range(n)]
+    study = config.loads(_table_file(points))
+    assert study.problem.load(500.0) == pytest.approx(-0.1)
+    points[90_000] = (900.0, -5.0)
+    points[95_000] = (950.0, -6.0)
+    with pytest.raises(RunFileError) as info:
+        config.loads(_table_file(points))
+    (issue,) = info.value.errors
+    assert issue.key == "problem.load" and "(at t = 900 s)" in str(issue)
+    assert "porosity vanishes" in str(issue)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
@@ -179,8 +180,14 @@ class Table:
     times: tuple[float, ...]
     values: tuple[float, ...]
 
+    @cached_property
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        # once, so that a call costs a binary search, not a copy of the table
+        return np.asarray(self.times, dtype=float), np.asarray(self.values, dtype=float)
+
     def __call__(self, t: float) -> float:
-        return float(np.interp(float(t), self.times, self.values))
+        times, values = self._arrays
+        return float(np.interp(float(t), times, values))
 
     @property
     def breakpoints(self) -> tuple[float, ...]:

@@ -247,21 +247,52 @@ def read_loading(c: Checker, key: str, value: Any, unit: str):
 
 
 def check_limits(c: Checker, problem, the_model: Model, raw: dict) -> None:
-    """Loads the model cannot carry, at t = 0 and at each corner of a history."""
+    """Loads the model cannot carry, at t = 0 and at each corner of a history.
+
+    The stresses at the free edge and at the wall are checked for all the
+    corners at once; if one fails, the first corner that fails is found by
+    bisection on the checked prefix, and named. O(n log n) in the corners.
+    """
     moments = {0.0}
     for name in PROBLEM_KEYS[1:]:
         history = getattr(problem, name, None)
         if isinstance(history, Ramp | Table):
             moments.update(history.breakpoints)
-    for t in sorted(moments):
-        try:
-            BoundaryData(the_model, problem.held_at(t))
-        except ValueError as exc:
-            message = str(exc)
-            key = "problem.pressure_drop" if "pressure_drop" in message else "problem.load"
-            when = "" if problem.is_constant else f" (at t = {t:g} s)"
-            c.add(key, raw.get(key.split(".")[1], 0.0), f"{message}{when}")
-            return
+    times = sorted(moments)
+    loads = [problem.at(t) for t in times]
+    rows = [np.array([ld.load for ld in loads])]
+    if all(ld.flux is None for ld in loads):
+        rows.append(np.array([ld.load - ld.pressure_drop for ld in loads]))
+    first = min(_first_failing(the_model, stresses) for stresses in rows)
+    if first == len(times):
+        return
+    t = times[first]
+    try:
+        BoundaryData(the_model, problem.held_at(t))
+    except ValueError as exc:
+        message = str(exc)
+        key = "problem.pressure_drop" if "pressure_drop" in message else "problem.load"
+        when = "" if problem.is_constant else f" (at t = {t:g} s)"
+        c.add(key, raw.get(key.split(".")[1], 0.0), f"{message}{when}")
+
+
+def _carries(model: Model, stresses: np.ndarray) -> bool:
+    try:
+        model.phi_of_stress(stresses)
+    except ValueError:
+        return False
+    return True
+
+
+def _first_failing(model: Model, stresses: np.ndarray) -> int:
+    """The index of the first stress the model cannot carry (len(stresses) if none)."""
+    if _carries(model, stresses):
+        return len(stresses)
+    lo, hi = 0, len(stresses)  # stresses[:lo] are carried, stresses[:hi] are not
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        lo, hi = (mid, hi) if _carries(model, stresses[:mid]) else (lo, mid)
+    return lo
 
 
 def read_run(c: Checker, section: Any, material: Material | None) -> dict:
