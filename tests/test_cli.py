@@ -471,6 +471,9 @@ def test_run_progress_bar_only_on_a_terminal(capsys, tmp_path, monkeypatch):
     assert "100%" in err and "t = 0.1 / 0.1" in err
     assert "100%" not in out
     code, out, err = run(capsys, "run", "--flux", "0.1", *SMALL, "--out", path, "--no-progress")
+    assert code == 2 and "exists already; give --force" in err  # no silent overwrite
+    argv = ("run", "--flux", "0.1", *SMALL, "--out", path, "--no-progress", "--force")
+    code, out, err = run(capsys, *argv)
     assert code == 0
     assert err == ""
 

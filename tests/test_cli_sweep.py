@@ -86,3 +86,23 @@ M = ["1 kPa", "2 kPa"]
         assert ds["flux"].values[i] == pytest.approx(float(ref.flux), rel=1e-12)
     assert float(ds["phi0"]) == 0.3 and str(ds["model"].values) == "nonlinear-k0"
     assert float(ds["pressure_drop"]) == 100.0 and "Lambda" not in ds.coords
+
+
+def test_a_file_alone_never_connects_and_nothing_is_overwritten(tmp_path, capsys):
+    path = tmp_path / "study.toml"
+    path.write_text(
+        '[sweep]\ntask = "steady"\nexecutor = "dask"\nscheduler = "tcp://127.0.0.1:1"\n'
+        "[sweep.axes]\nload = [-0.1]\n",
+        encoding="utf-8",
+    )
+    assert cli.main(["sweep", str(path), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "network address" in err and "--allow-network" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["study.toml"]
+    # the command line may override the file's executor, or allow it
+    assert cli.main(["sweep", str(path), "--no-progress", "--scheduler", "serial"]) == 0
+    capsys.readouterr()
+    assert cli.main(["sweep", str(path), "--no-progress", "--scheduler", "serial"]) == 2
+    assert "study.sweep.nc' exists already; give --force" in capsys.readouterr().err
+    argv = ["sweep", str(path), "--no-progress", "--scheduler", "serial", "--force"]
+    assert cli.main(argv) == 0

@@ -492,7 +492,14 @@ cells = 40
     assert ds.attrs["success"] == 0
     np.testing.assert_array_equal(ds["delta"].values, info.value.partial.delta)
     assert not (tmp_path / "study.nc").exists()
-    assert config.load(tmp_path / "study.inputs.toml") == study
+    # the resolved inputs are written with results only; the partial file carries them
+    assert not (tmp_path / "study.inputs.toml").exists()
+    assert config.loads(ds.attrs["inputs"]) == study
+    # a second run does not overwrite what the first wrote, unless forced
+    with pytest.raises(ValueError, match="study.partial.nc' exists already; give --force"):
+        config.execute(study, tmp_path)
+    with pytest.raises(SolverError):
+        config.execute(study, tmp_path, force=True)
 
 
 # --- the command line ---------------------------------------------------------------------------
@@ -582,7 +589,7 @@ def test_cli_run_file_failure_exit_1_with_the_partial_solution(capsys, tmp_path)
     assert code == 1 and out == ""
     assert len(err.strip().splitlines()) == 1
     assert "porosity" in err and str(tmp_path / "study.partial.nc") in err
-    assert (tmp_path / "study.inputs.toml").is_file()
+    assert not (tmp_path / "study.inputs.toml").exists()  # inputs go with results only
 
 
 def test_cli_options_accept_units(capsys):
@@ -662,3 +669,35 @@ def test_a_long_table_is_checked_in_one_pass_and_its_first_bad_point_named():
     (issue,) = info.value.errors
     assert issue.key == "problem.load" and "(at t = 900 s)" in str(issue)
     assert "porosity vanishes" in str(issue)
+
+
+@pytest.mark.parametrize(
+    "section, key",
+    [
+        ('[output]\nnetcdf = "../escape.nc"', "output.netcdf"),
+        ('[output]\nnetcdf = "/tmp/elsewhere.nc"', "output.netcdf"),
+        ('[output]\ninputs = "sub/../../up.toml"', "output.inputs"),
+        ('[sweep]\ntask = "steady"\nstore = "../points"\n[sweep.axes]\nload = [-0.1]', "sweep.store"),
+    ],
+)
+def test_outputs_stay_inside_the_run_files_folder(section, key):
+    base = '[model]\nname = "linear"\n[problem]\nload = -0.1\n'
+    with pytest.raises(RunFileError) as info:
+        config.loads(base + section)
+    assert [e.key for e in info.value.errors] == [key]
+    assert "inside the run file's folder" in str(info.value)
+    assert config.loads(base + '[output]\nnetcdf = "results/run.nc"').netcdf == "results/run.nc"
+
+
+def test_a_run_never_overwrites_its_own_run_file(tmp_path):
+    path = tmp_path / "study.toml"
+    path.write_text(
+        '[model]\nname = "linear"\n[problem]\nload = -0.1\n[run]\ncells = 10\nt_end = 0.1\n'
+        '[output]\ninputs = "study.toml"\n',
+        encoding="utf-8",
+    )
+    study = config.load(path)
+    before = path.read_text(encoding="utf-8")
+    with pytest.raises(ValueError, match="is the run file itself"):
+        config.execute(study, tmp_path, force=True)
+    assert path.read_text(encoding="utf-8") == before and not (tmp_path / "study.nc").exists()

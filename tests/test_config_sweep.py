@@ -194,7 +194,9 @@ def test_scheduler_becomes_the_executor(cluster):
     )
     s = config.loads(text).sweep
     assert s.executor == cluster.scheduler_address
-    assert s.arguments()[0] == Steady()
-    ds = s.run(progress=False)
+    with pytest.raises(ValueError, match="network address.*--allow-network"):
+        s.arguments()  # a file alone never makes poromech connect anywhere
+    assert s.arguments(allow_network=True)[0] == Steady()
+    ds = s.run(progress=False, allow_network=True)
     ref = steady_state(model("nonlinear-kKC"), Consolidation(np.array([-0.1, -0.2])), points=2)
     np.testing.assert_allclose(ds.delta, ref.delta, rtol=1e-12)

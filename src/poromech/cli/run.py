@@ -152,6 +152,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="NetCDF file for the solution (time series delta, flux, pressure_drop, load "
         "and profiles x, X, phi, J, u_s, sigma_xx, sigma_yy, p, v_s, v_f)",
     )
+    out.add_argument(
+        "--force", action="store_true", help="overwrite output files that exist already"
+    )
     add_no_progress(out)
     defaults = vars(p.parse_args([]))  # every option at its default
     del defaults["study"]
@@ -211,6 +214,9 @@ def run(args: argparse.Namespace) -> int:
     folder = args.out.parent
     if not folder.is_dir():
         raise ValueError(f"--out: cannot write {str(args.out)!r}: no directory {str(folder)!r}")
+    for path in (args.out, partial_path(args.out)):
+        if path.exists() and not args.force:
+            raise ValueError(f"--out: {str(path)!r} exists already; give --force to overwrite it")
     progress = progress_wanted(args)
     try:
         solution = solve(
@@ -254,7 +260,7 @@ def _differs(value, default) -> bool:
 
 def _run_study(args: argparse.Namespace) -> int:
     """``run FILE.toml``: check the run file whole, run it, write beside it."""
-    ignored = {"help", "no_progress"}
+    ignored = {"help", "no_progress", "force"}
     given = [
         "--" + dest.replace("_", "-")
         for dest, default in args.run_defaults.items()
@@ -273,7 +279,7 @@ def _run_study(args: argparse.Namespace) -> int:
     folder = args.study.parent
     progress = progress_wanted(args)
     try:
-        solution = config.execute(study, folder, progress=progress)
+        solution = config.execute(study, folder, progress=progress, force=args.force)
     except SolverError as exc:
         line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
         partial = config.partial_path(folder / study.netcdf)

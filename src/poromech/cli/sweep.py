@@ -58,6 +58,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="FILE.nc",
         help="where to write the Dataset (default: FILE.sweep.nc beside the run file)",
     )
+    p.add_argument(
+        "--allow-network",
+        action="store_true",
+        help="connect to a Dask scheduler address the run file names (a file alone never does)",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite the Dataset if it exists")
     add_no_progress(p)
 
 
@@ -71,7 +77,14 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or path.with_suffix(".sweep.nc")
     if not out.parent.exists():
         raise ValueError(f"--out: folder {str(out.parent)!r} does not exist")
-    ds = study.sweep.run(path.parent, executor=args.scheduler, progress=progress_wanted(args))
+    if out.exists() and not args.force:
+        raise ValueError(f"--out: {str(out)!r} exists already; give --force to overwrite it")
+    ds = study.sweep.run(
+        path.parent,
+        executor=args.scheduler,
+        progress=progress_wanted(args),
+        allow_network=args.allow_network,
+    )
     ds.to_netcdf(out, engine="h5netcdf")
     failed = int((ds["error"] != "").sum())
     print(f"swept {ds['error'].size} points ({failed} failed) over {', '.join(ds['error'].dims)}")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
+from pathlib import PurePath
 from typing import Any, NamedTuple
 
 from poromech import units
@@ -178,6 +179,16 @@ class Checker:
         if not isinstance(value, str) or not value.strip() or not value.endswith(suffix):
             extra = f" ending in {suffix!r}" if suffix else ""
             self.add(key, value, f"expected a non-empty file name{extra}")
+            return None
+        return value
+
+    def inside(self, key: str, value: str | None) -> str | None:
+        """A path that stays inside the run file's folder: relative, without '..'."""
+        if value is None:
+            return None
+        path = PurePath(value)
+        if path.is_absolute() or path.anchor or ".." in path.parts:
+            self.add(key, value, "expected a path inside the run file's folder (relative, no '..')")
             return None
         return value
 

@@ -370,6 +370,7 @@ def read_output(c: Checker, section: Any, stem: str) -> dict:
     t = c.table("output", section, OUTPUT_KEYS)
     netcdf = c.string("output.netcdf", t.get("netcdf", f"{stem}.nc"), ".nc")
     inputs = c.string("output.inputs", t.get("inputs", f"{stem}.inputs.toml"), ".toml")
+    netcdf, inputs = c.inside("output.netcdf", netcdf), c.inside("output.inputs", inputs)
     if netcdf is not None and inputs is not None and Path(netcdf) == Path(inputs):
         c.add("output.inputs", inputs, "expected a file other than output.netcdf")
     return {"netcdf": netcdf, "inputs": inputs}

@@ -333,13 +333,18 @@ def dumps(study: Study) -> str:
 # --- running ----------------------------------------------------------------------------------
 
 
-def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Solution:
+def execute(
+    study: Study, out_dir: str | Path, *, progress: bool = False, force: bool = False
+) -> Solution:
     """Run a study's case and write its solution and its resolved inputs into ``out_dir``.
 
-    The resolved inputs (:func:`dumps`) are written first, to ``study.inputs``;
-    then the solution of :func:`poromech.solve` to ``study.netcdf`` (NetCDF-4,
-    see :meth:`Solution.to_netcdf`), with the resolved inputs also stored as
-    its attribute ``inputs``. Both names are relative to ``out_dir``.
+    After the run succeeds, the solution of :func:`poromech.solve` is written to
+    ``study.netcdf`` (NetCDF-4, see :meth:`Solution.to_netcdf`), with the
+    resolved inputs (:func:`dumps`) stored as its attribute ``inputs``, and the
+    resolved inputs to ``study.inputs``; after a failure, only the partial
+    solution. Both names are relative to ``out_dir`` and stay inside it (the
+    run file's checker refuses absolute names and '..'). Files that exist are
+    not overwritten unless ``force``; the run file itself never is.
 
     Parameters
     ----------
@@ -349,6 +354,8 @@ def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Sol
         Folder for the files (created if missing).
     progress : bool
         Show a progress bar on the terminal.
+    force : bool
+        Overwrite outputs that exist already.
 
     Returns
     -------
@@ -360,7 +367,8 @@ def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Sol
     ------
     ValueError
         For a study without a case (a file with a [sweep] and no [model] or
-        [problem]), before anything is written.
+        [problem]), an output that exists already (without ``force``) or that
+        is the run file itself, before anything is computed or written.
     SolverError
         If the integration fails; what was computed until then is written to
         the NetCDF name with the suffix ``.partial.nc`` first.
@@ -368,10 +376,16 @@ def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Sol
         If the files cannot be written.
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     text = dumps(study)
-    (out_dir / study.inputs).write_text(text, encoding="utf-8")
-    netcdf = out_dir / study.netcdf
+    netcdf, inputs = out_dir / study.netcdf, out_dir / study.inputs
+    outputs = (netcdf, inputs, partial_path(netcdf))
+    source = Path(study.source).resolve() if study.source else None
+    for path in outputs:
+        if source is not None and path.resolve() == source:
+            raise ValueError(f"{str(path)!r} is the run file itself: choose another [output] name")
+        if path.exists() and not force:
+            raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
+    out_dir.mkdir(parents=True, exist_ok=True)
     try:
         solution = solve(
             study.model,
@@ -388,6 +402,7 @@ def execute(study: Study, out_dir: str | Path, *, progress: bool = False) -> Sol
             _write(exc.partial, partial_path(netcdf), text, study.inputs)
         raise
     _write(solution, netcdf, text, study.inputs)
+    inputs.write_text(text, encoding="utf-8")
     return solution
 
 

@@ -68,7 +68,7 @@ class Sweep:
     workers : int or None
         Worker processes of the ``"processes"`` executor.
     store : str or None
-        The directory of finished points, relative to the run file's folder (or absolute).
+        The directory of finished points, inside the run file's folder.
     """
 
     task: str
@@ -85,12 +85,26 @@ class Sweep:
         *,
         executor: Any = None,
         store: str | Path | None = None,
+        allow_network: bool = False,
     ) -> tuple[Any, dict[str, Any]]:
         """The task and the keyword arguments of :func:`poromech.sweep.sweep`.
 
         ``executor`` and ``store`` override the section's (a command line's
-        ``--scheduler``); a relative store is taken from ``base_dir``.
+        ``--scheduler``); a relative store is taken from ``base_dir``. A network
+        address that only the file names is used only with ``allow_network``: a
+        file alone never makes poromech connect anywhere.
+
+        Raises
+        ------
+        ValueError
+            For a scheduler address from the file without ``allow_network``.
         """
+        if executor is None and "://" in str(self.executor) and not allow_network:
+            raise ValueError(
+                f"sweep.scheduler = {self.executor!r}: the run file names a network address, "
+                "which is used only when the command line allows it; give --allow-network "
+                "to connect to it, or --scheduler ADDRESS"
+            )
         task = sweep_module.TASKS[self.task](**self.options)
         if store is None and self.store is not None:
             store = Path(self.store)
@@ -112,9 +126,12 @@ class Sweep:
         executor: Any = None,
         store: str | Path | None = None,
         progress: bool = True,
+        allow_network: bool = False,
     ):
         """Run the sweep (see :meth:`arguments`): the Dataset of :func:`poromech.sweep.sweep`."""
-        task, kwargs = self.arguments(base_dir, executor=executor, store=store)
+        task, kwargs = self.arguments(
+            base_dir, executor=executor, store=store, allow_network=allow_network
+        )
         return sweep_module.sweep(task, progress=progress, **kwargs)
 
 
@@ -144,6 +161,8 @@ def read_sweep(
     store = t.get("store")
     if store is not None and (not isinstance(store, str) or not store.strip()):
         c.add("sweep.store", store, "expected a directory path (a string)")
+    elif store is not None:
+        store = c.inside("sweep.store", store)
     named = set(axes) | set(fixed)
     defaults = _defaults(c, named, material, the_model, problem, problem_section)
     if len(c.issues) > before:

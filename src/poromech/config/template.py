@@ -83,7 +83,7 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   task = "steady"             # "steady", "relaxation" or "dynamics"
 #   executor = "processes"      # "serial", "processes" (default) or "dask"
 #   workers = 2                 # with "processes" (default: the usable cores)
-#   # scheduler = "tcp://host:8786"   (with executor = "dask")
+#   # scheduler = "tcp://host:8786"   (with executor = "dask"; used with --allow-network)
 #   store = "study-sweep"       # optional: the folder of finished points
 #   [sweep.options]             # the task's options, e.g. for "dynamics":
 #   #   times = [0.01, 0.1, 1.0]
