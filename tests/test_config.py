@@ -677,7 +677,10 @@ def test_a_long_table_is_checked_in_one_pass_and_its_first_bad_point_named():
         ('[output]\nnetcdf = "../escape.nc"', "output.netcdf"),
         ('[output]\nnetcdf = "/tmp/elsewhere.nc"', "output.netcdf"),
         ('[output]\ninputs = "sub/../../up.toml"', "output.inputs"),
-        ('[sweep]\ntask = "steady"\nstore = "../points"\n[sweep.axes]\nload = [-0.1]', "sweep.store"),
+        (
+            '[sweep]\ntask = "steady"\nstore = "../points"\n[sweep.axes]\nload = [-0.1]',
+            "sweep.store",
+        ),
     ],
 )
 def test_outputs_stay_inside_the_run_files_folder(section, key):
