@@ -287,7 +287,7 @@ BAD = {
     "run phi0 out of range": (["run", "--phi0", "1"], "phi0"),
     "run t-end zero": (["run", "--t-end", "0"], "> 0"),
     "run negative rtol": (["run", "--rtol=-1e-6"], "> 0"),
-    "run too few cells": (["run", "--cells", "2"], ">= 3"),
+    "run too few cells": (["run", "--cells", "2"], "in [3, 100000]"),
     "run times past t_end": (["run", "--t-end", "1", "--times", "0,2"], "--times"),
     "run negative time": (["run", "--times=-1,0.5"], ">= 0"),
     "run bad times": (["run", "--times", "0.1,,0.2"], "comma-separated"),
@@ -622,3 +622,17 @@ def test_run_and_plot_help(capsys):
     text = " ".join(out.split())
     for option in ("FILE.nc", "--out", "--times", "--dpi", "PNG", "Lagrangian"):
         assert option in text, option
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["steady", "--points", "1000000000"], "--points: must be an integer in [2, 1000000]"),
+        (["run", "--cells", "100000000"], "--cells: must be an integer in [3, 100000]"),
+        (["plot", "x.nc", "--dpi", "100000"], "--dpi: must be at most 1200"),
+    ],
+)
+def test_huge_sizes_are_refused_before_anything_is_allocated(capsys, argv, fragment):
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert fragment in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -704,3 +704,10 @@ def test_a_run_never_overwrites_its_own_run_file(tmp_path):
     with pytest.raises(ValueError, match="is the run file itself"):
         config.execute(study, tmp_path, force=True)
     assert path.read_text(encoding="utf-8") == before and not (tmp_path / "study.nc").exists()
+
+
+def test_a_run_file_with_too_many_cells_names_the_key():
+    with pytest.raises(RunFileError) as info:
+        config.loads('[model]\nname = "linear"\n[problem]\nload = -0.1\n[run]\ncells = 100000000\n')
+    (issue,) = info.value.errors
+    assert issue.key == "run.cells" and "in [3, 100000]" in str(issue)

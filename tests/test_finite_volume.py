@@ -170,3 +170,12 @@ def test_system_fields_of_the_relaxed_state():
     np.testing.assert_allclose(f["X"], np.concatenate([[0.0], (np.arange(10) + 0.5) / 10, [1.0]]))
     np.testing.assert_allclose(f["u_s"], 0.0, atol=1e-15)
     assert f["phi"][0] == pytest.approx(m.phi_of_stress(-0.2))  # the edge takes the load
+
+
+def test_a_grid_too_large_is_refused_before_anything_is_allocated():
+    from poromech.finite_volume import MAX_CELLS
+
+    with pytest.raises(ValueError, match=rf"cells must be at most {MAX_CELLS}"):
+        Grid(100_000_000)
+    with pytest.raises(ValueError, match="at most"):
+        pm.solve(pm.model("linear"), pm.Consolidation(-0.1), 1.0, cells=10**8)

@@ -119,3 +119,23 @@ def test_the_problems_by_name():
     assert pm.Consolidation(-0.1).name == "consolidation"
     ramp = pm.FluidDriven(pressure_drop=lambda t: 0.5 * t, load=-0.1)
     assert ramp.held_at(0.4) == pm.FluidDriven(pressure_drop=0.2, load=-0.1)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [dict(mu=1e300, L=1e200, k0=1e-300), dict(k0=1e-300, M=1e-300), dict(mu=1e-300, L=1e-300)],
+)
+def test_materials_whose_scales_overflow_are_refused(kwargs):
+    with pytest.raises(ValueError, match="T_pe = .* is not a positive finite number"):
+        pm.Material(**kwargs)
+
+
+def test_limit_messages_print_enough_digits_not_to_contradict_themselves():
+    from poromech._validate import distinct
+
+    assert distinct(0.36787944217, 1 / np.e) == ("0.367879442", "0.367879441")
+    assert distinct(0.5, 1 / np.e) == ("0.5", "0.367879")
+    m = pm.model("nonlinear-k0")
+    with pytest.raises(ValueError) as info:
+        pm.steady_state(m, pm.Consolidation(1 / np.e * (1 + 1e-9)))
+    assert "stress 0.367879442 beyond the largest tensile stress 0.367879441" in str(info.value)

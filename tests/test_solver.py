@@ -410,3 +410,16 @@ def test_the_located_failure_time_agrees_with_bisection_on_runs():
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if fails(mid) else (mid, hi)
     assert located == pytest.approx(0.5 * (lo + hi), rel=1e-5)
+
+
+def test_a_load_function_returning_nothing_fails_clearly_with_the_partial_solution():
+    def load(t):
+        return -0.1 if t < 0.05 else None
+
+    with pytest.raises(ValueError, match=r"load\(t\) must return a finite number, got None"):
+        pm.solve(pm.model("linear"), pm.Consolidation(lambda t: None), 1.0, cells=20)
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(pm.model("linear"), pm.Consolidation(load), 0.2, cells=20)
+    err = info.value
+    assert err.kind == "model" and "must return a finite number, got None" in err.cause
+    assert err.partial.t.size > 0 and 0.04 < err.t <= 0.06

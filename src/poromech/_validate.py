@@ -52,6 +52,24 @@ def evaluate(name: str, f: float | Callable[[float], float], t: float) -> float:
     if not callable(f):
         return f
     v = f(t)
-    if not np.ndim(v) == 0 or not math.isfinite(float(v)):
+    try:
+        ok = np.ndim(v) == 0 and math.isfinite(float(v))
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
         raise ValueError(f"{name}(t) must return a finite number, got {v!r} at t = {t:g}")
     return float(v)
+
+
+def distinct(a: float, b: float, digits: int = 6) -> tuple[str, str]:
+    """``a`` and ``b`` printed with the fewest digits (at least ``digits``) that tell them apart.
+
+    For messages that compare a value with a limit: "1 beyond the limit 1" contradicts
+    itself; "1.0000001 beyond the limit 1" does not.
+    """
+    a, b = float(a), float(b)
+    for n in range(digits, 18):
+        sa, sb = f"{a:.{n}g}", f"{b:.{n}g}"
+        if sa != sb or a == b:
+            return sa, sb
+    return repr(a), repr(b)

@@ -10,6 +10,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import InitVar, dataclass
 
+import numpy as np
+
 from poromech import _validate, units
 
 #: Drained Poisson ratio used when neither Lambda nor poisson is given.
@@ -89,6 +91,19 @@ class Material:
                     f"Poisson ratio lies in (-1, 1/2), got {self.Lambda!r}"
                 )
             object.__setattr__(self, "Lambda", float(lam))
+        for scale in ("T_pe", "flux_scale"):
+            try:
+                with np.errstate(all="ignore"):
+                    value = float(np.float64(getattr(self, scale)))
+            except (OverflowError, ZeroDivisionError):
+                value = float("inf")
+            if not (np.isfinite(value) and value > 0):
+                raise ValueError(
+                    f"the material's {scale} = {value!r} (from M = {self.M!r} Pa, k0 = "
+                    f"{self.k0!r} m^2, mu = {self.mu!r} Pa s, L = {self.L!r} m) is not a "
+                    "positive finite number: the parameters are too extreme for double "
+                    "precision; give them in units closer to each other"
+                )
 
     def replace(self, **changes) -> Material:
         """A copy with some parameters changed (``dataclasses.replace``)."""
@@ -104,7 +119,7 @@ class Material:
     @property
     def T_pe(self) -> float:
         """Poroelastic time scale T_pe = mu L^2 / (k0 M) [s] (Sec. III.D)."""
-        return self.mu * self.L**2 / (self.k0 * self.M)
+        return self.mu * self.L * self.L / (self.k0 * self.M)
 
     @property
     def stress_scale(self) -> float:

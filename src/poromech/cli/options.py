@@ -80,16 +80,17 @@ def quantity(unit: str, positive: bool = False):
     return parse
 
 
-def at_least(lo: int, what: str = "integer"):
-    """An argument type: an integer >= ``lo``."""
+def at_least(lo: int, what: str = "integer", hi: int | None = None):
+    """An argument type: an integer >= ``lo`` (and <= ``hi``, checked before any work)."""
 
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"invalid {what}: {text!r}") from None
-        if value < lo:
-            raise argparse.ArgumentTypeError(f"must be an integer >= {lo}, got {text!r}")
+        if value < lo or (hi is not None and value > hi):
+            valid = f">= {lo}" if hi is None else f"in [{lo}, {hi}]"
+            raise argparse.ArgumentTypeError(f"must be an integer {valid}, got {text!r}")
         return value
 
     parse.__name__ = f"integer >= {lo}"

@@ -33,6 +33,18 @@ EPILOG = wrap(
 )
 
 
+#: The largest resolution a PNG is drawn at (a figure's pixels grow as its square).
+MAX_DPI = 1200
+
+
+def dpi(text: str) -> float:
+    """An argument type: a resolution in (0, MAX_DPI]."""
+    value = positive(text)
+    if value > MAX_DPI:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_DPI}, got {text!r}")
+    return value
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """The command's options."""
     p.add_argument("file", type=Path, metavar="FILE.nc", help="a NetCDF file written by 'run'")
@@ -53,7 +65,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "within the run)",
     )
     p.add_argument(
-        "--dpi", type=positive, default=120.0, metavar="DPI", help="resolution of the PNG"
+        "--dpi",
+        type=dpi,
+        default=120.0,
+        metavar="DPI",
+        help=f"resolution of the PNG, in (0, {MAX_DPI}]",
     )
 
 

@@ -11,7 +11,7 @@ import numpy as np
 
 from poromech import config
 from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
-from poromech.finite_volume import DEFAULT_CELLS
+from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
 from poromech.steady import steady_state
 
@@ -123,7 +123,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     numerics.add_argument(
         "--cells",
-        type=at_least(3),
+        type=at_least(3, hi=MAX_CELLS),
         default=DEFAULT_CELLS,
         metavar="N",
         help="number of finite-volume cells, >= 3",

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from poromech.problems import Consolidation
-from poromech.steady import steady_state
+from poromech.steady import MAX_POINTS, steady_state
 
 from .options import (
     add_loading_options,
@@ -73,7 +73,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     out.add_argument(
         "--points",
-        type=at_least(2),
+        type=at_least(2, hi=MAX_POINTS),
         default=101,
         metavar="N",
         help="number of points of the profiles, uniform across the sample",

@@ -169,9 +169,12 @@ class Checker:
             return None
         return value
 
-    def integer(self, key: str, value: Any, lo: int) -> int | None:
+    def integer(self, key: str, value: Any, lo: int, hi: int | None = None) -> int | None:
         if isinstance(value, bool) or not isinstance(value, int) or value < lo:
             self.add(key, value, f"expected an integer >= {lo}")
+            return None
+        if hi is not None and value > hi:
+            self.add(key, value, f"expected an integer in [{lo}, {hi}]")
             return None
         return value
 

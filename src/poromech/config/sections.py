@@ -15,7 +15,7 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech import units
-from poromech.finite_volume import DEFAULT_CELLS, BoundaryData
+from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS, BoundaryData
 from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
@@ -305,7 +305,7 @@ def read_run(c: Checker, section: Any, material: Material | None) -> dict:
         out["t_end"] = material.T_pe
     else:
         out["t_end"] = None
-    out["cells"] = c.integer("run.cells", t.get("cells", DEFAULT_CELLS), 3)
+    out["cells"] = c.integer("run.cells", t.get("cells", DEFAULT_CELLS), 3, MAX_CELLS)
     for name, default in (("rtol", DEFAULT_RTOL), ("atol", DEFAULT_ATOL)):
         out[name] = c.number(
             f"run.{name}", t.get(name, default), "dimensionless", "> 0", lambda v: v > 0

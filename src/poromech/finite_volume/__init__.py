@@ -6,7 +6,13 @@ arrays, and :mod:`~poromech.finite_volume.system` turns a model and a problem in
 the semi-discrete system a driver integrates (:func:`semi_discretize`).
 """
 
-from poromech.finite_volume.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
+from poromech.finite_volume.grid import (
+    DEFAULT_CELLS,
+    DEFAULT_GRADING,
+    DEFAULT_RELAX,
+    MAX_CELLS,
+    Grid,
+)
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.finite_volume.system import (
     BoundaryData,
@@ -21,6 +27,7 @@ __all__ = [
     "DEFAULT_CELLS",
     "DEFAULT_GRADING",
     "DEFAULT_RELAX",
+    "MAX_CELLS",
     "Boundary",
     "BoundaryData",
     "FiniteVolume",

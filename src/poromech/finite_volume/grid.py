@@ -33,6 +33,8 @@ from poromech import _validate
 
 #: Default number of cells.
 DEFAULT_CELLS = 500
+#: The most cells a grid may have (checked before anything is allocated).
+MAX_CELLS = 100_000
 #: Default strength b of the initial tanh clustering toward both edges.
 DEFAULT_GRADING = 6.0
 #: Default relaxation time t_r of the clustering, in units of T_pe.
@@ -74,6 +76,10 @@ class Grid:
         c = self.cells
         if isinstance(c, bool) or not isinstance(c, int | np.integer) or c < 3:
             raise ValueError(f"cells must be an integer >= 3, got {c!r}")
+        if c > MAX_CELLS:
+            raise ValueError(
+                f"cells must be at most {MAX_CELLS} (valid range: [3, {MAX_CELLS}]), got {c}"
+            )
         b = _validate.finite("grading", self.grading)
         if b < 0:
             raise ValueError(f"grading must be >= 0, got {self.grading!r}")

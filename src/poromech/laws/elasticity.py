@@ -21,6 +21,8 @@ from typing import ClassVar, Protocol, runtime_checkable
 import numpy as np
 from scipy.special import lambertw
 
+from poromech._validate import distinct
+
 #: Iteration cap and tolerance of the generic numerical inverse.
 INVERSE_MAX_ITER = 200
 INVERSE_RTOL = 1e-15
@@ -97,10 +99,10 @@ class LinearElastic:
         s = np.asarray(s, dtype=float)
         M = material.M
         if np.any(s >= M):
-            bad = float(np.max(s))
+            bad, limit = distinct(float(np.max(s)), M)
             raise ValueError(
-                f"effective stress {bad:g} is at or beyond the largest tensile stress of "
-                f"linear elasticity, M = {M:g} (valid range: stress < M)"
+                f"effective stress {bad} is at or beyond the largest tensile stress of "
+                f"linear elasticity, M = {limit} (valid range: stress < M)"
             )
         out = 1.0 / (1.0 - s / M)
         return float(out) if out.ndim == 0 else out
@@ -149,10 +151,10 @@ class Hencky:
         s = np.asarray(s, dtype=float)
         M, s_max = material.M, self.max_stress(material)
         if np.any(s > s_max):
-            bad = float(np.max(s))
+            bad, limit = distinct(float(np.max(s)), s_max)
             raise ValueError(
-                f"effective stress {bad:g} exceeds the largest tensile stress of Hencky "
-                f"elasticity, M/e = {s_max:g} (valid range: stress <= M/e)"
+                f"effective stress {bad} exceeds the largest tensile stress of Hencky "
+                f"elasticity, M/e = {limit} (valid range: stress <= M/e)"
             )
         z = np.minimum(-s / M, np.inf)
         z = np.maximum(z, -1.0 / math.e)  # round-off at the tensile limit

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from poromech._validate import distinct
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
@@ -40,13 +41,17 @@ def _check_method(method) -> str:
     return method
 
 
+#: The most points of the fields of a steady state (checked before anything is allocated).
+MAX_POINTS = 1_000_000
+
+
 def _fractions(points) -> np.ndarray:
     """The fractions s in [0, 1] across the sample at which the fields are given."""
     if isinstance(points, bool):
         raise ValueError(f"points must be an int >= 2 or a 1-D array in [0, 1], got {points!r}")
     if isinstance(points, int | np.integer):
-        if points < 2:
-            raise ValueError(f"points must be at least 2 (valid range: points >= 2), got {points}")
+        if points < 2 or points > MAX_POINTS:
+            raise ValueError(f"points must lie in [2, {MAX_POINTS}] (valid range), got {points}")
         return np.linspace(0.0, 1.0, int(points))
     try:
         s = np.asarray(points, dtype=float)
@@ -101,11 +106,12 @@ def _J_of_stress(model: Model, s, name: str, value, s_min: float):
     max_stress = model.max_stress
     if max_stress is not None and np.any(s > max_stress):
         v, si = _first(s > max_stress, value, s)
+        shown, limit = distinct(si, max_stress)
         raise ValueError(
-            f"{name} = {v:g} gives an effective stress {si:g} beyond the largest tensile stress "
-            f"{max_stress:g} that the elasticity law {type(el).__name__} of model "
-            f"{model.name!r} can carry (valid range: effective stress in ({s_min:g}, "
-            f"{max_stress:g}])"
+            f"{name} = {distinct(v, max_stress)[0]} gives an effective stress {shown} beyond the "
+            f"largest tensile stress {limit} that the elasticity law {type(el).__name__} of "
+            f"model {model.name!r} can carry (valid range: effective stress in ({s_min:g}, "
+            f"{limit}])"
         )
     try:
         J = np.asarray(model.J_of_stress(s), dtype=float)
