@@ -206,3 +206,33 @@ def test_atomic_write_replaces_a_file_whole(tmp_path):
     with pytest.raises(OSError):
         atomic_write(tmp_path / "missing" / "f.json", b"three")
     assert [p.name for p in tmp_path.iterdir()] == ["f.json"]
+
+
+def test_a_truncated_point_is_computed_again_and_shown_not_crashed(tmp_path):
+    log, store = tmp_path / "log", tmp_path / "store"
+    whole = sweep(
+        poly, executor="serial", store=store, progress=False, a=[0, 1], b=[1, 2], log=str(log)
+    )
+    first = sorted((store / "points").glob("*.nc"))[0]
+    first.write_bytes(first.read_bytes()[:100])  # a process killed while the disk wrote it
+    shown = load_store(store)
+    errors = [e for e in shown.error.values.ravel() if e]
+    assert len(errors) == 1 and str(first) in errors[0] and "cannot be read" in errors[0]
+    log.write_text("")
+    again = sweep(
+        poly, executor="serial", store=store, progress=False, a=[0, 1], b=[1, 2], log=str(log)
+    )
+    xr.testing.assert_identical(again, whole)
+    assert len(log.read_text().splitlines()) == 1  # only the truncated point was computed again
+
+
+def test_a_corrupted_manifest_names_its_file(tmp_path):
+    store = tmp_path / "store"
+    sweep(poly, executor="serial", store=store, progress=False, a=[0], b=[1])
+    (store / "sweep.json").write_text('{"format": "poromech-sweep", "task"', encoding="utf-8")
+    for call in (
+        lambda: load_store(store),
+        lambda: sweep(poly, store=store, progress=False, a=[0], b=[1]),
+    ):
+        with pytest.raises(ValueError, match=r"sweep.json'.*manifest cannot be read"):
+            call()

@@ -14,7 +14,7 @@ from typing import Any
 from poromech.sweep.dataset import assemble
 from poromech.sweep.executors import Executor, executor_for
 from poromech.sweep.points import Scalar, case_errors, grid, point_key, split_parameters
-from poromech.sweep.store import Store
+from poromech.sweep.store import Store, UnreadablePoint
 from poromech.sweep.tasks import Outcome, is_builtin, resolve_task, task_key
 
 
@@ -95,7 +95,10 @@ def sweep(
     if db is not None:
         for key in by_key:
             if key in db:
-                outcome = db.read(key)
+                try:
+                    outcome = db.read(key)
+                except UnreadablePoint:  # truncated by a killed process: compute it again
+                    continue
                 if not (outcome.error and retry_failed):
                     results[key] = outcome
     todo = [(key, p) for key, p in by_key.items() if key not in results]

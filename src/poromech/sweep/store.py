@@ -59,7 +59,7 @@ class Store:
         self.points = self.path / "points"
         manifest = self.path / "sweep.json"
         if manifest.exists():
-            meta = json.loads(manifest.read_text(encoding="utf-8"))
+            meta = read_manifest(manifest)
             if meta.get("format") != STORE_FORMAT:
                 raise ValueError(f"store = {str(self.path)!r} is not a poromech sweep store")
             if meta.get("task") != task:
@@ -111,11 +111,24 @@ class Store:
         self._done.add(key)
 
     def read(self, key: str) -> Outcome:
-        """The outcome of a stored point."""
+        """The outcome of a stored point.
+
+        Raises
+        ------
+        UnreadablePoint
+            Naming the file, if it is truncated or not a point of a store.
+        """
         import xarray as xr
 
-        with xr.open_dataset(self.points / f"{key}.nc", engine="h5netcdf") as ds:
-            ds.load()
+        path = self.points / f"{key}.nc"
+        try:
+            ds = xr.load_dataset(path, engine="h5netcdf")
+        except (OSError, ValueError, KeyError) as exc:
+            reason = " ".join(str(exc).split())[:120] or type(exc).__name__
+            raise UnreadablePoint(
+                f"{str(path)!r}: a stored point cannot be read ({reason})"
+            ) from None
+        with ds:
             outputs = {}
             for name, var in ds.data_vars.items():
                 coords = {
@@ -159,6 +172,29 @@ def _json_scalar(value: Scalar):
     return float(value)
 
 
+class UnreadablePoint(ValueError):
+    """A point file of a store that cannot be read (truncated, or not a point's)."""
+
+
+def read_manifest(path: Path) -> dict:
+    """A store's ``sweep.json``; ValueError naming the file if it cannot be read."""
+    try:
+        meta = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        reason = " ".join(str(exc).split())[:120]
+        raise ValueError(
+            f"{str(path)!r}: a sweep store's manifest cannot be read ({reason})"
+        ) from None
+    missing = [
+        k
+        for k in ("format", "task", "axes", "fixed")
+        if not isinstance(meta, dict) or k not in meta
+    ]
+    if missing:
+        raise ValueError(f"{str(path)!r}: a sweep store's manifest lacks {', '.join(missing)}")
+    return meta
+
+
 def load_store(path: str | os.PathLike):
     """The Dataset of the last sweep recorded in a store, as far as it got.
 
@@ -172,13 +208,16 @@ def load_store(path: str | os.PathLike):
     manifest = Path(path) / "sweep.json"
     if not manifest.exists():
         raise ValueError(f"path = {str(path)!r} is not a poromech sweep store (no sweep.json)")
-    meta = json.loads(manifest.read_text(encoding="utf-8"))
+    meta = read_manifest(manifest)
     db = Store(path, meta["task"])
     axes, fixed = meta["axes"], meta["fixed"]
     key_of, results = {}, {}
     for index, p in grid(axes, fixed):
         key_of[index] = key = point_key(p)
         if key in db:
-            results[key] = db.read(key)
+            try:
+                results[key] = db.read(key)
+            except UnreadablePoint as exc:  # shown as a failed point, not a crash
+                results[key] = Outcome({}, str(exc))
     builtin = meta["task"].startswith(BUILTIN_PREFIX)
     return assemble(axes, fixed, key_of, results, meta["task"], builtin)
