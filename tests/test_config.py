@@ -464,7 +464,10 @@ def test_what_a_run_file_cannot_say():
         def stress(self, J, material):
             return J - 1
 
-        lateral_stress = dstress = stress
+        lateral_stress = stress
+
+        def dstress(self, J, material):
+            return 1.0 + 0 * J
 
     custom = Model(study.material, Stiff(), Constant())
     with pytest.raises(ValueError, match="not one a run file can name"):

@@ -601,3 +601,70 @@ def test_closed_equal_quadrature_sweep(name, phi0):
     c = steady_state(m, FluidDriven(pressure_drop=dp[1:3, 1:], load=loads[1:]), points=s)
     volume = (1 - c.delta) * np.sum(w * (1 - c.fields.phi), axis=-1)
     np.testing.assert_allclose(volume, 1 - phi0, rtol=1e-10)
+
+
+@pytest.mark.parametrize(
+    "k, fragment",
+    [
+        (lambda phi: np.where(phi < 0.45, -1.0, 1.0), "k = -1 m^2"),
+        (lambda phi: np.where(phi < 0.45, np.nan, 1.0), "k = nan m^2"),
+    ],
+    ids=["negative", "nan"],
+)
+def test_user_laws_are_checked_where_they_are_used(k, fragment):
+    @dataclass(frozen=True)
+    class Odd:
+        def k(self, phi, material):
+            return k(np.asarray(phi, dtype=float))
+
+        def dk(self, phi, material):
+            return 0 * np.asarray(phi)
+
+    m = Model(Material(), Hencky(), Odd(), name="odd")
+    for call in (
+        lambda: steady_state(m, FluidDriven(pressure_drop=0.3)),
+        lambda: max_values(m),
+    ):
+        with pytest.raises(ValueError) as info:
+            call()
+        assert fragment in str(info.value) and "Odd()" in str(info.value)
+
+
+def test_laws_unstable_or_wrong_at_the_relaxed_state_are_refused():
+    @dataclass(frozen=True)
+    class Softening:  # increasing only for J < 0.9: unstable at rest
+        def stress(self, J, material):
+            J = np.asarray(J, dtype=float)
+            return -((J - 0.9) ** 2) + 0.01
+
+        def lateral_stress(self, J, material):
+            return 0 * np.asarray(J)
+
+        def dstress(self, J, material):
+            return -2 * (np.asarray(J, dtype=float) - 0.9)
+
+    with pytest.raises(
+        ValueError, match=r"not stable at the relaxed state: d sigma'/dJ at J = 1 is -0.2"
+    ):
+        Model(Material(), Softening(), Constant(), name="soft")
+
+    @dataclass(frozen=True)
+    class Prestressed(Softening):
+        def stress(self, J, material):
+            return np.asarray(J, dtype=float)  # 1 Pa at J = 1
+
+        def dstress(self, J, material):
+            return np.ones_like(np.asarray(J, dtype=float))
+
+    with pytest.raises(ValueError, match="gives a stress 1 Pa at the relaxed state"):
+        Model(Material(), Prestressed(), Constant())
+
+    @dataclass(frozen=True)
+    class Closed:
+        def k(self, phi, material):
+            return 0 * np.asarray(phi)
+
+        dk = k
+
+    with pytest.raises(ValueError, match="gives k = 0 m\\^2 at the relaxed porosity 0.5"):
+        Model(Material(), Hencky(), Closed())

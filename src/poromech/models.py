@@ -81,6 +81,32 @@ class Model:
                     f"permeability law {self.permeability!r} has no method {attr}(phi, material); "
                     "see poromech.laws.Permeability for what a law must provide"
                 )
+        self._check_relaxed_state()
+
+    def _check_relaxed_state(self) -> None:
+        """The laws at the relaxed state: no stress, a positive stiffness and permeability."""
+        mat = self.material
+        with np.errstate(all="ignore"):
+            s0 = float(np.asarray(self.elasticity.stress(1.0, mat)))
+            d0 = float(np.asarray(self.elasticity.dstress(1.0, mat)))
+            k0 = float(np.asarray(self.permeability.k(mat.phi0, mat)))
+        if not (np.isfinite(s0) and abs(s0) <= 1e-9 * mat.M):
+            raise ValueError(
+                f"the elasticity law {self.elasticity!r} gives a stress {s0:.6g} Pa at the "
+                "relaxed state J = 1, where it must vanish (see poromech.laws.Elasticity)"
+            )
+        if not (np.isfinite(d0) and d0 > 0):
+            raise ValueError(
+                f"the elasticity law {self.elasticity!r} is not stable at the relaxed state: "
+                f"d sigma'/dJ at J = 1 is {d0:.6g} Pa, where it must be positive (the stress "
+                "must increase with J; see poromech.laws.Elasticity)"
+            )
+        if not (np.isfinite(k0) and k0 > 0):
+            raise ValueError(
+                f"the permeability law {self.permeability!r} gives k = {k0:.6g} m^2 at the "
+                f"relaxed porosity {mat.phi0:g}, where it must be positive and finite (see "
+                "poromech.laws.Permeability)"
+            )
 
     def replace(self, **changes) -> Model:
         """A copy with some parts changed (``dataclasses.replace``)."""

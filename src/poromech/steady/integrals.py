@@ -132,6 +132,9 @@ class _Quadrature(_Integrals):
             h = yb[sl] - ya[sl]
             y = ya[sl, None] + h[:, None] * self._t
             g = self.g(y)
+            bad = ~np.isfinite(g) | (g < 0)
+            if bad.any():
+                raise ValueError(_law_failure(self.model, float(y[bad][0])))
             out1[sl] = h * (g @ self._w)
             if second:
                 out2[sl] = h * ((g * -np.expm1(-y)) @ self._w)
@@ -144,6 +147,22 @@ class _Quadrature(_Integrals):
 
     def both(self, ya, yb):
         return self._integrate(ya, yb, second=True)
+
+
+def _law_failure(model: Model, y: float) -> str:
+    """Why the integrand k(phi) (d sigma'/dJ) J of Eq. D1 is negative or not finite at y = ln J."""
+    J = float(np.exp(y))
+    phi = float(model.phi_of_J(J))
+    with np.errstate(all="ignore"):
+        k = float(np.asarray(model.k(phi)))
+        slope = float(np.asarray(model.dstress_dJ(J)))
+    return (
+        f"the laws of model {model.name!r} fail at J = {J:.6g} (porosity {phi:.6g}): "
+        f"k = {k:.6g} m^2 from the permeability law {model.permeability!r} and "
+        f"d sigma'/dJ = {slope:.6g} Pa from the elasticity law {model.elasticity!r}; a "
+        "permeability must be positive and finite and the stress must increase with J "
+        "(see poromech.laws.Permeability and Elasticity)"
+    )
 
 
 class _Closed(_Integrals):
