@@ -218,3 +218,57 @@ def test_executor_for_names_the_executors():
             executor_for(bad)
     with pytest.raises(ValueError, match="workers must be an integer >= 1, got True"):
         ProcessExecutor(workers=True)
+
+
+SLEEPER = """
+import os, sys, time
+from pathlib import Path
+from poromech.sweep import sweep
+
+def nap(a, folder):
+    Path(folder, f"{os.getpid()}.pid").write_text("")
+    time.sleep(60)
+    return {"a": a}
+
+if __name__ == "__main__":
+    sweep(nap, executor="processes", workers=2, progress=False, a=[1, 2, 3, 4], folder=sys.argv[1])
+"""
+
+
+@pytest.mark.slow
+def test_workers_exit_soon_after_their_sweep_is_killed(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "sleeper.py"
+    script.write_text(SLEEPER, encoding="utf-8")
+    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 60
+        while len(list(tmp_path.glob("*.pid"))) < 2 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        workers = [int(p.stem) for p in tmp_path.glob("*.pid")]
+        assert len(workers) == 2, "the workers did not start"
+        proc.kill()  # SIGKILL: no handler runs in the sweep's process
+        proc.wait(timeout=10)
+        deadline = time.monotonic() + 5
+        alive = workers
+        while alive and time.monotonic() < deadline:
+            time.sleep(0.1)
+            alive = [pid for pid in workers if _alive(pid)]
+        assert alive == [], f"workers {alive} outlived their sweep by 5 s"
+    finally:
+        proc.kill()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    try:  # a zombie waiting for its parent to read its status is not running
+        with open(f"/proc/{pid}/stat", encoding="ascii") as f:
+            return f.read().split()[2] != "Z"
+    except OSError:
+        return False

@@ -27,6 +27,8 @@ import os
 import pickle
 import signal
 import sys
+import threading
+import time
 import uuid
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -176,7 +178,7 @@ class ProcessExecutor(Executor):
             max_workers=self.workers,
             mp_context=context,
             initializer=_start_worker,
-            initargs=(pids,),
+            initargs=(pids, os.getpid()),
         )
         running: dict[concurrent.futures.Future, Point] = {}
         try:
@@ -251,10 +253,28 @@ def _process_context():
     return context
 
 
-def _start_worker(pids) -> None:
-    """Initialise a worker process: leave Ctrl-C to the parent, tell it the process id."""
+#: How often a worker checks that the sweep that started it is still alive [s].
+WATCHDOG_INTERVAL = 0.5
+
+
+def _start_worker(pids, driver: int) -> None:
+    """Initialise a worker process: leave Ctrl-C to the parent, tell it the process id, and
+    exit within WATCHDOG_INTERVAL of the sweep's process dying (a SIGKILL leaves no one to
+    stop the pool)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     pids.put(os.getpid())
+    threading.Thread(target=_watch, args=(driver,), daemon=True, name="poromech-watchdog").start()
+
+
+def _watch(driver: int) -> None:
+    while True:
+        time.sleep(WATCHDOG_INTERVAL)
+        try:
+            os.kill(driver, 0)
+        except ProcessLookupError:
+            os._exit(1)
+        except PermissionError:  # the pid was reused by another user's process
+            os._exit(1)
 
 
 def _terminate(pids) -> None:
