@@ -106,3 +106,20 @@ def test_a_file_alone_never_connects_and_nothing_is_overwritten(tmp_path, capsys
     assert "study.sweep.nc' exists already; give --force" in capsys.readouterr().err
     argv = ["sweep", str(path), "--no-progress", "--scheduler", "serial", "--force"]
     assert cli.main(argv) == 0
+
+
+def test_ctrl_c_during_a_sweep_is_one_line_and_exit_status_130(tmp_path, capsys, monkeypatch):
+    from poromech.config.sweeps import Sweep
+
+    def interrupted(self, *args, **kwargs):
+        exc = KeyboardInterrupt()
+        exc.add_note("sweep interrupted: 3 of 6 points recorded in 'store'")
+        raise exc
+
+    monkeypatch.setattr(Sweep, "run", interrupted)
+    path = tmp_path / "study.toml"
+    path.write_text(STUDY, encoding="utf-8")
+    assert cli.main(["sweep", str(path), "--no-progress"]) == cli.INTERRUPTED == 130
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert "interrupted: sweep interrupted: 3 of 6 points recorded in 'store'" in err

@@ -27,7 +27,10 @@ from poromech import __version__
 from . import animate, init, plot, reproduce, run, steady, sweep
 from .output import PROG, UNITS_NOTE, Formatter, Parser, error_line
 
-__all__ = ["COMMANDS", "build_parser", "main"]
+__all__ = ["COMMANDS", "INTERRUPTED", "build_parser", "main"]
+
+#: The exit status after Ctrl-C (128 + SIGINT, as shells report it).
+INTERRUPTED = 130
 
 #: The commands by name, in the order of the help, each a module with add_arguments and run.
 COMMANDS = {
@@ -85,8 +88,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        0 on success, 1 if a time integration fails, 2 for bad arguments (each
-        failure is one line on stderr).
+        0 on success, 1 if a time integration fails, 2 for bad arguments, 130
+        when interrupted by Ctrl-C (each failure is one line on stderr).
     """
     parser = build_parser()
     try:
@@ -99,6 +102,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ValueError as exc:
         error_line(prog, str(exc))
         return 2
+    except KeyboardInterrupt as exc:  # Ctrl-C: one line, what was kept, exit status 130
+        notes = "; ".join(getattr(exc, "__notes__", ()))
+        error_line(prog, "interrupted" + (f": {notes}" if notes else ""))
+        return INTERRUPTED
 
 
 if __name__ == "__main__":  # pragma: no cover
