@@ -243,7 +243,7 @@ def test_failed_time_integration_raises_with_the_partial_solution():
         with pytest.raises(pm.SolverError) as info:
             pm.solve(m, pm.Consolidation(lambda t: -0.3 * min(t / 0.1, 1.0)), 1.0, cells=40)
     assert info.value.partial is not None and not info.value.partial.success
-    assert info.value.kind in ("integration", "porosity")
+    assert info.value.kind in ("integration", "porosity", "model")
 
 
 def test_loads_past_the_limits_fail_before_any_work():
@@ -423,3 +423,12 @@ def test_a_load_function_returning_nothing_fails_clearly_with_the_partial_soluti
     err = info.value
     assert err.kind == "model" and "must return a finite number, got None" in err.cause
     assert err.partial.t.size > 0 and 0.04 < err.t <= 0.06
+
+
+def test_a_load_exactly_at_the_tensile_limit_is_refused_not_frozen():
+    """At sigma'*/M = 1/e Hencky's stiffness vanishes at the edge: no flow, delta = 0 forever."""
+    m = pm.model("nonlinear-k0")
+    with pytest.raises(ValueError, match="diffusivity .* vanishes"):
+        pm.solve(m, pm.Consolidation(1 / np.e), 1.0, cells=40)
+    near = pm.solve(m, pm.Consolidation(0.99 / np.e), 1.0, [1.0], cells=40)
+    assert near.delta[-1] < -0.1  # just inside the limit the sample stretches

@@ -92,7 +92,23 @@ class BoundaryData:
                 )
         except ValueError as exc:
             raise LoadLimitError(str(exc), t) from None
-        return self._fv.boundary(phi_left, phi_right, loads.flux)
+        bc = self._fv.boundary(phi_left, phi_right, loads.flux)
+        for edge, d, phi in (("free edge", bc.d_left, phi_left), ("wall", bc.d_right, phi_right)):
+            if d is not None and not np.isfinite(d):
+                raise ValueError(
+                    f"the laws of model {m.name!r} give a diffusivity k (d sigma'/d phi) / mu "
+                    f"= {d} at the {edge}, porosity {phi:.6g}: {m.elasticity!r} and "
+                    f"{m.permeability!r} must be finite there"
+                )
+            if d is not None and not d > 0:
+                raise LoadLimitError(
+                    f"the loads put the {edge} at porosity {phi:.6g}, where the diffusivity "
+                    f"k (d sigma'/d phi) / mu = {d:.3g} of model {m.name!r} vanishes (a limit "
+                    "of the laws: the stiffness or the permeability is zero there), so the "
+                    "edge cannot drive the flow; keep the loads strictly inside the limits",
+                    t,
+                )
+        return bc
 
     def __call__(self, t: float) -> Boundary:
         return self._cache if self._cache is not None else self._compute(t)
