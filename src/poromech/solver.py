@@ -44,6 +44,9 @@ DEFAULT_ATOL = 1e-8
 FAILURE_TIME_RTOL = 1e-10
 
 FailureKind = Literal["porosity", "load", "model", "integration"]
+Method = Literal["finite-volume", "lagrangian"]
+#: The methods of :func:`solve` by name.
+METHODS = ("finite-volume", "lagrangian")
 
 
 class SolverError(RuntimeError):
@@ -87,6 +90,8 @@ def solve(
     relax: float = DEFAULT_RELAX,
     initial: State | None = None,
     progress: bool = False,
+    method: Method = "finite-volume",
+    nodes: int | None = None,
 ) -> Solution:
     """Solve the time-dependent problem on the moving grid (paper Sec. IV.B, V.B, App. C).
 
@@ -117,6 +122,15 @@ def solve(
         Start from this state instead of the relaxed one (phi = phi0, delta = 0).
     progress : bool
         Show a progress bar on the terminal.
+    method : {"finite-volume", "lagrangian"}
+        "finite-volume": the paper's moving grid (the default). "lagrangian":
+        the engine of :mod:`poromech.engine` (Chebyshev collocation in the
+        material coordinate, Radau IIA, similarity start); ``cells``,
+        ``grading``, ``relax`` and ``initial`` do not apply to it, ``atol`` is
+        in units of J, and its solutions have no cells (``x_faces`` is (nt, 0)).
+    nodes : int, optional
+        For ``method="lagrangian"``: the number N of Chebyshev intervals.
+        Default: the fewest that resolve the starting profile to ``rtol``.
 
     Returns
     -------
@@ -147,6 +161,14 @@ def solve(
             )
     if not (relax > 0):
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "lagrangian":
+        return _solve_lagrangian(
+            model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress
+        )
+    if nodes is not None:
+        raise ValueError('nodes applies to method="lagrangian" only; use cells')
     system = semi_discretize(
         model, problem, Grid(cells, grading, relax * model.material.T_pe), initial=initial
     )
@@ -175,6 +197,18 @@ def solve(
         if bar is not None:
             bar.close()
     return record.solution(integrator, "the integration reached t_end", success=True)
+
+
+def _solve_lagrangian(model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress):
+    from poromech.engine.driver import solve_lagrangian
+
+    if initial is not None:
+        raise ValueError(
+            'method="lagrangian" cannot start from a State yet; use the default method'
+        )
+    return solve_lagrangian(
+        model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol, progress=progress
+    )
 
 
 class _Failure(Exception):

@@ -80,3 +80,49 @@ def _unit(n: int):
     # map [-1, 1] (decreasing) to [0, 1] (increasing): X = (1 - x)/2, d/dX = -2 d/dx
     X = (1.0 - x) / 2.0
     return X, -2.0 * D, w / 2.0
+
+
+def coefficients(values: np.ndarray) -> np.ndarray:
+    """Chebyshev coefficients of the interpolant through values at the N + 1 nodes of [0, L].
+
+    ``values`` may have leading dimensions; the last one runs over the nodes. The
+    coefficients are those of :func:`numpy.polynomial.chebyshev.chebval` in
+    ``s = 1 - 2 X / L`` (the nodes increase in X, so they decrease in s).
+    """
+    values = np.asarray(values, dtype=float)
+    return values @ _to_coefficients(values.shape[-1] - 1).T
+
+
+def interpolate(values: np.ndarray, X, length: float) -> np.ndarray:
+    """The interpolant through values at the nodes of [0, length], evaluated at X."""
+    s = 1.0 - 2.0 * np.asarray(X, dtype=float) / length
+    return np.polynomial.chebyshev.chebval(s, coefficients(values))
+
+
+@lru_cache(maxsize=16)
+def _to_coefficients(n: int) -> np.ndarray:
+    j = np.arange(n + 1)
+    T = np.cos(np.pi * np.outer(j, j) / n)
+    half = np.where((j == 0) | (j == n), 0.5, 1.0)
+    C = (2.0 / n) * T * half[None, :]
+    C[0] *= 0.5
+    C[n] *= 0.5
+    C.setflags(write=False)
+    return C
+
+
+@lru_cache(maxsize=16)
+def _to_wall(n: int) -> np.ndarray:
+    """Q on [0, 1]: (Q f)_j = integral of the interpolant of f from X_j to 1."""
+    C = _to_coefficients(n)
+    # antiderivative in s = 1 - 2X, then integral_X^1 f dX' = (1/2) integral_{-1}^{s} f ds'
+    A = np.polynomial.chebyshev.chebint(C, lbnd=-1.0)  # (n + 2, n + 1) in s
+    s = np.cos(np.pi * np.arange(n + 1) / n)
+    Q = 0.5 * np.polynomial.chebyshev.chebvander(s, n + 1) @ A
+    Q.setflags(write=False)
+    return Q
+
+
+def to_wall(n: int, length: float) -> np.ndarray:
+    """The matrix Q of the integrals from each node to the wall: (Q f)_j = int_{X_j}^L f dX."""
+    return length * _to_wall(int(n))

@@ -1,0 +1,388 @@
+"""The engine's time integration: ``solve(..., method="lagrangian")`` (issue 10, first step).
+
+The Lagrangian problem (:mod:`~poromech.engine.formulation`) is collocated on
+Chebyshev nodes (:mod:`~poromech.engine.collocation`) and integrated with
+scipy's Radau IIA (order 5) and the dense analytic Jacobian.
+
+The sqrt(t) boundary layers of a step load are handled by construction: until
+the layers of the two edges interact, each Dirichlet edge's layer is the
+similarity solution of its half-space problem (:mod:`~poromech.engine.similarity`),
+so outputs before the start time t_s come from it, and the integration starts
+at t_s from the superposed layers. Under an imposed flux, the wall's layer is
+integrated from t = 0 with the free edge held relaxed (the two edges do not
+interact before t_s), and the free edge's similarity layer is added at t_s.
+Time-dependent loads start from the relaxed state at t = 0, and the integrator
+is restarted at the corners of :class:`~poromech.problems.Ramp` and
+:class:`~poromech.problems.Table` histories.
+
+Output times are hit exactly (the integrator is restarted at each one, keeping
+its last step size); failures are located on the dense output as in
+:func:`poromech.solve`.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.integrate import Radau
+from scipy.special import erfcinv
+
+from poromech.engine.chebyshev import Chebyshev, coefficients
+from poromech.engine.collocation import DEFAULT_NODES, Collocation
+from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.similarity import EdgeLayer
+from poromech.finite_volume import LoadLimitError
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
+from poromech.results import Solution
+from poromech.solver import SolverError, _Failure, _guarded, _progress_bar, _step
+
+__all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
+
+#: The layers of the two edges are taken not to interact while the product of
+#: their relative excesses stays below this, and each one's excess at the other
+#: edge below ``INTERACTION_TOL ** 0.75``.
+INTERACTION_TOL = 1e-12
+#: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
+NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
+#: The last Chebyshev coefficients of the starting profile must be below this times rtol.
+RESOLUTION = 5.0
+
+
+def solve_lagrangian(
+    model: Model,
+    problem: Consolidation | FluidDriven,
+    t_end: float,
+    t_eval: np.ndarray | None,
+    *,
+    nodes: int | None = None,
+    rtol: float,
+    atol: float,
+    progress: bool = False,
+) -> Solution:
+    """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
+
+    ``atol`` applies to v (J, or the linearised J), ``rtol`` as usual; ``nodes``
+    (N) is chosen from the starting profile and ``rtol`` when not given.
+    """
+    f = Lagrangian(model)
+    loads = _Loads(f, problem)
+    e0 = f.edges(problem, 0.0)  # loads past the limits at the start: a ValueError
+    start = _Start(f, problem, e0, t_end)
+    col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, e0.flux is not None)
+    system = _System(col, loads)
+    record = _Recorder(col, loads, model, problem)
+    bar = _progress_bar(t_end) if progress else None
+    integrator = None
+    try:
+        if t_eval is None or t_eval[0] == 0.0:
+            record.add_initial(start)
+        u, t = np.ones(col.size), 0.0
+        if start.t_s > 0.0:
+            # the early phase: the held-relaxed run (if any) plus the analytic layers
+            pre = _System(col, _Held(loads, start)) if start.run_early else None
+            outs = None if t_eval is None else t_eval[(t_eval > 0) & (t_eval < start.t_s)]
+            for t_out, u_run in _march(pre, u, 0.0, start.t_s, outs, record, rtol, atol):
+                record.add_early(t_out, u_run, start)
+            u = (u if pre is None else record.last_u) + start.excess(start.t_s, col.cheb.X)[0][1:-1]
+            t = start.t_s
+            if t_eval is None or (t_eval == start.t_s).any():
+                record.add(t, u)
+        for t_a, t_b in _phases(problem, t, t_end):
+            outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
+            for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+                record.add(t_out, u_out)
+            u = record.last_u
+    except _Failure as exc:
+        partial = record.solution("failed: " + exc.cause, success=False)
+        raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
+    finally:
+        if bar is not None:
+            bar.close()
+    del integrator
+    return record.solution("the integration reached t_end", success=True)
+
+
+def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
+    """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None)."""
+    if system is None:  # nothing to integrate: the state stays
+        for t in [] if outs is None else outs:
+            yield float(t), u
+        record.last_u = u
+        return
+    targets = [t_b] if outs is None else [*outs[outs < t_b], t_b]
+    h = None
+    t = t_a
+    for target in targets:
+        if target <= t:
+            continue
+        integrator = Radau(
+            _guarded(system.fun),
+            t,
+            u,
+            target,
+            rtol=rtol,
+            atol=atol,
+            jac=_guarded(system.jac),
+            first_step=None if h is None else min(h, target - t),
+        )
+        record.count(integrator, started=True)
+        while integrator.status == "running":
+            _step(integrator, system, _Sink(), None)
+            if outs is None and integrator.t < target:
+                yield integrator.t, integrator.y
+            if bar is not None:
+                bar.update(integrator.t - bar.n)
+            if integrator.step_size is not None and integrator.t < target:
+                h = integrator.step_size
+        record.count(integrator, started=False)
+        t, u = integrator.t, integrator.y
+        record.last_u = u
+        if outs is None or target in outs:
+            yield float(target), u
+
+
+class _Sink:
+    """The recorder interface of :func:`poromech.solver._step`, with nothing to record."""
+
+    def step(self, integrator, t_eval) -> None:
+        pass
+
+    def until(self, t_eval, t_old, t_fail, dense) -> None:
+        pass
+
+
+def _phases(problem, t_start: float, t_end: float):
+    """Consecutive intervals between the corners of the load histories."""
+    corners = set()
+    for name in ("load", "pressure_drop", "flux"):
+        value = getattr(problem, name, None)
+        if isinstance(value, Ramp | Table):
+            corners.update(float(c) for c in value.breakpoints)
+    cuts = sorted(c for c in corners if t_start < c < t_end)
+    bounds = [t_start, *cuts, t_end]
+    return list(zip(bounds[:-1], bounds[1:], strict=True))
+
+
+class _Loads:
+    """The boundary data over time, with loads past the limits as LoadLimitError."""
+
+    def __init__(self, f: Lagrangian, problem):
+        self.f, self.problem = f, problem
+        self._cache = f.edges(problem, 0.0) if problem.is_constant else None
+
+    def __call__(self, t: float) -> Edges:
+        if self._cache is not None:
+            return self._cache
+        try:
+            return self.f.edges(self.problem, t)
+        except ValueError as exc:
+            raise LoadLimitError(str(exc), t) from None
+
+    def load(self, t: float) -> float:
+        return self.problem.at(t).load
+
+
+class _Held:
+    """The boundary data of the early run: Dirichlet edges with a layer held at v = 1."""
+
+    def __init__(self, loads: _Loads, start: _Start):
+        e = loads(0.0)
+        self.edges = Edges(1.0 if start.left else e.v_left, e.v_right, e.flux)
+        self.load = loads.load
+
+    def __call__(self, t: float) -> Edges:
+        return self.edges
+
+
+class _System:
+    """What :func:`poromech.solver._step` needs: the residual, Jacobian, porosity, loads."""
+
+    def __init__(self, col: Collocation, boundaries):
+        self.col, self.boundaries = col, boundaries
+
+    def fun(self, t, u):
+        return self.col.rhs(u, self.boundaries(t))
+
+    def jac(self, t, u):
+        return self.col.jacobian(u, self.boundaries(t))
+
+    def porosity(self, t, u):
+        v = self.col.full(u, self.boundaries(t))
+        with np.errstate(invalid="ignore"):
+            return np.nan_to_num(self.col.f.phi_of_v(v), nan=-1.0)
+
+
+class _Start:
+    """The start of the integration: the similarity layers and the time t_s they hold to."""
+
+    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float):
+        self.L = f.length
+        self.left = self.right = None
+        self.t_s, self.run_early = 0.0, False
+        if not problem.is_constant:  # no step at t = 0+: start relaxed, edges imposed
+            return
+        left = _layer(f, e0.v_left)
+        right = None if e0.flux is not None else _layer(f, e0.v_right)
+        self.left = None if left.trivial else left
+        self.right = None if right is None or right.trivial else right
+        self.run_early = e0.flux is not None and self.left is not None
+        if self.left is None and self.right is None:
+            return
+        pair, far = INTERACTION_TOL**0.5, INTERACTION_TOL**0.75
+        reach_l = left.reach(pair), left.reach(far)
+        if right is not None:
+            reach_r = right.reach(pair), right.reach(far)
+        else:  # the flux layer, as the linear one at the relaxed diffusivity
+            spread = 2.0 * np.sqrt(float(f.diffusivity(1.0)))
+            reach_r = spread * erfcinv(pair), 0.0
+        s_max = max(reach_l[0] + reach_r[0], reach_l[1], reach_r[1])
+        self.t_s = min(t_end, (self.L / s_max) ** 2)
+
+    def excess(self, t: float, X: np.ndarray):
+        """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
+        L = self.L
+        r = np.sqrt(t)
+        dv, g, tail = np.zeros_like(X), np.zeros_like(X), np.zeros_like(X)
+        if self.left is not None:
+            s = X / r
+            dv += self.left.excess(s)
+            g += self.left.slope(s) / r
+            tail += r * (self.left.cumulative(L / r) - self.left.cumulative(s))
+        if self.right is not None:
+            s = (L - X) / r
+            dv += self.right.excess(s)
+            g -= self.right.slope(s) / r
+            tail += r * self.right.cumulative(s)
+        return dv, g, tail
+
+    def nodes(self, rtol: float) -> int:
+        """The fewest Chebyshev intervals that resolve the layers at t_s to ``rtol``.
+
+        The last coefficients of the interpolant of the starting profile must fall
+        below ``RESOLUTION * rtol`` times the jump of v; the layers only widen after t_s.
+        """
+        if self.left is None and self.right is None:
+            return DEFAULT_NODES
+        jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
+        for n in NODE_CHOICES:
+            dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
+            if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
+                return n
+        return NODE_CHOICES[-1]
+
+
+def _layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
+    """The similarity layer of an edge value, computed once per model and value."""
+    try:
+        hash(f)
+    except TypeError:  # a user law that cannot be hashed: no cache
+        return EdgeLayer(f, v_edge)
+    return _cached_layer(f, v_edge)
+
+
+@lru_cache(maxsize=64)
+def _cached_layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
+    return EdgeLayer(f, v_edge)
+
+
+class _Recorder:
+    """Collects the output times, the fields there, and the work of every integrator."""
+
+    def __init__(self, col: Collocation, loads: _Loads, model, problem):
+        self.col, self.loads = col, loads
+        self.model, self.problem = model, problem
+        self.times: list[float] = []
+        self.rows: list[dict] = []
+        self.nfev = self.njev = self.nlu = 0
+        self._counted = (0, 0, 0)
+        self.last_u = None
+
+    def count(self, integrator, started: bool) -> None:
+        now = (integrator.nfev, integrator.njev, integrator.nlu)
+        if not started:
+            self.nfev += now[0] - self._counted[0]
+            self.njev += now[1] - self._counted[1]
+            self.nlu += now[2] - self._counted[2]
+        self._counted = now if started else (0, 0, 0)
+
+    def _row(self, t, v, g, w, u_extra=None):
+        row = self.col.fields(v, g, w, self.loads.load(t))
+        if u_extra is not None:  # layers not resolved by the nodes: their exact integrals
+            u_s, extra_delta = u_extra
+            row = self.col.fields(v, g, w, self.loads.load(t))
+            row.update(_with_displacement(self.col, row, u_s, extra_delta))
+        self.times.append(float(t))
+        self.rows.append(row)
+
+    def add(self, t: float, u: np.ndarray) -> None:
+        e = self.loads(t)
+        v = self.col.full(u, e)
+        g, w = self.col.fluxes(v, e)
+        self._row(t, v, g, w)
+
+    def add_initial(self, start: _Start) -> None:
+        """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
+        e = self.loads(0.0)
+        v = np.ones(self.col.n + 1)
+        v[0] = e.v_left
+        if e.v_right is not None:
+            v[-1] = e.v_right
+        w = np.zeros_like(v)
+        if e.flux is not None:
+            w[-1] = e.flux
+        row = self.col.fields(v, np.zeros_like(v), w, self.loads.load(0.0))
+        row.update(_with_displacement(self.col, row, np.zeros_like(v), 0.0))
+        self.times.append(0.0)
+        self.rows.append(row)
+
+    def add_early(self, t: float, u_run: np.ndarray, start: _Start) -> None:
+        """0 < t < t_s: the early run (or the relaxed state) plus the exact layers."""
+        e = self.loads(t)
+        held = Edges(1.0 if start.left else e.v_left, e.v_right, e.flux)
+        dv, dg, tail = start.excess(t, self.col.cheb.X)
+        if start.run_early:
+            base = self.col.full(u_run, held)
+        else:
+            base = np.ones_like(dv)
+        g_run, w_run = self.col.fluxes(base, held)
+        v = base + dv
+        g = g_run + dg
+        w = -self.col.f.diffusivity(v) * g
+        if e.flux is not None:
+            w[-1] = e.flux
+        u_s = -(self.col.Q @ (base - 1.0)) - tail
+        self._row(t, v, g, w, (u_s, None))
+
+    def solution(self, message: str, success: bool) -> Solution:
+        keys = Solution.profile_names + Solution.series_names + Solution.face_names
+        n = self.col.n + 1
+        if self.rows:
+            data = {k: np.array([row[k] for row in self.rows]) for k in keys}
+        else:
+            data = {k: np.empty((0, n)) for k in Solution.profile_names}
+            data.update({k: np.empty(0) for k in Solution.series_names})
+        for k in Solution.face_names:
+            data[k] = np.empty((len(self.rows), 0))
+        return Solution(
+            model=self.model,
+            problem=self.problem,
+            t=np.array(self.times),
+            **data,
+            success=success,
+            message=message,
+            nfev=self.nfev,
+            njev=self.njev,
+            nlu=self.nlu,
+        )
+
+
+def _with_displacement(col: Collocation, row: dict, u_s: np.ndarray, _unused) -> dict:
+    """The fields that depend on the displacement, recomputed from a given u_s."""
+    from poromech import fields
+
+    f = col.f
+    zeta = col.cheb.X + u_s if f.exact else col.cheb.X
+    x, X = fields.coordinates(f.model, zeta, u_s)
+    return {"x": x, "X": X, "u_s": u_s, "delta": float(u_s[0])}

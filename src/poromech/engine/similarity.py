@@ -1,0 +1,170 @@
+r"""The early boundary layer of a step change of v at an edge: a similarity solution.
+
+After a step of the edge value at t = 0+, and until the layers of the two edges
+meet, each edge sees a half-space problem :math:`v_t = (\mathcal{D}(v) v_X)_X`,
+:math:`v = v_e` at the edge, :math:`v \to 1` far from it. Its solution is a function
+of :math:`s = \xi/\sqrt{t}` alone, with :math:`\xi` the distance from the edge:
+:math:`v = F(s)` with
+
+.. math:: (\mathcal{D}(F)\,F')' + \tfrac{s}{2}\,F' = 0, \qquad F(0) = v_e, \quad F(\infty) = 1,
+
+and the layer's share of :math:`\delta = \int (1 - v)\,\mathrm{d}X` is
+:math:`I\sqrt{t}` with :math:`I = \int_0^\infty (1 - F)\,\mathrm{d}s` (Boltzmann's
+transformation; for the linear model F is an erfc and :math:`I = 2(1 - v_e)\sqrt{\mathcal{D}/\pi}`).
+The ODE is solved once per edge value by Chebyshev collocation on a truncated
+range of s and Newton's method; the engine starts the time integration from the
+superposed layers at the latest time at which they still do not interact.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import erfc, erfcinv
+
+from poromech.engine.chebyshev import Chebyshev, coefficients
+
+__all__ = ["EdgeLayer"]
+
+#: Chebyshev intervals on the truncated range of the similarity variable, tried in turn
+#: until the last coefficients of F fall below ``SIMILARITY_TOL`` (relative to |v_e - 1|).
+SIMILARITY_NODES = (40, 56, 80, 112, 160, 224)
+SIMILARITY_TOL = 1e-11
+#: The range of s, in units of sqrt(D) at the largest diffusivity between v_e and 1.
+SIMILARITY_RANGE = 14.0
+#: Newton's iteration on the similarity ODE: tolerance on the update, iteration cap.
+NEWTON_TOL = 1e-12
+NEWTON_MAX = 50
+
+
+class EdgeLayer:
+    """The similarity profile F(s), s = distance from the edge / sqrt(t), of one edge.
+
+    Parameters
+    ----------
+    formulation : Lagrangian
+        Gives the diffusivity D(v) and its derivative.
+    v_edge : float
+        The value of v at the edge after the step (1 gives no layer).
+
+    Attributes
+    ----------
+    integral : float
+        I = integral of (1 - F) ds [m/s^(1/2)]: the layer adds I sqrt(t) to delta.
+    width : float
+        The truncated range of s [m/s^(1/2)]: F = 1 beyond it to round-off.
+    """
+
+    def __init__(self, formulation, v_edge: float):
+        self.v_edge = float(v_edge)
+        self.trivial = True
+        if self.v_edge == 1.0:
+            self.width, self.integral = 0.0, 0.0
+            return
+        v_range = np.linspace(min(self.v_edge, 1.0), max(self.v_edge, 1.0), 33)
+        scale = float(np.sqrt(np.max(formulation.diffusivity(v_range))))
+        width = SIMILARITY_RANGE * scale
+        # a first, coarse pass finds where F - 1 falls to 1e-6; beyond, F - 1 decays like an
+        # erfc at the relaxed diffusivity, and the range is cut where that reaches 1e-15
+        self._fit(formulation, SIMILARITY_NODES[0], width, scale)
+        far = 2.0 * np.sqrt(float(formulation.diffusivity(1.0)))  # F - 1 ~ erfc(s / far) there
+        width = min(width, self.reach(1e-6) + far * (erfcinv(1e-15) - erfcinv(1e-6)))
+        for n in SIMILARITY_NODES:
+            tail = self._fit(formulation, n, width, scale)
+            if tail < SIMILARITY_TOL * abs(self.v_edge - 1.0):
+                break
+        #: The size of the last Chebyshev coefficients: the accuracy of F.
+        self.accuracy = float(tail)
+        self._dcoef = np.polynomial.chebyshev.chebder(self._coef) * (-2.0 / self.width)
+        # G(s) = integral_0^s (F - 1) ds'; in the variable r = 1 - 2 s / width
+        self._icoef = np.polynomial.chebyshev.chebint(self._coef, lbnd=1.0) * (-self.width / 2)
+        self.integral = -float(self._cheb.weights @ (self._F - 1.0))
+
+    def _fit(self, formulation, n: int, width: float, scale: float) -> float:
+        """Solve on n intervals of [0, width]; the size of the last coefficients."""
+        cheb = Chebyshev(n, width)
+        guess = None if self.trivial else 1.0 + self.excess(cheb.X)  # the last fit, if any
+        self._cheb, self.width = cheb, width
+        self._F = _solve(formulation, cheb, self.v_edge, scale, guess)
+        self._coef = coefficients(self._F - 1.0)
+        self.trivial = False
+        return float(np.max(np.abs(self._coef[-4:])))
+
+    def _r(self, s):
+        return 1.0 - 2.0 * np.minimum(np.asarray(s, dtype=float), self.width) / self.width
+
+    def excess(self, s) -> np.ndarray:
+        """F(s) - 1 (0 beyond the truncated range)."""
+        s = np.asarray(s, dtype=float)
+        if self.trivial:
+            return np.zeros_like(s)
+        return np.where(s < self.width, np.polynomial.chebyshev.chebval(self._r(s), self._coef), 0)
+
+    def slope(self, s) -> np.ndarray:
+        """dF/ds [s^(1/2)/m]."""
+        s = np.asarray(s, dtype=float)
+        if self.trivial:
+            return np.zeros_like(s)
+        return np.where(
+            s < self.width, np.polynomial.chebyshev.chebval(self._r(s), self._dcoef), 0.0
+        )
+
+    def cumulative(self, s) -> np.ndarray:
+        """G(s) = integral_0^s (F - 1) ds' (-I beyond the truncated range)."""
+        s = np.asarray(s, dtype=float)
+        if self.trivial:
+            return np.zeros_like(s)
+        return np.polynomial.chebyshev.chebval(self._r(s), self._icoef)
+
+    def reach(self, tol: float) -> float:
+        """The smallest s beyond which |F - 1| < tol * |v_e - 1| [m/s^(1/2)]."""
+        if self.trivial:
+            return 0.0
+        s = np.linspace(0.0, self.width, 2001)
+        big = np.abs(self.excess(s)) >= tol * abs(self.v_edge - 1.0)
+        return float(s[np.nonzero(big)[0][-1] + 1]) if big.any() else 0.0
+
+
+def _solve(formulation, cheb: Chebyshev, v_edge: float, scale: float, guess=None) -> np.ndarray:
+    """F at the nodes of [0, width]: Newton on the collocated ODE, from a guess or an erfc."""
+    s = cheb.X
+    D1 = cheb.D1
+    inner = slice(1, -1)
+    d_edge = float(formulation.diffusivity(v_edge))
+    spread = np.sqrt(max(d_edge, scale**2 * 1e-6))
+    F = 1.0 + (v_edge - 1.0) * erfc(s / (2.0 * spread)) if guess is None else guess.copy()
+    F[0], F[-1] = v_edge, 1.0
+
+    def residual(F):
+        g = D1 @ F
+        return (D1 @ (formulation.diffusivity(F) * g) + 0.5 * s * g)[inner]
+
+    r = residual(F)
+    for _ in range(NEWTON_MAX):
+        g = D1 @ F
+        A = D1 @ (
+            formulation.diffusivity(F)[:, None] * D1 + np.diag(formulation.ddiffusivity(F) * g)
+        )
+        A += 0.5 * s[:, None] * D1
+        step = np.linalg.solve(A[inner, inner], -r)
+        # damped: halve until the residual falls and v stays where D is defined
+        lam = 1.0
+        while True:
+            trial = F.copy()
+            trial[inner] += lam * step
+            with np.errstate(invalid="ignore", divide="ignore"):
+                r_trial = residual(trial)
+            if np.all(np.isfinite(r_trial)) and (
+                np.linalg.norm(r_trial) < np.linalg.norm(r) or lam < 1e-3
+            ):
+                break
+            lam *= 0.5
+        if not np.all(np.isfinite(r_trial)):
+            break
+        F, r = trial, r_trial
+        if np.max(np.abs(lam * step)) < NEWTON_TOL * abs(v_edge - 1.0):
+            return F
+        if lam < 1e-3:  # stalled at round-off: no damped step lowers the residual
+            return F
+    raise RuntimeError(
+        f"the similarity solution of the edge layer (v = {v_edge:g}) did not converge"
+    )
