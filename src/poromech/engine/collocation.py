@@ -21,6 +21,7 @@ restricted to the interior (plus the wall column under an imposed flux).
 from __future__ import annotations
 
 import numpy as np
+from scipy.optimize import brentq
 
 from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
@@ -33,6 +34,8 @@ DEFAULT_NODES = 32
 #: Newton's iteration for the wall value under an imposed flux.
 WALL_TOL = 1e-15
 WALL_MAX = 30
+#: Porosities scanned for a bracket of the wall value when Newton's method fails.
+WALL_SCAN = 200
 
 
 class Collocation:
@@ -70,26 +73,54 @@ class Collocation:
         return v
 
     def wall_value(self, v: np.ndarray, q: float) -> float:
-        """The wall value v_N with -D(v_N) (D_1 v)_N = q, the rest of v given (NaN if none)."""
+        """The wall value v_N with -D(v_N) (D_1 v)_N = q, the rest of v given (NaN if none).
+
+        Newton's method from the last wall value, then from the neighbouring node;
+        if both fail, a bracketing search over the values of v where the porosity
+        lies in (0, 1), closest to the neighbour first.
+        """
         d_row = self.cheb.D1[-1]
         a = float(d_row[:-1] @ v[:-1])
         b = float(d_row[-1])
+        for x in (self._wall_guess, float(v[-2])):
+            root = self._wall_newton(a, b, q, x)
+            if np.isfinite(root):
+                self._wall_guess = root
+                return root
+        root = self._wall_bracket(a, b, q, float(v[-2]))
+        if np.isfinite(root):
+            self._wall_guess = root
+        return root
+
+    def _wall_residual(self, x, a: float, b: float, q: float):
+        return self.f.diffusivity(x) * (a + b * x) + q
+
+    def _wall_newton(self, a: float, b: float, q: float, x: float) -> float:
         f = self.f
-        x = self._wall_guess if np.isfinite(self._wall_guess) else float(v[-2])
+        if not np.isfinite(x):
+            return float("nan")
         for _ in range(WALL_MAX):
             g = a + b * x
             d = float(f.diffusivity(x))
-            r = d * g + q
             slope = float(f.ddiffusivity(x)) * g + d * b
-            step = r / slope
+            step = (d * g + q) / slope
             x -= step
             if not np.isfinite(x):
-                break
+                return float("nan")
             if abs(step) < WALL_TOL * max(abs(x), 1.0):
-                self._wall_guess = x
                 return x
-        self._wall_guess = float(v[-2])
         return float("nan")
+
+    def _wall_bracket(self, a: float, b: float, q: float, near: float) -> float:
+        phi = np.linspace(0.0, 1.0, WALL_SCAN + 2)[1:-1]
+        x = np.sort(self.f.v_of_phi(phi))
+        with np.errstate(all="ignore"):
+            r = self._wall_residual(x, a, b, q)
+        change = np.nonzero(np.isfinite(r[:-1] * r[1:]) & (r[:-1] * r[1:] <= 0))[0]
+        if change.size == 0:
+            return float("nan")
+        i = change[np.argmin(np.abs(x[change] - near))]
+        return float(brentq(self._wall_residual, x[i], x[i + 1], args=(a, b, q), xtol=1e-15))
 
     # --- the system -----------------------------------------------------------------
     def fluxes(self, v: np.ndarray, e: Edges):
@@ -123,16 +154,18 @@ class Collocation:
         return A[:, 1:-1] + np.outer(A[:, -1], dwall)
 
     # --- observables ----------------------------------------------------------------
-    def fields(self, v: np.ndarray, g: np.ndarray, w: np.ndarray, load: float) -> dict:
-        """Every field of the state v (with dv/dX = g and the Darcy flux w at the nodes).
+    def fields(self, v: np.ndarray, w: np.ndarray, load: float, u_s=None) -> dict:
+        """Every field of the state v, with the Darcy flux w at the nodes.
 
         Returns the fields of :func:`poromech.fields.node_fields` on the nodes,
         empty ``x_faces``/``X_faces`` (no cells), and the scalars delta, flux,
-        pressure_drop and load.
+        pressure_drop and load. The displacement u_s(X) = -int_X^L (v - 1) dX'
+        (u_s(L) = 0, delta = u_s(0)) is integrated from v unless given.
         """
         f = self.f
         X = self.cheb.X
-        u_s = -(self.Q @ (v - 1.0))  # u_s(X) = -int_X^L (v - 1) dX', u_s(L) = 0
+        if u_s is None:
+            u_s = -(self.Q @ (v - 1.0))
         zeta = X + u_s if f.exact else X
         phi = f.phi_of_v(v)
         q = float(w[-1])  # at the wall v_s = 0: the total flux is the Darcy flux

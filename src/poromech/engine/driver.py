@@ -30,6 +30,7 @@ from scipy.special import erfcinv
 
 from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES, Collocation
+from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
@@ -74,20 +75,18 @@ def solve_lagrangian(
     system = _System(col, loads)
     record = _Recorder(col, loads, model, problem)
     bar = _progress_bar(t_end) if progress else None
-    integrator = None
     try:
         if t_eval is None or t_eval[0] == 0.0:
-            record.add_initial(start)
+            record.add_initial()
         u, t = np.ones(col.size), 0.0
-        if start.t_s > 0.0:
-            # the early phase: the held-relaxed run (if any) plus the analytic layers
-            pre = _System(col, _Held(loads, start)) if start.run_early else None
-            outs = None if t_eval is None else t_eval[(t_eval > 0) & (t_eval < start.t_s)]
-            for t_out, u_run in _march(pre, u, 0.0, start.t_s, outs, record, rtol, atol):
-                record.add_early(t_out, u_run, start)
-            u = (u if pre is None else record.last_u) + start.excess(start.t_s, col.cheb.X)[0][1:-1]
+        if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
+            early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
+            walls = start.wall_layers([*early, start.t_s], rtol, atol, record)
+            for t_out, wall in zip(early, walls, strict=False):
+                record.add_early(t_out, start, wall)
+            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
             t = start.t_s
-            if t_eval is None or (t_eval == start.t_s).any():
+            if t_eval is None or (t_eval == t).any():
                 record.add(t, u)
         for t_a, t_b in _phases(problem, t, t_end):
             outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
@@ -100,17 +99,11 @@ def solve_lagrangian(
     finally:
         if bar is not None:
             bar.close()
-    del integrator
     return record.solution("the integration reached t_end", success=True)
 
 
 def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
     """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None)."""
-    if system is None:  # nothing to integrate: the state stays
-        for t in [] if outs is None else outs:
-            yield float(t), u
-        record.last_u = u
-        return
     targets = [t_b] if outs is None else [*outs[outs < t_b], t_b]
     h = None
     t = t_a
@@ -127,16 +120,17 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
             jac=_guarded(system.jac),
             first_step=None if h is None else min(h, target - t),
         )
-        record.count(integrator, started=True)
-        while integrator.status == "running":
-            _step(integrator, system, _Sink(), None)
-            if outs is None and integrator.t < target:
-                yield integrator.t, integrator.y
-            if bar is not None:
-                bar.update(integrator.t - bar.n)
-            if integrator.step_size is not None and integrator.t < target:
-                h = integrator.step_size
-        record.count(integrator, started=False)
+        try:
+            while integrator.status == "running":
+                _step(integrator, system, _Sink(), None)
+                if outs is None and integrator.t < target:
+                    yield integrator.t, integrator.y
+                if bar is not None:
+                    bar.update(integrator.t - bar.n)
+                if integrator.step_size is not None and integrator.t < target:
+                    h = integrator.step_size
+        finally:
+            record.count(integrator)
         t, u = integrator.t, integrator.y
         record.last_u = u
         if outs is None or target in outs:
@@ -184,18 +178,6 @@ class _Loads:
         return self.problem.at(t).load
 
 
-class _Held:
-    """The boundary data of the early run: Dirichlet edges with a layer held at v = 1."""
-
-    def __init__(self, loads: _Loads, start: _Start):
-        e = loads(0.0)
-        self.edges = Edges(1.0 if start.left else e.v_left, e.v_right, e.flux)
-        self.load = loads.load
-
-    def __call__(self, t: float) -> Edges:
-        return self.edges
-
-
 class _System:
     """What :func:`poromech.solver._step` needs: the residual, Jacobian, porosity, loads."""
 
@@ -206,7 +188,8 @@ class _System:
         return self.col.rhs(u, self.boundaries(t))
 
     def jac(self, t, u):
-        return self.col.jacobian(u, self.boundaries(t))
+        # no wall value (an imposed flux the wall cannot carry): let the step fail
+        return np.nan_to_num(self.col.jacobian(u, self.boundaries(t)), nan=0.0)
 
     def porosity(self, t, u):
         v = self.col.full(u, self.boundaries(t))
@@ -215,32 +198,51 @@ class _System:
 
 
 class _Start:
-    """The start of the integration: the similarity layers and the time t_s they hold to."""
+    """The start of the integration: the early layers and the time t_s they hold to.
+
+    Each Dirichlet edge with a step has a similarity layer (:class:`EdgeLayer`), an
+    imposed flux its wall layer (:class:`FluxLayer`); t_s is the latest time at
+    which they still do not interact (``INTERACTION_TOL``).
+    """
 
     def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float):
         self.L = f.length
-        self.left = self.right = None
-        self.t_s, self.run_early = 0.0, False
+        self.left = self.right = self.flux = None
+        self.t_s = 0.0
         if not problem.is_constant:  # no step at t = 0+: start relaxed, edges imposed
             return
         left = _layer(f, e0.v_left)
         right = None if e0.flux is not None else _layer(f, e0.v_right)
         self.left = None if left.trivial else left
         self.right = None if right is None or right.trivial else right
-        self.run_early = e0.flux is not None and self.left is not None
-        if self.left is None and self.right is None:
+        if e0.flux is not None and e0.flux != 0.0:
+            self.flux = FluxLayer(f, e0.flux)
+        if self.left is None and self.right is None and self.flux is None:
             return
         pair, far = INTERACTION_TOL**0.5, INTERACTION_TOL**0.75
-        reach_l = left.reach(pair), left.reach(far)
-        if right is not None:
+        reach_l = (left.reach(pair), left.reach(far)) if self.left else (0.0, 0.0)
+        if self.right is not None:
             reach_r = right.reach(pair), right.reach(far)
-        else:  # the flux layer, as the linear one at the relaxed diffusivity
+        elif self.flux is not None:  # the flux layer, as the linear one at D(1)
             spread = 2.0 * np.sqrt(float(f.diffusivity(1.0)))
-            reach_r = spread * erfcinv(pair), 0.0
-        s_max = max(reach_l[0] + reach_r[0], reach_l[1], reach_r[1])
+            reach_r = spread * erfcinv(pair), spread * erfcinv(far)
+        else:
+            reach_r = (0.0, 0.0)
+        paired = reach_l[0] + reach_r[0] if self.left and (self.right or self.flux) else 0.0
+        s_max = max(paired, reach_l[1], reach_r[1])
         self.t_s = min(t_end, (self.L / s_max) ** 2)
 
-    def excess(self, t: float, X: np.ndarray):
+    def wall_layers(self, times, rtol: float, atol: float, record) -> list:
+        """The flux layer's H at the times (None for each if there is none)."""
+        if self.flux is None:
+            return [None] * len(times)
+        walls = self.flux.march(np.array(times), rtol, atol)
+        record.nfev += self.flux.nfev
+        record.njev += self.flux.njev
+        record.nlu += self.flux.nlu
+        return walls
+
+    def excess(self, t: float, X: np.ndarray, wall=None):
         """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
         L = self.L
         r = np.sqrt(t)
@@ -255,6 +257,9 @@ class _Start:
             dv += self.right.excess(s)
             g -= self.right.slope(s) / r
             tail += r * self.right.cumulative(s)
+        if wall is not None:
+            w_dv, w_g, w_tail = self.flux.excess(wall, t, X, L)
+            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
         return dv, g, tail
 
     def nodes(self, rtol: float) -> int:
@@ -266,6 +271,7 @@ class _Start:
         if self.left is None and self.right is None:
             return DEFAULT_NODES
         jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
+        # (a flux layer at t_s is smooth on the scale of the nodes: the edge layers decide)
         for n in NODE_CHOICES:
             dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
             if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
@@ -296,33 +302,25 @@ class _Recorder:
         self.times: list[float] = []
         self.rows: list[dict] = []
         self.nfev = self.njev = self.nlu = 0
-        self._counted = (0, 0, 0)
         self.last_u = None
 
-    def count(self, integrator, started: bool) -> None:
-        now = (integrator.nfev, integrator.njev, integrator.nlu)
-        if not started:
-            self.nfev += now[0] - self._counted[0]
-            self.njev += now[1] - self._counted[1]
-            self.nlu += now[2] - self._counted[2]
-        self._counted = now if started else (0, 0, 0)
+    def count(self, integrator) -> None:
+        """Add the work of an integrator that has finished (or failed)."""
+        self.nfev += integrator.nfev
+        self.njev += integrator.njev
+        self.nlu += integrator.nlu
 
-    def _row(self, t, v, g, w, u_extra=None):
-        row = self.col.fields(v, g, w, self.loads.load(t))
-        if u_extra is not None:  # layers not resolved by the nodes: their exact integrals
-            u_s, extra_delta = u_extra
-            row = self.col.fields(v, g, w, self.loads.load(t))
-            row.update(_with_displacement(self.col, row, u_s, extra_delta))
+    def _row(self, t, v, w, u_s=None) -> None:
         self.times.append(float(t))
-        self.rows.append(row)
+        self.rows.append(self.col.fields(v, w, self.loads.load(t), u_s))
 
     def add(self, t: float, u: np.ndarray) -> None:
         e = self.loads(t)
         v = self.col.full(u, e)
-        g, w = self.col.fluxes(v, e)
-        self._row(t, v, g, w)
+        _, w = self.col.fluxes(v, e)
+        self._row(t, v, w)
 
-    def add_initial(self, start: _Start) -> None:
+    def add_initial(self) -> None:
         """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
         e = self.loads(0.0)
         v = np.ones(self.col.n + 1)
@@ -332,28 +330,17 @@ class _Recorder:
         w = np.zeros_like(v)
         if e.flux is not None:
             w[-1] = e.flux
-        row = self.col.fields(v, np.zeros_like(v), w, self.loads.load(0.0))
-        row.update(_with_displacement(self.col, row, np.zeros_like(v), 0.0))
-        self.times.append(0.0)
-        self.rows.append(row)
+        self._row(0.0, v, w, np.zeros_like(v))
 
-    def add_early(self, t: float, u_run: np.ndarray, start: _Start) -> None:
-        """0 < t < t_s: the early run (or the relaxed state) plus the exact layers."""
+    def add_early(self, t: float, start: _Start, wall) -> None:
+        """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
         e = self.loads(t)
-        held = Edges(1.0 if start.left else e.v_left, e.v_right, e.flux)
-        dv, dg, tail = start.excess(t, self.col.cheb.X)
-        if start.run_early:
-            base = self.col.full(u_run, held)
-        else:
-            base = np.ones_like(dv)
-        g_run, w_run = self.col.fluxes(base, held)
-        v = base + dv
-        g = g_run + dg
+        dv, g, tail = start.excess(t, self.col.cheb.X, wall)
+        v = 1.0 + dv
         w = -self.col.f.diffusivity(v) * g
         if e.flux is not None:
             w[-1] = e.flux
-        u_s = -(self.col.Q @ (base - 1.0)) - tail
-        self._row(t, v, g, w, (u_s, None))
+        self._row(t, v, w, -tail)
 
     def solution(self, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names
@@ -376,13 +363,3 @@ class _Recorder:
             njev=self.njev,
             nlu=self.nlu,
         )
-
-
-def _with_displacement(col: Collocation, row: dict, u_s: np.ndarray, _unused) -> dict:
-    """The fields that depend on the displacement, recomputed from a given u_s."""
-    from poromech import fields
-
-    f = col.f
-    zeta = col.cheb.X + u_s if f.exact else col.cheb.X
-    x, X = fields.coordinates(f.model, zeta, u_s)
-    return {"x": x, "X": X, "u_s": u_s, "delta": float(u_s[0])}

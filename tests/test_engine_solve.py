@@ -1,0 +1,319 @@
+"""solve(..., method="lagrangian") against the series, the finite volumes and the steady states."""
+
+import json
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.special import erfc
+
+import poromech as pm
+from poromech.engine import Lagrangian
+from poromech.engine.chebyshev import Chebyshev
+from poromech.engine.flux_layer import FluxLayer
+from poromech.engine.similarity import EdgeLayer
+
+sys.path.insert(0, str(Path(__file__).parent))
+from make_engine_reference import CELLS, OUT, TIMES, cases  # noqa: E402
+
+MODELS = list(pm.MODELS)
+LINEAR_PROBLEMS = {
+    "consolidation": pm.Consolidation(-0.5),
+    "pressure-drop": pm.FluidDriven(pressure_drop=0.5),
+    "flux": pm.FluidDriven(flux=0.2),
+    "tension": pm.Consolidation(0.2),
+    "load-and-flux": pm.FluidDriven(flux=0.1, load=-0.1),
+    "load-and-pressure-drop": pm.FluidDriven(pressure_drop=0.3, load=-0.1),
+}
+REFERENCE = json.loads(OUT.read_text())
+
+
+def lagrangian(model, problem, t_end, t_eval=None, **kwargs):
+    return pm.solve(model, problem, t_end, t_eval, method="lagrangian", **kwargs)
+
+
+# --- the early layers ---------------------------------------------------------------------------
+
+
+def test_the_edge_layer_of_the_linear_model_is_an_erfc():
+    f = Lagrangian(pm.model("linear"))
+    v_e = float(f.v_of_stress(-0.5))
+    layer = EdgeLayer(f, v_e)
+    s = np.linspace(0.0, 12.0, 61)
+    np.testing.assert_allclose(layer.excess(s), (v_e - 1) * erfc(s / 2), atol=1e-13)
+    assert layer.integral == pytest.approx(2 * (1 - v_e) / np.sqrt(np.pi), rel=1e-12)
+    assert layer.cumulative(50.0) == pytest.approx(-layer.integral, rel=1e-12)
+    assert EdgeLayer(f, 1.0).trivial and EdgeLayer(f, 1.0).integral == 0.0
+
+
+@pytest.mark.parametrize("name", ["nonlinear-kKC", "intermediate-k0"])
+@pytest.mark.parametrize("load", [-0.5, 0.2])
+def test_the_edge_layer_solves_the_similarity_ode(name, load):
+    """(D(F) F')' + (s/2) F' = 0, checked on a finer grid than the one it was solved on."""
+    f = Lagrangian(pm.model(name))
+    layer = EdgeLayer(f, float(f.v_of_stress(load)))
+    c = Chebyshev(300, layer.width)
+    F = 1 + layer.excess(c.X)
+    residual = c.D1 @ (f.diffusivity(F) * (c.D1 @ F)) + 0.5 * c.X * (c.D1 @ F)
+    assert np.max(np.abs(residual[1:-1])) < 1e-7
+    assert F[0] == pytest.approx(layer.v_edge, abs=1e-13)
+    # the range is cut where F - 1 has fallen to round-off; beyond it F = 1
+    end = np.abs(layer.excess(np.array([0.97, 1.0, 1.5]) * layer.width))
+    assert end[0] < 1e-12 * abs(layer.v_edge - 1) and end[-1] == 0.0
+
+
+def test_the_flux_layer_of_the_linear_model_is_an_ierfc():
+    f = Lagrangian(pm.model("linear"))
+    layer = FluxLayer(f, 0.2)
+    (H,) = layer.march(np.array([0.01]), 1e-10, 1e-12)
+    x = layer.cheb.X / 2
+    exact = -0.4 * (np.exp(-(x**2)) / np.sqrt(np.pi) - x * erfc(x))
+    np.testing.assert_allclose(H, exact, atol=1e-9)
+
+
+# --- the linear model: the analytic series ------------------------------------------------------
+
+
+@pytest.mark.parametrize("kind", list(LINEAR_PROBLEMS))
+def test_the_linear_model_matches_the_series_to_1e8(kind):
+    m, problem = pm.model("linear"), LINEAR_PROBLEMS[kind]
+    t = np.array(TIMES)
+    sol = lagrangian(m, problem, 1.0, t, rtol=1e-10, atol=1e-12)
+    series = pm.linear_solution(m, problem, t, sol.X[-1])
+    np.testing.assert_allclose(sol.delta, series.delta, rtol=1e-8)
+    np.testing.assert_allclose(sol.phi, series.phi, atol=1e-8)
+    np.testing.assert_allclose(sol.x, series.x, atol=1e-8)
+    np.testing.assert_allclose(sol.pressure_drop, series.pressure_drop, atol=1e-8)
+    np.testing.assert_allclose(sol.flux, series.flux, rtol=1e-7, atol=1e-9)
+
+
+# --- every model, every problem: the finite volumes' converged reference ------------------------
+
+
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("kind", list(cases(pm.model("linear"))))
+def test_delta_within_1e6_of_the_finite_volume_reference_at_the_defaults(name, kind):
+    m = pm.model(name, phi0=0.5)
+    problem = cases(m)[kind]
+    ref = np.array(REFERENCE["cases"][f"{name}/{kind}"]["delta"])
+    t = np.array(REFERENCE["times_T_pe"]) * m.material.T_pe
+    sol = lagrangian(m, problem, t[-1], t)
+    np.testing.assert_array_equal(sol.t, t)
+    error = np.abs(sol.delta / ref - 1)
+    assert np.max(error) < 1e-6, error
+
+
+@pytest.mark.slow
+def test_the_stored_reference_regenerates():
+    """One case recomputed as make_engine_reference.py does: the stored numbers are its output."""
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    t = np.array(TIMES) * m.material.T_pe
+    runs = [
+        pm.solve(m, cases(m)["consolidation"], t[-1], t, cells=n, rtol=1e-10, atol=1e-12).delta
+        for n in CELLS
+    ]
+    ref = REFERENCE["cases"]["nonlinear-kKC/consolidation"]["delta"]
+    np.testing.assert_allclose((4 * runs[1] - runs[0]) / 3, ref, rtol=1e-12)
+
+
+STEADY = [("nonlinear-kKC", "flux"), ("intermediate-k0", "pressure-drop")]
+
+
+@pytest.mark.parametrize(
+    "name, kind",
+    [
+        pytest.param(n, k, marks=() if (n, k) in STEADY else pytest.mark.slow)
+        for n in MODELS
+        for k in ("consolidation", "pressure-drop", "flux", "load-and-flux")
+    ],
+)
+def test_late_times_reach_the_exact_steady_state(name, kind):
+    m = pm.model(name, phi0=0.5)
+    problem = cases(m)[kind]
+    sol = lagrangian(m, problem, 12.0, [12.0], rtol=1e-9, atol=1e-11)
+    exact = pm.steady_state(m, problem, points=sol.x.shape[1])
+    assert sol.delta[-1] == pytest.approx(float(exact.delta), rel=1e-7)
+    assert sol.flux[-1] == pytest.approx(float(exact.flux), rel=1e-7, abs=1e-10)
+    assert sol.pressure_drop[-1] == pytest.approx(float(exact.pressure_drop), rel=1e-7, abs=1e-9)
+
+
+# --- conservation and the fields ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", [n for n in MODELS if pm.model(n).exact])
+def test_solid_volume_is_conserved_to_round_off(name):
+    """int (1 - phi) dx over the sample is (1 - phi0) L: the mapping x(X) is consistent with phi.
+
+    (The linear model conserves it only to first order in the strain: no check.)
+    """
+    m = pm.model(name, phi0=0.5)
+    sol = lagrangian(m, cases(m)["load-and-flux"], 1.0, TIMES)
+    c = Chebyshev(sol.x.shape[1] - 1, 1.0)
+    dx_dX = sol.x @ c.D1.T
+    volume = ((1 - sol.phi) * dx_dX) @ c.weights
+    np.testing.assert_allclose(volume, 0.5, atol=1e-12)
+
+
+def test_the_fluid_balance_holds_to_the_tolerance():
+    """delta(t) = int_0^t (w(L) - w(0)) dt': the edge moves with the Darcy fluxes (Eq. 35)."""
+    from scipy.integrate import cumulative_simpson
+
+    m = pm.model("nonlinear-kKC")
+    t = np.linspace(0.02, 1.0, 491)
+    sol = lagrangian(m, pm.FluidDriven(flux=0.1), 1.0, t, rtol=1e-10, atol=1e-12)
+    w_left = sol.flux - sol.v_s[:, 0]  # v_s = q - w
+    moved = sol.delta[0] + cumulative_simpson(sol.flux - w_left, x=t, initial=0.0)
+    assert np.max(np.abs(moved - sol.delta)) < 1e-8 * np.max(sol.delta) + 1e-10
+
+
+def test_fields_are_consistent():
+    m = pm.model("nonlinear-kKC")
+    sol = lagrangian(m, pm.FluidDriven(pressure_drop=0.5), 0.05, [0.0, 0.002, 0.05])
+    assert sol.x_faces.shape == (3, 0) and sol.X_faces.shape == (3, 0) and sol.cells == 0
+    np.testing.assert_allclose(sol.X, sol.x - sol.u_s, atol=1e-15)
+    np.testing.assert_allclose(sol.J, m.J_of_phi(sol.phi))
+    assert sol.X[0, 0] == 0.0 and sol.X[0, -1] == pytest.approx(1.0)
+    np.testing.assert_allclose(sol.x[:, 0], sol.delta)  # x(X = 0) = u_s(0) = delta
+    assert sol.p[1, -1] == 0.0 and sol.p[1, 0] == pytest.approx(0.5)
+    q = sol.phi * sol.v_f + (1 - sol.phi) * sol.v_s
+    np.testing.assert_allclose(q, np.broadcast_to(sol.flux[:, None], q.shape), atol=1e-12)
+    assert np.all(sol.v_s[:, -1] == 0.0)  # the wall does not move
+    assert sol.delta[0] == 0.0 and sol.success and sol.nfev > 0
+    with pytest.raises(ValueError, match="no cell states"):
+        _ = sol.final_state
+
+
+def test_the_early_outputs_come_from_the_similarity_solution():
+    """Before the layers meet, delta = I sqrt(t) from both edges, whatever the nodes."""
+    m = pm.model("nonlinear-kKC")
+    f = Lagrangian(m)
+    layer = EdgeLayer(f, float(f.v_of_stress(-0.5)))
+    t = np.array([1e-6, 1e-4, 1e-3])
+    for nodes in (16, 32):
+        sol = lagrangian(m, pm.Consolidation(-0.5), 0.01, t, nodes=nodes)
+        np.testing.assert_allclose(sol.delta, 2 * layer.integral * np.sqrt(t), rtol=1e-12)
+
+
+# --- time-dependent loads -----------------------------------------------------------------------
+
+
+RAMP = pm.Consolidation(pm.problems.Ramp(0.0, -0.5, 0.2))
+RAMP_TIMES = [0.1, 0.2, 0.5, 1.0]
+
+
+def test_a_ramp_converges_spectrally_in_the_nodes():
+    m = pm.model("nonlinear-kKC")
+    a, b = (lagrangian(m, RAMP, 1.0, RAMP_TIMES, nodes=n, rtol=1e-10, atol=1e-12) for n in (24, 48))
+    np.testing.assert_allclose(a.delta, b.delta, rtol=1e-8)
+    end = pm.steady_state(m, pm.Consolidation(-0.5)).delta
+    assert lagrangian(m, RAMP, 12.0, [12.0]).delta[-1] == pytest.approx(end, rel=1e-6)
+
+
+@pytest.mark.slow
+def test_a_ramp_agrees_with_the_finite_volumes():
+    m = pm.model("nonlinear-kKC")
+    sol = lagrangian(m, RAMP, 1.0, RAMP_TIMES, rtol=1e-10, atol=1e-12)
+    runs = [pm.solve(m, RAMP, 1.0, RAMP_TIMES, cells=n, rtol=1e-11, atol=1e-13) for n in CELLS]
+    ref = (4 * runs[1].delta - runs[0].delta) / 3
+    np.testing.assert_allclose(sol.delta, ref, rtol=1e-7)
+
+
+def test_loading_then_unloading_returns_to_the_relaxed_state():
+    m = pm.model("nonlinear-kKC")
+    cycle = pm.Consolidation(lambda t: -0.4 * np.sin(np.pi * t / 0.5) ** 2 if t < 0.5 else 0.0)
+    sol = lagrangian(m, cycle, 8.0, [0.25, 8.0])
+    assert sol.delta[0] > 0.01
+    assert abs(sol.delta[-1]) < 1e-7
+    assert np.max(np.abs(sol.phi[-1] - 0.5)) < 1e-7
+
+
+def test_user_defined_laws_work():
+    @dataclass  # not frozen: cannot be hashed, so the similarity layer is not cached
+    class NeoHookean:
+        def stress(self, J, material):
+            J = np.asarray(J, dtype=float)
+            return 0.5 * material.M * (J - 1.0 / J)
+
+        def lateral_stress(self, J, material):
+            return 0.0 * np.asarray(J, dtype=float)
+
+        def dstress(self, J, material):
+            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+
+    @dataclass(frozen=True)
+    class Exponential:
+        beta: float = 3.0
+
+        def k(self, phi, material):
+            phi0 = material.phi0
+            return material.k0 * np.exp(self.beta * (np.asarray(phi) - phi0) / (1 - phi0))
+
+        def dk(self, phi, material):
+            return self.k(phi, material) * self.beta / (1 - material.phi0)
+
+    m = pm.Model(pm.Material(), NeoHookean(), Exponential())
+    problem = pm.FluidDriven(pressure_drop=0.4)
+    sol = lagrangian(m, problem, 20.0, [0.01, 20.0], rtol=1e-9, atol=1e-11)
+    exact = pm.steady_state(m, problem)
+    assert sol.delta[-1] == pytest.approx(exact.delta, rel=1e-7)
+    fv = pm.solve(m, problem, 0.01, [0.01], cells=400, rtol=1e-10, atol=1e-12)
+    assert sol.delta[0] == pytest.approx(fv.delta[0], rel=1e-4)  # FV error ~N^-2
+
+
+# --- failures -----------------------------------------------------------------------------------
+
+
+def test_porosity_leaving_the_unit_interval_raises_with_the_partial_solution():
+    m = pm.model("nonlinear-kKC")
+    problem = pm.FluidDriven(flux=1.5 * pm.max_values(m).flux)
+    with pytest.raises(pm.SolverError) as info:
+        lagrangian(m, problem, 5.0)
+    err = info.value
+    assert err.kind == "porosity" and "porosity" in str(err) and 0.4 < err.t < 0.55
+    assert not err.partial.success and 0 < err.partial.t[-1] <= err.t
+    before = lagrangian(m, problem, err.t * (1 - 1e-6))  # located inside the step
+    assert before.success and before.phi[-1].min() > 0
+
+
+def test_time_dependent_load_past_the_limit_raises_with_the_time():
+    m = pm.model("nonlinear-k0")  # Hencky carries at most M/e in tension
+    with pytest.raises(pm.SolverError) as info:
+        lagrangian(m, pm.Consolidation(lambda t: 0.2 + t), 1.0)
+    err = info.value
+    assert err.kind == "load" and "M/e" in str(err)
+    assert err.t == pytest.approx(1 / np.e - 0.2, rel=1e-8)
+    assert err.partial.t.size > 0 and np.all(err.partial.load <= 1 / np.e)
+
+
+def test_an_exception_from_a_law_is_classified_and_chained():
+    class Buggy:
+        def k(self, phi, material):
+            if np.any(np.asarray(phi) < 0.49):
+                raise ValueError("a bug in the law")
+            return 1.0 + 0 * np.asarray(phi)
+
+        def dk(self, phi, material):
+            return 0 * np.asarray(phi)
+
+    m = pm.Model(pm.Material(), pm.Hencky(), Buggy())
+    with pytest.raises(pm.SolverError) as info:
+        lagrangian(m, pm.Consolidation(lambda t: -t), 1.0)
+    assert info.value.kind == "model" and "ValueError: a bug in the law" in info.value.cause
+    assert isinstance(info.value.__cause__, ValueError)
+
+
+def test_arguments_of_the_method():
+    m = pm.model("nonlinear-kKC")
+    with pytest.raises(ValueError, match="unknown method 'spectral'"):
+        pm.solve(m, pm.Consolidation(-0.5), 1.0, method="spectral")
+    with pytest.raises(ValueError, match="nodes applies"):
+        pm.solve(m, pm.Consolidation(-0.5), 1.0, nodes=20)
+    state = pm.solve(m, pm.Consolidation(-0.5), 0.1, cells=20).final_state
+    with pytest.raises(ValueError, match="cannot start from a State"):
+        lagrangian(m, pm.Consolidation(-0.5), 1.0, initial=state)
+    with pytest.raises(ValueError, match="load"):
+        lagrangian(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)
+    sol = lagrangian(m, pm.Consolidation(-0.5), 1.0, [1.0], nodes=20)
+    assert sol.x.shape == (1, 21)
