@@ -45,6 +45,8 @@ __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
 #: their relative excesses stays below this, and each one's excess at the other
 #: edge below ``INTERACTION_TOL ** 0.75``.
 INTERACTION_TOL = 1e-12
+#: Up to this many output times, the integrator is restarted at each to land on it.
+MAX_LANDINGS = 32
 #: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
 NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
 #: The last Chebyshev coefficients of the starting profile must be below this times rtol.
@@ -103,7 +105,16 @@ def solve_lagrangian(
 
 
 def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
-    """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None)."""
+    """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None).
+
+    Up to ``MAX_LANDINGS`` outputs, the integrator is restarted at each (keeping its
+    step size), so that outputs are steps' ends; more come from the dense output
+    (Radau's collocation polynomial, of lower order than the step: measured in
+    benchmarks/README.md, the landings reach a given error with less work).
+    """
+    if outs is not None and outs.size > MAX_LANDINGS:
+        yield from _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar)
+        return
     targets = [t_b] if outs is None else [*outs[outs < t_b], t_b]
     h = None
     t = t_a
@@ -135,6 +146,26 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
         record.last_u = u
         if outs is None or target in outs:
             yield float(target), u
+
+
+def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+    integrator = Radau(
+        _guarded(system.fun), t_a, u, t_b, rtol=rtol, atol=atol, jac=_guarded(system.jac)
+    )
+    try:
+        while integrator.status == "running":
+            _step(integrator, system, _Sink(), None)
+            t_old, t_new = integrator.t_old, integrator.t
+            inside = outs[(outs > t_old) & (outs <= t_new)]
+            if inside.size:
+                dense = integrator.dense_output()
+                for t in inside:
+                    yield float(t), (dense(t) if t < t_new else integrator.y)
+            if bar is not None:
+                bar.update(integrator.t - bar.n)
+    finally:
+        record.count(integrator)
+    record.last_u = integrator.y
 
 
 class _Sink:

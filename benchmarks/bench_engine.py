@@ -1,0 +1,346 @@
+"""Time solve(..., method="lagrangian") against today's finite volumes, in one process.
+
+The problem of benchmarks/bench_dynamics.py: nonlinear-kKC consolidation under
+sigma'*/M = -0.5 (phi0 = 0.5, default material) to t/T_pe = 1, delta(t) at the
+paper's output times 0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1. The reference is the
+finite volumes' Richardson extrapolation over 800 ... 6400 cells at rtol = 1e-11
+(as bench_dynamics.py). One core: OpenBLAS is held to one thread before numpy loads
+(its threads cost 10x on the engine's dense 100 x 100 solves on this shared machine).
+
+    python benchmarks/bench_engine.py            # about 2 minutes; prints the tables
+    python benchmarks/bench_engine.py --write    # and updates benchmarks/README.md
+    python benchmarks/bench_engine.py --quick    # coarse reference, few settings
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import cProfile  # noqa: E402
+import pstats  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).parent))
+import _common  # noqa: E402
+
+import poromech as pm  # noqa: E402
+from poromech.engine import driver  # noqa: E402
+from poromech.engine.collocation import Collocation  # noqa: E402
+from poromech.engine.formulation import Lagrangian  # noqa: E402
+
+MODEL = "nonlinear-kKC"
+LOAD = -0.5
+T_END = 1.0
+T_EVAL = _common.T_EVAL
+TARGETS = (1e-6, 1e-8)
+TARGET_TIMES = {1e-6: 2e-3, 1e-8: 10e-3}
+TARGET_RATIO = 100.0
+REFERENCE_CELLS = (800, 1600, 3200, 6400)
+QUICK_REFERENCE_CELLS = (200, 400, 800)
+REPEAT = 5
+#: (rtol, atol, nodes or None for the engine's choice)
+SETTINGS = (
+    (1e-6, 1e-8, None),  # the defaults
+    (1e-4, 1e-6, None),
+    (3e-5, 3e-7, None),
+    (1e-5, 1e-7, None),
+    (1e-7, 1e-9, None),
+    (1e-8, 1e-10, None),
+    (3e-5, 3e-7, 24),
+    (1e-5, 1e-7, 32),
+    (1e-7, 1e-9, 48),
+    (1e-8, 1e-10, 48),
+)
+QUICK_SETTINGS = ((1e-6, 1e-8, None), (1e-7, 1e-9, 48))
+#: Today's finite volumes: the defaults, and the setting bench_dynamics.py chose for 1e-6.
+FV_SETTINGS = (
+    ("defaults", dict()),
+    ("Richardson N=200+400 rtol=2e-7 (chosen for 1e-6)", dict(cells=(200, 400), rtol=2e-7)),
+)
+
+
+def case():
+    m = pm.model(MODEL, phi0=0.5)
+    return m, pm.Consolidation(LOAD * m.material.M)
+
+
+@dataclass(frozen=True)
+class Run:
+    label: str
+    seconds: float
+    error: np.ndarray
+    nfev: int
+    njev: int
+    nlu: int
+    nodes: int
+
+
+def engine_run(rtol, atol, nodes, ref, repeat=REPEAT) -> Run:
+    m, problem = case()
+
+    def run():
+        return pm.solve(
+            m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
+        )
+
+    sol = run()  # warm: the similarity layer is cached per model and edge value
+    seconds = _common.best_time(run, repeat)
+    label = f"rtol={rtol:g} atol={atol:g} N={'auto' if nodes is None else nodes}"
+    n = sol.x.shape[1] - 1
+    err = _common.relative_error(sol.delta, ref)
+    return Run(label, seconds, err, sol.nfev, sol.njev, sol.nlu, n)
+
+
+def fv_run(label, kwargs, ref, repeat=REPEAT) -> Run:
+    m, problem = case()
+    cells = kwargs.get("cells")
+    rest = {k: v for k, v in kwargs.items() if k != "cells"}
+    if isinstance(cells, tuple):
+        sols = []
+
+        def run():
+            sols.clear()
+            sols.extend(pm.solve(m, problem, T_END, T_EVAL, cells=n, **rest) for n in cells)
+            return _common.richardson(sols[0].delta, sols[1].delta)
+
+    else:
+
+        def run():
+            sols = [pm.solve(m, problem, T_END, T_EVAL, **kwargs)]
+            run.sols = sols
+            return sols[0].delta
+
+    delta = run()
+    seconds = _common.best_time(run, repeat)
+    work = sols if isinstance(cells, tuple) else run.sols
+    return Run(
+        f"finite volumes, {label}",
+        seconds,
+        _common.relative_error(delta, ref),
+        sum(s.nfev for s in work),
+        sum(s.njev for s in work),
+        sum(s.nlu for s in work),
+        0,
+    )
+
+
+def cold_first_call(rtol, atol) -> float:
+    """A solve with the similarity layer not yet cached (the first at a new load)."""
+    m, problem = case()
+    driver._cached_layer.cache_clear()
+    t0 = time.perf_counter()
+    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    return time.perf_counter() - t0
+
+
+def dense_outputs(ref, repeat) -> list[tuple[Run, Run]]:
+    """The same runs with the outputs from the dense output instead of landings."""
+    pairs = []
+    for rtol, atol, nodes in ((1e-5, 1e-7, 32), (1e-7, 1e-9, 48)):
+        landed = engine_run(rtol, atol, nodes, ref, repeat)
+        saved = driver.MAX_LANDINGS
+        driver.MAX_LANDINGS = 0
+        try:
+            pairs.append((landed, engine_run(rtol, atol, nodes, ref, repeat)))
+        finally:
+            driver.MAX_LANDINGS = saved
+    return pairs
+
+
+PROFILE_PARTS = (
+    ("residual (Collocation.rhs, incl. wall and laws)", "collocation.py", "rhs"),
+    ("Jacobian (Collocation.jacobian)", "collocation.py", "jacobian"),
+    ("the laws (Lagrangian.diffusivity)", "formulation.py", "diffusivity"),
+    ("LU factorisations (lu_factor)", "_decomp_lu.py", "lu_factor"),
+    ("LU solves (lu_solve)", "_decomp_lu.py", "lu_solve"),
+    ("Radau's Newton iteration (solve_collocation_system)", "radau.py", "solve_collocation_system"),
+    ("output fields (Collocation.fields)", "collocation.py", "fields"),
+)
+
+
+def profile(rtol, atol) -> tuple[float, list[tuple[str, float]]]:
+    m, problem = case()
+    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    prof = cProfile.Profile()
+    prof.enable()
+    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    prof.disable()
+    stats = pstats.Stats(prof).stats
+    total = max(v[3] for v in stats.values())
+    shares = []
+    for label, file, name in PROFILE_PARTS:
+        cum = sum(v[3] for (f, _, n), v in stats.items() if f.endswith(file) and n == name)
+        shares.append((label, cum / total))
+    return total, shares
+
+
+def floor(nodes: int, run: Run) -> dict[str, float]:
+    """The arithmetic alone: one residual, one Jacobian, one pair of LUs, at the chosen N."""
+    from scipy.linalg import lu_factor
+
+    m, problem = case()
+    f = Lagrangian(m)
+    col = Collocation(f, nodes, flux_wall=False)
+    e = f.edges(problem, 0.0)
+    u = 1.0 + 0.1 * np.sin(np.pi * col.cheb.X[1:-1])
+    J = col.jacobian(u, e)
+    n = 2000
+    out = {}
+    for name, fun in (
+        ("residual", lambda: col.rhs(u, e)),
+        ("Jacobian", lambda: col.jacobian(u, e)),
+        ("real + complex LU", lambda: (lu_factor(J + np.eye(len(u))), lu_factor(J + 1j))),
+    ):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            fun()
+        out[name] = (time.perf_counter() - t0) / n
+    out["the run's work at these costs"] = (
+        run.nfev * out["residual"] + run.njev * out["Jacobian"] + run.nlu * out["real + complex LU"]
+    )
+    return out
+
+
+def run(quick: bool = False) -> dict:
+    m, problem = case()
+    ref = _common.reference(
+        m, problem, T_END, T_EVAL, QUICK_REFERENCE_CELLS if quick else REFERENCE_CELLS
+    )
+    repeat = 1 if quick else REPEAT
+    tight = engine_run(1e-12, 1e-14, 64, ref.delta, repeat=1)
+    engine = [engine_run(*s, ref.delta, repeat) for s in (QUICK_SETTINGS if quick else SETTINGS)]
+    fv = [fv_run(label, kw, ref.delta, repeat) for label, kw in FV_SETTINGS]
+    best = {}
+    for target in TARGETS:
+        ok = [r for r in engine if r.error.max() <= target]
+        best[target] = min(ok, key=lambda r: r.seconds) if ok else None
+    fv_ok = [r for r in fv if r.error.max() <= 1e-6]
+    chosen = engine[0]  # the engine's defaults (rtol = 1e-6)
+    total, shares = profile(1e-6, 1e-8)
+    return dict(
+        reference=ref,
+        tight=tight,
+        engine=engine,
+        fv=fv,
+        best=best,
+        fv_best=min(fv_ok, key=lambda r: r.seconds) if fv_ok else None,
+        cold=cold_first_call(1e-6, 1e-8),
+        profile=(total, shares),
+        floor=floor(chosen.nodes, chosen),
+        dense=dense_outputs(ref.delta, repeat),
+    )
+
+
+def report(res: dict) -> str:
+    ref = res["reference"]
+    lines = [
+        '## Engine (method="lagrangian")',
+        "",
+        "`python benchmarks/bench_engine.py` (about 2 minutes; `--write` updates this section)",
+        'times `poromech.solve(..., method="lagrangian")` (issue 10, first step: Chebyshev',
+        "collocation in the material coordinate, scipy's Radau with the dense analytic",
+        "Jacobian, a similarity start) on the problem of the Dynamics section, against",
+        "today's finite volumes run in the same process. One core (OPENBLAS_NUM_THREADS=1).",
+        f"Targets of issue 10: 1e-6 in {TARGET_TIMES[1e-6] * 1e3:g} ms, 1e-8 in",
+        f"{TARGET_TIMES[1e-8] * 1e3:g} ms, at least {TARGET_RATIO:g}x today's engine at 1e-6.",
+        "",
+        f"Measured on {_common.machine()}; load average {_common.load_average():.1f} at the end.",
+        "",
+        f"**Reference.** The finite volumes at rtol = 1e-11 on {', '.join(map(str, ref.cells))}",
+        f"cells, Richardson over the two finest ({ref.seconds:.0f} s); uncertainty at most",
+        f"{ref.uncertainty.max():.1e}. The engine at N = 64, rtol = 1e-12 differs from it by at",
+        f"most {res['tight'].error.max():.1e} (errors {_common.fmt_errors(res['tight'].error)}).",
+        "",
+        "**Runs.** Time: best of 5, the similarity layer cached (the first solve at a new",
+        f"load also solves the similarity ODE: {res['cold'] * 1e3:.0f} ms cold at the defaults).",
+        "Error: the largest relative error in delta over the seven output times.",
+        "",
+        "| method, settings | N | time [ms] | max error | nfev | njev | nlu |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for r in res["engine"] + res["fv"]:
+        lines.append(
+            f"| {r.label} | {r.nodes or ''} | {r.seconds * 1e3:.1f} | {r.error.max():.1e} "
+            f"| {r.nfev} | {r.njev} | {r.nlu} |"
+        )
+    lines += ["", "| target | engine: fastest run | time [ms] | target [ms] | met |"]
+    lines += ["|---|---|---:|---:|:---:|"]
+    for target in TARGETS:
+        b = res["best"][target]
+        if b is None:
+            lines.append(
+                f"| {target:g} | none reached it | | {TARGET_TIMES[target] * 1e3:g} | no |"
+            )
+        else:
+            met = "yes" if b.seconds <= TARGET_TIMES[target] else "no"
+            lines.append(
+                f"| {target:g} | {b.label} | {b.seconds * 1e3:.1f} | "
+                f"{TARGET_TIMES[target] * 1e3:g} | {met} |"
+            )
+    fv_best, b6 = res["fv_best"], res["best"][1e-6]
+    if fv_best is not None and b6 is not None:
+        ratio = fv_best.seconds / b6.seconds
+        lines += [
+            "",
+            f"At 1e-6: the finite volumes' fastest run that reaches it ({fv_best.label},",
+            f"{fv_best.seconds * 1e3:.0f} ms) over the engine's ({b6.seconds * 1e3:.1f} ms):",
+            f"**{ratio:.0f}x** (target {TARGET_RATIO:g}x: "
+            f"{'met' if ratio >= TARGET_RATIO else 'not met'}).",
+        ]
+    total, shares = res["profile"]
+    lines += [
+        "",
+        f"**Profile** (cProfile, rtol = 1e-6, {total * 1e3:.0f} ms under the profiler;",
+        "parts overlap: the laws are inside the residual and the Jacobian):",
+        "",
+        "| part | share |",
+        "|---|---:|",
+    ]
+    lines += [f"| {label} | {share * 100:.0f} % |" for label, share in shares]
+    fl = res["floor"]
+    work = fl["the run's work at these costs"]
+    defaults = res["engine"][0]
+    lines += [
+        "",
+        f"**Floor** (numpy at N = {defaults.nodes}): one residual "
+        f"{fl['residual'] * 1e6:.0f} us, one Jacobian {fl['Jacobian'] * 1e6:.0f} us, one real",
+        f"and one complex LU {fl['real + complex LU'] * 1e6:.0f} us; the defaults' work "
+        f"(nfev, njev, nlu above) costs {work * 1e3:.1f} ms",
+        f"of arithmetic of the {defaults.seconds * 1e3:.1f} ms; the rest is scipy's step",
+        "control and Python.",
+        "",
+        "**Outputs: landings or the dense output** (same settings, max error, time):",
+        "",
+        "| settings | landed: error | time [ms] | dense output: error | time [ms] |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for landed, dense in res["dense"]:
+        lines.append(
+            f"| {landed.label} | {landed.error.max():.1e} | {landed.seconds * 1e3:.1f} "
+            f"| {dense.error.max():.1e} | {dense.seconds * 1e3:.1f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
+    parser.add_argument("--quick", action="store_true", help="coarse reference, few settings")
+    args = parser.parse_args(argv)
+    text = report(run(quick=args.quick))
+    print(text)
+    if args.write:
+        _common.write_section(text, 'Engine (method="lagrangian")')
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
