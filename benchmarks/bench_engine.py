@@ -81,6 +81,27 @@ class Run:
     njev: int
     nlu: int
     nodes: int
+    steps: int = 0
+
+
+class _CountingRadau(driver.Radau):
+    """scipy's Radau, counting the steps it takes (accepted or not, each a call)."""
+
+    steps = 0
+
+    def step(self):
+        _CountingRadau.steps += 1
+        return super().step()
+
+
+def count_steps(fun) -> int:
+    saved, driver.Radau = driver.Radau, _CountingRadau
+    _CountingRadau.steps = 0
+    try:
+        fun()
+    finally:
+        driver.Radau = saved
+    return _CountingRadau.steps
 
 
 def engine_run(rtol, atol, nodes, ref, repeat=REPEAT) -> Run:
@@ -96,7 +117,7 @@ def engine_run(rtol, atol, nodes, ref, repeat=REPEAT) -> Run:
     label = f"rtol={rtol:g} atol={atol:g} N={'auto' if nodes is None else nodes}"
     n = sol.x.shape[1] - 1
     err = _common.relative_error(sol.delta, ref)
-    return Run(label, seconds, err, sol.nfev, sol.njev, sol.nlu, n)
+    return Run(label, seconds, err, sol.nfev, sol.njev, sol.nlu, n, count_steps(run))
 
 
 def fv_run(label, kwargs, ref, repeat=REPEAT) -> Run:
@@ -192,12 +213,33 @@ def floor(nodes: int, run: Run) -> dict[str, float]:
     e = f.edges(problem, 0.0)
     u = 1.0 + 0.1 * np.sin(np.pi * col.cheb.X[1:-1])
     J = col.jacobian(u, e)
+    from scipy.linalg import lu_solve
+
+    D1 = col.cheb.D1
+    U = np.stack([u, 1.001 * u, 0.999 * u])
+
+    def stages():  # the residual of Radau's three stages in one vectorised call
+        V = np.empty((3, nodes + 1))
+        V[:, 0], V[:, -1], V[:, 1:-1] = e.v_left, e.v_right, U
+        return (f.diffusivity(V) * (V @ D1.T)) @ D1[1:-1].T
+
+    lr, lc = lu_factor(3.6 * np.eye(len(u)) - J), lu_factor((2.7 + 1.7j) * np.eye(len(u)) - J)
+    T = np.linspace(0.1, 0.9, 9).reshape(3, 3)
+
+    def newton_iteration():  # stages, the transformed right sides, one real and one complex solve
+        G = T @ stages()
+        lu_solve(lr, G[0])
+        lu_solve(lc, G[1] + 1j * G[2])
+        return np.linalg.norm(G)
+
     n = 2000
     out = {}
     for name, fun in (
         ("residual", lambda: col.rhs(u, e)),
         ("Jacobian", lambda: col.jacobian(u, e)),
         ("real + complex LU", lambda: (lu_factor(J + np.eye(len(u))), lu_factor(J + 1j))),
+        ("three stages, vectorised", stages),
+        ("Newton iteration", newton_iteration),
     ):
         t0 = time.perf_counter()
         for _ in range(n):
@@ -263,13 +305,13 @@ def report(res: dict) -> str:
         f"load also solves the similarity ODE: {res['cold'] * 1e3:.0f} ms cold at the defaults).",
         "Error: the largest relative error in delta over the seven output times.",
         "",
-        "| method, settings | N | time [ms] | max error | nfev | njev | nlu |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| method, settings | N | time [ms] | max error | steps | nfev | njev | nlu |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r in res["engine"] + res["fv"]:
         lines.append(
             f"| {r.label} | {r.nodes or ''} | {r.seconds * 1e3:.1f} | {r.error.max():.1e} "
-            f"| {r.nfev} | {r.njev} | {r.nlu} |"
+            f"| {r.steps or ''} | {r.nfev} | {r.njev} | {r.nlu} |"
         )
     lines += ["", "| target | engine: fastest run | time [ms] | target [ms] | met |"]
     lines += ["|---|---|---:|---:|:---:|"]
@@ -307,6 +349,12 @@ def report(res: dict) -> str:
     lines += [f"| {label} | {share * 100:.0f} % |" for label, share in shares]
     fl = res["floor"]
     work = fl["the run's work at these costs"]
+    step_us = 1e6 * (
+        3 * fl["Newton iteration"]
+        + fl["real + complex LU"]
+        + fl["residual"]
+        + 0.5 * fl["Newton iteration"]
+    )
     defaults = res["engine"][0]
     lines += [
         "",
@@ -314,8 +362,18 @@ def report(res: dict) -> str:
         f"{fl['residual'] * 1e6:.0f} us, one Jacobian {fl['Jacobian'] * 1e6:.0f} us, one real",
         f"and one complex LU {fl['real + complex LU'] * 1e6:.0f} us; the defaults' work "
         f"(nfev, njev, nlu above) costs {work * 1e3:.1f} ms",
-        f"of arithmetic of the {defaults.seconds * 1e3:.1f} ms; the rest is scipy's step",
-        "control and Python.",
+        f"of arithmetic of the {defaults.seconds * 1e3:.1f} ms ({defaults.steps} steps); "
+        "the rest is",
+        "scipy's step control and Python.",
+        "",
+        "**A Radau IIA of our own in numpy, measured on its parts before writing it.** With",
+        "the three stages in one vectorised residual "
+        f"({fl['three stages, vectorised'] * 1e6:.0f} us) "
+        f"a Newton iteration costs {fl['Newton iteration'] * 1e6:.0f} us;",
+        f"a step of three iterations, an LU pair and the error estimate about {step_us:.0f} us,",
+        f"against {defaults.seconds / max(defaults.steps, 1) * 1e6:.0f} us per step of scipy's "
+        f"Radau here: at most {defaults.seconds / max(defaults.steps, 1) * 1e6 / step_us:.1f}x, "
+        "so not written in this step.",
         "",
         "**Outputs: landings or the dense output** (same settings, max error, time):",
         "",

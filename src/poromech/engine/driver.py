@@ -7,17 +7,18 @@ scipy's Radau IIA (order 5) and the dense analytic Jacobian.
 The sqrt(t) boundary layers of a step load are handled by construction: until
 the layers of the two edges interact, each Dirichlet edge's layer is the
 similarity solution of its half-space problem (:mod:`~poromech.engine.similarity`),
-so outputs before the start time t_s come from it, and the integration starts
-at t_s from the superposed layers. Under an imposed flux, the wall's layer is
-integrated from t = 0 with the free edge held relaxed (the two edges do not
-interact before t_s), and the free edge's similarity layer is added at t_s.
-Time-dependent loads start from the relaxed state at t = 0, and the integrator
-is restarted at the corners of :class:`~poromech.problems.Ramp` and
-:class:`~poromech.problems.Table` histories.
+and a wall under an imposed flux has its layer in similarity variables
+(:mod:`~poromech.engine.flux_layer`); outputs before the start time t_s come from
+the superposed layers, and the collocation starts from them at t_s. The number of
+nodes is the fewest that resolve that starting profile to ``rtol``.
+Time-dependent loads start from the relaxed state at t = 0 (a load that jumps at
+0+ is left to the integrator's step control), and the integrator is restarted at
+the corners of :class:`~poromech.problems.Ramp` and :class:`~poromech.problems.Table`
+histories.
 
-Output times are hit exactly (the integrator is restarted at each one, keeping
-its last step size); failures are located on the dense output as in
-:func:`poromech.solve`.
+Up to ``MAX_LANDINGS`` output times are hit exactly (the integrator is restarted
+at each one, keeping its last step size); failures are located on the dense
+output by :func:`poromech.solver`'s step, as for the finite volumes.
 """
 
 from __future__ import annotations
