@@ -317,3 +317,46 @@ def test_arguments_of_the_method():
         lagrangian(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)
     sol = lagrangian(m, pm.Consolidation(-0.5), 1.0, [1.0], nodes=20)
     assert sol.x.shape == (1, 21)
+
+
+# --- the integrator -----------------------------------------------------------------------------
+
+
+def test_radau_iia_integrates_a_stiff_linear_system_to_its_tolerance():
+    from scipy.linalg import expm
+
+    from poromech.engine.radau import RadauIIA
+
+    A = np.array([[-1000.0, 1.0, 0.0], [0.0, -1.0, 2.0], [0.0, -2.0, -1.0]])
+    y0 = np.array([1.0, 1.0, 0.5])
+    solver = RadauIIA(
+        lambda t, y: A @ y, 0.0, y0, 2.0, jac=lambda t, y: A,
+        stages=lambda ts, Y: Y @ A.T, rtol=1e-9, atol=1e-12,
+    )  # fmt: skip
+    while solver.status == "running":
+        solver.step()
+        if solver.t == 1.0 or solver.t_old < 1.0 < solver.t:
+            np.testing.assert_allclose(solver.dense_output()(1.0), expm(A) @ y0, atol=1e-7)
+    assert solver.status == "finished"
+    np.testing.assert_allclose(solver.y, expm(2 * A) @ y0, rtol=1e-8, atol=1e-12)
+    # the same method and step control as scipy's Radau: the same work, within a few per cent
+    from scipy.integrate import Radau
+
+    theirs = Radau(lambda t, y: A @ y, 0.0, y0, 2.0, jac=lambda t, y: A, rtol=1e-9, atol=1e-12)
+    while theirs.status == "running":
+        theirs.step()
+    assert abs(solver.nfev / theirs.nfev - 1) < 0.05 and solver.nlu <= theirs.nlu
+
+
+def test_the_numpy_and_scipy_integrators_agree():
+    from poromech.engine import driver
+
+    m, problem = pm.model("intermediate-kKC"), pm.FluidDriven(flux=0.05, load=-0.2)
+    ours = lagrangian(m, problem, 1.0, TIMES, rtol=1e-9, atol=1e-11)
+    saved, driver.INTEGRATOR = driver.INTEGRATOR, "scipy"
+    try:
+        theirs = lagrangian(m, problem, 1.0, TIMES, rtol=1e-9, atol=1e-11)
+    finally:
+        driver.INTEGRATOR = saved
+    np.testing.assert_allclose(ours.delta, theirs.delta, rtol=1e-8)
+    np.testing.assert_allclose(ours.phi, theirs.phi, atol=1e-8)

@@ -77,7 +77,8 @@ class Collocation:
 
         Newton's method from the last wall value, then from the neighbouring node;
         if both fail, a bracketing search over the values of v where the porosity
-        lies in (0, 1), closest to the neighbour first.
+        lies in (0, 1), closest to the neighbour first. Only roots where raising v_N
+        lowers the flux (the diffusive branch, d/dv_N [D(v_N)(D_1 v)_N] > 0) count.
         """
         d_row = self.cheb.D1[-1]
         a = float(d_row[:-1] @ v[:-1])
@@ -108,7 +109,7 @@ class Collocation:
             if not np.isfinite(x):
                 return float("nan")
             if abs(step) < WALL_TOL * max(abs(x), 1.0):
-                return x
+                return x if slope > 0 else float("nan")  # the diffusive branch only
         return float("nan")
 
     def _wall_bracket(self, a: float, b: float, q: float, near: float) -> float:
@@ -116,7 +117,8 @@ class Collocation:
         x = np.sort(self.f.v_of_phi(phi))
         with np.errstate(all="ignore"):
             r = self._wall_residual(x, a, b, q)
-        change = np.nonzero(np.isfinite(r[:-1] * r[1:]) & (r[:-1] * r[1:] <= 0))[0]
+        # the diffusive branch: the residual increases through the root
+        change = np.nonzero(np.isfinite(r[:-1] * r[1:]) & (r[:-1] <= 0) & (r[1:] >= 0))[0]
         if change.size == 0:
             return float("nan")
         i = change[np.argmin(np.abs(x[change] - near))]
@@ -136,6 +138,20 @@ class Collocation:
         v = self.full(u, e)
         _, w = self.fluxes(v, e)
         return -(self.cheb.D1[1:-1] @ w)
+
+    def rhs_stages(self, U: np.ndarray, edges: list[Edges]) -> np.ndarray:
+        """dv/dt at the interior nodes for several states at once (rows of U), one Edges each."""
+        V = np.empty((U.shape[0], self.n + 1))
+        V[:, 1:-1] = U
+        V[:, 0] = [e.v_left for e in edges]
+        if self.flux_wall:
+            V[:, -1] = [self.wall_value(v, e.flux) for v, e in zip(V, edges, strict=True)]
+        else:
+            V[:, -1] = [e.v_right for e in edges]
+        W = -self.f.diffusivity(V) * (V @ self.cheb.D1.T)
+        if self.flux_wall:
+            W[:, -1] = [e.flux for e in edges]
+        return -(W @ self.cheb.D1[1:-1].T)
 
     def jacobian(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """The dense Jacobian of :meth:`rhs` with respect to the interior values."""

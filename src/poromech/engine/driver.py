@@ -33,6 +33,7 @@ from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES, Collocation
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.radau import RadauIIA
 from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
 from poromech.models import Model
@@ -46,6 +47,9 @@ __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
 #: their relative excesses stays below this, and each one's excess at the other
 #: edge below ``INTERACTION_TOL ** 0.75``.
 INTERACTION_TOL = 1e-12
+#: The time integrator: "numpy" (:class:`~poromech.engine.radau.RadauIIA`, its stages in one
+#: call) or "scipy" (:class:`scipy.integrate.Radau`); the same method and step control.
+INTEGRATOR = "numpy"
 #: Up to this many output times, the integrator is restarted at each to land on it.
 MAX_LANDINGS = 32
 #: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
@@ -116,43 +120,35 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
     if outs is not None and outs.size > MAX_LANDINGS:
         yield from _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar)
         return
-    targets = [t_b] if outs is None else [*outs[outs < t_b], t_b]
+    targets = [t_b] if outs is None else [*outs[(outs > t_a) & (outs < t_b)], t_b]
+    integrator = None
     h = None
-    t = t_a
-    for target in targets:
-        if target <= t:
-            continue
-        integrator = Radau(
-            _guarded(system.fun),
-            t,
-            u,
-            target,
-            rtol=rtol,
-            atol=atol,
-            jac=_guarded(system.jac),
-            first_step=None if h is None else min(h, target - t),
-        )
-        try:
+    try:
+        for target in targets:
+            if integrator is not None and hasattr(integrator, "retarget"):
+                integrator.retarget(target)
+            else:  # scipy's: a new integrator from here, with the last step size
+                if integrator is not None:
+                    record.count(integrator)
+                    h = integrator.step_size
+                integrator = _integrator(system, t_a, u, target, rtol, atol, h)
             while integrator.status == "running":
                 _step(integrator, system, _Sink(), None)
                 if outs is None and integrator.t < target:
                     yield integrator.t, integrator.y
                 if bar is not None:
                     bar.update(integrator.t - bar.n)
-                if integrator.step_size is not None and integrator.t < target:
-                    h = integrator.step_size
-        finally:
+            t_a, u = integrator.t, integrator.y
+            record.last_u = u
+            if outs is None or target in outs:
+                yield float(target), u
+    finally:
+        if integrator is not None:
             record.count(integrator)
-        t, u = integrator.t, integrator.y
-        record.last_u = u
-        if outs is None or target in outs:
-            yield float(target), u
 
 
 def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
-    integrator = Radau(
-        _guarded(system.fun), t_a, u, t_b, rtol=rtol, atol=atol, jac=_guarded(system.jac)
-    )
+    integrator = _integrator(system, t_a, u, t_b, rtol, atol, None)
     try:
         while integrator.status == "running":
             _step(integrator, system, _Sink(), None)
@@ -167,6 +163,22 @@ def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
     finally:
         record.count(integrator)
     record.last_u = integrator.y
+
+
+def _integrator(system, t, u, t_bound, rtol, atol, h):
+    """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known."""
+    first = None if h is None else min(h, t_bound - t)
+    fun, jac = _guarded(system.fun), _guarded(system.jac)
+    if INTEGRATOR == "scipy":
+        return Radau(fun, t, u, t_bound, rtol=rtol, atol=atol, jac=jac, first_step=first)
+    guarded = _guarded(lambda t, args: system.stages(*args))
+
+    def stages(ts, Y):  # a failure is tagged with the first stage's time
+        return guarded(float(ts[0]), (ts, Y))
+
+    return RadauIIA(
+        fun, t, u, t_bound, jac=jac, stages=stages, rtol=rtol, atol=atol, first_step=first
+    )
 
 
 class _Sink:
@@ -218,6 +230,9 @@ class _System:
 
     def fun(self, t, u):
         return self.col.rhs(u, self.boundaries(t))
+
+    def stages(self, ts, U):
+        return self.col.rhs_stages(U, [self.boundaries(t) for t in ts])
 
     def jac(self, t, u):
         # no wall value (an imposed flux the wall cannot carry): let the step fail

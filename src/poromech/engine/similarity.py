@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import erfc, erfcinv
 
-from poromech.engine.chebyshev import Chebyshev, coefficients
+from poromech.engine.chebyshev import Chebyshev, coefficients, to_wall
 
 __all__ = ["EdgeLayer"]
 
@@ -74,54 +74,79 @@ class EdgeLayer:
                 break
         #: The size of the last Chebyshev coefficients: the accuracy of F.
         self.accuracy = float(tail)
-        self._dcoef = np.polynomial.chebyshev.chebder(self._coef) * (-2.0 / self.width)
-        # G(s) = integral_0^s (F - 1) ds'; in the variable r = 1 - 2 s / width
-        self._icoef = np.polynomial.chebyshev.chebint(self._coef, lbnd=1.0) * (-self.width / 2)
         self.integral = -float(self._cheb.weights @ (self._F - 1.0))
 
     def _fit(self, formulation, n: int, width: float, scale: float) -> float:
         """Solve on n intervals of [0, width]; the size of the last coefficients."""
         cheb = Chebyshev(n, width)
-        guess = None if self.trivial else 1.0 + self.excess(cheb.X)  # the last fit, if any
+        guess = None if self.trivial else 1.0 + self._previous(cheb.X)  # the last fit, if any
         self._cheb, self.width = cheb, width
         self._F = _solve(formulation, cheb, self.v_edge, scale, guess)
         self._coef = coefficients(self._F - 1.0)
         self.trivial = False
+        self._finish()
         return float(np.max(np.abs(self._coef[-4:])))
 
-    def _r(self, s):
-        return 1.0 - 2.0 * np.minimum(np.asarray(s, dtype=float), self.width) / self.width
+    def _previous(self, s) -> np.ndarray:
+        """F - 1 of the last fit at s (its Chebyshev series; 0 beyond its range)."""
+        r = 1.0 - 2.0 * np.minimum(s, self.width) / self.width
+        return np.where(s < self.width, np.polynomial.chebyshev.chebval(r, self._coef), 0.0)
+
+    def _finish(self) -> None:
+        """Values at the nodes of F - 1, F' and G = int_0^s (F - 1) for interpolation."""
+        c = self._cheb
+        self._values = np.stack(
+            [self._F - 1.0, c.D1 @ self._F, -(to_wall(c.n, self.width) @ (self._F - 1.0))]
+        )
+        self._values[2] -= self._values[2, 0]  # G(0) = 0
+        j = np.arange(c.n + 1)
+        self._bary = np.where((j == 0) | (j == c.n), 0.5, 1.0) * (-1.0) ** j
+
+    def _interpolate(self, s, row: int) -> np.ndarray:
+        """Barycentric interpolation of one of the tabulated functions at s (clipped)."""
+        s = np.asarray(s, dtype=float)
+        x = np.minimum(s, self.width).ravel()
+        d = x[:, None] - self._cheb.X[None, :]
+        exact = d == 0.0
+        d[exact] = 1.0
+        k = self._bary / d
+        out = (k @ self._values[row]) / k.sum(axis=1)
+        hit = exact.any(axis=1)
+        out[hit] = self._values[row][np.argmax(exact[hit], axis=1)]
+        return out.reshape(s.shape)
 
     def excess(self, s) -> np.ndarray:
         """F(s) - 1 (0 beyond the truncated range)."""
         s = np.asarray(s, dtype=float)
         if self.trivial:
             return np.zeros_like(s)
-        return np.where(s < self.width, np.polynomial.chebyshev.chebval(self._r(s), self._coef), 0)
+        return np.where(s < self.width, self._interpolate(s, 0), 0.0)
 
     def slope(self, s) -> np.ndarray:
         """dF/ds [s^(1/2)/m]."""
         s = np.asarray(s, dtype=float)
         if self.trivial:
             return np.zeros_like(s)
-        return np.where(
-            s < self.width, np.polynomial.chebyshev.chebval(self._r(s), self._dcoef), 0.0
-        )
+        return np.where(s < self.width, self._interpolate(s, 1), 0.0)
 
     def cumulative(self, s) -> np.ndarray:
         """G(s) = integral_0^s (F - 1) ds' (-I beyond the truncated range)."""
         s = np.asarray(s, dtype=float)
         if self.trivial:
             return np.zeros_like(s)
-        return np.polynomial.chebyshev.chebval(self._r(s), self._icoef)
+        return self._interpolate(s, 2)
 
     def reach(self, tol: float) -> float:
-        """The smallest s beyond which |F - 1| < tol * |v_e - 1| [m/s^(1/2)]."""
+        """An s beyond which |F - 1| < tol * |v_e - 1| [m/s^(1/2)].
+
+        The first node of the layer's grid past the last node where |F - 1| is
+        larger (conservative by at most one node spacing).
+        """
         if self.trivial:
             return 0.0
-        s = np.linspace(0.0, self.width, 2001)
-        big = np.abs(self.excess(s)) >= tol * abs(self.v_edge - 1.0)
-        return float(s[np.nonzero(big)[0][-1] + 1]) if big.any() else 0.0
+        big = np.nonzero(np.abs(self._values[0]) >= tol * abs(self.v_edge - 1.0))[0]
+        X = self._cheb.X
+        return float(X[min(big[-1] + 1, X.size - 1)]) if big.size else 0.0
 
 
 def _solve(formulation, cheb: Chebyshev, v_edge: float, scale: float, guess=None) -> np.ndarray:
