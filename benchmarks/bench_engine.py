@@ -60,6 +60,8 @@ SETTINGS = (
     (1e-8, 1e-10, 48),
 )
 QUICK_SETTINGS = ((1e-6, 1e-8, None), (1e-7, 1e-9, 48))
+#: The same with scipy's Radau (the same method and step control, stages one at a time).
+SCIPY_SETTINGS = ((1e-6, 1e-8, None), (3e-5, 3e-7, 24), (1e-5, 1e-7, 32), (1e-7, 1e-9, 48))
 #: Today's finite volumes: the defaults, and the setting bench_dynamics.py chose for 1e-6.
 FV_SETTINGS = (
     ("defaults", dict()),
@@ -84,37 +86,53 @@ class Run:
     steps: int = 0
 
 
-class _CountingRadau(driver.Radau):
-    """scipy's Radau, counting the steps it takes (accepted or not, each a call)."""
+STEPS = [0]
 
-    steps = 0
+
+class _CountingRadau(driver.Radau):
+    """scipy's Radau, counting its steps."""
 
     def step(self):
-        _CountingRadau.steps += 1
+        STEPS[0] += 1
+        return super().step()
+
+
+class _CountingRadauIIA(driver.RadauIIA):
+    """The engine's Radau IIA, counting its steps."""
+
+    def step(self):
+        STEPS[0] += 1
         return super().step()
 
 
 def count_steps(fun) -> int:
-    saved, driver.Radau = driver.Radau, _CountingRadau
-    _CountingRadau.steps = 0
+    saved = driver.Radau, driver.RadauIIA
+    driver.Radau, driver.RadauIIA = _CountingRadau, _CountingRadauIIA
+    STEPS[0] = 0
     try:
         fun()
     finally:
-        driver.Radau = saved
-    return _CountingRadau.steps
+        driver.Radau, driver.RadauIIA = saved
+    return STEPS[0]
 
 
-def engine_run(rtol, atol, nodes, ref, repeat=REPEAT) -> Run:
+def engine_run(rtol, atol, nodes, ref, repeat=REPEAT, integrator="numpy") -> Run:
     m, problem = case()
 
     def run():
-        return pm.solve(
-            m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
-        )
+        saved, driver.INTEGRATOR = driver.INTEGRATOR, integrator
+        try:
+            return pm.solve(
+                m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
+            )
+        finally:
+            driver.INTEGRATOR = saved
 
     sol = run()  # warm: the similarity layer is cached per model and edge value
     seconds = _common.best_time(run, repeat)
     label = f"rtol={rtol:g} atol={atol:g} N={'auto' if nodes is None else nodes}"
+    if integrator != "numpy":
+        label += f", {integrator}'s Radau"
     n = sol.x.shape[1] - 1
     err = _common.relative_error(sol.delta, ref)
     return Run(label, seconds, err, sol.nfev, sol.njev, sol.nlu, n, count_steps(run))
@@ -182,7 +200,10 @@ PROFILE_PARTS = (
     ("the laws (Lagrangian.diffusivity)", "formulation.py", "diffusivity"),
     ("LU factorisations (lu_factor)", "_decomp_lu.py", "lu_factor"),
     ("LU solves (lu_solve)", "_decomp_lu.py", "lu_solve"),
-    ("Radau's Newton iteration (solve_collocation_system)", "radau.py", "solve_collocation_system"),
+    ("the stages (Collocation.rhs_stages, incl. the laws)", "collocation.py", "rhs_stages"),
+    ("Radau IIA's Newton iteration (RadauIIA._collocation)", "radau.py", "_collocation"),
+    ("Radau IIA's steps (RadauIIA._step_impl)", "radau.py", "_step_impl"),
+    ("the driver's step checks (solver._step)", "solver.py", "_step"),
     ("output fields (Collocation.fields)", "collocation.py", "fields"),
 )
 
@@ -259,6 +280,10 @@ def run(quick: bool = False) -> dict:
     repeat = 1 if quick else REPEAT
     tight = engine_run(1e-12, 1e-14, 64, ref.delta, repeat=1)
     engine = [engine_run(*s, ref.delta, repeat) for s in (QUICK_SETTINGS if quick else SETTINGS)]
+    scipy_rows = [
+        engine_run(*s, ref.delta, repeat, integrator="scipy")
+        for s in (QUICK_SETTINGS if quick else SCIPY_SETTINGS)
+    ]
     fv = [fv_run(label, kw, ref.delta, repeat) for label, kw in FV_SETTINGS]
     best = {}
     for target in TARGETS:
@@ -271,6 +296,7 @@ def run(quick: bool = False) -> dict:
         reference=ref,
         tight=tight,
         engine=engine,
+        scipy=scipy_rows,
         fv=fv,
         best=best,
         fv_best=min(fv_ok, key=lambda r: r.seconds) if fv_ok else None,
@@ -288,7 +314,7 @@ def report(res: dict) -> str:
         "",
         "`python benchmarks/bench_engine.py` (about 2 minutes; `--write` updates this section)",
         'times `poromech.solve(..., method="lagrangian")` (issue 10, first step: Chebyshev',
-        "collocation in the material coordinate, scipy's Radau with the dense analytic",
+        "collocation in the material coordinate, Radau IIA with the dense analytic",
         "Jacobian, a similarity start) on the problem of the Dynamics section, against",
         "today's finite volumes run in the same process. One core (OPENBLAS_NUM_THREADS=1).",
         f"Targets of issue 10: 1e-6 in {TARGET_TIMES[1e-6] * 1e3:g} ms, 1e-8 in",
@@ -308,7 +334,7 @@ def report(res: dict) -> str:
         "| method, settings | N | time [ms] | max error | steps | nfev | njev | nlu |",
         "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for r in res["engine"] + res["fv"]:
+    for r in res["engine"] + res["scipy"] + res["fv"]:
         lines.append(
             f"| {r.label} | {r.nodes or ''} | {r.seconds * 1e3:.1f} | {r.error.max():.1e} "
             f"| {r.steps or ''} | {r.nfev} | {r.njev} | {r.nlu} |"
@@ -364,16 +390,17 @@ def report(res: dict) -> str:
         f"(nfev, njev, nlu above) costs {work * 1e3:.1f} ms",
         f"of arithmetic of the {defaults.seconds * 1e3:.1f} ms ({defaults.steps} steps); "
         "the rest is",
-        "scipy's step control and Python.",
+        "Python: the step control, the wrappers of the laws and the driver's checks.",
         "",
-        "**A Radau IIA of our own in numpy, measured on its parts before writing it.** With",
-        "the three stages in one vectorised residual "
-        f"({fl['three stages, vectorised'] * 1e6:.0f} us) "
-        f"a Newton iteration costs {fl['Newton iteration'] * 1e6:.0f} us;",
-        f"a step of three iterations, an LU pair and the error estimate about {step_us:.0f} us,",
-        f"against {defaults.seconds / max(defaults.steps, 1) * 1e6:.0f} us per step of scipy's "
-        f"Radau here: at most {defaults.seconds / max(defaults.steps, 1) * 1e6 / step_us:.1f}x, "
-        "so not written in this step.",
+        "**Radau IIA of our own in numpy** (`poromech.engine.radau`, the default) against",
+        "scipy's Radau (rows marked so above): the same method and step control, the",
+        "three stages in one vectorised residual "
+        f"({fl['three stages, vectorised'] * 1e6:.0f} us for the three), landings on the",
+        "outputs without restarts. Measured on its parts: a Newton iteration",
+        f"{fl['Newton iteration'] * 1e6:.0f} us, a step of three iterations, an LU pair and the",
+        f"error estimate about {step_us:.0f} us; the defaults take "
+        f"{defaults.seconds / max(defaults.steps, 1) * 1e6:.0f} us per step in all",
+        "(the similarity start, the step checks and the outputs included).",
         "",
         "**Outputs: landings or the dense output** (same settings, max error, time):",
         "",
@@ -385,6 +412,21 @@ def report(res: dict) -> str:
             f"| {landed.label} | {landed.error.max():.1e} | {landed.seconds * 1e3:.1f} "
             f"| {dense.error.max():.1e} | {dense.seconds * 1e3:.1f} |"
         )
+    if b6 is not None:
+        per_step = b6.seconds / max(b6.steps, 1)
+        lines += [
+            "",
+            "**What the targets would take.** The fastest 1e-6 run takes "
+            f"{b6.steps} steps at {per_step * 1e6:.0f} us each;",
+            f"{TARGET_TIMES[1e-6] * 1e3:g} ms allows {TARGET_TIMES[1e-6] / b6.steps * 1e6:.0f} us "
+            "per step at that count. The arithmetic of a step at these sizes is",
+            f"about {step_us:.0f} us in numpy (above), most of it the Python overhead of numpy "
+            "calls on",
+            "arrays of 30-50 numbers, so the targets need compiled kernels (a residual, a",
+            "Jacobian and the Radau step in one compiled function; numba is not in the venv",
+            "and would be a new dependency) or markedly fewer steps (the start at t_s is",
+            "already exact; the steps after it are set by the order-5 error control).",
+        ]
     return "\n".join(lines) + "\n"
 
 
