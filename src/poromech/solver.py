@@ -26,7 +26,6 @@ from poromech.finite_volume import (
     DEFAULT_GRADING,
     DEFAULT_RELAX,
     Grid,
-    LoadLimitError,
     State,
     System,
     semi_discretize,
@@ -34,44 +33,16 @@ from poromech.finite_volume import (
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
+from poromech.stepping import Failure, SolverError, guarded, progress_bar, step
 
 __all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "SolverError", "State", "solve"]
 
 #: Default relative and absolute (porosity units) tolerances of the time integration.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-8
-#: Relative precision to which the time of a failure inside a step is located.
-FAILURE_TIME_RTOL = 1e-10
-
-FailureKind = Literal["porosity", "load", "model", "integration"]
-
-
-class SolverError(RuntimeError):
-    """The time integration could not go on.
-
-    Attributes
-    ----------
-    t : float
-        Time at which it stopped [s]: where the porosity left (0, 1) or a load
-        passed the model's limits, located inside the step; else the time the
-        integrator had reached.
-    cause : str
-        Why, in words.
-    kind : {"porosity", "load", "model", "integration"}
-        What happened: the porosity left (0, 1); a time-dependent load passed
-        the model's limits; evaluating the model (a law) raised an exception,
-        chained as ``__cause__``; the integrator failed (step size too small,
-        singular Newton matrix).
-    partial : Solution
-        The part of the solution computed before the failure.
-    """
-
-    def __init__(self, cause: str, t: float, partial: Solution | None, kind: FailureKind):
-        super().__init__(f"solve failed at t = {t:.6g}: {cause}")
-        self.cause = cause
-        self.t = t
-        self.kind = kind
-        self.partial = partial
+Method = Literal["finite-volume", "lagrangian"]
+#: The methods of :func:`solve` by name.
+METHODS = ("finite-volume", "lagrangian")
 
 
 def solve(
@@ -87,6 +58,8 @@ def solve(
     relax: float = DEFAULT_RELAX,
     initial: State | None = None,
     progress: bool = False,
+    method: Method = "finite-volume",
+    nodes: int | None = None,
 ) -> Solution:
     """Solve the time-dependent problem on the moving grid (paper Sec. IV.B, V.B, App. C).
 
@@ -117,6 +90,15 @@ def solve(
         Start from this state instead of the relaxed one (phi = phi0, delta = 0).
     progress : bool
         Show a progress bar on the terminal.
+    method : {"finite-volume", "lagrangian"}
+        "finite-volume": the paper's moving grid (the default). "lagrangian":
+        the engine of :mod:`poromech.engine` (Chebyshev collocation in the
+        material coordinate, Radau IIA, similarity start); ``cells``,
+        ``grading``, ``relax`` and ``initial`` do not apply to it, ``atol`` is
+        in units of J, and its solutions have no cells (``x_faces`` is (nt, 0)).
+    nodes : int, optional
+        For ``method="lagrangian"``: the number N of Chebyshev intervals.
+        Default: the fewest that resolve the starting profile to ``rtol``.
 
     Returns
     -------
@@ -147,28 +129,36 @@ def solve(
             )
     if not (relax > 0):
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "lagrangian":
+        return _solve_lagrangian(
+            model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress
+        )
+    if nodes is not None:
+        raise ValueError('nodes applies to method="lagrangian" only; use cells')
     system = semi_discretize(
         model, problem, Grid(cells, grading, relax * model.material.T_pe), initial=initial
     )
     record = _Recorder(system)
     if t_eval is None or t_eval[0] == 0.0:
         record.add(0.0, system.y0)
-    bar = _progress_bar(t_end) if progress else None
+    bar = progress_bar(t_end) if progress else None
     integrator = BDF(
-        _guarded(system.fun),
+        guarded(system.fun),
         0.0,
         system.y0,
         t_end,
         rtol=rtol,
         atol=atol * system.scale,
-        jac=_guarded(system.jac),
+        jac=guarded(system.jac),
     )
     try:
         while integrator.status == "running":
-            _step(integrator, system, record, t_eval)
+            step(integrator, system, record, t_eval)
             if bar is not None:
                 bar.update(integrator.t - bar.n)
-    except _Failure as exc:
+    except Failure as exc:
         partial = record.solution(integrator, "failed: " + exc.cause, success=False)
         raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
     finally:
@@ -177,102 +167,16 @@ def solve(
     return record.solution(integrator, "the integration reached t_end", success=True)
 
 
-class _Failure(Exception):
-    def __init__(self, cause: str, t: float, kind: FailureKind):
-        self.cause, self.t, self.kind = cause, t, kind
+def _solve_lagrangian(model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress):
+    from poromech.engine.driver import solve_lagrangian
 
-
-class _ModelRaised(Exception):
-    """An exception raised while evaluating the model, carried out of scipy's step."""
-
-    def __init__(self, exc: Exception, t: float):
-        self.exc, self.t = exc, t
-
-
-def _guarded(f):
-    """f(t, y) for the integrator: NaN-tolerant, with the model's exceptions tagged.
-
-    Newton trial states may be unphysical (a porosity below zero after a jump of
-    the loads); their NaNs make the integrator shrink the step, so they must not
-    raise. A load past its limits, or an exception from a law, is carried out of
-    the integrator's step to be classified there.
-    """
-
-    def guarded(t, y):
-        try:
-            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                return f(t, y)
-        except LoadLimitError:
-            raise
-        except Exception as exc:  # re-raised below, classified, with its cause
-            raise _ModelRaised(exc, t) from exc
-
-    return guarded
-
-
-def _step(integrator, system: System, record: _Recorder, t_eval) -> None:
-    """One step of the integrator, its outputs recorded; failures as :class:`_Failure`."""
-    t_old = integrator.t
-    try:
-        message = integrator.step()
-    except LoadLimitError as exc:
-        t = _first_failing_time(lambda t: _load_fails(system, t), t_old, exc.t)
-        raise _Failure(str(exc), t, "load") from None
-    except _ModelRaised as exc:
-        inner = exc.exc
-        cause = f"evaluating the model raised {type(inner).__name__}: {inner}"
-        raise _Failure(cause, exc.t, "model") from inner
-    except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        raise _Failure(f"time integration failed: {exc}", integrator.t, "integration") from None
-    if integrator.status == "failed":
-        raise _Failure(f"time integration failed: {message}", integrator.t, "integration")
-    t_new = integrator.t
-    phi = system.porosity(t_new, integrator.y)
-    if not (np.all(phi > 0.0) and np.all(phi < 1.0)):
-        lo, hi = float(phi.min()), float(phi.max())
-        dense = integrator.dense_output()
-        t = _first_failing_time(
-            lambda t: not _physical(system.porosity(t, dense(t))), integrator.t_old, t_new
+    if initial is not None:
+        raise ValueError(
+            'method="lagrangian" cannot start from a State yet; use the default method'
         )
-        record.until(t_eval, integrator.t_old, t, dense)
-        raise _Failure(
-            f"the porosity left (0, 1) (min {lo:.4g}, max {hi:.4g} at the end of the step): "
-            "the loading exceeds what the material can carry",
-            t,
-            "porosity",
-        )
-    record.step(integrator, t_eval)
-
-
-def _physical(phi: np.ndarray) -> bool:
-    return bool(np.all(phi > 0.0) and np.all(phi < 1.0))
-
-
-def _load_fails(system: System, t: float) -> bool:
-    try:
-        system.boundaries(t)
-    except LoadLimitError:
-        return True
-    return False
-
-
-def _first_failing_time(fails, t_ok: float, t_bad: float) -> float:
-    """The first time in (t_ok, t_bad] at which ``fails(t)``, by bisection."""
-    if not fails(t_bad):  # a failure that came and went inside the step
-        return float(t_bad)
-    while t_bad - t_ok > FAILURE_TIME_RTOL * max(abs(t_bad), 1e-300):
-        mid = 0.5 * (t_ok + t_bad)
-        if fails(mid):
-            t_bad = mid
-        else:
-            t_ok = mid
-    return float(t_bad)
-
-
-def _progress_bar(t_end: float):
-    from tqdm.auto import tqdm
-
-    return tqdm(total=t_end, unit="T", bar_format="{l_bar}{bar}| t = {n:.3g} / {total:.3g}")
+    return solve_lagrangian(
+        model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol, progress=progress
+    )
 
 
 class _Recorder:

@@ -1,0 +1,412 @@
+"""The engine's time integration: ``solve(..., method="lagrangian")`` (issue 10, first step).
+
+The Lagrangian problem (:mod:`~poromech.engine.formulation`) is collocated on
+Chebyshev nodes (:mod:`~poromech.engine.collocation`) and integrated with
+scipy's Radau IIA (order 5) and the dense analytic Jacobian.
+
+The sqrt(t) boundary layers of a step load are handled by construction: until
+the layers of the two edges interact, each Dirichlet edge's layer is the
+similarity solution of its half-space problem (:mod:`~poromech.engine.similarity`),
+and a wall under an imposed flux has its layer in similarity variables
+(:mod:`~poromech.engine.flux_layer`); outputs before the start time t_s come from
+the superposed layers, and the collocation starts from them at t_s. The number of
+nodes is the fewest that resolve that starting profile to ``rtol``.
+Time-dependent loads start from the relaxed state at t = 0 (a load that jumps at
+0+ is left to the integrator's step control), and the integrator is restarted at
+the corners of :class:`~poromech.problems.Ramp` and :class:`~poromech.problems.Table`
+histories.
+
+Up to ``MAX_LANDINGS`` output times are hit exactly (the integrator is restarted
+at each one, keeping its last step size); failures are located on the dense
+output by :func:`poromech.solver`'s step, as for the finite volumes.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.integrate import Radau
+from scipy.special import erfcinv
+
+from poromech.engine.chebyshev import Chebyshev, coefficients
+from poromech.engine.collocation import DEFAULT_NODES, Collocation
+from poromech.engine.flux_layer import FluxLayer
+from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.radau import RadauIIA
+from poromech.engine.similarity import EdgeLayer
+from poromech.finite_volume import LoadLimitError
+from poromech.models import Model
+from poromech.problems import Consolidation, FluidDriven, Ramp, Table
+from poromech.results import Solution
+from poromech.stepping import Failure, SolverError, guarded, progress_bar, step
+
+__all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
+
+#: The layers of the two edges are taken not to interact while the product of
+#: their relative excesses stays below this, and each one's excess at the other
+#: edge below ``INTERACTION_TOL ** 0.75``.
+INTERACTION_TOL = 1e-12
+#: The time integrator: "numpy" (:class:`~poromech.engine.radau.RadauIIA`, its stages in one
+#: call) or "scipy" (:class:`scipy.integrate.Radau`); the same method and step control.
+INTEGRATOR = "numpy"
+#: Up to this many output times, the integrator is restarted at each to land on it.
+MAX_LANDINGS = 32
+#: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
+NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
+#: The last Chebyshev coefficients of the starting profile must be below this times rtol.
+RESOLUTION = 5.0
+
+
+def solve_lagrangian(
+    model: Model,
+    problem: Consolidation | FluidDriven,
+    t_end: float,
+    t_eval: np.ndarray | None,
+    *,
+    nodes: int | None = None,
+    rtol: float,
+    atol: float,
+    progress: bool = False,
+) -> Solution:
+    """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
+
+    ``atol`` applies to v (J, or the linearised J), ``rtol`` as usual; ``nodes``
+    (N) is chosen from the starting profile and ``rtol`` when not given.
+    """
+    f = Lagrangian(model)
+    loads = _Loads(f, problem)
+    e0 = f.edges(problem, 0.0)  # loads past the limits at the start: a ValueError
+    start = _Start(f, problem, e0, t_end)
+    col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, e0.flux is not None)
+    system = _System(col, loads)
+    record = _Recorder(col, loads, model, problem)
+    bar = progress_bar(t_end) if progress else None
+    try:
+        if t_eval is None or t_eval[0] == 0.0:
+            record.add_initial()
+        u, t = np.ones(col.size), 0.0
+        if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
+            early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
+            walls = start.wall_layers([*early, start.t_s], rtol, atol, record)
+            for t_out, wall in zip(early, walls, strict=False):
+                record.add_early(t_out, start, wall)
+            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
+            t = start.t_s
+            if t_eval is None or (t_eval == t).any():
+                record.add(t, u)
+        for t_a, t_b in _phases(problem, t, t_end):
+            outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
+            for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+                record.add(t_out, u_out)
+            u = record.last_u
+    except Failure as exc:
+        partial = record.solution("failed: " + exc.cause, success=False)
+        raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
+    finally:
+        if bar is not None:
+            bar.close()
+    return record.solution("the integration reached t_end", success=True)
+
+
+def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
+    """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None).
+
+    Up to ``MAX_LANDINGS`` outputs, the integrator is restarted at each (keeping its
+    step size), so that outputs are steps' ends; more come from the dense output
+    (Radau's collocation polynomial, of lower order than the step: measured in
+    benchmarks/README.md, the landings reach a given error with less work).
+    """
+    if outs is not None and outs.size > MAX_LANDINGS:
+        yield from _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar)
+        return
+    targets = [t_b] if outs is None else [*outs[(outs > t_a) & (outs < t_b)], t_b]
+    integrator = None
+    h = None
+    try:
+        for target in targets:
+            if integrator is not None and hasattr(integrator, "retarget"):
+                integrator.retarget(target)
+            else:  # scipy's: a new integrator from here, with the last step size
+                if integrator is not None:
+                    record.count(integrator)
+                    h = integrator.step_size
+                integrator = _integrator(system, t_a, u, target, rtol, atol, h)
+            while integrator.status == "running":
+                step(integrator, system, _Sink(), None)
+                if outs is None and integrator.t < target:
+                    yield integrator.t, integrator.y
+                if bar is not None:
+                    bar.update(integrator.t - bar.n)
+            t_a, u = integrator.t, integrator.y
+            record.last_u = u
+            if outs is None or target in outs:
+                yield float(target), u
+    finally:
+        if integrator is not None:
+            record.count(integrator)
+
+
+def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+    integrator = _integrator(system, t_a, u, t_b, rtol, atol, None)
+    try:
+        while integrator.status == "running":
+            step(integrator, system, _Sink(), None)
+            t_old, t_new = integrator.t_old, integrator.t
+            inside = outs[(outs > t_old) & (outs <= t_new)]
+            if inside.size:
+                dense = integrator.dense_output()
+                for t in inside:
+                    yield float(t), (dense(t) if t < t_new else integrator.y)
+            if bar is not None:
+                bar.update(integrator.t - bar.n)
+    finally:
+        record.count(integrator)
+    record.last_u = integrator.y
+
+
+def _integrator(system, t, u, t_bound, rtol, atol, h):
+    """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known."""
+    first = None if h is None else min(h, t_bound - t)
+    fun, jac = guarded(system.fun), guarded(system.jac)
+    if INTEGRATOR == "scipy":
+        return Radau(fun, t, u, t_bound, rtol=rtol, atol=atol, jac=jac, first_step=first)
+    tagged = guarded(lambda t, args: system.stages(*args))
+
+    def stages(ts, Y):  # a failure is tagged with the first stage's time
+        return tagged(float(ts[0]), (ts, Y))
+
+    return RadauIIA(
+        fun, t, u, t_bound, jac=jac, stages=stages, rtol=rtol, atol=atol, first_step=first
+    )
+
+
+class _Sink:
+    """The recorder interface of :func:`poromech.stepping.step`, with nothing to record."""
+
+    def step(self, integrator, t_eval) -> None:
+        pass
+
+    def until(self, t_eval, t_old, t_fail, dense) -> None:
+        pass
+
+
+def _phases(problem, t_start: float, t_end: float):
+    """Consecutive intervals between the corners of the load histories."""
+    corners = set()
+    for name in ("load", "pressure_drop", "flux"):
+        value = getattr(problem, name, None)
+        if isinstance(value, Ramp | Table):
+            corners.update(float(c) for c in value.breakpoints)
+    cuts = sorted(c for c in corners if t_start < c < t_end)
+    bounds = [t_start, *cuts, t_end]
+    return list(zip(bounds[:-1], bounds[1:], strict=True))
+
+
+class _Loads:
+    """The boundary data over time, with loads past the limits as LoadLimitError."""
+
+    def __init__(self, f: Lagrangian, problem):
+        self.f, self.problem = f, problem
+        self._cache = f.edges(problem, 0.0) if problem.is_constant else None
+
+    def __call__(self, t: float) -> Edges:
+        if self._cache is not None:
+            return self._cache
+        try:
+            return self.f.edges(self.problem, t)
+        except ValueError as exc:
+            raise LoadLimitError(str(exc), t) from None
+
+    def load(self, t: float) -> float:
+        return self.problem.at(t).load
+
+
+class _System:
+    """What :func:`poromech.stepping.step` needs: the residual, Jacobian, porosity, loads."""
+
+    def __init__(self, col: Collocation, boundaries):
+        self.col, self.boundaries = col, boundaries
+
+    def fun(self, t, u):
+        return self.col.rhs(u, self.boundaries(t))
+
+    def stages(self, ts, U):
+        return self.col.rhs_stages(U, [self.boundaries(t) for t in ts])
+
+    def jac(self, t, u):
+        # no wall value (an imposed flux the wall cannot carry): let the step fail
+        return np.nan_to_num(self.col.jacobian(u, self.boundaries(t)), nan=0.0)
+
+    def porosity(self, t, u):
+        v = self.col.full(u, self.boundaries(t))
+        with np.errstate(invalid="ignore"):
+            return np.nan_to_num(self.col.f.phi_of_v(v), nan=-1.0)
+
+
+class _Start:
+    """The start of the integration: the early layers and the time t_s they hold to.
+
+    Each Dirichlet edge with a step has a similarity layer (:class:`EdgeLayer`), an
+    imposed flux its wall layer (:class:`FluxLayer`); t_s is the latest time at
+    which they still do not interact (``INTERACTION_TOL``).
+    """
+
+    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float):
+        self.L = f.length
+        self.left = self.right = self.flux = None
+        self.t_s = 0.0
+        if not problem.is_constant:  # no step at t = 0+: start relaxed, edges imposed
+            return
+        left = _layer(f, e0.v_left)
+        right = None if e0.flux is not None else _layer(f, e0.v_right)
+        self.left = None if left.trivial else left
+        self.right = None if right is None or right.trivial else right
+        if e0.flux is not None and e0.flux != 0.0:
+            self.flux = FluxLayer(f, e0.flux)
+        if self.left is None and self.right is None and self.flux is None:
+            return
+        pair, far = INTERACTION_TOL**0.5, INTERACTION_TOL**0.75
+        reach_l = (left.reach(pair), left.reach(far)) if self.left else (0.0, 0.0)
+        if self.right is not None:
+            reach_r = right.reach(pair), right.reach(far)
+        elif self.flux is not None:  # the flux layer, as the linear one at D(1)
+            spread = 2.0 * np.sqrt(float(f.diffusivity(1.0)))
+            reach_r = spread * erfcinv(pair), spread * erfcinv(far)
+        else:
+            reach_r = (0.0, 0.0)
+        paired = reach_l[0] + reach_r[0] if self.left and (self.right or self.flux) else 0.0
+        s_max = max(paired, reach_l[1], reach_r[1])
+        self.t_s = min(t_end, (self.L / s_max) ** 2)
+
+    def wall_layers(self, times, rtol: float, atol: float, record) -> list:
+        """The flux layer's H at the times (None for each if there is none)."""
+        if self.flux is None:
+            return [None] * len(times)
+        walls = self.flux.march(np.array(times), rtol, atol)
+        record.nfev += self.flux.nfev
+        record.njev += self.flux.njev
+        record.nlu += self.flux.nlu
+        return walls
+
+    def excess(self, t: float, X: np.ndarray, wall=None):
+        """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
+        L = self.L
+        r = np.sqrt(t)
+        dv, g, tail = np.zeros_like(X), np.zeros_like(X), np.zeros_like(X)
+        if self.left is not None:
+            s = X / r
+            dv += self.left.excess(s)
+            g += self.left.slope(s) / r
+            tail += r * (self.left.cumulative(L / r) - self.left.cumulative(s))
+        if self.right is not None:
+            s = (L - X) / r
+            dv += self.right.excess(s)
+            g -= self.right.slope(s) / r
+            tail += r * self.right.cumulative(s)
+        if wall is not None:
+            w_dv, w_g, w_tail = self.flux.excess(wall, t, X, L)
+            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
+        return dv, g, tail
+
+    def nodes(self, rtol: float) -> int:
+        """The fewest Chebyshev intervals that resolve the layers at t_s to ``rtol``.
+
+        The last coefficients of the interpolant of the starting profile must fall
+        below ``RESOLUTION * rtol`` times the jump of v; the layers only widen after t_s.
+        """
+        if self.left is None and self.right is None:
+            return DEFAULT_NODES
+        jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
+        # (a flux layer at t_s is smooth on the scale of the nodes: the edge layers decide)
+        for n in NODE_CHOICES:
+            dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
+            if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
+                return n
+        return NODE_CHOICES[-1]
+
+
+def _layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
+    """The similarity layer of an edge value, computed once per model and value."""
+    try:
+        hash(f)
+    except TypeError:  # a user law that cannot be hashed: no cache
+        return EdgeLayer(f, v_edge)
+    return _cached_layer(f, v_edge)
+
+
+@lru_cache(maxsize=64)
+def _cached_layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
+    return EdgeLayer(f, v_edge)
+
+
+class _Recorder:
+    """Collects the output times, the fields there, and the work of every integrator."""
+
+    def __init__(self, col: Collocation, loads: _Loads, model, problem):
+        self.col, self.loads = col, loads
+        self.model, self.problem = model, problem
+        self.times: list[float] = []
+        self.rows: list[dict] = []
+        self.nfev = self.njev = self.nlu = 0
+        self.last_u = None
+
+    def count(self, integrator) -> None:
+        """Add the work of an integrator that has finished (or failed)."""
+        self.nfev += integrator.nfev
+        self.njev += integrator.njev
+        self.nlu += integrator.nlu
+
+    def _row(self, t, v, w, u_s=None) -> None:
+        self.times.append(float(t))
+        self.rows.append(self.col.fields(v, w, self.loads.load(t), u_s))
+
+    def add(self, t: float, u: np.ndarray) -> None:
+        e = self.loads(t)
+        v = self.col.full(u, e)
+        _, w = self.col.fluxes(v, e)
+        self._row(t, v, w)
+
+    def add_initial(self) -> None:
+        """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
+        e = self.loads(0.0)
+        v = np.ones(self.col.n + 1)
+        v[0] = e.v_left
+        if e.v_right is not None:
+            v[-1] = e.v_right
+        w = np.zeros_like(v)
+        if e.flux is not None:
+            w[-1] = e.flux
+        self._row(0.0, v, w, np.zeros_like(v))
+
+    def add_early(self, t: float, start: _Start, wall) -> None:
+        """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
+        e = self.loads(t)
+        dv, g, tail = start.excess(t, self.col.cheb.X, wall)
+        v = 1.0 + dv
+        w = -self.col.f.diffusivity(v) * g
+        if e.flux is not None:
+            w[-1] = e.flux
+        self._row(t, v, w, -tail)
+
+    def solution(self, message: str, success: bool) -> Solution:
+        keys = Solution.profile_names + Solution.series_names + Solution.face_names
+        n = self.col.n + 1
+        if self.rows:
+            data = {k: np.array([row[k] for row in self.rows]) for k in keys}
+        else:
+            data = {k: np.empty((0, n)) for k in Solution.profile_names}
+            data.update({k: np.empty(0) for k in Solution.series_names})
+        for k in Solution.face_names:
+            data[k] = np.empty((len(self.rows), 0))
+        return Solution(
+            model=self.model,
+            problem=self.problem,
+            t=np.array(self.times),
+            **data,
+            success=success,
+            message=message,
+            nfev=self.nfev,
+            njev=self.njev,
+            nlu=self.nlu,
+        )
