@@ -636,3 +636,22 @@ def test_huge_sizes_are_refused_before_anything_is_allocated(capsys, argv, fragm
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
     assert fragment in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_ctrl_c_during_run_writes_the_partial_file_and_exits_130(capsys, tmp_path, monkeypatch):
+    from poromech.finite_volume import FiniteVolume
+
+    real = FiniteVolume.rhs
+
+    def interrupt_late(self, t, y, bc):  # Ctrl-C once the run is past t = 0.05
+        if t > 0.05:
+            raise KeyboardInterrupt
+        return real(self, t, y, bc)
+
+    monkeypatch.setattr(FiniteVolume, "rhs", interrupt_late)
+    out = tmp_path / "r.nc"
+    code, _, err = run(capsys, "run", "--load", "-0.3", "--cells", "40", "--out", str(out))
+    assert code == 130 and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "interrupted" in err and "r.partial.nc" in err
+    back = read_netcdf(tmp_path / "r.partial.nc")
+    assert not back.success and back.t.size > 0 and not out.exists()

@@ -432,3 +432,42 @@ def test_a_load_exactly_at_the_tensile_limit_is_refused_not_frozen():
         pm.solve(m, pm.Consolidation(1 / np.e), 1.0, cells=40)
     near = pm.solve(m, pm.Consolidation(0.99 / np.e), 1.0, [1.0], cells=40)
     assert near.delta[-1] < -0.1  # just inside the limit the sample stretches
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"t_eval": []}, "at least one output time"),
+        ({"rtol": 1.0}, r"rtol must lie in \[1e-13, 0.1\]"),
+        ({"rtol": 1e-16}, r"rtol must lie in"),
+    ],
+)
+def test_arguments_that_once_failed_deep_inside(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        pm.solve(pm.model("nonlinear-k0"), PROBLEMS["consolidation"], 1.0, **kwargs)
+
+
+def test_an_initial_state_from_another_material_is_refused():
+    m, problem = pm.model("nonlinear-kKC"), PROBLEMS["consolidation"]
+    state = pm.solve(m, problem, 0.1, [0.1], cells=40).final_state
+    other = pm.model("nonlinear-kKC", material=pm.Material(L=2.0))
+    with pytest.raises(ValueError, match=r"solid volume .* another material"):
+        pm.solve(other, problem, 0.1, [0.1], cells=40, initial=state)
+
+
+def test_ctrl_c_keeps_what_was_computed(monkeypatch):
+    from poromech.finite_volume import FiniteVolume
+
+    real = FiniteVolume.rhs
+
+    def interrupt_late(self, t, y, bc):  # Ctrl-C once the run is past t = 0.05
+        if t > 0.05:
+            raise KeyboardInterrupt
+        return real(self, t, y, bc)
+
+    monkeypatch.setattr(FiniteVolume, "rhs", interrupt_late)
+    with pytest.raises(KeyboardInterrupt) as info:
+        pm.solve(pm.model("nonlinear-k0"), PROBLEMS["consolidation"], 1.0, PAPER_TIMES, cells=40)
+    partial = info.value.partial
+    assert not partial.success and partial.t.size > 0 and partial.t[-1] < 1.0
+    assert any("solve interrupted at t = " in n for n in info.value.__notes__)

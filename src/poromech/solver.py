@@ -40,6 +40,9 @@ __all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "SolverError", "State", "solve"]
 #: Default relative and absolute (porosity units) tolerances of the time integration.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-8
+#: The range of relative tolerances solve accepts (scipy's floor; 1 or more is no tolerance).
+MIN_RTOL = 1e-13
+MAX_RTOL = 0.1
 Method = Literal["finite-volume", "lagrangian"]
 #: The methods of :func:`solve` by name.
 METHODS = ("finite-volume", "lagrangian")
@@ -117,9 +120,15 @@ def solve(
     if t_eval is not None:
         t_eval = units.to_si("t_eval", t_eval)
     rtol = _validate.positive("rtol", rtol)
+    if not MIN_RTOL <= rtol <= MAX_RTOL:
+        raise ValueError(
+            f"rtol must lie in [{MIN_RTOL:g}, {MAX_RTOL:g}] (a relative tolerance), got {rtol!r}"
+        )
     atol = _validate.positive("atol", atol)
     if t_eval is not None:
         t_eval = np.atleast_1d(np.asarray(_validate.finite("t_eval", t_eval), dtype=float))
+        if t_eval.size == 0:
+            raise ValueError("t_eval must hold at least one output time (or be None)")
         if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0):
             raise ValueError("t_eval must be a 1-D array of strictly increasing times")
         if t_eval[0] < 0 or t_eval[-1] > t_end:
@@ -161,6 +170,10 @@ def solve(
     except Failure as exc:
         partial = record.solution(integrator, "failed: " + exc.cause, success=False)
         raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
+    except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
+        exc.partial = record.solution(integrator, "interrupted", success=False)
+        exc.add_note(f"solve interrupted at t = {integrator.t:.6g}")
+        raise
     finally:
         if bar is not None:
             bar.close()

@@ -229,6 +229,13 @@ def run(args: argparse.Namespace) -> int:
             atol=args.atol,
             progress=progress,
         )
+    except KeyboardInterrupt as exc:  # keep what was computed, then one line and 130
+        partial = getattr(exc, "partial", None)
+        if partial is not None and partial.t.size:
+            path = partial_path(args.out)
+            partial.to_netcdf(path)
+            exc.add_note(f"wrote the partial solution ({partial.t.size} output times) to {path}")
+        raise
     except SolverError as exc:
         line = f"{PROG} run: error: the integration failed at t = {exc.t:.6g} s: {exc.cause}"
         partial = exc.partial

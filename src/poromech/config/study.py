@@ -401,6 +401,12 @@ def execute(
         if exc.partial is not None and exc.partial.t.size:
             _write(exc.partial, partial_path(netcdf), text, study.inputs)
         raise
+    except KeyboardInterrupt as exc:  # Ctrl-C: what was computed is written, as for a failure
+        partial = getattr(exc, "partial", None)
+        if partial is not None and partial.t.size:
+            _write(partial, partial_path(netcdf), text, study.inputs)
+            exc.add_note(f"wrote the partial solution to {partial_path(netcdf)}")
+        raise
     _write(solution, netcdf, text, study.inputs)
     inputs.write_text(text, encoding="utf-8")
     return solution

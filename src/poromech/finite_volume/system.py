@@ -23,6 +23,9 @@ from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
+#: How closely an initial state must hold the material's solid volume, relative to L.
+SOLID_RTOL = 1e-9
+
 __all__ = ["BoundaryData", "LoadLimitError", "State", "System", "default_grid", "semi_discretize"]
 
 
@@ -226,11 +229,21 @@ def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
         raise ValueError("initial.phi must lie in (0, 1)")
     new_faces = grid.faces(0.0)
     if faces.size == new_faces.size and np.allclose(faces, new_faces, rtol=0, atol=1e-14):
-        return fv.pack(0.0, phi, float(initial.delta))
-    # conservative remap: interpolate the cumulative fluid volume at the new faces
-    cumulative = np.concatenate([[0.0], np.cumsum(phi * np.diff(faces))])
-    new = np.diff(np.interp(new_faces, faces, cumulative)) / np.diff(new_faces)
-    return fv.pack(0.0, new, float(initial.delta))
+        y = fv.pack(0.0, phi, float(initial.delta))
+    else:  # conservative remap: interpolate the cumulative fluid volume at the new faces
+        cumulative = np.concatenate([[0.0], np.cumsum(phi * np.diff(faces))])
+        new = np.diff(np.interp(new_faces, faces, cumulative)) / np.diff(new_faces)
+        y = fv.pack(0.0, new, float(initial.delta))
+    if model.exact:  # the state must hold this material's solid: (L - delta) - sum c = (1 - phi0) L
+        L = model.material.L
+        solid, expected = (L - y[-1]) - float(np.sum(y[:-1])), (1.0 - model.phi0) * L
+        if not abs(solid - expected) <= SOLID_RTOL * L:
+            raise ValueError(
+                f"initial holds a solid volume {solid:.6g} m, not this material's "
+                f"(1 - phi0) L = {expected:.6g} m: it comes from another material (another "
+                f"L or phi0?); start from a state of this model (delta = {initial.delta:.6g} m)"
+            )
+    return y
 
 
 def wall_porosity(fv: FiniteVolume, right: tuple[float, float], phi: np.ndarray, ell, flux):
