@@ -471,3 +471,25 @@ def test_ctrl_c_keeps_what_was_computed(monkeypatch):
     partial = info.value.partial
     assert not partial.success and partial.t.size > 0 and partial.t[-1] < 1.0
     assert any("solve interrupted at t = " in n for n in info.value.__notes__)
+
+
+@pytest.mark.parametrize("name", ["nonlinear-kKC", "linear"])
+def test_near_the_largest_steady_flux_the_answer_converges_and_past_it_the_wall_closes(name):
+    """Regressions: at 0.99 q_max the wall porosity was found on Hencky's tensile branch
+    (Delta p = -0.368 against 0.866, reported as success); just above q_max the run
+    succeeded (or gave Delta p = nan for the linear model) instead of clogging."""
+    m = pm.model(name)
+    q_max = pm.max_values(m).flux
+    exact = pm.steady_state(m, pm.FluidDriven(flux=0.99 * q_max)).pressure_drop
+    t_end = 25 * pm.relaxation_time(m, pm.FluidDriven(flux=0.99 * q_max))
+    errors = []
+    for cells in (100, 400):
+        sol = pm.solve(m, pm.FluidDriven(flux=0.99 * q_max), t_end, [t_end], cells=cells)
+        assert np.isfinite(sol.pressure_drop[-1]) and 0 < sol.phi[-1, -1] < m.phi0
+        errors.append(abs(sol.pressure_drop[-1] / exact - 1))
+    assert errors[1] < 1e-3  # and converging in the cells, unless exact already (linear)
+    assert errors[0] < 1e-6 or errors[1] < errors[0] / 4
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, pm.FluidDriven(flux=1.001 * q_max), 3 * t_end, cells=100)
+    assert info.value.kind == "porosity" and "closed" in info.value.cause
+    assert np.all(np.isfinite(info.value.partial.pressure_drop))

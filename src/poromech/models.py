@@ -8,16 +8,20 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field, fields
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
 
 from poromech.laws import elasticity_law, invert_stress, law_name, permeability_law
-from poromech.laws.elasticity import Elasticity
+from poromech.laws.elasticity import JMAX_SEARCH, Elasticity
 from poromech.laws.permeability import Permeability
 from poromech.material import Material
 
 Kinematics = Literal["linear", "exact"]
+
+#: Points of the scan for the largest tensile J of a law that gives no ``max_stress``.
+TENSION_SCAN_POINTS = 481
 
 #: Parameters the Material owns; a law that carries one of them is refused.
 MATERIAL_PARAMETERS = tuple(f.name for f in fields(Material)) + ("poisson",)
@@ -156,6 +160,26 @@ class Model:
     def J_of_stress(self, s):
         """J at which sigma'_xx = s (Eq. 38 for Hencky), closed form or numerical."""
         return invert_stress(self.elasticity, s, self.material)
+
+    @cached_property
+    def tension_limit_J(self) -> float:
+        """The largest J the stress reaches while it still increases: the end of the stable
+        branch in tension (J = e for Hencky; JMAX_SEARCH if the law stiffens for ever)."""
+        max_stress = self.max_stress
+        if max_stress is not None:
+            try:
+                return min(float(self.J_of_stress(max_stress)), JMAX_SEARCH)
+            except ValueError:
+                pass
+        J = np.geomspace(1.0, JMAX_SEARCH, TENSION_SCAN_POINTS)
+        with np.errstate(all="ignore"):
+            d = np.asarray(self.dstress_dJ(J), dtype=float)
+            s = np.asarray(self.stress_of_J(J), dtype=float)
+        bad = ~(np.isfinite(d) & np.isfinite(s) & (d > 0))
+        if not bad.any():
+            return JMAX_SEARCH
+        i = int(np.argmax(bad))
+        return float(J[max(i - 1, 0)])
 
     @property
     def max_stress(self) -> float | None:

@@ -201,8 +201,20 @@ class _Recorder:
         self.rows: list[dict[str, np.ndarray | float]] = []
 
     def add(self, t: float, y: np.ndarray) -> None:
+        """Record the fields at t, after checking them: no result is returned unchecked."""
+        row = self.system.fields(t, y)
+        bad = [k for k, v in row.items() if not np.all(np.isfinite(v))]
+        if bad:
+            if not np.isfinite(row["phi"][-1]):
+                raise Failure(
+                    "the porosity at the wall has no value on the stable branch of the "
+                    "stress law: the wall has closed (a flux above the largest steady flux?)",
+                    t,
+                    "porosity",
+                )
+            raise Failure(f"the fields {', '.join(bad)} are not finite", t, "integration")
         self.times.append(t)
-        self.rows.append(self.system.fields(t, y))
+        self.rows.append(row)
 
     def step(self, integrator, t_eval) -> None:
         """Record the outputs of the step just taken: all steps, or the t_eval inside it."""

@@ -131,6 +131,17 @@ def step(integrator, system, record, t_eval) -> None:
             t,
             "porosity",
         )
+    wall_open = getattr(system, "wall_open", None)
+    if wall_open is not None and not wall_open(t_new, integrator.y):
+        dense = integrator.dense_output()
+        t = first_failing_time(lambda t: not wall_open(t, dense(t)), integrator.t_old, t_new)
+        record.until(t_eval, integrator.t_old, t, dense)
+        raise Failure(
+            "the pores at the wall closed: no porosity on the stable branch of the stress law "
+            "carries the imposed flux there (a flux above the largest steady flux, Eq. E1)",
+            t,
+            "porosity",
+        )
     record.step(integrator, t_eval)
 
 

@@ -23,6 +23,10 @@ from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
+#: Gauss-Legendre rule on [0, 1] for the Kirchhoff potential at the wall (nodes, weights).
+_KIRCHHOFF_RULE = tuple(
+    (0.5 * (x + 1.0), 0.5 * w) for x, w in [np.polynomial.legendre.leggauss(16)]
+)[0]
 #: How closely an initial state must hold the material's solid volume, relative to L.
 SOLID_RTOL = 1e-9
 
@@ -170,6 +174,17 @@ class System:
         """Cell porosities of the state y at time t."""
         return self.scheme.porosity(t, y)
 
+    def wall_open(self, t: float, y: np.ndarray) -> bool:
+        """Whether a wall porosity carries the imposed flux (always, under an imposed pressure)."""
+        bc = self.boundaries(t)
+        if bc.flux is None:
+            return True
+        g = self.grid.geometry(t)
+        n = self.grid.cells
+        ell = self.scheme.length(y[n])
+        phi_c = float(y[n - 1] / (ell * g.widths[-1]))
+        return wall_is_open(self.scheme, ell * (1.0 - g.centers[-1]), phi_c, bc.flux)
+
     def fields(self, t: float, y: np.ndarray) -> dict:
         """Every field of the state y at time t; see :func:`reconstruct`."""
         return reconstruct(self.scheme, t, y, self.boundaries(t), self.problem.at(t).load)
@@ -246,28 +261,58 @@ def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
     return y
 
 
-def wall_porosity(fv: FiniteVolume, right: tuple[float, float], phi: np.ndarray, ell, flux):
-    """Porosity at the wall under an imposed flux, from the wall-face stencil.
+def _wall_bracket(fv: FiniteVolume, centre: float, phi_c: float, flux: float):
+    """The excess function of :func:`wall_porosity` and its bracket with the values there."""
+    m = fv.model
+    phi_stable = float(m.phi_of_J(m.tension_limit_J)) if m.exact else 1.0
+    nodes, weights = _KIRCHHOFF_RULE
 
-    Solves -D(phi_b) dphi/dx|_L = q with the same second-order one-sided
-    gradient the scheme uses, D = k sigma'_phi / mu. NaN if no root lies in (0, 1).
-    """
-    b1, b2 = right
-
-    def residual(pb):
-        grad = -(b1 * (phi[-1] - pb) + b2 * (phi[-2] - pb)) / ell
-        return -fv.edge_coefficient(pb) * grad - flux
-
-    lo, hi = 1e-12, 1.0 - 1e-12
-    guess = float(phi[-1])
-    # bracket near the last cell, widening geometrically toward (0, 1)
-    for width in (1e-3, 1e-2, 1e-1, 1.0):
-        a, b = max(lo, guess - width), min(hi, guess + width)
+    def excess(pb):  # G(phi_c) - G(pb) - q (L - x_c): increasing in phi_c - pb
+        s = pb + (phi_c - pb) * nodes
         with np.errstate(all="ignore"):
-            ra, rb = residual(a), residual(b)
-        if np.isfinite(ra) and np.isfinite(rb) and ra * rb <= 0:
-            return float(brentq(residual, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))
-    return math.nan
+            D = np.asarray(m.k(s) * m.dstress(s), dtype=float) / m.material.mu
+        return (phi_c - pb) * float(D @ weights) - flux * centre
+
+    a, b = (0.0, phi_c) if flux >= 0 else (phi_c, min(1.0, phi_stable))
+    return excess, a, b, excess(a), excess(b)
+
+
+def wall_is_open(fv: FiniteVolume, centre: float, phi_c: float, flux: float) -> bool:
+    """Whether :func:`wall_porosity` has a root: some wall porosity carries the flux."""
+    _, _, _, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
+    return bool(np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0)
+
+
+def wall_porosity(fv: FiniteVolume, centre: float, phi_c: float, flux: float) -> float:
+    """Porosity at the wall under an imposed flux, through the Kirchhoff potential.
+
+    With :math:`G(\\phi) = \\int D\\,\\mathrm{d}\\phi`, :math:`D = k\\,\\sigma'_\\phi/\\mu`,
+    the Darcy flux is :math:`w = -\\partial_x G`; at the wall w = q, so that
+    :math:`G(\\phi_L) = G(\\phi_c) - q\\,(L - x_c)` from the last cell's centre x_c
+    (exact where G is linear, as at steady state). The equation is monotone in
+    phi_L, so that its root is unique on the stable branch of the stress law and
+    stays right where D vanishes at the wall (Kozeny-Carman as the pores close).
+
+    Parameters
+    ----------
+    fv : FiniteVolume
+    centre : float
+        Distance L - x_c from the last cell's centre to the wall [m].
+    phi_c, flux : float
+        The last cell's porosity and the imposed flux q [m/s].
+
+    Returns
+    -------
+    float
+        The wall porosity; NaN if no value on the stable branch carries the flux
+        (the pores at the wall have closed).
+    """
+    excess, a, b, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
+    if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
+        return math.nan
+    if fa == 0.0:
+        return float(a)
+    return float(brentq(excess, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))
 
 
 def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: float) -> dict:
@@ -287,7 +332,7 @@ def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: f
     if bc.flux is None:
         phi_wall = bc.phi_right
     else:
-        phi_wall = wall_porosity(fv, g.right, fx.phi, ell, bc.flux)
+        phi_wall = wall_porosity(fv, ell * (1.0 - g.centers[-1]), float(fx.phi[-1]), bc.flux)
     phi = np.concatenate([[bc.phi_left], fx.phi, [phi_wall]])
     z0 = delta if m.exact else 0.0  # the grid lives on x (exact) or on X (linear)
     zeta = np.concatenate([[z0], z0 + ell * g.centers, [L]])

@@ -7,14 +7,10 @@ import math
 import numpy as np
 
 from poromech.fields import coordinates
-from poromech.laws.elasticity import JMAX_SEARCH
 from poromech.models import Model
 from poromech.steady._checks import _compression_limit, _edge_J, _first, _J_of_stress
 from poromech.steady.closed_forms import CLOSED_FORMS, closed_form
 from poromech.steady.integrals import _ROUND, NEWTON_RTOL, _Closed, _Integrals, _newton, _Quadrature
-
-#: Points of the scan for the largest tensile J of a law that gives no ``max_stress``.
-TENSION_SCAN_POINTS = 481
 
 #: With method="auto", a state uses the closed forms only where their estimated relative
 #: rounding error stays below this: nearly uniform states, and states at small porosity with
@@ -60,25 +56,6 @@ def _closed_is_accurate(closed, method: str, ya, yb):
     return err <= CLOSED_FORM_RTOL
 
 
-def _tension_limit(model: Model) -> float:
-    """The largest J the elasticity law reaches while its stress still increases."""
-    max_stress = model.max_stress
-    if max_stress is not None:
-        try:
-            return min(float(model.J_of_stress(max_stress)), JMAX_SEARCH)
-        except ValueError:
-            pass
-    J = np.geomspace(1.0, JMAX_SEARCH, TENSION_SCAN_POINTS)
-    with np.errstate(all="ignore"):
-        d = np.asarray(model.dstress_dJ(J), dtype=float)
-        s = np.asarray(model.stress_of_J(J), dtype=float)
-    bad = ~(np.isfinite(d) & np.isfinite(s) & (d > 0))
-    if not bad.any():
-        return JMAX_SEARCH
-    i = int(np.argmax(bad))
-    return float(J[max(i - 1, 0)])
-
-
 def _solve_flux(ig: _Integrals, model: Model, load, yd, q, s_min):
     """ln J at the wall for an imposed flux: solve Eq. D5 for phi(L), elementwise."""
     mat = model.material
@@ -102,7 +79,7 @@ def _solve_flux(ig: _Integrals, model: Model, load, yd, q, s_min):
         lo[pos] = y0
     neg = mql < 0
     if neg.any():
-        y_top = math.log(_tension_limit(model))
+        y_top = math.log(model.tension_limit_J)
         g1, g2 = ig.both(yd[neg], np.full(neg.sum(), y_top))
         dmin = g2 - g1
         under = mql[neg] <= dmin
