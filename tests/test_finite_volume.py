@@ -179,3 +179,30 @@ def test_a_grid_too_large_is_refused_before_anything_is_allocated():
         Grid(100_000_000)
     with pytest.raises(ValueError, match="at most"):
         pm.solve(pm.model("linear"), pm.Consolidation(-0.1), 1.0, cells=10**8)
+
+
+@pytest.mark.parametrize("grading", [0.0, 3.0])
+def test_the_kirchhoff_edge_flux_is_second_order_too(grading, monkeypatch):
+    """Near a limit of the laws the edge flux comes from the Kirchhoff potential: forced here
+    on a smooth state, it converges at second order like the classic stencil."""
+    from poromech.finite_volume import scheme
+
+    monkeypatch.setattr(scheme, "KIRCHHOFF_RATIO", np.inf)  # every edge through G
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    rows = np.array([flux_errors(model, n, grading) for n in (20, 40, 80, 160)])
+    interior, left, right, h = rows.T
+    assert 1.85 < order(h, left) < 2.3, left
+    assert 1.85 < order(h, right) < 2.3, right
+
+
+def test_the_kirchhoff_edge_gradient_has_exact_derivatives():
+    fv = FiniteVolume(pm.model("nonlinear-kKC", phi0=0.5), Grid(10))
+    args = [[0.02], [0.05], [0.09], [0.01], [0.012]]  # an edge where the pores nearly close
+    grad, d1, d2 = fv.edge_gradient(*args)
+    eps = 1e-7
+    for i, d in ((1, d1), (2, d2)):
+        up, down = [list(a) for a in args], [list(a) for a in args]
+        up[i][0] += eps
+        down[i][0] -= eps
+        fd = (fv.edge_gradient(*up)[0] - fv.edge_gradient(*down)[0]) / (2 * eps)
+        assert d[0] == pytest.approx(fd[0], rel=1e-6)

@@ -493,3 +493,19 @@ def test_near_the_largest_steady_flux_the_answer_converges_and_past_it_the_wall_
         pm.solve(m, pm.FluidDriven(flux=1.001 * q_max), 3 * t_end, cells=100)
     assert info.value.kind == "porosity" and "closed" in info.value.cause
     assert np.all(np.isfinite(info.value.partial.pressure_drop))
+
+
+def test_consolidation_near_the_compressive_limit_converges():
+    """Regression: Kozeny-Carman at sigma'*/M = -1.38 (phi0 = 0.5), where the edge porosity is
+    near zero and D vanishes there: delta(2 T_pe) once grew with the cells from 6e-6 to 6e-4.
+    Against Richardson on 400 and 800 cells the error falls with the cells, at first order
+    at these resolutions (measured here: 2.9e-3, 1.4e-3, 6.7e-4 at 50, 100, 200 cells)."""
+    m, problem = pm.model("nonlinear-kKC", phi0=0.5), pm.Consolidation(-1.38)
+    kw = dict(rtol=1e-9, atol=1e-11)
+    fine = [pm.solve(m, problem, 2.0, [2.0], cells=n, **kw).delta[-1] for n in (400, 800)]
+    ref = (4 * fine[1] - fine[0]) / 3
+    assert 0.4 < ref < pm.steady_state(m, problem).delta  # on its way to delta* = 0.499
+    errors = [
+        abs(pm.solve(m, problem, 2.0, [2.0], cells=n, **kw).delta[-1] / ref - 1) for n in (100, 200)
+    ]
+    assert errors[1] < 1e-3 and errors[1] < errors[0] / 1.8

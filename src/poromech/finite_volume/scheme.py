@@ -33,6 +33,7 @@ Everything here is a function of plain arrays and the model's laws.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -40,6 +41,33 @@ import scipy.sparse as sp
 
 from poromech.finite_volume.grid import Geometry, Grid
 from poromech.models import Model
+
+
+def _edge_quadratic(h1: float, h2: float):
+    """Rows (a1, a2), (b1, b2): the quadratic phi = pb + alpha z + beta z^2 whose averages over
+    [0, h1] and [h1, h1 + h2] are c1, c2 has alpha = a1 (c1 - pb) + a2 (c2 - pb) and
+    beta = b1 (c1 - pb) + b2 (c2 - pb); (a1, a2) is the edge stencil of the grid."""
+    m11, m12 = h1 / 2.0, h1**2 / 3.0
+    m21, m22 = (2.0 * h1 + h2) / 2.0, ((h1 + h2) ** 3 - h1**3) / (3.0 * h2)
+    det = m11 * m22 - m12 * m21
+    return (m22 / det, -m12 / det), (-m21 / det, m11 / det)
+
+
+#: Below this fraction of its relaxed value, the diffusivity at an edge is near a limit of the
+#: laws, and the edge flux comes from the Kirchhoff potential (FiniteVolume.edge_gradient).
+KIRCHHOFF_RATIO = 0.1
+#: The largest porosity the edge reconstruction takes (just below 1).
+_PHI_TOP = 1.0 - 1e-12
+#: Gauss-Legendre nodes and weights on [0, 1] for averages over an edge cell.
+_CELL_NODES, _CELL_WEIGHTS = (
+    0.5 * (np.polynomial.legendre.leggauss(4)[0] + 1.0),
+    0.5 * np.polynomial.legendre.leggauss(4)[1],
+)
+#: Gauss-Legendre nodes and weights on [0, 1] for the Kirchhoff potential across an edge cell.
+_GL_NODES, _GL_WEIGHTS = (
+    0.5 * (np.polynomial.legendre.leggauss(8)[0] + 1.0),
+    0.5 * np.polynomial.legendre.leggauss(8)[1],
+)
 
 
 class Boundary(NamedTuple):
@@ -69,6 +97,7 @@ class Fluxes(NamedTuple):
     q: float  # total flux
     ddelta: float  # edge velocity
     F: np.ndarray  # fluxes through all N + 1 faces, relative to the faces
+    edges: tuple  # dG/dz at the edges and its derivatives (FiniteVolume.edge_gradient)
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,6 +136,86 @@ class FiniteVolume:
         m = self.model
         return float(m.k(phi) * m.dstress(phi)) / m.material.mu
 
+    def potential(self, base, phi):
+        """G(phi) - G(base) with G the Kirchhoff potential, G' = D = k sigma'_phi / mu [m^2/s].
+
+        Elementwise, by Gauss-Legendre quadrature: w = -dG/dx stays right where D
+        vanishes at an edge (the pores closing under Kozeny-Carman, Hencky at M/e).
+        """
+        m = self.model
+        base = np.asarray(base, dtype=float)
+        span = np.asarray(phi, dtype=float) - base
+        s = base[..., None] + span[..., None] * _GL_NODES
+        D = m.k(s) * m.dstress(s) / m.material.mu
+        return span * (D @ _GL_WEIGHTS)
+
+    @cached_property
+    def _relaxed_diffusivity(self) -> float:
+        return self.edge_coefficient(self.model.phi0)
+
+    def _edges(self, bc: Boundary, phi: np.ndarray, g: Geometry):
+        """dG/dz at the edges (free edge first, then the wall under an imposed pressure) and
+        its derivatives with respect to the first two cells' porosities there.
+
+        The second-order stencil of the porosity times D(phi_b) at the edge; where D at
+        the edge has fallen below KIRCHHOFF_RATIO of its relaxed value (near a limit of
+        the laws, where it may vanish), the stencil of the Kirchhoff potential instead
+        (:meth:`edge_gradient`), which stays right as D vanishes.
+        """
+        h = g.widths
+        rows = [(bc.phi_left, bc.d_left, phi[0], phi[1], h[0], h[1], g.left)]
+        if bc.flux is None:
+            rows.append((bc.phi_right, bc.d_right, phi[-1], phi[-2], h[-1], h[-2], g.right))
+        out = []
+        for pb, d, c1, c2, h1, h2, (a1, a2) in rows:
+            d = self.edge_coefficient(pb) if d is None else d
+            if d >= KIRCHHOFF_RATIO * self._relaxed_diffusivity:
+                out.append((d * (a1 * (c1 - pb) + a2 * (c2 - pb)), d * a1, d * a2))
+            else:
+                grad, e1, e2 = self.edge_gradient([pb], [c1], [c2], [h1], [h2])
+                out.append((float(grad[0]), float(e1[0]), float(e2[0])))
+        return tuple(np.array(v) for v in zip(*out, strict=True))
+
+    def edge_gradient(self, pb, c1, c2, h1, h2):
+        """dG/dz at the edges, z the distance from each in the mapped coordinate, and its
+        derivatives with respect to the first two cell averages c1, c2 there.
+
+        The porosity near an edge is the quadratic through the boundary value pb and
+        the averages c1, c2 over the first two cells (widths h1, h2), kept in [0, 1);
+        G - G(pb) is averaged over each cell on it by Gauss-Legendre quadrature, and
+        the second-order edge stencil is applied to these averages. The flux
+        w = -dG/dx is thus second order, and stays right where D = dG/dphi vanishes at
+        the edge (Kozeny-Carman as the pores close, Hencky at M/e). All arguments are
+        arrays with one entry per edge, computed together.
+
+        Returns
+        -------
+        (ndarray, ndarray, ndarray)
+            dG/dz, d(dG/dz)/dc1, d(dG/dz)/dc2, one per edge.
+        """
+        m = self.model
+        pb, c1, c2, h1, h2 = (np.asarray(v, dtype=float)[:, None] for v in (pb, c1, c2, h1, h2))
+        (a1, a2), (b1, b2) = _edge_quadratic(h1, h2)
+        d1, d2 = c1 - pb, c2 - pb
+        alpha, beta = a1 * d1 + a2 * d2, b1 * d1 + b2 * d2
+        z = np.concatenate([h1 * _CELL_NODES, h1 + h2 * _CELL_NODES], axis=1)
+        raw = pb + alpha * z + beta * z * z
+        phi = np.clip(raw, 0.0, _PHI_TOP)  # a quadratic past a closing pore stays physical
+        inside = phi == raw
+        G = self.potential(np.broadcast_to(pb, z.shape), phi)  # G(phi(z)) - G(pb)
+        D = m.k(phi) * m.dstress(phi) / m.material.mu
+        k = _CELL_NODES.size
+        w = _CELL_WEIGHTS
+
+        def means(f):  # averages over the first and the second cell
+            return f[:, :k] @ w, f[:, k:] @ w
+
+        g1, g2 = means(G)
+        e11, e21 = means(np.where(inside, D * (a1 * z + b1 * z * z), 0.0))  # d mean / d c1
+        e12, e22 = means(np.where(inside, D * (a2 * z + b2 * z * z), 0.0))  # d mean / d c2
+        a1, a2 = a1[:, 0], a2[:, 0]
+        return a1 * g1 + a2 * g2, a1 * e11 + a2 * e21, a1 * e12 + a2 * e22
+
     def fluxes(self, t: float, y: np.ndarray, bc: Boundary, g: Geometry | None = None) -> Fluxes:
         """Face fluxes of the state y at time t under boundary data bc."""
         m = self.model
@@ -119,17 +228,11 @@ class FiniteVolume:
         phif = lam * phi[:-1] + (1.0 - lam) * phi[1:]
         sig = m.stress(phi)
         wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing)
-        a1, a2 = g.left
-        pa = bc.phi_left
-        da = self.edge_coefficient(pa) if bc.d_left is None else bc.d_left
-        w0 = -da * (a1 * (phi[0] - pa) + a2 * (phi[1] - pa)) / ell
+        # edge fluxes: w = -dG/dx from the cell averages of the Kirchhoff potential G
+        edges = self._edges(bc, phi, g)
+        w0 = -edges[0][0] / ell
         if bc.flux is None:
-            b1, b2 = g.right
-            pb = bc.phi_right
-            grad = -(b1 * (phi[-1] - pb) + b2 * (phi[-2] - pb)) / ell
-            db = self.edge_coefficient(pb) if bc.d_right is None else bc.d_right
-            wn = -db * grad
-            q = wn
+            wn = q = edges[0][1] / ell
         else:
             wn = q = bc.flux
         ddelta = wn - w0
@@ -142,7 +245,7 @@ class FiniteVolume:
             s = 1.0 - m.phi0
             F[1:-1] = s * wf - phif * ell * g.rates
             F[0], F[-1] = s * w0, s * wn
-        return Fluxes(phi, ell, phif, wf, w0, wn, q, ddelta, F)
+        return Fluxes(phi, ell, phif, wf, w0, wn, q, ddelta, F, edges)
 
     def rhs(self, t: float, y: np.ndarray, bc: Boundary) -> np.ndarray:
         """dy/dt at time t."""
@@ -172,13 +275,10 @@ class FiniteVolume:
         dw_l = -(dkf * lam * dsig_diff - kf * dsig[:-1]) / (mu * d)
         dw_r = -(dkf * (1.0 - lam) * dsig_diff + kf * dsig[1:]) / (mu * d)
         # edge fluxes: sensitivities to the first/last two cells
-        a1, a2 = g.left
-        da = self.edge_coefficient(bc.phi_left) if bc.d_left is None else bc.d_left
-        dw0 = np.array([-da * a1 / ell, -da * a2 / ell])  # wrt phi[0], phi[1]
+        _, dc1, dc2 = fx.edges
+        dw0 = np.array([-dc1[0] / ell, -dc2[0] / ell])  # wrt phi[0], phi[1]
         if bc.flux is None:
-            b1, b2 = g.right
-            db = self.edge_coefficient(bc.phi_right) if bc.d_right is None else bc.d_right
-            dwn = np.array([db * b2 / ell, db * b1 / ell])  # wrt phi[n-2], phi[n-1]
+            dwn = np.array([dc2[1] / ell, dc1[1] / ell])  # wrt phi[n-2], phi[n-1]
         else:
             dwn = np.zeros(2)
         # the four edge columns: d(ddelta) and d(q) over phi[0], phi[1], phi[n-2], phi[n-1]
