@@ -714,3 +714,10 @@ def test_a_run_file_with_too_many_cells_names_the_key():
         config.loads('[model]\nname = "linear"\n[problem]\nload = -0.1\n[run]\ncells = 100000000\n')
     (issue,) = info.value.errors
     assert issue.key == "run.cells" and "in [3, 100000]" in str(issue)
+
+
+def test_a_run_file_asking_for_too_many_output_times_names_the_key():
+    text = '[model]\nname = "linear"\n[problem]\nload = -0.1\n[run]\ntimes = { count = 10000000 }\n'
+    with pytest.raises(RunFileError) as info:
+        config.loads(text)
+    assert [e.key for e in info.value.errors] == ["run.times.count"]

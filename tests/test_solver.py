@@ -509,3 +509,11 @@ def test_consolidation_near_the_compressive_limit_converges():
         abs(pm.solve(m, problem, 2.0, [2.0], cells=n, **kw).delta[-1] / ref - 1) for n in (100, 200)
     ]
     assert errors[1] < 1e-3 and errors[1] < errors[0] / 1.8
+
+
+def test_too_many_output_times_are_refused_before_anything_is_allocated():
+    from poromech.solver import MAX_OUTPUT_TIMES
+
+    t = np.linspace(0.0, 1.0, MAX_OUTPUT_TIMES + 1)
+    with pytest.raises(ValueError, match=f"at most {MAX_OUTPUT_TIMES} are recorded"):
+        pm.solve(pm.model("linear"), PROBLEMS["consolidation"], 1.0, t)

@@ -43,6 +43,8 @@ DEFAULT_ATOL = 1e-8
 #: The range of relative tolerances solve accepts (scipy's floor; 1 or more is no tolerance).
 MIN_RTOL = 1e-13
 MAX_RTOL = 0.1
+#: The most output times solve records (checked before anything is allocated).
+MAX_OUTPUT_TIMES = 100_000
 Method = Literal["finite-volume", "lagrangian"]
 #: The methods of :func:`solve` by name.
 METHODS = ("finite-volume", "lagrangian")
@@ -129,6 +131,11 @@ def solve(
         t_eval = np.atleast_1d(np.asarray(_validate.finite("t_eval", t_eval), dtype=float))
         if t_eval.size == 0:
             raise ValueError("t_eval must hold at least one output time (or be None)")
+        if t_eval.size > MAX_OUTPUT_TIMES:
+            raise ValueError(
+                f"t_eval holds {t_eval.size} times; at most {MAX_OUTPUT_TIMES} are recorded "
+                f"(valid range: [1, {MAX_OUTPUT_TIMES}])"
+            )
         if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0):
             raise ValueError("t_eval must be a 1-D array of strictly increasing times")
         if t_eval[0] < 0 or t_eval[-1] > t_end:

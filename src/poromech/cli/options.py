@@ -20,6 +20,7 @@ from poromech import units
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven, Problem
+from poromech.solver import MAX_OUTPUT_TIMES
 
 from .output import wrap
 
@@ -100,6 +101,8 @@ def at_least(lo: int, what: str = "integer", hi: int | None = None):
 def times(text: str) -> np.ndarray:
     """Comma-separated times >= 0, returned sorted and without repeats."""
     items = [item.strip() for item in text.split(",")]
+    if len(items) > MAX_OUTPUT_TIMES:
+        raise argparse.ArgumentTypeError(f"at most {MAX_OUTPUT_TIMES} times, got {len(items)}")
     if not items or any(not item for item in items):
         raise argparse.ArgumentTypeError(f"expected comma-separated times, got {text!r}")
     values = np.array([quantity("s")(item) for item in items])

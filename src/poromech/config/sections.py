@@ -20,7 +20,7 @@ from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import Consolidation, FluidDriven, Ramp, Table
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, MAX_OUTPUT_TIMES
 
 from .schema import (
     DEFAULT_TIMES,
@@ -323,6 +323,9 @@ def read_times(c: Checker, value: Any, t_end: float | None) -> OutputTimes | Non
         if not value:
             c.add(key, value, "expected a non-empty list of times")
             return None
+        if len(value) > MAX_OUTPUT_TIMES:
+            c.add(key, f"[{len(value)} times]", f"expected at most {MAX_OUTPUT_TIMES} times")
+            return None
         before = len(c.issues)
         times = [
             c.number(f"{key}[{i}]", v, "s", ">= 0", lambda v: v >= 0) for i, v in enumerate(value)
@@ -347,7 +350,7 @@ def read_times(c: Checker, value: Any, t_end: float | None) -> OutputTimes | Non
     c.table(key, value, ("spacing", "count", "first"))
     before = len(c.issues)
     spacing = c.choice(f"{key}.spacing", value.get("spacing", "log"), ("log", "linear"))
-    count = c.integer(f"{key}.count", value.get("count", DEFAULT_TIMES), 2)
+    count = c.integer(f"{key}.count", value.get("count", DEFAULT_TIMES), 2, MAX_OUTPUT_TIMES)
     first = None
     if spacing == "linear" and "first" in value:
         c.add(f"{key}.first", value["first"], 'only for spacing = "log"')
