@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import platform
+import sys
 import time
 from pathlib import Path
 
@@ -27,6 +28,9 @@ import scipy
 import poromech as pm
 from poromech.engine import Lagrangian
 from poromech.engine.modes import slowest_rate
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _common import best_time  # noqa: E402, I001  (the helpers beside this file)
 
 README = Path(__file__).with_name("README.md")
 START, END = "<!-- relaxation:start -->", "<!-- relaxation:end -->"
@@ -42,15 +46,6 @@ CASES = [
 SWEEP_POINTS = 100
 
 
-def best_time(fun, repeat: int = 3) -> float:
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fun()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def reference(m, problem) -> float:
     form = Lagrangian(m)
     v = form.v_of_phi(pm.steady_state(m, problem, points=2).fields.phi)
@@ -64,7 +59,7 @@ def rows() -> list[dict]:
         ref = reference(m, problem)
         spectral = pm.relaxation_time(m, problem)
         fv = pm.relaxation_time(m, problem, method="eigenvalue")
-        t_s = best_time(lambda m=m, p=problem: pm.relaxation_time(m, p))
+        t_s = best_time(lambda m=m, p=problem: pm.relaxation_time(m, p), 3)
         t_fv = best_time(lambda m=m, p=problem: pm.relaxation_time(m, p, method="eigenvalue"), 1)
         out.append(
             {

@@ -326,36 +326,9 @@ def test_fields_are_consistent():
 
 
 def test_user_defined_laws_work_in_the_dynamics():
-    from dataclasses import dataclass
+    from test_steady import ExponentialPermeability, NeoHookean  # laws poromech does not ship
 
-    @dataclass(frozen=True)
-    class NeoHookean:
-        """sigma'_xx = (M/2)(J - 1/J); no closed-form inverse."""
-
-        def stress(self, J, material):
-            J = np.asarray(J, dtype=float)
-            return 0.5 * material.M * (J - 1.0 / J)
-
-        def lateral_stress(self, J, material):
-            return 0.0 * np.asarray(J, dtype=float)
-
-        def dstress(self, J, material):
-            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
-
-    @dataclass(frozen=True)
-    class Exponential:
-        """k = k0 exp(beta (phi - phi0)/(1 - phi0))."""
-
-        beta: float = 3.0
-
-        def k(self, phi, material):
-            phi0 = material.phi0
-            return material.k0 * np.exp(self.beta * (np.asarray(phi) - phi0) / (1 - phi0))
-
-        def dk(self, phi, material):
-            return self.k(phi, material) * self.beta / (1 - material.phi0)
-
-    m = pm.Model(pm.Material(), NeoHookean(), Exponential())
+    m = pm.Model(pm.Material(), NeoHookean(), ExponentialPermeability(3.0))
     problem = pm.FluidDriven(pressure_drop=0.4)
     t_end = 25 * pm.relaxation_time(m, problem)
     sol = pm.solve(m, problem, t_end, [t_end], cells=200, rtol=1e-9, atol=1e-11)
