@@ -1,15 +1,15 @@
 """Time the laboratory protocols: stress relaxation against creep, at the same accuracy.
 
-For creep (a step load) and for a ramp-and-hold of the piston (drained through
-both faces, and through the piston only), on nonlinear-kKC with phi0 = 0.5,
-the script finds the cheapest of a ladder of settings (cells, rtol; Richardson
-over cells and twice as many) that meets
-1e-6 relative on the measured quantity at the output times (delta for creep,
-the reaction for relaxation), against a Richardson reference on fine grids,
-and reports the cost of each and the ratio relaxation / creep. It also times a
-dynamic-modulus sweep over 50 frequencies. Targets (the protocols issue): a
-ramp-and-hold to 1e-6 at most twice a creep run to the same accuracy; the
-50-frequency sweep under 1 s.
+For creep (a step load, drained through both faces and through the piston
+only) and for a ramp-and-hold of the piston (both drainages), on nonlinear-kKC
+with phi0 = 0.5, the script finds the cheapest of a ladder of settings (cells,
+rtol; Richardson over cells and twice as many) that meets 1e-6 relative on the
+measured quantity at the output times (delta for creep, the reaction for
+relaxation), against a Richardson reference on fine grids, and reports the cost
+of each and the ratios to creep (drained through both faces, and drained as the
+run is). It also times a dynamic-modulus sweep over 50 frequencies. Targets (the
+protocols issue): a ramp-and-hold to 1e-6 at most twice a creep run to the same
+accuracy; the 50-frequency sweep under 1 s.
 
 Usage: python benchmarks/bench_protocols.py [--write]
 Runtime: a few minutes.
@@ -44,6 +44,7 @@ REFERENCE_CELLS = (800, 1600)
 HELD = float(pm.steady_state(MODEL, pm.Consolidation(displacement=0.1)).load)
 CASES = (
     ("creep", pm.Consolidation(HELD), "delta"),
+    ("creep, piston only", pm.Consolidation(HELD, drainage="piston"), "delta"),
     ("ramp-and-hold, both faces", pm.Consolidation(displacement=pm.RampHold(0.1, 0.2)), "load"),
     (
         "ramp-and-hold, piston only",
@@ -84,22 +85,23 @@ def modulus_sweep() -> float:
 
 
 def table(rows: list[dict], sweep_s: float) -> str:
-    creep = rows[0]["s"]
+    creep = {"both": rows[0]["s"], "piston": rows[1]["s"]}
     lines = [
         f"Measured on {platform.processor() or platform.machine()}, Python "
         f"{platform.python_version()}, numpy {np.__version__}, scipy {scipy.__version__}, one "
         f"core; nonlinear-kKC, phi0 = 0.5, {TARGET:g} relative at t/T_pe = "
         f"{', '.join(f'{t:g}' for t in TIMES)}; best of 3:",
         "",
-        "| run | cells (and twice) | rtol | error | time [ms] | / creep |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| run | cells (and twice) | rtol | error | time [ms] | / creep | / creep, same drainage |",
+        "|---|---:|---:|---:|---:|---:|---:|",
     ]
     for r in rows:
         cells = "not met" if r["cells"] is None else str(r["cells"])
         rtol = "" if r["rtol"] is None else f"{r['rtol']:g}"
         lines.append(
             f"| {r['case']} | {cells} | {rtol} | {r['error']:.1e} | {1e3 * r['s']:.0f} | "
-            f"{r['s'] / creep:.2f} |"
+            f"{r['s'] / creep['both']:.2f} | "
+            f"{r['s'] / creep['piston' if 'piston' in r['case'] else 'both']:.2f} |"
         )
     lines += ["", f"Dynamic modulus at 50 frequencies: {1e3 * sweep_s:.2f} ms."]
     return "\n".join(lines)

@@ -16,6 +16,7 @@ from scipy.interpolate import CubicSpline
 
 import poromech as pm
 from poromech.cyclic import modulus_from_history
+from poromech.finite_volume import DEFAULT_RELAX_DRIVEN
 from poromech.linear import linear_reaction
 
 LINEAR = pm.model("linear")
@@ -112,8 +113,15 @@ def test_the_reaction_fed_back_as_a_load_gives_back_the_displacement():
     )
     load = _Reaction((0.0, 0.2), [(u1, relax.load[:400]), (u2, relax.load[399:])])
     check = np.linspace(0.01, 1.0, 100)
-    creep = pm.solve(
-        KKC, pm.Consolidation(load=load), 1.0, t_eval=check, rtol=1e-11, atol=1e-14, cells=100
+    creep = pm.solve(  # on the relaxation's grid: one discretisation, both ways
+        KKC,
+        pm.Consolidation(load=load),
+        1.0,
+        t_eval=check,
+        rtol=1e-11,
+        atol=1e-14,
+        cells=100,
+        relax=DEFAULT_RELAX_DRIVEN,
     )
     expected = np.array([history(s) for s in check])
     np.testing.assert_allclose(creep.delta, expected, rtol=0, atol=1e-6 * 0.1)

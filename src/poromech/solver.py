@@ -25,10 +25,9 @@ from poromech.checks import SOLID_TOL, StateCheckError, check_state
 from poromech.finite_volume import (
     DEFAULT_CELLS,
     DEFAULT_GRADING,
-    DEFAULT_RELAX,
-    Grid,
     State,
     System,
+    default_grid,
     semi_discretize,
 )
 from poromech.histories import Sine
@@ -63,7 +62,7 @@ def solve(
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     grading: float = DEFAULT_GRADING,
-    relax: float = DEFAULT_RELAX,
+    relax: float | None = None,
     initial: State | None = None,
     progress: bool = False,
     method: Method = "finite-volume",
@@ -89,11 +88,14 @@ def solve(
         Relative and absolute tolerance of the time integration; ``atol`` is
         in units of porosity (and of L for delta).
     grading : float
-        Strength of the initial clustering of cells toward both edges (see
+        Strength of the initial clustering of cells toward the drained edges (see
         :class:`~poromech.finite_volume.Grid`); 0 gives equal cells.
-    relax : float
-        Time over which the clustering relaxes toward equal cells, in units of
-        T_pe; ``inf`` keeps it.
+    relax : float, optional
+        Time over which the clustering relaxes toward equal cells, in drainage
+        times (T_pe, or 4 T_pe when only the piston drains); ``inf`` keeps it.
+        Default: 0.01 under load control, 0.1 when the piston is driven
+        (displacement control, or a protocol that starts under it; see
+        :func:`~poromech.finite_volume.default_grid`).
     initial : State, optional
         Start from this state instead of the relaxed one (phi = phi0, delta = 0).
     progress : bool
@@ -146,7 +148,7 @@ def solve(
                 f"t_eval must lie within [0, t_end] = [0, {t_end:g}], "
                 f"got [{t_eval[0]:g}, {t_eval[-1]:g}]"
             )
-    if not (relax > 0):
+    if relax is not None and not (relax > 0):
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
@@ -163,9 +165,8 @@ def solve(
     first = problem
     if plan is not None:  # from rest (or the initial state): no load, the edge where it is
         first = plan.problem(*spans[0], 0.0, 0.0 if initial is None else float(initial.delta))
-    system = semi_discretize(
-        model, first, Grid(cells, grading, relax * model.material.T_pe), initial=initial
-    )
+    grid = default_grid(model, problem, cells, grading, relax)
+    system = semi_discretize(model, first, grid, initial=initial)
     # the solid volume: to round-off under load control, to the tolerance under displacement
     displaced = isinstance(problem, Protocol) or problem.control == "displacement"
     record = _Recorder(system, problem, max(SOLID_TOL, 100 * rtol) if displaced else SOLID_TOL)

@@ -10,6 +10,7 @@ from poromech.finite_volume.grid import (
     DEFAULT_CELLS,
     DEFAULT_GRADING,
     DEFAULT_RELAX,
+    DEFAULT_RELAX_DRIVEN,
     MAX_CELLS,
     Grid,
 )
@@ -27,6 +28,7 @@ __all__ = [
     "DEFAULT_CELLS",
     "DEFAULT_GRADING",
     "DEFAULT_RELAX",
+    "DEFAULT_RELAX_DRIVEN",
     "MAX_CELLS",
     "Boundary",
     "BoundaryData",

@@ -37,8 +37,15 @@ DEFAULT_CELLS = 500
 MAX_CELLS = 100_000
 #: Default strength b of the initial tanh clustering toward both edges.
 DEFAULT_GRADING = 6.0
-#: Default relaxation time t_r of the clustering, in units of T_pe.
+#: Default relaxation time t_r of the clustering, in units of the drainage time (T_pe):
+#: a step load's edge layers are strongest at the start, and spread.
 DEFAULT_RELAX = 0.01
+#: The same under displacement control: a driven piston's layer starts at nothing and
+#: sharpens while the piston moves, so the cells stay clustered longer (measured on
+#: ramp-and-hold runs, benchmarks/bench_protocols.py).
+DEFAULT_RELAX_DRIVEN = 0.1
+#: The edges the cells may cluster toward (Grid.sides).
+SIDES = ("both", "piston")
 
 
 class Geometry(NamedTuple):
@@ -66,11 +73,18 @@ class Grid:
         Strength b >= 0 of the initial clustering; 0 gives equal cells at all times.
     relax : float
         Relaxation time t_r > 0 of the clustering [s]; ``inf`` keeps it fixed.
+    sides : {"both", "piston"}
+        The edges the cells cluster toward: both, or the free edge (the piston) alone,
+        for a sample drained through the piston only, whose impermeable wall opens no
+        layer. The one-sided map is the lower half of the two-sided one stretched over
+        the sample: the grid of the mirror image of the sample, twice as long and
+        drained through both faces.
     """
 
     cells: int = DEFAULT_CELLS
     grading: float = DEFAULT_GRADING
     relax: float = np.inf
+    sides: str = "both"
 
     def __post_init__(self):
         c = self.cells
@@ -85,6 +99,8 @@ class Grid:
             raise ValueError(f"grading must be >= 0, got {self.grading!r}")
         if not (self.relax > 0):
             raise ValueError(f"relax must be > 0 (or inf), got {self.relax!r}")
+        if self.sides not in SIDES:
+            raise ValueError(f"sides must be one of {', '.join(SIDES)}, got {self.sides!r}")
 
     @cached_property
     def _s(self) -> np.ndarray:
@@ -95,7 +111,10 @@ class Grid:
         s, b = self._s, float(self.grading)
         if b == 0:
             return s
-        xi = 0.5 * (1.0 + np.tanh(b * (s - 0.5)) / np.tanh(0.5 * b))
+        if self.sides == "piston":  # the two-sided map's lower half, over the whole sample
+            xi = 1.0 + np.tanh(0.5 * b * (s - 1.0)) / np.tanh(0.5 * b)
+        else:
+            xi = 0.5 * (1.0 + np.tanh(b * (s - 0.5)) / np.tanh(0.5 * b))
         xi[0], xi[-1] = 0.0, 1.0
         return xi
 

@@ -33,7 +33,7 @@ Everything here is a function of plain arrays and the model's laws.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -51,6 +51,23 @@ def _edge_quadratic(h1: float, h2: float):
     m21, m22 = (2.0 * h1 + h2) / 2.0, ((h1 + h2) ** 3 - h1**3) / (3.0 * h2)
     det = m11 * m22 - m12 * m21
     return (m22 / det, -m12 / det), (-m21 / det, m11 / det)
+
+
+@lru_cache(maxsize=64)
+def _edge_nodes(h1: tuple[float, ...], h2: tuple[float, ...]):
+    """For edges whose first two cells have widths h1, h2 (one entry per edge): the rows
+    a1, a2, b1, b2 of :func:`_edge_quadratic` as (edges, 1) arrays; the quadrature nodes z
+    over both cells and z^2, (edges, 2 n); and the weights that give the edge stencil
+    a1 mean_1 + a2 mean_2 of a function's values at the nodes, (edges, 2 n). Cached: the
+    piston's porosity is solved for on one grid, many times."""
+    h1, h2 = np.array(h1)[:, None], np.array(h2)[:, None]
+    (a1, a2), (b1, b2) = _edge_quadratic(h1, h2)
+    z = np.concatenate([h1 * _CELL_NODES, h1 + h2 * _CELL_NODES], axis=1)
+    mean = np.concatenate([a1 * _CELL_WEIGHTS, a2 * _CELL_WEIGHTS], axis=1)
+    out = (a1, a2, b1, b2, z, z * z, mean)
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 #: Below this fraction of its relaxed value, the diffusivity at an edge is near a limit of the
@@ -95,6 +112,9 @@ class Boundary(NamedTuple):
     flux: float | None
     d_left: float | None = None  # k sigma'_phi / mu at the edges, if precomputed
     d_right: float | None = None
+    #: The Darcy flux at the free edge, when it is imposed instead of phi_left (displacement
+    #: control with an impermeable wall: w = q - d delta/dt there, Eq. 31c), else None.
+    w_left: float | None = None
 
 
 class Fluxes(NamedTuple):
@@ -179,24 +199,35 @@ class FiniteVolume:
         rows = [(bc.phi_left, bc.d_left, phi[0], phi[1], h[0], h[1], g.left)]
         if bc.flux is None:
             rows.append((bc.phi_right, bc.d_right, phi[-1], phi[-2], h[-1], h[-2], g.right))
-        out = []
-        for pb, d, c1, c2, h1, h2, (a1, a2) in rows:
-            d = self.edge_coefficient(pb) if d is None else d
-            weight = _blend(d / self._relaxed_diffusivity)
-            classic = (d * (a1 * (c1 - pb) + a2 * (c2 - pb)), d * a1, d * a2)
-            if weight == 1.0:
-                out.append(classic)
-                continue
-            grad, e1, e2 = self.edge_gradient([pb], [c1], [c2], [h1], [h2])
-            kirchhoff = (float(grad[0]), float(e1[0]), float(e2[0]))
-            out.append(
-                tuple(
-                    weight * a + (1.0 - weight) * b for a, b in zip(classic, kirchhoff, strict=True)
-                )
-            )
+        out = [self.edge_row(*row) for row in rows]
         return tuple(np.array(v) for v in zip(*out, strict=True))
 
-    def edge_gradient(self, pb, c1, c2, h1, h2):
+    def edge_row(self, pb, d, c1, c2, h1, h2, stencil, derivatives=True):
+        """dG/dz at one edge, of boundary porosity ``pb`` (diffusivity ``d`` there, or None),
+        first two cell porosities c1, c2 of widths h1, h2 and edge stencil (a1, a2), and its
+        derivatives with respect to c1 and c2 (see :meth:`_edges`); scalars throughout (the
+        piston's porosity is solved for with it, at every residual). Without
+        ``derivatives``, dG/dz alone (a float)."""
+        a1, a2 = stencil
+        d = self.edge_coefficient(pb) if d is None else d
+        weight = _blend(d / self._relaxed_diffusivity)
+        if not derivatives:
+            grad = d * (a1 * (c1 - pb) + a2 * (c2 - pb))
+            if weight == 1.0:
+                return grad
+            kirchhoff = self.edge_gradient([pb], [c1], [c2], [h1], [h2], derivatives=False)
+            return weight * grad + (1.0 - weight) * float(kirchhoff[0][0])
+        classic = (d * (a1 * (c1 - pb) + a2 * (c2 - pb)), d * a1, d * a2)
+        if weight == 1.0:
+            return classic
+        grad, e1, e2 = self.edge_gradient([pb], [c1], [c2], [h1], [h2])
+        return (
+            weight * classic[0] + (1.0 - weight) * float(grad[0]),
+            weight * classic[1] + (1.0 - weight) * float(e1[0]),
+            weight * classic[2] + (1.0 - weight) * float(e2[0]),
+        )
+
+    def edge_gradient(self, pb, c1, c2, h1, h2, derivatives=True):
         """dG/dz at the edges, z the distance from each in the mapped coordinate, and its
         derivatives with respect to the first two cell averages c1, c2 there.
 
@@ -211,30 +242,23 @@ class FiniteVolume:
         Returns
         -------
         (ndarray, ndarray, ndarray)
-            dG/dz, d(dG/dz)/dc1, d(dG/dz)/dc2, one per edge.
+            dG/dz, d(dG/dz)/dc1, d(dG/dz)/dc2, one per edge (the last two None without
+            ``derivatives``).
         """
         m = self.model
-        pb, c1, c2, h1, h2 = (np.asarray(v, dtype=float)[:, None] for v in (pb, c1, c2, h1, h2))
-        (a1, a2), (b1, b2) = _edge_quadratic(h1, h2)
+        pb, c1, c2 = (np.asarray(v, dtype=float)[:, None] for v in (pb, c1, c2))
+        a1, a2, b1, b2, z, z2, mean = _edge_nodes(tuple(map(float, h1)), tuple(map(float, h2)))
         d1, d2 = c1 - pb, c2 - pb
-        alpha, beta = a1 * d1 + a2 * d2, b1 * d1 + b2 * d2
-        z = np.concatenate([h1 * _CELL_NODES, h1 + h2 * _CELL_NODES], axis=1)
-        raw = pb + alpha * z + beta * z * z
+        raw = pb + (a1 * d1 + a2 * d2) * z + (b1 * d1 + b2 * d2) * z2
         phi = np.clip(raw, 0.0, _PHI_TOP)  # a quadratic past a closing pore stays physical
-        inside = phi == raw
-        G = self.potential(np.broadcast_to(pb, z.shape), phi)  # G(phi(z)) - G(pb)
-        D = m.k(phi) * m.dstress(phi) / m.material.mu
-        k = _CELL_NODES.size
-        w = _CELL_WEIGHTS
-
-        def means(f):  # averages over the first and the second cell
-            return f[:, :k] @ w, f[:, k:] @ w
-
-        g1, g2 = means(G)
-        e11, e21 = means(np.where(inside, D * (a1 * z + b1 * z * z), 0.0))  # d mean / d c1
-        e12, e22 = means(np.where(inside, D * (a2 * z + b2 * z * z), 0.0))  # d mean / d c2
-        a1, a2 = a1[:, 0], a2[:, 0]
-        return a1 * g1 + a2 * g2, a1 * e11 + a2 * e21, a1 * e12 + a2 * e22
+        G = self.potential(pb, phi)  # G(phi(z)) - G(pb) at the nodes
+        grad = np.einsum("ij,ij->i", G, mean)  # the edge stencil of the two cells' means
+        if not derivatives:
+            return grad, None, None
+        D = np.where(phi == raw, m.k(phi) * m.dstress(phi) / m.material.mu, 0.0)
+        e1 = np.einsum("ij,ij->i", D * (a1 * z + b1 * z2), mean)  # d grad / d c1
+        e2 = np.einsum("ij,ij->i", D * (a2 * z + b2 * z2), mean)  # d grad / d c2
+        return grad, e1, e2
 
     def edge_velocity(self, phi: np.ndarray, ell: float, bc: Boundary, g: Geometry) -> float:
         """d delta/dt = w(L) - w(delta) of cell porosities ``phi`` under bc (Eq. 31c), alone."""
@@ -255,8 +279,13 @@ class FiniteVolume:
         sig = m.stress(phi)
         wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing)
         # edge fluxes: w = -dG/dx from the cell averages of the Kirchhoff potential G
-        edges = self._edges(bc, phi, g)
-        w0 = -edges[0][0] / ell
+        if bc.w_left is None:
+            edges = self._edges(bc, phi, g)
+            w0 = -edges[0][0] / ell
+        else:  # imposed: the edge porosity does not enter
+            if bc.flux is None:
+                raise ValueError("an imposed free-edge flux needs an imposed wall flux")
+            edges, w0 = None, bc.w_left
         if bc.flux is None:
             wn = q = edges[0][1] / ell
         else:
@@ -301,8 +330,12 @@ class FiniteVolume:
         dw_l = -(dkf * lam * dsig_diff - kf * dsig[:-1]) / (mu * d)
         dw_r = -(dkf * (1.0 - lam) * dsig_diff + kf * dsig[1:]) / (mu * d)
         # edge fluxes: sensitivities to the first/last two cells
-        _, dc1, dc2 = fx.edges
-        dw0 = np.array([-dc1[0] / ell, -dc2[0] / ell])  # wrt phi[0], phi[1]
+        imposed = bc.w_left is not None  # the free edge's flux: then a constant
+        if imposed:
+            dw0 = np.zeros(2)
+        else:
+            _, dc1, dc2 = fx.edges
+            dw0 = np.array([-dc1[0] / ell, -dc2[0] / ell])  # wrt phi[0], phi[1]
         if bc.flux is None:
             dwn = np.array([dc2[1] / ell, dc1[1] / ell])  # wrt phi[n-2], phi[n-1]
         else:
@@ -347,11 +380,12 @@ class FiniteVolume:
         if exact:
             dphi_ddelta = phi / ell
             dwn_x = fx.w_right / ell if bc.flux is None else 0.0
-            d_dd_x = dwn_x - fx.w_left / ell
+            dw0_x = 0.0 if imposed else fx.w_left / ell
+            d_dd_x = dwn_x - dw0_x
             d_q_x = dwn_x
             dF_x = np.empty(n + 1)
             dF_x[1:-1] = phif * (d_q_x - omega * d_dd_x + g.rates) + (1.0 - phif) * wf / ell
-            dF_x[0], dF_x[-1] = fx.w_left / ell, dwn_x
+            dF_x[0], dF_x[-1] = dw0_x, dwn_x
             jphi_v = np.bincount(rows_a, weights=vals_a * dphi_ddelta[cols_a], minlength=n)
             j_cd = jphi_v + (dF_x[:-1] - dF_x[1:])
             j_dd = float(dd_row @ dphi_ddelta) + d_dd_x

@@ -12,13 +12,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import brentq
 
 from poromech import fields, histories
-from poromech.finite_volume.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
+from poromech.finite_volume.grid import (
+    DEFAULT_CELLS,
+    DEFAULT_GRADING,
+    DEFAULT_RELAX,
+    DEFAULT_RELAX_DRIVEN,
+    Grid,
+)
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
@@ -90,6 +97,9 @@ class BoundaryData:
         self.model = model
         self.problem = problem
         self.displacement = problem.control == "displacement"
+        #: The flux imposed at the wall under displacement control (0: impermeable), or None
+        #: where the wall drains.
+        self.flux = problem.at(0.0).flux if self.displacement else None
         self._fv = FiniteVolume(model, Grid(3))
         constant = problem.is_constant and not self.displacement
         self._cache = self._compute(0.0) if constant else None
@@ -97,9 +107,10 @@ class BoundaryData:
     def at_piston(self, phi_b: float) -> Boundary:
         """Under displacement control: the boundary data with the porosity ``phi_b`` at the
         piston, and at the wall too when it is drained (the same effective stress there)."""
-        loads = self.problem.at(0.0)
-        phi_right = phi_b if loads.flux is None else None
-        return self._fv.boundary(phi_b, phi_right, loads.flux)
+        d = self._fv.edge_coefficient(phi_b)
+        if self.flux is None:
+            return Boundary(phi_b, phi_b, None, d, d)
+        return Boundary(phi_b, None, self.flux, d, None)
 
     def _displacement(self, t: float) -> None:
         delta = self.problem.at(t).displacement
@@ -151,9 +162,37 @@ class BoundaryData:
         return self._cache if self._cache is not None else self._compute(t)
 
 
-def default_grid(model: Model, cells: int = DEFAULT_CELLS) -> Grid:
-    """The default grid: ``cells`` cells, clustered toward the edges, relaxing over 0.01 T_pe."""
-    return Grid(cells, DEFAULT_GRADING, DEFAULT_RELAX * model.material.T_pe)
+def default_grid(
+    model: Model,
+    problem=None,
+    cells: int = DEFAULT_CELLS,
+    grading: float = DEFAULT_GRADING,
+    relax: float | None = None,
+) -> Grid:
+    """The grid of a run: ``cells`` cells clustered toward the edges that drain.
+
+    A sample drained through the piston alone (``drainage="piston"``, or a fluid-driven
+    problem with no flux) clusters its cells toward the piston only: its impermeable wall
+    opens no layer. The
+    clustering relaxes over ``relax`` drainage times: T_pe, or 4 T_pe through the
+    piston alone (twice the drainage length). Default: DEFAULT_RELAX under load
+    control, DEFAULT_RELAX_DRIVEN when the piston is driven (displacement control, or a
+    protocol that starts under it).
+    """
+    if relax is None:
+        driven = getattr(problem, "control", "load") == "displacement"
+        relax = DEFAULT_RELAX_DRIVEN if driven else DEFAULT_RELAX
+    if not (relax > 0):
+        raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
+    T = model.material.T_pe
+    sealed = getattr(problem, "drainage", "both") == "piston" or (
+        isinstance(problem, FluidDriven)
+        and isinstance(problem.flux, int | float)
+        and problem.flux == 0.0
+    )
+    if sealed:
+        return Grid(cells, grading, 4.0 * relax * T, sides="piston")
+    return Grid(cells, grading, relax * T)
 
 
 @dataclass(frozen=True, eq=False)
@@ -207,7 +246,9 @@ class System:
         if not self.boundaries.displacement:
             return y
         y = np.array(y, dtype=float)
-        y[-1] = self.problem.at(t).displacement
+        if self._memo.get("t") != t:  # the integrator asks at one time many times
+            self._memo.update(t=t, delta=self.problem.at(t).displacement)
+        y[-1] = self._memo["delta"]
         return y
 
     def boundary(self, t: float, y: np.ndarray) -> Boundary:
@@ -230,37 +271,69 @@ class System:
     def _piston(self, t: float, y: np.ndarray) -> Boundary:
         n = self.grid.cells
         g = self.grid.geometry(t)
-        ell = self.scheme.length(y[n])
-        phi = y[:n] / (ell * g.widths)
-        rate = histories.rate(self.problem.displacement, t)
+        fv = self.scheme
+        ell = fv.length(y[n])
         at = self.boundaries.at_piston
         lo, hi = _PISTON_FLOOR, self._phi_stable
+        h, flux = g.widths, self.boundaries.flux
+        # only the cells next to the edges enter: their porosities c_i / (ell h_i)
+        c = [float(y[i]) / (ell * float(h[i])) for i in (0, 1, n - 1, n - 2)]
+        left = (c[0], c[1], float(h[0]), float(h[1]), g.left)
+        right = (c[2], c[3], float(h[-1]), float(h[-2]), g.right)
+        target = ell * histories.rate(self.problem.displacement, t)
+        edge = fv.edge_row
 
         def excess(pb):  # decreasing in pb: a more compressed piston drains faster
-            return self.scheme.edge_velocity(phi, ell, at(pb), g) - rate
+            d = fv.edge_coefficient(pb)
+            if flux is None:  # the wall drains too, at the piston's porosity
+                return edge(pb, d, *left, False) + edge(pb, d, *right, False) - target
+            return edge(pb, d, *left, False) + ell * flux - target
 
         with np.errstate(all="ignore"):
-            if not np.all(np.isfinite(phi)):
+            if not np.isfinite(y).all():
                 return at(math.nan)
-            pb = _secant(excess, self._memo.get("last", self.model.phi0), lo, hi)
+            pb, slope = _secant(excess, self._predicted(y), lo, hi, self._memo.get("slope"))
+            self._memo["slope"] = slope
             if pb is None:  # no warm start: bracket the root on the whole stable range
                 fa, fb = excess(lo), excess(hi)
                 if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
                     return at(math.nan)
                 pb = brentq(excess, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
-        self._memo["last"] = pb
+        self._memo.update(last=pb, y=y)
         return at(pb)
 
-    @property
+    def _predicted(self, y: np.ndarray) -> float:
+        """A warm start for the piston's porosity in state y: the last root, moved along the
+        last Jacobian's d phi_b / dy (:meth:`jac`) by the change of the state since."""
+        memo = self._memo
+        last = memo.get("last", self.model.phi0)
+        dpb, y_last = memo.get("dpb"), memo.get("y")
+        if dpb is None or y_last is None:
+            return last
+        guess = last + float(dpb @ (y - y_last))
+        return guess if _PISTON_FLOOR < guess < self._phi_stable else last
+
+    @cached_property
     def _phi_stable(self) -> float:
         m = self.model
         top = float(m.phi_of_J(m.tension_limit_J)) if m.exact else 1.0
         return min(top, 1.0 - _PISTON_FLOOR)
 
+    def driving(self, t: float, y: np.ndarray) -> Boundary:
+        """The boundary data the residual needs: :meth:`boundary`'s, except under displacement
+        control with an impermeable wall, where the free edge's Darcy flux is imposed
+        instead, w = q - d delta/dt (Eq. 31c), and the piston's porosity (the reaction) is
+        not needed to advance the state: it is solved for only where it is read."""
+        flux = self.boundaries.flux
+        if self.boundaries.displacement and flux is not None:
+            rate = histories.rate(self.problem.displacement, t)
+            return Boundary(math.nan, None, flux, w_left=flux - rate)
+        return self.boundary(t, y)
+
     def fun(self, t: float, y: np.ndarray) -> np.ndarray:
         """The residual dy/dt at time t (Eqs. C7-C8)."""
         y = self.imposed(t, y)
-        out = self.scheme.rhs(t, y, self.boundary(t, y))
+        out = self.scheme.rhs(t, y, self.driving(t, y))
         if self.boundaries.displacement:  # the edge moves at the imposed rate, exactly
             out[-1] = histories.rate(self.problem.displacement, t)
         return out
@@ -268,18 +341,19 @@ class System:
     def jac(self, t: float, y: np.ndarray) -> sp.csc_matrix:
         """The analytic Jacobian df/dy at time t (sparse: tridiagonal plus edge columns).
 
-        Under displacement control the piston porosity phi_b(y) depends on the state;
-        its part is the rank-one term (df/dphi_b)(dphi_b/dy), with dphi_b/dy from the
-        constraint on the delta row, and df/dphi_b by central differences.
+        Under displacement control (with a drained wall: :meth:`driving`) the piston
+        porosity phi_b(y) depends on the state; its part is the rank-one term
+        (df/dphi_b)(dphi_b/dy), with dphi_b/dy from the constraint on the delta row, and
+        df/dphi_b by central differences.
         """
         y = self.imposed(t, y)
-        bc = self.boundary(t, y)
+        bc = self.driving(t, y)
         J = self.scheme.jacobian(t, y, bc)
         if not self.boundaries.displacement:
             return J
         keep = np.ones(y.size)
         keep[-1] = 0.0  # the delta row and column: the imposed delta(t) depends on t alone
-        if not np.isfinite(bc.phi_left):
+        if bc.w_left is not None or not np.isfinite(bc.phi_left):
             return (sp.diags(keep) @ J @ sp.diags(keep)).tocsc()
         pb, at = bc.phi_left, self.boundaries.at_piston
         h = 1e-7 * max(pb, 1e-3)
@@ -287,6 +361,8 @@ class System:
         if not (np.all(np.isfinite(u)) and u[-1] != 0.0):
             return (sp.diags(keep) @ J @ sp.diags(keep)).tocsc()
         dpb = -J[[-1], :].toarray().ravel() / u[-1]  # d phi_b / dy, from d/dy (d delta/dt) = 0
+        dpb[-1] = 0.0  # delta is imposed
+        self._memo["dpb"] = dpb  # the warm start of the next roots (_predicted)
         cols = np.flatnonzero(dpb)
         size = y.size
         rank_one = sp.csc_matrix(
@@ -308,10 +384,14 @@ class System:
 
     def wall_open(self, t: float, y: np.ndarray) -> bool:
         """Whether a wall porosity carries the imposed flux (always, under an imposed pressure)."""
+        if self.boundaries.displacement:  # the wall's flux is the problem's, not the state's
+            flux = self.boundaries.flux
+        else:
+            flux = self.boundaries(t).flux
+        if flux is None or flux == 0.0:  # no flux: the wall's porosity is its cell's
+            return True
         y = self.imposed(t, y)
         bc = self.boundary(t, y)
-        if bc.flux is None:
-            return True
         g = self.grid.geometry(t)
         n = self.grid.cells
         ell = self.scheme.length(y[n])
@@ -387,7 +467,7 @@ def semi_discretize(
         For loads past the model's limits at t = 0 (a :class:`LoadLimitError`), or
         an initial state that is not a porosity per cell in (0, 1).
     """
-    grid = default_grid(model) if grid is None else grid
+    grid = default_grid(model, problem) if grid is None else grid
     scheme = FiniteVolume(model, grid)
     boundaries = BoundaryData(model, problem)
     boundaries(0.0)  # loads past the limits at the start: an error before any work
@@ -401,21 +481,39 @@ def semi_discretize(
     return System(model, problem, grid, scheme, boundaries, y0, scale)
 
 
-def _secant(f, x0: float, lo: float, hi: float, steps: int = 8) -> float | None:
-    """The root of f by secant steps from x0 (the last root: a warm start), kept in (lo, hi);
-    None if they do not converge there."""
-    x1 = x0 * (1.0 + 1e-7) + 1e-12
-    f0, f1 = f(x0), f(x1)
+def _secant(f, x0: float, lo: float, hi: float, slope: float | None = None, steps: int = 8):
+    """The root of f by secant steps from x0 (the last root: a warm start), kept in (lo, hi),
+    and the last secant slope; (None, None) if they do not converge there.
+
+    The first step is Newton's with ``slope`` (the last root's) when given; it is taken as
+    the root when it moves x0 by less than 1e-13 of it, an error of 1e-13 times the slope's
+    relative error. Otherwise the iteration stops when the error estimate of the secant
+    method, e_(n+1) ~ |x_(n+1) - x_n| |x_n - x_(n-1)| / x, is below 1e-14 of the root (or
+    the step itself is).
+    """
+    f0 = f(x0)
+    if slope is not None and np.isfinite(slope) and slope != 0.0 and np.isfinite(f0):
+        x1 = x0 - f0 / slope
+        if abs(x1 - x0) <= 1e-11 * max(abs(x1), 1e-3):  # the slope's error hardly matters
+            return float(x1), slope
+        if not lo <= x1 <= hi:
+            x1 = x0 * (1.0 + 1e-7) + 1e-12
+    else:
+        x1 = x0 * (1.0 + 1e-7) + 1e-12
+    f1 = f(x1)
     for _ in range(steps):
         if not (np.isfinite(f0) and np.isfinite(f1)) or f1 == f0:
-            return None
-        x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
+            return None, None
+        slope = (f1 - f0) / (x1 - x0)
+        x2 = x1 - f1 / slope
         if not lo <= x2 <= hi:
-            return None
-        if abs(x2 - x1) <= 1e-14 * max(abs(x2), 1e-3):
-            return float(x2)
+            return None, None
+        scale = max(abs(x2), 1e-3)
+        step = abs(x2 - x1)
+        if step <= 1e-14 * scale or step * abs(x1 - x0) <= 1e-14 * scale * scale:
+            return float(x2), slope
         x0, f0, x1, f1 = x1, f1, x2, f(x2)
-    return None
+    return None, None
 
 
 def _check_continuous(model: Model, problem: Consolidation, delta: float, t: float) -> None:
