@@ -38,7 +38,16 @@ TIMES = np.array([0.05, 0.1, 0.2, 0.5, 1.0])
 TARGET = 1e-6
 #: The settings tried, cheapest first: (cells, rtol); each is Richardson's extrapolation of
 #: runs on ``cells`` and ``2 cells`` (the scheme is second order), and costs both.
-LADDER = ((50, 1e-8), (100, 1e-8), (100, 1e-9), (200, 1e-9), (200, 1e-10), (400, 1e-10))
+LADDER = (
+    (50, 1e-8),
+    (70, 1e-8),
+    (100, 1e-8),
+    (100, 1e-9),
+    (140, 1e-9),
+    (200, 1e-9),
+    (200, 1e-10),
+    (400, 1e-10),
+)
 REFERENCE_CELLS = (800, 1600)
 #: Creep under the load at which the relaxation ends, so both sample the same states.
 HELD = float(pm.steady_state(MODEL, pm.Consolidation(displacement=0.1)).load)

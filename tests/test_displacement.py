@@ -17,6 +17,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 import poromech as pm
+from poromech.finite_volume import DEFAULT_RELAX, DEFAULT_RELAX_DRIVEN, Grid, default_grid
 from poromech.histories import RampHold, Table
 from poromech.problems import Consolidation, FluidDriven
 
@@ -123,6 +124,111 @@ def test_piston_drained_relaxation_is_half_of_a_sample_twice_as_long():
     )
     both = pm.solve(long_, Consolidation(displacement=RampHold(0.1, 0.3)), 1.0, t_eval=t)
     np.testing.assert_allclose(half.load, both.load, rtol=2e-3)
+
+
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_relaxation_of_either_drainage_converges_at_second_order_in_space(drainage):
+    m = _model()
+    ramp = RampHold(0.1, ramp_time=0.1) if drainage == "both" else RampHold(0.05, ramp_time=0.1)
+    problem = Consolidation(displacement=ramp, drainage=drainage)
+    loads = [
+        pm.solve(m, problem, 0.2, t_eval=[0.2], cells=n, rtol=1e-10, atol=1e-12).load[0]
+        for n in (25, 50, 100)
+    ]
+    e1, e2 = abs(loads[0] - loads[1]), abs(loads[1] - loads[2])
+    assert 2.0**1.5 < e1 / e2 < 2.0**2.7
+
+
+# --- the discretisation under displacement control --------------------------------------------
+
+
+def test_cells_cluster_toward_the_piston_alone_when_only_it_drains():
+    # the one-sided map is the lower half of the two-sided one, stretched over the sample
+    one, two = Grid(20, 6.0, 0.3, sides="piston"), Grid(40, 6.0, 0.3)
+    for t in (0.0, 0.1, 2.0):
+        np.testing.assert_allclose(one.faces(t), 2.0 * two.faces(t)[:21], rtol=1e-14, atol=1e-15)
+    m = _model()
+    T = m.material.T_pe
+    assert default_grid(m, Consolidation(-0.2), 10) == Grid(10, relax=DEFAULT_RELAX * T)
+    piston = Consolidation(displacement=RampHold(0.1, 0.2), drainage="piston")
+    assert default_grid(m, piston, 10) == Grid(
+        10, relax=4 * DEFAULT_RELAX_DRIVEN * T, sides="piston"
+    )
+    assert default_grid(m, FluidDriven(flux=0.0, load=-0.2), 10).sides == "piston"
+    assert default_grid(m, FluidDriven(flux=0.1), 10).sides == "both"
+    with pytest.raises(ValueError, match="sides must be one of both, piston"):
+        Grid(10, sides="wall")
+
+
+def _state(system, t=0.05):
+    rng = np.random.default_rng(4)
+    n = system.grid.cells
+    phi = 0.45 + 0.03 * np.linspace(0, 1, n) ** 2 + 1e-3 * rng.standard_normal(n)
+    return system.pack(t, phi, system.problem.at(t).displacement)
+
+
+@pytest.mark.parametrize("name", ["nonlinear-kKC", "intermediate-k0", "linear"])
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_the_jacobian_under_displacement_control_is_the_residual_s_derivative(name, drainage):
+    problem = Consolidation(displacement=RampHold(0.05, 0.1), drainage=drainage)
+    system = pm.semi_discretize(_model(name), problem, Grid(12, 4.0, 0.05))
+    y = _state(system)
+    J = system.jac(0.05, y).toarray()
+    fd = np.zeros_like(J)
+    for j in range(y.size - 1):  # delta is imposed: its column is not a variable
+        h = 1e-6 * max(abs(y[j]), 1e-3)
+        up, down = y.copy(), y.copy()
+        up[j] += h
+        down[j] -= h
+        fd[:, j] = (system.fun(0.05, up) - system.fun(0.05, down)) / (2 * h)
+    np.testing.assert_allclose(J, fd, rtol=0, atol=2e-5 * np.abs(fd).max())
+
+
+def test_the_imposed_edge_flux_is_the_one_the_piston_s_porosity_gives():
+    # with an impermeable wall the residual takes w = q - d delta/dt at the free edge; the
+    # piston's porosity, solved for, gives the same residual through the edge stencil
+    problem = Consolidation(displacement=RampHold(0.05, 0.1), drainage="piston")
+    system = pm.semi_discretize(_model(), problem, Grid(12, 4.0, 0.05))
+    y = _state(system)
+    driving, solved = system.driving(0.05, y), system.boundary(0.05, y)
+    assert driving.w_left is not None and np.isnan(driving.phi_left)
+    assert 0.0 < solved.phi_left < 1.0 and solved.w_left is None
+    np.testing.assert_allclose(
+        system.scheme.rhs(0.05, y, driving),
+        system.scheme.rhs(0.05, y, solved),
+        rtol=0,
+        atol=1e-10 * np.abs(system.fun(0.05, y)).max(),
+    )
+
+
+def test_a_hold_after_a_fast_ramp_is_not_taken_for_a_sealed_piston():
+    # at the end of a fast ramp the piston's porosity jumps to the one of no flux; a search
+    # over the whole stable range missed it (the excess is not monotone near phi = 0) and
+    # reported a seal at the corner. Converged runs agree that the pores stay open.
+    gel = pm.Material(phi0=0.8, M=25e3, poisson=0.25, k0=0.4e-14, mu=1e-3, L=1.2e-3)
+    ramp_time = 0.5 * gel.replace(k0=1e-14).T_pe
+    problem = Consolidation(displacement=RampHold(0.15e-3, ramp_time), drainage="piston")
+    m = pm.model("nonlinear-kKC", material=gel)
+    t = np.array([0.5, 1.0, 1.01, 2.0, 8.0]) * ramp_time
+    coarse = pm.solve(m, problem, t[-1], t_eval=t, cells=30, rtol=1e-5)
+    fine = pm.solve(m, problem, t[-1], t_eval=t, cells=200, rtol=1e-7)
+    np.testing.assert_allclose(coarse.load, fine.load, rtol=5e-3)
+    assert np.all(fine.phi[:, 0] > 0.6)
+
+
+def test_the_piston_s_root_is_bracketed_outward_from_the_warm_start():
+    from poromech.finite_volume.system import _bracket
+
+    def excess(pb):  # decreasing near its root at 0.67, not near the bound
+        return 0.67 - pb if pb > 0.01 else -1.0
+
+    lo, hi = 1e-12, 0.9
+    assert excess(lo) * excess(hi) > 0  # the whole range brackets nothing
+    a, b = _bracket(excess, 0.8, lo, hi)
+    assert a < 0.67 < b and b - a < 0.2
+    a, b = _bracket(excess, 0.3, lo, hi)
+    assert a < 0.67 < b
+    assert _bracket(lambda pb: -1.0, 0.5, lo, hi) is None
 
 
 # --- errors -------------------------------------------------------------------------------------

@@ -130,7 +130,7 @@ def test_a_sealed_piston_keeps_what_was_computed():
     with pytest.raises(SolverError) as info:
         solve(s.model, s.problem, s.t_end, s.t_eval, cells=ctl.CELLS, rtol=ctl.RTOL)
     assert not run.ok and run.message == str(info.value)
-    assert "closing" in run.message
+    assert "the pores at the piston" in run.message
     assert 0 < run.solution.t[-1] < s.t_end  # the partial run, until it failed
     # every output time before the failure, none after it
     kept = run.solution.t

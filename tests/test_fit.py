@@ -92,10 +92,11 @@ def test_creep_slopes_in_k0_are_exact_from_the_run():
     m = pm.model("nonlinear-kKC", material=TRUE)
     assert scale_exponents(m, e, "k0") == (0.0, -1.0)
     assert scale_exponents(m, e, "M") is None  # M changes load/M: a run is needed
-    base = evaluate(m, e, SOLVER)
+    tight = {**SOLVER, "rtol": 1e-8}  # runs accurate beyond the difference step
+    base = evaluate(m, e, tight)
     h = 1e-4
     bumped = evaluate(pm.model("nonlinear-kKC", material=TRUE.replace(k0=TRUE.k0 * np.exp(h))),
-                      e, SOLVER)  # fmt: skip
+                      e, tight)  # fmt: skip
     np.testing.assert_allclose(
         (bumped.values - base.values) / h, T_CREEP * base.rate, rtol=2e-3, atol=1e-3 * 1e-4
     )
@@ -243,7 +244,7 @@ def test_a_start_where_the_forward_model_fails_still_converges():
     )
     t = np.linspace(0.05, 4.0, 20) * TRUE.T_pe
     e, _ = noisy(fast, t, "load", seed=5)
-    start = TRUE.replace(k0=0.5e-14, poisson=0.25)
+    start = TRUE.replace(k0=0.05e-14, poisson=0.25)  # a twentieth: the piston seals
     assert evaluate(pm.model("nonlinear-kKC", material=start), e, SOLVER).failure is not None
     r = pm.fit("nonlinear-kKC", e, ["M", "k0"], start, solver=SOLVER)
     assert r.success and r.nfailed >= 1

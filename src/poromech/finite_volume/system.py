@@ -292,13 +292,14 @@ class System:
         with np.errstate(all="ignore"):
             if not np.isfinite(y).all():
                 return at(math.nan)
-            pb, slope = _secant(excess, self._predicted(y), lo, hi, self._memo.get("slope"))
+            start = self._predicted(y)
+            pb, slope = _secant(excess, start, lo, hi, self._memo.get("slope"))
             self._memo["slope"] = slope
-            if pb is None:  # no warm start: bracket the root on the whole stable range
-                fa, fb = excess(lo), excess(hi)
-                if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
+            if pb is None:  # the secant strayed: bracket the root outward from the start
+                bracket = _bracket(excess, start, lo, hi)
+                if bracket is None:
                     return at(math.nan)
-                pb = brentq(excess, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+                pb = brentq(excess, *bracket, xtol=1e-15, rtol=4 * np.finfo(float).eps)
         self._memo.update(last=pb, y=y)
         return at(pb)
 
@@ -481,7 +482,7 @@ def semi_discretize(
     return System(model, problem, grid, scheme, boundaries, y0, scale)
 
 
-def _secant(f, x0: float, lo: float, hi: float, slope: float | None = None, steps: int = 8):
+def _secant(f, x0: float, lo: float, hi: float, slope: float | None = None, steps: int = 12):
     """The root of f by secant steps from x0 (the last root: a warm start), kept in (lo, hi),
     and the last secant slope; (None, None) if they do not converge there.
 
@@ -514,6 +515,29 @@ def _secant(f, x0: float, lo: float, hi: float, slope: float | None = None, step
             return float(x2), slope
         x0, f0, x1, f1 = x1, f1, x2, f(x2)
     return None, None
+
+
+def _bracket(f, x0: float, lo: float, hi: float, steps: int = 80) -> tuple | None:
+    """An interval of [lo, hi] next to x0 over which f changes sign, by steps from x0 that
+    double, toward the root of a decreasing f; None if there is none. (The piston's excess
+    flux decreases with its porosity near the root, but need not far from it, where the
+    edge reconstruction meets the bounds: a bracket of the whole range may miss.)"""
+    a, fa = x0, f(x0)
+    if not np.isfinite(fa):
+        return None
+    up = fa > 0.0
+    step = 1e-4 * max(x0, 1e-3)
+    for _ in range(steps):
+        b = min(a + step, hi) if up else max(a - step, lo)
+        fb = f(b)
+        if not np.isfinite(fb):
+            return None
+        if fa * fb <= 0.0:
+            return (a, b) if a < b else (b, a)
+        if b in (lo, hi):
+            return None
+        a, fa, step = b, fb, 2.0 * step
+    return None
 
 
 def _check_continuous(model: Model, problem: Consolidation, delta: float, t: float) -> None:
