@@ -206,7 +206,7 @@ def test_a_sealed_piston_shows_the_message_and_the_run_until_then(view):
     )
     text = failure(page)
     assert run.message in text
-    assert "the pores at the piston (free edge) are closing" in text
+    assert "the pores at the piston closed" in text
     assert len(page.evaluate(DATA, "t")) == run.solution.t.size  # the run until it failed
 
 

@@ -344,14 +344,22 @@ def test_the_simulated_dynamic_test_measures_the_closed_form(kkc):
         pm.dynamic_modulus(kkc, 1.0, method="fft")
 
 
-def test_a_switch_no_piston_porosity_can_follow_fails_located_at_the_switch(kkc):
-    # found by the property tests: from tension at once into a fast compression, on a coarse grid
+def test_a_fast_compression_after_tension_seals_the_piston_where_converged_runs_do(kkc):
+    # found by the property tests: from tension at once into a fast compression. A search
+    # of the piston's porosity over the whole stable range missed its root at the switch
+    # (the excess is not monotone near phi = 0) and failed there; the pores stay open at
+    # the switch and close later, at a time that converges with the grid
     p = pm.Protocol(
         pm.RampTo(displacement=-0.25, over=0.0625),
         pm.Step(load=0.0),
         pm.RampTo(displacement=0.0, over=0.0625),
     )
-    with pytest.raises(pm.SolverError, match="at the piston") as err:
-        pm.solve(kkc, p, p.duration, cells=20)
-    assert err.value.kind == "porosity" and err.value.t == 0.0625
-    assert err.value.partial.t[-1] <= 0.0625 and err.value.partial.t.size > 10
+    seals = []
+    for cells in (20, 80):
+        with pytest.raises(pm.SolverError, match="at the piston") as err:
+            pm.solve(kkc, p, p.duration, cells=cells)
+        assert err.value.kind == "porosity"
+        assert err.value.partial.t[-1] <= err.value.t and err.value.partial.t.size > 10
+        seals.append(err.value.t)
+    assert 0.0625 < seals[1] < p.duration
+    assert seals[0] == pytest.approx(seals[1], rel=0.02)

@@ -628,6 +628,8 @@ def wall_porosity(fv: FiniteVolume, centre: float, phi_c: float, flux: float) ->
         The wall porosity; NaN if no value on the stable branch carries the flux
         (the pores at the wall have closed).
     """
+    if flux == 0.0 and 0.0 < phi_c < 1.0:  # an impermeable wall: G(phi_L) = G(phi_c)
+        return float(phi_c)
     excess, a, b, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
         return math.nan
