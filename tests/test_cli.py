@@ -292,6 +292,24 @@ BAD = {
     "run negative time": (["run", "--times=-1,0.5"], ">= 0"),
     "run bad times": (["run", "--times", "0.1,,0.2"], "comma-separated"),
     "run both drives": (["run", "--pressure-drop", "0.5", "--flux", "0.1"], "not allowed"),
+    "law parameter the laws lack": (
+        ["steady", "--load", "-0.1", "--law-param", "beta=0.5"],
+        "--law-param beta=0.5: unknown law parameter 'beta' for the hencky",
+    ),
+    "law parameter out of range": (
+        ["steady", "--elasticity", "holmes-mow", "--law-param", "beta=-1"],
+        "(valid range: beta >= 0)",
+    ),
+    "unknown law parameter": (
+        ["steady", "--law-param", "betta=1"],
+        "unknown law parameter 'betta'; the laws' parameters are: beta (holmes-mow elasticity)",
+    ),
+    "law parameter without a value": (["steady", "--law-param", "beta"], "NAME=VALUE"),
+    "law parameter twice": (
+        ["steady", "--elasticity", "holmes-mow", "--law-param", "beta=1", "beta=2"],
+        "beta is given twice",
+    ),
+    "unknown law": (["steady", "--permeability", "darcy"], "invalid choice"),
     "plot missing file": (["plot", "nothere.nc"], "no such file"),
     "plot no file": (["plot"], "required"),
 }
@@ -310,6 +328,29 @@ def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path, monkeypatch, argv,
     assert fragment in lines[0]
     assert "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_steady_with_the_lab_laws_and_their_shape_parameters(capsys):
+    from poromech.laws import HolmesMowElasticity, HolmesMowPermeability
+    from poromech.models import Model
+
+    argv = ["steady", "--elasticity", "holmes-mow", "--permeability", "holmes-mow"]
+    argv += ["--law-param", "beta=0.5", "kappa=3", "--pressure-drop", "0.3", "--json"]
+    code, out, _ = run(capsys, *argv)
+    assert code == 0
+    m = Model(Material(), HolmesMowElasticity(beta=0.5), HolmesMowPermeability(kappa=3.0))
+    state = steady_state(m, FluidDriven(pressure_drop=0.3))
+    data = json.loads(out)
+    assert (data["model"], data["elasticity"], data["permeability"]) == (
+        "custom",
+        "holmes-mow",
+        "holmes-mow",
+    )
+    assert data["law_parameters"] == {"beta": 0.5, "kappa": 3.0, "m_k": 1.5}
+    assert data["delta"] == pytest.approx(state.delta, rel=1e-12)
+    assert data["flux"] == pytest.approx(state.flux, rel=1e-12)
+    code, out, _ = run(capsys, *argv[:-1])  # the table names the laws with their parameters
+    assert "Holmes-Mow (beta = 0.5) elasticity, Holmes-Mow (kappa = 3, m_k = 1.5)" in out
 
 
 def test_unwritable_fields_file(capsys, tmp_path):

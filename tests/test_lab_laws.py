@@ -262,6 +262,76 @@ def test_run_files_take_the_laws_by_name():
     assert 'elasticity = "holmes-mow"' in config.dumps(study)
 
 
+def test_the_laws_shape_parameters_by_name():
+    from poromech.laws import law_parameters, registered_name, split_law_parameters
+
+    assert law_parameters(HolmesMowPermeability) == {"kappa": 2.0, "m_k": 1.5}
+    assert law_parameters(HolmesMowElasticity(beta=0.5)) == {"beta": 0.5}
+    assert law_parameters(pm.Hencky()) == {} and law_parameters(object()) == {}
+    assert elasticity_law("holmes-mow", beta=0.5) == HolmesMowElasticity(beta=0.5)
+    assert permeability_law("holmes-mow", kappa=3.0) == HolmesMowPermeability(kappa=3.0)
+    assert registered_name(HolmesMowPermeability(kappa=3.0)) == "holmes-mow"
+    assert registered_name(object()) is None
+    with pytest.raises(ValueError, match="has no parameter 'betta'; its parameters are: beta$"):
+        elasticity_law("holmes-mow", betta=0.5)
+    with pytest.raises(ValueError, match="'hencky' has no parameter 'beta'; it has no shape"):
+        elasticity_law("hencky", beta=0.5)
+    with pytest.raises(
+        ValueError, match=r"kappa \[-\] is -1.0, out of range .valid range: kappa >= 0"
+    ):
+        permeability_law("holmes-mow", kappa=-1.0)
+    assert split_law_parameters("holmes-mow", "exponential", {"beta": 1, "m_k": 2}) == (
+        {"beta": 1},
+        {"m_k": 2},
+    )
+    with pytest.raises(ValueError, match="kappa is a parameter of the holmes-mow permeability law"):
+        split_law_parameters("hencky", "kozeny-carman", {"kappa": 1.0})
+    with pytest.raises(ValueError, match=r"their parameters are: beta \(holmes-mow elasticity\)"):
+        split_law_parameters("holmes-mow", "constant", {"m_k": 1.0})
+
+
+def test_a_model_from_parts_takes_the_laws_shape_parameters():
+    m = model_from_parts(
+        "holmes-mow", "holmes-mow", "exact", MAT, parameters={"beta": 0.5, "m_k": 0.0}
+    )
+    assert m.elasticity == HolmesMowElasticity(beta=0.5)
+    assert m.permeability == HolmesMowPermeability(kappa=2.0, m_k=0.0)
+    assert m.name == "custom" and m.parts == (None, None, "exact")
+    with pytest.raises(ValueError, match="unknown law parameter 'kappa' for the hencky"):
+        model_from_parts("hencky", "kozeny-carman", "exact", MAT, parameters={"kappa": 1.0})
+
+
+def test_run_files_set_the_laws_shape_parameters():
+    from poromech import config
+
+    text = (
+        '[model]\nelasticity = "holmes-mow"\npermeability = "holmes-mow"\nbeta = 0.5\n'
+        'kappa = "3"\n[problem]\ntype = "consolidation"\nload = -0.2\n'
+    )
+    study = config.loads(text)
+    assert study.model.elasticity == HolmesMowElasticity(beta=0.5)
+    assert study.model.permeability == HolmesMowPermeability(kappa=3.0, m_k=1.5)
+    written = config.dumps(study)  # every shape parameter resolved, and read back
+    assert "beta = 0.5\nkappa = 3.0\nm_k = 1.5\n" in written
+    assert config.loads(written) == study
+    bad = {
+        "beta = -1": ("model.beta", "out of range (valid range: beta >= 0)"),
+        "betta = 1": ("model.betta", "did you mean 'beta'?"),
+        "m_k = 1\nkappa = 1\npermeability = 'kozeny-carman'": (
+            "model.m_k",
+            "m_k is a parameter of the exponential permeability law and the holmes-mow",
+        ),
+        "beta = 'stiff'": ("model.beta", "expected a number"),
+    }
+    for lines, (key, expected) in bad.items():
+        with pytest.raises(config.RunFileError) as err:
+            config.loads(f'[model]\nelasticity = "holmes-mow"\n{lines}\n[problem]\nload = -0.2\n')
+        issue = err.value.errors[0]
+        assert (issue.key, expected in issue.expected) == (key, True), issue
+    with pytest.raises(config.RunFileError, match="model.kappa = 1: unknown law parameter"):
+        config.loads('[model]\nname = "linear"\nkappa = 1\n[problem]\nload = -0.2\n')
+
+
 # --- steady states against quadrature of the paper's integrals ----------------------------------
 
 QUAD = {"epsabs": 0.0, "epsrel": 1e-13, "limit": 200}
@@ -483,3 +553,14 @@ def test_max_values_with_a_holmes_mow_exponent_below_one():
     phi_d = ref.phi_of_stress(-0.1)
     g1, g2 = ref.G1(phi_d, 0.0), ref.G2(phi_d, 0.0)
     assert pm.max_values(m, -0.1).flux == pytest.approx((g2 - g1) / (mat.mu * mat.L), rel=1e-8)
+
+
+def test_a_sweep_refuses_laws_whose_shape_parameters_it_would_drop():
+    from poromech import config
+
+    text = (
+        '[model]\nelasticity = "holmes-mow"\nbeta = 0.5\n[problem]\nload = -0.2\n'
+        '[sweep]\ntask = "steady"\n[sweep.axes]\nload = [-0.1, -0.2]\n'
+    )
+    with pytest.raises(config.RunFileError, match="this .model. sets beta = 0.5: drop them"):
+        config.loads(text)

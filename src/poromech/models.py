@@ -13,7 +13,13 @@ from typing import Literal
 
 import numpy as np
 
-from poromech.laws import elasticity_law, invert_stress, law_name, permeability_law
+from poromech.laws import (
+    elasticity_law,
+    invert_stress,
+    law_name,
+    permeability_law,
+    split_law_parameters,
+)
 from poromech.laws.elasticity import JMAX_SEARCH, Elasticity
 from poromech.laws.permeability import Permeability
 from poromech.material import Material
@@ -327,27 +333,44 @@ def model_from_parts(
     kinematics: Kinematics,
     material: Material | None = None,
     name: str | None = None,
+    parameters: dict | None = None,
 ) -> Model:
     """A model from the registry names of its laws and its kinematics.
 
     The result carries the paper's name when the parts are one of
     :data:`MODELS`, else ``name`` (default ``"custom"``).
 
+    Parameters
+    ----------
+    elasticity, permeability : str
+        Keys of :data:`poromech.laws.ELASTICITY` and :data:`poromech.laws.PERMEABILITY`.
+    kinematics : {"exact", "linear"}
+    material : Material, optional
+    name : str, optional
+    parameters : dict, optional
+        The laws' shape parameters by name (``beta`` of Holmes-Mow elasticity, ``kappa``
+        and ``m_k`` of Holmes-Mow permeability, ``m_k`` of the exponential one), each
+        given to the law that has it (:func:`poromech.laws.split_law_parameters`); the
+        others keep their defaults.
+
     Raises
     ------
     ValueError
-        For an unknown law name or kinematics (the message lists the valid ones).
+        For an unknown law name or kinematics (the message lists the valid ones), a
+        parameter neither law has (the message lists theirs), or one out of its range.
     """
     material = Material() if material is None else material
     parts = (elasticity, permeability, kinematics)
     spec = next((s for s in MODELS.values() if s.parts == parts), None)
-    if spec is not None:
+    if spec is not None and not parameters:
         built = spec.build(material)
         return built if name is None else built.replace(name=name)
+    elasticity_law(elasticity), permeability_law(permeability)  # the names, checked first
+    own_e, own_p = split_law_parameters(elasticity, permeability, dict(parameters or {}))
     return Model(
         material,
-        elasticity_law(elasticity),
-        permeability_law(permeability),
+        elasticity_law(elasticity, **own_e),
+        permeability_law(permeability, **own_p),
         kinematics,
         name="custom" if name is None else name,
     )

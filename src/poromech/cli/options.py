@@ -1,7 +1,8 @@
 """The options shared between commands, each built once, and their conversion to library objects.
 
 A command adds the groups it needs: :func:`add_model_options` (``--model``,
-``--phi0``), :func:`add_material_options`, :func:`add_loading_options`;
+``--phi0``, the laws ``--elasticity``, ``--permeability``, ``--kinematics`` and their
+shape parameters ``--law-param``), :func:`add_material_options`, :func:`add_loading_options`;
 :func:`model_from_args` and :func:`problem_from_args` turn the parsed options
 into a Model and a problem. The argument types (numbers, quantities with
 units, counts, lists of times) are here too.
@@ -17,8 +18,17 @@ from pathlib import Path
 import numpy as np
 
 from poromech import protocols, units
+from poromech.laws import (
+    ELASTICITY,
+    PERMEABILITY,
+    REGISTRIES,
+    elasticity_law,
+    law_parameters,
+    permeability_law,
+    split_law_parameters,
+)
 from poromech.material import Material
-from poromech.models import MODELS, Model, model
+from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Problem
 from poromech.solver import MAX_OUTPUT_TIMES
 
@@ -187,11 +197,69 @@ def _add_quantities(group, *flags: str) -> None:
         group.add_argument(flag, type=quantity(unit), default=default, metavar=metavar, help=text)
 
 
+def _law_parameters_text() -> str:
+    """``beta (holmes-mow elasticity), ...``: every shipped law's shape parameters."""
+    return ", ".join(
+        f"{p} ({name} {kind})"
+        for kind, registry in REGISTRIES.items()
+        for name, cls in registry.items()
+        for p in law_parameters(cls)
+    )
+
+
+def law_parameter(text: str) -> tuple[str, float]:
+    """An argument type: ``NAME=VALUE``, a shape parameter of a shipped law and its value."""
+    name, sep, value = (part.strip() for part in text.partition("="))
+    known = {p for reg in REGISTRIES.values() for cls in reg.values() for p in law_parameters(cls)}
+    if not sep or not name:
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, such as beta=0.5, got {text!r}")
+    if name not in known:
+        raise argparse.ArgumentTypeError(
+            f"unknown law parameter {name!r}; the laws' parameters are: {_law_parameters_text()}"
+        )
+    try:
+        return name, real(value)
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"{name}: {exc}") from None
+
+
 def add_model_options(parser: argparse.ArgumentParser, default: str = DEFAULT_MODEL):
-    """Add ``--model`` and ``--phi0``; returns the argument group."""
+    """Add ``--model``, ``--phi0``, the laws (``--elasticity``, ``--permeability``,
+    ``--kinematics``) and their shape parameters (``--law-param``); returns the group."""
     group = parser.add_argument_group("model")
     add_model_choice(group, default)
     _add_quantities(group, "--phi0")
+    group.add_argument(
+        "--elasticity",
+        choices=list(ELASTICITY),
+        default=None,
+        help="replace the model's elasticity law: the paper's linear or hencky, or the laws "
+        "labs fit, neo-hookean or holmes-mow (default: that of --model)",
+    )
+    group.add_argument(
+        "--permeability",
+        choices=list(PERMEABILITY),
+        default=None,
+        help="replace the model's permeability law: the paper's constant or kozeny-carman, "
+        "or exponential (Lai-Mow) or holmes-mow (default: that of --model)",
+    )
+    group.add_argument(
+        "--kinematics",
+        choices=["exact", "linear"],
+        default=None,
+        help="replace the model's kinematics (default: that of --model)",
+    )
+    group.add_argument(
+        "--law-param",
+        type=law_parameter,
+        nargs="+",
+        action="extend",
+        default=None,
+        metavar="NAME=VALUE",
+        help="shape parameters [-] of the laws, >= 0, e.g. beta=0.5 kappa=3: "
+        + _law_parameters_text()
+        + " (default: each law's illustrative default)",
+    )
     return group
 
 
@@ -315,9 +383,48 @@ def material_from_args(args: argparse.Namespace) -> Material:
     )
 
 
+def law_parameters_from_args(args: argparse.Namespace) -> dict[str, float]:
+    """``--law-param`` as a dict; a parameter given twice is a ValueError naming it."""
+    out: dict[str, float] = {}
+    for name, value in getattr(args, "law_param", None) or ():
+        if name in out:
+            raise ValueError(f"--law-param: {name} is given twice ({out[name]:g} and {value:g})")
+        out[name] = value
+    return out
+
+
+def model_parts_from_args(args: argparse.Namespace) -> tuple[str, str, str]:
+    """The model's (elasticity, permeability, kinematics): those of ``--model``, each
+    replaced by ``--elasticity``, ``--permeability``, ``--kinematics`` if given."""
+    parts = MODELS[args.model].parts
+    return tuple(
+        getattr(args, key, None) or part
+        for key, part in zip(("elasticity", "permeability", "kinematics"), parts, strict=True)
+    )
+
+
 def model_from_args(args: argparse.Namespace) -> Model:
-    """The Model described by ``--model``, ``--phi0`` and the material options."""
-    return model(args.model, material=material_from_args(args))
+    """The Model described by ``--model``, ``--phi0``, the laws and their parameters, and
+    the material options.
+
+    Raises
+    ------
+    ValueError
+        Naming ``--law-param`` and the parameter, for one that neither law has (the
+        message lists theirs) or a value out of its range.
+    """
+    material = material_from_args(args)
+    parts = model_parts_from_args(args)
+    parameters = law_parameters_from_args(args)
+    if parts == MODELS[args.model].parts and not parameters:
+        return model(args.model, material=material)
+    for name, value in parameters.items():
+        try:
+            own_e, own_p = split_law_parameters(parts[0], parts[1], {name: value})
+            elasticity_law(parts[0], **own_e), permeability_law(parts[1], **own_p)
+        except ValueError as exc:
+            raise ValueError(f"--law-param {name}={value:g}: {exc}") from None
+    return model_from_parts(*parts, material=material, parameters=parameters)
 
 
 def problem_from_args(args: argparse.Namespace) -> Problem:

@@ -75,10 +75,17 @@ def is_dimensionless(material: Material) -> bool:
 def describe_model(m: Model) -> str:
     """A short description of a model's parts."""
     kin = "large-deformation kinematics" if m.exact else "linearised kinematics"
-    elasticity, permeability = (
-        getattr(law, "label", type(law).__name__) for law in (m.elasticity, m.permeability)
-    )
+    elasticity, permeability = (_law_label(law) for law in (m.elasticity, m.permeability))
     return f"{elasticity} elasticity, {permeability} permeability, {kin}"
+
+
+def _law_label(law) -> str:
+    """A law's label, with its shape parameters: ``Holmes-Mow (beta = 0.5)``."""
+    from poromech.laws import law_parameters
+
+    label = getattr(law, "label", type(law).__name__)
+    parameters = ", ".join(f"{k} = {v:g}" for k, v in law_parameters(law).items())
+    return f"{label} ({parameters})" if parameters else label
 
 
 def _drained(problem) -> str:

@@ -107,6 +107,19 @@ def _scalar(name: str, value) -> float:
     return float(arr)
 
 
+def _laws(m) -> dict:
+    """The laws of a model that is not one of the paper's five: names, shape parameters."""
+    from poromech.laws import law_parameters, registered_name
+
+    if m.spec is not None:
+        return {}
+    return {
+        "elasticity": registered_name(m.elasticity) or type(m.elasticity).__name__,
+        "permeability": registered_name(m.permeability) or type(m.permeability).__name__,
+        "law_parameters": {**law_parameters(m.elasticity), **law_parameters(m.permeability)},
+    }
+
+
 def steady_summary(state) -> dict:
     """The scalar outputs of a steady state, as a JSON-ready dict."""
     m = state.model
@@ -114,6 +127,7 @@ def steady_summary(state) -> dict:
     return {
         "model": m.name,
         "kinematics": m.kinematics,
+        **_laws(m),
         "problem": "consolidation" if isinstance(state.problem, Consolidation) else "fluid-driven",
         "imposed": state.problem.imposed,
         "material": {

@@ -15,7 +15,7 @@ from pathlib import PurePath
 from typing import Any, NamedTuple
 
 from poromech import units
-from poromech.laws import ELASTICITY, PERMEABILITY
+from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters
 from poromech.models import MODELS
 from poromech.problems import PROBLEMS
 
@@ -25,7 +25,17 @@ FIRST_TIME = 1e-4
 
 SECTIONS = ("title", "material", "model", "problem", "protocol", "run", "output", "sweep")
 MATERIAL_KEYS = ("phi0", "M", "Lambda", "poisson", "k0", "mu", "L", "area")
-MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics")
+#: The shape parameters of the shipped laws, by the name a [model] gives them (flat, as the
+#: laws' fields and the free parameters of a fit name them).
+LAW_PARAMETERS = tuple(
+    dict.fromkeys(
+        name
+        for registry in (ELASTICITY, PERMEABILITY)
+        for cls in registry.values()
+        for name in law_parameters(cls)
+    )
+)
+MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics", *LAW_PARAMETERS)
 PROBLEM_KEYS = ("type", "load", "pressure_drop", "flux", "displacement", "drainage")
 SEGMENT_TYPES = ("step", "ramp", "hold", "sine")
 RUN_KEYS = ("t_end", "times", "cells", "rtol", "atol")

@@ -16,7 +16,13 @@ import numpy as np
 
 from poromech import units
 from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS, BoundaryData
-from poromech.laws import ELASTICITY, PERMEABILITY
+from poromech.laws import (
+    ELASTICITY,
+    PERMEABILITY,
+    elasticity_law,
+    permeability_law,
+    split_law_parameters,
+)
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Ramp, Table
@@ -27,6 +33,7 @@ from .schema import (
     DEFAULT_TIMES,
     FIRST_TIME,
     KINEMATICS,
+    LAW_PARAMETERS,
     LOAD_UNITS,
     MATERIAL_KEYS,
     MATERIAL_RULES,
@@ -97,7 +104,12 @@ def _absent(c: Checker, name: str, section: Any, required: bool, expected: str) 
 def read_model(
     c: Checker, section: Any, material: Material | None, required: bool = True, why: str = ""
 ) -> Model | None:
-    """The Model; a missing section is an issue if ``required`` (``why`` is added)."""
+    """The Model; a missing section is an issue if ``required`` (``why`` is added).
+
+    The laws' shape parameters are keys of the section beside the laws' names
+    (``beta = 0.5`` with ``elasticity = "holmes-mow"``), each checked against the laws
+    chosen and against its range.
+    """
     t = c.table("model", section, MODEL_KEYS)
     expected = f"a [model] table with a name ({', '.join(MODELS)}){why}"
     if _absent(c, "model", section, required, expected):
@@ -108,13 +120,17 @@ def read_model(
     if name is not None and not isinstance(name, str):
         c.add("model.name", name, "expected a string")
         name = None
+    parameters = {
+        key: c.number(f"model.{key}", t[key], "dimensionless") for key in LAW_PARAMETERS if key in t
+    }
     if not parts_given:
         if "name" not in t:
             c.add("model.name", MISSING, "one of " + ", ".join(MODELS) + " (or the model's parts)")
             return None
         if name is None or c.choice("model.name", name, MODELS) is None:
             return None
-        return model(name, material=material) if material is not None else None
+        if not parameters:
+            return model(name, material=material) if material is not None else None
     defaults = MODELS.get(name or "", MODELS["nonlinear-kKC"]).parts
     chosen = []
     for key, choices, default in zip(
@@ -136,9 +152,23 @@ def read_model(
             f"{k!r}; drop the name, or the parts that differ",
         )
         return None
+    if not _law_parameters(c, parts, parameters, t):
+        return None
     if material is None:
         return None
-    return model_from_parts(*parts, material=material, name=name)
+    return model_from_parts(*parts, material=material, name=name, parameters=parameters)
+
+
+def _law_parameters(c: Checker, parts, parameters: dict, raw: dict) -> bool:
+    """Each shape parameter belongs to one of the laws chosen and lies in its range."""
+    before = len(c.issues)
+    for key, value in parameters.items():
+        try:
+            own_e, own_p = split_law_parameters(parts[0], parts[1], {key: value})
+            elasticity_law(parts[0], **own_e), permeability_law(parts[1], **own_p)
+        except ValueError as exc:
+            c.add(f"model.{key}", raw[key], str(exc))
+    return len(c.issues) == before
 
 
 def read_problem(

@@ -20,7 +20,7 @@ import numpy as np
 
 from poromech import __version__
 from poromech.finite_volume import DEFAULT_CELLS
-from poromech.laws import ELASTICITY, PERMEABILITY, law_name
+from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters, registered_name
 from poromech.material import Material
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven, Ramp, Table
@@ -253,7 +253,7 @@ def _segment_value(seg) -> dict:
 def _model_parts(m: Model) -> tuple[str, str, str]:
     names = []
     for law in (m.elasticity, m.permeability):
-        name = law_name(law)
+        name = registered_name(law)
         if name is None:
             raise ValueError(
                 f"the law {law!r} is not one a run file can name; run files know the "
@@ -321,6 +321,8 @@ def to_dict(study: Study) -> dict:
             "elasticity": parts[0],
             "permeability": parts[1],
             "kinematics": parts[2],
+            **law_parameters(study.model.elasticity),
+            **law_parameters(study.model.permeability),
         },
         "problem": prob,
         **({"protocol": protocol} if protocol is not None else {}),

@@ -36,6 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from poromech import units
+from poromech.laws import law_parameters
 from poromech.models import MODELS, Model
 from poromech.problems import FluidDriven
 
@@ -297,6 +298,18 @@ def _read_executor(c: Checker, t: dict) -> str | None:
 def _defaults(c, named, material, the_model, problem, problem_section) -> dict[str, Any]:
     """The parameters the rest of the file gives every point, unless the sweep names them."""
     out: dict[str, Any] = {}
+    if the_model is not None and None in the_model.parts:  # laws with other shape parameters
+        tuned = {
+            **law_parameters(the_model.elasticity),
+            **law_parameters(the_model.permeability),
+        }
+        c.add(
+            "sweep",
+            "...",
+            "the points of a [sweep] build their laws by name, with the default shape "
+            f"parameters; this [model] sets {', '.join(f'{k} = {v:g}' for k, v in tuned.items())}"
+            ": drop them from [model] for the sweep",
+        )
     lateral = {"Lambda", "poisson"}
     for name, value in material.items():
         if name not in named and not (name in lateral and lateral & named):

@@ -36,9 +36,16 @@ L = "5 mm"              # relaxed sample length, > 0 (default 1 m)
 [model]
 # One of the paper's five models (Sec. III.A): linear, nonlinear-k0,
 # nonlinear-kKC, intermediate-k0, intermediate-kKC. Or give its parts:
-#   elasticity = "hencky"            # or "linear"
-#   permeability = "kozeny-carman"   # or "constant"
-#   kinematics = "exact"             # or "linear" (linear poroelasticity)
+#   elasticity = "hencky"      # the paper's "linear" or "hencky", or the laws labs
+#                              # fit: "neo-hookean", "holmes-mow"
+#   permeability = "kozeny-carman"   # the paper's "constant" or "kozeny-carman",
+#                              # or "exponential" (Lai-Mow), "holmes-mow"
+#   kinematics = "exact"       # or "linear" (linear poroelasticity)
+# The lab laws' shape parameters [-], all >= 0, are keys here too (default: the
+# illustrative values shown, to be fitted or given):
+#   beta = 0.25    # elasticity = "holmes-mow": exponential stiffening
+#   kappa = 2.0    # permeability = "holmes-mow": power-law exponent
+#   m_k = 1.5      # permeability = "holmes-mow" or "exponential": strain dependence
 name = "nonlinear-kKC"
 
 [problem]

@@ -73,13 +73,13 @@ def model_html(model) -> str:
 
 def law_text(law) -> str:
     """A law's label, with its parameters when it has some, and whether it is the user's."""
-    from poromech.laws import law_name
+    from poromech.laws import registered_name
 
     text = str(getattr(law, "label", None) or getattr(law, "name", None) or type(law).__name__)
     shown = repr(law)
     if shown != f"{type(law).__name__}()" and len(shown) <= 80:
         text += f" {shown}"
-    if law_name(law) is None:
+    if registered_name(law) is None:
         text += " (user-defined)"
     return text
 
