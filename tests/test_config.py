@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from poromech import config
-from poromech.config import RunFileError, schema
+from poromech.config import RunFileError, fits, schema
 from poromech.material import Material
 from poromech.models import MODELS, model
 from poromech.problems import Consolidation, FluidDriven, Ramp, Table
@@ -79,8 +79,8 @@ def test_template_is_valid_and_shows_every_key():
     study = config.loads(config.template())
     text = config.template()
     data = tomllib.loads(text)
-    # the [sweep] and the [[protocol]] are shown commented
-    assert set(data) == set(schema.SECTIONS) - {"sweep", "protocol"}
+    # the [sweep], the [[protocol]] and the [fit] are shown commented
+    assert set(data) == set(schema.SECTIONS) - {"sweep", "protocol", "fit"}
     for keys in (
         schema.MATERIAL_KEYS,
         schema.MODEL_KEYS,
@@ -88,6 +88,7 @@ def test_template_is_valid_and_shows_every_key():
         schema.RUN_KEYS,
         schema.OUTPUT_KEYS,
         schema.SWEEP_KEYS,
+        fits.FIT_KEYS,
     ):
         for key in keys:  # set, or shown in a comment
             assert f"{key} = " in text or f"[sweep.{key}]" in text, key

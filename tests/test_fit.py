@@ -155,6 +155,21 @@ def test_permeation_fit_of_a_nonlinear_model():
     assert r.time < 2.0
 
 
+@pytest.mark.parametrize("ci", ["fisher", "profile"])
+def test_a_log_space_interval_past_the_floats_range_is_unbounded(ci):
+    """Hencky elasticity with a constant permeability: a permeation test's flux barely
+    depends on M, whose fitted ln M runs to ~20 with an error of thousands; exp of the
+    interval's ends overflows, which is an interval without an end, not a failure (and the
+    profile's trial values past the floats' range are failed runs)."""
+    dp = np.linspace(1e3, 25e3, 10)
+    problem = pm.FluidDriven(pressure_drop=dp)
+    q = pm.steady_state(pm.model("nonlinear-kKC", material=TRUE), problem).flux
+    data = q * (1 + 0.01 * np.random.default_rng(1).standard_normal(dp.size))
+    r = pm.fit("nonlinear-k0", pm.Experiment(problem, flux=data), ["M", "k0"], START, ci=ci)
+    assert r.ci95["M"][1] == np.inf and np.isfinite(r.ci95["k0"]).all()
+    assert any(w.startswith("M is poorly identified") for w in r.warnings)
+
+
 def test_equilibrium_stress_strain_fit_and_an_unidentifiable_permeability():
     """At rest the permeability plays no part: k0 gets zero information and a warning."""
     strain = np.linspace(0.02, 0.2, 8)

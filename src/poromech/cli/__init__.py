@@ -24,7 +24,7 @@ from collections.abc import Sequence
 
 from poromech import __version__
 
-from . import animate, explore, init, plot, reproduce, run, steady, sweep
+from . import animate, explore, fit, init, plot, reproduce, run, steady, sweep
 from .output import PROG, UNITS_NOTE, Formatter, Parser, error_line
 
 __all__ = ["COMMANDS", "INTERRUPTED", "build_parser", "main"]
@@ -39,6 +39,7 @@ COMMANDS = {
     "plot": plot,
     "init": init,
     "sweep": sweep,
+    "fit": fit,
     "reproduce": reproduce,
     "animate": animate,
     "explore": explore,
@@ -89,7 +90,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     Returns
     -------
     int
-        0 on success, 1 if a time integration fails, 2 for bad arguments, 130
+        0 on success, 1 if a time integration fails, 2 for bad arguments or data, 130
         when interrupted by Ctrl-C (each failure is one line on stderr).
     """
     parser = build_parser()

@@ -320,7 +320,7 @@ def _add_protocol_options(group) -> None:
         choices=DRAINAGES,
         default="both",
         help="where the fluid leaves a consolidating sample: both faces (the paper's) or the "
-        "piston only, over an impermeable wall (default: both)",
+        "piston only, over an impermeable wall",
     )
 
 

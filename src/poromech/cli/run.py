@@ -50,7 +50,8 @@ Instead of the options, give a run file (FILE.toml, see 'poromech init'): it
 describes the material with units, the model, the problem with its loading
 history (constant, ramp or table), the run settings and the outputs. It is
 checked whole before any work, every mistake reported at once; the solution
-and a copy of the resolved inputs are written beside it.
+and a copy of the resolved inputs are written beside it. (Its [sweep] is run
+by 'poromech sweep', its [fit] by 'poromech fit'.)
 
 exit status: 0 on success; 1 if the integration fails (for example when the
 porosity would vanish under a flux above the model's largest steady flux):
@@ -336,5 +337,10 @@ def _run_study(args: argparse.Namespace) -> int:
         print(
             f"This was the single run of {args.study}; run its [sweep] with: "
             f"{PROG} sweep {args.study}"
+        )
+    if study.fit is not None:
+        print(
+            f"This was the single run of {args.study}, from its [material] and [model]; "
+            f"fit its [fit] with: {PROG} fit {args.study}"
         )
     return 0

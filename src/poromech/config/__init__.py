@@ -1,6 +1,6 @@
 """Run files: a study described in TOML, checked whole, run, and recorded.
 
-One format for ``poromech run`` and ``poromech sweep``. A run file names the
+One format for ``poromech run``, ``poromech sweep`` and ``poromech fit``. A run file names the
 material (values with units as strings, ``"10 kPa"``), the model (one of the
 paper's five by name, or its parts), the problem and its loading history, the
 run settings, the output files and, optionally, a parameter sweep around that
@@ -17,12 +17,15 @@ The file's sections and keys::
 
     title = "..."                       optional
     [material]  phi0, M, Lambda | poisson, k0, mu, L
-    [model]     name | elasticity, permeability, kinematics (and a name label)
+    [model]     name | elasticity, permeability, kinematics (and a name label),
+                the laws' shape parameters beta, kappa, m_k
     [problem]   type = "consolidation" | "fluid-driven", load,
                 pressure_drop | flux
     [run]       t_end, times, cells, rtol, atol
     [output]    netcdf, inputs
     [sweep]     task, options, axes, fixed, executor, scheduler, workers, store
+    [fit]       data, free, bounds, profile, compare, criterion, search, seed,
+                cells, rtol, observed, report
 
 [model] and [problem] are required unless the file has a [sweep]; the
 material, model and constant loads of the file are the defaults of the
@@ -34,13 +37,29 @@ A load is a constant (a number in SI units or a string with units), a ramp
 both are held at their last value afterwards.
 """
 
+from .fits import DataFile, Fit, read_experiment
 from .schema import Issue, RunFileError
 from .sections import OutputTimes
-from .study import Study, dumps, execute, from_dict, load, loads, partial_path, to_dict
+from .study import (
+    FitRun,
+    Study,
+    dumps,
+    execute,
+    execute_fit,
+    fit_outputs,
+    from_dict,
+    load,
+    loads,
+    partial_path,
+    to_dict,
+)
 from .sweeps import Sweep
 from .template import template
 
 __all__ = [
+    "DataFile",
+    "Fit",
+    "FitRun",
     "Issue",
     "OutputTimes",
     "RunFileError",
@@ -48,10 +67,13 @@ __all__ = [
     "Sweep",
     "dumps",
     "execute",
+    "execute_fit",
+    "fit_outputs",
     "from_dict",
     "load",
     "loads",
     "partial_path",
+    "read_experiment",
     "template",
     "to_dict",
 ]

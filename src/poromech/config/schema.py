@@ -17,13 +17,14 @@ from typing import Any, NamedTuple
 from poromech import units
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters
 from poromech.models import MODELS
-from poromech.problems import PROBLEMS
+from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Ramp, Table
+from poromech.protocols import Hold, Protocol, RampTo, Step
 
 #: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
 DEFAULT_TIMES = 200
 FIRST_TIME = 1e-4
 
-SECTIONS = ("title", "material", "model", "problem", "protocol", "run", "output", "sweep")
+SECTIONS = ("title", "material", "model", "problem", "protocol", "run", "output", "sweep", "fit")
 MATERIAL_KEYS = ("phi0", "M", "Lambda", "poisson", "k0", "mu", "L", "area")
 #: The shape parameters of the shipped laws, by the name a [model] gives them (flat, as the
 #: laws' fields and the free parameters of a fit name them).
@@ -250,3 +251,68 @@ def toml_value(value: Any) -> str:
 def with_unit(value: float, unit: str) -> str:
     symbol = units.UNIT_SYMBOLS[unit]
     return f"{float(value)!r} {symbol}"
+
+
+def loading_value(value, unit: str):
+    """A constant load, a Ramp or a Table as a run file's value (SI, units named)."""
+    if isinstance(value, Ramp):
+        return {
+            "type": "ramp",
+            "start": with_unit(value.start, unit),
+            "end": with_unit(value.end, unit),
+            "duration": with_unit(value.duration, "s"),
+        }
+    if isinstance(value, Table):
+        points = [
+            [with_unit(t, "s"), with_unit(v, unit)]
+            for t, v in zip(value.times, value.values, strict=True)
+        ]
+        return {"type": "table", "points": points}
+    if callable(value):
+        raise ValueError(
+            f"a load {value!r} that is a Python function cannot be written to a run file; "
+            "use a Ramp or a Table"
+        )
+    return with_unit(value, unit)
+
+
+def segment_value(seg) -> dict:
+    """A protocol segment as a [[protocol]] table."""
+    if isinstance(seg, Hold):
+        return {"type": "hold", "duration": with_unit(seg.duration, "s")}
+    value = {
+        seg.control: with_unit(
+            getattr(seg, "value", getattr(seg, "amplitude", None)), LOAD_UNITS[seg.control]
+        )
+    }
+    if isinstance(seg, Step):
+        return {"type": "step", **value, "duration": with_unit(seg.duration, "s")}
+    if isinstance(seg, RampTo):
+        return {"type": "ramp", **value, "over": with_unit(seg.duration, "s")}
+    return {
+        "type": "sine",
+        **value,
+        "frequency": with_unit(seg.frequency, "rad/s"),
+        "cycles": float(seg.cycles),
+    }
+
+
+def problem_table(problem) -> tuple[dict, list | None]:
+    """A problem as a [problem] table, and a protocol's [[protocol]] segments (else None)."""
+    protocol = None
+    if isinstance(problem, Protocol):
+        prob: dict[str, Any] = {"type": "consolidation", "drainage": problem.drainage}
+        protocol = [segment_value(seg) for seg in problem.segments]
+    elif isinstance(problem, Consolidation):
+        name = problem.control
+        prob = {
+            "type": problem.name,
+            name: loading_value(getattr(problem, name), LOAD_UNITS[name]),
+            "drainage": problem.drainage,
+        }
+    else:
+        prob = {"type": problem.name, "load": loading_value(problem.load, "Pa")}
+    if isinstance(problem, FluidDriven):
+        name = problem.imposed
+        prob[name] = loading_value(getattr(problem, name), LOAD_UNITS[name])
+    return prob, protocol

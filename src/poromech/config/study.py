@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -23,19 +24,19 @@ from poromech.finite_volume import DEFAULT_CELLS
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters, registered_name
 from poromech.material import Material
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven, Ramp, Table
-from poromech.protocols import Hold, Protocol, RampTo, Step
+from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
 from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
 
+from .fits import Fit, fit_table, read_fit, relative_names
 from .schema import (
     FIRST_TIME,
-    LOAD_UNITS,
     MISSING,
     SECTIONS,
     Checker,
     Issue,
     RunFileError,
+    problem_table,
     toml_key,
     toml_value,
     with_unit,
@@ -76,6 +77,8 @@ class Study:
         output folder of :func:`execute` (or absolute).
     sweep : Sweep or None
         The [sweep] section, its points' defaults taken from the case.
+    fit : Fit or None
+        The [fit] section, its data read (run by :func:`execute_fit`).
     title : str
     source : str
         Where the study was read from (not compared).
@@ -92,6 +95,7 @@ class Study:
     netcdf: str = "study.nc"
     inputs: str = "study.inputs.toml"
     sweep: Sweep | None = None
+    fit: Fit | None = None
     title: str = ""
     source: str = field(default="", compare=False)
 
@@ -113,7 +117,7 @@ class Study:
 # --- reading ---
 
 
-Need = Literal["run", "sweep"] | None
+Need = Literal["run", "sweep", "fit"] | None
 
 
 def load(path: str | Path, *, need: Need = None) -> Study:
@@ -123,10 +127,12 @@ def load(path: str | Path, *, need: Need = None) -> Study:
     ----------
     path : str or Path
         A TOML run file (see :func:`~poromech.config.template`).
-    need : {"run", "sweep"}, optional
+    need : {"run", "sweep", "fit"}, optional
         What the file must describe: ``"run"``, a single run ([model] and
-        [problem]); ``"sweep"``, a [sweep]; by default a single run unless the
-        file has a [sweep].
+        [problem]); ``"sweep"``, a [sweep]; ``"fit"``, a [fit] with its [problem]
+        (and its [model], unless the [fit] compares models); by default a single
+        run unless the file has a [sweep]. The data files of a [fit] are read from
+        the file's folder.
 
     Returns
     -------
@@ -145,22 +151,37 @@ def load(path: str | Path, *, need: Need = None) -> Study:
         reason = getattr(exc, "strerror", None) or str(exc)
         issue = Issue("(file)", str(path), f"cannot be read: {reason}")
         raise RunFileError([issue], str(path)) from None
-    return loads(text, source=str(path), stem=path.stem, need=need)
+    return loads(text, source=str(path), stem=path.stem, need=need, folder=path.parent)
 
 
-def loads(text: str, *, source: str = "", stem: str = "study", need: Need = None) -> Study:
+def loads(
+    text: str,
+    *,
+    source: str = "",
+    stem: str = "study",
+    need: Need = None,
+    folder: str | Path = ".",
+) -> Study:
     """Check a run file given as text; see :func:`load`.
 
-    ``stem`` names the default output files (``stem.nc``, ``stem.inputs.toml``).
+    ``stem`` names the default output files (``stem.nc``, ``stem.inputs.toml``);
+    ``folder`` is where a [fit] finds its data files.
     """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise RunFileError([Issue("(syntax)", MISSING, f"valid TOML: {exc}")], source) from None
-    return from_dict(data, source=source, stem=stem, need=need)
+    return from_dict(data, source=source, stem=stem, need=need, folder=folder)
 
 
-def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need = None) -> Study:
+def from_dict(
+    data: dict,
+    *,
+    source: str = "",
+    stem: str = "study",
+    need: Need = None,
+    folder: str | Path = ".",
+) -> Study:
     """Check a run file given as a parsed TOML document; see :func:`load`."""
     c = Checker()
     c.table("", data, SECTIONS)
@@ -169,10 +190,19 @@ def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need =
         c.add("title", title, "expected a string")
         title = ""
     has_sweep = isinstance(data, dict) and "sweep" in data
+    fit_section = data.get("fit", MISSING) if isinstance(data, dict) else MISSING
     required = need == "run" or (need is None and not has_sweep)
     why = " (the [sweep] alone is run by 'poromech sweep')" if has_sweep else ""
+    model_required = required
+    if need == "fit":  # the [model] gives the start, unless the [fit] compares models
+        compares = isinstance(fit_section, dict) and "compare" in fit_section
+        required, model_required, why = (
+            True,
+            not compares,
+            " (the model whose parameters [fit] fits)",
+        )
     material, given = read_material(c, data.get("material", MISSING))
-    the_model = read_model(c, data.get("model", MISSING), material, required, why)
+    the_model = read_model(c, data.get("model", MISSING), material, model_required, why)
     problem_section = data.get("problem", MISSING)
     protocol = data.get("protocol", MISSING)
     if protocol is not MISSING and problem_section is MISSING:
@@ -190,6 +220,20 @@ def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need =
         the_sweep = read_sweep(c, data["sweep"], given, the_model, problem, sections)
     elif need == "sweep":
         c.add("sweep", MISSING, "a [sweep] table (see 'poromech sweep --help')")
+    the_fit = None
+    if fit_section is not MISSING:
+        the_fit = read_fit(
+            c,
+            fit_section,
+            folder=Path(folder),
+            stem=stem,
+            the_model=the_model,
+            material=material,
+            problem=problem,
+            problem_section=problem_section,
+        )
+    elif need == "fit":
+        c.add("fit", MISSING, "a [fit] table (see 'poromech fit --help')")
     if c.issues:
         raise RunFileError(c.issues, source)
     return Study(
@@ -197,6 +241,7 @@ def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need =
         model=the_model,
         problem=problem,
         sweep=the_sweep,
+        fit=the_fit,
         title=title,
         source=source,
         **run,
@@ -205,49 +250,6 @@ def from_dict(data: dict, *, source: str = "", stem: str = "study", need: Need =
 
 
 # --- writing ---
-
-
-def _loading_value(value, unit: str):
-    if isinstance(value, Ramp):
-        return {
-            "type": "ramp",
-            "start": with_unit(value.start, unit),
-            "end": with_unit(value.end, unit),
-            "duration": with_unit(value.duration, "s"),
-        }
-    if isinstance(value, Table):
-        points = [
-            [with_unit(t, "s"), with_unit(v, unit)]
-            for t, v in zip(value.times, value.values, strict=True)
-        ]
-        return {"type": "table", "points": points}
-    if callable(value):
-        raise ValueError(
-            f"a load {value!r} that is a Python function cannot be written to a run file; "
-            "use a Ramp or a Table"
-        )
-    return with_unit(value, unit)
-
-
-def _segment_value(seg) -> dict:
-    """A protocol segment as a [[protocol]] table."""
-    if isinstance(seg, Hold):
-        return {"type": "hold", "duration": with_unit(seg.duration, "s")}
-    value = {
-        seg.control: with_unit(
-            getattr(seg, "value", getattr(seg, "amplitude", None)), LOAD_UNITS[seg.control]
-        )
-    }
-    if isinstance(seg, Step):
-        return {"type": "step", **value, "duration": with_unit(seg.duration, "s")}
-    if isinstance(seg, RampTo):
-        return {"type": "ramp", **value, "over": with_unit(seg.duration, "s")}
-    return {
-        "type": "sine",
-        **value,
-        "frequency": with_unit(seg.frequency, "rad/s"),
-        "cycles": float(seg.cycles),
-    }
 
 
 def _model_parts(m: Model) -> tuple[str, str, str]:
@@ -280,23 +282,7 @@ def to_dict(study: Study) -> dict:
         raise ValueError(f"the study {study.source!r} has no single run: it has no {missing}")
     mat = study.material
     parts = _model_parts(study.model)
-    problem = study.problem
-    protocol = None
-    if isinstance(problem, Protocol):
-        prob: dict[str, Any] = {"type": "consolidation", "drainage": problem.drainage}
-        protocol = [_segment_value(seg) for seg in problem.segments]
-    elif isinstance(problem, Consolidation):
-        name = problem.control
-        prob = {
-            "type": problem.name,
-            name: _loading_value(getattr(problem, name), LOAD_UNITS[name]),
-            "drainage": problem.drainage,
-        }
-    else:
-        prob = {"type": problem.name, "load": _loading_value(problem.load, "Pa")}
-    if isinstance(problem, FluidDriven):
-        name = problem.imposed
-        prob[name] = _loading_value(getattr(problem, name), LOAD_UNITS[name])
+    prob, protocol = problem_table(study.problem)
     times = study.times
     if times.spacing == "list":
         times_value: Any = [with_unit(v, "s") for v in times.values]
@@ -337,12 +323,16 @@ def to_dict(study: Study) -> dict:
     }
 
 
-def dumps(study: Study) -> str:
+def dumps(study: Study, *, header: Sequence[str] | None = None, fit: dict | None = None) -> str:
     """The resolved inputs of a study as TOML text (read back by :func:`loads`).
 
     Every default is filled in and every value with a unit is written in SI
     units with the unit named, as the shortest decimal that reads back to
     the same float, so that the text re-loads to an equal :class:`Study`.
+
+    ``header`` replaces the comment lines at the top (without their ``#``), and
+    ``fit`` is a [fit] table to write (:func:`~poromech.config.fits.fit_table`); the
+    resolved inputs of a run have no [fit], as they have no [sweep].
 
     Raises
     ------
@@ -351,14 +341,17 @@ def dumps(study: Study) -> str:
         laws, loads given as Python functions).
     """
     data = to_dict(study)
-    lines = [
-        "# Resolved inputs of a poromech run: every default filled in, every unit explicit",
-        f"# (SI). Written by poromech {__version__}"
-        + (f" from {study.source}." if study.source else "."),
-        "# Run it again with `poromech run` on this file.",
-        "",
-        f"title = {toml_value(data['title'])}",
-    ]
+    if fit is not None:
+        data["fit"] = fit
+    if header is None:
+        header = [
+            "Resolved inputs of a poromech run: every default filled in, every unit explicit",
+            f"(SI). Written by poromech {__version__}"
+            + (f" from {study.source}." if study.source else "."),
+            "Run it again with `poromech run` on this file.",
+        ]
+    lines = [f"# {line}".rstrip() for line in header]
+    lines += ["", f"title = {toml_value(data['title'])}"]
     comments = {
         ("material", "Lambda"): "Lame first parameter (from the Poisson ratio if that was given)",
         ("run", "times"): "output times",
@@ -471,3 +464,164 @@ def _write(solution: Solution, path: Path, text: str, inputs: str) -> None:
     ds.attrs["inputs"] = text
     ds.attrs["inputs_file"] = inputs
     ds.to_netcdf(path, engine="h5netcdf")
+
+
+# --- fitting ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class FitRun:
+    """What :func:`execute_fit` did.
+
+    Attributes
+    ----------
+    result : FitResult
+        The fit (with ``comparison``, the preferred model's).
+    comparison : ModelComparison or None
+        The ranking, when the [fit] compares models.
+    files : dict
+        ``"markdown"``, ``"html"``, ``"fitted"`` -> the Path written.
+    """
+
+    result: Any
+    comparison: Any
+    files: dict
+
+
+def fit_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
+    """The files :func:`execute_fit` writes: ``REPORT.fit.md``, ``REPORT.fit.html`` and
+    ``REPORT.fitted.toml`` in ``out_dir``, REPORT being the [fit]'s ``report``."""
+    stem, out_dir = study.fit.report, Path(out_dir)
+    return {
+        "markdown": out_dir / f"{stem}.fit.md",
+        "html": out_dir / f"{stem}.fit.html",
+        "fitted": out_dir / f"{stem}.fitted.toml",
+    }
+
+
+def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> FitRun:
+    """Run a study's [fit] and write its report and the fitted run file into ``out_dir``.
+
+    The model of [model] (and, with ``compare``, the others, ranked) is fitted to the
+    data by :func:`poromech.fit` (:func:`poromech.compare_models`), from the values of
+    [material] and [model]. After the fit, and only then, three files are written (see
+    :func:`fit_outputs`): the report as markdown and as a self-contained HTML page with
+    the figure (:mod:`poromech.fitting.document`), and the resolved inputs at the fitted
+    values, a run file of the preferred model that ``poromech run`` runs at the data's
+    times and whose [fit] fits again from there (left out when the data lie outside
+    ``out_dir``, where a run file cannot name them).
+
+    Parameters
+    ----------
+    study : Study
+        From :func:`load` with a [fit] (``need="fit"``), or built with a
+        :class:`~poromech.config.fits.Fit`.
+    out_dir : str or Path
+        Folder for the files (created if missing).
+    force : bool
+        Overwrite outputs that exist already; the run file and the data never are.
+
+    Returns
+    -------
+    FitRun
+
+    Raises
+    ------
+    ValueError
+        For a study without a [fit], an output that exists already (without
+        ``force``) or that is the run file or a data file, before anything is fitted;
+        as :func:`poromech.fit` raises.
+    OSError
+        If the folder or the files cannot be written.
+    KeyboardInterrupt
+        On Ctrl-C, with a note that nothing was written.
+    """
+    from poromech.fitting.document import html_document, markdown_document
+
+    spec = study.fit
+    if spec is None:
+        raise ValueError(f"the study {study.source!r} has no [fit]")
+    out_dir = Path(out_dir)
+    files = fit_outputs(study, out_dir)
+    kept = {Path(d.path).resolve(): "a data file" for d in spec.data if d.path is not None}
+    if study.source:
+        kept[Path(study.source).resolve()] = "the run file"
+    for path in files.values():
+        what = kept.get(path.resolve())
+        if what is not None:
+            raise ValueError(f"{str(path)!r} is {what}: choose another [fit] report name")
+        if path.exists() and not force:
+            raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        result, ranking = spec.run(study.model, study.material)
+    except KeyboardInterrupt as exc:
+        exc.add_note("the fit stopped before it ended; nothing was written")
+        raise
+    text = fitted_text(study, result, out_dir)
+    notes = [f"data: {', '.join(d.file for d in spec.data)}"]
+    if study.source:
+        notes.insert(0, f"run file: {study.source}")
+    notes.append(f"the fitted run file: {files['fitted'].name}")
+    files["markdown"].write_text(markdown_document(result, ranking, notes=notes), "utf-8")
+    files["html"].write_text(html_document(result, ranking, notes=notes), "utf-8")
+    files["fitted"].write_text(text, "utf-8")
+    return FitRun(result, ranking, files)
+
+
+def fitted_text(study: Study, result, out_dir: str | Path) -> str:
+    """The resolved inputs at a fit's values, as a run file written into ``out_dir``.
+
+    The material and the model are the fit's (the preferred model's), [run] runs to the
+    data's last time at their times (a file of steady tests keeps the study's), and the
+    [fit], its data named from ``out_dir``, fits again from the fitted values.
+    """
+    from poromech.fitting.report import format_value, unit_of
+    from poromech.solver import MAX_OUTPUT_TIMES
+
+    spec = study.fit
+    stem = spec.report
+    changes: dict[str, Any] = {
+        "material": result.material,
+        "model": result.model,
+        "sweep": None,
+        "fit": None,
+        "netcdf": f"{stem}.fitted.nc",
+        "inputs": f"{stem}.fitted.inputs.toml",
+    }
+    times = [e.t for e in spec.experiments if e.t is not None]
+    if times:
+        t = np.unique(np.concatenate(times))
+        changes["t_end"] = float(t[-1])
+        if t.size <= MAX_OUTPUT_TIMES:
+            changes["times"] = OutputTimes("list", t.size, None, tuple(float(v) for v in t))
+        else:
+            changes["times"] = OutputTimes()
+    fitted = study.replace(**changes)
+    names = relative_names(spec, out_dir)
+
+    def value(name, v):
+        unit = unit_of(result, name)
+        return f"{name} = {format_value(v)}{' ' + unit if unit else ''}"
+
+    fitted_values = "; ".join(
+        f"{value(n, result.params[n])} in [{format_value(result.ci95[n][0], 4)}, "
+        f"{format_value(result.ci95[n][1], 4)}]"
+        for n in result.free
+    )
+    header = [
+        f"Fitted inputs of poromech {__version__}: the {result.model.name} model at the "
+        "fitted values, every default",
+        "filled in, every unit explicit (SI)"
+        + (f"; fitted to the data of {study.source}." if study.source else "."),
+        f"Fitted, with 95% intervals ({result.ci_method}): {fitted_values}.",
+        "Started from: " + ", ".join(value(n, v) for n, v in result.init.items()) + ".",
+    ]
+    header += [f"Warning: {w}" for w in result.warnings]
+    header.append("`poromech run` on this file runs the fitted model at the data's times;")
+    if names is None:
+        header.append("the data lie outside this folder, so there is no [fit] to fit again.")
+        return dumps(fitted, header=header)
+    header.append("`poromech fit` on it fits again, from the fitted values.")
+    again = spec.replace(report=f"{stem}.fitted")
+    return dumps(fitted, header=header, fit=fit_table(again, names))

@@ -125,6 +125,34 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   load = ["-1 kPa", "-2 kPa", "-5 kPa"]
 #   [sweep.fixed]               # optional: parameters held fixed
 #   phi0 = 0.3
+
+# A [fit] table fits the parameters of the [model] above to measured data, run by
+#
+#     poromech fit study.toml
+#
+# (`poromech run` still runs the single case above). [material] and [model] give
+# the starting values of the free parameters and the values of the others, and
+# [problem] the loading of the tests. Each data file is one test, a CSV file in
+# this file's folder whose header names the columns with their units in brackets:
+# "t [s]" and one of "delta [mm]", "load [kPa]", "flux [um/s]",
+# "pressure_drop [kPa]" (optionally "sigma [mm]", each point's noise; a file
+# without t is a steady test). After the fit, the report (study.fit.md, and
+# study.fit.html with the figure) and a run file at the fitted values
+# (study.fitted.toml) are written beside this file, e.g.
+#   [fit]
+#   data = ["creep.csv"]        # or a test with its own loading, the keys of
+#                               # [problem]: { file = "creep-2.csv", load = "-10 kPa" }
+#   free = ["M", "k0"]          # or phi0, mu, L, poisson, and beta, kappa, m_k
+#   bounds = { k0 = ["1e-14 m^2", "1e-10 m^2"] }   # optional; inf = no bound
+#   profile = false             # true: 95% intervals from the profile likelihood
+#   compare = ["linear", "nonlinear-k0"]   # optional: rank these too ("all": five)
+#   criterion = "aic"           # the ranking's criterion, or "bic"
+#   search = "multistart"       # optional global first stage, or "differential-evolution"
+#   seed = 1                    # of the global stage
+#   cells = 60                  # cells of the fit's forward runs (default 60)
+#   rtol = 1e-5                 # and their tolerance (default 1e-5)
+#   observed = "delta"          # the measured column, if a file has several
+#   report = "study"            # the outputs' names (default: this file's)
 """
 
 

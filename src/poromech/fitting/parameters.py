@@ -69,8 +69,12 @@ class FreeParameter:
         return np.log(value) if self.log else np.asarray(value, dtype=float)
 
     def from_fitted(self, u):
-        """The value of a fitted coordinate."""
-        return np.exp(u) if self.log else np.asarray(u, dtype=float)
+        """The value of a fitted coordinate (inf beyond the floats' range, which the material
+        refuses: a trial that fails, an interval without an end)."""
+        if not self.log:
+            return np.asarray(u, dtype=float)
+        with np.errstate(over="ignore"):
+            return np.exp(u)
 
     @property
     def fitted_bounds(self) -> tuple[float, float]:

@@ -9,7 +9,7 @@ import numpy as np
 from poromech import units
 from poromech.fitting.experiment import SI_UNITS
 
-__all__ = ["format_value", "parameter_rows", "report", "unit_of"]
+__all__ = ["format_value", "parameter_rows", "report", "statistics", "title", "unit_of"]
 
 #: Correlations at least this large (in magnitude) are listed.
 MIN_CORRELATION = 0.1
@@ -78,12 +78,10 @@ def _noise(result) -> list[str]:
     return out
 
 
-def report(result, format: str = "text") -> str:
-    """The fit's parameters, intervals, statistics, correlations and warnings."""
-    if format not in ("text", "markdown"):
-        raise ValueError(f"unknown format {format!r}; choose 'text' or 'markdown'")
+def statistics(result) -> list[tuple[str, str]]:
+    """(name, value) of the fit's statistics: the work, the data, chi-square, AIC, BIC."""
     r = result
-    stats = [
+    return [
         (
             "forward solves",
             f"{r.nsolves} ({r.nfailed} failed), {r.solve_time:.3g} s of {r.time:.3g} s",
@@ -97,14 +95,25 @@ def report(result, format: str = "text") -> str:
         ("Bayesian info crit", format_value(r.bic)),
         ("converged", f"{'yes' if r.success else 'no'}: {r.message}"),
     ]
-    title = (
-        f"Fit of {r.model.name} to {len(r.experiments)} experiment"
-        f"{'s' if len(r.experiments) > 1 else ''} ({r.ndata} points)"
-    )
+
+
+def title(result) -> str:
+    """``Fit of nonlinear-kKC to 1 experiment (40 points)``."""
+    n, plural = len(result.experiments), "s" if len(result.experiments) > 1 else ""
+    return f"Fit of {result.model.name} to {n} experiment{plural} ({result.ndata} points)"
+
+
+def report(result, format: str = "text") -> str:
+    """The fit's parameters, intervals, statistics, correlations and warnings."""
+    if format not in ("text", "markdown"):
+        raise ValueError(f"unknown format {format!r}; choose 'text' or 'markdown'")
+    r = result
+    stats = statistics(r)
+    title_ = title(r)
     ci = f"95% interval ({r.ci_method})"
     if format == "markdown":
-        return _markdown(r, title, stats, ci)
-    lines = [f"[[{title}]]", f"    fixed: {_fixed(r)}", "[[Data]]"]
+        return _markdown(r, title_, stats, ci)
+    lines = [f"[[{title_}]]", f"    fixed: {_fixed(r)}", "[[Data]]"]
     lines += [f"    {line}" for line in _noise(r)]
     lines.append("[[Fit statistics]]")
     width = max(len(k) for k, _ in stats)

@@ -180,12 +180,13 @@ def build_result(obj, ls, estimated, warnings, ci: str, started: float):
             ci95[par.name] = (par.lower, par.upper)
             continue
         lo_u, hi_u = u[j] - q * se, u[j] + q * se
-        stderr[par.name] = float(values[j] * se if par.log else se)
         lo_b, hi_b = par.fitted_bounds
-        ci95[par.name] = (
-            float(par.from_fitted(max(lo_u, lo_b))),
-            float(par.from_fitted(min(hi_u, hi_b))),
-        )
+        with np.errstate(over="ignore"):  # a log-space interval wider than floats reach: inf
+            stderr[par.name] = float(values[j] * se if par.log else se)
+            ci95[par.name] = (
+                float(par.from_fitted(max(lo_u, lo_b))),
+                float(par.from_fitted(min(hi_u, hi_b))),
+            )
         at = [b for b, v in (("lower", lo_b), ("upper", hi_b)) if abs(u[j] - v) < 1e-9]
         if at:
             warnings.append(

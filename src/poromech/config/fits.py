@@ -1,0 +1,480 @@
+"""The [fit] section of a run file: measured data, the parameters to fit, and how.
+
+::
+
+    [fit]
+    data = ["creep.csv"]            # CSV files beside the run file, units in the headers
+    free = ["M", "k0"]              # fitted; [material] and [model] give their start
+    bounds = { k0 = ["1e-16 m^2", "1e-12 m^2"] }     # optional, SI or with units
+    profile = false                 # profile-likelihood intervals instead of Fisher's
+    compare = ["linear", "nonlinear-k0"]   # optional: rank these too ("all": the five)
+    criterion = "aic"               # or "bic", for the ranking
+    search = "multistart"           # optional global first stage (or "differential-evolution")
+    seed = 1                        # of the global stage
+    cells = 60                      # the fit's forward runs (default: poromech.fitting.FIT_SOLVER)
+    rtol = 1e-5
+    observed = "delta"              # the measured column, where a file has several
+    report = "study"                # the outputs' stem: study.fit.md, .fit.html, .fitted.toml
+
+Each data file is one experiment (:meth:`poromech.Experiment.from_csv`) of the file's
+[problem]; an entry may be a table that gives its own loading, the keys of [problem]
+replacing its own (``{ file = "creep-60.csv", load = "-60 kPa" }``), so that one file fits
+several tests of a sample jointly. The files are read when the run file is checked: a
+missing file, a header without a unit it can read, a unit of the wrong dimension or a
+value that is not a number is reported with the others, by its key (``fit.data[1]``).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from poromech import units
+from poromech.finite_volume import MAX_CELLS
+from poromech.fitting import FIT_SOLVER, OBSERVABLES, Experiment, compare_models, fit
+from poromech.fitting.parameters import MATERIAL_RANGES, model_parameters
+from poromech.models import MODELS, model
+
+from .schema import MISSING, PROBLEM_KEYS, Checker, problem_table, with_unit
+from .sections import read_problem
+
+__all__ = ["DataFile", "Fit", "fit_table", "read_experiment", "read_fit", "relative_names"]
+
+FIT_KEYS = (
+    "data",
+    "free",
+    "bounds",
+    "profile",
+    "compare",
+    "criterion",
+    "search",
+    "seed",
+    "cells",
+    "rtol",
+    "observed",
+    "report",
+)
+#: The keys of a data entry given as a table: its file, its measured column, its loading.
+DATA_KEYS = ("file", "observed", *PROBLEM_KEYS)
+CRITERIA = ("aic", "bic")
+SEARCHES = ("multistart", "differential-evolution")
+#: The largest data file read [bytes]: far more points than a fit can use (a few thousand
+#: suffice), checked before the file is read.
+MAX_DATA_BYTES = 50_000_000
+#: The keys of a loading that exclude each other: an entry that gives one drops the other
+#: from the [problem] it starts from.
+EXCLUSIVE = {"load": "displacement", "displacement": "load", "flux": "pressure_drop"}
+EXCLUSIVE["pressure_drop"] = "flux"
+
+
+@dataclass(frozen=True)
+class DataFile:
+    """One data file of a fit: its name, the test's problem and what it measured.
+
+    Attributes
+    ----------
+    file : str
+        As written (in a run file: relative to its folder).
+    problem : Consolidation, FluidDriven or Protocol
+        The loading of the test: the [problem], or the entry's own.
+    observed : str or None
+        The measured column, where the file has several.
+    own : bool
+        Whether the entry gives its own loading (then written back as a table).
+    path : Path
+        Where it was read from (not compared).
+    experiment : Experiment
+        The data read (not compared).
+    """
+
+    file: str
+    problem: Any
+    observed: str | None = None
+    own: bool = False
+    path: Path = field(default=None, compare=False, repr=False)
+    experiment: Experiment = field(default=None, compare=False, repr=False)
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A checked [fit] section: the data, the free parameters and the fit's settings.
+
+    Attributes
+    ----------
+    data : tuple of DataFile
+    free : tuple of str
+    bounds : dict
+        ``name -> (lower, upper)``, SI, None for an open side.
+    profile : bool
+        Profile-likelihood intervals (``ci="profile"`` of :func:`poromech.fit`).
+    compare : tuple of str
+        Models ranked besides the [model] (names of :data:`poromech.MODELS`); empty for a
+        fit of the [model] alone.
+    criterion : {"aic", "bic"}
+    search : {"multistart", "differential-evolution"} or None
+    seed : int or None
+    cells : int
+    rtol : float
+        The forward runs' cells and tolerance.
+    report : str
+        The stem of the outputs: ``report.fit.md``, ``report.fit.html``,
+        ``report.fitted.toml``.
+    """
+
+    data: tuple[DataFile, ...]
+    free: tuple[str, ...]
+    bounds: dict = field(default_factory=dict)
+    profile: bool = False
+    compare: tuple[str, ...] = ()
+    criterion: str = "aic"
+    search: str | None = None
+    seed: int | None = None
+    cells: int = FIT_SOLVER["cells"]
+    rtol: float = FIT_SOLVER["rtol"]
+    report: str = "study"
+
+    def replace(self, **changes) -> Fit:
+        """A copy with some settings changed."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def experiments(self) -> tuple[Experiment, ...]:
+        return tuple(d.experiment for d in self.data)
+
+    @property
+    def solver(self) -> dict:
+        """The options of :func:`poromech.solve` of the fit's forward runs."""
+        return {"cells": self.cells, "rtol": self.rtol}
+
+    @property
+    def options(self) -> dict:
+        """The keyword arguments of :func:`poromech.fit` besides model, data and free."""
+        return {
+            "bounds": dict(self.bounds) or None,
+            "search": self.search,
+            "seed": self.seed,
+            "ci": "profile" if self.profile else "fisher",
+            "solver": self.solver,
+        }
+
+    def models(self, the_model, material) -> list:
+        """The models fitted: the [model] (if any), then those of ``compare`` it is not."""
+        out = [] if the_model is None else [the_model]
+        for name in self.compare:
+            if the_model is None or the_model.name != name:
+                out.append(model(name, material=material))
+        return out
+
+    def run(self, the_model, material):
+        """Fit: ``(FitResult, None)``, or, with ``compare``, the preferred model's
+        FitResult and the :class:`~poromech.ModelComparison`."""
+        if not self.compare:
+            return fit(the_model, self.experiments, self.free, **self.options), None
+        ranking = compare_models(
+            self.models(the_model, material),
+            self.experiments,
+            self.free,
+            material,
+            criterion=self.criterion,
+            **self.options,
+        )
+        return ranking.best, ranking
+
+
+def read_experiment(path: Path, problem, observed: str | None = None, name: str = "") -> Experiment:
+    """One test from a CSV file (:meth:`poromech.Experiment.from_csv`), its size checked
+    before it is read; every failure a ValueError of one line naming the file.
+
+    ``name`` is how the file is named in messages (default: ``path``).
+    """
+    shown = name or str(path)
+    try:
+        size = path.stat().st_size
+    except FileNotFoundError:
+        raise ValueError(f"{shown}: no such file") from None
+    except OSError as exc:
+        raise ValueError(f"{shown}: cannot be read: {exc.strerror or exc}") from None
+    if not path.is_file():
+        raise ValueError(f"{shown}: not a file")
+    if size > MAX_DATA_BYTES:
+        raise ValueError(
+            f"{shown}: {size} bytes, more than a fit reads ({MAX_DATA_BYTES} bytes; a few "
+            "thousand points suffice)"
+        )
+    try:
+        return Experiment.from_csv(path, problem, observed=observed)
+    except UnicodeDecodeError:
+        raise ValueError(f"{shown}: cannot be read: not UTF-8 text") from None
+    except csv.Error as exc:
+        raise ValueError(f"{shown}: not a CSV file: {exc}") from None
+    except OSError as exc:
+        raise ValueError(f"{shown}: cannot be read: {exc.strerror or exc}") from None
+    except ValueError as exc:
+        text = " ".join(str(exc).split())
+        raise ValueError(text if text.startswith(str(path)) else f"{shown}: {text}") from None
+
+
+# --- reading -----------------------------------------------------------------------------------
+
+
+def read_fit(
+    c: Checker,
+    section: Any,
+    *,
+    folder: Path,
+    stem: str,
+    the_model,
+    material,
+    problem,
+    problem_section: Any,
+) -> Fit | None:
+    """The [fit] section, its data files read; None after noting what is wrong.
+
+    ``folder`` is where the data files are (the run file's); ``stem`` names the outputs by
+    default; ``the_model``, ``material`` and ``problem`` are the file's checked [model],
+    [material] and [problem] (None after an issue), ``problem_section`` the [problem] as
+    written (an entry that gives its own loading starts from it).
+    """
+    t = c.table("fit", section, FIT_KEYS)
+    if not isinstance(section, dict):
+        return None
+    before = len(c.issues)
+    observed = None
+    if "observed" in t:
+        observed = c.choice("fit.observed", t["observed"], OBSERVABLES)
+    compare = _compare(c, t.get("compare", MISSING))
+    models = []
+    if material is not None and compare is not None:
+        models = Fit((), (), compare=compare).models(the_model, material)
+    free = _free(c, t.get("free", MISSING), models)
+    bounds = _bounds(c, t.get("bounds", MISSING), free or ())
+    if free and models and len(c.issues) == before:
+        from poromech.fitting.parameters import free_parameters
+
+        for m in models:
+            try:
+                free_parameters(m, free, bounds)
+            except ValueError as exc:
+                key = "fit.bounds" if "bound" in str(exc) else "fit.free"
+                c.add(key, t.get(key.split(".")[1]), f"for the {m.name} model: {exc}")
+                break
+    profile = t.get("profile", False)
+    if not isinstance(profile, bool):
+        c.add("fit.profile", profile, "expected true or false")
+    criterion = c.choice("fit.criterion", t.get("criterion", "aic"), CRITERIA)
+    search = None
+    if "search" in t:
+        search = c.choice("fit.search", t["search"], SEARCHES)
+    seed = None
+    if "seed" in t:
+        seed = c.integer("fit.seed", t["seed"], 0)
+    cells = c.integer("fit.cells", t.get("cells", FIT_SOLVER["cells"]), 3, MAX_CELLS)
+    rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
+                    lambda v: 0 < v <= 0.1)  # fmt: skip
+    report = c.inside("fit.report", c.string("fit.report", t.get("report", stem)))
+    data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed, the_model)
+    if len(c.issues) > before:
+        return None
+    return Fit(
+        data=data,
+        free=tuple(free),
+        bounds=bounds,
+        profile=profile,
+        compare=compare,
+        criterion=criterion,
+        search=search,
+        seed=seed,
+        cells=cells,
+        rtol=rtol,
+        report=report,
+    )
+
+
+def _compare(c: Checker, value) -> tuple[str, ...] | None:
+    if value is MISSING:
+        return ()
+    if value == "all":
+        return tuple(MODELS)
+    if not isinstance(value, list) or not value:
+        c.add(
+            "fit.compare", value, f'expected "all" or a list of model names ({", ".join(MODELS)})'
+        )
+        return None
+    names = [c.choice(f"fit.compare[{i}]", v, MODELS) for i, v in enumerate(value)]
+    if None in names:
+        return None
+    return tuple(dict.fromkeys(names))
+
+
+def _free(c: Checker, value, models) -> list[str] | None:
+    want = 'a non-empty list of the parameters to fit, such as ["M", "k0"]'
+    if value is MISSING or not isinstance(value, list) or not value:
+        c.add("fit.free", value, f"expected {want}")
+        return None
+    names = []
+    known = {}
+    for m in models:
+        for name in model_parameters(m):
+            known.setdefault(name, m)
+    for i, name in enumerate(value):
+        key = f"fit.free[{i}]"
+        if not isinstance(name, str):
+            c.add(key, name, "expected a parameter's name")
+        elif name in names:
+            c.add(key, name, "given twice")
+        elif name == "Lambda":
+            c.add(key, name, "fit 'poisson' instead (Lambda = M nu/(1 - nu))")
+        elif models and any(name not in model_parameters(m) for m in models):
+            m = next(m for m in models if name not in model_parameters(m))
+            c.add(key, name, f"not a parameter of the {m.name} model; its parameters are: "
+                  + ", ".join(model_parameters(m)))  # fmt: skip
+        else:
+            names.append(name)
+    return names if len(names) == len(value) else None
+
+
+def _bounds(c: Checker, value, free) -> dict:
+    if value is MISSING:
+        return {}
+    if not isinstance(value, dict):
+        c.add("fit.bounds", value, 'expected a table of [lower, upper] pairs, e.g. { k0 = '
+              '["1e-16 m^2", "1e-12 m^2"] }')  # fmt: skip
+        return {}
+    out = {}
+    for name, pair in value.items():
+        key = f"fit.bounds.{name}"
+        if name not in free:
+            c.add(key, pair, f"bounds of a parameter that is not free (free: {', '.join(free)})")
+            continue
+        if not isinstance(pair, list) or len(pair) != 2:
+            c.add(key, pair, "expected [lower, upper] (inf or -inf for an open side)")
+            continue
+        unit = units.SI_UNITS[name] if name in MATERIAL_RANGES else "dimensionless"
+        sides = []
+        for side, v in zip(("lower", "upper"), pair, strict=True):
+            if isinstance(v, float) and math.isinf(v):
+                sides.append(None)
+            else:
+                sides.append(c.number(f"{key} ({side})", v, unit))
+        out[name] = tuple(sides)
+    return out
+
+
+def _data(c, value, folder, problem, problem_section, observed, the_model):
+    want = 'a non-empty list of CSV files beside the run file, such as ["creep.csv"]'
+    if not isinstance(value, list) or not value:
+        c.add("fit.data", value, f"expected {want}")
+        return ()
+    out = []
+    for i, entry in enumerate(value):
+        key = f"fit.data[{i}]"
+        own = {}
+        entry_observed = observed
+        if isinstance(entry, dict):
+            c.table(key, entry, DATA_KEYS)
+            file = entry.get("file", MISSING)
+            if file is MISSING:
+                c.add(f"{key}.file", MISSING, "the data file's name")
+                continue
+            own = {k: entry[k] for k in PROBLEM_KEYS if k in entry}
+            if "observed" in entry:
+                entry_observed = c.choice(f"{key}.observed", entry["observed"], OBSERVABLES)
+        else:
+            file = entry
+        name = c.inside(key, c.string(key, file, ".csv"))
+        if name is None:
+            continue
+        test = problem
+        if own:
+            test = _own_problem(c, key, own, problem_section, the_model)
+        if test is None:
+            continue  # the problem's issues are noted already
+        path = folder / name
+        try:
+            experiment = read_experiment(path, test, entry_observed, name)
+        except ValueError as exc:
+            c.add(key, name, str(exc))
+            continue
+        out.append(DataFile(name, test, entry_observed, bool(own), path, experiment))
+    return tuple(out)
+
+
+def _own_problem(c, key, own, problem_section, the_model):
+    """An entry's loading: the [problem]'s keys, those of the entry replacing them."""
+    merged = dict(problem_section) if isinstance(problem_section, dict) else {}
+    for k in own:
+        merged.pop(EXCLUSIVE.get(k, ""), None)
+    merged.update(own)
+    sub = Checker()
+    test = read_problem(sub, merged, the_model, True)
+    for issue in sub.issues:
+        name = issue.key.split(".", 1)[-1]
+        where = f"{key}.{name}" if name in own else issue.key
+        c.add(where, issue.value, issue.expected)
+    return test
+
+
+# --- writing -----------------------------------------------------------------------------------
+
+
+def fit_table(spec: Fit, names: dict[str, str] | None = None) -> dict:
+    """The [fit] section as a TOML-ready table, every default filled in, units explicit.
+
+    ``names`` maps each data file (as in ``spec``) to the name written (relative to the
+    folder of the file written); default the names as they are.
+    """
+    names = names or {}
+    data = []
+    for d in spec.data:
+        file = names.get(d.file, d.file)
+        if not d.own and d.observed is None:
+            data.append(file)
+            continue
+        entry: dict[str, Any] = {"file": file}
+        if d.observed is not None:
+            entry["observed"] = d.observed
+        if d.own:
+            entry.update(problem_table(d.problem)[0])
+        data.append(entry)
+    bounds = {}
+    for name, (lo, hi) in spec.bounds.items():
+        unit = units.SI_UNITS[name] if name in MATERIAL_RANGES else "dimensionless"
+        bounds[name] = [_bound(lo, -math.inf, unit), _bound(hi, math.inf, unit)]
+    out: dict[str, Any] = {"data": data, "free": list(spec.free)}
+    if bounds:
+        out["bounds"] = bounds
+    out["profile"] = spec.profile
+    if spec.compare:
+        out["compare"] = list(spec.compare)
+    out["criterion"] = spec.criterion
+    if spec.search is not None:
+        out["search"] = spec.search
+    if spec.seed is not None:
+        out["seed"] = spec.seed
+    out.update(cells=int(spec.cells), rtol=float(spec.rtol), report=spec.report)
+    return out
+
+
+def _bound(value, open_side: float, unit: str):
+    if value is None:
+        return open_side
+    return float(value) if unit == "dimensionless" else with_unit(value, unit)
+
+
+def relative_names(spec: Fit, folder: Path) -> dict[str, str] | None:
+    """The data files' names relative to ``folder``, or None if one lies outside it (a run
+    file reads data only from its own folder)."""
+    out = {}
+    base = Path(os.path.abspath(folder))
+    for d in spec.data:
+        path = Path(os.path.abspath(d.path if d.path is not None else d.file))
+        try:
+            out[d.file] = path.relative_to(base).as_posix()
+        except ValueError:
+            return None
+    return out
