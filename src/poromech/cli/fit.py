@@ -12,7 +12,7 @@ from poromech import config, units
 from poromech.config.fits import CRITERIA, SEARCHES, DataFile, Fit, read_experiment
 from poromech.finite_volume import MAX_CELLS
 from poromech.fitting import FIT_SOLVER, OBSERVABLES
-from poromech.fitting.parameters import MATERIAL_RANGES, model_parameters
+from poromech.fitting.parameters import MATERIAL_RANGES, free_parameters, model_parameters
 from poromech.laws import REGISTRIES, law_parameters
 from poromech.models import MODELS
 
@@ -213,17 +213,19 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--free: {twice} is given twice")
     the_model = model_from_args(args)
     compare = () if args.compare is None else tuple(args.compare or MODELS)
+    bounds = _bounds(args.bounds or (), args.free)
     for m in Fit((), (), compare=compare).models(the_model, the_model.material):
         _check_free(args.free, m)
+        free_parameters(m, args.free, bounds)  # the bounds and the start, before any work
     problem = problem_from_args(args)
     data = []
     for path in inputs:
-        experiment = read_experiment(path, problem, args.observed)
+        experiment = read_experiment(path, problem, args.observed, choose="--observed NAME")
         data.append(DataFile(str(path), problem, args.observed, False, path, experiment))
     spec = Fit(
         data=tuple(data),
         free=tuple(args.free),
-        bounds=_bounds(args.bounds or (), args.free),
+        bounds=bounds,
         profile=args.profile,
         compare=compare,
         criterion=args.criterion,

@@ -186,11 +186,18 @@ class Fit:
         return ranking.best, ranking
 
 
-def read_experiment(path: Path, problem, observed: str | None = None, name: str = "") -> Experiment:
+def read_experiment(
+    path: Path,
+    problem,
+    observed: str | None = None,
+    name: str = "",
+    choose: str = 'fit.observed = "NAME"',
+) -> Experiment:
     """One test from a CSV file (:meth:`poromech.Experiment.from_csv`), its size checked
     before it is read; every failure a ValueError of one line naming the file.
 
-    ``name`` is how the file is named in messages (default: ``path``).
+    ``name`` is how the file is named in messages (default: ``path``); ``choose`` how the
+    message for a file of several measured columns says to choose one.
     """
     shown = name or str(path)
     try:
@@ -215,7 +222,7 @@ def read_experiment(path: Path, problem, observed: str | None = None, name: str 
     except OSError as exc:
         raise ValueError(f"{shown}: cannot be read: {exc.strerror or exc}") from None
     except ValueError as exc:
-        text = " ".join(str(exc).split())
+        text = " ".join(str(exc).split()).replace("pass observed=NAME", f"give {choose}")
         raise ValueError(text if text.startswith(str(path)) else f"{shown}: {text}") from None
 
 
@@ -405,8 +412,13 @@ def _data(c, value, folder, problem, problem_section, observed, the_model):
 
 
 def _own_problem(c, key, own, problem_section, the_model):
-    """An entry's loading: the [problem]'s keys, those of the entry replacing them."""
+    """An entry's loading: the [problem]'s keys, those of the entry replacing them (all of
+    them where the entry names another type of problem)."""
     merged = dict(problem_section) if isinstance(problem_section, dict) else {}
+    flow = "pressure_drop" in merged or "flux" in merged
+    kind = merged.get("type", "fluid-driven" if flow else "consolidation")
+    if own.get("type", kind) != kind:
+        merged = {}
     for k in own:
         merged.pop(EXCLUSIVE.get(k, ""), None)
     merged.update(own)

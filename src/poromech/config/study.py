@@ -550,6 +550,7 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
         what = kept.get(path.resolve())
         if what is not None:
             raise ValueError(f"{str(path)!r} is {what}: choose another [fit] report name")
+    for path in files.values():
         if path.exists() and not force:
             raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
     out_dir.mkdir(parents=True, exist_ok=True)
