@@ -34,6 +34,9 @@ profile
     Profile-likelihood intervals.
 result, report, figure
     :class:`FitResult`, its text and markdown report, its figure.
+document
+    The written report: a markdown document and a self-contained HTML page with the figure
+    (what ``poromech fit`` writes).
 compare
     :func:`compare_models` and :class:`ModelComparison`.
 predict
