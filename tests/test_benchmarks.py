@@ -112,12 +112,13 @@ def test_relaxation_benchmark_measures_both_methods(monkeypatch):
 
 def test_protocols_benchmark_finds_settings_that_meet_the_target():
     bench = _load("bench_protocols")
-    label, problem, quantity = bench.CASES[1]
+    label, problem, quantity = bench.CASES[2]  # relaxation, drained through both faces
+    assert problem.control == "displacement"
     # a loose target on a tiny ladder and reference, to run in seconds
     bench.TARGET = 1e-3
     row = bench.case(label, problem, quantity, ladder=((20, 1e-6), (40, 1e-8)),
                      reference_cells=(100, 200))  # fmt: skip
     assert row["cells"] in (20, 40) and row["error"] <= 1e-3
-    rows = [dict(row, case="creep"), row]
+    rows = [dict(row, case="creep"), dict(row, case="creep, piston only"), row]
     text = bench.table(rows, 1e-3)
     assert "| creep |" in text and "| 1.00 |" in text and "50 frequencies: 1.00 ms" in text
