@@ -18,6 +18,7 @@ from scipy.interpolate import CubicSpline
 
 import poromech as pm
 from poromech.finite_volume import DEFAULT_RELAX, DEFAULT_RELAX_DRIVEN, Grid, default_grid
+from poromech.finite_volume.edges import bracket
 from poromech.histories import RampHold, Table
 from poromech.problems import Consolidation, FluidDriven
 
@@ -217,18 +218,16 @@ def test_a_hold_after_a_fast_ramp_is_not_taken_for_a_sealed_piston():
 
 
 def test_the_piston_s_root_is_bracketed_outward_from_the_warm_start():
-    from poromech.finite_volume.system import _bracket
-
     def excess(pb):  # decreasing near its root at 0.67, not near the bound
         return 0.67 - pb if pb > 0.01 else -1.0
 
     lo, hi = 1e-12, 0.9
     assert excess(lo) * excess(hi) > 0  # the whole range brackets nothing
-    a, b = _bracket(excess, 0.8, lo, hi)
+    a, b = bracket(excess, 0.8, lo, hi)
     assert a < 0.67 < b and b - a < 0.2
-    a, b = _bracket(excess, 0.3, lo, hi)
+    a, b = bracket(excess, 0.3, lo, hi)
     assert a < 0.67 < b
-    assert _bracket(lambda pb: -1.0, 0.5, lo, hi) is None
+    assert bracket(lambda pb: -1.0, 0.5, lo, hi) is None
 
 
 # --- errors -------------------------------------------------------------------------------------

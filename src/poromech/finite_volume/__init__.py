@@ -2,7 +2,8 @@
 
 :mod:`~poromech.finite_volume.grid` places the cells, :mod:`~poromech.finite_volume.scheme`
 holds the fluxes, the residual and the analytic Jacobian as functions of plain
-arrays, and :mod:`~poromech.finite_volume.system` turns a model and a problem into
+arrays, :mod:`~poromech.finite_volume.edges` solves for the edge porosities the loads do
+not give, and :mod:`~poromech.finite_volume.system` turns a model and a problem into
 the semi-discrete system a driver integrates (:func:`semi_discretize`).
 """
 
