@@ -1,27 +1,36 @@
 r"""The Lagrangian problem collocated on Chebyshev nodes: residual, dense Jacobian, fields.
 
 At the N + 1 Gauss-Lobatto nodes of [0, L] (:mod:`~poromech.engine.chebyshev`),
-with :math:`D_1` the differentiation matrix, the Darcy flux at the nodes is
-:math:`w = -\mathcal{D}(v)\,D_1 v` and the interior nodes obey
+with :math:`D_1` the differentiation matrix, the Darcy flux at the nodes is the
+derivative of the Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}\,\mathrm{d}v`,
+:math:`w = -D_1 G(v)`, and the interior nodes obey
 
-.. math:: \dot v_j = -(D_1 w)_j, \qquad j = 1, \dots, N-1 .
+.. math:: \dot v_j = -(D_1 w)_j = (D_1 D_1 G(v))_j, \qquad j = 1, \dots, N-1 .
+
+In the continuum :math:`w = -\mathcal{D}(v)\,v_X = -G_X`; collocated, the
+interpolant of G is differentiated instead of that of v. Where D nearly vanishes
+at an edge (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e) v
+steepens without bound there while G stays smooth (G is linear in X at steady
+state, and the steady states are then exact at the nodes): the flux through the
+edge stays right, and few nodes resolve the layer.
 
 The boundary values are eliminated: v_0 and (under an imposed pressure drop)
-v_N are the known edge values; under an imposed flux v_N solves the scalar
-equation :math:`-\mathcal{D}(v_N)\,(D_1 v)_N = q` (Newton's method), w_N = q is
-imposed exactly, and the Jacobian carries dv_N/dv_j by implicit
-differentiation. The unknowns are the interior values, the Jacobian is dense,
+v_N are the known edge values; under an imposed flux v_N solves
+:math:`(D_1 G(v))_N = -q`, an equation monotone in v_N (G increases), so that its
+root on the stable branch is unique (none: the wall has closed); w_N = q is
+imposed exactly, and the Jacobian carries dv_N/dv_j by implicit differentiation.
+The unknowns are the interior values, the Jacobian is dense,
 
-.. math:: \frac{\partial \dot v}{\partial v} = D_1\left(\mathrm{diag}(\mathcal{D})\,D_1
-          + \mathrm{diag}(\mathcal{D}'(v)\,D_1 v)\right)
+.. math:: \frac{\partial \dot v}{\partial v} = D_1 D_1\,\mathrm{diag}(\mathcal{D}(v))
 
 restricted to the interior (plus the wall column under an imposed flux).
 """
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
-from scipy.optimize import brentq
 
 from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
@@ -31,11 +40,11 @@ __all__ = ["DEFAULT_NODES", "Collocation"]
 
 #: Default number of Chebyshev intervals (N; N + 1 nodes, N - 1 unknowns).
 DEFAULT_NODES = 32
-#: Newton's iteration for the wall value under an imposed flux.
+#: Newton's iteration for the wall value under an imposed flux (safeguarded by bisection).
 WALL_TOL = 1e-15
-WALL_MAX = 30
-#: Porosities scanned for a bracket of the wall value when Newton's method fails.
-WALL_SCAN = 200
+WALL_MAX = 60
+#: A few units of rounding: the wall's potential equals its target to this, relative.
+ROUND = 4.0 * np.finfo(float).eps
 
 
 class Collocation:
@@ -73,62 +82,64 @@ class Collocation:
         return v
 
     def wall_value(self, v: np.ndarray, q: float) -> float:
-        """The wall value v_N with -D(v_N) (D_1 v)_N = q, the rest of v given (NaN if none).
+        """The wall value v_N with (D_1 G(v))_N = -q, the rest of v given (NaN if none).
 
-        Newton's method from the last wall value, then from the neighbouring node;
-        if both fail, a bracketing search over the values of v where the porosity
-        lies in (0, 1), closest to the neighbour first. Only roots where raising v_N
-        lowers the flux (the diffusive branch, d/dv_N [D(v_N)(D_1 v)_N] > 0) count.
+        G(v_N) = (-q - sum_{j<N} (D_1)_{Nj} G(v_j)) / (D_1)_{NN} has one root at most on
+        the stable branch (G increases with v): Newton's method from the last wall value,
+        kept inside the bracket [v(phi = 0), the tension limit] by bisection. No root: the
+        imposed flux needs a wall porosity below zero (the wall has closed, above the
+        largest steady flux) or past the tension limit.
         """
         d_row = self.cheb.D1[-1]
-        a = float(d_row[:-1] @ v[:-1])
-        b = float(d_row[-1])
-        for x in (self._wall_guess, float(v[-2])):
-            root = self._wall_newton(a, b, q, x)
-            if np.isfinite(root):
-                self._wall_guess = root
-                return root
-        root = self._wall_bracket(a, b, q, float(v[-2]))
-        if np.isfinite(root):
-            self._wall_guess = root
-        return root
-
-    def _wall_residual(self, x, a: float, b: float, q: float):
-        return self.f.diffusivity(x) * (a + b * x) + q
-
-    def _wall_newton(self, a: float, b: float, q: float, x: float) -> float:
         f = self.f
-        if not np.isfinite(x):
+        target = (-q - float(d_row[:-1] @ f.potential(v[:-1]))) / float(d_row[-1])
+        lo, hi = self._bounds
+        g_lo, g_hi = self._potential_bounds
+        if not (np.isfinite(target) and g_lo < target < g_hi):
             return float("nan")
+        x = min(max(self._wall_guess, lo), hi)
+        if not lo < x < hi:
+            x = 0.5 * (lo + hi)
         for _ in range(WALL_MAX):
-            g = a + b * x
+            r = float(f.potential(x)) - target
+            if abs(r) <= ROUND * abs(target):  # G(x) = target to rounding
+                break
+            if r > 0:
+                hi = x
+            else:
+                lo = x
             d = float(f.diffusivity(x))
-            slope = float(f.ddiffusivity(x)) * g + d * b
-            step = (d * g + q) / slope
-            x -= step
-            if not np.isfinite(x):
-                return float("nan")
-            if abs(step) < WALL_TOL * max(abs(x), 1.0):
-                return x if slope > 0 else float("nan")  # the diffusive branch only
-        return float("nan")
-
-    def _wall_bracket(self, a: float, b: float, q: float, near: float) -> float:
-        phi = np.linspace(0.0, 1.0, WALL_SCAN + 2)[1:-1]
-        x = np.sort(self.f.v_of_phi(phi))
-        with np.errstate(all="ignore"):
-            r = self._wall_residual(x, a, b, q)
-        # the diffusive branch: the residual increases through the root
-        change = np.nonzero(np.isfinite(r[:-1] * r[1:]) & (r[:-1] <= 0) & (r[1:] >= 0))[0]
-        if change.size == 0:
+            step = r / d if d > 0 else np.inf
+            new = x - step
+            if not lo <= new <= hi:  # outside the bracket: bisect instead
+                new = 0.5 * (lo + hi)
+                step = x - new
+            x = new
+            if abs(step) < WALL_TOL * max(abs(x), 1.0) or hi - lo < WALL_TOL * max(abs(x), 1.0):
+                break
+        else:
             return float("nan")
-        i = change[np.argmin(np.abs(x[change] - near))]
-        return float(brentq(self._wall_residual, x[i], x[i + 1], args=(a, b, q), xtol=1e-15))
+        self._wall_guess = x
+        return x
+
+    @cached_property
+    def _bounds(self) -> tuple[float, float]:
+        return self.f.v_bounds()
+
+    @cached_property
+    def _potential_bounds(self) -> tuple[float, float]:
+        lo, hi = self._bounds
+        with np.errstate(all="ignore"):
+            g = self.f.potential(np.array([lo, hi]))
+        return float(g[0]) if np.isfinite(g[0]) else -np.inf, (
+            float(g[1]) if np.isfinite(g[1]) else np.inf
+        )
 
     # --- the system -----------------------------------------------------------------
     def fluxes(self, v: np.ndarray, e: Edges):
-        """(dv/dX, w) at the nodes; w_N = q exactly under an imposed flux."""
+        """(dv/dX, w) at the nodes, w = -D_1 G(v); w_N = q exactly under an imposed flux."""
         g = self.cheb.D1 @ v
-        w = -self.f.diffusivity(v) * g
+        w = -(self.cheb.D1 @ self.f.potential(v))
         if self.flux_wall:
             w[-1] = e.flux
         return g, w
@@ -148,7 +159,7 @@ class Collocation:
             V[:, -1] = [self.wall_value(v, e.flux) for v, e in zip(V, edges, strict=True)]
         else:
             V[:, -1] = [e.v_right for e in edges]
-        W = -self.f.diffusivity(V) * (V @ self.cheb.D1.T)
+        W = -(self.f.potential(V) @ self.cheb.D1.T)
         if self.flux_wall:
             W[:, -1] = [e.flux for e in edges]
         return -(W @ self.cheb.D1[1:-1].T)
@@ -157,16 +168,13 @@ class Collocation:
         """The dense Jacobian of :meth:`rhs` with respect to the interior values."""
         v = self.full(u, e)
         D1 = self.cheb.D1
-        g = D1 @ v
         d = self.f.diffusivity(v)
-        inner = d[:, None] * D1
-        inner[np.diag_indices_from(inner)] += self.f.ddiffusivity(v) * g
+        inner = D1 * d[None, :]  # -dw/dv
         if not self.flux_wall:
             return (D1[1:-1] @ inner)[:, 1:-1]
         inner[-1] = 0.0  # w_N = q does not depend on v
         A = D1[1:-1] @ inner
-        slope = float(self.f.ddiffusivity(v[-1])) * g[-1] + d[-1] * D1[-1, -1]
-        dwall = -D1[-1, 1:-1] / slope  # dv_N/dv_j from -D(v_N)(D_1 v)_N = q
+        dwall = -D1[-1, 1:-1] * d[1:-1] / (D1[-1, -1] * d[-1])  # from (D_1 G(v))_N = -q
         return A[:, 1:-1] + np.outer(A[:, -1], dwall)
 
     # --- observables ----------------------------------------------------------------

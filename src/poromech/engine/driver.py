@@ -39,6 +39,7 @@ from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
 from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
+from poromech.finite_volume.system import CLOSING_RATIO
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven, Ramp, Table
 from poromech.results import Solution
@@ -250,6 +251,37 @@ class _System:
         v = self.col.full(u, self.boundaries(t))
         with np.errstate(invalid="ignore"):
             return np.nan_to_num(self.col.f.phi_of_v(v), nan=-1.0)
+
+    def wall_open(self, t, u) -> bool:
+        """Whether a wall value on the stable branch carries the imposed flux (always, under
+        an imposed pressure drop): the check of :func:`poromech.stepping.step` after a step."""
+        e = self.boundaries(t)
+        return e.flux is None or bool(np.isfinite(self.col.full(u, e)[-1]))
+
+    def explain(self, t, u) -> tuple[str, str] | None:
+        """The likely cause of a failed integration at (t, u), and its kind: an edge whose
+        diffusivity has nearly vanished (pores closing); None if none is seen."""
+        f = self.col.f
+        try:
+            with np.errstate(all="ignore"):
+                v = self.col.full(u, self.boundaries(t))
+        except (ValueError, ArithmeticError):
+            return None
+        relaxed = float(f.diffusivity(1.0))
+        for edge, value in (("free edge", v[0]), ("wall", v[-1])):
+            if not np.isfinite(value):
+                return f"no porosity at the {edge} carries the imposed loading", "porosity"
+            ratio = float(f.diffusivity(value)) / relaxed
+            if ratio < CLOSING_RATIO:
+                phi = float(f.phi_of_v(value))
+                return (
+                    f"the pores at the {edge} are closing: its porosity has fallen to "
+                    f"{phi:.3g} (phi0 = {f.model.phi0:g}), where the diffusivity is "
+                    f"{ratio:.2g} of the relaxed one; the loading asks for more flow than the "
+                    "pores there can pass (a flux past the largest steady flux, Eq. E1)",
+                    "porosity",
+                )
+        return None
 
 
 class _Start:

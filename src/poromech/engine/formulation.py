@@ -50,6 +50,10 @@ __all__ = ["Edges", "Lagrangian"]
 
 #: Relative step of the centred difference for d D/d v.
 DIFFUSIVITY_STEP = 1e-6
+#: Gauss-Legendre rule on [0, 1] for the Kirchhoff potential G(v) from v = 1 (nodes, weights).
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
+POTENTIAL_NODES = 0.5 * (_GL_NODES + 1.0)
+POTENTIAL_WEIGHTS = 0.5 * _GL_WEIGHTS
 
 
 class Edges(NamedTuple):
@@ -117,6 +121,23 @@ class Lagrangian:
         if self.exact:
             return d_phi * scale / np.asarray(v, dtype=float) ** 3
         return d_phi * scale
+
+    def potential(self, v):
+        r"""The Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'`
+        [m^2/s], elementwise (Gauss-Legendre from the relaxed v = 1): the Darcy flux is
+        :math:`w = -\partial G/\partial X`, which stays right where D vanishes at an edge
+        (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e)."""
+        v = np.asarray(v, dtype=float)
+        span = v - 1.0
+        d = self.diffusivity(1.0 + span[..., None] * POTENTIAL_NODES)
+        return span * (d @ POTENTIAL_WEIGHTS)
+
+    def v_bounds(self) -> tuple[float, float]:
+        """The values of v from the closed pores (phi = 0) to the end of the stable branch:
+        the tension limit of the stress law (exact), or phi = 1 (linear)."""
+        lo = float(self.v_of_phi(0.0))
+        hi = float(self.model.tension_limit_J) if self.exact else float(self.v_of_phi(1.0))
+        return lo, hi
 
     def ddiffusivity(self, v):
         """dD/dv [m^2/s], by a centred difference (the laws give d sigma'/dJ, not its slope)."""

@@ -159,17 +159,14 @@ def _solve(formulation, cheb: Chebyshev, v_edge: float, scale: float, guess=None
     F = 1.0 + (v_edge - 1.0) * erfc(s / (2.0 * spread)) if guess is None else guess.copy()
     F[0], F[-1] = v_edge, 1.0
 
-    def residual(F):
-        g = D1 @ F
-        return (D1 @ (formulation.diffusivity(F) * g) + 0.5 * s * g)[inner]
+    D2 = cheb.D2
+
+    def residual(F):  # (D(F) F')' = G(F)'' with G the Kirchhoff potential
+        return (D2 @ formulation.potential(F) + 0.5 * s * (D1 @ F))[inner]
 
     r = residual(F)
     for _ in range(NEWTON_MAX):
-        g = D1 @ F
-        A = D1 @ (
-            formulation.diffusivity(F)[:, None] * D1 + np.diag(formulation.ddiffusivity(F) * g)
-        )
-        A += 0.5 * s[:, None] * D1
+        A = D2 * formulation.diffusivity(F)[None, :] + 0.5 * s[:, None] * D1
         step = np.linalg.solve(A[inner, inner], -r)
         # damped: halve until the residual falls and v stays where D is defined
         lam = 1.0
