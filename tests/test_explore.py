@@ -104,12 +104,22 @@ def test_outcome_is_the_solvers_run_and_is_cached():
     assert f"the moving grid ({ctl.CELLS} cells)" in relax.describe()
 
 
-def test_where_the_engine_fails_the_moving_grid_is_tried():
+def test_where_the_engine_fails_the_moving_grid_is_tried(monkeypatch):
     c = ctl.Controls(model="nonlinear-kKC", level=-1.2)  # within the limit (-ln 4)
     s = ctl.setup(c)
-    with pytest.raises(SolverError):
-        solve(s.model, s.problem, s.t_end, s.t_eval, rtol=ctl.RTOL, method=ctl.ENGINE)
-    run = ctl.outcome(c)
+    real = ctl._solve
+
+    def engine_fails(setup, method):  # the engine computes this one: make it fail
+        if method == ctl.ENGINE:
+            raise SolverError("an engine failure", 0.1, None, "integration")
+        return real(setup, method)
+
+    monkeypatch.setattr(ctl, "_solve", engine_fails)
+    ctl.outcome.cache_clear()
+    try:
+        run = ctl.outcome(c)
+    finally:
+        ctl.outcome.cache_clear()
     assert run.ok and run.method == ctl.GRID
     grid = solve(s.model, s.problem, s.t_end, s.t_eval, rtol=ctl.RTOL, cells=ctl.CELLS)
     np.testing.assert_array_equal(run.solution.delta, grid.delta)

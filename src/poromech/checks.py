@@ -23,7 +23,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SOLID_TOL", "STRESS_TOL", "check_state"]
+__all__ = [
+    "SOLID_TOL",
+    "STRESS_TOL",
+    "check_state",
+    "pressure_drop_limit",
+    "vanishing_diffusivity",
+]
 
 #: Relative tolerance of the solid-volume check under load control, where the finite volumes
 #: conserve it to round-off (a linear invariant of the scheme). Under displacement control it
@@ -123,3 +129,54 @@ def _check_edges(model, problem, row: dict, t: float) -> None:
                 f"pressure_drop = {wall:.12g} Pa",
                 "integration",
             )
+
+
+def vanishing_diffusivity(model, edge: str, phi: float, d: float) -> str | None:
+    """Why an edge held at porosity ``phi`` by the loads cannot drive the flow, or None.
+
+    ``d`` is the diffusivity k (d sigma'/d phi) / mu there. Where it vanishes (the
+    tensile limit of the stress law, M/e for Hencky, where the stiffness is zero; or a
+    permeability that is zero) the edge value is never reached: both methods refuse
+    such loads rather than return a sample that does not move.
+    """
+    if not d <= 0:  # positive, or not a number: another check's
+        return None
+    with np.errstate(all="ignore"):
+        k = float(model.k(phi))
+    max_stress = model.max_stress
+    if not k > 0:
+        why = "the permeability is zero there"
+        limit = ""
+    else:
+        why = "the stiffness d sigma'/d phi is zero there: the end of the stable branch in tension"
+        limit = ""
+        if max_stress is not None:
+            law = type(model.elasticity).__name__
+            why += f", the largest tensile stress {max_stress:.17g} Pa of {law} elasticity"
+            limit = f" (valid range: effective stress < {max_stress:.17g} Pa)"
+    return (
+        f"the loads put the {edge} at porosity {phi:.6g}, where the diffusivity "
+        f"k (d sigma'/d phi) / mu = {d:.3g} of model {model.name!r} vanishes ({why}), so the "
+        f"edge cannot drive the flow; keep the loads strictly inside the limits{limit}"
+    )
+
+
+def pressure_drop_limit(model, load: float, pressure_drop: float) -> str | None:
+    """Why an imposed pressure drop closes the pores at the wall, or None.
+
+    The wall carries the effective stress load - Delta p (Eq. 37); the porosity
+    vanishes there when Delta p reaches the largest steady pressure drop
+    dp_max = load - sigma'(phi = 0) (Eq. E2), as in :func:`poromech.max_values`.
+    """
+    from poromech._validate import distinct
+
+    with np.errstate(all="ignore"):
+        dp_max = float(load) - float(model.stress(0.0))
+    if not pressure_drop >= dp_max:
+        return None
+    shown, limit = distinct(pressure_drop, dp_max)
+    return (
+        f"pressure_drop = {shown} Pa reaches the largest pressure drop of model "
+        f"{model.name!r} for load = {float(load):g} Pa, dp_max = {limit} Pa, at which the "
+        f"porosity vanishes at the wall (valid range: pressure_drop < {limit} Pa; Eq. E2)"
+    )

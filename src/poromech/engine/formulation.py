@@ -43,6 +43,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from poromech.checks import pressure_drop_limit, vanishing_diffusivity
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
@@ -150,11 +151,27 @@ class Lagrangian:
         """The boundary data at time t, with the loads checked against the model's limits."""
         loads = problem.at(t)
         left = float(self.v_of_stress(loads.load, "load"))
+        self._check_edge("free edge", left)
         if loads.flux is not None:
             return Edges(left, None, float(loads.flux))
+        closed = pressure_drop_limit(self.model, loads.load, loads.pressure_drop)
+        if closed is not None:
+            raise ValueError(closed)
         wall = loads.load - loads.pressure_drop
         right = float(self.v_of_stress(wall, "load - pressure_drop (the stress at the wall)"))
+        self._check_edge("wall", right)
         return Edges(left, right, None)
+
+    def _check_edge(self, edge: str, v: float) -> None:
+        """An edge value where the diffusivity vanishes (the tensile limit): a ValueError."""
+        phi = float(self.phi_of_v(v))
+        try:
+            d = float(self.diffusivity(v))
+        except Exception:  # a law that raises: the residual reports it, classified
+            return
+        why = vanishing_diffusivity(self.model, edge, phi, d)
+        if why is not None:
+            raise ValueError(why)
 
     def pressure_drop(self, load: float, v_wall: float) -> float:
         """Delta p = p(delta) - p(L) from the stresses at the edges (Eq. 37)."""

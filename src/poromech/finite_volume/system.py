@@ -18,6 +18,7 @@ import scipy.sparse as sp
 from scipy.optimize import brentq
 
 from poromech import fields, histories
+from poromech.checks import pressure_drop_limit, vanishing_diffusivity
 from poromech.finite_volume.grid import DEFAULT_CELLS, DEFAULT_GRADING, DEFAULT_RELAX, Grid
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
@@ -119,6 +120,9 @@ class BoundaryData:
         try:  # only the inversion of the stress says whether a load is past the limits
             phi_left = m.phi_of_stress(loads.load, "load")
             if loads.flux is None:
+                closed = pressure_drop_limit(m, loads.load, loads.pressure_drop)
+                if closed is not None:
+                    raise ValueError(closed)
                 phi_right = m.phi_of_stress(
                     loads.load - loads.pressure_drop,
                     "load - pressure_drop (the stress at the wall)",
@@ -133,14 +137,9 @@ class BoundaryData:
                     f"= {d} at the {edge}, porosity {phi:.6g}: {m.elasticity!r} and "
                     f"{m.permeability!r} must be finite there"
                 )
-            if d is not None and not d > 0:
-                raise LoadLimitError(
-                    f"the loads put the {edge} at porosity {phi:.6g}, where the diffusivity "
-                    f"k (d sigma'/d phi) / mu = {d:.3g} of model {m.name!r} vanishes (a limit "
-                    "of the laws: the stiffness or the permeability is zero there), so the "
-                    "edge cannot drive the flow; keep the loads strictly inside the limits",
-                    t,
-                )
+            why = None if d is None else vanishing_diffusivity(m, edge, phi, d)
+            if why is not None:
+                raise LoadLimitError(why, t)
         return bc
 
     def __call__(self, t: float) -> Boundary | None:
