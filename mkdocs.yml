@@ -98,6 +98,7 @@ nav:
       - Steady states: theory/steady.md
       - The linear model: theory/linear.md
       - The finite-volume method: theory/numerics.md
+      - Near the physical limits: limits.md
       - The laws labs use: theory/lab-laws.md
       - Cyclic loading and the dynamic modulus: theory/dynamic-modulus.md
   - Tutorials:

@@ -48,6 +48,7 @@ def test_the_docs_have_pages_with_code():
         "theory/steady.md",
         "theory/linear.md",
         "theory/numerics.md",
+        "limits.md",
         "tutorials/consolidation.md",
         "tutorials/pressure-drop.md",
         "tutorials/flux.md",

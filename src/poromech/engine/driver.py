@@ -260,7 +260,7 @@ class _System:
 
     def explain(self, t, u) -> tuple[str, str] | None:
         """The likely cause of a failed integration at (t, u), and its kind: an edge whose
-        diffusivity has nearly vanished (pores closing); None if none is seen."""
+        diffusivity or porosity has nearly vanished (pores closing); None if none is seen."""
         f = self.col.f
         try:
             with np.errstate(all="ignore"):
@@ -272,8 +272,8 @@ class _System:
             if not np.isfinite(value):
                 return f"no porosity at the {edge} carries the imposed loading", "porosity"
             ratio = float(f.diffusivity(value)) / relaxed
-            if ratio < CLOSING_RATIO:
-                phi = float(f.phi_of_v(value))
+            phi = float(f.phi_of_v(value))
+            if ratio < CLOSING_RATIO or phi < CLOSING_RATIO * f.model.phi0:
                 return (
                     f"the pores at the {edge} are closing: its porosity has fallen to "
                     f"{phi:.3g} (phi0 = {f.model.phi0:g}), where the diffusivity is "
