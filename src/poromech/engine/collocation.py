@@ -128,12 +128,10 @@ class Collocation:
 
     @cached_property
     def _potential_bounds(self) -> tuple[float, float]:
-        lo, hi = self._bounds
+        """G at the ends of the stable branch (an infinite one where the law gives none)."""
         with np.errstate(all="ignore"):
-            g = self.f.potential(np.array([lo, hi]))
-        return float(g[0]) if np.isfinite(g[0]) else -np.inf, (
-            float(g[1]) if np.isfinite(g[1]) else np.inf
-        )
+            g_lo, g_hi = (float(g) for g in self.f.potential(np.array(self._bounds)))
+        return (g_lo if np.isfinite(g_lo) else -np.inf, g_hi if np.isfinite(g_hi) else np.inf)
 
     # --- the system -----------------------------------------------------------------
     def fluxes(self, v: np.ndarray, e: Edges):
