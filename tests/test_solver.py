@@ -246,6 +246,26 @@ def test_failed_time_integration_raises_with_the_partial_solution():
     assert info.value.kind in ("integration", "porosity", "model")
 
 
+def test_a_law_not_finite_where_the_wall_s_porosity_is_sought_is_named():
+    class Breaks:
+        """A permeability that is undefined below phi = 0.3."""
+
+        def k(self, phi, material):
+            phi = np.asarray(phi, dtype=float)
+            return np.where(phi > 0.3, (phi / 0.5) ** 2, np.nan)
+
+        def dk(self, phi, material):
+            phi = np.asarray(phi, dtype=float)
+            return np.where(phi > 0.3, 2 * phi / 0.25, np.nan)
+
+    m = pm.Model(pm.Material(), pm.Hencky(), Breaks())
+    with pytest.raises(pm.SolverError) as info:
+        pm.solve(m, pm.FluidDriven(flux=0.1), 1.0, cells=40)
+    err = info.value
+    assert err.kind == "model" and "permeability law" in err.cause and "not finite" in err.cause
+    assert "largest steady flux" not in err.cause and err.partial is not None
+
+
 def test_loads_past_the_limits_fail_before_any_work():
     with pytest.raises(ValueError, match="load"):
         pm.solve(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)

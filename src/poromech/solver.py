@@ -30,6 +30,7 @@ from poromech.finite_volume import (
     default_grid,
     semi_discretize,
 )
+from poromech.finite_volume.edges import LawNotFinite
 from poromech.histories import Sine
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
@@ -170,14 +171,14 @@ def solve(
     # the solid volume: to round-off under load control, to the tolerance under displacement
     displaced = isinstance(problem, Protocol) or problem.control == "displacement"
     record = _Recorder(system, problem, max(SOLID_TOL, 100 * rtol) if displaced else SOLID_TOL)
-    if t_eval is None or t_eval[0] == 0.0:  # the start, as the first span's system sees it
-        record.system = system if plan is not None else system.restrict(*spans[0])
-        record.add(0.0, system.y0)
     bar = progress_bar(t_end) if progress else None
     y = system.y0
     integrator = None
     piece = system
     try:
+        if t_eval is None or t_eval[0] == 0.0:  # the start, as the first span's system sees it
+            record.system = system if plan is not None else system.restrict(*spans[0])
+            record.add(0.0, system.y0)
         for t0, t1 in spans:  # restarted at every corner of the histories, never across one
             if plan is None:
                 piece = system.restrict(t0, t1)
@@ -329,11 +330,13 @@ class _Recorder:
 
     def add(self, t: float, y: np.ndarray) -> None:
         """Record the fields at t, after checking them: no result is returned unchecked."""
-        row = self.system.fields(t, y)
         try:
+            row = self.system.fields(t, y)
             check_state(self.system.model, self.system.problem, row, t, self.solid_tol)
         except StateCheckError as exc:
             raise Failure(exc.cause, t, exc.kind) from None
+        except LawNotFinite as exc:
+            raise Failure(str(exc), t, "model") from None
         self.times.append(t)
         self.rows.append(row)
 

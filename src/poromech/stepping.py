@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from poromech.finite_volume import LoadLimitError
+from poromech.finite_volume.edges import LawNotFinite
 
 if TYPE_CHECKING:
     from poromech.results import Solution
@@ -133,7 +134,11 @@ def step(integrator, system, record, t_eval) -> None:
         )
     for check, cause in _EDGE_CHECKS:
         is_open = getattr(system, check, None)
-        if is_open is not None and not is_open(t_new, integrator.y):
+        try:
+            closed = is_open is not None and not is_open(t_new, integrator.y)
+        except LawNotFinite as exc:  # the laws, not the edge: named as the model's failure
+            raise Failure(str(exc), t_new, "model") from None
+        if closed:
             raise _closed_edge(is_open, cause, integrator, record, t_eval)
     record.step(integrator, t_eval)
 

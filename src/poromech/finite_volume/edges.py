@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 
 from poromech.finite_volume.scheme import FiniteVolume
 
-__all__ = ["bracket", "secant", "wall_is_open", "wall_porosity"]
+__all__ = ["LawNotFinite", "bracket", "secant", "wall_is_open", "wall_porosity"]
 
 #: Gauss-Legendre rule on [0, 1] for the Kirchhoff potential at the wall (nodes, weights).
 _KIRCHHOFF_RULE = tuple(
@@ -98,9 +98,42 @@ def _wall_bracket(fv: FiniteVolume, centre: float, phi_c: float, flux: float):
     return excess, a, b, excess(a), excess(b)
 
 
+class LawNotFinite(ValueError):
+    """The laws of a model give a non-finite diffusivity where an edge's root is sought."""
+
+
+def _check_laws(fv: FiniteVolume, a: float, b: float) -> None:
+    """Raise :class:`LawNotFinite`, naming the laws, if k or d sigma'/d phi is not finite
+    between the porosities a and b (where the wall's root is sought)."""
+    m = fv.model
+    s = a + (b - a) * _KIRCHHOFF_RULE[0]
+    with np.errstate(all="ignore"):
+        k = np.asarray(m.k(s), dtype=float)
+        slope = np.asarray(m.dstress(s), dtype=float)
+    bad = ~(np.isfinite(k) & np.isfinite(slope))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise LawNotFinite(
+            f"the laws of model {m.name!r} are not finite at porosity {s[i]:.6g}: k = "
+            f"{k[i]:.6g} m^2 from the permeability law {m.permeability!r}, d sigma'/d phi = "
+            f"{slope[i]:.6g} Pa from the elasticity law {m.elasticity!r} (the wall's porosity "
+            "under the imposed flux is sought there; see poromech.laws.Permeability and "
+            "Elasticity)"
+        )
+
+
 def wall_is_open(fv: FiniteVolume, centre: float, phi_c: float, flux: float) -> bool:
-    """Whether :func:`wall_porosity` has a root: some wall porosity carries the flux."""
-    _, _, _, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
+    """Whether :func:`wall_porosity` has a root: some wall porosity carries the flux.
+
+    Raises
+    ------
+    LawNotFinite
+        If the laws are not finite where the root is sought (a user law's fault, not a
+        closed wall).
+    """
+    _, a, b, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
+    if np.isfinite(phi_c) and not (np.isfinite(fa) and np.isfinite(fb)):
+        _check_laws(fv, a, b)
     return bool(np.isfinite(fa) and np.isfinite(fb) and fa * fb <= 0)
 
 
@@ -127,10 +160,17 @@ def wall_porosity(fv: FiniteVolume, centre: float, phi_c: float, flux: float) ->
     float
         The wall porosity; NaN if no value on the stable branch carries the flux
         (the pores at the wall have closed).
+
+    Raises
+    ------
+    LawNotFinite
+        If the laws are not finite where the root is sought.
     """
     if flux == 0.0 and 0.0 < phi_c < 1.0:  # an impermeable wall: G(phi_L) = G(phi_c)
         return float(phi_c)
     excess, a, b, fa, fb = _wall_bracket(fv, centre, phi_c, flux)
+    if np.isfinite(phi_c) and not (np.isfinite(fa) and np.isfinite(fb)):
+        _check_laws(fv, a, b)  # the laws' fault, named, rather than a closed wall
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa * fb > 0:
         return math.nan
     if fa == 0.0:
