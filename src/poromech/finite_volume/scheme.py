@@ -260,12 +260,6 @@ class FiniteVolume:
         e2 = np.einsum("ij,ij->i", D * (a2 * z + b2 * z2), mean)  # d grad / d c2
         return grad, e1, e2
 
-    def edge_velocity(self, phi: np.ndarray, ell: float, bc: Boundary, g: Geometry) -> float:
-        """d delta/dt = w(L) - w(delta) of cell porosities ``phi`` under bc (Eq. 31c), alone."""
-        edges = self._edges(bc, phi, g)[0]
-        wn = edges[1] / ell if bc.flux is None else bc.flux
-        return float(wn + edges[0] / ell)
-
     def fluxes(self, t: float, y: np.ndarray, bc: Boundary, g: Geometry | None = None) -> Fluxes:
         """Face fluxes of the state y at time t under boundary data bc."""
         m = self.model
