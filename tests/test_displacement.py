@@ -63,14 +63,17 @@ def test_piston_drainage_steady_state_is_consolidation_s():
 # --- displacement control -----------------------------------------------------------------------
 
 
+METHODS = ["finite-volume", "lagrangian"]
+
+
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("name", ["nonlinear-kKC", "nonlinear-k0", "linear"])
 @pytest.mark.parametrize("drainage", ["both", "piston"])
-def test_relaxation_ends_at_the_load_that_holds_the_displacement(name, drainage):
+def test_relaxation_ends_at_the_load_that_holds_the_displacement(name, drainage, method):
     m = _model(name)
     history = RampHold(0.1, ramp_time=0.2)
-    sol = pm.solve(
-        m, Consolidation(displacement=history, drainage=drainage), 6.0, t_eval=[0.1, 0.2, 6.0]
-    )
+    problem = Consolidation(displacement=history, drainage=drainage)
+    sol = pm.solve(m, problem, 6.0, t_eval=[0.1, 0.2, 6.0], method=method)
     exact = pm.steady_state(m, Consolidation(displacement=0.1))
     assert sol.load[-1] == pytest.approx(float(exact.load), rel=1e-5)
     # the reaction overshoots the equilibrium load during the ramp, then relaxes
@@ -89,18 +92,45 @@ def test_the_imposed_displacement_is_honoured_and_the_solid_conserved():
     np.testing.assert_allclose((L - sol.delta) - fluid, (1 - phi0) * L, rtol=0, atol=1e-10)
 
 
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_the_engine_honours_the_imposed_displacement_to_its_tolerance(drainage):
+    # delta is the integral of 1 - J over the nodes, not a variable of its own: it follows
+    # the imposed history as far as the collocation conserves the solid's volume. Each
+    # corner of the history starts a fresh layer at the edges (the flux there jumps), which
+    # the nodes resolve after about 1e-3 T_pe; from then on delta is within 1e-9 L at any
+    # integration tolerance (measured: 2e-10 to 5e-10 L). (Through the piston alone, twice
+    # this displacement seals the piston at t = 0.388, as the finite volumes find too.)
+    m = _model()
+    top = 0.12 if drainage == "both" else 0.06
+    history = Table((0.0, 0.05, 0.3, 0.4), (0.0, top / 2.4, top / 2.4, top))
+    problem = Consolidation(displacement=history, drainage=drainage)
+    for rtol in (1e-6, 1e-9):
+        sol = pm.solve(m, problem, 1.0, method="lagrangian", rtol=rtol)
+        since = np.min([np.where(sol.t >= c, sol.t - c, np.inf) for c in history.times], axis=0)
+        late = since >= 1e-3 * m.material.T_pe
+        assert late.sum() > 50
+        expected = np.array([history(t) for t in sol.t[late]])
+        np.testing.assert_allclose(sol.delta[late], expected, rtol=0, atol=1e-9 * m.material.L)
+
+
 def _cell_porosity(sol):
     # cell averages from the fluid volumes: the profile's interior nodes are the cell centres
     return sol.phi[:, 1:-1]
 
 
-def test_displacement_control_needs_the_load_a_load_controlled_run_took():
+@pytest.mark.parametrize("method", METHODS)
+def test_displacement_control_needs_the_load_a_load_controlled_run_took(method):
     m = _model()
     t = np.linspace(0.0, 0.6, 601)
     creep = pm.solve(m, Consolidation(pm.Ramp(0.0, -0.4, 0.3)), 0.6, t_eval=t, rtol=1e-9)
     spline = CubicSpline(t, creep.delta)
     relax = pm.solve(
-        m, Consolidation(displacement=lambda s: float(spline(s))), 0.6, t_eval=t[1:], rtol=1e-9
+        m,
+        Consolidation(displacement=lambda s: float(spline(s))),
+        0.6,
+        t_eval=t[1:],
+        rtol=1e-9,
+        method=method,
     )
     check = (t[1:] > 0.02) & (np.abs(t[1:] - 0.3) > 0.02)  # away from the start and the corner
     np.testing.assert_allclose(relax.load[check], creep.load[1:][check], rtol=0, atol=2e-3)
@@ -117,14 +147,16 @@ def test_relaxation_converges_at_second_order_in_space():
     assert 2.0**1.5 < e1 / e2 < 2.0**2.7
 
 
-def test_piston_drained_relaxation_is_half_of_a_sample_twice_as_long():
+@pytest.mark.parametrize("method", METHODS)
+def test_piston_drained_relaxation_is_half_of_a_sample_twice_as_long(method):
     short, long_ = _model(L=1.0), _model(L=2.0)
     t = np.array([0.1, 0.3, 1.0])
-    half = pm.solve(
-        short, Consolidation(displacement=RampHold(0.05, 0.3), drainage="piston"), 1.0, t_eval=t
+    piston = Consolidation(displacement=RampHold(0.05, 0.3), drainage="piston")
+    half = pm.solve(short, piston, 1.0, t_eval=t, method=method)
+    both = pm.solve(
+        long_, Consolidation(displacement=RampHold(0.1, 0.3)), 1.0, t_eval=t, method=method
     )
-    both = pm.solve(long_, Consolidation(displacement=RampHold(0.1, 0.3)), 1.0, t_eval=t)
-    np.testing.assert_allclose(half.load, both.load, rtol=2e-3)
+    np.testing.assert_allclose(half.load, both.load, rtol=2e-3 if method != "lagrangian" else 1e-6)
 
 
 @pytest.mark.parametrize("drainage", ["both", "piston"])
@@ -242,15 +274,17 @@ def test_consolidation_takes_exactly_one_of_load_and_displacement():
         Consolidation(-0.5, drainage="top")
 
 
-def test_a_displacement_that_jumps_at_the_start_is_refused():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_displacement_that_jumps_at_the_start_is_refused(method):
     with pytest.raises(ValueError, match="cannot be displaced instantly.*RampHold"):
-        pm.solve(_model(), Consolidation(displacement=0.1), 1.0)
+        pm.solve(_model(), Consolidation(displacement=0.1), 1.0, method=method)
 
 
-def test_a_displacement_past_the_pores_closing_is_refused_before_any_work():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_displacement_past_the_pores_closing_is_refused_before_any_work(method):
     m = _model()
     with pytest.raises(ValueError, match=r"displacement = 0.8 m \(t = 8 s\).*valid range"):
-        pm.solve(m, Consolidation(displacement=pm.Ramp(0.0, 0.8, 8.0)), 8.0)
+        pm.solve(m, Consolidation(displacement=pm.Ramp(0.0, 0.8, 8.0)), 8.0, method=method)
     with pytest.raises(ValueError, match="a RampTo target"):
         pm.solve(m, pm.Protocol(pm.RampTo(displacement=0.55, over=1.0)), 1.0)
 
@@ -267,10 +301,12 @@ def test_a_displacement_that_passes_the_limit_between_checks_is_a_located_failur
     assert err.value.partial.t.size > 0
 
 
-def test_a_ramp_too_fast_seals_the_piston_with_its_own_message():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_ramp_too_fast_seals_the_piston_with_its_own_message(method):
     m = _model()
+    problem = Consolidation(displacement=RampHold(0.1, 0.05), drainage="piston")
     with pytest.raises(pm.SolverError, match="pores at the piston") as err:
-        pm.solve(m, Consolidation(displacement=RampHold(0.1, 0.05), drainage="piston"), 1.0)
+        pm.solve(m, problem, 1.0, method=method)
     assert err.value.kind == "porosity"
     assert err.value.partial.load[-1] < -0.5
 
@@ -280,17 +316,29 @@ def test_steady_displacement_outside_the_range_is_refused():
         pm.steady_state(_model(), Consolidation(displacement=0.6))
 
 
-def test_the_lagrangian_method_refuses_displacement_control_clearly():
-    with pytest.raises(ValueError, match="displacement"):
-        pm.solve(_model(), Consolidation(displacement=RampHold(0.1, 1.0)), 1.0, method="lagrangian")
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_the_engine_s_relaxation_is_the_converged_finite_volumes(drainage):
+    # the reference: finite volumes on 400 and 800 cells, Richardson-extrapolated (second order)
+    m = _model()
+    problem = Consolidation(displacement=RampHold(0.05, ramp_time=0.3), drainage=drainage)
+    t = np.array([0.05, 0.2, 0.3, 0.5, 1.0, 2.0])
+    fine = [
+        pm.solve(m, problem, 2.0, t_eval=t, cells=n, rtol=1e-10, atol=1e-12).load
+        for n in (400, 800)
+    ]
+    reference = (4.0 * fine[1] - fine[0]) / 3.0
+    assert np.max(np.abs(fine[1] - reference)) > 1e-7  # the extrapolation matters at this scale
+    run = pm.solve(m, problem, 2.0, t_eval=t, method="lagrangian", rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(run.load, reference, rtol=0, atol=1e-6 * np.max(np.abs(reference)))
 
 
-def test_a_20_percent_ramp_over_half_a_poroelastic_time_seals_the_piston_near_039():
+@pytest.mark.parametrize("method", METHODS)
+def test_a_20_percent_ramp_over_half_a_poroelastic_time_seals_the_piston_near_039(method):
     # nonlinear-kKC, phi0 = 0.5, impermeable wall: the piston seals itself at about 0.39 T_pe
     m = _model()
     problem = Consolidation(displacement=RampHold(0.2, 0.5), drainage="piston")
     with pytest.raises(pm.SolverError, match="pores at the piston") as err:
-        pm.solve(m, problem, 1.0)
+        pm.solve(m, problem, 1.0, method=method)
     assert err.value.kind == "porosity"
     assert err.value.t == pytest.approx(0.39, abs=0.01)
     assert err.value.partial.t[-1] <= err.value.t
@@ -309,17 +357,19 @@ class _Stiffening:
         return 0.5 * material.M * (1.0 + 1.0 / J**2)
 
 
+@pytest.mark.parametrize("method", METHODS)
 @pytest.mark.parametrize("name", [*pm.MODELS, "user law"])
-def test_displacement_control_serves_every_model_and_user_laws(name):
+def test_displacement_control_serves_every_model_and_user_laws(name, method):
     material = pm.Material(phi0=0.5)
     if name == "user law":
         m = pm.Model(material, _Stiffening(), pm.KozenyCarman(), kinematics="exact", name="user")
     else:
         m = pm.model(name, material=material)
     problem = Consolidation(displacement=RampHold(0.08, 0.3), drainage="piston")
-    run = pm.solve(m, problem, 12.0, t_eval=[0.3, 12.0], cells=80)
+    resolution = {"cells": 80} if method == "finite-volume" else {}
+    run = pm.solve(m, problem, 12.0, t_eval=[0.3, 12.0], method=method, **resolution)
     held = pm.steady_state(m, Consolidation(displacement=0.08))
     assert run.load[-1] == pytest.approx(float(held.load), rel=1e-6)
     assert run.load[0] < run.load[-1] < 0.0
-    if m.exact:  # the linear model conserves its linearised volume, not this one
+    if m.exact and method == "finite-volume":  # (the engine's is (1 - phi0) L identically)
         np.testing.assert_allclose(run.solid_volume(), 0.5, rtol=0, atol=1e-9)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "check_continuous",
     "SOLID_TOL",
     "STRESS_TOL",
     "check_state",
@@ -56,7 +57,8 @@ def check_state(model, problem, row: dict, t: float, solid_tol: float = SOLID_TO
     StateCheckError
         Naming the failed check and the values.
     """
-    bad = [k for k, v in row.items() if not np.all(np.isfinite(v))]
+    finite = np.isfinite(np.concatenate([np.ravel(v) for v in row.values()])).all()
+    bad = [] if finite else [k for k, v in row.items() if not np.all(np.isfinite(v))]
     if bad:
         if "phi" in bad and not np.isfinite(np.asarray(row["phi"])[-1]):
             raise StateCheckError(
@@ -180,3 +182,16 @@ def pressure_drop_limit(model, load: float, pressure_drop: float) -> str | None:
         f"{model.name!r} for load = {float(load):g} Pa, dp_max = {limit} Pa, at which the "
         f"porosity vanishes at the wall (valid range: pressure_drop < {limit} Pa; Eq. E2)"
     )
+
+
+def check_continuous(model, problem, delta: float, t: float) -> None:
+    """An imposed displacement must start where the sample is: it enters through its rate."""
+    start = problem.at(t).displacement
+    L = model.material.L
+    if not abs(start - delta) <= 1e-12 * L:
+        raise ValueError(
+            f"the displacement is {start:.6g} m at the start (t = {t:g} s) but the free edge is "
+            f"at {delta:.6g} m: a saturated sample of incompressible constituents cannot be "
+            "displaced instantly (the fluid cannot leave in no time); start the history from "
+            "the edge's position, e.g. displacement=poromech.RampHold(peak, ramp_time=...)"
+        )

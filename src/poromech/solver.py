@@ -21,7 +21,7 @@ import numpy as np
 from scipy.integrate import BDF
 
 from poromech import _validate, units
-from poromech.checks import SOLID_TOL, StateCheckError, check_state
+from poromech.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
 from poromech.finite_volume import (
     DEFAULT_CELLS,
     DEFAULT_GRADING,
@@ -153,13 +153,13 @@ def solve(
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "finite-volume" and nodes is not None:
+        raise ValueError('nodes applies to method="lagrangian" only; use cells')
+    _check_reachable(model, problem, t_end)
     if method == "lagrangian":
         return _solve_lagrangian(
             model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress
         )
-    if nodes is not None:
-        raise ValueError('nodes applies to method="lagrangian" only; use cells')
-    _check_reachable(model, problem, t_end)
     cuts = sorted({t for t in problem.breakpoints if 0.0 < t < t_end})
     spans = list(zip([0.0, *cuts], [*cuts, t_end], strict=True))
     plan = problem.plan() if isinstance(problem, Protocol) else None
@@ -308,10 +308,7 @@ def _solve_lagrangian(model, problem, t_end, t_eval, nodes, rtol, atol, initial,
             'method="lagrangian" does not run protocols yet; use the default method="finite-volume"'
         )
     if problem.control == "displacement":
-        raise ValueError(
-            'method="lagrangian" does not take an imposed displacement yet; use the default '
-            'method="finite-volume"'
-        )
+        check_continuous(model, problem, 0.0, 0.0)
     return solve_lagrangian(
         model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol, progress=progress
     )

@@ -3,9 +3,9 @@ r"""The Lagrangian problem collocated on Chebyshev nodes: residual, dense Jacobi
 At the N + 1 Gauss-Lobatto nodes of [0, L] (:mod:`~poromech.engine.chebyshev`),
 with :math:`D_1` the differentiation matrix, the Darcy flux at the nodes is the
 derivative of the Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}\,\mathrm{d}v`,
-:math:`w = -D_1 G(v)`, and the interior nodes obey
+:math:`w = -D_1 g` with :math:`g_j = G(v_j)`, and the interior nodes obey
 
-.. math:: \dot v_j = -(D_1 w)_j = (D_1 D_1 G(v))_j, \qquad j = 1, \dots, N-1 .
+.. math:: \dot v_j = -(D_1 w)_j = (D_1 D_1 g)_j, \qquad j = 1, \dots, N-1 .
 
 In the continuum :math:`w = -\mathcal{D}(v)\,v_X = -G_X`; collocated, the
 interpolant of G is differentiated instead of that of v. Where D nearly vanishes
@@ -14,16 +14,31 @@ steepens without bound there while G stays smooth (G is linear in X at steady
 state, and the steady states are then exact at the nodes): the flux through the
 edge stays right, and few nodes resolve the layer.
 
-The boundary values are eliminated: v_0 and (under an imposed pressure drop)
-v_N are the known edge values; under an imposed flux v_N solves
-:math:`(D_1 G(v))_N = -q`, an equation monotone in v_N (G increases), so that its
-root on the stable branch is unique (none: the wall has closed); w_N = q is
-imposed exactly, and the Jacobian carries dv_N/dv_j by implicit differentiation.
-The unknowns are the interior values, the Jacobian is dense,
+**The edges are eliminated in the potential.** Each edge holds either its value
+(an applied effective stress: g = G(v), known) or its Darcy flux,
+:math:`(D_1 g)_e = -w_e`, a condition *linear* in g. So the edges' potentials are
+a fixed linear function of the interior ones and of the boundary data c(t),
+:math:`g = E\,g_\mathrm{int} + F\,c`, and
 
-.. math:: \frac{\partial \dot v}{\partial v} = D_1 D_1\,\mathrm{diag}(\mathcal{D}(v))
+.. math:: \dot v_\mathrm{int} = K\,G(v_\mathrm{int}) + K_c\,c(t), \qquad
+          \frac{\partial \dot v_\mathrm{int}}{\partial v_\mathrm{int}} =
+          K\,\mathrm{diag}(\mathcal{D}(v_\mathrm{int})),
 
-restricted to the interior (plus the wall column under an imposed flux).
+with K = (D_1 D_1 E) and K_c = (D_1 D_1 F) on the interior rows, constant matrices:
+no edge value is solved for to advance the state. The edge *value* under a flux,
+v_e = G^{-1}(g_e), is needed only where the fields are read (monotone: G increases
+on the stable branch, so the root is unique, and there is none when g_e lies past
+G's range: the pores there have closed, or the tension limit is passed). The edge
+conditions (:data:`EDGE_KINDS`):
+
+* ``"values"``: a load at the free edge and a pressure drop at the wall (Eq. 37).
+* ``"wall flux"``: a load at the free edge and the total flux q = w(L) at the wall
+  (a fluid-driven flux; a sample drained through the piston only, q = 0).
+* ``"fluxes"``: an imposed displacement over an impermeable wall: w(L) = q = 0 and
+  the piston's Darcy flux w(0) = q - d delta/dt (delta' = w(L) - w(0), Eqs. 31c, 35).
+* ``"tied"``: an imposed displacement drained through both faces: the two edges
+  carry the same effective stress (no pressure drop), one unknown value, and
+  w(L) - w(0) = d delta/dt.
 """
 
 from __future__ import annotations
@@ -36,15 +51,24 @@ from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
 from poromech.engine.formulation import Edges, Lagrangian
 
-__all__ = ["DEFAULT_NODES", "Collocation"]
+__all__ = ["DEFAULT_NODES", "EDGE_KINDS", "Collocation", "edge_kind"]
 
 #: Default number of Chebyshev intervals (N; N + 1 nodes, N - 1 unknowns).
 DEFAULT_NODES = 32
-#: Newton's iteration for the wall value under an imposed flux (safeguarded by bisection).
-WALL_TOL = 1e-15
-WALL_MAX = 60
-#: A few units of rounding: the wall's potential equals its target to this, relative.
+#: The edge conditions the collocation eliminates (see the module docstring).
+EDGE_KINDS = ("values", "wall flux", "fluxes", "tied")
+#: Newton's iteration for an edge value from its potential (safeguarded by bisection).
+EDGE_TOL = 1e-15
+EDGE_MAX = 60
+#: A few units of rounding: an edge's potential equals its target to this, relative.
 ROUND = 4.0 * np.finfo(float).eps
+
+
+def edge_kind(e: Edges) -> str:
+    """Which of :data:`EDGE_KINDS` the boundary data ``e`` impose."""
+    if e.rate is None:
+        return "values" if e.flux is None else "wall flux"
+    return "tied" if e.flux is None else "fluxes"
 
 
 class Collocation:
@@ -55,72 +79,132 @@ class Collocation:
     formulation : Lagrangian
     nodes : int
         N, the number of Chebyshev intervals.
-    flux_wall : bool
-        Whether the wall condition is an imposed flux (else the wall value is known).
+    kind : str
+        The edge conditions, one of :data:`EDGE_KINDS`.
     """
 
-    def __init__(self, formulation: Lagrangian, nodes: int, flux_wall: bool):
+    def __init__(self, formulation: Lagrangian, nodes: int, kind: str):
+        if kind not in EDGE_KINDS:
+            raise ValueError(f"unknown edge conditions {kind!r}; choose one of {EDGE_KINDS}")
         self.f = formulation
         self.cheb = Chebyshev(nodes, formulation.length)
         self.n = self.cheb.n
-        self.flux_wall = bool(flux_wall)
+        self.kind = kind
         self.Q = to_wall(self.n, formulation.length)
-        self._wall_guess = 1.0
+        E, F = _elimination(self.cheb.D1, kind)
+        D2 = self.cheb.D2[1:-1]
+        self.K, self.Kc = D2 @ E, D2 @ F  # dv/dt = K g_int + Kc c
+        self.W, self.Wc = -(self.cheb.D1 @ E), -(self.cheb.D1 @ F)  # w = W g_int + Wc c
+        self.P, self.R = E[[0, -1]], F[[0, -1]]  # the edges' potentials
+        self._data_memo: tuple = (None, None)
 
     @property
     def size(self) -> int:
         """The number of unknowns, N - 1 (the interior nodes)."""
         return self.n - 1
 
+    # --- the boundary data -------------------------------------------------------------
+    def data(self, e: Edges) -> np.ndarray:
+        """The boundary data c of the elimination: G of an imposed edge value, minus an
+        imposed Darcy flux, or the rate d delta/dt (``"tied"``)."""
+        if self._data_memo[0] == e:
+            return self._data_memo[1]
+        f = self.f
+        if self.kind == "values":
+            c = f.potential(np.array([e.v_left, e.v_right]))
+        elif self.kind == "wall flux":
+            c = np.array([float(f.potential(e.v_left)), -e.flux])
+        elif self.kind == "fluxes":
+            c = np.array([-(e.flux - e.rate), -e.flux])
+        else:
+            c = np.array([e.rate, 0.0])
+        self._data_memo = (e, c)
+        return c
+
     # --- the state ------------------------------------------------------------------
+    def edge_potentials(self, u: np.ndarray, e: Edges) -> np.ndarray:
+        """(g_0, g_N), the potentials at the two edges."""
+        return self.P @ self.f.potential(u) + self.R @ self.data(e)
+
+    def states(self, U: np.ndarray, edges: list[Edges]) -> tuple[np.ndarray, np.ndarray]:
+        """v and the Darcy flux w at all the nodes for several states (rows of U), one Edges
+        each: the edge values imposed, or the roots of G(v) = g there (NaN where none), all
+        found at once; imposed edge fluxes exactly."""
+        U = np.atleast_2d(U)
+        G = self.f.potential(U)
+        C = np.array([self.data(e) for e in edges])
+        V = np.empty((U.shape[0], self.n + 1))
+        V[:, 1:-1] = U
+        W = G @ self.W.T + C @ self.Wc.T
+        if self.kind in ("values", "wall flux"):
+            V[:, 0] = [e.v_left for e in edges]
+        if self.kind == "values":
+            V[:, -1] = [e.v_right for e in edges]
+            return V, W
+        g = G @ self.P.T + C @ self.R.T
+        if self.kind == "wall flux":
+            V[:, -1] = self.inverse_potential(g[:, 1])
+        else:
+            V[:, [0, -1]] = self.inverse_potential(g)
+        if self.kind in ("wall flux", "fluxes"):
+            W[:, -1] = [e.flux for e in edges]
+        if self.kind == "fluxes":
+            W[:, 0] = [e.flux - e.rate for e in edges]
+        return V, W
+
     def full(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """v at all the nodes from the interior values and the boundary data."""
-        v = np.empty(self.n + 1)
-        v[0] = e.v_left
-        v[1:-1] = u
-        v[-1] = self.wall_value(v, e.flux) if self.flux_wall else e.v_right
-        return v
+        return self.states(u, [e])[0][0]
 
-    def wall_value(self, v: np.ndarray, q: float) -> float:
-        """The wall value v_N with (D_1 G(v))_N = -q, the rest of v given (NaN if none).
-
-        G(v_N) = (-q - sum_{j<N} (D_1)_{Nj} G(v_j)) / (D_1)_{NN} has one root at most on
-        the stable branch (G increases with v): Newton's method from the last wall value,
-        kept inside the bracket [v(phi = 0), the tension limit] by bisection. No root: the
-        imposed flux needs a wall porosity below zero (the wall has closed, above the
-        largest steady flux) or past the tension limit.
-        """
-        d_row = self.cheb.D1[-1]
-        f = self.f
-        target = (-q - float(d_row[:-1] @ f.potential(v[:-1]))) / float(d_row[-1])
-        lo, hi = self._bounds
+    def edges_open(self, u: np.ndarray, e: Edges) -> tuple[bool, bool]:
+        """Whether each edge has a value on the stable branch (always, where it is imposed):
+        an edge under a flux closes when its potential leaves the range of G."""
+        if self.kind == "values":
+            return True, True
         g_lo, g_hi = self._potential_bounds
-        if not (np.isfinite(target) and g_lo < target < g_hi):
-            return float("nan")
-        x = min(max(self._wall_guess, lo), hi)
-        if not lo < x < hi:
-            x = 0.5 * (lo + hi)
-        for _ in range(WALL_MAX):
-            r = float(f.potential(x)) - target
-            if abs(r) <= ROUND * abs(target):  # G(x) = target to rounding
+        g = self.edge_potentials(u, e)
+        inside = (g_lo < g) & (g < g_hi)
+        if self.kind == "wall flux":
+            return True, bool(inside[1])
+        return bool(inside[0]), bool(inside[1])
+
+    def inverse_potential(self, target: np.ndarray) -> np.ndarray:
+        """v with G(v) = target, elementwise on the stable branch (NaN where none).
+
+        G increases with v: Newton's method from v = 1, kept inside the bracket
+        [v(phi = 0), the tension limit] by bisection.
+        """
+        target = np.asarray(target, dtype=float)
+        f = self.f
+        lo0, hi0 = self._bounds
+        g_lo, g_hi = self._potential_bounds
+        ok = np.isfinite(target) & (g_lo < target) & (target < g_hi)
+        lo = np.full(target.shape, lo0)
+        hi = np.full(target.shape, hi0)
+        x = np.clip(np.ones(target.shape), lo0, hi0)
+        x = np.where((lo < x) & (x < hi), x, 0.5 * (lo + hi))
+        t = np.where(ok, target, 0.0)
+        done = ~ok
+        for _ in range(EDGE_MAX):
+            r = f.potential(x) - t
+            done |= np.abs(r) <= ROUND * np.abs(t)
+            if done.all():
                 break
-            if r > 0:
-                hi = x
-            else:
-                lo = x
-            d = float(f.diffusivity(x))
-            step = r / d if d > 0 else np.inf
-            new = x - step
-            if not lo <= new <= hi:  # outside the bracket: bisect instead
-                new = 0.5 * (lo + hi)
-                step = x - new
-            x = new
-            if abs(step) < WALL_TOL * max(abs(x), 1.0) or hi - lo < WALL_TOL * max(abs(x), 1.0):
+            hi = np.where(r > 0, x, hi)
+            lo = np.where(r > 0, lo, x)
+            d = f.diffusivity(x)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                new = np.where(d > 0, x - r / d, np.nan)
+            outside = ~((lo <= new) & (new <= hi))
+            new = np.where(outside, 0.5 * (lo + hi), new)
+            small = np.abs(new - x) < EDGE_TOL * np.maximum(np.abs(new), 1.0)
+            x = np.where(done, x, new)
+            done |= small | (hi - lo < EDGE_TOL * np.maximum(np.abs(x), 1.0))
+            if done.all():
                 break
         else:
-            return float("nan")
-        self._wall_guess = x
-        return x
+            x = np.where(done, x, np.nan)
+        return np.where(ok, x, np.nan)
 
     @cached_property
     def _bounds(self) -> tuple[float, float]:
@@ -134,54 +218,31 @@ class Collocation:
         return (g_lo if np.isfinite(g_lo) else -np.inf, g_hi if np.isfinite(g_hi) else np.inf)
 
     # --- the system -----------------------------------------------------------------
-    def fluxes(self, v: np.ndarray, e: Edges):
-        """(dv/dX, w) at the nodes, w = -D_1 G(v); w_N = q exactly under an imposed flux."""
-        g = self.cheb.D1 @ v
-        w = -(self.cheb.D1 @ self.f.potential(v))
-        if self.flux_wall:
-            w[-1] = e.flux
-        return g, w
+    def fluxes(self, u: np.ndarray, e: Edges) -> np.ndarray:
+        """The Darcy flux w at the nodes, w = -D_1 g; imposed edge fluxes exactly."""
+        return self.states(u, [e])[1][0]
 
     def rhs(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """dv/dt at the interior nodes."""
-        v = self.full(u, e)
-        _, w = self.fluxes(v, e)
-        return -(self.cheb.D1[1:-1] @ w)
+        return self.K @ self.f.potential(u) + self.Kc @ self.data(e)
 
     def rhs_stages(self, U: np.ndarray, edges: list[Edges]) -> np.ndarray:
         """dv/dt at the interior nodes for several states at once (rows of U), one Edges each."""
-        V = np.empty((U.shape[0], self.n + 1))
-        V[:, 1:-1] = U
-        V[:, 0] = [e.v_left for e in edges]
-        if self.flux_wall:
-            V[:, -1] = [self.wall_value(v, e.flux) for v, e in zip(V, edges, strict=True)]
-        else:
-            V[:, -1] = [e.v_right for e in edges]
-        W = -(self.f.potential(V) @ self.cheb.D1.T)
-        if self.flux_wall:
-            W[:, -1] = [e.flux for e in edges]
-        return -(W @ self.cheb.D1[1:-1].T)
+        C = np.array([self.data(e) for e in edges])
+        return self.f.potential(U) @ self.K.T + C @ self.Kc.T
 
     def jacobian(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """The dense Jacobian of :meth:`rhs` with respect to the interior values."""
-        v = self.full(u, e)
-        D1 = self.cheb.D1
-        d = self.f.diffusivity(v)
-        inner = D1 * d[None, :]  # -dw/dv
-        if not self.flux_wall:
-            return (D1[1:-1] @ inner)[:, 1:-1]
-        inner[-1] = 0.0  # w_N = q does not depend on v
-        A = D1[1:-1] @ inner
-        dwall = -D1[-1, 1:-1] * d[1:-1] / (D1[-1, -1] * d[-1])  # from (D_1 G(v))_N = -q
-        return A[:, 1:-1] + np.outer(A[:, -1], dwall)
+        return self.K * self.f.diffusivity(u)[None, :]
 
     # --- observables ----------------------------------------------------------------
-    def fields(self, v: np.ndarray, w: np.ndarray, load: float, u_s=None) -> dict:
+    def fields(self, v: np.ndarray, w: np.ndarray, load: float | None, u_s=None) -> dict:
         """Every field of the state v, with the Darcy flux w at the nodes.
 
         Returns the fields of :func:`poromech.fields.node_fields` on the nodes,
         empty ``x_faces``/``X_faces`` (no cells), and the scalars delta, flux,
-        pressure_drop and load. The displacement u_s(X) = -int_X^L (v - 1) dX'
+        pressure_drop and load (the reaction at the free edge when ``load`` is None:
+        the effective stress there). The displacement u_s(X) = -int_X^L (v - 1) dX'
         (u_s(L) = 0, delta = u_s(0)) is integrated from v unless given.
         """
         f = self.f
@@ -192,6 +253,8 @@ class Collocation:
         phi = f.phi_of_v(v)
         q = float(w[-1])  # at the wall v_s = 0: the total flux is the Darcy flux
         out = fields.node_fields(f.model, zeta, phi, u_s, w, q)
+        if load is None:
+            load = float(out["sigma_xx"][0])
         out["x_faces"] = out["X_faces"] = np.empty(0)
         out.update(
             delta=float(u_s[0]),
@@ -200,3 +263,29 @@ class Collocation:
             load=float(load),
         )
         return out
+
+
+def _elimination(D1: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
+    """E, F with g = E g_int + F c at all the nodes for the edge conditions ``kind``."""
+    n = D1.shape[0] - 1
+    m = n - 1
+    inner = slice(1, -1)
+    E = np.zeros((n + 1, m))
+    E[inner] = np.eye(m)
+    F = np.zeros((n + 1, 2))
+    if kind == "values":  # g_0 = c_0, g_N = c_1
+        F[0, 0] = F[-1, 1] = 1.0
+    elif kind == "wall flux":  # g_0 = c_0; (D1 g)_N = c_1
+        F[0, 0] = 1.0
+        E[-1] = -D1[-1, inner] / D1[-1, -1]
+        F[-1] = [-D1[-1, 0] / D1[-1, -1], 1.0 / D1[-1, -1]]
+    elif kind == "fluxes":  # (D1 g)_0 = c_0, (D1 g)_N = c_1
+        A = D1[np.ix_([0, -1], [0, -1])]
+        A_inv = np.linalg.inv(A)
+        E[[0, -1]] = -A_inv @ D1[[0, -1], inner]
+        F[[0, -1]] = A_inv
+    else:  # g_0 = g_N; (D1 g)_0 - (D1 g)_N = c_0
+        s = D1[0, 0] + D1[0, -1] - D1[-1, 0] - D1[-1, -1]
+        E[0] = E[-1] = -(D1[0, inner] - D1[-1, inner]) / s
+        F[0, 0] = F[-1, 0] = 1.0 / s
+    return E, F

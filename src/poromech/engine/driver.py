@@ -33,7 +33,7 @@ from scipy.special import erfcinv
 from poromech import fields
 from poromech.checks import StateCheckError, check_state
 from poromech.engine.chebyshev import Chebyshev, coefficients
-from poromech.engine.collocation import DEFAULT_NODES, Collocation
+from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
@@ -41,7 +41,7 @@ from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
 from poromech.finite_volume.system import CLOSING_RATIO
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven, Ramp, Table
+from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
 from poromech.stepping import Failure, SolverError, guarded, progress_bar, step
 
@@ -56,6 +56,8 @@ INTERACTION_TOL = 1e-12
 INTEGRATOR = "numpy"
 #: Up to this many output times, the integrator is restarted at each to land on it.
 MAX_LANDINGS = 32
+#: The recorder makes the fields of this many output states at once (see ``_Recorder.flush``).
+FLUSH_EVERY = 64
 #: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
 NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
 #: The last Chebyshev coefficients of the starting profile must be below this times rtol.
@@ -82,8 +84,7 @@ def solve_lagrangian(
     loads = _Loads(f, problem)
     e0 = f.edges(problem, 0.0)  # loads past the limits at the start: a ValueError
     start = _Start(f, problem, e0, t_end)
-    col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, e0.flux is not None)
-    system = _System(col, loads)
+    col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, edge_kind(e0))
     record = _Recorder(col, loads, model, problem)
     bar = progress_bar(t_end) if progress else None
     try:
@@ -100,14 +101,26 @@ def solve_lagrangian(
             if t_eval is None or (t_eval == t).any():
                 record.add(t, u)
         for t_a, t_b in _phases(problem, t, t_end):
+            record.loads = loads.restrict(t_a, t_b)  # the rates of this smooth piece
+            system = _System(col, record.loads)
             outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
             for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
                 record.add(t_out, u_out)
             u = record.last_u
+            record.flush()  # the loads of the next phase are another piece's
     except Failure as exc:
-        partial = record.solution("failed: " + exc.cause, success=False)
-        raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
+        failure = exc
+        try:  # a state recorded before the failure may have failed its checks first
+            record.flush()
+        except Failure as earlier:
+            failure = earlier
+        partial = record.solution("failed: " + failure.cause, success=False)
+        raise SolverError(failure.cause, failure.t, partial, failure.kind) from failure.__cause__
     except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
+        try:
+            record.flush()
+        except Failure:
+            pass
         exc.partial = record.solution("interrupted", success=False)
         last = record.times[-1] if record.times else 0.0
         exc.add_note(f"solve interrupted after t = {last:.6g}")
@@ -202,12 +215,7 @@ class _Sink:
 
 def _phases(problem, t_start: float, t_end: float):
     """Consecutive intervals between the corners of the load histories."""
-    corners = set()
-    for name in ("load", "pressure_drop", "flux"):
-        value = getattr(problem, name, None)
-        if isinstance(value, Ramp | Table):
-            corners.update(float(c) for c in value.breakpoints)
-    cuts = sorted(c for c in corners if t_start < c < t_end)
+    cuts = sorted({c for c in problem.breakpoints if t_start < c < t_end})
     bounds = [t_start, *cuts, t_end]
     return list(zip(bounds[:-1], bounds[1:], strict=True))
 
@@ -219,6 +227,14 @@ class _Loads:
         self.f, self.problem = f, problem
         self._cache = f.edges(problem, 0.0) if problem.is_constant else None
 
+    def restrict(self, t_a: float, t_b: float) -> _Loads:
+        """The loads of the histories' smooth piece on [t_a, t_b] (a rate at a corner is the
+        piece's, not the next one's)."""
+        if self.problem.is_constant:
+            return self
+        scale = self.f.model.material.T_pe
+        return _Loads(self.f, self.problem.piece(t_a, t_b, scale))
+
     def __call__(self, t: float) -> Edges:
         if self._cache is not None:
             return self._cache
@@ -227,7 +243,8 @@ class _Loads:
         except ValueError as exc:
             raise LoadLimitError(str(exc), t) from None
 
-    def load(self, t: float) -> float:
+    def load(self, t: float) -> float | None:
+        """The applied load at t (None under displacement control: the load is the reaction)."""
         return self.problem.at(t).load
 
 
@@ -248,15 +265,23 @@ class _System:
         return np.nan_to_num(self.col.jacobian(u, self.boundaries(t)), nan=0.0)
 
     def porosity(self, t, u):
-        v = self.col.full(u, self.boundaries(t))
+        """The porosity at the interior nodes and the edges whose values are imposed (an edge
+        under a flux is checked by :meth:`wall_open` and :meth:`piston_open`)."""
+        e = self.boundaries(t)
+        v = [e.v_left] if e.v_left is not None else []
+        v = [*v, *u, *([e.v_right] if e.v_right is not None else [])]
         with np.errstate(invalid="ignore"):
-            return np.nan_to_num(self.col.f.phi_of_v(v), nan=-1.0)
+            return np.nan_to_num(self.col.f.phi_of_v(np.array(v)), nan=-1.0)
 
     def wall_open(self, t, u) -> bool:
         """Whether a wall value on the stable branch carries the imposed flux (always, under
         an imposed pressure drop): the check of :func:`poromech.stepping.step` after a step."""
-        e = self.boundaries(t)
-        return e.flux is None or bool(np.isfinite(self.col.full(u, e)[-1]))
+        return self.col.edges_open(u, self.boundaries(t))[1]
+
+    def piston_open(self, t, u) -> bool:
+        """Whether a piston value on the stable branch drains the fluid at the rate an imposed
+        displacement needs (always, under load control)."""
+        return self.col.edges_open(u, self.boundaries(t))[0]
 
     def explain(self, t, u) -> tuple[str, str] | None:
         """The likely cause of a failed integration at (t, u), and its kind: an edge whose
@@ -413,6 +438,7 @@ class _Recorder:
         self.rows: list[dict] = []
         self.nfev = self.njev = self.nlu = 0
         self.last_u = None
+        self._pending: list[tuple[float, np.ndarray]] = []
 
     def count(self, integrator) -> None:
         """Add the work of an integrator that has finished (or failed)."""
@@ -420,8 +446,9 @@ class _Recorder:
         self.njev += integrator.njev
         self.nlu += integrator.nlu
 
-    def _row(self, t, v, w, u_s=None) -> None:
-        row = fields.gauged(self.problem, self.col.fields(v, w, self.loads.load(t), u_s))
+    def _row(self, t, v, w, u_s=None, loads=None) -> None:
+        loads = self.loads if loads is None else loads
+        row = fields.gauged(self.problem, self.col.fields(v, w, loads.load(t), u_s))
         try:
             check_state(self.model, self.problem, row, t)
         except StateCheckError as exc:
@@ -430,25 +457,43 @@ class _Recorder:
         self.rows.append(row)
 
     def add(self, t: float, u: np.ndarray) -> None:
-        e = self.loads(t)
-        v = self.col.full(u, e)
-        _, w = self.col.fluxes(v, e)
-        self._row(t, v, w)
+        """Record the state u at t; its fields are made (and checked) at :meth:`flush`."""
+        self._pending.append((float(t), np.array(u), self.loads))
+        if len(self._pending) >= FLUSH_EVERY:
+            self.flush()
+
+    def flush(self) -> None:
+        """The fields of the states added since the last flush, made together (the edge
+        values under a flux are roots, found at once), checked in order: a failing check
+        is a Failure at its time, the states before it kept."""
+        pending, self._pending = self._pending, []
+        if not pending:
+            return
+        V, W = self.col.states(
+            np.array([u for _, u, _ in pending]), [ld(t) for t, _, ld in pending]
+        )
+        for (t, _, loads), v, w in zip(pending, V, W, strict=True):
+            self._row(t, v, w, loads=loads)
 
     def add_initial(self) -> None:
         """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
+        self.flush()
         e = self.loads(0.0)
         v = np.ones(self.col.n + 1)
-        v[0] = e.v_left
+        if e.v_left is not None:
+            v[0] = e.v_left
         if e.v_right is not None:
             v[-1] = e.v_right
         w = np.zeros_like(v)
         if e.flux is not None:
             w[-1] = e.flux
+        if e.rate is not None and e.flux is not None:
+            w[0] = e.flux - e.rate
         self._row(0.0, v, w, np.zeros_like(v))
 
     def add_early(self, t: float, start: _Start, wall) -> None:
         """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
+        self.flush()
         e = self.loads(t)
         dv, g, tail = start.excess(t, self.col.cheb.X, wall)
         v = 1.0 + dv

@@ -32,8 +32,11 @@ diffusivity of the porosity in x used by the finite volumes.
 
 Boundary conditions: the effective stress at the free edge fixes v(0)
 (Eq. 37); at the wall either the stress fixes v(L) (an imposed pressure drop)
-or the flux does, :math:`w(L) = q` (an imposed flux). Everything here is a
-function of plain arrays and the model's laws.
+or the flux does, :math:`w(L) = q` (an imposed flux). Under displacement
+control the free edge's value is not imposed but its motion is:
+:math:`\dot\delta = w(L) - w(0)` fixes its Darcy flux (an impermeable wall), or
+the common value of both edges (drained through both faces, no pressure drop).
+Everything here is a function of plain arrays and the model's laws.
 """
 
 from __future__ import annotations
@@ -43,6 +46,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from poromech import histories
 from poromech.checks import pressure_drop_limit, vanishing_diffusivity
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
@@ -60,14 +64,18 @@ POTENTIAL_WEIGHTS = 0.5 * _GL_WEIGHTS
 class Edges(NamedTuple):
     """Boundary data at one instant.
 
-    v_left : v at the free edge X = 0 (from the applied effective stress).
+    v_left : v at the free edge X = 0 (from the applied effective stress); None under
+        displacement control.
     v_right : v at the wall X = L under an imposed pressure drop, else None.
     flux : the imposed total flux q = w(L) at the wall, else None.
+    rate : under displacement control, the imposed d delta/dt = w(L) - w(0) (Eqs. 31c,
+        35), else None.
     """
 
-    v_left: float
+    v_left: float | None
     v_right: float | None
     flux: float | None
+    rate: float | None = None
 
 
 @dataclass(frozen=True)
@@ -148,8 +156,19 @@ class Lagrangian:
 
     # --- boundary data and observables -------------------------------------------------
     def edges(self, problem: Consolidation | FluidDriven, t: float) -> Edges:
-        """The boundary data at time t, with the loads checked against the model's limits."""
+        """The boundary data at time t, with the loads checked against the model's limits.
+
+        Under displacement control the free edge's value is not imposed: its Darcy flux
+        is (the rate of the displacement, with the wall's flux), and the load it carries
+        is the reaction.
+        """
         loads = problem.at(t)
+        if loads.displacement is not None:
+            history = problem.displacement  # a plain function of time: its rate differenced
+            if not hasattr(history, "rate"):
+                history = histories.piece(history, t, t, self.model.material.T_pe)
+            rate = histories.rate(history, t)
+            return Edges(None, None, loads.flux, rate)
         left = float(self.v_of_stress(loads.load, "load"))
         self._check_edge("free edge", left)
         if loads.flux is not None:

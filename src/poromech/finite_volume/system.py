@@ -19,7 +19,7 @@ import scipy.sparse as sp
 from scipy.optimize import brentq
 
 from poromech import fields, histories
-from poromech.checks import pressure_drop_limit, vanishing_diffusivity
+from poromech.checks import check_continuous, pressure_drop_limit, vanishing_diffusivity
 from poromech.finite_volume.edges import bracket, secant, wall_is_open, wall_porosity
 from poromech.finite_volume.grid import (
     DEFAULT_CELLS,
@@ -470,25 +470,12 @@ def semi_discretize(
     boundaries(0.0)  # loads past the limits at the start: an error before any work
     y0 = _initial_state(scheme, initial)
     if boundaries.displacement:
-        _check_continuous(model, problem, float(y0[-1]), 0.0 if initial is None else initial.t)
+        check_continuous(model, problem, float(y0[-1]), 0.0 if initial is None else initial.t)
     L = model.material.L
     scale = L * np.append(np.diff(grid.faces(0.0)), 1.0)
     y0.setflags(write=False)
     scale.setflags(write=False)
     return System(model, problem, grid, scheme, boundaries, y0, scale)
-
-
-def _check_continuous(model: Model, problem: Consolidation, delta: float, t: float) -> None:
-    """An imposed displacement must start where the sample is: it enters through its rate."""
-    start = problem.at(t).displacement
-    L = model.material.L
-    if not abs(start - delta) <= 1e-12 * L:
-        raise ValueError(
-            f"the displacement is {start:.6g} m at the start (t = {t:g} s) but the free edge is "
-            f"at {delta:.6g} m: a saturated sample of incompressible constituents cannot be "
-            "displaced instantly (the fluid cannot leave in no time); start the history from "
-            "the edge's position, e.g. displacement=poromech.RampHold(peak, ramp_time=...)"
-        )
 
 
 def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
