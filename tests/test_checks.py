@@ -71,10 +71,12 @@ def test_a_broken_state_stops_the_finite_volume_run(monkeypatch, problem, corrup
 
 
 def test_a_broken_state_stops_the_lagrangian_run(monkeypatch):
-    _breaking(monkeypatch, Collocation, "fields", _set("sigma_xx", 0, add=1e-3), after=2)
+    # the engine makes the fields of its outputs together, a row each: the last one broken
+    _breaking(monkeypatch, Collocation, "fields", _set("sigma_xx", (-1, 0), add=1e-3))
     with pytest.raises(pm.SolverError, match="at the free edge") as err:
         pm.solve(KKC, pm.Consolidation(-0.3), 1.0, t_eval=[0.1, 0.5, 1.0], method="lagrangian")
-    assert err.value.t in (0.1, 0.5, 1.0)
+    assert err.value.t == 1.0
+    np.testing.assert_array_equal(err.value.partial.t, [0.1, 0.5])
 
 
 def test_the_solid_check_follows_the_tolerance_under_displacement_control(monkeypatch):

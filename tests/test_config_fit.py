@@ -95,7 +95,11 @@ report = "gel-fit"
     assert f.free == ("M", "k0") and f.bounds == {"M": (1e4, None), "k0": (0.0, 1e-12)}
     assert (f.profile, f.compare, f.criterion) == (True, tuple(pm.MODELS), "bic")
     assert (f.search, f.seed, f.cells, f.rtol, f.report) == ("multistart", 3, 40, 1e-4, "gel-fit")
-    assert f.options["ci"] == "profile" and f.solver == {"cells": 40, "rtol": 1e-4}
+    assert f.options["ci"] == "profile" and f.solver == {
+        "method": "lagrangian",
+        "cells": 40,
+        "rtol": 1e-4,
+    }
     names = [m.name for m in f.models(study.model, study.material)]  # the [model] first
     assert names[0] == "nonlinear-kKC" and sorted(names) == sorted(pm.MODELS)
     # the defaults, named after the file

@@ -162,3 +162,67 @@ def test_relaxation_time_rejects_what_it_cannot_do():
         pm.relaxation_time(m, pm.Consolidation(lambda t: -0.1))
     with pytest.raises(ValueError, match="scalar loads"):
         pm.relaxation_time(m, pm.Consolidation(np.array([-0.1, -0.2])))
+
+
+# --- the collocation's edges --------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_the_potential_s_range_holds_every_value_on_the_stable_branch(name):
+    # an edge under a flux is open while its potential lies inside G's range: that range must
+    # hold G of every v on the stable branch, up to J = 1e6 where a law has no tension limit
+    from poromech.engine.collocation import Collocation
+
+    m = pm.model(name, material=pm.Material(phi0=0.8))
+    col = Collocation(Lagrangian(m), 16, "wall flux")
+    (lo, hi), (g_lo, g_hi) = col._bounds, col._potential_bounds
+    inside = np.concatenate(
+        [
+            1.0 - (1.0 - lo) * np.geomspace(1e-6, 0.999, 30),
+            1.0 + (hi - 1.0) * np.geomspace(1e-9, 0.999, 60),
+        ]
+    )
+    g = np.array([float(col.f.potential(v)) for v in inside if v < 3.0])  # the fixed rule holds
+    assert np.all((g_lo < g) & (g < g_hi))
+    # and the edge value under a flux is G's inverse there: to rounding in G, and in v as far
+    # as G's slope D allows (it vanishes as the pores close under Kozeny-Carman)
+    back = col.inverse_potential(g)
+    np.testing.assert_allclose(col.f.potential(back), g, rtol=1e-13, atol=1e-22)
+    np.testing.assert_allclose(back, inside[inside < 3.0], rtol=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["values", "wall flux", "fluxes", "tied"])
+def test_the_eliminated_edges_meet_their_conditions(kind):
+    # the potentials at the edges: the imposed values, or exactly the imposed fluxes
+    from poromech.engine.collocation import Collocation
+    from poromech.engine.formulation import Edges
+
+    m = pm.model("nonlinear-kKC", material=pm.Material(phi0=0.5))
+    col = Collocation(Lagrangian(m), 20, kind)
+    u = 1.0 - 0.2 * np.sin(np.pi * col.cheb.X[1:-1]) ** 2
+    e = {
+        "values": Edges(0.8, 0.9, None),
+        "wall flux": Edges(0.8, None, 0.3),
+        "fluxes": Edges(None, None, 0.0, rate=0.2),
+        "tied": Edges(None, None, None, rate=0.2),
+    }[kind]
+    v = col.full(u, e)
+    g = col.f.potential(v)
+    w = -(col.cheb.D1 @ g)  # the flux of the potential at all the nodes
+    np.testing.assert_allclose(col.fluxes(u, e), w, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(col.rhs(u, e), -(col.cheb.D1 @ w)[1:-1], rtol=1e-9, atol=1e-12)
+    if kind == "values":
+        assert (v[0], v[-1]) == (0.8, 0.9)
+    if kind == "wall flux":
+        assert v[0] == 0.8 and w[-1] == pytest.approx(0.3, abs=1e-12)
+    if kind == "fluxes":
+        assert w[-1] == pytest.approx(0.0, abs=1e-12) and w[0] == pytest.approx(-0.2, abs=1e-12)
+    if kind == "tied":
+        assert v[0] == pytest.approx(v[-1], rel=1e-14)
+        assert w[-1] - w[0] == pytest.approx(0.2, abs=1e-12)
+    # the Jacobian is the residual's derivative (central differences)
+    h = 1e-6
+    fd = np.column_stack(
+        [(col.rhs(u + h * ei, e) - col.rhs(u - h * ei, e)) / (2 * h) for ei in np.eye(u.size)]
+    )
+    np.testing.assert_allclose(col.jacobian(u, e), fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())

@@ -393,3 +393,16 @@ def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
     partial = info.value.partial
     assert not partial.success and partial.t.size > 0 and partial.t[-1] < 1.0
     assert any("solve interrupted after t = " in n for n in info.value.__notes__)
+
+
+def test_an_impermeable_wall_stays_open_under_a_law_without_a_tension_limit():
+    # intermediate-k0 has no tension limit (J up to 1e6): the range of the potential, which
+    # tells an open wall from a closed one, was integrated by a fixed rule over [1, 1e6] and
+    # came out 5e-14 instead of 3e-7, so that this creep stopped as "the wall closed"
+    mat = pm.Material(phi0=0.8, M=30e3, poisson=0.25, k0=2e-14, mu=1e-3, L=1.2e-3)
+    m = pm.model("intermediate-k0", material=mat)
+    problem = pm.Consolidation(load=-20e3, drainage="piston")
+    t = np.geomspace(0.01, 3.0, 20) * mat.T_pe
+    ours = pm.solve(m, problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-8)
+    theirs = pm.solve(m, problem, t[-1], t_eval=t, cells=400, rtol=1e-8)
+    np.testing.assert_allclose(ours.delta, theirs.delta, rtol=0, atol=1e-4 * theirs.delta.max())

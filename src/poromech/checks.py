@@ -28,6 +28,7 @@ __all__ = [
     "SOLID_TOL",
     "STRESS_TOL",
     "check_state",
+    "first_failure",
     "pressure_drop_limit",
     "vanishing_diffusivity",
 ]
@@ -83,6 +84,60 @@ def check_state(model, problem, row: dict, t: float, solid_tol: float = SOLID_TO
             )
         _check_solid(model, row, solid_tol)
     _check_edges(model, problem, row, t)
+
+
+def first_failure(
+    model, problem, batch: dict, times, solid_tol: float = SOLID_TOL
+) -> tuple[int, StateCheckError] | None:
+    """The first of several recorded states that fails :func:`check_state`, or None.
+
+    ``batch`` holds the fields of the states stacked along a first axis, one per time of
+    ``times``. They are checked together (the same conditions, vectorised); only where
+    some fail is :func:`check_state` run on them, in order, to name the first failure:
+    (its index, the error).
+    """
+    times = np.asarray(times, dtype=float)
+    ok = _rows_pass(model, problem, batch, times, solid_tol)
+    for i in np.flatnonzero(~ok):
+        try:
+            check_state(model, problem, {k: v[i] for k, v in batch.items()}, times[i], solid_tol)
+        except StateCheckError as exc:
+            return int(i), exc
+    return None
+
+
+def _rows_pass(model, problem, batch: dict, times: np.ndarray, tol: float) -> np.ndarray:
+    """Whether each state of ``batch`` passes :func:`check_state`'s conditions (vectorised)."""
+    k = times.size
+    ok = np.ones(k, dtype=bool)
+    for v in batch.values():
+        ok &= np.isfinite(np.asarray(v, dtype=float).reshape(k, -1)).all(axis=1)
+    phi = np.asarray(batch["phi"], dtype=float)
+    ok &= ((phi > 0.0) & (phi < 1.0)).all(axis=1)
+    material = model.material
+    if model.exact:
+        J = np.asarray(batch["J"], dtype=float)
+        ok &= ~(J > model.tension_limit_J * (1.0 + 1e-12)).any(axis=1)
+        faces = np.asarray(batch.get("x_faces", np.empty((k, 0))), dtype=float)
+        if faces.shape[-1] >= 2:
+            solid = np.sum((1.0 - phi[:, 1:-1]) * np.diff(faces, axis=-1), axis=-1)
+            ok &= np.abs(solid - (1.0 - model.phi0) * material.L) <= tol * material.L
+    sigma = np.asarray(batch["sigma_xx"], dtype=float)
+    load = np.asarray(batch["load"], dtype=float)
+    scale = STRESS_TOL * np.maximum(np.abs(load), material.M)
+    loads = [problem.at(t) for t in times]
+    imposed = np.array([np.nan if ld.load is None else ld.load for ld in loads])
+    ok &= np.isnan(imposed) | (np.abs(load - imposed) <= scale)
+    flux = np.array([np.nan if ld.flux is None else ld.flux for ld in loads])
+    q = np.asarray(batch["flux"], dtype=float)
+    ok &= np.isnan(flux) | (
+        np.abs(q - flux) <= STRESS_TOL * np.maximum(np.abs(flux), material.flux_scale)
+    )
+    ok &= np.abs(sigma[:, 0] - load) <= scale
+    if getattr(problem, "imposed", None) == "pressure_drop":
+        wall = load - np.asarray(batch["pressure_drop"], dtype=float)
+        ok &= np.abs(sigma[:, -1] - wall) <= scale
+    return ok
 
 
 def _check_solid(model, row: dict, tol: float) -> None:

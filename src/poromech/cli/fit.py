@@ -165,7 +165,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=at_least(3, hi=MAX_CELLS),
         default=FIT_SOLVER["cells"],
         metavar="N",
-        help="cells of the fit's forward runs, >= 3",
+        help="cells of forward runs on finite volumes (protocols; the engine runs others), >= 3",
     )
     group.add_argument(
         "--rtol",

@@ -11,7 +11,7 @@
     criterion = "aic"               # or "bic", for the ranking
     search = "multistart"           # optional global first stage (or "differential-evolution")
     seed = 1                        # of the global stage
-    cells = 60                      # the fit's forward runs (default: poromech.fitting.FIT_SOLVER)
+    cells = 60                      # of forward runs on finite volumes (protocols)
     rtol = 1e-5
     observed = "delta"              # the measured column, where a file has several
     report = "study"                # the outputs' stem: study.fit.md, .fit.html, .fitted.toml
@@ -120,7 +120,8 @@ class Fit:
     seed : int or None
     cells : int
     rtol : float
-        The forward runs' cells and tolerance.
+        The forward runs' tolerance, and the cells of those on the finite volumes (the
+        tests the engine does not run: protocols).
     report : str
         The stem of the outputs: ``report.fit.md``, ``report.fit.html``,
         ``report.fitted.toml``.
@@ -149,7 +150,7 @@ class Fit:
     @property
     def solver(self) -> dict:
         """The options of :func:`poromech.solve` of the fit's forward runs."""
-        return {"cells": self.cells, "rtol": self.rtol}
+        return {**FIT_SOLVER, "cells": self.cells, "rtol": self.rtol}
 
     @property
     def options(self) -> dict:

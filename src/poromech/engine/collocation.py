@@ -43,9 +43,11 @@ conditions (:data:`EDGE_KINDS`):
 
 from __future__ import annotations
 
+import warnings
 from functools import cached_property
 
 import numpy as np
+from scipy.integrate import quad
 
 from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
@@ -212,9 +214,25 @@ class Collocation:
 
     @cached_property
     def _potential_bounds(self) -> tuple[float, float]:
-        """G at the ends of the stable branch (an infinite one where the law gives none)."""
-        with np.errstate(all="ignore"):
-            g_lo, g_hi = (float(g) for g in self.f.potential(np.array(self._bounds)))
+        """G at the ends of the stable branch (an infinite one where the law gives none), by
+        adaptive quadrature: the range can be wide (J up to 1e6 without a tension limit),
+        where the potential's fixed rule does not hold."""
+        d = self.f.diffusivity
+        lo, hi = self._bounds
+        ends = []
+        for end in (lo, hi):
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # an integrable singularity at the end
+                try:  # on panels growing geometrically from v = 1, where D is largest
+                    cuts = 1.0 + (end - 1.0) * np.array([0.0, *np.geomspace(1e-9, 1.0, 10)])
+                    g = sum(
+                        quad(lambda v: float(d(v)), a, b, limit=100)[0]
+                        for a, b in zip(cuts[:-1], cuts[1:], strict=True)
+                    )
+                except (ValueError, ArithmeticError):
+                    g = np.nan
+            ends.append(g)
+        g_lo, g_hi = ends
         return (g_lo if np.isfinite(g_lo) else -np.inf, g_hi if np.isfinite(g_hi) else np.inf)
 
     # --- the system -----------------------------------------------------------------
@@ -236,31 +254,32 @@ class Collocation:
         return self.K * self.f.diffusivity(u)[None, :]
 
     # --- observables ----------------------------------------------------------------
-    def fields(self, v: np.ndarray, w: np.ndarray, load: float | None, u_s=None) -> dict:
-        """Every field of the state v, with the Darcy flux w at the nodes.
+    def fields(self, V: np.ndarray, W: np.ndarray, loads=None, U_s=None) -> dict:
+        """Every field of the states V (rows), with their Darcy fluxes W at the nodes.
 
-        Returns the fields of :func:`poromech.fields.node_fields` on the nodes,
-        empty ``x_faces``/``X_faces`` (no cells), and the scalars delta, flux,
-        pressure_drop and load (the reaction at the free edge when ``load`` is None:
-        the effective stress there). The displacement u_s(X) = -int_X^L (v - 1) dX'
-        (u_s(L) = 0, delta = u_s(0)) is integrated from v unless given.
+        Returns the fields of :func:`poromech.fields.node_fields` on the nodes, one row
+        per state, empty ``x_faces``/``X_faces`` (no cells), and the series delta, flux,
+        pressure_drop and load. ``loads`` are the applied loads, one per state; None under
+        displacement control, where the load is the reaction, the effective stress at the
+        free edge. The displacement u_s(X) = -int_X^L (v - 1) dX' (u_s(L) = 0,
+        delta = u_s(0)) is integrated from v unless given.
         """
         f = self.f
-        X = self.cheb.X
-        if u_s is None:
-            u_s = -(self.Q @ (v - 1.0))
-        zeta = X + u_s if f.exact else X
-        phi = f.phi_of_v(v)
-        q = float(w[-1])  # at the wall v_s = 0: the total flux is the Darcy flux
-        out = fields.node_fields(f.model, zeta, phi, u_s, w, q)
-        if load is None:
-            load = float(out["sigma_xx"][0])
-        out["x_faces"] = out["X_faces"] = np.empty(0)
+        V, W = np.atleast_2d(V), np.atleast_2d(W)
+        U_s = -((V - 1.0) @ self.Q.T) if U_s is None else np.atleast_2d(U_s)
+        zeta = self.cheb.X + U_s if f.exact else np.broadcast_to(self.cheb.X, V.shape)
+        phi = f.phi_of_v(V)
+        q = W[:, -1]  # at the wall v_s = 0: the total flux is the Darcy flux
+        out = fields.node_fields(f.model, zeta, phi, U_s, W, q)
+        load = out["sigma_xx"][:, 0] if loads is None else np.asarray(loads, dtype=float)
+        empty = np.empty((V.shape[0], 0))
         out.update(
-            delta=float(u_s[0]),
-            flux=q,
-            pressure_drop=f.pressure_drop(load, float(v[-1])),
-            load=float(load),
+            x_faces=empty,
+            X_faces=empty,
+            delta=U_s[:, 0].copy(),
+            flux=q.copy(),
+            pressure_drop=load - out["sigma_xx"][:, -1],
+            load=np.array(load, dtype=float),
         )
         return out
 

@@ -31,7 +31,7 @@ from scipy.integrate import Radau
 from scipy.special import erfcinv
 
 from poromech import fields
-from poromech.checks import StateCheckError, check_state
+from poromech.checks import first_failure
 from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.flux_layer import FluxLayer
@@ -435,10 +435,10 @@ class _Recorder:
         self.col, self.loads = col, loads
         self.model, self.problem = model, problem
         self.times: list[float] = []
-        self.rows: list[dict] = []
+        self.batches: list[dict] = []  # the fields of the recorded states, a row per time
         self.nfev = self.njev = self.nlu = 0
         self.last_u = None
-        self._pending: list[tuple[float, np.ndarray]] = []
+        self._pending: list[tuple[float, np.ndarray, _Loads]] = []
 
     def count(self, integrator) -> None:
         """Add the work of an integrator that has finished (or failed)."""
@@ -446,15 +446,24 @@ class _Recorder:
         self.njev += integrator.njev
         self.nlu += integrator.nlu
 
-    def _row(self, t, v, w, u_s=None, loads=None) -> None:
+    def _rows(self, times, V, W, U_s=None, loads=None) -> None:
+        """Record the states V (rows) at the times, checked together: the states before the
+        first that fails are kept, and that one is a Failure at its time."""
         loads = self.loads if loads is None else loads
-        row = fields.gauged(self.problem, self.col.fields(v, w, loads.load(t), u_s))
-        try:
-            check_state(self.model, self.problem, row, t)
-        except StateCheckError as exc:
-            raise Failure(exc.cause, t, exc.kind) from None
-        self.times.append(float(t))
-        self.rows.append(row)
+        applied = [loads.load(t) for t in times]
+        applied = None if applied[0] is None else applied
+        batch = fields.gauged(self.problem, self.col.fields(V, W, applied, U_s))
+        failed = first_failure(self.model, self.problem, batch, times)
+        keep = len(times) if failed is None else failed[0]
+        if keep:
+            self.times.extend(float(t) for t in times[:keep])
+            self.batches.append({k: v[:keep] for k, v in batch.items()})
+        if failed is not None:
+            exc = failed[1]
+            raise Failure(exc.cause, float(times[keep]), exc.kind)
+
+    def _row(self, t, v, w, u_s=None) -> None:
+        self._rows([t], v[None], w[None], None if u_s is None else u_s[None])
 
     def add(self, t: float, u: np.ndarray) -> None:
         """Record the state u at t; its fields are made (and checked) at :meth:`flush`."""
@@ -469,11 +478,13 @@ class _Recorder:
         pending, self._pending = self._pending, []
         if not pending:
             return
-        V, W = self.col.states(
-            np.array([u for _, u, _ in pending]), [ld(t) for t, _, ld in pending]
-        )
-        for (t, _, loads), v, w in zip(pending, V, W, strict=True):
-            self._row(t, v, w, loads=loads)
+        while pending:  # one batch per piece of the loads
+            loads = pending[0][2]
+            n = next((i for i, p in enumerate(pending) if p[2] is not loads), len(pending))
+            batch, pending = pending[:n], pending[n:]
+            times = [t for t, _, _ in batch]
+            V, W = self.col.states(np.array([u for _, u, _ in batch]), [loads(t) for t in times])
+            self._rows(times, V, W, loads=loads)
 
     def add_initial(self) -> None:
         """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
@@ -505,13 +516,13 @@ class _Recorder:
     def solution(self, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names
         n = self.col.n + 1
-        if self.rows:
-            data = {k: np.array([row[k] for row in self.rows]) for k in keys}
+        if self.batches:
+            data = {k: np.concatenate([b[k] for b in self.batches]) for k in keys}
         else:
             data = {k: np.empty((0, n)) for k in Solution.profile_names}
             data.update({k: np.empty(0) for k in Solution.series_names})
         for k in Solution.face_names:
-            data[k] = np.empty((len(self.rows), 0))
+            data[k] = np.empty((len(self.times), 0))
         return Solution(
             model=self.model,
             problem=self.problem,

@@ -27,12 +27,15 @@ from poromech.models import model as named_model
 
 __all__ = ["FIT_SOLVER", "fit", "resolve_model"]
 
-#: The options of :func:`poromech.solve` a fit uses unless told otherwise: 60 cells and a
-#: tolerance of 1e-5. Measured on a creep test of 150 points with 1 % noise (against data
-#: converged at 400 cells): the deflection is within 3e-4 of its largest value, which biases
-#: M by 0.04 and k0 by 0.2 of their standard errors (30 cells: 0.2 and 0.8, too much for
-#: honest intervals); more precise data want more cells.
-FIT_SOLVER = {"cells": 60, "rtol": 1e-5}
+#: The options of :func:`poromech.solve` a fit uses unless told otherwise: the engine
+#: (``method="lagrangian"``, its nodes chosen to the tolerance) at a tolerance of 1e-5, and
+#: 60 finite-volume cells for the tests the engine does not run (protocols; see
+#: :func:`poromech.fitting.forward.run_options`). Measured on a creep test of 150 points
+#: (nonlinear-kKC, phi0 = 0.8, drained through the piston, against a run converged on 800
+#: cells): the engine's deflection is within 3e-6 of its largest value, 1 % of the 3e-4 of 60
+#: cells (which biased M by 0.04 and k0 by 0.2 of their standard errors at 1 % noise), in a
+#: third of the time.
+FIT_SOLVER = {"method": "lagrangian", "rtol": 1e-5, "cells": 60}
 #: A local fit stops when a step lowers the cost (half the chi-square) by less than this:
 #: the parameters are then within about sqrt(2 COST_TOL) = 0.1 standard errors of the
 #: minimum (the cost rises by (du/se)^2/2 away from it). As least_squares' ftol it is
@@ -150,8 +153,9 @@ def fit(
         or from the profile likelihood (a fit of the other parameters at each of a few
         values of each parameter: many more runs).
     solver : dict, optional
-        Options of :func:`poromech.solve` (``cells``, ``rtol``, ``atol``, ``method``);
-        default :data:`FIT_SOLVER`.
+        Options of :func:`poromech.solve` (``method``, ``rtol``, ``atol``, ``cells``,
+        ``nodes``), over :data:`FIT_SOLVER`; ``cells`` serve the tests run on the finite
+        volumes, ``nodes`` those on the engine.
 
     Returns
     -------

@@ -46,7 +46,15 @@ from poromech.solver import SolverError, solve
 from poromech.steady import steady_state
 from poromech.stepping import ModelRaised
 
-__all__ = ["Budgeted", "Counter", "Outcome", "evaluate", "jacobian", "scale_exponents"]
+__all__ = [
+    "Budgeted",
+    "Counter",
+    "Outcome",
+    "evaluate",
+    "jacobian",
+    "run_options",
+    "scale_exponents",
+]
 
 #: Step of the finite differences of steady states, in the fitted coordinate.
 STEADY_STEP = 1e-6
@@ -151,8 +159,9 @@ def evaluate(
         else:
             t = target.t
             law = Budgeted(model.elasticity, budget)
+            options = run_options(target.problem, solver)
             run = solve(
-                model.replace(elasticity=law), target.problem, float(t[-1]), t_eval=t, **solver
+                model.replace(elasticity=law), target.problem, float(t[-1]), t_eval=t, **options
             )
             values = np.array(getattr(run, target.observed), dtype=float)
             if target.observed == "delta":
@@ -174,6 +183,18 @@ def evaluate(
         counter.failures += failure is not None
         counter.seconds += time.perf_counter() - start
     return Outcome(values, rate, failure, 0 if law is None else law.used)
+
+
+def run_options(problem, solver: dict) -> dict:
+    """The options of :func:`poromech.solve` for one test: ``solver``'s, with the method's own
+    resolution (``nodes`` for the engine, ``cells`` for the finite volumes); a protocol,
+    which the engine does not run, goes to the finite volumes."""
+    options = dict(solver)
+    method = options.get("method", "finite-volume")
+    if method == "lagrangian" and isinstance(problem, Protocol):
+        method = options["method"] = "finite-volume"
+    options.pop("cells" if method == "lagrangian" else "nodes", None)
+    return options
 
 
 def _shipped(model) -> bool:
