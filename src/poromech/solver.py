@@ -38,7 +38,7 @@ from poromech.protocols import Protocol, RampTo
 from poromech.results import Solution
 from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "SolverError", "State", "solve"]
+__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "SolverError", "State", "sensitivities", "solve"]
 
 #: Default relative and absolute (porosity units) tolerances of the time integration.
 DEFAULT_RTOL = 1e-6
@@ -124,31 +124,7 @@ def solve(
         model's limits, a law raises, or the integration fails; ``.kind`` says
         which, ``.t`` when, and ``.partial`` holds what was computed until then.
     """
-    t_end = _validate.positive("t_end", units.to_si("t_end", t_end))
-    if t_eval is not None:
-        t_eval = units.to_si("t_eval", t_eval)
-    rtol = _validate.positive("rtol", rtol)
-    if not MIN_RTOL <= rtol <= MAX_RTOL:
-        raise ValueError(
-            f"rtol must lie in [{MIN_RTOL:g}, {MAX_RTOL:g}] (a relative tolerance), got {rtol!r}"
-        )
-    atol = _validate.positive("atol", atol)
-    if t_eval is not None:
-        t_eval = np.atleast_1d(np.asarray(_validate.finite("t_eval", t_eval), dtype=float))
-        if t_eval.size == 0:
-            raise ValueError("t_eval must hold at least one output time (or be None)")
-        if t_eval.size > MAX_OUTPUT_TIMES:
-            raise ValueError(
-                f"t_eval holds {t_eval.size} times; at most {MAX_OUTPUT_TIMES} are recorded "
-                f"(valid range: [1, {MAX_OUTPUT_TIMES}])"
-            )
-        if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0):
-            raise ValueError("t_eval must be a 1-D array of strictly increasing times")
-        if t_eval[0] < 0 or t_eval[-1] > t_end:
-            raise ValueError(
-                f"t_eval must lie within [0, t_end] = [0, {t_end:g}], "
-                f"got [{t_eval[0]:g}, {t_eval[-1]:g}]"
-            )
+    t_end, t_eval, rtol, atol = _arguments(t_end, t_eval, rtol, atol)
     if relax is not None and not (relax > 0):
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     if method not in METHODS:
@@ -296,7 +272,71 @@ def _check_reachable(model: Model, problem, t_end: float) -> None:
             )
 
 
-def _solve_lagrangian(model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress):
+def _arguments(t_end, t_eval, rtol, atol):
+    """t_end, t_eval, rtol and atol checked and in SI (a ValueError naming the bad one)."""
+    t_end = _validate.positive("t_end", units.to_si("t_end", t_end))
+    if t_eval is not None:
+        t_eval = units.to_si("t_eval", t_eval)
+    rtol = _validate.positive("rtol", rtol)
+    if not MIN_RTOL <= rtol <= MAX_RTOL:
+        raise ValueError(
+            f"rtol must lie in [{MIN_RTOL:g}, {MAX_RTOL:g}] (a relative tolerance), got {rtol!r}"
+        )
+    atol = _validate.positive("atol", atol)
+    if t_eval is not None:
+        t_eval = np.atleast_1d(np.asarray(_validate.finite("t_eval", t_eval), dtype=float))
+        if t_eval.size == 0:
+            raise ValueError("t_eval must hold at least one output time (or be None)")
+        if t_eval.size > MAX_OUTPUT_TIMES:
+            raise ValueError(
+                f"t_eval holds {t_eval.size} times; at most {MAX_OUTPUT_TIMES} are recorded "
+                f"(valid range: [1, {MAX_OUTPUT_TIMES}])"
+            )
+        if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0):
+            raise ValueError("t_eval must be a 1-D array of strictly increasing times")
+        if t_eval[0] < 0 or t_eval[-1] > t_end:
+            raise ValueError(
+                f"t_eval must lie within [0, t_end] = [0, {t_end:g}], "
+                f"got [{t_eval[0]:g}, {t_eval[-1]:g}]"
+            )
+    return t_end, t_eval, rtol, atol
+
+
+def sensitivities(
+    model: Model,
+    problem: Consolidation | FluidDriven,
+    t_end: float,
+    t_eval,
+    variants,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    nodes: int | None = None,
+):
+    """The engine's solution with the derivatives of its series to some parameters.
+
+    Arguments as :func:`solve` with ``method="lagrangian"``; ``variants`` is a
+    :class:`poromech.engine.sensitivity.Variants`, the model's neighbours in each
+    parameter. The derivatives come from the forward sensitivity equations integrated with
+    the state (:mod:`poromech.engine.sensitivity`).
+
+    Returns
+    -------
+    (Solution, dict)
+        The solution, and for each of delta, load, flux and pressure_drop an array
+        (parameters, output times) of its derivatives. A SolverError carries those of
+        the outputs before the failure as ``.slopes``.
+    """
+    t_end, t_eval, rtol, atol = _arguments(t_end, t_eval, rtol, atol)
+    _check_reachable(model, problem, t_end)
+    return _solve_lagrangian(
+        model, problem, t_end, t_eval, nodes, rtol, atol, None, False, variants
+    )
+
+
+def _solve_lagrangian(
+    model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, variants=None
+):
     from poromech.engine.driver import solve_lagrangian
 
     if initial is not None:
@@ -310,7 +350,15 @@ def _solve_lagrangian(model, problem, t_end, t_eval, nodes, rtol, atol, initial,
     if problem.control == "displacement":
         check_continuous(model, problem, 0.0, 0.0)
     return solve_lagrangian(
-        model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol, progress=progress
+        model,
+        problem,
+        t_end,
+        t_eval,
+        nodes=nodes,
+        rtol=rtol,
+        atol=atol,
+        progress=progress,
+        variants=variants,
     )
 
 

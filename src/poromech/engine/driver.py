@@ -37,6 +37,7 @@ from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
+from poromech.engine.sensitivity import SERIES, Augmented, Variants
 from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
 from poromech.finite_volume.system import CLOSING_RATIO
@@ -74,18 +75,25 @@ def solve_lagrangian(
     rtol: float,
     atol: float,
     progress: bool = False,
-) -> Solution:
+    variants: Variants | None = None,
+):
     """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
 
     ``atol`` applies to v (J, or the linearised J), ``rtol`` as usual; ``nodes``
     (N) is chosen from the starting profile and ``rtol`` when not given.
+
+    Returns the :class:`~poromech.Solution`; with ``variants`` (the model's neighbours in
+    some parameters, :mod:`~poromech.engine.sensitivity`), also the derivatives of its
+    series at the output times: (solution, {name: array (parameters, times)}), and a
+    failed run's SolverError carries them as ``exc.slopes``.
     """
     f = Lagrangian(model)
     loads = _Loads(f, problem)
     e0 = f.edges(problem, 0.0)  # loads past the limits at the start: a ValueError
     start = _Start(f, problem, e0, t_end)
     col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, edge_kind(e0))
-    record = _Recorder(col, loads, model, problem)
+    aug = None if variants is None else Augmented(variants, model, problem, col, loads)
+    record = _Recorder(col, loads, model, problem, aug)
     bar = progress_bar(t_end) if progress else None
     try:
         if t_eval is None or t_eval[0] == 0.0:
@@ -94,15 +102,27 @@ def solve_lagrangian(
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
             walls = _wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
+            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
+            if aug is not None:  # and the neighbours' layers, for the sensitivities
+                u = aug.start(
+                    u,
+                    start.t_s,
+                    early,
+                    lambda f, e: _Start(f, problem, e, t_end),
+                    lambda s, times: _wall_layers(s, times, rtol, atol, record, problem),
+                )
             for t_out, wall in zip(early, walls, strict=False):
                 record.add_early(t_out, start, wall)
-            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
             t = start.t_s
             if t_eval is None or (t_eval == t).any():
                 record.add(t, u)
+        if aug is not None and u.size == col.size:
+            u = aug.rest(u)
         for t_a, t_b in _phases(problem, t, t_end):
             record.loads = loads.restrict(t_a, t_b)  # the rates of this smooth piece
             system = _System(col, record.loads)
+            if aug is not None:
+                system = aug.system(system, t_a, t_b)
             outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
             for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
                 record.add(t_out, u_out)
@@ -115,7 +135,10 @@ def solve_lagrangian(
         except Failure as earlier:
             failure = earlier
         partial = record.solution("failed: " + failure.cause, success=False)
-        raise SolverError(failure.cause, failure.t, partial, failure.kind) from failure.__cause__
+        error = SolverError(failure.cause, failure.t, partial, failure.kind)
+        if aug is not None:
+            error.slopes = record.slopes()
+        raise error from failure.__cause__
     except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
         try:
             record.flush()
@@ -128,7 +151,8 @@ def solve_lagrangian(
     finally:
         if bar is not None:
             bar.close()
-    return record.solution("the integration reached t_end", success=True)
+    solution = record.solution("the integration reached t_end", success=True)
+    return solution if aug is None else (solution, record.slopes())
 
 
 def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
@@ -199,7 +223,16 @@ def _integrator(system, t, u, t_bound, rtol, atol, h):
         return tagged(float(ts[0]), (ts, Y))
 
     return RadauIIA(
-        fun, t, u, t_bound, jac=jac, stages=stages, rtol=rtol, atol=atol, first_step=first
+        fun,
+        t,
+        u,
+        t_bound,
+        jac=jac,
+        stages=stages,
+        rtol=rtol,
+        atol=atol,
+        first_step=first,
+        controlled=getattr(system, "m", None),  # sensitivities follow the state's steps
     )
 
 
@@ -226,6 +259,7 @@ class _Loads:
     def __init__(self, f: Lagrangian, problem):
         self.f, self.problem = f, problem
         self._cache = f.edges(problem, 0.0) if problem.is_constant else None
+        self.span: tuple[float, float] | None = None  # the piece's, if restricted
 
     def restrict(self, t_a: float, t_b: float) -> _Loads:
         """The loads of the histories' smooth piece on [t_a, t_b] (a rate at a corner is the
@@ -233,7 +267,9 @@ class _Loads:
         if self.problem.is_constant:
             return self
         scale = self.f.model.material.T_pe
-        return _Loads(self.f, self.problem.piece(t_a, t_b, scale))
+        piece = _Loads(self.f, self.problem.piece(t_a, t_b, scale))
+        piece.span = (t_a, t_b)
+        return piece
 
     def __call__(self, t: float) -> Edges:
         if self._cache is not None:
@@ -431,9 +467,11 @@ def _wall_layers(start, times, rtol, atol, record, problem):
 class _Recorder:
     """Collects the output times, the fields there, and the work of every integrator."""
 
-    def __init__(self, col: Collocation, loads: _Loads, model, problem):
+    def __init__(self, col: Collocation, loads: _Loads, model, problem, aug=None):
         self.col, self.loads = col, loads
         self.model, self.problem = model, problem
+        self.aug = aug
+        self._slopes: list[np.ndarray] = []  # with sensitivities: (series, p, times) each
         self.times: list[float] = []
         self.batches: list[dict] = []  # the fields of the recorded states, a row per time
         self.nfev = self.njev = self.nlu = 0
@@ -483,8 +521,20 @@ class _Recorder:
             n = next((i for i, p in enumerate(pending) if p[2] is not loads), len(pending))
             batch, pending = pending[:n], pending[n:]
             times = [t for t, _, _ in batch]
-            V, W = self.col.states(np.array([u for _, u, _ in batch]), [loads(t) for t in times])
+            Y = np.array([u for _, u, _ in batch])
+            if self.aug is not None:
+                self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
+            V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
             self._rows(times, V, W, loads=loads)
+
+    def slopes(self) -> dict[str, np.ndarray]:
+        """The derivatives of the series at the recorded times: name -> (parameters, times)."""
+        n = len(self.times)
+        if self._slopes:
+            joined = np.concatenate(self._slopes, axis=2)[:, :, :n]
+        else:
+            joined = np.empty((len(SERIES), self.aug.p, 0))
+        return {k: joined[i] for i, k in enumerate(SERIES)}
 
     def add_initial(self) -> None:
         """t = 0: the relaxed state, the edge values applied (the step acts at 0+), no flow yet."""
@@ -500,6 +550,8 @@ class _Recorder:
             w[-1] = e.flux
         if e.rate is not None and e.flux is not None:
             w[0] = e.flux - e.rate
+        if self.aug is not None:
+            self._slopes.append(self.aug.initial_slopes())
         self._row(0.0, v, w, np.zeros_like(v))
 
     def add_early(self, t: float, start: _Start, wall) -> None:
@@ -511,6 +563,8 @@ class _Recorder:
         w = -self.col.f.diffusivity(v) * g
         if e.flux is not None:
             w[-1] = e.flux
+        if self.aug is not None:
+            self._slopes.append(self.aug.early_slopes(t))
         self._row(t, v, w, -tail)
 
     def solution(self, message: str, success: bool) -> Solution:

@@ -73,10 +73,17 @@ class RadauIIA(OdeSolver):
     first_step : float, optional
         The first step; default from scipy's usual estimate ``0.01 * ||y|| / ||f||``
         bounded by the interval.
+    controlled : int, optional
+        How many leading entries of y the error control and Newton's stopping test weigh
+        (all by default): the rest ride along (e.g. sensitivities, which are linear in
+        themselves and follow the state's steps).
     """
 
-    def __init__(self, fun, t0, y0, t_bound, *, jac, stages, rtol, atol, first_step=None):
+    def __init__(
+        self, fun, t0, y0, t_bound, *, jac, stages, rtol, atol, first_step=None, controlled=None
+    ):
         super().__init__(fun, t0, y0, t_bound, vectorized=False)
+        self.k = self.n if controlled is None else int(controlled)
         self.y_old = None
         self.rtol, self.atol = rtol, atol
         self._jac, self._stages = jac, stages
@@ -85,8 +92,7 @@ class RadauIIA(OdeSolver):
         self.njev, self.nlu = 1, 0
         if first_step is None:
             scale = atol + rtol * np.abs(self.y)
-            d0 = np.sqrt(np.mean((self.y / scale) ** 2))
-            d1 = np.sqrt(np.mean((self.f / scale) ** 2))
+            d0, d1 = self._norm(self.y, scale), self._norm(self.f, scale)
             first_step = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
         self.h_abs = min(float(first_step), abs(t_bound - t0))
         self.h_abs_old = self.error_norm_old = None
@@ -100,6 +106,11 @@ class RadauIIA(OdeSolver):
         """Go on to a later ``t_bound``, keeping the step size, the Jacobian and its LUs."""
         self.t_bound = float(t_bound)
         self.status = "running"
+
+    def _norm(self, x, scale) -> float:
+        """The RMS norm of x / scale over the controlled entries (the last axis)."""
+        k = self.k
+        return float(np.sqrt(np.mean((x[..., :k] / scale[:k]) ** 2)))
 
     def _lu(self, A):
         self.nlu += 1
@@ -123,7 +134,7 @@ class RadauIIA(OdeSolver):
             dW_real = lu_solve(self.LU_real, f_real, check_finite=False)
             dW_complex = lu_solve(self.LU_complex, f_complex, check_finite=False)
             dW = np.stack([dW_real, dW_complex.real, dW_complex.imag])
-            dW_norm = np.sqrt(np.mean((dW / scale) ** 2))
+            dW_norm = self._norm(dW, scale)
             if dW_norm_old is not None:
                 rate = dW_norm / dW_norm_old
             if rate is not None and (
@@ -181,12 +192,12 @@ class RadauIIA(OdeSolver):
             ZE = E @ Z / h
             error = lu_solve(self.LU_real, f + ZE, check_finite=False)
             scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
-            error_norm = np.sqrt(np.mean((error / scale) ** 2))
+            error_norm = self._norm(error, scale)
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
             if rejected and error_norm > 1:
                 self.nfev += 1
                 error = lu_solve(self.LU_real, self.fun(t, y + error) + ZE, check_finite=False)
-                error_norm = np.sqrt(np.mean((error / scale) ** 2))
+                error_norm = self._norm(error, scale)
             if error_norm > 1:
                 factor = _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old)
                 h_abs *= max(MIN_FACTOR, safety * factor)

@@ -6,7 +6,7 @@ points; a run that fails (a :class:`~poromech.SolverError`, or loads past the mo
 limits) returns what it computed before failing and NaN after, with the reason.
 
 :func:`jacobian` gives the derivatives of the response with respect to the fitted
-coordinates. Two ways:
+coordinates. Three ways:
 
 * **Exact scaling.** A parameter that changes only the material's scales for this test --
   ``k0`` and ``mu`` (the time scale T_pe = mu L^2/(k0 M) and the flux scale), ``L`` (the
@@ -16,12 +16,20 @@ coordinates. Two ways:
   the deflection is the solid velocity at the free edge). This holds for constant loads
   (a creep test's step, the loads of a steady test) and the shipped laws, whose shape
   parameters are dimensionless; e.g. k0 in a creep fit, k0 and mu in a permeation fit.
-* **Finite differences** otherwise: a forward difference with a step matched to the
-  accuracy of the forward model, sqrt(rtol) in the fitted coordinate for :func:`solve`
-  (its error is about rtol) and :data:`STEADY_STEP` for the steady states (exact to
-  rounding). Where the step's run fails the step is taken the other way. (Between fresh
-  differences, :class:`~poromech.fitting.objective.Objective` may carry these columns by
-  Broyden's update.)
+* **Forward sensitivities** otherwise, for a test the engine runs
+  (:func:`poromech.solver.sensitivities`): the sensitivity equations integrated with the
+  state in one run for all such parameters (their explicit derivatives, of the laws at a
+  fixed state, central differences over :data:`SENSITIVITY_STEP`); measured within 2e-7 of
+  converged differences of whole runs (tests/test_sensitivity.py).
+* **Finite differences** as the fallback (a protocol, run on the finite volumes; the
+  length L; a sensitivity run that fails), and for steady tests: a forward difference
+  with a step matched to the accuracy of the forward model, sqrt(rtol) in the fitted
+  coordinate for :func:`solve` (its error is about rtol) and :data:`STEADY_STEP` for the
+  steady states (exact to rounding). Where the step's run fails the step is taken the
+  other way.
+
+The last two need runs: between fresh slopes,
+:class:`~poromech.fitting.objective.Objective` may carry their columns by Broyden's update.
 
 Every run is counted (:class:`Counter`): the number of forward solves, failures and the
 time they took. A transient run can be given a budget of evaluations of the elasticity law
@@ -39,10 +47,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from poromech.engine.sensitivity import Variants
 from poromech.fitting.experiment import inputs
 from poromech.fitting.parameters import FreeParameter, apply
 from poromech.protocols import Protocol
-from poromech.solver import SolverError, solve
+from poromech.solver import SolverError, sensitivities, solve
 from poromech.steady import steady_state
 from poromech.stepping import ModelRaised
 
@@ -58,6 +67,10 @@ __all__ = [
 
 #: Step of the finite differences of steady states, in the fitted coordinate.
 STEADY_STEP = 1e-6
+#: Where the model's neighbours lie for the engine's forward sensitivities, in the fitted
+#: coordinate: the explicit derivatives of the laws (at a fixed state) are central
+#: differences over +-this (exact to about its square).
+SENSITIVITY_STEP = 1e-3
 #: The scale each observable and load is measured in.
 KIND = {
     "delta": "length",
@@ -225,6 +238,60 @@ def scale_exponents(model, target, name: str) -> tuple[float, float] | None:
     return float(a_y), float(a_t)
 
 
+def _sensitive_columns(
+    model, params, u, values, target, solver, columns, counter, budget
+) -> dict[int, np.ndarray]:
+    """The columns ``columns`` of d y / d u from the engine's forward sensitivities, where the
+    test runs on the engine (one run for them all; none where it cannot: those are left
+    to finite differences). The neighbours of the model in each parameter lie at
+    +-:data:`SENSITIVITY_STEP` of its fitted coordinate, inside the bounds."""
+    if target.t is None or not len(columns):
+        return {}
+    options = run_options(target.problem, solver)
+    if options.get("method") != "lagrangian":
+        return {}
+    plus, minus, taken = [], [], []
+    h = SENSITIVITY_STEP
+    for j in columns:
+        p = params[j]
+        lo, hi = p.fitted_bounds
+        if p.name == "L" or not lo <= u[j] - h < u[j] + h <= hi:
+            continue
+        try:
+            pair = []
+            for step in (h, -h):
+                trial = list(values)
+                trial[j] = float(p.from_fitted(u[j] + step))
+                pair.append(apply(model, params, trial))
+        except ValueError:
+            continue
+        plus.append(pair[0])
+        minus.append(pair[1])
+        taken.append(int(j))
+    if not taken:
+        return {}
+    start = time.perf_counter()
+    law = Budgeted(model.elasticity, budget)
+    t = target.t
+    try:
+        _, slopes = sensitivities(
+            model.replace(elasticity=law),
+            target.problem,
+            float(t[-1]),
+            t,
+            Variants(tuple(plus), tuple(minus), h),
+            **{k: v for k, v in options.items() if k in ("rtol", "atol", "nodes")},
+        )
+        found = {j: np.array(slopes[target.observed][i]) for i, j in enumerate(taken)}
+    except (SolverError, ModelRaised, ValueError, ArithmeticError, BudgetExceeded):
+        found = {}
+    if counter is not None:
+        counter.solves += 1
+        counter.failures += not found
+        counter.seconds += time.perf_counter() - start
+    return {j: c for j, c in found.items() if np.all(np.isfinite(c))}
+
+
 def fd_step(target, solver: dict) -> float:
     """The finite-difference step in the fitted coordinate, matched to the forward accuracy."""
     if target.t is None:
@@ -265,7 +332,15 @@ def jacobian(
             out[:, j] = col
             continue
         differenced[j] = True
-        if not differences:
+    sensitive: dict[int, np.ndarray] = {}
+    if differences:
+        sensitive = _sensitive_columns(
+            model, params, u, values, target, solver, np.flatnonzero(differenced), counter, budget
+        )
+        for j, col in sensitive.items():
+            out[:, j] = col
+    for j, p in enumerate(params):
+        if not differenced[j] or not differences or j in sensitive:
             continue
         h = fd_step(target, solver)
         lo, hi = p.fitted_bounds
