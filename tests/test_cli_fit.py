@@ -118,6 +118,20 @@ def test_creep_fit_prints_the_truth_within_its_intervals(creep_fit, measured):
     )
 
 
+def test_the_finite_volumes_fit_on_request(capsys, data, measured):
+    argv = ["fit", data / "creep.csv", "--free", "M", "k0", *CREEP_OPTIONS, "--out", data / "fv"]
+    code, out, err = run(capsys, *argv, "--method", "finite-volume")
+    assert code == 0, err
+    rows = table(out)
+    e = pm.Experiment(CREEP, t=T, delta=measured[0])
+    solver = {"method": "finite-volume", "cells": 30, "rtol": 1e-5}
+    r = pm.fit("nonlinear-kKC", e, ["M", "k0"], START, solver=solver)
+    engine = pm.fit("nonlinear-kKC", e, ["M", "k0"], START, solver=SOLVER)
+    for name in ("M", "k0"):
+        assert rows[name][0] == pytest.approx(r.params[name], rel=1e-4)
+        assert r.params[name] != engine.params[name]  # another forward model: another fit
+
+
 def test_the_reports_hold_the_table_and_the_page_loads_nothing(creep_fit):
     out, folder = creep_fit
     rows = table(out)

@@ -108,6 +108,14 @@ report = "gel-fit"
     assert (d.cells, d.rtol, d.report) == (60, 1e-5, "gel")
 
 
+def test_the_forward_method_is_chosen_in_the_fit_section(folder):
+    study = load(folder, JOINT + 'method = "finite-volume"\ncells = 40\n')
+    assert study.fit.solver == {"method": "finite-volume", "cells": 40, "rtol": 1e-5}
+    text = config.dumps(study, fit=fits.fit_table(study.fit))
+    assert 'method = "finite-volume"' in text
+    assert config.loads(text, folder=folder, need="fit", stem="gel").fit == study.fit
+
+
 def test_the_fit_section_is_written_back_and_reads_the_same(folder):
     study = load(folder, JOINT + 'bounds = { M = ["10 kPa", inf] }\ncompare = ["linear"]\n')
     text = config.dumps(study, fit=fits.fit_table(study.fit))
@@ -207,6 +215,7 @@ BAD = {
     "compare": ('data = ["perm.csv"]\nfree = ["M"]\ncompare = ["kKC"]', "fit.compare[0]", "one of"),
     "profile": ('data = ["perm.csv"]\nfree = ["M"]\nprofile = "yes"', "fit.profile", "true or"),
     "cells": ('data = ["perm.csv"]\nfree = ["M"]\ncells = 2', "fit.cells", "an integer >= 3"),
+    "method": ('data = ["perm.csv"]\nfree = ["M"]\nmethod = "fem"', "fit.method", "one of"),
     "rtol": ('data = ["perm.csv"]\nfree = ["M"]\nrtol = 1.0', "fit.rtol", "in (0, 0.1]"),
     "search": ('data = ["perm.csv"]\nfree = ["M"]\nsearch = "grid"', "fit.search", "one of"),
     "report": ('data = ["perm.csv"]\nfree = ["M"]\nreport = "../r"', "fit.report", "inside"),

@@ -11,17 +11,20 @@ import poromech as pm
 from poromech.histories import RampHold
 from poromech.problems import Consolidation
 
+METHODS = ["finite-volume", "lagrangian"]
+
 
 @pytest.fixture(scope="module")
 def kkc():
     return pm.model("nonlinear-kKC", phi0=0.5)
 
 
-def test_a_first_segment_is_the_single_problem(kkc):
+@pytest.mark.parametrize("method", METHODS)
+def test_a_first_segment_is_the_single_problem(kkc, method):
     t = [0.1, 0.5, 1.0]
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(1.0), pm.Step(load=0.0), pm.Hold(1.0))
-    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0])
-    alone = pm.solve(kkc, Consolidation(-0.3), 1.0, t_eval=t)
+    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0], method=method)
+    alone = pm.solve(kkc, Consolidation(-0.3), 1.0, t_eval=t, method=method)
     np.testing.assert_allclose(run.delta[:3], alone.delta, rtol=1e-12)
     assert run.problem is p
 
@@ -48,12 +51,14 @@ def test_recovery_continues_from_the_state_creep_reached(kkc):
     assert run.delta[-1] < 1e-4 * run.delta[0]  # it swells back to rest
 
 
-def test_relaxation_then_unloading_hands_over_at_the_reaction(kkc):
+@pytest.mark.parametrize("method", METHODS)
+def test_relaxation_then_unloading_hands_over_at_the_reaction(kkc, method):
     p = pm.Protocol(
         pm.RampTo(displacement=0.1, over=0.2), pm.Hold(2.0), pm.RampTo(load=0.0, over=0.2)
     )
     t_switch = 2.2
-    run = pm.solve(kkc, p, 2.6, t_eval=[t_switch, t_switch + 1e-6, 2.3, 2.4, 2.6])
+    times = [t_switch, t_switch + 1e-6, 2.3, 2.4, 2.6]
+    run = pm.solve(kkc, p, 2.6, t_eval=times, method=method)
     held = pm.steady_state(kkc, Consolidation(displacement=0.1))
     # at the switch the reaction has relaxed to the load that holds the displacement,
     assert run.load[0] == pytest.approx(float(held.load), rel=1e-4)
@@ -64,49 +69,66 @@ def test_relaxation_then_unloading_hands_over_at_the_reaction(kkc):
     assert run.delta[1] == pytest.approx(0.1, rel=1e-6)  # the edge does not jump
 
 
-def test_a_staircase_of_strain_steps_relaxes_on_every_stair(kkc):
+@pytest.mark.parametrize("method", METHODS)
+def test_a_staircase_of_strain_steps_relaxes_on_every_stair(kkc, method):
     stairs = (0.03, 0.06, 0.09)
     segments = []
     for d in stairs:
         segments += [pm.RampTo(displacement=d, over=0.05), pm.Hold(4.0)]
     p = pm.Protocol(*segments, drainage="piston")
     ends = np.cumsum([s.duration for s in segments])[1::2]
-    run = pm.solve(kkc, p, ends[-1], t_eval=ends)
-    np.testing.assert_allclose(run.delta, stairs, rtol=0, atol=1e-12)
+    run = pm.solve(kkc, p, ends[-1], t_eval=ends, method=method)
+    # (the engine's delta is the integral of 1 - J: the solid's volume, conserved to 1e-9 L)
+    np.testing.assert_allclose(
+        run.delta, stairs, rtol=0, atol=1e-12 if method == "finite-volume" else 1e-9
+    )
     for load, d in zip(run.load, stairs, strict=True):
         assert load == pytest.approx(
             float(pm.steady_state(kkc, Consolidation(displacement=d)).load), rel=1e-5
         )
 
 
-def test_the_integrator_lands_on_every_break(kkc):
+@pytest.mark.parametrize("method", METHODS)
+def test_the_integrator_lands_on_every_break(kkc, method):
     p = pm.Protocol(pm.RampTo(displacement=0.05, over=0.1), pm.Hold(0.3), pm.Step(load=-0.2))
-    run = pm.solve(kkc, p, 0.8)
+    run = pm.solve(kkc, p, 0.8, method=method)
     for t in (0.1, 0.4):
         assert np.any(run.t == t)
 
 
-def test_a_ramp_hold_is_the_two_segment_protocol(kkc):
-    a = pm.solve(kkc, Consolidation(displacement=RampHold(0.08, 0.3)), 1.0, t_eval=[0.2, 0.3, 1.0])
+@pytest.mark.parametrize("method", METHODS)
+def test_a_ramp_hold_is_the_two_segment_protocol(kkc, method):
+    t = [0.2, 0.3, 1.0]
+    a = pm.solve(kkc, Consolidation(displacement=RampHold(0.08, 0.3)), 1.0, t, method=method)
     b = pm.solve(
         kkc,
         pm.Protocol(pm.RampTo(displacement=0.08, over=0.3), pm.Hold(0.7)),
         1.0,
-        t_eval=[0.2, 0.3, 1.0],
+        t_eval=t,
+        method=method,
     )
-    np.testing.assert_allclose(a.load, b.load, rtol=1e-12)
+    # the same runs, restarted at the same times (the engine's restarts differ in where
+    # they take their first step: 1e-11 apart at the default tolerance)
+    np.testing.assert_allclose(a.load, b.load, rtol=1e-12 if method == "finite-volume" else 1e-10)
 
 
-def test_oscillation_about_the_prestrain(kkc):
+@pytest.mark.parametrize("method", METHODS)
+def test_oscillation_about_the_prestrain(kkc, method):
     p = pm.Protocol(
         pm.RampTo(displacement=0.05, over=0.1),
         pm.Hold(1.0),
         pm.Oscillate(displacement=0.005, frequency=30.0, cycles=2),
     )
-    run = pm.solve(kkc, p, p.duration)
+    run = pm.solve(kkc, p, p.duration, method=method)
     after = run.t >= 1.1
+    atol = 1e-9
+    if method == "lagrangian":  # delta is the solid's integral: the oscillation's start (a
+        # corner of delta) opens fresh edge layers, resolved 1e-3 T_pe later (2e-8 L off
+        # before); then delta is within the integration's atol on J (1e-8; measured 1.3e-9)
+        after = run.t >= 1.1 + 1e-3 * kkc.material.T_pe
+        atol = 1e-8 * kkc.material.L
     expected = 0.05 + 0.005 * np.sin(30.0 * (run.t[after] - 1.1))
-    np.testing.assert_allclose(run.delta[after], expected, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(run.delta[after], expected, rtol=0, atol=atol)
     assert p.duration == pytest.approx(1.1 + 4 * np.pi / 30.0)
 
 
@@ -123,8 +145,6 @@ def test_protocol_errors():
         pm.RampTo(load=-1.0, over=0.0)
     with pytest.raises(ValueError, match="unknown drainage"):
         pm.Protocol(pm.Hold(1.0), drainage="base")
-    with pytest.raises(ValueError, match="does not run protocols"):
-        pm.solve(pm.model("linear"), pm.Protocol(pm.Hold(1.0)), 1.0, method="lagrangian")
 
 
 def test_segments_take_units():
@@ -342,6 +362,28 @@ def test_the_simulated_dynamic_test_measures_the_closed_form(kkc):
         pm.dynamic_modulus(kkc, 1.0, method="simulation")
     with pytest.raises(ValueError, match="unknown method 'fft'"):
         pm.dynamic_modulus(kkc, 1.0, method="fft")
+
+
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_the_engine_runs_a_protocol_as_the_converged_finite_volumes(kkc, drainage):
+    # a relaxation, a switch to load control at the reaction, a recovery: the reference is
+    # the finite volumes' Richardson extrapolation over 400 and 800 cells
+    p = pm.Protocol(
+        pm.RampTo(displacement=0.05, over=0.3),
+        pm.Hold(0.7),
+        pm.RampTo(load=-0.02, over=0.2),
+        pm.Hold(0.8),
+        drainage=drainage,
+    )
+    t = np.linspace(0.05, p.duration, 20)
+    fine = [
+        pm.solve(kkc, p, p.duration, t_eval=t, cells=n, rtol=1e-10, atol=1e-12) for n in (400, 800)
+    ]
+    load = (4 * fine[1].load - fine[0].load) / 3
+    delta = (4 * fine[1].delta - fine[0].delta) / 3
+    run = pm.solve(kkc, p, p.duration, t_eval=t, method="lagrangian", rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(run.load, load, rtol=0, atol=2e-6 * np.abs(load).max())
+    np.testing.assert_allclose(run.delta, delta, rtol=0, atol=2e-6 * np.abs(delta).max())
 
 
 def test_a_fast_compression_after_tension_seals_the_piston_where_converged_runs_do(kkc):

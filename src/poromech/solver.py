@@ -343,11 +343,7 @@ def _solve_lagrangian(
         raise ValueError(
             'method="lagrangian" cannot start from a State yet; use the default method'
         )
-    if isinstance(problem, Protocol):
-        raise ValueError(
-            'method="lagrangian" does not run protocols yet; use the default method="finite-volume"'
-        )
-    if problem.control == "displacement":
+    if not isinstance(problem, Protocol) and problem.control == "displacement":
         check_continuous(model, problem, 0.0, 0.0)
     return solve_lagrangian(
         model,

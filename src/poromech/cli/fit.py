@@ -15,6 +15,7 @@ from poromech.fitting import FIT_SOLVER, OBSERVABLES
 from poromech.fitting.parameters import MATERIAL_RANGES, free_parameters, model_parameters
 from poromech.laws import REGISTRIES, law_parameters
 from poromech.models import MODELS
+from poromech.solver import METHODS
 
 from .options import (
     add_loading_options,
@@ -161,11 +162,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="seed of the global stage's random numbers",
     )
     group.add_argument(
+        "--method",
+        choices=METHODS,
+        default=FIT_SOLVER["method"],
+        help="the forward runs' method: the engine (default) or the paper's finite volumes",
+    )
+    group.add_argument(
         "--cells",
         type=at_least(3, hi=MAX_CELLS),
         default=FIT_SOLVER["cells"],
         metavar="N",
-        help="cells of forward runs on finite volumes (protocols; the engine runs others), >= 3",
+        help="cells of the forward runs with --method finite-volume, >= 3",
     )
     group.add_argument(
         "--rtol",
@@ -233,6 +240,7 @@ def run(args: argparse.Namespace) -> int:
         seed=args.seed,
         cells=args.cells,
         rtol=args.rtol,
+        method=args.method,
         report=inputs[0].stem,
     )
     study = config.Study(

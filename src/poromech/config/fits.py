@@ -11,7 +11,8 @@
     criterion = "aic"               # or "bic", for the ranking
     search = "multistart"           # optional global first stage (or "differential-evolution")
     seed = 1                        # of the global stage
-    cells = 60                      # of forward runs on finite volumes (protocols)
+    method = "lagrangian"           # the forward runs' method (or "finite-volume")
+    cells = 60                      # of forward runs on finite volumes
     rtol = 1e-5
     observed = "delta"              # the measured column, where a file has several
     report = "study"                # the outputs' stem: study.fit.md, .fit.html, .fitted.toml
@@ -39,6 +40,7 @@ from poromech.finite_volume import MAX_CELLS
 from poromech.fitting import FIT_SOLVER, OBSERVABLES, Experiment, compare_models, fit
 from poromech.fitting.parameters import MATERIAL_RANGES, model_parameters
 from poromech.models import MODELS, model
+from poromech.solver import METHODS
 
 from .schema import MISSING, PROBLEM_KEYS, Checker, problem_table, with_unit
 from .sections import read_problem
@@ -54,6 +56,7 @@ FIT_KEYS = (
     "criterion",
     "search",
     "seed",
+    "method",
     "cells",
     "rtol",
     "observed",
@@ -118,10 +121,11 @@ class Fit:
     criterion : {"aic", "bic"}
     search : {"multistart", "differential-evolution"} or None
     seed : int or None
+    method : {"lagrangian", "finite-volume"}
     cells : int
     rtol : float
-        The forward runs' tolerance, and the cells of those on the finite volumes (the
-        tests the engine does not run: protocols).
+        The forward runs' method, the cells of runs on the finite volumes, and the
+        tolerance.
     report : str
         The stem of the outputs: ``report.fit.md``, ``report.fit.html``,
         ``report.fitted.toml``.
@@ -137,6 +141,7 @@ class Fit:
     seed: int | None = None
     cells: int = FIT_SOLVER["cells"]
     rtol: float = FIT_SOLVER["rtol"]
+    method: str = FIT_SOLVER["method"]
     report: str = "study"
 
     def replace(self, **changes) -> Fit:
@@ -150,7 +155,7 @@ class Fit:
     @property
     def solver(self) -> dict:
         """The options of :func:`poromech.solve` of the fit's forward runs."""
-        return {**FIT_SOLVER, "cells": self.cells, "rtol": self.rtol}
+        return {"method": self.method, "cells": self.cells, "rtol": self.rtol}
 
     @property
     def options(self) -> dict:
@@ -281,6 +286,7 @@ def read_fit(
     seed = None
     if "seed" in t:
         seed = c.integer("fit.seed", t["seed"], 0)
+    method = c.choice("fit.method", t.get("method", FIT_SOLVER["method"]), METHODS)
     cells = c.integer("fit.cells", t.get("cells", FIT_SOLVER["cells"]), 3, MAX_CELLS)
     rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
                     lambda v: 0 < v <= 0.1)  # fmt: skip
@@ -299,6 +305,7 @@ def read_fit(
         seed=seed,
         cells=cells,
         rtol=rtol,
+        method=method,
         report=report,
     )
 
@@ -469,6 +476,8 @@ def fit_table(spec: Fit, names: dict[str, str] | None = None) -> dict:
         out["search"] = spec.search
     if spec.seed is not None:
         out["seed"] = spec.seed
+    if spec.method != FIT_SOLVER["method"]:
+        out["method"] = spec.method
     out.update(cells=int(spec.cells), rtol=float(spec.rtol), report=spec.report)
     return out
 

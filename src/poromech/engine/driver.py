@@ -43,6 +43,7 @@ from poromech.finite_volume import LoadLimitError
 from poromech.finite_volume.system import CLOSING_RATIO
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
+from poromech.protocols import Protocol
 from poromech.results import Solution
 from poromech.stepping import Failure, SolverError, guarded, progress_bar, step
 
@@ -88,12 +89,19 @@ def solve_lagrangian(
     failed run's SolverError carries them as ``exc.slopes``.
     """
     f = Lagrangian(model)
-    loads = _Loads(f, problem)
-    e0 = f.edges(problem, 0.0)  # loads past the limits at the start: a ValueError
-    start = _Start(f, problem, e0, t_end)
+    plan = problem.plan() if isinstance(problem, Protocol) else None
+    spans = _spans(problem, t_end)
+    first = problem if plan is None else plan.problem(*spans[0], 0.0, 0.0)
+    if plan is not None and variants is not None:
+        raise ValueError("the sensitivities of a protocol's run are not available")
+    loads = _Loads(f, first)
+    e0 = f.edges(first, 0.0)  # loads past the limits at the start: a ValueError
+    start = _Start(f, first, e0, spans[0][1])
     col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, edge_kind(e0))
+    cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
+    record.checked = first
     bar = progress_bar(t_end) if progress else None
     try:
         if t_eval is None or t_eval[0] == 0.0:
@@ -118,16 +126,29 @@ def solve_lagrangian(
                 record.add(t, u)
         if aug is not None and u.size == col.size:
             u = aug.rest(u)
-        for t_a, t_b in _phases(problem, t, t_end):
-            record.loads = loads.restrict(t_a, t_b)  # the rates of this smooth piece
-            system = _System(col, record.loads)
-            if aug is not None:
-                system = aug.system(system, t_a, t_b)
-            outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
-            for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
-                record.add(t_out, u_out)
-            u = record.last_u
-            record.flush()  # the loads of the next phase are another piece's
+        span_problem = first
+        for s0, s1 in spans:
+            if s0 > 0.0 and plan is not None:  # a protocol's next segment, from the state
+                span_problem = plan.problem(s0, s1, *record.reached(u, s0))
+                loads = _Loads(f, span_problem)
+                try:
+                    kind = edge_kind(f.edges(span_problem, s0))
+                except ValueError as exc:
+                    raise Failure(f"{exc} (at the start of a segment)", s0, "load") from None
+                if kind not in cols:
+                    cols[kind] = Collocation(f, col.n, kind)
+                col = record.col = cols[kind]
+                record.checked = span_problem
+            for t_a, t_b in _phases(span_problem, max(t, s0), s1):
+                record.loads = loads.restrict(t_a, t_b)  # the rates of this smooth piece
+                system = _System(col, record.loads)
+                if aug is not None:
+                    system = aug.system(system, t_a, t_b)
+                outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
+                for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+                    record.add(t_out, u_out)
+                u = record.last_u
+                record.flush()  # the loads of the next phase are another piece's
     except Failure as exc:
         failure = exc
         try:  # a state recorded before the failure may have failed its checks first
@@ -244,6 +265,14 @@ class _Sink:
 
     def until(self, t_eval, t_old, t_fail, dense) -> None:
         pass
+
+
+def _spans(problem, t_end: float) -> list[tuple[float, float]]:
+    """The spans of a protocol's segments up to t_end (one span for any other problem)."""
+    if not isinstance(problem, Protocol):
+        return [(0.0, t_end)]
+    cuts = sorted({c for c in problem.breakpoints if 0.0 < c < t_end})
+    return list(zip([0.0, *cuts], [*cuts, t_end], strict=True))
 
 
 def _phases(problem, t_start: float, t_end: float):
@@ -471,6 +500,7 @@ class _Recorder:
         self.col, self.loads = col, loads
         self.model, self.problem = model, problem
         self.aug = aug
+        self.checked = problem  # the problem the states are checked against (a segment's)
         self._slopes: list[np.ndarray] = []  # with sensitivities: (series, p, times) each
         self.times: list[float] = []
         self.batches: list[dict] = []  # the fields of the recorded states, a row per time
@@ -491,7 +521,7 @@ class _Recorder:
         applied = [loads.load(t) for t in times]
         applied = None if applied[0] is None else applied
         batch = fields.gauged(self.problem, self.col.fields(V, W, applied, U_s))
-        failed = first_failure(self.model, self.problem, batch, times)
+        failed = first_failure(self.model, self.checked, batch, times)
         keep = len(times) if failed is None else failed[0]
         if keep:
             self.times.extend(float(t) for t in times[:keep])
@@ -526,6 +556,13 @@ class _Recorder:
                 self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
             V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
             self._rows(times, V, W, loads=loads)
+
+    def reached(self, u: np.ndarray, t: float) -> tuple[float, float]:
+        """The load (applied, or the reaction) and delta of the state u at t."""
+        V, W = self.col.states(u[None], [self.loads(t)])
+        applied = self.loads.load(t)
+        row = self.col.fields(V, W, None if applied is None else [applied])
+        return float(row["load"][0]), float(row["delta"][0])
 
     def slopes(self) -> dict[str, np.ndarray]:
         """The derivatives of the series at the recorded times: name -> (parameters, times)."""

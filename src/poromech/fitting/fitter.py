@@ -28,13 +28,12 @@ from poromech.models import model as named_model
 __all__ = ["FIT_SOLVER", "fit", "resolve_model"]
 
 #: The options of :func:`poromech.solve` a fit uses unless told otherwise: the engine
-#: (``method="lagrangian"``, its nodes chosen to the tolerance) at a tolerance of 1e-5, and
-#: 60 finite-volume cells for the tests the engine does not run (protocols; see
-#: :func:`poromech.fitting.forward.run_options`). Measured on a creep test of 150 points
+#: (``method="lagrangian"``, its nodes chosen to the tolerance) at a tolerance of 1e-5; the
+#: cells serve ``method="finite-volume"``. Measured on a creep test of 150 points
 #: (nonlinear-kKC, phi0 = 0.8, drained through the piston, against a run converged on 800
 #: cells): the engine's deflection is within 3e-6 of its largest value, 1 % of the 3e-4 of 60
 #: cells (which biased M by 0.04 and k0 by 0.2 of their standard errors at 1 % noise), in a
-#: third of the time.
+#: quarter of the time.
 FIT_SOLVER = {"method": "lagrangian", "rtol": 1e-5, "cells": 60}
 #: A local fit stops when a step lowers the cost (half the chi-square) by less than this:
 #: the parameters are then within about sqrt(2 COST_TOL) = 0.1 standard errors of the

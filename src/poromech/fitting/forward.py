@@ -21,7 +21,7 @@ coordinates. Three ways:
   state in one run for all such parameters (their explicit derivatives, of the laws at a
   fixed state, central differences over :data:`SENSITIVITY_STEP`); measured within 2e-7 of
   converged differences of whole runs (tests/test_sensitivity.py).
-* **Finite differences** as the fallback (a protocol, run on the finite volumes; the
+* **Finite differences** as the fallback (runs on the finite volumes; protocols; the
   length L; a sensitivity run that fails), and for steady tests: a forward difference
   with a step matched to the accuracy of the forward model, sqrt(rtol) in the fitted
   coordinate for :func:`solve` (its error is about rtol) and :data:`STEADY_STEP` for the
@@ -200,12 +200,9 @@ def evaluate(
 
 def run_options(problem, solver: dict) -> dict:
     """The options of :func:`poromech.solve` for one test: ``solver``'s, with the method's own
-    resolution (``nodes`` for the engine, ``cells`` for the finite volumes); a protocol,
-    which the engine does not run, goes to the finite volumes."""
+    resolution only (``nodes`` for the engine, ``cells`` for the finite volumes)."""
     options = dict(solver)
     method = options.get("method", "finite-volume")
-    if method == "lagrangian" and isinstance(problem, Protocol):
-        method = options["method"] = "finite-volume"
     options.pop("cells" if method == "lagrangian" else "nodes", None)
     return options
 
@@ -248,8 +245,8 @@ def _sensitive_columns(
     if target.t is None or not len(columns):
         return {}
     options = run_options(target.problem, solver)
-    if options.get("method") != "lagrangian":
-        return {}
+    if options.get("method") != "lagrangian" or isinstance(target.problem, Protocol):
+        return {}  # (a protocol's segments start from the state reached: not differentiated)
     plus, minus, taken = [], [], []
     h = SENSITIVITY_STEP
     for j in columns:
