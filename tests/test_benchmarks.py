@@ -122,3 +122,13 @@ def test_protocols_benchmark_finds_settings_that_meet_the_target():
     rows = [dict(row, case="creep"), dict(row, case="creep, piston only"), row]
     text = bench.table(rows, 1e-3)
     assert "| creep |" in text and "| 1.00 |" in text and "50 frequencies: 1.00 ms" in text
+
+
+def test_the_start_up_benchmark_times_fresh_processes(capsys):
+    startup = _load("bench_startup")
+    assert startup.main(["--repeat", "1"]) == 0
+    out = capsys.readouterr().out
+    rows = dict(
+        line.strip("|").split("|")[:2] for line in out.splitlines() if line.startswith("| ")
+    )
+    assert float(rows[" import poromech "]) > 0.0 and float(rows[" first solve (engine) "]) > 0.0
