@@ -65,7 +65,10 @@ SCIPY_SETTINGS = ((1e-6, 1e-8, None), (3e-5, 3e-7, 24), (1e-5, 1e-7, 32), (1e-7,
 #: Today's finite volumes: the defaults, and the setting bench_dynamics.py chose for 1e-6.
 FV_SETTINGS = (
     ("defaults", dict()),
-    ("Richardson N=200+400 rtol=2e-7 (chosen for 1e-6)", dict(cells=(200, 400), rtol=2e-7)),
+    (
+        "Richardson N=200+400 rtol=1e-8 (chosen for 1e-6)",
+        dict(cells=(200, 400), rtol=1e-8, atol=1e-10),
+    ),
 )
 
 
@@ -230,19 +233,16 @@ def floor(nodes: int, run: Run) -> dict[str, float]:
 
     m, problem = case()
     f = Lagrangian(m)
-    col = Collocation(f, nodes, flux_wall=False)
+    col = Collocation(f, nodes, "values")
     e = f.edges(problem, 0.0)
     u = 1.0 + 0.1 * np.sin(np.pi * col.cheb.X[1:-1])
     J = col.jacobian(u, e)
     from scipy.linalg import lu_solve
 
-    D1 = col.cheb.D1
     U = np.stack([u, 1.001 * u, 0.999 * u])
 
     def stages():  # the residual of Radau's three stages in one vectorised call
-        V = np.empty((3, nodes + 1))
-        V[:, 0], V[:, -1], V[:, 1:-1] = e.v_left, e.v_right, U
-        return (f.diffusivity(V) * (V @ D1.T)) @ D1[1:-1].T
+        return col.rhs_stages(U, [e, e, e])
 
     lr, lc = lu_factor(3.6 * np.eye(len(u)) - J), lu_factor((2.7 + 1.7j) * np.eye(len(u)) - J)
     T = np.linspace(0.1, 0.9, 9).reshape(3, 3)
