@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import DenseOutput, OdeSolver
-from scipy.linalg import lu_factor, lu_solve
+from scipy.linalg import LinAlgError, lapack
 
 __all__ = ["RadauIIA"]
 
@@ -114,7 +114,7 @@ class RadauIIA(OdeSolver):
 
     def _lu(self, A):
         self.nlu += 1
-        return lu_factor(A, check_finite=False)
+        return _factor(A)
 
     def _collocation(self, t, y, h, Z0, scale):
         """The simplified Newton iteration on the stages: (converged, n_iter, Z, rate)."""
@@ -131,8 +131,8 @@ class RadauIIA(OdeSolver):
                 break
             f_real = TI_REAL @ F - M_real * W[0]
             f_complex = TI_COMPLEX @ F - M_complex * (W[1] + 1j * W[2])
-            dW_real = lu_solve(self.LU_real, f_real, check_finite=False)
-            dW_complex = lu_solve(self.LU_complex, f_complex, check_finite=False)
+            dW_real = _solve(self.LU_real, f_real)
+            dW_complex = _solve(self.LU_complex, f_complex)
             dW = np.stack([dW_real, dW_complex.real, dW_complex.imag])
             dW_norm = self._norm(dW, scale)
             if dW_norm_old is not None:
@@ -190,13 +190,13 @@ class RadauIIA(OdeSolver):
                 continue
             y_new = y + Z[-1]
             ZE = E @ Z / h
-            error = lu_solve(self.LU_real, f + ZE, check_finite=False)
+            error = _solve(self.LU_real, f + ZE)
             scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
             error_norm = self._norm(error, scale)
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
             if rejected and error_norm > 1:
                 self.nfev += 1
-                error = lu_solve(self.LU_real, self.fun(t, y + error) + ZE, check_finite=False)
+                error = _solve(self.LU_real, self.fun(t, y + error) + ZE)
                 error_norm = self._norm(error, scale)
             if error_norm > 1:
                 factor = _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old)
@@ -253,3 +253,22 @@ class _Dense(DenseOutput):
         p = np.cumprod(np.repeat(x[None, ...], 3, axis=0), axis=0)
         y = self.Q @ p
         return y + (self.y_old[:, None] if y.ndim == 2 else self.y_old)
+
+
+def _factor(A: np.ndarray):
+    """The LU factors of A by LAPACK's getrf, called directly: scipy.linalg.lu_factor's
+    array wrappers cost more than the factorisation itself at these sizes (30-130)."""
+    getrf, getrs = lapack.get_lapack_funcs(("getrf", "getrs"), (A,))
+    lu, piv, info = getrf(A, overwrite_a=False)
+    if info < 0:
+        raise ValueError(f"illegal value in argument {-info} of LAPACK's getrf")
+    return lu, piv, getrs  # (a singular factor, info > 0, shows as non-finite solutions)
+
+
+def _solve(factors, b: np.ndarray) -> np.ndarray:
+    """A solve with the factors of :func:`_factor` (LAPACK's getrs)."""
+    lu, piv, getrs = factors
+    x, info = getrs(lu, piv, b)
+    if info != 0:
+        raise LinAlgError(f"LAPACK's getrs failed (info = {info})")
+    return x
