@@ -110,7 +110,8 @@ class RadauIIA(OdeSolver):
     def _norm(self, x, scale) -> float:
         """The RMS norm of x / scale over the controlled entries (the last axis)."""
         k = self.k
-        return float(np.sqrt(np.mean((x[..., :k] / scale[:k]) ** 2)))
+        r = (x / scale if k == self.n else x[..., :k] / scale[:k]).ravel()
+        return float(np.sqrt(r @ r / r.size))
 
     def _lu(self, A):
         self.nlu += 1

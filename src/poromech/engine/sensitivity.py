@@ -33,7 +33,7 @@ from poromech import fields
 from poromech.engine.collocation import Collocation
 from poromech.engine.formulation import Lagrangian
 
-__all__ = ["SERIES", "Variants"]
+__all__ = ["SERIES", "Augmented", "Variants"]
 
 #: The series whose derivatives are recorded.
 SERIES = ("delta", "load", "flux", "pressure_drop")
