@@ -16,7 +16,16 @@ from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.similarity import EdgeLayer
 
 sys.path.insert(0, str(Path(__file__).parent))
-from make_engine_reference import CELLS, OUT, TIMES, cases  # noqa: E402
+from make_engine_reference import (  # noqa: E402
+    CELLS,
+    OUT,
+    PHI0S,
+    TIMES,
+    cases,
+    fv_delta,
+    key,
+    richardson,
+)
 
 MODELS = list(pm.MODELS)
 LINEAR_PROBLEMS = {
@@ -92,12 +101,25 @@ def test_the_linear_model_matches_the_series_to_1e8(kind):
 # --- every model, every problem: the finite volumes' converged reference ------------------------
 
 
-@pytest.mark.parametrize("name", MODELS)
-@pytest.mark.parametrize("kind", list(cases(pm.model("linear"))))
-def test_delta_within_1e6_of_the_finite_volume_reference_at_the_defaults(name, kind):
-    m = pm.model(name, phi0=0.5)
+#: The cases that miss 1e-6 at the engine's defaults, with the measured error and where:
+#: strict, so that a fix shows.
+MATRIX_XFAIL: dict[tuple[str, float, str], str] = {}
+
+
+def _matrix():
+    for phi0 in PHI0S:
+        for name in MODELS:
+            for kind in cases(pm.model(name, phi0=phi0)):
+                reason = MATRIX_XFAIL.get((name, phi0, kind))
+                marks = () if reason is None else pytest.mark.xfail(strict=True, reason=reason)
+                yield pytest.param(name, phi0, kind, marks=marks, id=key(name, phi0, kind))
+
+
+@pytest.mark.parametrize("name, phi0, kind", list(_matrix()))
+def test_delta_within_1e6_of_the_finite_volume_reference_at_the_defaults(name, phi0, kind):
+    m = pm.model(name, phi0=phi0)
     problem = cases(m)[kind]
-    ref = np.array(REFERENCE["cases"][f"{name}/{kind}"]["delta"])
+    ref = np.array(REFERENCE["cases"][key(name, phi0, kind)]["delta"])
     t = np.array(REFERENCE["times_T_pe"]) * m.material.T_pe
     sol = lagrangian(m, problem, t[-1], t)
     np.testing.assert_array_equal(sol.t, t)
@@ -105,17 +127,20 @@ def test_delta_within_1e6_of_the_finite_volume_reference_at_the_defaults(name, k
     assert np.max(error) < 1e-6, error
 
 
+def test_the_reference_covers_the_matrix():
+    assert REFERENCE["phi0"] == list(PHI0S) and REFERENCE["cells"] == list(CELLS)
+    assert len(REFERENCE["cases"]) == len(PHI0S) * len(MODELS) * len(cases(pm.model("linear")))
+
+
 @pytest.mark.slow
-def test_the_stored_reference_regenerates():
+@pytest.mark.parametrize("phi0", PHI0S)
+def test_the_stored_reference_regenerates(phi0):
     """One case recomputed as make_engine_reference.py does: the stored numbers are its output."""
-    m = pm.model("nonlinear-kKC", phi0=0.5)
-    t = np.array(TIMES) * m.material.T_pe
-    runs = [
-        pm.solve(m, cases(m)["consolidation"], t[-1], t, cells=n, rtol=1e-10, atol=1e-12).delta
-        for n in CELLS
-    ]
-    ref = REFERENCE["cases"]["nonlinear-kKC/consolidation"]["delta"]
-    np.testing.assert_allclose((4 * runs[1] - runs[0]) / 3, ref, rtol=1e-12)
+    m = pm.model("nonlinear-kKC", phi0=phi0)
+    problem = cases(m)["consolidation"]
+    ref = REFERENCE["cases"][key("nonlinear-kKC", phi0, "consolidation")]["delta"]
+    coarse, fine = (fv_delta(m, problem, n) for n in CELLS)
+    np.testing.assert_allclose(richardson(coarse, fine), ref, rtol=1e-12)
 
 
 STEADY = [("nonlinear-kKC", "flux"), ("intermediate-k0", "pressure-drop")]
