@@ -118,6 +118,14 @@ def test_creep_fit_prints_the_truth_within_its_intervals(creep_fit, measured):
     )
 
 
+def test_cells_alone_ask_for_the_finite_volumes():
+    from poromech.fitting.fitter import resolve_solver
+
+    assert resolve_solver({"cells": 30})["method"] == "finite-volume"
+    assert resolve_solver({"cells": 30, "method": "lagrangian"})["method"] == "lagrangian"
+    assert resolve_solver(None) == pm.fitting.FIT_SOLVER
+
+
 def test_the_finite_volumes_fit_on_request(capsys, data, measured):
     argv = ["fit", data / "creep.csv", "--free", "M", "k0", *CREEP_OPTIONS, "--out", data / "fv"]
     code, out, err = run(capsys, *argv, "--method", "finite-volume")
@@ -126,7 +134,7 @@ def test_the_finite_volumes_fit_on_request(capsys, data, measured):
     e = pm.Experiment(CREEP, t=T, delta=measured[0])
     solver = {"method": "finite-volume", "cells": 30, "rtol": 1e-5}
     r = pm.fit("nonlinear-kKC", e, ["M", "k0"], START, solver=solver)
-    engine = pm.fit("nonlinear-kKC", e, ["M", "k0"], START, solver=SOLVER)
+    engine = pm.fit("nonlinear-kKC", e, ["M", "k0"], START)
     for name in ("M", "k0"):
         assert rows[name][0] == pytest.approx(r.params[name], rel=1e-4)
         assert r.params[name] != engine.params[name]  # another forward model: another fit

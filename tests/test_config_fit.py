@@ -96,7 +96,7 @@ report = "gel-fit"
     assert (f.profile, f.compare, f.criterion) == (True, tuple(pm.MODELS), "bic")
     assert (f.search, f.seed, f.cells, f.rtol, f.report) == ("multistart", 3, 40, 1e-4, "gel-fit")
     assert f.options["ci"] == "profile" and f.solver == {
-        "method": "lagrangian",
+        "method": "finite-volume",  # cells without a method: the finite volumes
         "cells": 40,
         "rtol": 1e-4,
     }
@@ -105,7 +105,7 @@ report = "gel-fit"
     # the defaults, named after the file
     d = load(folder, 'data = ["perm.csv"]\nfree = ["M"]\n').fit
     assert (d.profile, d.compare, d.criterion, d.search, d.seed) == (False, (), "aic", None, None)
-    assert (d.cells, d.rtol, d.report) == (60, 1e-5, "gel")
+    assert (d.cells, d.rtol, d.report, d.method) == (60, 1e-5, "gel", "lagrangian")
 
 
 def test_the_forward_method_is_chosen_in_the_fit_section(folder):

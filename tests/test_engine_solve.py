@@ -431,3 +431,62 @@ def test_an_impermeable_wall_stays_open_under_a_law_without_a_tension_limit():
     ours = pm.solve(m, problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-8)
     theirs = pm.solve(m, problem, t[-1], t_eval=t, cells=400, rtol=1e-8)
     np.testing.assert_allclose(ours.delta, theirs.delta, rtol=0, atol=1e-4 * theirs.delta.max())
+
+
+# --- found in review ------------------------------------------------------------------------------
+
+
+def test_a_state_at_rest_runs_on_the_engine():
+    # an error norm of exactly 0 (nothing moves) must let the step grow, not divide by zero
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    for problem in (
+        pm.Consolidation(load=0.0),
+        pm.Consolidation(load=0.0, drainage="piston"),
+        pm.Consolidation(displacement=0.0),  # a constant displacement: its steady state
+        pm.FluidDriven(flux=0.0, load=0.0),
+    ):
+        run = lagrangian(m, problem, 0.6)
+        assert run.success and np.all(run.delta == 0.0), problem
+
+
+def test_a_protocol_starting_with_a_hold_runs_on_the_engine():
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.Protocol(pm.Hold(0.5), pm.Step(load=-0.3), pm.Hold(0.1), drainage="piston")
+    run = lagrangian(m, problem, 0.6, [0.6])
+    reference = pm.solve(m, problem, 0.6, [0.6], cells=400)
+    assert run.delta[-1] == pytest.approx(reference.delta[-1], rel=1e-3)
+
+
+def test_a_law_that_stops_while_the_outputs_are_made_is_the_model_s_failure():
+    # the fields of the outputs are made in batches: a law that raises there (a fit's budget
+    # of evaluations spent) is a SolverError of kind "model" with what was computed before
+    from poromech.fitting.forward import Budgeted
+
+    mat = pm.Material(phi0=0.8, M=50e3, poisson=0.25, k0=1e-14, mu=1e-3, L=1.2e-3)
+    m = pm.model("nonlinear-kKC", material=mat)
+    problem = pm.Consolidation(load=-20e3, drainage="piston")
+    t = np.geomspace(1e-3, 3.0, 150) * mat.T_pe
+    counted = Budgeted(m.elasticity, None)
+    lagrangian(m.replace(elasticity=counted), problem, t[-1], t, rtol=1e-5)
+    for budget in (counted.used // 2, counted.used - 2):
+        with pytest.raises(pm.SolverError) as err:
+            lagrangian(
+                m.replace(elasticity=Budgeted(m.elasticity, budget)), problem, t[-1], t, rtol=1e-5
+            )
+        assert err.value.kind == "model" and "budget" in err.value.cause
+        assert 0 < err.value.partial.t.size < t.size
+
+
+def test_a_later_step_of_a_protocol_is_resolved_a_hundredth_of_t_pe_after_it():
+    # a segment's step starts from the state reached, without similarity layers: just after
+    # it the nodes chosen for the first segment do not resolve the new layer (measured:
+    # 3e-4 at 1e-6 T_pe after it, 1e-5 at 1e-3, 1.2e-6 at 3e-3); from 1e-2 T_pe on, delta is
+    # within 1e-6 of a run converged in space and time
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    p = pm.Protocol(
+        pm.Step(load=-0.3), pm.Hold(1.0), pm.Step(load=-0.05), pm.Hold(1.0), drainage="piston"
+    )
+    t = np.array([1.01, 1.03, 1.1, 1.5, 2.0])
+    run = lagrangian(m, p, 2.0, t)
+    fine = lagrangian(m, p, 2.0, t, nodes=128, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(run.delta, fine.delta, rtol=1e-6, atol=0)

@@ -164,15 +164,17 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--method",
         choices=METHODS,
-        default=FIT_SOLVER["method"],
-        help="the forward runs' method: the engine (default) or the paper's finite volumes",
+        default=None,
+        help="the forward runs' method: the engine (the default) or the paper's finite "
+        "volumes (the default with --cells)",
     )
     group.add_argument(
         "--cells",
         type=at_least(3, hi=MAX_CELLS),
-        default=FIT_SOLVER["cells"],
+        default=None,
         metavar="N",
-        help="cells of the forward runs with --method finite-volume, >= 3",
+        help=f"cells of the forward runs on the finite volumes, >= 3 (default "
+        f"{FIT_SOLVER['cells']})",
     )
     group.add_argument(
         "--rtol",
@@ -238,9 +240,9 @@ def run(args: argparse.Namespace) -> int:
         criterion=args.criterion,
         search=args.search,
         seed=args.seed,
-        cells=args.cells,
+        cells=FIT_SOLVER["cells"] if args.cells is None else args.cells,
         rtol=args.rtol,
-        method=args.method,
+        method=args.method or ("finite-volume" if args.cells is not None else FIT_SOLVER["method"]),
         report=inputs[0].stem,
     )
     study = config.Study(

@@ -12,7 +12,7 @@
     search = "multistart"           # optional global first stage (or "differential-evolution")
     seed = 1                        # of the global stage
     method = "lagrangian"           # the forward runs' method (or "finite-volume")
-    cells = 60                      # of forward runs on finite volumes
+    cells = 60                      # with method = "finite-volume" (cells alone imply it)
     rtol = 1e-5
     observed = "delta"              # the measured column, where a file has several
     report = "study"                # the outputs' stem: study.fit.md, .fit.html, .fitted.toml
@@ -286,7 +286,9 @@ def read_fit(
     seed = None
     if "seed" in t:
         seed = c.integer("fit.seed", t["seed"], 0)
-    method = c.choice("fit.method", t.get("method", FIT_SOLVER["method"]), METHODS)
+    # cells without a method: the finite volumes (the method cells belong to)
+    default = "finite-volume" if "cells" in t else FIT_SOLVER["method"]
+    method = c.choice("fit.method", t.get("method", default), METHODS)
     cells = c.integer("fit.cells", t.get("cells", FIT_SOLVER["cells"]), 3, MAX_CELLS)
     rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
                     lambda v: 0 < v <= 0.1)  # fmt: skip
@@ -476,8 +478,7 @@ def fit_table(spec: Fit, names: dict[str, str] | None = None) -> dict:
         out["search"] = spec.search
     if spec.seed is not None:
         out["seed"] = spec.seed
-    if spec.method != FIT_SOLVER["method"]:
-        out["method"] = spec.method
+    out["method"] = spec.method
     out.update(cells=int(spec.cells), rtol=float(spec.rtol), report=spec.report)
     return out
 

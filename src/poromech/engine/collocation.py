@@ -43,15 +43,13 @@ conditions (:data:`EDGE_KINDS`):
 
 from __future__ import annotations
 
-import warnings
 from functools import cached_property
 
 import numpy as np
-from scipy.integrate import quad
 
 from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
-from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.formulation import POTENTIAL_NODES, POTENTIAL_WEIGHTS, Edges, Lagrangian
 
 __all__ = ["DEFAULT_NODES", "EDGE_KINDS", "Collocation", "edge_kind"]
 
@@ -62,6 +60,8 @@ EDGE_KINDS = ("values", "wall flux", "fluxes", "tied")
 #: Newton's iteration for an edge value from its potential (safeguarded by bisection).
 EDGE_TOL = 1e-15
 EDGE_MAX = 60
+#: Panels of the potential's range (see ``Collocation._potential_bounds``).
+PANELS = 12
 #: A few units of rounding: an edge's potential equals its target to this, relative.
 ROUND = 4.0 * np.finfo(float).eps
 
@@ -99,6 +99,8 @@ class Collocation:
         self.W, self.Wc = -(self.cheb.D1 @ E), -(self.cheb.D1 @ F)  # w = W g_int + Wc c
         self.P, self.R = E[[0, -1]], F[[0, -1]]  # the edges' potentials
         self._data_memo: tuple = (None, None)
+        if kind != "values":  # an edge under a flux is open while its potential is in range
+            self._potential_bounds  # noqa: B018  (now, not inside a step's checks)
 
     @property
     def size(self) -> int:
@@ -214,25 +216,30 @@ class Collocation:
 
     @cached_property
     def _potential_bounds(self) -> tuple[float, float]:
-        """G at the ends of the stable branch (an infinite one where the law gives none), by
-        adaptive quadrature: the range can be wide (J up to 1e6 without a tension limit),
-        where the potential's fixed rule does not hold."""
-        d = self.f.diffusivity
+        """G at the ends of the stable branch (an infinite one where the law gives none).
+
+        The range can be wide (J up to 1e6 without a tension limit), where the potential's
+        single rule does not hold: Gauss-Legendre on panels growing geometrically from
+        v = 1, where D is largest. The range is widened to the single rule's values at the
+        ends, so that every potential the rule gives on the stable branch lies inside.
+        """
         lo, hi = self._bounds
+        f = self.f
         ends = []
         for end in (lo, hi):
-            with np.errstate(all="ignore"), warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # an integrable singularity at the end
-                try:  # on panels growing geometrically from v = 1, where D is largest
-                    cuts = 1.0 + (end - 1.0) * np.array([0.0, *np.geomspace(1e-9, 1.0, 10)])
-                    g = sum(
-                        quad(lambda v: float(d(v)), a, b, limit=100)[0]
-                        for a, b in zip(cuts[:-1], cuts[1:], strict=True)
-                    )
-                except (ValueError, ArithmeticError):
-                    g = np.nan
-            ends.append(g)
-        g_lo, g_hi = ends
+            cuts = 1.0 + (end - 1.0) * np.array([0.0, *np.geomspace(1e-9, 1.0, PANELS)])
+            a, b = cuts[:-1, None], cuts[1:, None]
+            v = a + (b - a) * POTENTIAL_NODES  # (panels, nodes)
+            with np.errstate(all="ignore"):
+                try:
+                    g = float(np.sum((b - a)[:, 0] * (f.diffusivity(v) @ POTENTIAL_WEIGHTS)))
+                    single = float(f.potential(end))
+                except Exception:  # noqa: BLE001  a law that cannot go there: no end
+                    g = single = np.nan
+            ends.append((g, single))
+        (g_lo, s_lo), (g_hi, s_hi) = ends
+        g_lo = np.nanmin([g_lo, s_lo]) if np.isfinite([g_lo, s_lo]).any() else np.nan
+        g_hi = np.nanmax([g_hi, s_hi]) if np.isfinite([g_hi, s_hi]).any() else np.nan
         return (g_lo if np.isfinite(g_lo) else -np.inf, g_hi if np.isfinite(g_hi) else np.inf)
 
     # --- the system -----------------------------------------------------------------

@@ -155,6 +155,8 @@ def solve_lagrangian(
             record.flush()
         except Failure as earlier:
             failure = earlier
+        except Exception:  # noqa: BLE001  (the states not yet made are dropped)
+            pass
         partial = record.solution("failed: " + failure.cause, success=False)
         error = SolverError(failure.cause, failure.t, partial, failure.kind)
         if aug is not None:
@@ -163,7 +165,7 @@ def solve_lagrangian(
     except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
         try:
             record.flush()
-        except Failure:
+        except Exception:  # noqa: BLE001  (the states not yet made are dropped)
             pass
         exc.partial = record.solution("interrupted", success=False)
         last = record.times[-1] if record.times else 0.0
@@ -279,7 +281,7 @@ def _phases(problem, t_start: float, t_end: float):
     """Consecutive intervals between the corners of the load histories."""
     cuts = sorted({c for c in problem.breakpoints if t_start < c < t_end})
     bounds = [t_start, *cuts, t_end]
-    return list(zip(bounds[:-1], bounds[1:], strict=True))
+    return [(a, b) for a, b in zip(bounds[:-1], bounds[1:], strict=True) if a < b]
 
 
 class _Loads:
@@ -386,8 +388,8 @@ class _Start:
         self.L = f.length
         self.left = self.right = self.flux = None
         self.t_s = 0.0
-        if not problem.is_constant:  # no step at t = 0+: start relaxed, edges imposed
-            return
+        if not problem.is_constant or e0.v_left is None:  # no step at t = 0+ (a constant
+            return  # displacement is its steady state's): start relaxed, edges imposed
         left = _layer(f, e0.v_left)
         right = None if e0.flux is not None else _layer(f, e0.v_right)
         self.left = None if left.trivial else left
@@ -493,6 +495,11 @@ def _wall_layers(start, times, rtol, atol, record, problem):
         raise Failure(cause, 0.0, "porosity") from None
 
 
+def _raised(exc: Exception, t: float) -> Failure:
+    """A law's exception while the outputs are made: the model's failure at t."""
+    return Failure(f"evaluating the model raised {type(exc).__name__}: {exc}", t, "model")
+
+
 class _Recorder:
     """Collects the output times, the fields there, and the work of every integrator."""
 
@@ -520,7 +527,11 @@ class _Recorder:
         loads = self.loads if loads is None else loads
         applied = [loads.load(t) for t in times]
         applied = None if applied[0] is None else applied
-        batch = fields.gauged(self.problem, self.col.fields(V, W, applied, U_s))
+        try:
+            with np.errstate(all="ignore"):
+                batch = fields.gauged(self.problem, self.col.fields(V, W, applied, U_s))
+        except Exception as exc:  # a law that raises where the fields are made
+            raise _raised(exc, times[0]) from exc
         failed = first_failure(self.model, self.checked, batch, times)
         keep = len(times) if failed is None else failed[0]
         if keep:
@@ -552,9 +563,13 @@ class _Recorder:
             batch, pending = pending[:n], pending[n:]
             times = [t for t, _, _ in batch]
             Y = np.array([u for _, u, _ in batch])
-            if self.aug is not None:
-                self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
-            V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
+            try:
+                with np.errstate(all="ignore"):
+                    if self.aug is not None:
+                        self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
+                    V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
+            except Exception as exc:  # a law that raises where the edge values are found
+                raise _raised(exc, times[0]) from exc
             self._rows(times, V, W, loads=loads)
 
     def reached(self, u: np.ndarray, t: float) -> tuple[float, float]:
@@ -587,6 +602,8 @@ class _Recorder:
             w[-1] = e.flux
         if e.rate is not None and e.flux is not None:
             w[0] = e.flux - e.rate
+        elif e.rate is not None:  # tied edges: w(L) - w(0) = the rate, shared by symmetry
+            w[0], w[-1] = -0.5 * e.rate, 0.5 * e.rate
         if self.aug is not None:
             self._slopes.append(self.aug.initial_slopes())
         self._row(0.0, v, w, np.zeros_like(v))

@@ -107,11 +107,11 @@ class RadauIIA(OdeSolver):
         self.t_bound = float(t_bound)
         self.status = "running"
 
-    def _norm(self, x, scale) -> float:
+    def _norm(self, x, scale) -> np.floating:
         """The RMS norm of x / scale over the controlled entries (the last axis)."""
         k = self.k
         r = (x / scale if k == self.n else x[..., :k] / scale[:k]).ravel()
-        return float(np.sqrt(r @ r / r.size))
+        return np.sqrt(r @ r / r.size)  # a numpy float: a norm of 0 gives an infinite factor
 
     def _lu(self, A):
         self.nlu += 1

@@ -7,16 +7,17 @@ linear equations got by differentiating the collocated problem
 
 .. math:: \dot s = K\,(\mathcal{D}(v)\,s) + \partial_p\big(K\,G(v; p) + K_c\,c(t; p)\big),
 
-integrated with the state by the same Radau IIA method, under the same error control
-(the "simultaneous corrector" way), with the Jacobian of the augmented system, block
+integrated with the state by the same Radau IIA method and its steps (the error control
+weighs the state alone: the sensitivities, linear in themselves, follow its steps), with
+the Jacobian of the augmented system, block
 lower triangular: :math:`K\,\mathrm{diag}(\mathcal{D})` on the diagonal and
 :math:`K\,\mathrm{diag}(\mathcal{D}'(v)\,s) + \partial_p(K\,\mathrm{diag}(\mathcal{D}))`
 below it. The explicit parameter derivatives, of the laws at a fixed state, are central
 differences between the model's two neighbours at :math:`p \pm h` (``Variants``): exact
 to O(h^2) and rounding, and no time integration is differenced. So is everything else
 that depends on p at a fixed state: the start (the early layers of each neighbour, at the
-same time), the edges (the values an applied stress fixes, the roots of G under a flux)
-and the fields read at the outputs, taken at :math:`v \pm h\,s`.
+same time) and the edge values an applied stress fixes. The series read at the outputs
+are linearised about each state (``Augmented.slopes``).
 
 The result: :func:`poromech.engine.driver.solve_lagrangian` with ``variants`` gives, with
 the solution, the derivatives of its series (delta, load, flux, pressure_drop) at the

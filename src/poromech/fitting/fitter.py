@@ -25,7 +25,7 @@ from poromech.material import Material
 from poromech.models import Model
 from poromech.models import model as named_model
 
-__all__ = ["FIT_SOLVER", "fit", "resolve_model"]
+__all__ = ["FIT_SOLVER", "fit", "resolve_model", "resolve_solver"]
 
 #: The options of :func:`poromech.solve` a fit uses unless told otherwise: the engine
 #: (``method="lagrangian"``, its nodes chosen to the tolerance) at a tolerance of 1e-5; the
@@ -35,6 +35,17 @@ __all__ = ["FIT_SOLVER", "fit", "resolve_model"]
 #: cells (which biased M by 0.04 and k0 by 0.2 of their standard errors at 1 % noise), in a
 #: quarter of the time.
 FIT_SOLVER = {"method": "lagrangian", "rtol": 1e-5, "cells": 60}
+
+
+def resolve_solver(solver: dict | None) -> dict:
+    """The forward runs' options: ``solver``'s over :data:`FIT_SOLVER`; ``cells`` given
+    without a ``method`` ask for the finite volumes (the method cells belong to)."""
+    solver = dict(solver or {})
+    if "cells" in solver and "method" not in solver:
+        solver["method"] = "finite-volume"
+    return {**FIT_SOLVER, **solver}
+
+
 #: A local fit stops when a step lowers the cost (half the chi-square) by less than this:
 #: the parameters are then within about sqrt(2 COST_TOL) = 0.1 standard errors of the
 #: minimum (the cost rises by (du/se)^2/2 away from it). As least_squares' ftol it is
@@ -153,8 +164,8 @@ def fit(
         values of each parameter: many more runs).
     solver : dict, optional
         Options of :func:`poromech.solve` (``method``, ``rtol``, ``atol``, ``cells``,
-        ``nodes``), over :data:`FIT_SOLVER`; ``cells`` serve the tests run on the finite
-        volumes, ``nodes`` those on the engine.
+        ``nodes``), over :data:`FIT_SOLVER` (:func:`resolve_solver`): ``cells`` without
+        a ``method`` mean the finite volumes.
 
     Returns
     -------
@@ -194,7 +205,7 @@ def fit(
         )
     if ci not in ("fisher", "profile"):
         raise ValueError(f"unknown ci {ci!r}; choose 'fisher' or 'profile'")
-    options = {**FIT_SOLVER, **(solver or {})}
+    options = resolve_solver(solver)
     estimated = tuple(e.sigma is None for e in experiments)
     sigma = [
         e.sigma if e.sigma is not None else np.full(e.size, _data_noise(e)) for e in experiments
