@@ -188,7 +188,9 @@ def test_the_potential_s_range_holds_every_value_on_the_stable_branch(name):
     # as G's slope D allows (it vanishes as the pores close under Kozeny-Carman)
     back = col.inverse_potential(g)
     np.testing.assert_allclose(col.f.potential(back), g, rtol=1e-13, atol=1e-22)
-    np.testing.assert_allclose(back, inside[inside < 3.0], rtol=1e-9)
+    v = inside[inside < 3.0]
+    conditioned = 1e-13 * np.abs(g) / col.f.diffusivity(v)  # a G to rounding, in v
+    assert np.all(np.abs(back - v) <= conditioned + 1e-12 * np.abs(v))
 
 
 @pytest.mark.parametrize("kind", ["values", "wall flux", "fluxes", "tied"])

@@ -45,7 +45,7 @@ from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Protocol
 from poromech.results import Solution
-from poromech.stepping import Failure, SolverError, guarded, progress_bar, step
+from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
 __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
 
@@ -235,7 +235,17 @@ def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
 
 
 def _integrator(system, t, u, t_bound, rtol, atol, h):
-    """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known."""
+    """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known; a law that
+    raises as it starts (its first residual and Jacobian) is the model's failure there."""
+    try:
+        return _started(system, t, u, t_bound, rtol, atol, h)
+    except ModelRaised as exc:
+        inner = exc.exc
+        cause = f"evaluating the model raised {type(inner).__name__}: {inner}"
+        raise Failure(cause, exc.t, "model") from inner
+
+
+def _started(system, t, u, t_bound, rtol, atol, h):
     first = None if h is None else min(h, t_bound - t)
     fun, jac = guarded(system.fun), guarded(system.jac)
     if INTEGRATOR == "scipy":

@@ -122,14 +122,15 @@ class Lagrangian:
 
     # --- the diffusivity ---------------------------------------------------------------
     def diffusivity(self, v):
-        """D(v) [m^2/s], with w = -D(v) dv/dX."""
+        """D(v) [m^2/s], with w = -D(v) dv/dX: k (d sigma'/dJ) / (mu J) for the exact
+        kinematics (v = J, d sigma'/d phi = (d sigma'/dJ) J^2/(1 - phi0)), and
+        (1 - phi0) k (d sigma'/d phi) / mu for the linear model."""
         m = self.model
+        v = np.asarray(v, dtype=float)
         phi = self.phi_of_v(v)
-        d_phi = m.k(phi) * m.dstress(phi) / m.material.mu
-        scale = 1.0 - m.phi0
         if self.exact:
-            return d_phi * scale / np.asarray(v, dtype=float) ** 3
-        return d_phi * scale
+            return m.k(phi) * m.dstress_dJ(v) / (m.material.mu * v)
+        return m.k(phi) * m.dstress(phi) * ((1.0 - m.phi0) / m.material.mu)
 
     def potential(self, v):
         r"""The Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'`

@@ -77,7 +77,8 @@ class KozenyCarman:
 
     def k(self, phi, material):
         phi = np.asarray(phi, dtype=float)
-        return self._c(material) * phi**3 / (1.0 - phi) ** 2
+        solid = 1.0 - phi
+        return self._c(material) * (phi * phi * phi) / (solid * solid)
 
     def dk(self, phi, material):
         phi = np.asarray(phi, dtype=float)
