@@ -490,3 +490,17 @@ def test_a_later_step_of_a_protocol_is_resolved_a_hundredth_of_t_pe_after_it():
     run = lagrangian(m, p, 2.0, t)
     fine = lagrangian(m, p, 2.0, t, nodes=128, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(run.delta, fine.delta, rtol=1e-6, atol=0)
+
+
+def test_a_run_that_ends_within_the_early_layers_records_its_end_once():
+    # t_end before the layers interact: the outputs come from the similarity start alone
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.Consolidation(-0.3)
+    run = lagrangian(m, problem, 1e-4)
+    np.testing.assert_array_equal(run.t, [0.0, 1e-4])
+    at = lagrangian(m, problem, 1e-4, [5e-5, 1e-4])
+    np.testing.assert_array_equal(at.t, [5e-5, 1e-4])
+    longer = lagrangian(m, problem, 1e-3, [5e-5, 1e-4])
+    # (the end of the short run is read on its nodes, the start of its collocation; the
+    # longer run reads 1e-4 from the layers themselves: the same to the tolerance)
+    np.testing.assert_allclose(at.delta, longer.delta, rtol=1e-6)

@@ -149,6 +149,7 @@ def solve_lagrangian(
                     record.add(t_out, u_out)
                 u = record.last_u
                 record.flush()  # the loads of the next phase are another piece's
+        record.flush()  # (a run that ends within the early layers has no phase after them)
     except Failure as exc:
         failure = exc
         try:  # a state recorded before the failure may have failed its checks first
