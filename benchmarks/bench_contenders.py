@@ -87,6 +87,8 @@ REPEAT = 3
 TIGHT_RTOL, TIGHT_ATOL = 1e-10, 1e-12
 #: Cap of one RK45 run (one grid) [s]; the rest is extrapolated.
 RK_CAP = 60.0
+#: The same with --quick.
+QUICK_RK_CAP = 5.0
 #: Cap of one dense-Jacobian BDF run [s].
 DENSE_CAP = 120.0
 #: Budget of the FiPy runs of one problem [s]: the list is run while it lasts.
@@ -671,7 +673,7 @@ def run_case(case: Case, quick: bool = False, echo=print) -> dict:
     out = {"case": case, "reference": ref, "targets": {}}
     out["defaults"] = measure_defaults(m, problem, ref, repeat)
     candidates = QUICK_CANDIDATES if quick else CANDIDATES
-    rk_cap = 5.0 if quick else RK_CAP
+    rk_cap = QUICK_RK_CAP if quick else RK_CAP
     for target in TARGETS:
         settings = list(candidates[target])
         echo(f"[{case.key}] target {target:g}: poromech candidates")

@@ -104,6 +104,8 @@ def test_poromech_result_needs_its_grids_alone_to_pass(bench):
 
 def test_quick_case_report_and_plot(bench, tmp_path, monkeypatch):
     monkeypatch.setattr(bench, "FLOOR_BATCH", 0.002)
+    # no wall-clock cap on the small RK45 runs: a loaded machine must not cut them short
+    monkeypatch.setattr(bench, "QUICK_RK_CAP", math.inf)
     monkeypatch.setattr(bench, "QUICK_REFERENCE_CELLS", (10, 20, 40, 80))
     has_fipy = importlib.util.find_spec("fipy") is not None
     monkeypatch.setattr(bench, "QUICK_FIPY_RUNS", ((6, 2), (8, 3)) if has_fipy else ())
