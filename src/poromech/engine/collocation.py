@@ -99,6 +99,7 @@ class Collocation:
         self.W, self.Wc = -(self.cheb.D1 @ E), -(self.cheb.D1 @ F)  # w = W g_int + Wc c
         self.P, self.R = E[[0, -1]], F[[0, -1]]  # the edges' potentials
         self._data_memo: tuple = (None, None)
+        self._open_memo: tuple = (None, None)
         if kind != "values":  # an edge under a flux is open while its potential is in range
             self._potential_bounds  # noqa: B018  (now, not inside a step's checks)
 
@@ -165,12 +166,15 @@ class Collocation:
         an edge under a flux closes when its potential leaves the range of G."""
         if self.kind == "values":
             return True, True
+        key = (np.asarray(u, dtype=float).tobytes(), e)
+        if self._open_memo[0] == key:  # the wall's and the piston's checks of one step
+            return self._open_memo[1]
         g_lo, g_hi = self._potential_bounds
         g = self.edge_potentials(u, e)
         inside = (g_lo < g) & (g < g_hi)
-        if self.kind == "wall flux":
-            return True, bool(inside[1])
-        return bool(inside[0]), bool(inside[1])
+        found = (self.kind == "wall flux" or bool(inside[0]), bool(inside[1]))
+        self._open_memo = (key, found)
+        return found
 
     def inverse_potential(self, target: np.ndarray) -> np.ndarray:
         """v with G(v) = target, elementwise on the stable branch (NaN where none).
