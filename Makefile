@@ -86,5 +86,6 @@ bench: $(BENCH_STAMP)
 	$(BIN)/python benchmarks/bench_scaling.py --write
 	$(BIN)/python benchmarks/bench_sweep.py --write
 	$(BIN)/python benchmarks/bench_relaxation.py --write
+	$(BIN)/python benchmarks/bench_accuracy.py --write
 	$(BIN)/python benchmarks/bench_protocols.py --write
 	$(BIN)/python benchmarks/bench_explore.py --write

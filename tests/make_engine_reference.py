@@ -76,6 +76,24 @@ def fv_delta(model: pm.Model, problem, cells: int) -> np.ndarray:
     return pm.solve(model, problem, t[-1], t, cells=cells, rtol=1e-10, atol=1e-12).delta
 
 
+def series_errors(solution, truth, counted) -> dict[str, float]:
+    """The largest relative error of each series at the counted times, measured as
+    poromech.accuracy defines it (scales from the truth, floored)."""
+    mat = solution.model.material
+    natural = {"delta": mat.L, "flux": mat.flux_scale, "pressure_drop": mat.M, "load": mat.M}
+    out = {}
+    for name in pm.accuracy.SERIES:
+        value, exact = getattr(solution, name)[counted], getattr(truth, name)[counted]
+        largest = np.max(np.abs(exact))
+        floor = pm.accuracy.NATURAL_FLOOR * natural[name]
+        if name == "delta":
+            scale = np.maximum(np.abs(exact), max(pm.accuracy.FLOOR * largest, floor))
+        else:
+            scale = max(largest, floor)
+        out[name] = float(np.max(np.abs(value - exact) / scale))
+    return out
+
+
 def richardson(coarse: np.ndarray, fine: np.ndarray) -> np.ndarray:
     """(4 d_fine - d_coarse)/3: the second-order error cancelled (cells doubled)."""
     return (4 * fine - coarse) / 3

@@ -132,3 +132,14 @@ def test_the_start_up_benchmark_times_fresh_processes(capsys):
         line.strip("|").split("|")[:2] for line in out.splitlines() if line.startswith("| ")
     )
     assert float(rows[" import poromech "]) > 0.0 and float(rows[" first solve (engine) "]) > 0.0
+
+
+def test_the_accuracy_benchmark_judges_the_estimate():
+    bench = _load("bench_accuracy")
+    rows = [bench.case("nonlinear-kKC", 0.5, "consolidation", 1e-6, repeat=1)]
+    rows.append(bench.case("linear", 0.5, "flux", 1e-4, repeat=1))
+    for r in rows:
+        assert r["met"] and 1.0 <= r["ratio_min"] <= r["ratio_max"] <= 10.0
+        assert r["t_tol"] > r["t_plain"] > 0  # the check costs a run
+    text = bench.table(rows)
+    assert "| 1e-06 | 1 | 1 |" in text and "| 0.0001 | 1 | 1 |" in text

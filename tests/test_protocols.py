@@ -23,8 +23,9 @@ def kkc():
 def test_a_first_segment_is_the_single_problem(kkc, method):
     t = [0.1, 0.5, 1.0]
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(1.0), pm.Step(load=0.0), pm.Hold(1.0))
-    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0], method=method)
-    alone = pm.solve(kkc, Consolidation(-0.3), 1.0, t_eval=t, method=method)
+    # the same settings for both (a tolerance could tighten one run and not the other)
+    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0], method=method, rtol=1e-6)
+    alone = pm.solve(kkc, Consolidation(-0.3), 1.0, t_eval=t, method=method, rtol=1e-6)
     np.testing.assert_allclose(run.delta[:3], alone.delta, rtol=1e-12)
     assert run.problem is p
 

@@ -6,6 +6,7 @@ uniaxial confined deformation, with exact steady states, the linear model's
 analytic solutions, and moving-boundary dynamics.
 """
 
+from poromech.accuracy import AccuracyWarning, ErrorEstimate
 from poromech.analysis import relaxation_time
 from poromech.cyclic import dynamic_modulus
 from poromech.finite_volume import semi_discretize
@@ -34,9 +35,11 @@ __version__ = "0.1.0"
 
 __all__ = [
     "__version__",
+    "AccuracyWarning",
     "Constant",
     "Consolidation",
     "Elasticity",
+    "ErrorEstimate",
     "Experiment",
     "FitResult",
     "FluidDriven",

@@ -6,6 +6,7 @@ changed in place after it is returned; derived quantities are new arrays.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -176,6 +177,9 @@ class Solution:
     success, message, nfev, njev, nlu
         How the solve went: scipy-style diagnostics (0 evaluations for an
         analytic solution).
+    error : ErrorEstimate or None
+        The estimated error of the series, for a solution made to a tolerance
+        (``solve(..., method="lagrangian", tol=...)``, :mod:`poromech.accuracy`).
     """
 
     profile_names = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p", "v_s", "v_f")
@@ -206,6 +210,7 @@ class Solution:
     nfev: int = 0
     njev: int = 0
     nlu: int = 0
+    error: object = None
 
     def __post_init__(self):
         for name in ("t", *self.face_names, *self.profile_names, *self.series_names):
@@ -221,6 +226,7 @@ class Solution:
             and all(np.array_equal(getattr(self, k), getattr(other, k)) for k in arrays)
             and (self.success, self.message, self.nfev, self.njev, self.nlu)
             == (other.success, other.message, other.nfev, other.njev, other.nlu)
+            and self.error == other.error
         )
 
     __hash__ = None
@@ -318,11 +324,21 @@ class Solution:
             value = getattr(self, name)  # what the instrument measures, derived
             if value is not None:
                 data[name] = ("t", np.asarray(value))
+        if self.error is not None:  # the error estimate of a solution made to a tolerance
+            for name in self.series_names:
+                data[f"{name}_error"] = ("t", np.asarray(getattr(self.error, name)))
+            data["error_counted"] = ("t", self.error.counted.astype(np.int8))
         ds = xr.Dataset(data, coords={"t": np.asarray(self.t)})
         for name, (units, long_name) in _VARIABLES.items():
             if name in ds.variables:
                 ds[name].attrs.update(units=units, long_name=long_name)
+            if f"{name}_error" in ds.variables:
+                ds[f"{name}_error"].attrs.update(
+                    units=units, long_name=f"estimated error of the {long_name}"
+                )
         ds.attrs.update(_describe(self.model, self.problem))
+        if self.error is not None:
+            ds.attrs.update({f"error_{k}": getattr(self.error, k) for k in self.error.settings})
         ds.attrs.update(
             success=int(self.success),
             message=self.message,
@@ -432,7 +448,7 @@ def read_netcdf(path, model=None) -> Solution:
     faces = {
         k: ds[k].values if k in ds.variables else np.empty((n_t, 0)) for k in Solution.face_names
     }
-    return Solution(
+    solution = Solution(
         model=model,
         problem=_problem_of(attrs),
         **{k: ds[k].values for k in names},
@@ -443,6 +459,16 @@ def read_netcdf(path, model=None) -> Solution:
         njev=int(attrs.get("njev", 0)),
         nlu=int(attrs.get("nlu", 0)),
     )
+    if "delta_error" not in ds.variables:
+        return solution
+    from poromech.accuracy import ErrorEstimate
+
+    kinds = {"nodes": int, "check_nodes": int, "rounds": int}
+    settings = {k: kinds.get(k, float)(attrs[f"error_{k}"]) for k in ErrorEstimate.settings}
+    absolute = {k: ds[f"{k}_error"].values for k in Solution.series_names}
+    counted = ds["error_counted"].values.astype(bool)
+    error = ErrorEstimate.of(solution, absolute, counted, **settings)
+    return dataclasses.replace(solution, error=error)
 
 
 def _model_of(attrs, path):

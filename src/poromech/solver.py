@@ -20,7 +20,7 @@ from typing import Literal
 import numpy as np
 from scipy.integrate import BDF
 
-from poromech import _validate, units
+from poromech import _validate, accuracy, units
 from poromech.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
 from poromech.finite_volume import (
     DEFAULT_CELLS,
@@ -60,14 +60,15 @@ def solve(
     t_eval: Sequence[float] | np.ndarray | None = None,
     *,
     cells: int = DEFAULT_CELLS,
-    rtol: float = DEFAULT_RTOL,
-    atol: float = DEFAULT_ATOL,
+    rtol: float | None = None,
+    atol: float | None = None,
     grading: float = DEFAULT_GRADING,
     relax: float | None = None,
     initial: State | None = None,
     progress: bool = False,
     method: Method = "finite-volume",
     nodes: int | None = None,
+    tol: float | None = None,
 ) -> Solution:
     """Solve the time-dependent problem on the moving grid (paper Sec. IV.B, V.B, App. C).
 
@@ -85,9 +86,10 @@ def solve(
         Output times in [0, t_end], increasing. Default: every step taken.
     cells : int
         Number of finite-volume cells.
-    rtol, atol : float
+    rtol, atol : float, optional
         Relative and absolute tolerance of the time integration; ``atol`` is
-        in units of porosity (and of L for delta).
+        in units of porosity (and of L for delta). Default: 1e-6 and 1e-8.
+        Settings for experts: with ``method="lagrangian"``, ``tol`` chooses them.
     grading : float
         Strength of the initial clustering of cells toward the drained edges (see
         :class:`~poromech.finite_volume.Grid`); 0 gives equal cells.
@@ -110,6 +112,13 @@ def solve(
     nodes : int, optional
         For ``method="lagrangian"``: the number N of Chebyshev intervals.
         Default: the fewest that resolve the starting profile to ``rtol``.
+    tol : float, optional
+        For ``method="lagrangian"``: the accuracy asked of delta(t), q, the pressure
+        drop and the load, relative, from t = 1e-3 T_pe on (:mod:`poromech.accuracy`).
+        The engine chooses ``rtol``, ``atol`` and ``nodes`` to meet it, checks the run
+        against a tighter one, and tightens until the estimate is within ``tol``; the
+        estimate is ``Solution.error``. Default 1e-6 when none of ``rtol``, ``atol`` and
+        ``nodes`` is given (which are the alternative: no estimate is made then).
 
     Returns
     -------
@@ -119,19 +128,43 @@ def solve(
     ------
     ValueError
         For bad arguments, or loads past the model's limits at t = 0.
+    AccuracyWarning
+        (a warning) If ``tol`` was not met after the last tightening.
     SolverError
         If the porosity would leave (0, 1), a time-dependent load passes the
         model's limits, a law raises, or the integration fails; ``.kind`` says
         which, ``.t`` when, and ``.partial`` holds what was computed until then.
     """
-    t_end, t_eval, rtol, atol = _arguments(t_end, t_eval, rtol, atol)
-    if relax is not None and not (relax > 0):
-        raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "lagrangian":
+        tol = _tolerance(tol, rtol, atol, nodes)
+    elif tol is not None:
+        raise ValueError(
+            'tol applies to method="lagrangian" only; the finite volumes take rtol and cells'
+        )
+    t_end, t_eval, rtol, atol = _arguments(
+        t_end,
+        t_eval,
+        DEFAULT_RTOL if rtol is None else rtol,
+        DEFAULT_ATOL if atol is None else atol,
+    )
+    if relax is not None and not (relax > 0):
+        raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     if method == "finite-volume" and nodes is not None:
         raise ValueError('nodes applies to method="lagrangian" only; use cells')
     _check_reachable(model, problem, t_end)
+    if method == "lagrangian" and tol is not None:
+        from poromech.engine.driver import NODE_CHOICES
+
+        def run(times, rtol, atol, nodes):
+            return _solve_lagrangian(
+                model, problem, t_end, times, nodes, rtol, atol, initial, progress
+            )
+
+        return accuracy.solve_to_tolerance(
+            run, NODE_CHOICES, t_eval, tol, model.material.T_pe, problem.breakpoints
+        )
     if method == "lagrangian":
         return _solve_lagrangian(
             model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress
@@ -270,6 +303,19 @@ def _check_reachable(model: Model, problem, t_end: float) -> None:
                 f"hold: the pores close at {hi:.6g} m, and the stress leaves its stable branch "
                 f"below {lo:.6g} m (valid range: [{lo:.6g}, {hi:.6g}) m)"
             )
+
+
+def _tolerance(tol, rtol, atol, nodes) -> float | None:
+    """The engine's tolerance: ``tol`` checked, the default when no expert setting is given,
+    None when they are (a ValueError for both)."""
+    experts = [k for k, v in (("rtol", rtol), ("atol", atol), ("nodes", nodes)) if v is not None]
+    if tol is None:
+        return None if experts else accuracy.DEFAULT_TOL
+    if experts:
+        raise ValueError(
+            f"tol chooses rtol, atol and nodes itself; give either tol or {', '.join(experts)}"
+        )
+    return accuracy.check_tol(tol)
 
 
 def _arguments(t_end, t_eval, rtol, atol):

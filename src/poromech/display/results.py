@@ -75,6 +75,10 @@ def solution_html(solution) -> str:
             quantity(Html(f"final {FLUX}"), s.flux[-1], "flux", mat),
             quantity(Html(f"final {PRESSURE_DROP}"), s.pressure_drop[-1], "stress", mat),
         ]
+    if s.error is not None:
+        e = s.error
+        verdict = "within" if e.met else "NOT within"
+        rows.append(("error estimate", f"{e.largest:.2g}, {verdict} tol = {e.tol:g}"))
     if s.nfev:
         rows.append(("work", f"{s.nfev} evaluations, {s.njev} Jacobians, {s.nlu} LU"))
     figure = _history_figure(s) if s.t.size > 1 else None

@@ -1,0 +1,121 @@
+"""Accuracy on request: solve(..., method="lagrangian", tol=...) over the test matrix.
+
+For the five models at phi0 = 0.3, 0.5 and 0.8 and the five problems of the engine's
+test matrix (``tests/make_engine_reference.py``), at tol = 1e-4, 1e-6 and 1e-8, the script
+solves to the tolerance and measures, in one process:
+
+* the true error of each series (delta, q, the pressure drop, the load; relative as
+  :mod:`poromech.accuracy` defines it) against the converged engine (rtol = 1e-11,
+  96 intervals), and whether it meets the tolerance;
+* the ratio of the error estimate to the true error (target: at least 1, at most 10,
+  on the largest of each case);
+* the time of the solve to the tolerance against the plain run it reports (the same
+  settings without the check), best of 3.
+
+Usage: python benchmarks/bench_accuracy.py [--write] [--quick]
+Runtime: about 2 minutes (``--quick``: phi0 = 0.5 and tol = 1e-6 only).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+import poromech as pm
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent / "tests"))
+from _common import best_time, machine, write_between  # noqa: E402, I001
+from make_engine_reference import PHI0S, TIMES, cases, series_errors  # noqa: E402
+
+README = HERE / "README.md"
+START, END = "<!-- accuracy:start -->", "<!-- accuracy:end -->"
+TOLS = (1e-4, 1e-6, 1e-8)
+CONVERGED = dict(rtol=1e-11, atol=1e-13, nodes=96)
+#: Series whose true error is below this are at round-off (imposed): no ratio is taken.
+ROUND_OFF = 1e-12
+
+
+def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict:
+    m = pm.model(name, phi0=phi0)
+    problem = cases(m)[kind]
+    t = np.array(TIMES) * m.material.T_pe
+
+    def run(**kw):
+        return pm.solve(m, problem, t[-1], t, method="lagrangian", **kw)
+
+    sol = run(tol=tol)
+    est = sol.error
+    truth = run(**CONVERGED)
+    true = series_errors(sol, truth, est.counted)
+    ratios = [float(np.max(est.relative[k])) / e for k, e in true.items() if e > ROUND_OFF]
+    plain = dict(rtol=est.rtol, atol=est.rtol / 100, nodes=est.nodes)
+    return {
+        "case": f"{name}/{phi0:g}/{kind}",
+        "tol": tol,
+        "true": max(true.values()),
+        "estimate": est.largest,
+        "ratio_min": min(ratios),
+        "ratio_max": max(ratios),
+        "met": max(true.values()) <= tol,
+        "rounds": est.rounds,
+        "t_tol": best_time(lambda: run(tol=tol), repeat),
+        "t_plain": best_time(lambda: run(**plain), repeat),
+    }
+
+
+def rows(quick: bool = False) -> list[dict]:
+    phi0s, tols = ((0.5,), (1e-6,)) if quick else (PHI0S, TOLS)
+    return [
+        case(name, phi0, kind, tol)
+        for tol in tols
+        for phi0 in phi0s
+        for name in pm.MODELS
+        for kind in cases(pm.model(name, phi0=phi0))
+    ]
+
+
+def table(results: list[dict]) -> str:
+    lines = [
+        f"Measured on {machine()}, one core; times best of 3, in one process.",
+        "",
+        "| tol | cases | meet tol | largest true error | estimate / true error | "
+        "tightened | time to tol / plain run (median, max) | median time to tol [ms] |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for tol in sorted({r["tol"] for r in results}, reverse=True):
+        rs = [r for r in results if r["tol"] == tol]
+        cost = [r["t_tol"] / r["t_plain"] for r in rs]
+        lines.append(
+            f"| {tol:g} | {len(rs)} | {sum(r['met'] for r in rs)} | "
+            f"{max(r['true'] for r in rs):.1e} | "
+            f"{min(r['ratio_min'] for r in rs):.2f} - {max(r['ratio_max'] for r in rs):.2f} | "
+            f"{sum(r['rounds'] > 1 for r in rs)} | {np.median(cost):.1f}x, {max(cost):.1f}x | "
+            f"{1e3 * np.median([r['t_tol'] for r in rs]):.0f} |"
+        )
+    worst = max(results, key=lambda r: r["true"] / r["tol"])
+    lines += [
+        "",
+        f"Closest to its tolerance: {worst['case']} at tol = {worst['tol']:g}, true error "
+        f"{worst['true']:.1e}, estimate {worst['estimate']:.1e}.",
+    ]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
+    parser.add_argument("--quick", action="store_true", help="phi0 = 0.5, tol = 1e-6 only")
+    args = parser.parse_args()
+    text = table(rows(args.quick))
+    print(text)
+    if args.write:
+        write_between(text, START, END, README)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,233 @@
+"""Accuracy on request: ``solve(..., method="lagrangian", tol=1e-6)`` (issue 10, Deliver 3).
+
+A tolerance ``tol`` asks for the series of the solution (delta(t), the flux q, the
+pressure drop and the load) to be within ``tol``, relative, from t = 1e-3 T_pe on. The
+engine meets it by choosing its own settings, and checks what it delivered:
+
+1. the run reported is made at ``rtol = tol``, ``atol = tol / 100`` and the Chebyshev
+   intervals chosen for that tolerance (the fewest that resolve the starting layers);
+2. a check run repeats it ten times tighter (``rtol / 10``) on at least 1.25 times as
+   many intervals, at the same output times;
+3. the error estimate of each series is twice their difference. If the check run is at
+   least twice as accurate as the reported one (the engine's error falls about tenfold
+   with the tolerance), the reported run's error e satisfies e <= |difference| + e/2, so
+   the estimate bounds it;
+4. if the estimate exceeds ``tol``, the check run becomes the run reported and a tighter
+   one checks it, up to ``MAX_ROUNDS`` times; after that the solution keeps its estimate
+   and an :class:`AccuracyWarning` says the tolerance was not met.
+
+What "relative" means for each series (:class:`ErrorEstimate`): delta's error at each
+time over |delta| there, the others' over their largest magnitude; each scale is floored at
+``FLOOR`` of that largest magnitude (for delta, whose history may cross zero) and at
+``NATURAL_FLOOR`` of the series' natural scale (L, k0 M/(mu L), M: a series that vanishes,
+such as the pressure drop of a sample drained through both faces, is measured against it,
+not against its round-off). The tolerance counts the output times from ``TOL_FROM`` T_pe
+on, and not within ``TOL_FROM`` T_pe after a breakpoint of the loading (a protocol's next
+segment, a corner of a history): there the fresh layers are as young as at the start.
+The estimate itself covers every output time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from poromech import _validate
+
+__all__ = ["DEFAULT_TOL", "AccuracyWarning", "ErrorEstimate", "solve_to_tolerance"]
+
+#: The tolerance of ``solve(..., method="lagrangian")`` when no rtol, atol or nodes is given.
+DEFAULT_TOL = 1e-6
+#: The range of tolerances accepted: the tightest round's rtol stays within the integrator's.
+MIN_TOL, MAX_TOL = 1e-10, 1e-2
+#: The tolerance holds from this time on, in units of T_pe.
+TOL_FROM = 1e-3
+#: The check run's rtol is the reported run's divided by this; its intervals at least
+#: ``CHECK_NODES`` times as many.
+CHECK_RATIO = 10.0
+CHECK_NODES = 1.25
+#: The estimate is this times the difference of the two runs (a bound if the check run is
+#: at least twice as accurate).
+SAFETY = 2.0
+#: At most this many runs are reported in turn before the tolerance is given up.
+MAX_ROUNDS = 3
+#: delta's relative error is taken over max(|delta(t)|, FLOOR * max |delta|).
+FLOOR = 1e-3
+#: No scale is below this fraction of the series' natural one (L, k0 M/(mu L), M): at
+#: tol = 1e-6, errors below 1e-10 M count as none (the edge values' round-off is 1e-12 M).
+NATURAL_FLOOR = 1e-4
+SERIES = ("delta", "flux", "pressure_drop", "load")
+
+
+class AccuracyWarning(UserWarning):
+    """The tolerance asked of :func:`poromech.solve` was not met (see ``Solution.error``)."""
+
+
+@dataclass(frozen=True, eq=False)
+class ErrorEstimate:
+    """The estimated error of a :class:`~poromech.Solution` made to a tolerance.
+
+    Attributes
+    ----------
+    tol : float
+        The tolerance asked for (relative).
+    t_from : float
+        The tolerance applies from this time on [s] (``TOL_FROM`` T_pe).
+    counted : ndarray of bool
+        The output times the tolerance applies to (from ``t_from`` on, and not within
+        ``t_from`` after a breakpoint of the loading).
+    delta, flux, pressure_drop, load : ndarray
+        Estimated absolute errors at the output times, in the series' units.
+    relative : dict
+        The same, relative (see :mod:`poromech.accuracy`), at the counted times:
+        name -> array.
+    rtol, nodes : float, int
+        The settings of the run reported.
+    check_rtol, check_nodes : float, int
+        The settings of the tighter run it was checked against.
+    rounds : int
+        How many runs were reported in turn (1: the first met the tolerance).
+    """
+
+    tol: float
+    t_from: float
+    counted: np.ndarray
+    delta: np.ndarray
+    flux: np.ndarray
+    pressure_drop: np.ndarray
+    load: np.ndarray
+    relative: dict
+    rtol: float
+    nodes: int
+    check_rtol: float
+    check_nodes: int
+    rounds: int = 1
+
+    #: The fields that are settings (numbers), not arrays.
+    settings = ("tol", "t_from", "rtol", "nodes", "check_rtol", "check_nodes", "rounds")
+
+    def __post_init__(self):
+        counted = np.array(self.counted, dtype=bool)
+        counted.flags.writeable = False
+        object.__setattr__(self, "counted", counted)
+        for name in SERIES:
+            value = np.array(getattr(self, name), dtype=float)
+            value.flags.writeable = False
+            object.__setattr__(self, name, value)
+
+    @property
+    def largest(self) -> float:
+        """The largest relative error estimate of any series at the counted times."""
+        return max((float(np.max(r)) for r in self.relative.values() if r.size), default=0.0)
+
+    @property
+    def met(self) -> bool:
+        """Whether the estimate is within the tolerance."""
+        return self.largest <= self.tol
+
+    @classmethod
+    def of(cls, solution, absolute: dict, counted, **settings) -> ErrorEstimate:
+        """The estimate of ``solution`` from its absolute errors (name -> array at its output
+        times), made relative as :mod:`poromech.accuracy` says, at the ``counted`` times."""
+        counted = np.asarray(counted, dtype=bool)
+        mat = solution.model.material
+        natural = {"delta": mat.L, "flux": mat.flux_scale, "pressure_drop": mat.M, "load": mat.M}
+        relative = {}
+        for name in SERIES:
+            value, error = getattr(solution, name), np.asarray(absolute[name], dtype=float)
+            largest = float(np.max(np.abs(value[counted]), initial=0.0))
+            floor = max(NATURAL_FLOOR * natural[name], FLOOR * largest if name == "delta" else 0)
+            scale = np.abs(value) if name == "delta" else np.full_like(value, largest)
+            relative[name] = (error / np.maximum(scale, floor))[counted]
+        return cls(
+            **{k: absolute[k] for k in SERIES}, counted=counted, relative=relative, **settings
+        )
+
+    def __eq__(self, other):
+        if not isinstance(other, ErrorEstimate):
+            return NotImplemented
+        return all(getattr(self, k) == getattr(other, k) for k in self.settings) and all(
+            np.array_equal(getattr(self, k), getattr(other, k)) for k in (*SERIES, "counted")
+        )
+
+    __hash__ = None
+
+    def __repr__(self) -> str:
+        return (
+            f"ErrorEstimate(largest={self.largest:.2g}, tol={self.tol:g}, met={self.met}, "
+            f"rtol={self.rtol:g}, nodes={self.nodes})"
+        )
+
+
+def check_tol(tol) -> float:
+    """``tol`` as a float in [MIN_TOL, MAX_TOL], or a ValueError naming it."""
+    tol = _validate.positive("tol", tol)
+    if not MIN_TOL <= tol <= MAX_TOL:
+        raise ValueError(
+            f"tol must lie in [{MIN_TOL:g}, {MAX_TOL:g}] (a relative accuracy), got {tol!r}"
+        )
+    return tol
+
+
+def counted_times(t: np.ndarray, t_from: float, breakpoints) -> np.ndarray:
+    """Which output times the tolerance applies to: from t_from on (or the last time, for a
+    run that ends before it), and not within t_from after a breakpoint."""
+    t = np.asarray(t, dtype=float)
+    counted = t >= (min(t_from, t[-1]) if t.size else t_from)
+    for b in breakpoints:
+        counted &= ~((t > b) & (t < b + t_from))
+    return counted
+
+
+def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoints=()):
+    """The solution of ``run`` to ``tol``, with its :class:`ErrorEstimate`.
+
+    ``run(t_eval, rtol, atol, nodes)`` solves (nodes None: the engine's choice) and returns
+    a Solution; ``choices`` are the node counts the engine picks from; ``breakpoints`` are
+    the loading's (where fresh layers start).
+    """
+    t_from = TOL_FROM * t_pe
+    rtol = tol
+    reported = run(t_eval, rtol, rtol / 100, None)
+    times = reported.t if t_eval is None else t_eval
+    for rounds in range(1, MAX_ROUNDS + 1):
+        nodes = _nodes(reported)
+        tighter = rtol / CHECK_RATIO
+        wanted = math.ceil(CHECK_NODES * nodes)
+        check_nodes = next((n for n in choices if n >= wanted), max(wanted, choices[-1]))
+        check = run(times, tighter, tighter / 100, check_nodes)
+        absolute = {k: SAFETY * np.abs(getattr(reported, k) - getattr(check, k)) for k in SERIES}
+        error = ErrorEstimate.of(
+            reported,
+            absolute,
+            counted_times(reported.t, t_from, breakpoints),
+            tol=tol,
+            t_from=t_from,
+            rtol=rtol,
+            nodes=nodes,
+            check_rtol=tighter,
+            check_nodes=check_nodes,
+            rounds=rounds,
+        )
+        if error.met or rounds == MAX_ROUNDS:
+            break
+        reported, rtol = check, tighter
+    if not error.met:
+        warnings.warn(
+            f"tol = {tol:g} not met after {rounds} round{'s' if rounds > 1 else ''}: the "
+            f"estimated error is "
+            f"{error.largest:.2g} (rtol = {error.rtol:g}, {error.nodes} intervals); "
+            "see Solution.error",
+            AccuracyWarning,
+            stacklevel=3,
+        )
+    return dataclasses.replace(reported, error=error)
+
+
+def _nodes(solution) -> int:
+    """The number of Chebyshev intervals of an engine solution (its nodes minus one)."""
+    return solution.x.shape[-1] - 1
