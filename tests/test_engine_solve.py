@@ -335,9 +335,6 @@ def test_arguments_of_the_method():
         pm.solve(m, pm.Consolidation(-0.5), 1.0, method="spectral")
     with pytest.raises(ValueError, match="nodes applies"):
         pm.solve(m, pm.Consolidation(-0.5), 1.0, nodes=20)
-    state = pm.solve(m, pm.Consolidation(-0.5), 0.1, cells=20).final_state
-    with pytest.raises(ValueError, match="cannot start from a State"):
-        lagrangian(m, pm.Consolidation(-0.5), 1.0, initial=state)
     with pytest.raises(ValueError, match="load"):
         lagrangian(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)
     sol = lagrangian(m, pm.Consolidation(-0.5), 1.0, [1.0], nodes=20)

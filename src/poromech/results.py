@@ -246,14 +246,22 @@ class Solution:
     def final_state(self):
         """The last output state, to start another run from (``solve(initial=...)``).
 
+        A finite-volume solution gives its cells; an engine solution the intervals between
+        its Chebyshev nodes, with their exact average porosities
+        (:func:`poromech.engine.restart.state_of`).
+
         Raises
         ------
         ValueError
-            For a solution without cells (an analytic one) or without output times.
+            For an analytic solution, or one without output times.
         """
         from poromech.fields import grid_coordinate
         from poromech.finite_volume import State
 
+        if self.cells == 0 and self.nfev > 0 and self.t.size:  # the engine's
+            from poromech.engine.restart import state_of
+
+            return state_of(self)
         if self.cells == 0 or self.t.size == 0:
             raise ValueError(
                 "this solution has no cell states to start from (an analytic solution, or "

@@ -107,8 +107,9 @@ def solve(
         "finite-volume": the paper's moving grid (the default). "lagrangian":
         the engine of :mod:`poromech.engine` (Chebyshev collocation in the
         material coordinate, Radau IIA, similarity start); ``cells``,
-        ``grading``, ``relax`` and ``initial`` do not apply to it, ``atol`` is
-        in units of J, and its solutions have no cells (``x_faces`` is (nt, 0)).
+        ``grading`` and ``relax`` do not apply to it, ``atol`` is in units of J,
+        and its solutions have no cells (``x_faces`` is (nt, 0)); it starts from an
+        ``initial`` State of either method (:mod:`poromech.engine.restart`).
     nodes : int, optional
         For ``method="lagrangian"``: the number N of Chebyshev intervals.
         Default: the fewest that resolve the starting profile to ``rtol``.
@@ -385,12 +386,11 @@ def _solve_lagrangian(
 ):
     from poromech.engine.driver import solve_lagrangian
 
-    if initial is not None:
-        raise ValueError(
-            'method="lagrangian" cannot start from a State yet; use the default method'
-        )
     if not isinstance(problem, Protocol) and problem.control == "displacement":
-        check_continuous(model, problem, 0.0, 0.0)
+        if initial is None:
+            check_continuous(model, problem, 0.0, 0.0)
+        else:
+            check_continuous(model, problem, float(initial.delta), initial.t)
     return solve_lagrangian(
         model,
         problem,
@@ -401,6 +401,7 @@ def _solve_lagrangian(
         atol=atol,
         progress=progress,
         variants=variants,
+        initial=initial,
     )
 
 

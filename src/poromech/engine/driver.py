@@ -37,6 +37,7 @@ from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
+from poromech.engine.restart import initial_profile
 from poromech.engine.sensitivity import SERIES, Augmented, Variants
 from poromech.engine.similarity import EdgeLayer
 from poromech.finite_volume import LoadLimitError
@@ -77,11 +78,14 @@ def solve_lagrangian(
     atol: float,
     progress: bool = False,
     variants: Variants | None = None,
+    initial=None,
 ):
     """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
 
     ``atol`` applies to v (J, or the linearised J), ``rtol`` as usual; ``nodes``
-    (N) is chosen from the starting profile and ``rtol`` when not given.
+    (N) is chosen from the starting profile and ``rtol`` when not given. A run from an
+    ``initial`` :class:`~poromech.State` starts from its profile on the nodes
+    (:mod:`~poromech.engine.restart`), without similarity layers.
 
     Returns the :class:`~poromech.Solution`; with ``variants`` (the model's neighbours in
     some parameters, :mod:`~poromech.engine.sensitivity`), also the derivatives of its
@@ -91,12 +95,17 @@ def solve_lagrangian(
     f = Lagrangian(model)
     plan = problem.plan() if isinstance(problem, Protocol) else None
     spans = _spans(problem, t_end)
-    first = problem if plan is None else plan.problem(*spans[0], 0.0, 0.0)
+    delta0 = 0.0 if initial is None else float(initial.delta)
+    first = problem if plan is None else plan.problem(*spans[0], 0.0, delta0)
     if plan is not None and variants is not None:
         raise ValueError("the sensitivities of a protocol's run are not available")
+    if initial is not None and variants is not None:
+        raise ValueError("the sensitivities of a run from an initial state are not available")
     loads = _Loads(f, first)
     e0 = f.edges(first, 0.0)  # loads past the limits at the start: a ValueError
-    start = _Start(f, first, e0, spans[0][1])
+    start = _Start(f, first, e0, spans[0][1], relaxed=initial is None)
+    if initial is not None:
+        nodes, v0 = initial_profile(f, initial, nodes, NODE_CHOICES, RESOLUTION * rtol)
     col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, edge_kind(e0))
     cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
@@ -104,9 +113,11 @@ def solve_lagrangian(
     record.checked = first
     bar = progress_bar(t_end) if progress else None
     try:
-        if t_eval is None or t_eval[0] == 0.0:
+        u, t = (np.ones(col.size), 0.0) if initial is None else (v0[1:-1].copy(), 0.0)
+        if (t_eval is None or t_eval[0] == 0.0) and initial is None:
             record.add_initial()
-        u, t = np.ones(col.size), 0.0
+        elif t_eval is None or t_eval[0] == 0.0:  # the state, its edges as the loads have them
+            record.add(0.0, u)
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
             walls = _wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
@@ -395,12 +406,12 @@ class _Start:
     which they still do not interact (``INTERACTION_TOL``).
     """
 
-    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float):
+    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float, relaxed: bool = True):
         self.L = f.length
         self.left = self.right = self.flux = None
         self.t_s = 0.0
-        if not problem.is_constant or e0.v_left is None:  # no step at t = 0+ (a constant
-            return  # displacement is its steady state's): start relaxed, edges imposed
+        if not relaxed or not problem.is_constant or e0.v_left is None:  # no step at t = 0+
+            return  # (a constant displacement is its steady state's), or a given start
         left = _layer(f, e0.v_left)
         right = None if e0.flux is not None else _layer(f, e0.v_right)
         self.left = None if left.trivial else left
