@@ -218,3 +218,35 @@ def test_a_vanishing_series_is_measured_against_its_natural_scale():
     assert np.max(np.abs(sol.pressure_drop)) < 1e-14  # round-off
     assert sol.error.met and not sol.error.counted[1]  # (1e-6 after the switch)
     assert_honest(sol, lagrangian(m, problem, 2.6, t, **CONVERGED), floor=1e-10)
+
+
+def test_outputs_all_within_fresh_layers_are_judged_at_the_last():
+    m = pm.model("nonlinear-kKC")
+    p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(0.5), pm.Step(load=0.0), pm.Hold(0.5))
+    with pytest.warns(pm.AccuracyWarning):
+        sol = lagrangian(m, p, 1.0, [0.5002, 0.5005], tol=1e-6)
+    assert sol.error.counted.tolist() == [False, True] and not sol.error.met
+
+
+def test_the_relative_estimates_are_read_only():
+    sol = lagrangian(pm.model("linear"), pm.Consolidation(-0.5), 1.0, TIMES)
+    with pytest.raises(ValueError, match="read-only"):
+        sol.error.relative["delta"][:] = 0.0
+    with pytest.raises(TypeError):
+        sol.error.relative["delta"] = np.zeros(3)
+
+
+def test_a_failed_check_run_keeps_the_run_made():
+    m, problem = pm.model("linear"), pm.Consolidation(-0.5)
+    made = lagrangian(m, problem, 1.0, TIMES, rtol=1e-6, atol=1e-8)
+    calls = []
+
+    def run(times, rtol, atol, nodes):
+        calls.append(rtol)
+        if len(calls) > 1:
+            raise pm.SolverError("a law failed", 0.5, made, "model")
+        return made
+
+    with pytest.warns(pm.AccuracyWarning, match=r"check run .* failed at t = 0.5"):
+        sol = accuracy.solve_to_tolerance(run, (16, 32), np.array(TIMES), 1e-6, 1.0)
+    assert sol is made and sol.error is None and calls == [1e-6, 1e-7]

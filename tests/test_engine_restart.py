@@ -127,3 +127,37 @@ def test_an_analytic_solution_has_no_state():
     series = pm.linear_solution(pm.model("linear"), pm.Consolidation(-0.5), [0.5], [0.0, 1.0])
     with pytest.raises(ValueError, match="analytic"):
         _ = series.final_state
+
+
+def test_a_state_is_checked_before_any_work(kkc, crept):
+    state = crept.final_state
+    with pytest.raises(ValueError, match="initial must be a poromech.State"):
+        lagrangian(kkc, pm.Consolidation(0.0), 1.0, initial=crept)
+    half = pm.State(phi=state.phi, delta=state.delta, faces=0.5 * state.faces)
+    with pytest.raises(ValueError, match="initial.faces must increase strictly from 0 to 1"):
+        lagrangian(kkc, pm.Consolidation(0.0), 1.0, initial=half)
+    m = pm.model("linear")
+    moved = pm.State(phi=np.full(10, m.phi0), delta=0.3, faces=np.linspace(0.0, 1.0, 11))
+    with pytest.raises(ValueError, match="initial.delta = 0.3 m does not match"):
+        lagrangian(m, pm.Consolidation(0.0), 1.0, initial=moved)
+
+
+def test_a_history_starts_on_the_run_s_clock(kkc, crept):
+    """The run starts at t = 0 whatever the state's time: a ramp from 0 does not start at
+    the state's delta, on either method."""
+    ramp = pm.Consolidation(displacement=pm.Ramp(0.0, 0.21, 1.0))
+    for method in ("lagrangian", "finite-volume"):
+        with pytest.raises(ValueError, match="cannot be\\s+displaced instantly"):
+            pm.solve(kkc, ramp, 0.5, [0.5], method=method, initial=crept.final_state)
+
+
+def test_the_cell_averages_are_the_integrals_of_the_profile(kkc, crept):
+    """Each interval's mean porosity over x is int phi dx / dx = int (J - (1 - phi0)) dX / dx,
+    here from the Clenshaw-Curtis integral of the engine's J."""
+    from poromech.engine.chebyshev import to_wall
+
+    state = crept.final_state
+    n = crept.x.shape[1] - 1
+    tail = to_wall(n, 1.0) @ (crept.J[-1] - (1.0 - kkc.phi0))
+    pore = -np.diff(tail)  # int over each interval in X
+    np.testing.assert_allclose(state.phi, pore / np.diff(crept.x[-1]), rtol=1e-8)

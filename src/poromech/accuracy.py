@@ -33,10 +33,12 @@ import dataclasses
 import math
 import warnings
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 
 from poromech import _validate
+from poromech.stepping import SolverError
 
 __all__ = ["DEFAULT_TOL", "AccuracyWarning", "ErrorEstimate", "solve_to_tolerance"]
 
@@ -114,6 +116,11 @@ class ErrorEstimate:
         counted = np.array(self.counted, dtype=bool)
         counted.flags.writeable = False
         object.__setattr__(self, "counted", counted)
+        relative = {}
+        for name, value in dict(self.relative).items():
+            relative[name] = np.array(value, dtype=float)
+            relative[name].flags.writeable = False
+        object.__setattr__(self, "relative", MappingProxyType(relative))
         for name in SERIES:
             value = np.array(getattr(self, name), dtype=float)
             value.flags.writeable = False
@@ -180,6 +187,8 @@ def counted_times(t: np.ndarray, t_from: float, breakpoints) -> np.ndarray:
     counted = t >= (min(t_from, t[-1]) if t.size else t_from)
     for b in breakpoints:
         counted &= ~((t > b) & (t < b + t_from))
+    if t.size and not counted.any():  # all within fresh layers: judged at the last time
+        counted[-1] = True
     return counted
 
 
@@ -199,7 +208,16 @@ def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoint
         tighter = rtol / CHECK_RATIO
         wanted = math.ceil(CHECK_NODES * nodes)
         check_nodes = next((n for n in choices if n >= wanted), max(wanted, choices[-1]))
-        check = run(times, tighter, tighter / 100, check_nodes)
+        try:
+            check = run(times, tighter, tighter / 100, check_nodes)
+        except SolverError as exc:  # the run made stands; its estimate is lost
+            warnings.warn(
+                f"tol = {tol:g}: the check run (rtol = {tighter:g}, {check_nodes} intervals) "
+                f"failed at t = {exc.t:.6g} ({exc.cause}); the solution has no error estimate",
+                AccuracyWarning,
+                stacklevel=3,
+            )
+            return reported
         absolute = {k: SAFETY * np.abs(getattr(reported, k) - getattr(check, k)) for k in SERIES}
         error = ErrorEstimate.of(
             reported,

@@ -255,12 +255,11 @@ class Solution:
         ValueError
             For an analytic solution, or one without output times.
         """
+        from poromech.engine.restart import is_engine_solution, state_of
         from poromech.fields import grid_coordinate
         from poromech.finite_volume import State
 
-        if self.cells == 0 and self.nfev > 0 and self.t.size:  # the engine's
-            from poromech.engine.restart import state_of
-
+        if is_engine_solution(self):
             return state_of(self)
         if self.cells == 0 or self.t.size == 0:
             raise ValueError(

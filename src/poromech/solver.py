@@ -386,11 +386,14 @@ def _solve_lagrangian(
 ):
     from poromech.engine.driver import solve_lagrangian
 
+    if initial is not None and not isinstance(initial, State):
+        raise ValueError(
+            f"initial must be a poromech.State (e.g. solution.final_state), got "
+            f"{type(initial).__name__}"
+        )
     if not isinstance(problem, Protocol) and problem.control == "displacement":
-        if initial is None:
-            check_continuous(model, problem, 0.0, 0.0)
-        else:
-            check_continuous(model, problem, float(initial.delta), initial.t)
+        # (the run's clock starts at 0 whatever the state's time: so do the histories)
+        check_continuous(model, problem, 0.0 if initial is None else float(initial.delta), 0.0)
     return solve_lagrangian(
         model,
         problem,

@@ -24,7 +24,7 @@ import numpy as np
 from poromech.engine.chebyshev import Chebyshev, coefficients, interpolate, to_wall
 from poromech.engine.formulation import Lagrangian
 
-__all__ = ["initial_profile", "state_of"]
+__all__ = ["initial_profile", "is_engine_solution", "state_of"]
 
 #: A state's faces are taken as Chebyshev nodes when they match them to this (relative to L).
 NODES_MATCH = 1e-12
@@ -68,6 +68,13 @@ def initial_profile(f: Lagrangian, state, nodes: int | None, choices, tol: float
         raise ValueError("initial.phi must hold one porosity per cell of initial.faces")
     if not (np.all(phi > 0) and np.all(phi < 1)):
         raise ValueError("initial.phi must lie in (0, 1)")
+    if not (np.all(np.isfinite(faces)) and faces[0] == 0.0 and faces[-1] == 1.0) or np.any(
+        np.diff(faces) <= 0
+    ):
+        raise ValueError(
+            "initial.faces must increase strictly from 0 to 1 (the cell faces, normalised), "
+            f"got [{faces[0]:g}, ..., {faces[-1]:g}]"
+        )
     L, delta = f.length, float(state.delta)
     v_cells = f.v_of_phi(phi)
     if f.exact:  # the cells span x in [delta, L]; each holds the material of dx / v
@@ -84,6 +91,12 @@ def initial_profile(f: Lagrangian, state, nodes: int | None, choices, tol: float
     else:
         X = faces * L
     C = np.concatenate([[0.0], np.cumsum(v_cells * np.diff(X))])
+    if not f.exact and not abs(C[-1] - (L - delta)) <= SOLID_RTOL * L:
+        raise ValueError(
+            f"initial.delta = {delta:.6g} m does not match its porosities, which give "
+            f"{L - C[-1]:.6g} m (the integral of 1 - v over the sample); start from a state "
+            "of this model"
+        )
     n = _own_nodes(X, L)
     if n is not None:  # the engine's own: its polynomial, on these nodes or others
         v = Chebyshev(n, L).D1 @ C
@@ -95,13 +108,21 @@ def initial_profile(f: Lagrangian, state, nodes: int | None, choices, tol: float
     slope = PchipInterpolator(X, C).derivative()
     if nodes is None:
         nodes = choices[-1]
-        spread = max(float(np.ptp(v_cells)), 1e-300)
+        spread = max(float(np.ptp(v_cells)), 1e-8 * float(np.max(np.abs(v_cells))))
         for n in choices:
             v = slope(Chebyshev(n, L).X)
             if np.max(np.abs(coefficients(v)[-3:])) <= tol * spread:
                 nodes = n
                 break
     return nodes, slope(Chebyshev(nodes, L).X)
+
+
+def is_engine_solution(solution) -> bool:
+    """Whether a solution without cells is the engine's: its X are Chebyshev nodes."""
+    if solution.cells or not solution.t.size:
+        return False
+    L = solution.model.material.L
+    return _own_nodes(np.asarray(solution.X[-1], dtype=float), L) is not None
 
 
 def _own_nodes(X: np.ndarray, L: float) -> int | None:

@@ -470,7 +470,7 @@ def semi_discretize(
     boundaries(0.0)  # loads past the limits at the start: an error before any work
     y0 = _initial_state(scheme, initial)
     if boundaries.displacement:
-        check_continuous(model, problem, float(y0[-1]), 0.0 if initial is None else initial.t)
+        check_continuous(model, problem, float(y0[-1]), 0.0)  # (the run starts at t = 0)
     L = model.material.L
     scale = L * np.append(np.diff(grid.faces(0.0)), 1.0)
     y0.setflags(write=False)
