@@ -27,6 +27,7 @@ from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
+import scipy.integrate  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
@@ -92,7 +93,7 @@ class Run:
 STEPS = [0]
 
 
-class _CountingRadau(driver.Radau):
+class _CountingRadau(scipy.integrate.Radau):
     """scipy's Radau, counting its steps."""
 
     def step(self):
@@ -109,13 +110,13 @@ class _CountingRadauIIA(driver.RadauIIA):
 
 
 def count_steps(fun) -> int:
-    saved = driver.Radau, driver.RadauIIA
-    driver.Radau, driver.RadauIIA = _CountingRadau, _CountingRadauIIA
+    saved = scipy.integrate.Radau, driver.RadauIIA  # the driver imports Radau when it runs
+    scipy.integrate.Radau, driver.RadauIIA = _CountingRadau, _CountingRadauIIA
     STEPS[0] = 0
     try:
         fun()
     finally:
-        driver.Radau, driver.RadauIIA = saved
+        scipy.integrate.Radau, driver.RadauIIA = saved
     return STEPS[0]
 
 

@@ -30,7 +30,6 @@ from typing import Literal
 
 import numpy as np
 import scipy.linalg
-import scipy.sparse.linalg
 
 from poromech.engine import Lagrangian
 from poromech.engine.modes import converged_rate
@@ -57,6 +56,8 @@ def discrete_steady_state(system: System) -> np.ndarray:
     The edge equation is replaced by the solid-volume invariant (Eq. 41), which
     fixes the one free constant of the steady equations.
     """
+    from scipy.sparse.linalg import spsolve  # here, not at import: it loads scipy.sparse
+
     from poromech.steady import steady_state
 
     model, grid, problem = system.model, system.grid, system.problem
@@ -80,7 +81,7 @@ def discrete_steady_state(system: System) -> np.ndarray:
             h = grid.geometry(0.0).widths
             f[n] = y[n] + np.sum(y[:n] - model.phi0 * L * h) / (1.0 - model.phi0)
             J[n, :] = np.append(np.full(n, 1.0 / (1.0 - model.phi0)), 1.0)
-        dy = scipy.sparse.linalg.spsolve(J.tocsc(), -f)
+        dy = spsolve(J.tocsc(), -f)
         y = y + dy
         if np.max(np.abs(dy)) < NEWTON_TOL * L:
             return y

@@ -36,7 +36,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy import optimize, special
+from scipy import special
 
 from poromech import _validate, fields
 from poromech.models import Model
@@ -279,6 +279,8 @@ def _wall_strain_range(a: float, Q: float) -> tuple[float, float]:
     steady value a - Q when a > 2Q/pi). It is sampled in tau and each
     extreme refined by a bounded scalar minimisation.
     """
+    from scipy.optimize import minimize_scalar  # here, not at import: it is slow to import
+
     tau = np.geomspace(1e-8, 40.0, 300)  # w(1) = a - Q to 1e-40 beyond tau = 40
     wall = _strain("neumann", a, Q, tau, np.array([1.0])).w[:, 0]
     extremes = [0.0, a, a - Q]
@@ -289,7 +291,7 @@ def _wall_strain_range(a: float, Q: float) -> tuple[float, float]:
         def f(t, sign=sign):
             return sign * _strain("neumann", a, Q, np.array([t]), np.array([1.0])).w[0, 0]
 
-        res = optimize.minimize_scalar(f, bounds=(lo, hi), method="bounded")
+        res = minimize_scalar(f, bounds=(lo, hi), method="bounded")
         extremes += [float(wall[i]), sign * float(res.fun)]
     return min(extremes), max(extremes)
 

@@ -18,7 +18,6 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-from scipy.integrate import BDF
 
 from poromech import _validate, accuracy, units
 from poromech.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
@@ -180,6 +179,8 @@ def solve(
     # the solid volume: to round-off under load control, to the tolerance under displacement
     displaced = isinstance(problem, Protocol) or problem.control == "displacement"
     record = _Recorder(system, problem, max(SOLID_TOL, 100 * rtol) if displaced else SOLID_TOL)
+    from scipy.integrate import BDF  # here, not at import: scipy.integrate is slow to import
+
     bar = progress_bar(t_end) if progress else None
     y = system.y0
     integrator = None

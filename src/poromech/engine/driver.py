@@ -2,7 +2,7 @@
 
 The Lagrangian problem (:mod:`~poromech.engine.formulation`) is collocated on
 Chebyshev nodes (:mod:`~poromech.engine.collocation`) and integrated with
-scipy's Radau IIA (order 5) and the dense analytic Jacobian.
+Radau IIA (order 5, :mod:`~poromech.engine.radau`) and the dense analytic Jacobian.
 
 The sqrt(t) boundary layers of a step load are handled by construction: until
 the layers of the two edges interact, each Dirichlet edge's layer is the
@@ -27,7 +27,6 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from scipy.integrate import Radau
 from scipy.special import erfcinv
 
 from poromech import fields
@@ -250,6 +249,8 @@ def _started(system, t, u, t_bound, rtol, atol, h):
     first = None if h is None else min(h, t_bound - t)
     fun, jac = guarded(system.fun), guarded(system.jac)
     if INTEGRATOR == "scipy":
+        from scipy.integrate import Radau  # only here: scipy.integrate is slow to import
+
         return Radau(fun, t, u, t_bound, rtol=rtol, atol=atol, jac=jac, first_step=first)
     tagged = guarded(lambda t, args: system.stages(*args))
 

@@ -20,7 +20,6 @@ start decay like :math:`\tau^{-1}` or faster.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.special import erfc, erfcinv
 
 from poromech.engine.chebyshev import Chebyshev, coefficients
@@ -112,6 +111,8 @@ class FluxLayer:
 
     def march(self, times: np.ndarray, rtol: float, atol: float) -> list[np.ndarray]:
         """H at the nodes at each of the (increasing, positive) times [s]."""
+        from scipy.integrate import solve_ivp  # only here: scipy.integrate is slow to import
+
         taus = np.sqrt(np.asarray(times, dtype=float))
         sigma = np.log(taus)
         H0 = self.linear()

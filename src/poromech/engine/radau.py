@@ -8,13 +8,15 @@ cost per step on systems of 20-50 unknowns, where scipy's Python overhead
 dominates (benchmarks/README.md): the residual of the three stages is evaluated
 in one vectorised call ``stages(t3, Y3)``, the LU factorisations and solves skip
 the finiteness checks, and there is no sparse or finite-difference branch. It
-is a :class:`scipy.integrate.OdeSolver`, so drivers step it like scipy's own.
+has the interface of a :class:`scipy.integrate.OdeSolver` (``step()``, ``status``,
+``t``, ``y``, ``t_old``, ``step_size``, ``dense_output()``, ``nfev``/``njev``/``nlu``),
+so drivers step it like scipy's own, without importing scipy.integrate (a third of a
+second at start-up: benchmarks/README.md, "Start-up").
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import DenseOutput, OdeSolver
 from scipy.linalg import LinAlgError, lapack
 
 __all__ = ["RadauIIA"]
@@ -56,7 +58,7 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
 
-class RadauIIA(OdeSolver):
+class RadauIIA:
     """Radau IIA of order 5 with a dense analytic Jacobian and vectorised stages.
 
     Parameters
@@ -64,7 +66,8 @@ class RadauIIA(OdeSolver):
     fun : callable
         f(t, y) -> dy/dt, shape (n,).
     t0, y0, t_bound
-        As for :class:`scipy.integrate.OdeSolver`.
+        As for :class:`scipy.integrate.OdeSolver`: the start, a finite state of shape (n,),
+        the end.
     jac : callable
         jac(t, y) -> df/dy, a dense (n, n) array.
     stages : callable
@@ -77,12 +80,25 @@ class RadauIIA(OdeSolver):
         How many leading entries of y the error control and Newton's stopping test weigh
         (all by default): the rest ride along (e.g. sensitivities, which are linear in
         themselves and follow the state's steps).
+
+    Attributes
+    ----------
+    status : {"running", "finished", "failed"}
+    t, y : float, ndarray
+        The time reached and the state there.
+    t_old : float or None
+        The time before the last step (None before the first).
+    nfev, njev, nlu : int
+        The evaluations of f (three per call of ``stages``), of the Jacobian, and the LU
+        factorisations.
     """
+
+    TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
 
     def __init__(
         self, fun, t0, y0, t_bound, *, jac, stages, rtol, atol, first_step=None, controlled=None
     ):
-        super().__init__(fun, t0, y0, t_bound, vectorized=False)
+        self._start(fun, t0, y0, t_bound)
         self.k = self.n if controlled is None else int(controlled)
         self.y_old = None
         self.rtol, self.atol = rtol, atol
@@ -101,6 +117,58 @@ class RadauIIA(OdeSolver):
         self.current_jac = True
         self.LU_real = self.LU_complex = None
         self.I = np.eye(self.n)
+
+    def _start(self, fun, t0, y0, t_bound) -> None:
+        """What :class:`scipy.integrate.OdeSolver`'s constructor sets, for real states."""
+        y0 = np.asarray(y0)
+        if np.iscomplexobj(y0):
+            raise ValueError("y0 must be real, got a complex array")
+        y0 = y0.astype(float, copy=False)
+        if y0.ndim != 1:
+            raise ValueError(f"y0 must be one-dimensional, got shape {y0.shape}")
+        if not np.isfinite(y0).all():
+            raise ValueError("y0 must be finite in every entry")
+        self._fun = fun
+        self.t_old, self.t, self.y, self.t_bound = None, t0, y0, t_bound
+        self.direction = np.sign(t_bound - t0) if t_bound != t0 else 1
+        self.n = self.y.size
+        self.status = "running"
+        self.nfev = self.njev = self.nlu = 0
+
+    def fun(self, t, y) -> np.ndarray:
+        """f(t, y) as a float array, counted in ``nfev``."""
+        self.nfev += 1
+        return np.asarray(self._fun(t, y), dtype=float)
+
+    @property
+    def step_size(self):
+        """The length of the last step (None before the first)."""
+        return None if self.t_old is None else np.abs(self.t - self.t_old)
+
+    def step(self):
+        """One step: None, or why it failed (``status`` then "failed")."""
+        if self.status != "running":
+            raise RuntimeError("Attempt to step on a failed or finished solver.")
+        if self.n == 0 or self.t == self.t_bound:  # nothing to integrate
+            self.t_old, self.t, self.status = self.t, self.t_bound, "finished"
+            return None
+        t = self.t
+        success, message = self._step_impl()
+        if not success:
+            self.status = "failed"
+        else:
+            self.t_old = t
+            if self.direction * (self.t - self.t_bound) >= 0:
+                self.status = "finished"
+        return message
+
+    def dense_output(self):
+        """The interpolant over the last step: y(t) for a time or an array of times."""
+        if self.t_old is None:
+            raise RuntimeError("Dense output is available after a successful step was made.")
+        if self.n == 0 or self.t == self.t_old:
+            return _Constant(self.t_old, self.t, self.y)
+        return self.sol
 
     def retarget(self, t_bound: float) -> None:
         """Go on to a later ``t_bound``, keeping the step size, the Jacobian and its LUs."""
@@ -228,9 +296,6 @@ class RadauIIA(OdeSolver):
         self.sol = _Dense(t, t_new, y, Z.T @ P)
         return True, None
 
-    def _dense_output_impl(self):
-        return self.sol
-
 
 def _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old):
     """Gustafsson's step-size factor, as in RADAU5."""
@@ -242,18 +307,41 @@ def _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old):
         return min(1.0, multiplier) * error_norm**-0.25
 
 
-class _Dense(DenseOutput):
-    """The collocation polynomial of the last step."""
+class _Dense:
+    """The collocation polynomial of the last step: y(t), shape (n,) or (n, len(t))."""
 
     def __init__(self, t_old, t, y_old, Q):
-        super().__init__(t_old, t)
+        self.t_old, self.t = t_old, t
+        self.t_min, self.t_max = min(t, t_old), max(t, t_old)
         self.h, self.Q, self.y_old = t - t_old, Q, y_old
 
-    def _call_impl(self, t):
-        x = (np.asarray(t) - self.t_old) / self.h
+    def __call__(self, t):
+        t = _times(t)
+        x = (t - self.t_old) / self.h
         p = np.cumprod(np.repeat(x[None, ...], 3, axis=0), axis=0)
         y = self.Q @ p
         return y + (self.y_old[:, None] if y.ndim == 2 else self.y_old)
+
+
+class _Constant:
+    """The dense output of a step of length zero: y everywhere."""
+
+    def __init__(self, t_old, t, y):
+        self.t_old, self.t = t_old, t
+        self.t_min, self.t_max = min(t, t_old), max(t, t_old)
+        self.y = y
+
+    def __call__(self, t):
+        t = _times(t)
+        return self.y if t.ndim == 0 else np.repeat(self.y[:, None], t.shape[0], axis=1)
+
+
+def _times(t) -> np.ndarray:
+    """A time or a 1-D array of times, as an array."""
+    t = np.asarray(t)
+    if t.ndim > 1:
+        raise ValueError(f"t must be a float or a 1-D array, got shape {t.shape}")
+    return t
 
 
 def _factor(A: np.ndarray):

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 
 from poromech.finite_volume.scheme import FiniteVolume
 
@@ -175,4 +174,6 @@ def wall_porosity(fv: FiniteVolume, centre: float, phi_c: float, flux: float) ->
         return math.nan
     if fa == 0.0:
         return float(a)
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize is slow to import
+
     return float(brentq(excess, a, b, xtol=1e-15, rtol=4 * np.finfo(float).eps))

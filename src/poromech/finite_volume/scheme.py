@@ -34,13 +34,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import scipy.sparse as sp
 
 from poromech.finite_volume.grid import Geometry, Grid
 from poromech.models import Model
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 
 def _edge_quadratic(h1: float, h2: float):
@@ -390,4 +392,6 @@ class FiniteVolume:
         all_rows = np.concatenate([rows_a, np.arange(n), np.full(5, n)])
         all_cols = np.concatenate([cols_a, np.full(n, n), ecols, [n]])
         all_vals = np.concatenate([vals_a * scale[cols_a], j_cd, d_dd * scale[ecols], [j_dd]])
+        import scipy.sparse as sp  # here, not at import: the engine does without it
+
         return sp.csc_matrix((all_vals, (all_rows, all_cols)), shape=(n + 1, n + 1))

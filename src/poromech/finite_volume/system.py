@@ -13,10 +13,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.optimize import brentq
 
 from poromech import fields, histories
 from poromech.checks import check_continuous, pressure_drop_limit, vanishing_diffusivity
@@ -31,6 +30,9 @@ from poromech.finite_volume.grid import (
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
+
+if TYPE_CHECKING:
+    import scipy.sparse as sp
 
 #: The porosity range searched for the piston's under displacement control is
 #: [_PISTON_FLOOR, 1 - _PISTON_FLOOR] (and the stable branch).
@@ -295,6 +297,8 @@ class System:
                 found = bracket(excess, start, lo, hi)
                 if found is None:
                     return at(math.nan)
+                from scipy.optimize import brentq  # here: scipy.optimize is slow to import
+
                 pb = brentq(excess, *found, xtol=1e-15, rtol=4 * np.finfo(float).eps)
         self._memo.update(last=pb, y=y)
         return at(pb)
@@ -348,6 +352,8 @@ class System:
         J = self.scheme.jacobian(t, y, bc)
         if not self.boundaries.displacement:
             return J
+        import scipy.sparse as sp  # loaded by the scheme's Jacobian already
+
         keep = np.ones(y.size)
         keep[-1] = 0.0  # the delta row and column: the imposed delta(t) depends on t alone
         if bc.w_left is not None or not np.isfinite(bc.phi_left):

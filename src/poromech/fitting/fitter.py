@@ -15,7 +15,6 @@ from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from poromech.fitting.experiment import Experiment
 from poromech.fitting.objective import Objective, noise_from_data
@@ -302,6 +301,8 @@ def _local(obj: Objective, u0, max_nfev: int | None = None, secant: bool = False
     relative to the distance travelled, not to ln k0 ~ -30), scaled by the parameters'
     typical steps (the first trust region: a factor e in log space); the result is in u.
     """
+    from scipy.optimize import least_squares  # here, not at import: it is slow to import
+
     lo, hi = _bounds(obj)
     u0 = np.clip(np.asarray(u0, dtype=float), lo, hi)
     p = len(obj.params)

@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import least_squares
 
 __all__ = ["PROFILE_OFFSETS", "profile_intervals"]
 
@@ -54,6 +53,8 @@ def _refit(obj, u, j: int, value: float, estimated) -> tuple[np.ndarray, float]:
     hi = np.array([obj.params[i].fitted_bounds[1] for i in others])
     if not obj.feasible(full):
         return full, math.inf
+    from scipy.optimize import least_squares  # here, not at import: it is slow to import
+
     res = least_squares(
         lambda v: obj.residuals(insert(v)),
         np.clip(full[others], lo, hi),
