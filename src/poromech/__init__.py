@@ -6,11 +6,11 @@ uniaxial confined deformation, with exact steady states, the linear model's
 analytic solutions, and moving-boundary dynamics.
 """
 
+from typing import TYPE_CHECKING
+
 from poromech.accuracy import AccuracyWarning, ErrorEstimate
 from poromech.analysis import relaxation_time
-from poromech.cyclic import dynamic_modulus
 from poromech.finite_volume import semi_discretize
-from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
 from poromech.histories import Ramp, RampHold, Sine, Table
 from poromech.laws import (
     Constant,
@@ -20,7 +20,6 @@ from poromech.laws import (
     LinearElastic,
     Permeability,
 )
-from poromech.linear import linear_solution
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven
@@ -30,6 +29,42 @@ from poromech.solver import SolverError, State, solve
 from poromech.steady import max_values, steady_state
 from poromech.sweep import sweep
 from poromech.units import with_units
+
+if TYPE_CHECKING:
+    from poromech.cyclic import dynamic_modulus
+    from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
+    from poromech.linear import linear_solution
+
+#: Public names imported on first use (PEP 562), by their modules: the fitting and the
+#: linear model's series are not needed to solve, and importing them costs start-up time.
+_LAZY = {
+    "dynamic_modulus": "poromech.cyclic",
+    "Experiment": "poromech.fitting",
+    "FitResult": "poromech.fitting",
+    "ModelComparison": "poromech.fitting",
+    "compare_models": "poromech.fitting",
+    "fit": "poromech.fitting",
+    "linear_solution": "poromech.linear",
+}
+#: Submodules that ``import poromech`` no longer loads, still reachable as attributes.
+_LAZY_MODULES = ("cyclic", "dynamic_test", "fitting", "linear")
+
+
+def __getattr__(name: str):
+    import importlib
+
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    if name in _LAZY_MODULES:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY) | set(_LAZY_MODULES))
+
 
 __version__ = "0.1.0"
 
