@@ -4,9 +4,12 @@ Each measurement is a new Python process (nothing imported, nothing cached in me
 best of ``--repeat``: the time to ``import poromech``, then to a first
 ``solve(..., method="lagrangian")`` of the engine benchmark's problem (nonlinear-kKC
 consolidation under -0.5 M to T_pe, at the paper's seven output times). For scale, the
-same processes time ``import numpy``, ``import scipy.linalg`` and ``import scipy.integrate``
-alone, which poromech needs (the engine's Radau IIA is a scipy ``OdeSolver``; scipy.integrate
-loads scipy.optimize too): the part of the import that is not poromech's own.
+same processes time ``import numpy`` and ``import scipy.linalg`` alone, which poromech needs
+(the engine's LU factorisations are LAPACK's, through scipy.linalg), and ``import
+scipy.integrate``, which only the finite volumes (BDF) and a flux-driven engine run (its wall
+layer) import: the part of the import that is not poromech's own. Bytecode is cached first
+(one untimed process, ``PYTHONDONTWRITEBYTECODE`` dropped), so that the runs time an
+installed package's start-up, not the compilation of its sources.
 
     python benchmarks/bench_startup.py            # best of 5
 """
@@ -45,6 +48,7 @@ print(json.dumps(out))
 
 def probe(module: str) -> dict:
     env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # timed once cached, as installed
     done = subprocess.run(
         [sys.executable, "-c", PROBE.format(module=module)],
         capture_output=True,
@@ -62,6 +66,7 @@ def main(argv=None) -> int:
     print(f"# {machine()}; load average {load_average():.2f}; best of {args.repeat}")
     rows = {}
     for module in ("numpy", "scipy.linalg", "scipy.integrate", "poromech"):
+        probe(module)  # untimed: caches the bytecode
         runs = [probe(module) for _ in range(args.repeat)]
         rows[module] = {k: min(r[k] for r in runs) for k in runs[0]}
     ours = rows["poromech"]

@@ -6,6 +6,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import pytest
+
 import poromech
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -67,3 +69,56 @@ def test_python_dash_m_runs_the_cli():
     )
     assert run.returncode == 0, run.stderr
     assert run.stdout.strip() == f"poromech {poromech.__version__}"
+
+
+# Which heavy modules a fresh interpreter holds after the given code (start-up cost).
+HEAVY_PROBE = """
+import sys
+{code}
+heavy = ("scipy.integrate", "scipy.optimize", "scipy.sparse", "xarray", "matplotlib")
+print(sorted(m for m in sys.modules if m.startswith(heavy)))
+"""
+
+
+def _heavy_after(code: str) -> str:
+    run = subprocess.run(
+        [sys.executable, "-c", HEAVY_PROBE.format(code=code)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr
+    return run.stdout.strip().splitlines()[-1]
+
+
+def test_import_loads_no_heavy_scipy_subpackage():
+    assert _heavy_after("import poromech") == "[]"
+
+
+def test_a_first_engine_solve_loads_no_heavy_scipy_subpackage():
+    code = (
+        "import poromech\n"
+        "m = poromech.model('nonlinear-kKC', phi0=0.5)\n"
+        "poromech.solve(m, poromech.Consolidation(-0.5), 1.0, [0.1, 1.0],"
+        " method='lagrangian', rtol=1e-6)"
+    )
+    assert _heavy_after(code) == "[]"
+
+
+def test_the_probe_sees_a_heavy_import():  # the probe can fail: the finite volumes load BDF
+    code = (
+        "import poromech\n"
+        "poromech.solve(poromech.model('linear'), poromech.Consolidation(-0.1), 0.01, [0.01],"
+        " cells=10)"
+    )
+    assert "scipy.integrate" in _heavy_after(code)
+
+
+def test_lazy_names_and_submodules_resolve():
+    assert poromech.fit is poromech.fitting.fit
+    assert poromech.linear_solution is poromech.linear.linear_solution
+    assert poromech.dynamic_modulus is poromech.cyclic.dynamic_modulus
+    assert {"fit", "fitting", "linear_solution"} <= set(dir(poromech))
+    assert callable(poromech.sweep)  # the function, not the subpackage of the same name
+    with pytest.raises(AttributeError, match="no_such_name"):
+        poromech.no_such_name  # noqa: B018
