@@ -1,12 +1,12 @@
 """The step loop shared by the methods: one step at a time, failures classified and located.
 
-A method hands the driver an integrator (a scipy ``OdeSolver``) and a system
-with ``porosity(t, y)`` and ``boundaries(t)``; :func:`step` takes one step,
-records its outputs, and turns whatever stops the integration into a
-:class:`Failure` of one of the kinds of :class:`SolverError`: the porosity
-leaving (0, 1) or a load passing its limits (both located inside the step by
-bisection on the dense output), an exception from the model's laws (chained),
-or a failed integration.
+A method hands the driver an integrator (a scipy ``OdeSolver``, or one with its interface:
+:class:`~poromech.engine.radau.RadauIIA`) and a system with ``porosity(t, y)`` and
+``boundaries(t)``; :func:`step` takes one step, records its outputs, and turns whatever
+stops the integration into a :class:`Failure` of one of the kinds of :class:`SolverError`:
+the porosity leaving (0, 1) or a load passing its limits (both located inside the step by
+bisection on the dense output), an exception from the model's laws (chained), or a failed
+integration.
 """
 
 from __future__ import annotations
