@@ -206,8 +206,8 @@ def test_fields_are_consistent():
     np.testing.assert_allclose(q, np.broadcast_to(sol.flux[:, None], q.shape), atol=1e-12)
     assert np.all(sol.v_s[:, -1] == 0.0)  # the wall does not move
     assert sol.delta[0] == 0.0 and sol.success and sol.nfev > 0
-    with pytest.raises(ValueError, match="no cell states"):
-        _ = sol.final_state
+    state = sol.final_state  # its intervals as cells (tests/test_engine_restart.py)
+    assert state.delta == sol.delta[-1] and state.phi.size == sol.x.shape[1] - 1
 
 
 def test_the_early_outputs_come_from_the_similarity_solution():
