@@ -57,8 +57,12 @@ def test_tol_with_expert_settings_is_an_error_naming_them(expert):
 
 
 def test_tol_is_for_the_engine():
+    m, problem = pm.model("linear"), pm.Consolidation(-0.5)
     with pytest.raises(ValueError, match='tol applies to method="lagrangian"'):
-        pm.solve(pm.model("linear"), pm.Consolidation(-0.5), 1.0, tol=1e-6)
+        pm.solve(m, problem, 1.0, tol=1e-6, method="finite-volume")
+    with pytest.raises(ValueError, match='tol applies to method="lagrangian"'):
+        pm.solve(m, problem, 1.0, tol=1e-6, cells=100)  # cells: the finite volumes
+    assert pm.solve(m, problem, 1.0, [1.0], tol=1e-5).error.tol == 1e-5  # the default
 
 
 def test_the_engine_defaults_to_tol_and_expert_settings_make_no_estimate():

@@ -63,6 +63,21 @@ def test_piston_drainage_steady_state_is_consolidation_s():
 # --- displacement control -----------------------------------------------------------------------
 
 
+def test_the_engine_honours_the_displacement_from_1e3_t_pe_after_each_corner():
+    """The engine imposes the rate; its delta (the integral of 1 - J) follows the history to
+    1e-9 L once the layer of a corner is 1e-3 T_pe old (right after it: 5e-7 L)."""
+    m = _model()
+    corners = (0.0, 0.05, 0.3, 0.4)
+    history = Table(corners, (0.0, 0.05, 0.05, 0.12))
+    t = np.linspace(0.0, 1.0, 201)
+    sol = pm.solve(m, Consolidation(displacement=history), 1.0, t)
+    error = np.abs(sol.delta - np.array([history(s) for s in t]))
+    young = np.zeros(t.size, bool)
+    for c in corners:
+        young |= (t > c) & (t < c + 1e-3 * m.material.T_pe)
+    assert np.max(error[~young]) < 1e-9 and np.max(error) < 5e-7
+
+
 METHODS = ["finite-volume", "lagrangian"]
 
 
@@ -84,7 +99,7 @@ def test_relaxation_ends_at_the_load_that_holds_the_displacement(name, drainage,
 def test_the_imposed_displacement_is_honoured_and_the_solid_conserved():
     m = _model()
     history = Table((0.0, 0.05, 0.3, 0.4), (0.0, 0.05, 0.05, 0.12))
-    sol = pm.solve(m, Consolidation(displacement=history), 1.0)
+    sol = pm.solve(m, Consolidation(displacement=history), 1.0, method="finite-volume")
     expected = np.array([history(t) for t in sol.t])
     np.testing.assert_allclose(sol.delta, expected, rtol=0, atol=1e-12)
     L, phi0 = m.material.L, m.phi0

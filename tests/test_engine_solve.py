@@ -334,7 +334,13 @@ def test_arguments_of_the_method():
     with pytest.raises(ValueError, match="unknown method 'spectral'"):
         pm.solve(m, pm.Consolidation(-0.5), 1.0, method="spectral")
     with pytest.raises(ValueError, match="nodes applies"):
-        pm.solve(m, pm.Consolidation(-0.5), 1.0, nodes=20)
+        pm.solve(m, pm.Consolidation(-0.5), 1.0, nodes=20, method="finite-volume")
+    for option in ({"cells": 100}, {"grading": 3.0}, {"relax": 0.1}):
+        with pytest.raises(ValueError, match=f"{next(iter(option))} applies to the finite"):
+            lagrangian(m, pm.Consolidation(-0.5), 1.0, **option)
+    default = pm.solve(m, pm.Consolidation(-0.5), 1.0, [1.0])
+    assert default.cells == 0 and default.error is not None  # the engine, to tol
+    assert pm.solve(m, pm.Consolidation(-0.5), 1.0, [1.0], cells=50).cells == 50
     with pytest.raises(ValueError, match="load"):
         lagrangian(pm.model("nonlinear-k0"), pm.Consolidation(0.5), 1.0)
     sol = lagrangian(m, pm.Consolidation(-0.5), 1.0, [1.0], nodes=20)

@@ -302,9 +302,17 @@ class Solution:
     def solid_volume(self) -> np.ndarray:
         """Solid volume per unit area, the integral of (1 - phi) dx, at each output time (Eq. 41).
 
-        The sum of (1 - phi_i) dx_i over the cells; for an analytic solution,
-        the trapezoidal rule over the nodes.
+        The sum of (1 - phi_i) dx_i over the cells; for an engine solution, the
+        Clenshaw-Curtis integral of (1 - phi) J over X on its nodes; for an analytic
+        solution, the trapezoidal rule over the nodes.
         """
+        from poromech.engine.restart import is_engine_solution
+
+        if is_engine_solution(self):
+            from poromech.engine.chebyshev import Chebyshev
+
+            w = Chebyshev(self.x.shape[-1] - 1, self.model.material.L).weights
+            return np.sum(w * (1.0 - self.phi) * self.J, axis=-1)
         if self.cells == 0:
             f = 1.0 - self.phi
             return np.sum(0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(self.x, axis=-1), axis=-1)

@@ -1,15 +1,17 @@
 """The driver: ``solve(...) -> Solution`` (paper Secs. IV.B, V.B).
 
-The method (:func:`poromech.finite_volume.semi_discretize`) turns a model and a
-problem into a stiff system of ODEs; this module integrates it by the method
-of lines with scipy's variable-order, variable-step BDF method and the
-system's analytic sparse Jacobian, so that the cost of a step grows linearly
-with the number of cells. Step sizes are chosen by error control alone: the
-jump of the boundary values at t = 0+ is taken in steps that start tiny and
-grow with the sqrt(t) boundary layers, with no tuning by the caller. The
-driver also collects the output times, shows progress, and turns a failure
-into a :class:`SolverError` that says what happened, when, and keeps what was
-computed.
+``solve`` runs one of two methods. The default is the engine (``method="lagrangian"``,
+:mod:`poromech.engine`), to the accuracy ``tol`` with an error estimate
+(:mod:`poromech.accuracy`). The paper's finite volumes (``method="finite-volume"``, the
+default when ``cells``, ``grading`` or ``relax`` is given) are integrated here: the method
+(:func:`poromech.finite_volume.semi_discretize`) turns a model and a problem into a stiff
+system of ODEs, integrated by the method of lines with scipy's variable-order,
+variable-step BDF method and the system's analytic sparse Jacobian, so that the cost of a
+step grows linearly with the number of cells. Step sizes are chosen by error control
+alone: the jump of the boundary values at t = 0+ is taken in steps that start tiny and
+grow with the sqrt(t) boundary layers, with no tuning by the caller. The driver also
+collects the output times, shows progress, and turns a failure into a
+:class:`SolverError` that says what happened, when, and keeps what was computed.
 """
 
 from __future__ import annotations
@@ -58,14 +60,14 @@ def solve(
     t_end: float,
     t_eval: Sequence[float] | np.ndarray | None = None,
     *,
-    cells: int = DEFAULT_CELLS,
+    cells: int | None = None,
     rtol: float | None = None,
     atol: float | None = None,
-    grading: float = DEFAULT_GRADING,
+    grading: float | None = None,
     relax: float | None = None,
     initial: State | None = None,
     progress: bool = False,
-    method: Method = "finite-volume",
+    method: Method | None = None,
     nodes: int | None = None,
     tol: float | None = None,
 ) -> Solution:
@@ -83,15 +85,17 @@ def solve(
         Quantity or a string with units ("10 min") is converted.
     t_eval : array_like, optional
         Output times in [0, t_end], increasing. Default: every step taken.
-    cells : int
-        Number of finite-volume cells.
+    cells : int, optional
+        Number of finite-volume cells (default 500); implies
+        ``method="finite-volume"``.
     rtol, atol : float, optional
         Relative and absolute tolerance of the time integration; ``atol`` is
         in units of porosity (and of L for delta). Default: 1e-6 and 1e-8.
         Settings for experts: with ``method="lagrangian"``, ``tol`` chooses them.
-    grading : float
+    grading : float, optional
         Strength of the initial clustering of cells toward the drained edges (see
-        :class:`~poromech.finite_volume.Grid`); 0 gives equal cells.
+        :class:`~poromech.finite_volume.Grid`; default 6); 0 gives equal cells.
+        Implies ``method="finite-volume"``, as does ``relax``.
     relax : float, optional
         Time over which the clustering relaxes toward equal cells, in drainage
         times (T_pe, or 4 T_pe when only the piston drains); ``inf`` keeps it.
@@ -102,13 +106,14 @@ def solve(
         Start from this state instead of the relaxed one (phi = phi0, delta = 0).
     progress : bool
         Show a progress bar on the terminal.
-    method : {"finite-volume", "lagrangian"}
-        "finite-volume": the paper's moving grid (the default). "lagrangian":
-        the engine of :mod:`poromech.engine` (Chebyshev collocation in the
-        material coordinate, Radau IIA, similarity start); ``cells``,
-        ``grading`` and ``relax`` do not apply to it, ``atol`` is in units of J,
-        and its solutions have no cells (``x_faces`` is (nt, 0)); it starts from an
-        ``initial`` State of either method (:mod:`poromech.engine.restart`).
+    method : {"lagrangian", "finite-volume"}, optional
+        "lagrangian" (the default): the engine of :mod:`poromech.engine`
+        (Chebyshev collocation in the material coordinate, Radau IIA, similarity
+        start), to the accuracy ``tol``; ``atol`` is in units of J there, and its
+        solutions have no cells (``x_faces`` is (nt, 0)). "finite-volume": the
+        paper's moving grid, the default when ``cells``, ``grading`` or ``relax`` is
+        given. Either starts from an ``initial`` State of either
+        (:mod:`poromech.engine.restart`).
     nodes : int, optional
         For ``method="lagrangian"``: the number N of Chebyshev intervals.
         Default: the fewest that resolve the starting profile to ``rtol``.
@@ -135,8 +140,19 @@ def solve(
         model's limits, a law raises, or the integration fails; ``.kind`` says
         which, ``.t`` when, and ``.partial`` holds what was computed until then.
     """
+    given = (("cells", cells), ("grading", grading), ("relax", relax))
+    grid_options = [name for name, value in given if value is not None]
+    if method is None:
+        method = "finite-volume" if grid_options else "lagrangian"
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "lagrangian" and grid_options:
+        raise ValueError(
+            f"{', '.join(grid_options)} applies to the finite volumes only; the engine "
+            '(method="lagrangian") takes nodes, or tol'
+        )
+    cells = DEFAULT_CELLS if cells is None else cells
+    grading = DEFAULT_GRADING if grading is None else grading
     if method == "lagrangian":
         tol = _tolerance(tol, rtol, atol, nodes)
     elif tol is not None:
