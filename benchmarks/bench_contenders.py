@@ -247,8 +247,9 @@ def measure_poromech(m, problem, s: Settings, ref: Reference, target: float, rep
 
 
 def measure_defaults(m, problem, ref: Reference, repeat: int) -> Result:
-    error = relative_error(solve(m, problem, T_END, T_EVAL).delta, ref.delta)
-    seconds = best_time(lambda: solve(m, problem, T_END, T_EVAL), repeat)
+    fv = {"method": "finite-volume"}  # (the finite volumes' defaults; the engine is solve's)
+    error = relative_error(solve(m, problem, T_END, T_EVAL, **fv).delta, ref.delta)
+    seconds = best_time(lambda: solve(m, problem, T_END, T_EVAL, **fv), repeat)
     label = "poromech.solve defaults (N=500, rtol=1e-6, atol=1e-8)"
     return Result("defaults", label, error, seconds)
 

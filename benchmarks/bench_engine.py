@@ -65,7 +65,7 @@ QUICK_SETTINGS = ((1e-6, 1e-8, None), (1e-7, 1e-9, 48))
 SCIPY_SETTINGS = ((1e-6, 1e-8, None), (3e-5, 3e-7, 24), (1e-5, 1e-7, 32), (1e-7, 1e-9, 48))
 #: Today's finite volumes: the defaults, and the setting bench_dynamics.py chose for 1e-6.
 FV_SETTINGS = (
-    ("defaults", dict()),
+    ("defaults", dict(method="finite-volume")),
     (
         "Richardson N=200+400 rtol=1e-8 (chosen for 1e-6)",
         dict(cells=(200, 400), rtol=1e-8, atol=1e-10),

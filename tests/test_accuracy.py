@@ -158,6 +158,19 @@ def test_the_engine_tightens_until_the_estimate_meets_tol():
     assert_honest(sol, truth)
 
 
+def test_the_engine_jumps_to_the_rtol_its_estimate_points_to():
+    """A late flux relative to itself needs rtol far below tol: after the first estimate the
+    engine goes straight to the predicted rtol (not the check run's), and meets tol."""
+    m, problem = pm.model("linear"), pm.Consolidation(-0.5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sol = lagrangian(m, problem, 1.0, [1.0], tol=1e-5)
+    assert sol.error.rounds == 2 and sol.error.rtol < 1e-5 / accuracy.CHECK_RATIO**2
+    assert sol.error.met
+    series = pm.linear_solution(m, problem, [1.0], np.linspace(0.0, 1.0, 5))
+    assert_honest(sol, series)
+
+
 def test_a_tolerance_not_met_warns_and_keeps_the_solution(monkeypatch):
     monkeypatch.setattr(accuracy, "MAX_ROUNDS", 1)
     m, problem = pm.model("nonlinear-kKC"), pm.Consolidation(-0.5)

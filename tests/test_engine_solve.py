@@ -298,7 +298,8 @@ def test_porosity_leaving_the_unit_interval_raises_with_the_partial_solution():
     err = info.value
     assert err.kind == "porosity" and "porosity" in str(err) and 0.4 < err.t < 0.55
     assert not err.partial.success and 0 < err.partial.t[-1] <= err.t
-    before = lagrangian(m, problem, err.t * (1 - 1e-6))  # located inside the step
+    # located inside the step of that run (its settings: tol = 1e-6 makes rtol = 1e-6)
+    before = lagrangian(m, problem, err.t * (1 - 1e-6), rtol=1e-6, atol=1e-8)
     assert before.success and before.phi[-1].min() > 0
 
 

@@ -12,9 +12,12 @@ engine meets it by choosing its own settings, and checks what it delivered:
    least twice as accurate as the reported one (the engine's error falls about tenfold
    with the tolerance), the reported run's error e satisfies e <= |difference| + e/2, so
    the estimate bounds it;
-4. if the estimate exceeds ``tol``, the check run becomes the run reported and a tighter
-   one checks it, up to ``MAX_ROUNDS`` times; after that the solution keeps its estimate
-   and an :class:`AccuracyWarning` says the tolerance was not met.
+4. if the estimate exceeds ``tol``, the rtol that meets it with a margin of two is
+   predicted (the error falls about in proportion to rtol); the check run becomes the run
+   reported if it is that tight, else a new run is made there, on the check run's
+   intervals; a tighter run checks it, up to ``MAX_ROUNDS`` times in all. After that the
+   solution keeps its estimate and an :class:`AccuracyWarning` says the tolerance was not
+   met.
 
 What "relative" means for each series (:class:`ErrorEstimate`): delta's error at each
 time over |delta| there, the others' over their largest magnitude; each scale is floored at
@@ -57,6 +60,8 @@ CHECK_NODES = 1.25
 SAFETY = 2.0
 #: At most this many runs are reported in turn before the tolerance is given up.
 MAX_ROUNDS = 3
+#: No run is made tighter than this (its check run is ten times tighter still).
+MIN_RUN_RTOL = 1e-12
 #: delta's relative error is taken over max(|delta(t)|, FLOOR * max |delta|).
 FLOOR = 1e-3
 #: No scale is below this fraction of the series' natural one (L, k0 M/(mu L), M): at
@@ -233,7 +238,12 @@ def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoint
         )
         if error.met or rounds == MAX_ROUNDS:
             break
-        reported, rtol = check, tighter
+        needed = rtol * tol / (SAFETY * error.largest)  # (the error about in proportion)
+        if needed >= tighter or tighter <= MIN_RUN_RTOL:
+            reported, rtol = check, tighter
+        else:  # the check run is not tight enough either: a run where the estimate points
+            rtol = max(needed, MIN_RUN_RTOL)
+            reported = run(times, rtol, rtol / 100, check_nodes)
     if not error.met:
         warnings.warn(
             f"tol = {tol:g} not met after {rounds} round{'s' if rounds > 1 else ''}: the "
