@@ -161,3 +161,14 @@ def test_the_cell_averages_are_the_integrals_of_the_profile(kkc, crept):
     tail = to_wall(n, 1.0) @ (crept.J[-1] - (1.0 - kkc.phi0))
     pore = -np.diff(tail)  # int over each interval in X
     np.testing.assert_allclose(state.phi, pore / np.diff(crept.x[-1]), rtol=1e-8)
+
+
+def test_the_start_of_a_restart_shows_the_state(kkc, crept):
+    """At t = 0 the row holds the state's delta and displacement, as the finite volumes'
+    does; the new load acts at 0+."""
+    state = crept.final_state
+    run = lagrangian(kkc, pm.Consolidation(0.0), 0.5, [0.0, 0.5], initial=state, **TIGHT)
+    assert run.delta[0] == pytest.approx(state.delta, rel=1e-13)
+    np.testing.assert_allclose(run.x[0], crept.x[-1], rtol=0, atol=1e-13)
+    fv = pm.solve(kkc, pm.Consolidation(0.0), 0.5, [0.0], initial=state, cells=len(state.phi))
+    assert fv.delta[0] == state.delta and run.load[0] == fv.load[0] == 0.0

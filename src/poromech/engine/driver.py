@@ -115,8 +115,8 @@ def solve_lagrangian(
         u, t = (np.ones(col.size), 0.0) if initial is None else (v0[1:-1].copy(), 0.0)
         if (t_eval is None or t_eval[0] == 0.0) and initial is None:
             record.add_initial()
-        elif t_eval is None or t_eval[0] == 0.0:  # the state, its edges as the loads have them
-            record.add(0.0, u)
+        elif t_eval is None or t_eval[0] == 0.0:  # the state (its delta), the new edges
+            record.add_start(u, v0)
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
             walls = _wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
@@ -630,6 +630,13 @@ class _Recorder:
         if self.aug is not None:
             self._slopes.append(self.aug.initial_slopes())
         self._row(0.0, v, w, np.zeros_like(v))
+
+    def add_start(self, u: np.ndarray, v0: np.ndarray) -> None:
+        """t = 0 of a run from a given state: its interior, the edges as the loads have them
+        at 0+ (as the finite volumes show them), and its own displacement and delta."""
+        self.flush()
+        V, W = self.col.states(u[None], [self.loads(0.0)])
+        self._rows([0.0], V, W, -((v0 - 1.0) @ self.col.Q.T)[None])
 
     def add_early(self, t: float, start: _Start, wall) -> None:
         """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
