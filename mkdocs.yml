@@ -107,6 +107,7 @@ nav:
       - "Fluid-driven: imposed flux": tutorials/flux.md
       - Tension: tutorials/tension.md
       - Laboratory protocols: tutorials/protocols.md
+      - Accuracy on request: tutorials/accuracy.md
       - Exploring in the browser: tutorials/explore.md
       - Fitting material parameters: tutorials/fitting.md
       - Your own laws: tutorials/custom-laws.md

@@ -54,6 +54,7 @@ def test_the_docs_have_pages_with_code():
         "tutorials/flux.md",
         "tutorials/tension.md",
         "tutorials/protocols.md",
+        "tutorials/accuracy.md",
         "tutorials/fitting.md",
         "tutorials/custom-laws.md",
         "tutorials/sweeps.md",
