@@ -84,7 +84,8 @@ def solve(
         Final time [s] (t/T_pe with the default material), > 0; a pint
         Quantity or a string with units ("10 min") is converted.
     t_eval : array_like, optional
-        Output times in [0, t_end], increasing. Default: every step taken.
+        Output times in [0, t_end], increasing. Default: every step taken (to a
+        tolerance: the steps of the first run, at which the others are recorded).
     cells : int, optional
         Number of finite-volume cells (default 500); implies
         ``method="finite-volume"``.
