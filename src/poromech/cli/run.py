@@ -10,11 +10,12 @@ from pathlib import Path
 import numpy as np
 
 from poromech import config
-from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
+from poromech.accuracy import DEFAULT_TOL, MAX_TOL, MIN_TOL
+from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME, MAX_NODES, RUN_METHOD
 from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS
 from poromech.problems import Consolidation
 from poromech.protocols import Protocol
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, METHODS, SolverError, solve
 from poromech.steady import steady_state
 
 from .options import (
@@ -41,7 +42,9 @@ from .output import (
 _RUN_DESCRIPTION = """\
 Integrate one model in time from its relaxed state (phi = phi0, delta = 0)
 under a step load at t = 0+ (paper Secs. IV.B and V.B, finite-volume method of
-Appendix C on a moving grid), write the solution to a NetCDF file (read it
+Appendix C on a moving grid; or, with --method lagrangian, the engine of
+poromech.engine to the accuracy --tol, its error estimated and written with the
+solution), write the solution to a NetCDF file (read it
 with poromech.read_netcdf or xarray; draw it with 'poromech plot') and print
 a summary: the final deflection, flux and pressure drop beside the exact
 steady state, and the work done.
@@ -62,6 +65,7 @@ examples:
   poromech run --model nonlinear-kKC --phi0 0.5 --load -0.5 --t-end 1 --out run.nc
   poromech run --model nonlinear-k0 --pressure-drop 0.5 --t-end 0.3 --out fluid.nc
   poromech run --model linear --flux 0.2 --cells 100 --times 0,0.01,0.1,1 --out flux.nc
+  poromech run --method lagrangian --tol 1e-8 --load -0.5 --out engine.nc
   poromech run --M "10 kPa" --k0 "1e-12 m^2" --mu "1 mPa s" --L "5 mm" --load "-5 kPa"
   poromech run --M "10 kPa" --k0 "1e-15 m^2" --mu "1 mPa s" --L "2 mm" --drainage piston \
       --displacement "ramp 0.1 mm over 100 s, hold 2000 s" --t-end 2100
@@ -128,26 +132,51 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         f"{DEFAULT_TIMES} log-spaced times from {FIRST_TIME:g} t_end to t_end)",
     )
     numerics.add_argument(
+        "--method",
+        choices=METHODS,
+        default=None,
+        help="finite-volume: the paper's moving grid (the default); lagrangian: the engine "
+        "(Chebyshev collocation in the material coordinate) to the accuracy --tol",
+    )
+    numerics.add_argument(
+        "--tol",
+        type=positive,
+        default=None,
+        metavar="TOL",
+        help=f"with --method lagrangian: the accuracy asked of delta, q, the pressure drop "
+        f"and the load, relative, in [{MIN_TOL:g}, {MAX_TOL:g}] (default {DEFAULT_TOL:g}); "
+        "the engine chooses its settings and estimates its error",
+    )
+    numerics.add_argument(
         "--cells",
         type=at_least(3, hi=MAX_CELLS),
-        default=DEFAULT_CELLS,
+        default=None,
         metavar="N",
-        help="number of finite-volume cells, >= 3",
+        help=f"number of finite-volume cells, >= 3 (default {DEFAULT_CELLS})",
+    )
+    numerics.add_argument(
+        "--nodes",
+        type=at_least(2, hi=MAX_NODES),
+        default=None,
+        metavar="N",
+        help="with --method lagrangian and --rtol/--atol instead of --tol: the number of "
+        "Chebyshev intervals (default: the engine's choice)",
     )
     numerics.add_argument(
         "--rtol",
         type=positive,
-        default=DEFAULT_RTOL,
+        default=None,
         metavar="RTOL",
-        help="relative tolerance of the BDF time integration, > 0",
+        help=f"relative tolerance of the time integration, > 0 (default {DEFAULT_RTOL:g}); "
+        "for the engine, instead of --tol",
     )
     numerics.add_argument(
         "--atol",
         type=positive,
-        default=DEFAULT_ATOL,
+        default=None,
         metavar="ATOL",
         help="absolute tolerance of the time integration, in units of porosity "
-        "(and of L for delta), > 0",
+        f"(and of L for delta; of J for the engine), > 0 (default {DEFAULT_ATOL:g})",
     )
     out = p.add_argument_group("output")
     out.add_argument(
@@ -165,6 +194,67 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     defaults = vars(p.parse_args([]))  # every option at its default
     del defaults["study"]
     p.set_defaults(run_defaults=defaults)
+
+
+def solve_options(args: argparse.Namespace) -> dict:
+    """The method and its settings from the options, as keyword arguments of ``solve``.
+
+    Without --method, the finite volumes (with their defaults). A setting the method does
+    not take, or --tol with --rtol, --atol or --nodes, is a ValueError naming them.
+    """
+    method = args.method or RUN_METHOD
+    if method == "finite-volume":
+        for name in ("tol", "nodes"):
+            if getattr(args, name) is not None:
+                raise ValueError(
+                    f"--{name} applies to --method lagrangian only (the engine); the finite "
+                    "volumes take --cells, --rtol and --atol"
+                )
+        cells = DEFAULT_CELLS if args.cells is None else args.cells
+        rtol = DEFAULT_RTOL if args.rtol is None else args.rtol
+        atol = DEFAULT_ATOL if args.atol is None else args.atol
+        return {"method": method, "cells": cells, "rtol": rtol, "atol": atol}
+    if args.cells is not None:
+        raise ValueError(
+            "--cells applies to --method finite-volume only; the engine (--method lagrangian) "
+            "takes --tol, or --rtol, --atol and --nodes"
+        )
+    experts = [f"--{k}" for k in ("rtol", "atol", "nodes") if getattr(args, k) is not None]
+    if not experts:
+        tol = DEFAULT_TOL if args.tol is None else args.tol
+        if not MIN_TOL <= tol <= MAX_TOL:
+            raise ValueError(
+                f"--tol must lie in [{MIN_TOL:g}, {MAX_TOL:g}] (a relative accuracy), got {tol:g}"
+            )
+        return {"method": method, "tol": tol}
+    if args.tol is not None:
+        raise ValueError(
+            f"--tol chooses --rtol, --atol and --nodes itself; give either --tol or "
+            f"{', '.join(experts)}"
+        )
+    options = {
+        "method": method,
+        "rtol": DEFAULT_RTOL if args.rtol is None else args.rtol,
+        "atol": DEFAULT_ATOL if args.atol is None else args.atol,
+    }
+    return options if args.nodes is None else {**options, "nodes": args.nodes}
+
+
+def describe_numerics(solution, options: dict) -> str:
+    """How a run was made, for its summary: its cells or the engine's intervals, and the
+    tolerances (with the engine to a tolerance, the estimated error)."""
+    if options["method"] == "finite-volume":
+        return (
+            f"on {options['cells']} cells with rtol = {options['rtol']:g} and atol = "
+            f"{options['atol']:g}"
+        )
+    error = solution.error
+    intervals = error.nodes if error is not None else solution.x.shape[-1] - 1
+    text = f"on the engine ({intervals} Chebyshev intervals)"
+    if "tol" in options:
+        estimate = "not estimated" if error is None else f"estimated error {error.largest:.2g}"
+        return f"{text} to tol = {options['tol']:g}, {estimate}"
+    return f"{text} with rtol = {options['rtol']:g} and atol = {options['atol']:g}"
 
 
 def run_summary(solution, args: argparse.Namespace) -> str:
@@ -194,8 +284,8 @@ def run_summary(solution, args: argparse.Namespace) -> str:
     text = (
         f"Integrated the {m.name} model ({describe_model(m)}) in "
         f"{describe_loading(problem)}, from the relaxed state (phi0 = {num(mat.phi0)}) "
-        f"to t = {num(t_end)} s ({num(t_end / mat.T_pe)} T_pe) on {args.cells} cells with "
-        f"rtol = {args.rtol:g} and atol = {args.atol:g}: {solution.nfev} evaluations of the "
+        f"to t = {num(t_end)} s ({num(t_end / mat.T_pe)} T_pe) "
+        f"{describe_numerics(solution, args.numerics)}: {solution.nfev} evaluations of the "
         f"right-hand side, {solution.njev} of the Jacobian and {solution.nlu} LU "
         f"factorisations. At t = {num(t_end)} s: delta = {num(delta)} m, q = {num(flux)} "
         f"m/s, Delta p = {num(dp)} Pa.{steady}{_instrument(solution)} Wrote "
@@ -238,6 +328,7 @@ def _write_solution(solution, path: Path) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.study is not None:
         return _run_study(args)
+    args.numerics = solve_options(args)
     m = model_from_args(args)
     problem = problem_from_args(args)
     t_end = args.t_end if args.t_end is not None else m.material.T_pe
@@ -256,10 +347,8 @@ def run(args: argparse.Namespace) -> int:
             problem,
             t_end,
             t_eval,
-            cells=args.cells,
-            rtol=args.rtol,
-            atol=args.atol,
             progress=progress,
+            **args.numerics,
         )
     except KeyboardInterrupt as exc:  # keep what was computed, then one line and 130
         partial = getattr(exc, "partial", None)
@@ -329,7 +418,7 @@ def _run_study(args: argparse.Namespace) -> int:
     except OSError as exc:
         reason = exc.strerror or str(exc)
         raise ValueError(f"cannot write the outputs of {str(args.study)!r}: {reason}") from None
-    args.cells, args.rtol, args.atol = study.cells, study.rtol, study.atol
+    args.numerics = study.solve_options()
     args.out = folder / study.netcdf
     print(run_summary(solution, args))
     print(f"Wrote the resolved inputs to {folder / study.inputs}.")

@@ -26,12 +26,13 @@ from poromech.material import Material
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, SolverError, solve
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, METHODS, SolverError, solve
 
 from .fits import Fit, fit_table, read_fit, relative_names
 from .schema import (
     FIRST_TIME,
     MISSING,
+    RUN_METHOD,
     SECTIONS,
     Checker,
     Issue,
@@ -69,9 +70,19 @@ class Study:
     t_end : float
         Final time [s].
     times : OutputTimes
-    cells : int
-    rtol, atol : float
-        Tolerances of the time integration (see :func:`poromech.solve`).
+    cells : int or None
+        Finite-volume cells; None with ``method = "lagrangian"``.
+    rtol, atol : float or None
+        Tolerances of the time integration (see :func:`poromech.solve`); None for the
+        engine run to an accuracy ``tol``, which chooses them.
+    method : {"finite-volume", "lagrangian"}
+        The method of :func:`poromech.solve` (a run file's default: the finite volumes).
+    tol : float or None
+        For ``method = "lagrangian"``: the accuracy asked (:mod:`poromech.accuracy`), or
+        None when ``rtol`` and ``atol`` (and ``nodes``) are given instead.
+    nodes : int or None
+        For ``method = "lagrangian"`` with rtol and atol: the Chebyshev intervals (None:
+        the engine's choice).
     netcdf, inputs : str
         File names of the solution and of the resolved inputs, relative to the
         output folder of :func:`execute` (or absolute).
@@ -89,15 +100,51 @@ class Study:
     problem: Consolidation | FluidDriven | None
     t_end: float
     times: OutputTimes = OutputTimes()
-    cells: int = DEFAULT_CELLS
-    rtol: float = DEFAULT_RTOL
-    atol: float = DEFAULT_ATOL
+    cells: int | None = DEFAULT_CELLS
+    rtol: float | None = DEFAULT_RTOL
+    atol: float | None = DEFAULT_ATOL
+    method: str = RUN_METHOD
+    tol: float | None = None
+    nodes: int | None = None
     netcdf: str = "study.nc"
     inputs: str = "study.inputs.toml"
     sweep: Sweep | None = None
     fit: Fit | None = None
     title: str = ""
     source: str = field(default="", compare=False)
+
+    def __post_init__(self):
+        self.solve_options()  # a ValueError for settings the method does not take
+
+    def solve_options(self) -> dict[str, Any]:
+        """The method and its settings, as keyword arguments of :func:`poromech.solve`.
+
+        Raises
+        ------
+        ValueError
+            For settings the method does not take (cells with the engine; tol or nodes
+            with the finite volumes; tol with rtol, atol or nodes), or missing ones.
+        """
+        given = {k: getattr(self, k) for k in ("cells", "rtol", "atol", "tol", "nodes")}
+        given = {k: v for k, v in given.items() if v is not None}
+        if self.method == "finite-volume":
+            wanted, allowed = ("cells", "rtol", "atol"), ("cells", "rtol", "atol")
+        elif self.method == "lagrangian":
+            wanted = ("tol",) if "tol" in given else ("rtol", "atol")
+            allowed = ("tol",) if "tol" in given else ("rtol", "atol", "nodes")
+        else:
+            raise ValueError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
+        extra = [k for k in given if k not in allowed]
+        missing = [k for k in wanted if k not in given]
+        if extra or missing:
+            engine = " (the engine: tol, or rtol and atol with optional nodes)"
+            raise ValueError(
+                f"method = {self.method!r} takes {', '.join(allowed)}"
+                + (f", not {', '.join(extra)}" if extra else "")
+                + (f"; missing {', '.join(missing)}" if missing else "")
+                + (engine if self.method == "lagrangian" else "")
+            )
+        return {"method": self.method, **given}
 
     @property
     def t_eval(self) -> np.ndarray:
@@ -312,15 +359,21 @@ def to_dict(study: Study) -> dict:
         },
         "problem": prob,
         **({"protocol": protocol} if protocol is not None else {}),
-        "run": {
-            "t_end": with_unit(study.t_end, "s"),
-            "times": times_value,
-            "cells": int(study.cells),
-            "rtol": float(study.rtol),
-            "atol": float(study.atol),
-        },
+        "run": {"t_end": with_unit(study.t_end, "s"), "times": times_value, **_settings(study)},
         "output": {"netcdf": study.netcdf, "inputs": study.inputs},
     }
+
+
+def _settings(study: Study) -> dict:
+    """The [run] method and its settings, in the order of the template."""
+    options = study.solve_options()
+    out: dict[str, Any] = {"method": options["method"]}
+    for key, kind in (("tol", float), ("cells", int), ("rtol", float), ("atol", float)):
+        if key in options:
+            out[key] = kind(options[key])
+    if "nodes" in options:
+        out["nodes"] = int(options["nodes"])
+    return out
 
 
 def dumps(study: Study, *, header: Sequence[str] | None = None, fit: dict | None = None) -> str:
@@ -403,7 +456,8 @@ def execute(
     -------
     Solution
         The same as ``poromech.solve(study.model, study.problem, study.t_end,
-        study.t_eval, cells=study.cells, rtol=study.rtol, atol=study.atol)``.
+        study.t_eval, **study.solve_options())``: the method and its settings (with
+        the engine to ``tol``, the error estimate included).
 
     Raises
     ------
@@ -429,15 +483,9 @@ def execute(
             raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
     out_dir.mkdir(parents=True, exist_ok=True)
     try:
+        options = study.solve_options()
         solution = solve(
-            study.model,
-            study.problem,
-            study.t_end,
-            study.t_eval,
-            cells=study.cells,
-            rtol=study.rtol,
-            atol=study.atol,
-            progress=progress,
+            study.model, study.problem, study.t_end, study.t_eval, progress=progress, **options
         )
     except SolverError as exc:
         if exc.partial is not None and exc.partial.t.size:
