@@ -1,0 +1,210 @@
+"""Run files choose the method: [run] method = "finite-volume" (the default) or "lagrangian"."""
+
+import tomllib
+
+import pytest
+
+import poromech as pm
+from poromech import config
+from poromech.config import RunFileError, Study
+from poromech.models import model
+from poromech.problems import Consolidation
+
+CASE = """
+[model]
+name = "nonlinear-kKC"
+[problem]
+load = -0.5
+[run]
+t_end = 0.1
+times = [0, 0.001, 0.01, 0.05, 0.1]
+"""
+TIMES = [0.0, 0.001, 0.01, 0.05, 0.1]
+
+
+def case_text(run: str) -> str:
+    return CASE + run + "\n"
+
+
+def cli_run(capsys, *argv):
+    from poromech import cli
+
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def run_errors(run: str) -> dict[str, config.Issue]:
+    with pytest.raises(RunFileError) as info:
+        config.loads(case_text(run), source="test.toml")
+    for issue in info.value.errors:  # each in the message, by its key
+        assert issue.key in str(info.value) and str(issue) in str(info.value)
+    return {issue.key: issue for issue in info.value.errors}
+
+
+def test_the_default_is_the_finite_volumes_as_before():
+    study = config.loads(case_text(""))
+    assert study.method == "finite-volume"
+    assert (study.cells, study.rtol, study.atol, study.tol, study.nodes) == (
+        500, 1e-6, 1e-8, None, None
+    )  # fmt: skip
+    assert study.solve_options() == {
+        "method": "finite-volume", "cells": 500, "rtol": 1e-6, "atol": 1e-8
+    }  # fmt: skip
+    data = tomllib.loads(config.dumps(study))["run"]
+    assert list(data) == ["t_end", "times", "method", "cells", "rtol", "atol"]
+    assert data["method"] == "finite-volume"
+    assert config.loads(case_text('method = "finite-volume"')) == study
+
+
+def test_the_engine_defaults_to_tol():
+    study = config.loads(case_text('method = "lagrangian"'))
+    assert (study.method, study.tol) == ("lagrangian", pm.accuracy.DEFAULT_TOL)
+    assert (study.cells, study.rtol, study.atol, study.nodes) == (None, None, None, None)
+    assert study.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    data = tomllib.loads(config.dumps(study))["run"]
+    assert list(data) == ["t_end", "times", "method", "tol"]
+    assert (data["method"], data["tol"]) == ("lagrangian", 1e-6)
+
+
+def test_the_engines_expert_settings_fill_in_their_defaults():
+    study = config.loads(case_text('method = "lagrangian"\nnodes = 24'))
+    assert study.solve_options() == {
+        "method": "lagrangian", "rtol": 1e-6, "atol": 1e-8, "nodes": 24
+    }  # fmt: skip
+    study = config.loads(case_text('method = "lagrangian"\natol = 1e-9'))
+    assert study.solve_options() == {"method": "lagrangian", "rtol": 1e-6, "atol": 1e-9}
+    assert study.tol is None and study.nodes is None
+
+
+ROUND_TRIPS = {
+    "finite volumes": "cells = 40\nrtol = 1e-7",
+    "engine to tol": 'method = "lagrangian"\ntol = 3e-8',
+    "engine, rtol": 'method = "lagrangian"\nrtol = 1e-7\natol = 1e-10',
+    "engine, nodes": 'method = "lagrangian"\nnodes = 40',
+}
+
+
+@pytest.mark.parametrize("run", ROUND_TRIPS.values(), ids=ROUND_TRIPS.keys())
+def test_the_resolved_inputs_reload_to_the_same_study(run):
+    study = config.loads(case_text(run))
+    resolved = config.dumps(study)
+    again = config.loads(resolved)
+    assert again == study
+    assert again.solve_options() == study.solve_options()
+    assert config.dumps(again) == resolved  # a fixed point
+    other = "lagrangian" if study.method == "finite-volume" else "finite-volume"
+    assert f'method = "{study.method}"' in resolved and f'"{other}"' not in resolved
+
+
+BAD = {
+    "unknown method": ('method = "lagrange"', "run.method", "did you mean 'lagrangian'?"),
+    "method in capitals": ('method = "Finite-Volume"', "run.method", "'finite-volume'"),
+    "method not a string": ("method = 1", "run.method", "finite-volume, lagrangian"),
+    "cells with the engine": (
+        'method = "lagrangian"\ncells = 40',
+        "run.cells",
+        'for method = "finite-volume" only',
+    ),
+    "tol with the finite volumes by default": ("tol = 1e-6", "run.tol", '"lagrangian" only'),
+    "tol with the finite volumes": (
+        'method = "finite-volume"\ntol = 1e-6',
+        "run.tol",
+        '"lagrangian" only',
+    ),
+    "nodes with the finite volumes": ("nodes = 24", "run.nodes", '"lagrangian" only'),
+    "tol and rtol": (
+        'method = "lagrangian"\ntol = 1e-6\nrtol = 1e-6',
+        "run.tol",
+        "give either run.tol or run.rtol",
+    ),
+    "tol and nodes": (
+        'method = "lagrangian"\ntol = 1e-6\nnodes = 24\natol = 1e-9',
+        "run.tol",
+        "give either run.tol or run.atol, run.nodes",
+    ),
+    "tol too tight": ('method = "lagrangian"\ntol = 1e-11', "run.tol", "in [1e-10, 0.01]"),
+    "tol too loose": ('method = "lagrangian"\ntol = 0.1', "run.tol", "in [1e-10, 0.01]"),
+    "tol zero": ('method = "lagrangian"\ntol = 0', "run.tol", "in [1e-10, 0.01]"),
+    "tol not a number": ('method = "lagrangian"\ntol = true', "run.tol", "a number"),
+    "too few nodes": ('method = "lagrangian"\nnodes = 1', "run.nodes", "integer >= 2"),
+    "too many nodes": ('method = "lagrangian"\nnodes = 513', "run.nodes", "in [2, 512]"),
+    "nodes not an integer": ('method = "lagrangian"\nnodes = 24.0', "run.nodes", "integer"),
+    "engine rtol negative": ('method = "lagrangian"\nrtol = -1e-6', "run.rtol", "> 0"),
+}
+
+
+@pytest.mark.parametrize("run, key, fragment", BAD.values(), ids=BAD.keys())
+def test_each_bad_combination_names_its_key(run, key, fragment):
+    errors = run_errors(run)
+    assert set(errors) == {key}, errors
+    assert fragment in errors[key].expected, errors[key]
+
+
+def test_a_study_built_in_python_refuses_settings_its_method_does_not_take():
+    base = {"material": pm.Material(), "model": model("linear"), "problem": Consolidation(-0.1)}
+    with pytest.raises(ValueError, match="not cells, rtol, atol"):
+        Study(**base, t_end=1.0, method="lagrangian", tol=1e-6)
+    with pytest.raises(ValueError, match="not tol"):
+        Study(**base, t_end=1.0, tol=1e-6)
+    with pytest.raises(ValueError, match="method must be one of finite-volume, lagrangian"):
+        Study(**base, t_end=1.0, method="spectral")
+    with pytest.raises(ValueError, match="missing cells"):
+        Study(**base, t_end=1.0, cells=None)
+    engine = Study(**base, t_end=1.0, method="lagrangian", cells=None, rtol=None, atol=None,
+                   tol=1e-6)  # fmt: skip
+    assert engine.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    again = config.loads(config.dumps(engine))  # (its times' first is filled in)
+    assert again.solve_options() == engine.solve_options()
+    assert again == engine.replace(times=again.times)
+
+
+def test_a_run_file_on_the_engine_writes_what_solve_gives(tmp_path):
+    path = tmp_path / "engine.toml"
+    path.write_text(case_text('method = "lagrangian"\ntol = 1e-5'), encoding="utf-8")
+    study = config.load(path)
+    solution = config.execute(study, tmp_path)
+    expected = pm.solve(
+        model("nonlinear-kKC"), Consolidation(-0.5), 0.1, TIMES, method="lagrangian", tol=1e-5
+    )
+    assert expected.error is not None and expected.error.met
+    assert solution == expected  # the estimate included
+    assert pm.read_netcdf(tmp_path / "engine.nc") == expected
+    assert expected.x_faces.shape == (len(TIMES), 0)  # the engine's: no cells
+    assert config.load(tmp_path / "engine.inputs.toml") == study
+
+
+def test_a_run_file_on_the_engine_with_expert_settings(tmp_path):
+    path = tmp_path / "expert.toml"
+    path.write_text(case_text('method = "lagrangian"\nrtol = 1e-7\nnodes = 24'), "utf-8")
+    solution = config.execute(config.load(path), tmp_path)
+    expected = pm.solve(
+        model("nonlinear-kKC"),
+        Consolidation(-0.5),
+        0.1,
+        TIMES,
+        method="lagrangian",
+        rtol=1e-7,
+        atol=1e-8,
+        nodes=24,
+    )
+    assert solution == expected and expected.error is None
+    assert expected.x.shape[-1] == 25  # 24 intervals
+    assert pm.read_netcdf(tmp_path / "expert.nc") == expected
+
+
+def test_poromech_run_of_a_run_file_on_the_engine_says_so(capsys, tmp_path):
+    path = tmp_path / "engine.toml"
+    path.write_text(case_text('method = "lagrangian"\ntol = 1e-5'), encoding="utf-8")
+    code, out, err = cli_run(capsys, "run", path, "--no-progress")
+    assert code == 0, err
+    solution = pm.read_netcdf(tmp_path / "engine.nc")
+    text = " ".join(out.split())
+    error = solution.error
+    assert (
+        f"on the engine ({error.nodes} Chebyshev intervals) to tol = 1e-05, estimated error "
+        f"{error.largest:.2g}:" in text
+    )
+    assert "cells" not in text
+    code, out, err = cli_run(capsys, "run", path, "--method", "lagrangian", "--force")
+    assert code == 2 and "not both" in err and "--method" in err
