@@ -21,11 +21,12 @@ The file's sections and keys::
                 the laws' shape parameters beta, kappa, m_k
     [problem]   type = "consolidation" | "fluid-driven", load,
                 pressure_drop | flux
-    [run]       t_end, times, cells, rtol, atol
+    [run]       t_end, times, method = "finite-volume" (cells, rtol, atol) |
+                "lagrangian" (tol | rtol, atol, nodes)
     [output]    netcdf, inputs
     [sweep]     task, options, axes, fixed, executor, scheduler, workers, store
     [fit]       data, free, bounds, profile, compare, criterion, search, seed,
-                cells, rtol, observed, report
+                method, cells, rtol, observed, report
 
 [model] and [problem] are required unless the file has a [sweep]; the
 material, model and constant loads of the file are the defaults of the
