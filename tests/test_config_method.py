@@ -208,3 +208,17 @@ def test_poromech_run_of_a_run_file_on_the_engine_says_so(capsys, tmp_path):
     assert "cells" not in text
     code, out, err = cli_run(capsys, "run", path, "--method", "lagrangian", "--force")
     assert code == 2 and "not both" in err and "--method" in err
+
+
+def test_the_templates_engine_settings_are_valid():
+    text = config.template()
+    assert 'method = "finite-volume"' in text and "#   tol = 1e-6 " in text
+    assert "#   nodes = 64 " in text
+    run = 'method = "lagrangian"\ntimes = { spacing = "log", count = 100, first = "10 ms" }\n'
+    head = text[: text.index("[run]")]
+    engine = config.loads(head + "[run]\n" + run + "tol = 1e-6\n")
+    assert engine.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    expert = config.loads(head + "[run]\n" + run + "rtol = 1e-6\natol = 1e-8\nnodes = 64\n")
+    assert expert.solve_options() == {
+        "method": "lagrangian", "rtol": 1e-6, "atol": 1e-8, "nodes": 64
+    }  # fmt: skip

@@ -189,7 +189,7 @@ KEYS = [
     "phi0", "M", "Lambda", "poisson", "k0", "mu", "L", "name", "elasticity", "permeability",
     "kinematics", "type", "load", "pressure_drop", "flux", "t_end", "times", "cells", "rtol",
     "atol", "netcdf", "inputs", "task", "axes", "fixed", "executor", "store", "points", "value",
-    "start", "end", "duration",
+    "start", "end", "duration", "method", "tol", "nodes",
 ]  # fmt: skip
 SCALARS = st.one_of(
     st.none(),
@@ -197,7 +197,19 @@ SCALARS = st.one_of(
     st.integers(-(10**12), 10**12),
     st.floats(allow_nan=True, allow_infinity=True),
     st.text(max_size=30),
-    st.sampled_from(["10 kPa", "-5 kPa", "1e-12 m^2", "5 mm", "9**9**9 Pa", "../x.nc", "table"]),
+    st.sampled_from(
+        [
+            "10 kPa",
+            "-5 kPa",
+            "1e-12 m^2",
+            "5 mm",
+            "9**9**9 Pa",
+            "../x.nc",
+            "table",
+            "lagrangian",
+            "finite-volume",
+        ]
+    ),
 )
 VALUES = st.recursive(
     SCALARS,
