@@ -380,12 +380,16 @@ def test_a_load_that_jumps_mid_run():
 
 
 @pytest.mark.slow
-def test_the_located_failure_time_agrees_with_bisection_on_runs():
+@pytest.mark.parametrize(
+    "kw",
+    [dict(cells=60, rtol=1e-9, atol=1e-11), dict(method="lagrangian", rtol=1e-9, atol=1e-11)],
+    ids=["finite-volume", "lagrangian"],
+)
+def test_the_located_failure_time_agrees_with_bisection_on_runs(kw):
     """Where the wall porosity reaches 0 under a flux above q_max: event location on the
     dense output against a bisection on t_end of whole runs, each failing or not."""
     m = pm.model("nonlinear-kKC")
     problem = pm.FluidDriven(flux=1.5 * pm.max_values(m).flux)
-    kw = dict(cells=60, rtol=1e-9, atol=1e-11)
     with pytest.raises(pm.SolverError) as info:
         pm.solve(m, problem, 5.0, **kw)
     located = info.value.t
