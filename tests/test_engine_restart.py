@@ -131,8 +131,9 @@ def test_an_analytic_solution_has_no_state():
 
 def test_a_state_is_checked_before_any_work(kkc, crept):
     state = crept.final_state
-    with pytest.raises(ValueError, match="initial must be a poromech.State"):
-        lagrangian(kkc, pm.Consolidation(0.0), 1.0, initial=crept)
+    for method in ("lagrangian", "finite-volume"):
+        with pytest.raises(ValueError, match="initial must be a poromech.State"):
+            pm.solve(kkc, pm.Consolidation(0.0), 1.0, initial=crept, method=method)
     half = pm.State(phi=state.phi, delta=state.delta, faces=0.5 * state.faces)
     with pytest.raises(ValueError, match="initial.faces must increase strictly from 0 to 1"):
         lagrangian(kkc, pm.Consolidation(0.0), 1.0, initial=half)

@@ -147,6 +147,11 @@ def solve(
         method = "finite-volume" if grid_options else "lagrangian"
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if initial is not None and not isinstance(initial, State):  # (either method)
+        raise ValueError(
+            f"initial must be a poromech.State (e.g. solution.final_state), got "
+            f"{type(initial).__name__}"
+        )
     if method == "lagrangian" and grid_options:
         raise ValueError(
             f"{', '.join(grid_options)} applies to the finite volumes only; the engine "
@@ -404,11 +409,6 @@ def _solve_lagrangian(
 ):
     from poromech.engine.driver import solve_lagrangian
 
-    if initial is not None and not isinstance(initial, State):
-        raise ValueError(
-            f"initial must be a poromech.State (e.g. solution.final_state), got "
-            f"{type(initial).__name__}"
-        )
     if not isinstance(problem, Protocol) and problem.control == "displacement":
         # (the run's clock starts at 0 whatever the state's time: so do the histories)
         check_continuous(model, problem, 0.0 if initial is None else float(initial.delta), 0.0)

@@ -23,14 +23,12 @@ import numpy as np
 
 from poromech.engine.chebyshev import Chebyshev, coefficients, interpolate, to_wall
 from poromech.engine.formulation import Lagrangian
+from poromech.finite_volume.system import SOLID_RTOL, check_solid
 
 __all__ = ["initial_profile", "is_engine_solution", "state_of"]
 
 #: A state's faces are taken as Chebyshev nodes when they match them to this (relative to L).
 NODES_MATCH = 1e-12
-#: How closely an initial state must hold the material's solid volume, relative to L
-#: (the finite volumes' own bound).
-SOLID_RTOL = 1e-8
 
 
 def state_of(solution, row: int = -1):
@@ -80,13 +78,7 @@ def initial_profile(f: Lagrangian, state, nodes: int | None, choices, tol: float
     if f.exact:  # the cells span x in [delta, L]; each holds the material of dx / v
         dx = np.diff(faces) * (L - delta)
         X = np.concatenate([[0.0], np.cumsum(dx / v_cells)])
-        solid, expected = X[-1] * (1.0 - f.model.phi0), (1.0 - f.model.phi0) * L
-        if not abs(solid - expected) <= SOLID_RTOL * L:
-            raise ValueError(
-                f"initial holds a solid volume {solid:.6g} m, not this material's "
-                f"(1 - phi0) L = {expected:.6g} m: it comes from another material (another "
-                f"L or phi0?); start from a state of this model (delta = {delta:.6g} m)"
-            )
+        check_solid(f.model, X[-1] * (1.0 - f.model.phi0), delta)
         X = X * (L / X[-1])  # (the round-off of the sum)
     else:
         X = faces * L

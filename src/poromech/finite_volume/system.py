@@ -503,14 +503,21 @@ def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
         y = fv.pack(0.0, new, float(initial.delta))
     if model.exact:  # the state must hold this material's solid: (L - delta) - sum c = (1 - phi0) L
         L = model.material.L
-        solid, expected = (L - y[-1]) - float(np.sum(y[:-1])), (1.0 - model.phi0) * L
-        if not abs(solid - expected) <= SOLID_RTOL * L:
-            raise ValueError(
-                f"initial holds a solid volume {solid:.6g} m, not this material's "
-                f"(1 - phi0) L = {expected:.6g} m: it comes from another material (another "
-                f"L or phi0?); start from a state of this model (delta = {initial.delta:.6g} m)"
-            )
+        check_solid(model, (L - y[-1]) - float(np.sum(y[:-1])), float(initial.delta))
     return y
+
+
+def check_solid(model: Model, solid: float, delta: float) -> None:
+    """An initial state must hold this material's solid, (1 - phi0) L, to ``SOLID_RTOL`` L:
+    a ValueError otherwise (a state of another L or phi0)."""
+    L = model.material.L
+    expected = (1.0 - model.phi0) * L
+    if not abs(solid - expected) <= SOLID_RTOL * L:
+        raise ValueError(
+            f"initial holds a solid volume {solid:.6g} m, not this material's "
+            f"(1 - phi0) L = {expected:.6g} m: it comes from another material (another "
+            f"L or phi0?); start from a state of this model (delta = {delta:.6g} m)"
+        )
 
 
 def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: float) -> dict:
