@@ -69,6 +69,33 @@ load = [-0.1]
     assert ds.delta.dims == ("load", "t")
 
 
+def test_a_dynamics_sweep_file_chooses_the_engine():
+    text = sweep_file(
+        """task = "dynamics"
+[sweep.options]
+times = [0.1]
+method = "lagrangian"
+tol = 1e-6
+[sweep.axes]
+model = "linear"
+load = [-0.1]
+"""
+    )
+    task, _ = config.loads(text).sweep.arguments()
+    assert task == Dynamics(times=(0.1,), method="lagrangian", tol=1e-6)
+    bad = sweep_file(
+        """task = "dynamics"
+[sweep.options]
+method = "lagrangian"
+cells = 50
+[sweep.axes]
+model = "linear"
+"""
+    )
+    with pytest.raises(RunFileError, match="cells applies to the finite volumes only"):
+        config.loads(bad)
+
+
 def test_sweep_section_reports_every_error_at_once():
     text = sweep_file(
         """task = "dynamics"

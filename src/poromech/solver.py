@@ -39,7 +39,15 @@ from poromech.protocols import Protocol, RampTo
 from poromech.results import Solution
 from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_RTOL", "SolverError", "State", "sensitivities", "solve"]
+__all__ = [
+    "DEFAULT_ATOL",
+    "DEFAULT_RTOL",
+    "SolverError",
+    "State",
+    "method_options",
+    "sensitivities",
+    "solve",
+]
 
 #: Default relative and absolute (porosity units) tolerances of the time integration.
 DEFAULT_RTOL = 1e-6
@@ -141,30 +149,23 @@ def solve(
         model's limits, a law raises, or the integration fails; ``.kind`` says
         which, ``.t`` when, and ``.partial`` holds what was computed until then.
     """
-    given = (("cells", cells), ("grading", grading), ("relax", relax))
-    grid_options = [name for name, value in given if value is not None]
-    if method is None:
-        method = "finite-volume" if grid_options else "lagrangian"
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    method, tol = method_options(
+        method,
+        cells=cells,
+        grading=grading,
+        relax=relax,
+        rtol=rtol,
+        atol=atol,
+        nodes=nodes,
+        tol=tol,
+    )
     if initial is not None and not isinstance(initial, State):  # (either method)
         raise ValueError(
             f"initial must be a poromech.State (e.g. solution.final_state), got "
             f"{type(initial).__name__}"
         )
-    if method == "lagrangian" and grid_options:
-        raise ValueError(
-            f"{', '.join(grid_options)} applies to the finite volumes only; the engine "
-            '(method="lagrangian") takes nodes, or tol'
-        )
     cells = DEFAULT_CELLS if cells is None else cells
     grading = DEFAULT_GRADING if grading is None else grading
-    if method == "lagrangian":
-        tol = _tolerance(tol, rtol, atol, nodes)
-    elif tol is not None:
-        raise ValueError(
-            'tol applies to method="lagrangian" only; the finite volumes take rtol and cells'
-        )
     t_end, t_eval, rtol, atol = _arguments(
         t_end,
         t_eval,
@@ -173,8 +174,6 @@ def solve(
     )
     if relax is not None and not (relax > 0):
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
-    if method == "finite-volume" and nodes is not None:
-        raise ValueError('nodes applies to method="lagrangian" only; use cells')
     _check_reachable(model, problem, t_end)
     if method == "lagrangian" and tol is not None:
         from poromech.engine.driver import NODE_CHOICES
@@ -327,6 +326,44 @@ def _check_reachable(model: Model, problem, t_end: float) -> None:
                 f"hold: the pores close at {hi:.6g} m, and the stress leaves its stable branch "
                 f"below {lo:.6g} m (valid range: [{lo:.6g}, {hi:.6g}) m)"
             )
+
+
+def method_options(
+    method=None, *, cells=None, grading=None, relax=None, rtol=None, atol=None, nodes=None, tol=None
+) -> tuple[str, float | None]:
+    """The method :func:`solve` runs for these options, and the engine's accuracy ``tol``
+    (None for the finite volumes, or for the engine's expert settings).
+
+    ``method=None`` is the engine unless ``cells``, ``grading`` or ``relax`` is given.
+    Tasks that call :func:`solve` later (a sweep's) check their options here, at once.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method, a combination :func:`solve` refuses (the finite volumes'
+        options with the engine, ``nodes`` or ``tol`` with the finite volumes, ``tol``
+        with ``rtol``, ``atol`` or ``nodes``), or ``tol`` out of its range.
+    """
+    given = (("cells", cells), ("grading", grading), ("relax", relax))
+    grid_options = [name for name, value in given if value is not None]
+    if method is None:
+        method = "finite-volume" if grid_options else "lagrangian"
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    if method == "lagrangian":
+        if grid_options:
+            raise ValueError(
+                f"{', '.join(grid_options)} applies to the finite volumes only; the engine "
+                '(method="lagrangian") takes nodes, or tol'
+            )
+        return method, _tolerance(tol, rtol, atol, nodes)
+    if tol is not None:
+        raise ValueError(
+            'tol applies to method="lagrangian" only; the finite volumes take rtol and cells'
+        )
+    if nodes is not None:
+        raise ValueError('nodes applies to method="lagrangian" only; use cells')
+    return method, None
 
 
 def _tolerance(tol, rtol, atol, nodes) -> float | None:

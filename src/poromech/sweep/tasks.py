@@ -19,7 +19,8 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech.analysis import METHODS, Method, relaxation_time
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, solve
+from poromech.finite_volume.grid import DEFAULT_CELLS
+from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, method_options, solve
 from poromech.steady import steady_state
 from poromech.sweep.points import PARAMETERS, Scalar, make_case
 
@@ -81,7 +82,7 @@ class Relaxation:
         return _described({"tau": relaxation_time(mdl, problem, method=self.method)}, parameters)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Dynamics:
     """Task: delta, flux and pressure drop at given times after a step load.
 
@@ -97,15 +98,30 @@ class Dynamics:
         material).
     time_scale : {"T_pe", "s"}
         Units of ``times`` (and of the coordinate ``t``).
+    method : {"finite-volume", "lagrangian"}
+        The finite volumes on the paper's moving grid (the default, as the sweeps
+        stored before the engine), or the engine (:mod:`poromech.engine`), much
+        faster at the same accuracy.
     cells, rtol, atol
-        Passed to :func:`~poromech.solver.solve`.
+        The finite volumes' settings (default 500 cells, rtol 1e-6, atol 1e-8); with
+        the engine, ``rtol``, ``atol`` and ``nodes`` are the experts' settings.
+    tol, nodes
+        The engine's: the accuracy asked (default 1e-6 when neither ``rtol``,
+        ``atol`` nor ``nodes`` is given; :mod:`poromech.accuracy`), or its
+        Chebyshev intervals.
+
+    The options are checked when the task is made, as :func:`~poromech.solver.solve`
+    would check them (:func:`~poromech.solver.method_options`).
     """
 
     times: tuple[float, ...] = (0.01, 0.1, 1.0)
     time_scale: Literal["T_pe", "s"] = "T_pe"
-    cells: int = 500
-    rtol: float = DEFAULT_RTOL
-    atol: float = DEFAULT_ATOL
+    cells: int | None = None
+    rtol: float | None = None
+    atol: float | None = None
+    method: Literal["finite-volume", "lagrangian"] = "finite-volume"
+    tol: float | None = None
+    nodes: int | None = None
     name = "dynamics"
     parameters = frozenset(PARAMETERS)
 
@@ -118,6 +134,34 @@ class Dynamics:
         object.__setattr__(self, "times", times)
         if self.time_scale not in ("T_pe", "s"):
             raise ValueError(f"time_scale must be 'T_pe' or 's', got {self.time_scale!r}")
+        if self.method not in ("finite-volume", "lagrangian"):  # (None is solve's, not ours)
+            raise ValueError(f"method must be 'finite-volume' or 'lagrangian', got {self.method!r}")
+        method_options(self.method, **self._given())
+
+    def _given(self) -> dict[str, Any]:
+        """The options given to solve (None: solve's default)."""
+        names = ("cells", "rtol", "atol", "tol", "nodes")
+        return {k: getattr(self, k) for k in names if getattr(self, k) is not None}
+
+    def _settings(self) -> dict[str, Any]:
+        """The options of :func:`solve` for this task, its defaults resolved."""
+        if self.method == "finite-volume":
+            given = dict(cells=DEFAULT_CELLS, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL)
+            return given | self._given()
+        _, tol = method_options(self.method, **self._given())
+        return {k: v for k, v in (self._given() | {"tol": tol}).items() if v is not None}
+
+    def __repr__(self) -> str:
+        """The task with its settings resolved: the key of its stored points. The finite
+        volumes' is the same as before the engine's options existed."""
+        settings = self._settings()
+        fv = self.method == "finite-volume"
+        order = ("cells", "rtol", "atol") if fv else ("tol", "rtol", "atol", "nodes")
+        shown = [f"times={self.times!r}", f"time_scale={self.time_scale!r}"]
+        if not fv:
+            shown.append(f"method={self.method!r}")
+        shown += [f"{k}={settings[k]!r}" for k in order if k in settings]
+        return f"Dynamics({', '.join(shown)})"
 
     def __call__(self, **parameters: Scalar) -> dict[str, Any]:
         import xarray as xr
@@ -125,7 +169,7 @@ class Dynamics:
         mdl, problem = make_case(**parameters)
         scale = mdl.material.T_pe if self.time_scale == "T_pe" else 1.0
         t = np.asarray(self.times) * scale
-        run = solve(mdl, problem, t[-1], t_eval=t, cells=self.cells, rtol=self.rtol, atol=self.atol)
+        run = solve(mdl, problem, t[-1], t_eval=t, method=self.method, **self._settings())
         coords = {
             "t": ("t", np.asarray(self.times), {"units": self.time_scale, "long_name": "time"})
         }
