@@ -31,6 +31,7 @@ import scipy.integrate  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
+from bench_contenders import dense_jacobian_run  # noqa: E402
 
 import poromech as pm  # noqa: E402
 from poromech.engine import driver  # noqa: E402
@@ -73,6 +74,14 @@ FV_SETTINGS = (
 )
 
 
+#: scipy's BDF with a dense finite-difference Jacobian on today's semi-discretisation:
+#: the grids and tolerances of the finite volumes' 1e-6 row (solve's grading and relaxation
+#: time), so that both integrate the same semi-discretisation.
+DENSE_SETTINGS = dict(cells=(200, 400), rtol=1e-8, atol=1e-10, grading=6.0, relax=0.01)
+QUICK_DENSE_SETTINGS = dict(cells=(50, 100), rtol=1e-6, atol=1e-8, grading=6.0, relax=0.03)
+PLOT = Path(__file__).parent / "wp_engine.png"
+
+
 def case():
     m = pm.model(MODEL, phi0=0.5)
     return m, pm.Consolidation(LOAD * m.material.M)
@@ -83,9 +92,9 @@ class Run:
     label: str
     seconds: float
     error: np.ndarray
-    nfev: int
-    njev: int
-    nlu: int
+    nfev: int | None  # None: not counted (the default's two runs)
+    njev: int | None
+    nlu: int | None
     nodes: int
     steps: int = 0
 
@@ -173,6 +182,81 @@ def fv_run(label, kwargs, ref, repeat=REPEAT) -> Run:
         sum(s.nlu for s in work),
         0,
     )
+
+
+def default_run(ref, repeat=REPEAT) -> Run:
+    """``solve`` with no settings: the engine to tol = 1e-6, its check run included."""
+    m, problem = case()
+
+    def run():
+        return pm.solve(m, problem, T_END, T_EVAL)
+
+    sol = run()
+    seconds = _common.best_time(run, repeat)
+    return Run(
+        f"solve's default (tol=1e-6, with its check run; estimate {sol.error.largest:.1e})",
+        seconds,
+        _common.relative_error(sol.delta, ref),
+        None,
+        None,
+        None,
+        sol.x.shape[1] - 1,
+        count_steps(run),  # both runs' steps
+    )
+
+
+def dense_run(ref, settings) -> Run:
+    """scipy BDF, dense finite-difference Jacobian, on today's semi-discretisation; once."""
+    m, problem = case()
+    kw = {k: v for k, v in settings.items() if k != "cells"}
+    runs = [dense_jacobian_run(m, problem, n, **kw) for n in settings["cells"]]
+    delta = _common.richardson(runs[0][0], runs[1][0])
+    cells = "+".join(map(str, settings["cells"]))
+    return Run(
+        f"scipy BDF, dense FD Jacobian, Richardson N={cells} rtol={kw['rtol']:g}",
+        sum(r[1] for r in runs),
+        _common.relative_error(delta, ref),
+        *(sum(r[2][k] for r in runs) for k in ("nfev", "njev", "nlu")),
+        0,
+    )
+
+
+def plot(res: dict, path: Path = PLOT) -> None:
+    """Work-precision: the largest relative error in delta against the wall time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9.0, 4.2), dpi=90)
+    groups = (
+        ("engine (method='lagrangian')", res["engine"], "o", "tab:blue"),
+        ("engine, solve's default (tol=1e-6)", [res["default"]], "*", "tab:purple"),
+        ("engine on scipy's Radau", res["scipy"], "s", "tab:cyan"),
+        ("finite volumes (method='finite-volume')", res["fv"], "D", "tab:orange"),
+        ("scipy BDF, dense FD Jacobian", [res["dense"]], "^", "tab:red"),
+    )
+    for label, runs, marker, color in groups:
+        ax.loglog(
+            [r.seconds for r in runs],
+            [max(r.error.max(), 1e-12) for r in runs],
+            marker,
+            color=color,
+            ms=7,
+            ls="none",
+            label=label,
+        )
+    for target in TARGETS:
+        ax.axhline(target, color="k", lw=0.6, ls=":")
+        ax.plot(TARGET_TIMES[target], target, "k+", ms=12)
+    ax.set_xlabel("wall time [s]")
+    ax.set_ylabel("max relative error in delta(t)")
+    ax.set_title("nonlinear-kKC consolidation, sigma'*/M = -0.5 (+: the targets)", fontsize=10)
+    ax.grid(True, which="major", alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
 
 
 def cold_first_call(rtol, atol) -> float:
@@ -286,6 +370,8 @@ def run(quick: bool = False) -> dict:
         for s in (QUICK_SETTINGS if quick else SCIPY_SETTINGS)
     ]
     fv = [fv_run(label, kw, ref.delta, repeat) for label, kw in FV_SETTINGS]
+    default = default_run(ref.delta, repeat)
+    dense = dense_run(ref.delta, QUICK_DENSE_SETTINGS if quick else DENSE_SETTINGS)
     best = {}
     for target in TARGETS:
         ok = [r for r in engine if r.error.max() <= target]
@@ -299,12 +385,14 @@ def run(quick: bool = False) -> dict:
         engine=engine,
         scipy=scipy_rows,
         fv=fv,
+        default=default,
+        dense=dense,
         best=best,
         fv_best=min(fv_ok, key=lambda r: r.seconds) if fv_ok else None,
         cold=cold_first_call(1e-6, 1e-8),
         profile=(total, shares),
         floor=floor(chosen.nodes, chosen),
-        dense=dense_outputs(ref.delta, repeat),
+        landings=dense_outputs(ref.delta, repeat),
     )
 
 
@@ -314,12 +402,14 @@ def report(res: dict) -> str:
         '## Engine (method="lagrangian")',
         "",
         "`python benchmarks/bench_engine.py` (about 2 minutes; `--write` updates this section)",
-        'times `poromech.solve(..., method="lagrangian")` (issue 10, first step: Chebyshev',
-        "collocation in the material coordinate, Radau IIA with the dense analytic",
-        "Jacobian, a similarity start) on the problem of the Dynamics section, against",
-        "today's finite volumes run in the same process. One core (OPENBLAS_NUM_THREADS=1).",
+        'times `poromech.solve(..., method="lagrangian")` (Chebyshev collocation in the',
+        "material coordinate, Radau IIA with the dense analytic Jacobian, a similarity",
+        "start) on the problem of the Dynamics section, against today's finite volumes",
+        "and scipy's BDF with a dense finite-difference Jacobian on their",
+        "semi-discretisation, all in the same process. One core (OPENBLAS_NUM_THREADS=1).",
         f"Targets of issue 10: 1e-6 in {TARGET_TIMES[1e-6] * 1e3:g} ms, 1e-8 in",
-        f"{TARGET_TIMES[1e-8] * 1e3:g} ms, at least {TARGET_RATIO:g}x today's engine at 1e-6.",
+        f"{TARGET_TIMES[1e-8] * 1e3:g} ms, at least {TARGET_RATIO:g}x today's engine and",
+        f"{TARGET_RATIO:g}x the dense-Jacobian BDF at 1e-6.",
         "",
         f"Measured on {_common.machine()}; load average {_common.load_average():.1f} at the end.",
         "",
@@ -335,10 +425,10 @@ def report(res: dict) -> str:
         "| method, settings | N | time [ms] | max error | steps | nfev | njev | nlu |",
         "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for r in res["engine"] + res["scipy"] + res["fv"]:
+    for r in res["engine"] + [res["default"]] + res["scipy"] + res["fv"] + [res["dense"]]:
         lines.append(
             f"| {r.label} | {r.nodes or ''} | {r.seconds * 1e3:.1f} | {r.error.max():.1e} "
-            f"| {r.steps or ''} | {r.nfev} | {r.njev} | {r.nlu} |"
+            f"| {r.steps or ''} | {_count(r.nfev)} | {_count(r.njev)} | {_count(r.nlu)} |"
         )
     lines += ["", "| target | engine: fastest run | time [ms] | target [ms] | met |"]
     lines += ["|---|---|---:|---:|:---:|"]
@@ -354,16 +444,28 @@ def report(res: dict) -> str:
                 f"| {target:g} | {b.label} | {b.seconds * 1e3:.1f} | "
                 f"{TARGET_TIMES[target] * 1e3:g} | {met} |"
             )
-    fv_best, b6 = res["fv_best"], res["best"][1e-6]
-    if fv_best is not None and b6 is not None:
-        ratio = fv_best.seconds / b6.seconds
+    fv_best, b6, default = res["fv_best"], res["best"][1e-6], res["default"]
+    lines += ["", "**Ratios at 1e-6** (the contender's time over the engine's, same process):", ""]
+    lines += ["| contender | time [ms] | max error | / fastest engine run | / solve's default |"]
+    lines += ["|---|---:|---:|---:|---:|"]
+    for r in (fv_best, res["dense"]):
+        if r is None or r.error.max() > 1e-6:
+            continue
+        fast = f"{r.seconds / b6.seconds:.0f}x" if b6 is not None else ""
+        lines.append(
+            f"| {r.label} | {r.seconds * 1e3:.0f} | {r.error.max():.1e} | {fast} "
+            f"| {r.seconds / default.seconds:.0f}x |"
+        )
+    if b6 is not None:
         lines += [
             "",
-            f"At 1e-6: the finite volumes' fastest run that reaches it ({fv_best.label},",
-            f"{fv_best.seconds * 1e3:.0f} ms) over the engine's ({b6.seconds * 1e3:.1f} ms):",
-            f"**{ratio:.0f}x** (target {TARGET_RATIO:g}x: "
-            f"{'met' if ratio >= TARGET_RATIO else 'not met'}).",
+            f"The fastest engine run that reaches 1e-6 ({b6.label}) takes "
+            f"{b6.seconds * 1e3:.1f} ms;",
+            "solve's default, which reaches it with its own estimate, "
+            f"{default.seconds * 1e3:.1f} ms (max error {default.error.max():.1e}).",
+            f"Target {TARGET_RATIO:g}x against both contenders.",
         ]
+    lines += ["", f"![work-precision, the engine and its contenders]({PLOT.name})"]
     total, shares = res["profile"]
     lines += [
         "",
@@ -408,7 +510,7 @@ def report(res: dict) -> str:
         "| settings | landed: error | time [ms] | dense output: error | time [ms] |",
         "|---|---:|---:|---:|---:|",
     ]
-    for landed, dense in res["dense"]:
+    for landed, dense in res["landings"]:
         lines.append(
             f"| {landed.label} | {landed.error.max():.1e} | {landed.seconds * 1e3:.1f} "
             f"| {dense.error.max():.1e} | {dense.seconds * 1e3:.1f} |"
@@ -423,12 +525,16 @@ def report(res: dict) -> str:
             "per step at that count. The arithmetic of a step at these sizes is",
             f"about {step_us:.0f} us in numpy (above), most of it the Python overhead of numpy "
             "calls on",
-            "arrays of 30-50 numbers, so the targets need compiled kernels (a residual, a",
-            "Jacobian and the Radau step in one compiled function; numba is not in the venv",
-            "and would be a new dependency) or markedly fewer steps (the start at t_s is",
-            "already exact; the steps after it are set by the order-5 error control).",
+            "arrays of 30-50 numbers, so the targets need the Radau step, the residual and the",
+            "driver's checks in one compiled function (compiled laws alone gain 1.1-1.2x) or",
+            "markedly fewer steps (the start at t_s is already exact; the steps after it are",
+            "set by the order-5 error control).",
         ]
     return "\n".join(lines) + "\n"
+
+
+def _count(n: int | None) -> str:
+    return "" if n is None else str(n)
 
 
 def main(argv=None) -> int:
@@ -436,8 +542,10 @@ def main(argv=None) -> int:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="coarse reference, few settings")
     args = parser.parse_args(argv)
-    text = report(run(quick=args.quick))
+    res = run(quick=args.quick)
+    text = report(res)
     print(text)
+    plot(res)
     if args.write:
         _common.write_section(text, 'Engine (method="lagrangian")')
     return 0

@@ -143,3 +143,19 @@ def test_the_accuracy_benchmark_judges_the_estimate():
         assert r["t_tol"] > r["t_plain"] > 0  # the check costs a run
     text = bench.table(rows)
     assert "| 1e-06 | 1 | 1 |" in text and "| 0.0001 | 1 | 1 |" in text
+
+
+def test_the_engine_benchmark_times_its_contenders_in_one_process(tmp_path):
+    bench = _load("bench_engine")
+    m, problem = bench.case()
+    ref = solve(m, problem, bench.T_END, bench.T_EVAL, method="lagrangian",
+                rtol=1e-10, atol=1e-12, nodes=48).delta  # fmt: skip
+    default = bench.default_run(ref, repeat=1)
+    assert default.error.max() <= 1e-6 and default.steps > 0 and default.nfev is None
+    coarse = dict(cells=(20, 40), rtol=1e-4, atol=1e-6, grading=6.0, relax=0.03)
+    dense = bench.dense_run(ref, coarse)
+    assert 1e-6 < dense.error.max() < 1e-2 and dense.nfev > 0 and dense.seconds > 0
+    engine = bench.engine_run(1e-5, 1e-7, 32, ref, repeat=1)
+    res = dict(engine=[engine], default=default, scipy=[engine], fv=[dense], dense=dense)
+    bench.plot(res, tmp_path / "wp.png")
+    assert (tmp_path / "wp.png").stat().st_size > 1000
