@@ -258,12 +258,19 @@ def test_a_failed_check_run_keeps_the_run_made():
     made = lagrangian(m, problem, 1.0, TIMES, rtol=1e-6, atol=1e-8)
     calls = []
 
-    def run(times, rtol, atol, nodes):
-        calls.append(rtol)
+    def run(times, rtol, atol, nodes, role):
+        calls.append((rtol, role))
         if len(calls) > 1:
             raise pm.SolverError("a law failed", 0.5, made, "model")
         return made
 
     with pytest.warns(pm.AccuracyWarning, match=r"check run .* failed at t = 0.5"):
         sol = accuracy.solve_to_tolerance(run, (16, 32), np.array(TIMES), 1e-6, 1.0)
-    assert sol is made and sol.error is None and calls == [1e-6, 1e-7]
+    assert sol is made and sol.error is None and calls == [(1e-6, "run"), (1e-7, "check")]
+
+
+def test_the_progress_bars_name_the_run_and_its_check(capsys):
+    m, problem = pm.model("linear"), pm.Consolidation(-0.5)
+    pm.solve(m, problem, 1.0, TIMES, progress=True)
+    err = capsys.readouterr().err
+    assert "run (rtol 1e-06)" in err and "check (rtol 1e-07)" in err

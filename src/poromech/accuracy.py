@@ -200,13 +200,14 @@ def counted_times(t: np.ndarray, t_from: float, breakpoints) -> np.ndarray:
 def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoints=()):
     """The solution of ``run`` to ``tol``, with its :class:`ErrorEstimate`.
 
-    ``run(t_eval, rtol, atol, nodes)`` solves (nodes None: the engine's choice) and returns
-    a Solution; ``choices`` are the node counts the engine picks from; ``breakpoints`` are
-    the loading's (where fresh layers start).
+    ``run(t_eval, rtol, atol, nodes, role)`` solves (nodes None: the engine's choice) and
+    returns a Solution; ``role`` says which run it is ("run", "check" or "tightened", for a
+    progress bar's label); ``choices`` are the node counts the engine picks from;
+    ``breakpoints`` are the loading's (where fresh layers start).
     """
     t_from = TOL_FROM * t_pe
     rtol = tol
-    reported = run(t_eval, rtol, rtol / 100, None)
+    reported = run(t_eval, rtol, rtol / 100, None, "run")
     times = reported.t if t_eval is None else t_eval
     for rounds in range(1, MAX_ROUNDS + 1):
         nodes = _nodes(reported)
@@ -214,7 +215,7 @@ def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoint
         wanted = math.ceil(CHECK_NODES * nodes)
         check_nodes = next((n for n in choices if n >= wanted), max(wanted, choices[-1]))
         try:
-            check = run(times, tighter, tighter / 100, check_nodes)
+            check = run(times, tighter, tighter / 100, check_nodes, "check")
         except SolverError as exc:  # the run made stands; its estimate is lost
             warnings.warn(
                 f"tol = {tol:g}: the check run (rtol = {tighter:g}, {check_nodes} intervals) "
@@ -243,7 +244,7 @@ def solve_to_tolerance(run, choices, t_eval, tol: float, t_pe: float, breakpoint
             reported, rtol = check, tighter
         else:  # the check run is not tight enough either: a run where the estimate points
             rtol = max(needed, MIN_RUN_RTOL)
-            reported = run(times, rtol, rtol / 100, check_nodes)
+            reported = run(times, rtol, rtol / 100, check_nodes, "tightened")
     if not error.met:
         warnings.warn(
             f"tol = {tol:g} not met after {rounds} round{'s' if rounds > 1 else ''}: the "

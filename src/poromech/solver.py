@@ -178,10 +178,9 @@ def solve(
     if method == "lagrangian" and tol is not None:
         from poromech.engine.driver import NODE_CHOICES
 
-        def run(times, rtol, atol, nodes):
-            return _solve_lagrangian(
-                model, problem, t_end, times, nodes, rtol, atol, initial, progress
-            )
+        def run(times, rtol, atol, nodes, role):
+            bar = f"{role} (rtol {rtol:.2g})" if progress else False
+            return _solve_lagrangian(model, problem, t_end, times, nodes, rtol, atol, initial, bar)
 
         return accuracy.solve_to_tolerance(
             run, NODE_CHOICES, t_eval, tol, model.material.T_pe, problem.breakpoints

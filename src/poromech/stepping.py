@@ -203,7 +203,10 @@ def first_failing_time(fails, t_ok: float, t_bad: float) -> float:
     return float(t_bad)
 
 
-def progress_bar(t_end: float):
+def progress_bar(t_end: float, label: str | None = None):
+    """A bar over the run's time, with a ``label`` in front (what the run is) if given."""
     from tqdm.auto import tqdm
 
-    return tqdm(total=t_end, unit="T", bar_format="{l_bar}{bar}| t = {n:.3g} / {total:.3g}")
+    return tqdm(
+        total=t_end, desc=label, unit="T", bar_format="{l_bar}{bar}| t = {n:.3g} / {total:.3g}"
+    )

@@ -75,7 +75,7 @@ def solve_lagrangian(
     nodes: int | None = None,
     rtol: float,
     atol: float,
-    progress: bool = False,
+    progress: bool | str = False,
     variants: Variants | None = None,
     initial=None,
 ):
@@ -89,7 +89,8 @@ def solve_lagrangian(
     Returns the :class:`~poromech.Solution`; with ``variants`` (the model's neighbours in
     some parameters, :mod:`~poromech.engine.sensitivity`), also the derivatives of its
     series at the output times: (solution, {name: array (parameters, times)}), and a
-    failed run's SolverError carries them as ``exc.slopes``.
+    failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
+    the bar.
     """
     f = Lagrangian(model)
     plan = problem.plan() if isinstance(problem, Protocol) else None
@@ -110,7 +111,7 @@ def solve_lagrangian(
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
     record.checked = first
-    bar = progress_bar(t_end) if progress else None
+    bar = progress_bar(t_end, progress if isinstance(progress, str) else None) if progress else None
     try:
         u, t = (np.ones(col.size), 0.0) if initial is None else (v0[1:-1].copy(), 0.0)
         if (t_eval is None or t_eval[0] == 0.0) and initial is None:
