@@ -34,7 +34,7 @@ import _common  # noqa: E402
 from bench_contenders import dense_jacobian_run  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import driver  # noqa: E402
+from poromech.engine import driver, start  # noqa: E402
 from poromech.engine.collocation import Collocation  # noqa: E402
 from poromech.engine.formulation import Lagrangian  # noqa: E402
 
@@ -262,7 +262,7 @@ def plot(res: dict, path: Path = PLOT) -> None:
 def cold_first_call(rtol, atol) -> float:
     """A solve with the similarity layer not yet cached (the first at a new load)."""
     m, problem = case()
-    driver._cached_layer.cache_clear()
+    start.cached_layer.cache_clear()
     t0 = time.perf_counter()
     pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
     return time.perf_counter() - t0

@@ -33,10 +33,11 @@ def crept(kkc):
 
 
 @pytest.fixture(scope="module")
-def recovery(kkc):
-    """The same creep and its recovery as one protocol on the engine (the reference)."""
+def recovery(kkc, crept):
+    """The same creep and its recovery as one protocol on the engine (the reference), on
+    the creep's nodes (left to itself, the protocol takes more, for the later step)."""
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(1.0), pm.Step(load=0.0), pm.Hold(1.0))
-    return lagrangian(kkc, p, 2.0, 1.0 + T, **TIGHT)
+    return lagrangian(kkc, p, 2.0, 1.0 + T, nodes=crept.x.shape[1] - 1, **TIGHT)
 
 
 def test_an_engine_state_has_the_exact_cell_averages(kkc, crept):

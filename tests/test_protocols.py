@@ -23,9 +23,11 @@ def kkc():
 def test_a_first_segment_is_the_single_problem(kkc, method):
     t = [0.1, 0.5, 1.0]
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(1.0), pm.Step(load=0.0), pm.Hold(1.0))
-    # the same settings for both (a tolerance could tighten one run and not the other)
-    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0], method=method, rtol=1e-6)
+    # the same settings for both (a tolerance could tighten one run and not the other), and
+    # the engine on the same nodes (left to itself it takes more, for the later step)
     alone = pm.solve(kkc, Consolidation(-0.3), 1.0, t_eval=t, method=method, rtol=1e-6)
+    same = {} if method == "finite-volume" else {"nodes": alone.x.shape[1] - 1}
+    run = pm.solve(kkc, p, 2.0, t_eval=[*t, 1.5, 2.0], method=method, rtol=1e-6, **same)
     np.testing.assert_allclose(run.delta[:3], alone.delta, rtol=1e-12)
     assert run.problem is p
 

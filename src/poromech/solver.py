@@ -176,7 +176,7 @@ def solve(
         raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     _check_reachable(model, problem, t_end)
     if method == "lagrangian" and tol is not None:
-        from poromech.engine.driver import NODE_CHOICES
+        from poromech.engine.start import NODE_CHOICES
 
         def run(times, rtol, atol, nodes, role):
             bar = f"{role} (rtol {rtol:.2g})" if progress else False

@@ -1,16 +1,15 @@
-"""The engine's time integration: ``solve(..., method="lagrangian")`` (issue 10, first step).
+"""The engine's time integration: ``solve(..., method="lagrangian")``.
 
 The Lagrangian problem (:mod:`~poromech.engine.formulation`) is collocated on
 Chebyshev nodes (:mod:`~poromech.engine.collocation`) and integrated with
 Radau IIA (order 5, :mod:`~poromech.engine.radau`) and the dense analytic Jacobian.
 
-The sqrt(t) boundary layers of a step load are handled by construction: until
-the layers of the two edges interact, each Dirichlet edge's layer is the
-similarity solution of its half-space problem (:mod:`~poromech.engine.similarity`),
-and a wall under an imposed flux has its layer in similarity variables
-(:mod:`~poromech.engine.flux_layer`); outputs before the start time t_s come from
-the superposed layers, and the collocation starts from them at t_s. The number of
-nodes is the fewest that resolve that starting profile to ``rtol``.
+The sqrt(t) boundary layers of a step load are handled by construction
+(:mod:`~poromech.engine.start`): until the layers of the two edges interact, each
+edge's layer is a similarity solution; outputs before the start time t_s come
+from the superposed layers, and the collocation starts from them at t_s. The
+number of nodes is the fewest that resolve that starting profile to ``rtol``, and
+a protocol's later load steps' layers by the time the accuracy counts again.
 Time-dependent loads start from the relaxed state at t = 0 (a load that jumps at
 0+ is left to the integrator's step control), and the integrator is restarted at
 the corners of :class:`~poromech.problems.Ramp` and :class:`~poromech.problems.Table`
@@ -23,22 +22,23 @@ output by :func:`poromech.solver`'s step, as for the finite volumes.
 
 from __future__ import annotations
 
-import math
-from functools import lru_cache
-
 import numpy as np
-from scipy.special import erfcinv
 
 from poromech import fields
 from poromech.checks import first_failure
-from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
-from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
 from poromech.engine.restart import initial_profile
 from poromech.engine.sensitivity import SERIES, Augmented, Variants
-from poromech.engine.similarity import EdgeLayer
+from poromech.engine.start import (
+    INTERACTION_TOL,
+    NODE_CHOICES,
+    RESOLUTION,
+    Start,
+    step_nodes,
+    wall_layers,
+)
 from poromech.finite_volume import LoadLimitError
 from poromech.finite_volume.system import CLOSING_RATIO
 from poromech.models import Model
@@ -47,12 +47,8 @@ from poromech.protocols import Protocol
 from poromech.results import Solution
 from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
-__all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "solve_lagrangian"]
+__all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "NODE_CHOICES", "solve_lagrangian"]
 
-#: The layers of the two edges are taken not to interact while the product of
-#: their relative excesses stays below this, and each one's excess at the other
-#: edge below ``INTERACTION_TOL ** 0.75``.
-INTERACTION_TOL = 1e-12
 #: The time integrator: "numpy" (:class:`~poromech.engine.radau.RadauIIA`, its stages in one
 #: call) or "scipy" (:class:`scipy.integrate.Radau`); the same method and step control.
 INTEGRATOR = "numpy"
@@ -60,10 +56,6 @@ INTEGRATOR = "numpy"
 MAX_LANDINGS = 32
 #: The recorder makes the fields of this many output states at once (see ``_Recorder.flush``).
 FLUSH_EVERY = 64
-#: The numbers of Chebyshev intervals the engine chooses from (see ``_Start.nodes``).
-NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
-#: The last Chebyshev coefficients of the starting profile must be below this times rtol.
-RESOLUTION = 5.0
 
 
 def solve_lagrangian(
@@ -103,10 +95,16 @@ def solve_lagrangian(
         raise ValueError("the sensitivities of a run from an initial state are not available")
     loads = _Loads(f, first)
     e0 = f.edges(first, 0.0)  # loads past the limits at the start: a ValueError
-    start = _Start(f, first, e0, spans[0][1], relaxed=initial is None)
+    start = Start(f, first, e0, spans[0][1], relaxed=initial is None)
+    # the nodes resolve the start (or the state), and a protocol's later steps' layers
+    steps = 0 if nodes is not None or plan is None else step_nodes(f, problem, rtol)
     if initial is not None:
         nodes, v0 = initial_profile(f, initial, nodes, NODE_CHOICES, RESOLUTION * rtol)
-    col = Collocation(f, start.nodes(rtol) if nodes is None else nodes, edge_kind(e0))
+        if steps > nodes:
+            nodes, v0 = initial_profile(f, initial, steps, NODE_CHOICES, RESOLUTION * rtol)
+    elif nodes is None:
+        nodes = max(start.nodes(rtol), steps)
+    col = Collocation(f, nodes, edge_kind(e0))
     cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
@@ -120,15 +118,15 @@ def solve_lagrangian(
             record.add_start(u, v0)
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
-            walls = _wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
+            walls = wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
             u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
             if aug is not None:  # and the neighbours' layers, for the sensitivities
                 u = aug.start(
                     u,
                     start.t_s,
                     early,
-                    lambda f, e: _Start(f, problem, e, t_end),
-                    lambda s, times: _wall_layers(s, times, rtol, atol, record, problem),
+                    lambda f, e: Start(f, problem, e, t_end),
+                    lambda s, times: wall_layers(s, times, rtol, atol, record, problem),
                 )
             for t_out, wall in zip(early, walls, strict=False):
                 record.add_early(t_out, start, wall)
@@ -400,125 +398,6 @@ class _System:
         return None
 
 
-class _Start:
-    """The start of the integration: the early layers and the time t_s they hold to.
-
-    Each Dirichlet edge with a step has a similarity layer (:class:`EdgeLayer`), an
-    imposed flux its wall layer (:class:`FluxLayer`); t_s is the latest time at
-    which they still do not interact (``INTERACTION_TOL``).
-    """
-
-    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float, relaxed: bool = True):
-        self.L = f.length
-        self.left = self.right = self.flux = None
-        self.t_s = 0.0
-        if not relaxed or not problem.is_constant or e0.v_left is None:  # no step at t = 0+
-            return  # (a constant displacement is its steady state's), or a given start
-        left = _layer(f, e0.v_left)
-        right = None if e0.flux is not None else _layer(f, e0.v_right)
-        self.left = None if left.trivial else left
-        self.right = None if right is None or right.trivial else right
-        if e0.flux is not None and e0.flux != 0.0:
-            self.flux = FluxLayer(f, e0.flux)
-        if self.left is None and self.right is None and self.flux is None:
-            return
-        pair, far = INTERACTION_TOL**0.5, INTERACTION_TOL**0.75
-        reach_l = (left.reach(pair), left.reach(far)) if self.left else (0.0, 0.0)
-        if self.right is not None:
-            reach_r = right.reach(pair), right.reach(far)
-        elif self.flux is not None:  # the flux layer, as the linear one at D(1)
-            spread = 2.0 * np.sqrt(float(f.diffusivity(1.0)))
-            reach_r = spread * erfcinv(pair), spread * erfcinv(far)
-        else:
-            reach_r = (0.0, 0.0)
-        paired = reach_l[0] + reach_r[0] if self.left and (self.right or self.flux) else 0.0
-        s_max = max(paired, reach_l[1], reach_r[1])
-        self.t_s = min(t_end, (self.L / s_max) ** 2)
-
-    def wall_layers(self, times, rtol: float, atol: float, record) -> list:
-        """The flux layer's H at the times (None for each if there is none)."""
-        if self.flux is None:
-            return [None] * len(times)
-        walls = self.flux.march(np.array(times), rtol, atol)
-        record.nfev += self.flux.nfev
-        record.njev += self.flux.njev
-        record.nlu += self.flux.nlu
-        return walls
-
-    def excess(self, t: float, X: np.ndarray, wall=None):
-        """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
-        L = self.L
-        r = np.sqrt(t)
-        dv, g, tail = np.zeros_like(X), np.zeros_like(X), np.zeros_like(X)
-        if self.left is not None:
-            s = X / r
-            dv += self.left.excess(s)
-            g += self.left.slope(s) / r
-            tail += r * (self.left.cumulative(L / r) - self.left.cumulative(s))
-        if self.right is not None:
-            s = (L - X) / r
-            dv += self.right.excess(s)
-            g -= self.right.slope(s) / r
-            tail += r * self.right.cumulative(s)
-        if wall is not None:
-            w_dv, w_g, w_tail = self.flux.excess(wall, t, X, L)
-            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
-        return dv, g, tail
-
-    def nodes(self, rtol: float) -> int:
-        """The fewest Chebyshev intervals that resolve the layers at t_s to ``rtol``.
-
-        The last coefficients of the interpolant of the starting profile must fall
-        below ``RESOLUTION * rtol`` times the jump of v; the layers only widen after t_s.
-        """
-        if self.left is None and self.right is None:
-            return DEFAULT_NODES
-        jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
-        # (a flux layer at t_s is smooth on the scale of the nodes: the edge layers decide)
-        for n in NODE_CHOICES:
-            dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
-            if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
-                return n
-        return NODE_CHOICES[-1]
-
-
-def _layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
-    """The similarity layer of an edge value, computed once per model and value."""
-    try:
-        hash(f)
-    except TypeError:  # a user law that cannot be hashed: no cache
-        return EdgeLayer(f, v_edge)
-    return _cached_layer(f, v_edge)
-
-
-@lru_cache(maxsize=64)
-def _cached_layer(f: Lagrangian, v_edge: float) -> EdgeLayer:
-    return EdgeLayer(f, v_edge)
-
-
-def _wall_layers(start, times, rtol, atol, record, problem):
-    """The early wall layers, or a Failure that says why they cannot be followed: a wall whose
-    pores close under an imposed flux above the largest steady flux (Eq. E1)."""
-    try:
-        return start.wall_layers(times, rtol, atol, record)
-    except (RuntimeError, ArithmeticError, ValueError) as exc:  # NaNs in scipy's Radau, too
-        from poromech.steady import max_values
-
-        cause = f"the wall's early layer could not be followed ({exc})"
-        try:
-            q_max = float(max_values(record.model, problem.at(0.0).load).flux)
-        except ValueError:
-            q_max = math.nan
-        q = problem.at(0.0).flux
-        if q is not None and q > q_max:
-            cause = (
-                f"the imposed flux {q:.6g} m/s exceeds the largest steady flux q_max = "
-                f"{q_max:.6g} m/s (Eq. E1): the pores at the wall close early; "
-                'method="finite-volume" locates the closing'
-            )
-        raise Failure(cause, 0.0, "porosity") from None
-
-
 def _raised(exc: Exception, t: float) -> Failure:
     """A law's exception while the outputs are made: the model's failure at t."""
     return Failure(f"evaluating the model raised {type(exc).__name__}: {exc}", t, "model")
@@ -639,7 +518,7 @@ class _Recorder:
         V, W = self.col.states(u[None], [self.loads(0.0)])
         self._rows([0.0], V, W, -((v0 - 1.0) @ self.col.Q.T)[None])
 
-    def add_early(self, t: float, start: _Start, wall) -> None:
+    def add_early(self, t: float, start: Start, wall) -> None:
         """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
         self.flush()
         e = self.loads(t)

@@ -18,12 +18,15 @@ superposed layers at the latest time at which they still do not interact.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Any
+
 import numpy as np
 from scipy.special import erfc, erfcinv
 
 from poromech.engine.chebyshev import Chebyshev, coefficients, to_wall
 
-__all__ = ["EdgeLayer"]
+__all__ = ["EdgeLayer", "Rescaled"]
 
 #: Chebyshev intervals on the truncated range of the similarity variable, tried in turn
 #: until the last coefficients of F fall below ``SIMILARITY_TOL`` (relative to |v_e - 1|).
@@ -34,6 +37,28 @@ SIMILARITY_RANGE = 14.0
 #: Newton's iteration on the similarity ODE: tolerance on the update, iteration cap.
 NEWTON_TOL = 1e-12
 NEWTON_MAX = 50
+
+
+@dataclass(frozen=True)
+class Rescaled:
+    r"""The half-space problem of a step from a uniform :math:`v = a` instead of 1.
+
+    For :math:`w = v/a`, :math:`w_t = (\tilde{\mathcal{D}}(w)\,w_X)_X` with
+    :math:`\tilde{\mathcal{D}}(w) = \mathcal{D}(a w)` and far field w = 1, so the
+    :class:`EdgeLayer` of this formulation at :math:`w_e = v_e/a` gives
+    :math:`v = a\,F(s)`. Its potential is
+    :math:`\tilde G(w) = \int_1^w \tilde{\mathcal{D}} = (G(a w) - G(a))/a`.
+    """
+
+    formulation: Any
+    a: float
+
+    def diffusivity(self, w):
+        return self.formulation.diffusivity(self.a * np.asarray(w, dtype=float))
+
+    def potential(self, w):
+        f, a = self.formulation, self.a
+        return (f.potential(a * np.asarray(w, dtype=float)) - f.potential(a)) / a
 
 
 class EdgeLayer:

@@ -1,0 +1,213 @@
+"""The start of the engine's integration: the early layers, and the nodes that resolve them.
+
+The sqrt(t) boundary layers of a step load are handled by construction: until the
+layers of the two edges interact, each Dirichlet edge's layer is the similarity
+solution of its half-space problem (:mod:`~poromech.engine.similarity`), and a wall
+under an imposed flux has its layer in similarity variables
+(:mod:`~poromech.engine.flux_layer`). :class:`Start` superposes them up to the start
+time t_s and chooses the fewest Chebyshev intervals that resolve the profile there.
+
+A protocol's later steps start fresh layers from a state that is no longer uniform,
+so no similarity start is exact there; the integrator's step control follows them
+from the jump. What the nodes must then resolve is the layer by the time the accuracy
+counts again, ``TOL_FROM`` T_pe after the step (:mod:`poromech.accuracy`): that layer
+is the similarity solution of the jump from the edge's value before the step, which
+:func:`step_nodes` tests the nodes on.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from scipy.special import erfcinv
+
+from poromech.accuracy import TOL_FROM
+from poromech.engine.chebyshev import Chebyshev, coefficients
+from poromech.engine.collocation import DEFAULT_NODES
+from poromech.engine.flux_layer import FluxLayer
+from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.similarity import EdgeLayer, Rescaled
+from poromech.protocols import Protocol, Step
+from poromech.stepping import Failure
+
+__all__ = [
+    "INTERACTION_TOL",
+    "NODE_CHOICES",
+    "RESOLUTION",
+    "Start",
+    "cached_layer",
+    "layer",
+    "step_nodes",
+    "wall_layers",
+]
+
+#: The layers of the two edges are taken not to interact while the product of
+#: their relative excesses stays below this, and each one's excess at the other
+#: edge below ``INTERACTION_TOL ** 0.75``.
+INTERACTION_TOL = 1e-12
+#: The numbers of Chebyshev intervals the engine chooses from (see ``Start.nodes``).
+NODE_CHOICES = (16, 20, 24, 32, 40, 48, 64, 80, 96, 128)
+#: The last Chebyshev coefficients of a profile the nodes resolve are below this times
+#: rtol times its jump.
+RESOLUTION = 5.0
+
+
+class Start:
+    """The start of the integration: the early layers and the time t_s they hold to.
+
+    Each Dirichlet edge with a step has a similarity layer (:class:`EdgeLayer`), an
+    imposed flux its wall layer (:class:`FluxLayer`); t_s is the latest time at
+    which they still do not interact (``INTERACTION_TOL``).
+    """
+
+    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float, relaxed: bool = True):
+        self.L = f.length
+        self.left = self.right = self.flux = None
+        self.t_s = 0.0
+        if not relaxed or not problem.is_constant or e0.v_left is None:  # no step at t = 0+
+            return  # (a constant displacement is its steady state's), or a given start
+        left = layer(f, e0.v_left)
+        right = None if e0.flux is not None else layer(f, e0.v_right)
+        self.left = None if left.trivial else left
+        self.right = None if right is None or right.trivial else right
+        if e0.flux is not None and e0.flux != 0.0:
+            self.flux = FluxLayer(f, e0.flux)
+        if self.left is None and self.right is None and self.flux is None:
+            return
+        pair, far = INTERACTION_TOL**0.5, INTERACTION_TOL**0.75
+        reach_l = (left.reach(pair), left.reach(far)) if self.left else (0.0, 0.0)
+        if self.right is not None:
+            reach_r = right.reach(pair), right.reach(far)
+        elif self.flux is not None:  # the flux layer, as the linear one at D(1)
+            spread = 2.0 * np.sqrt(float(f.diffusivity(1.0)))
+            reach_r = spread * erfcinv(pair), spread * erfcinv(far)
+        else:
+            reach_r = (0.0, 0.0)
+        paired = reach_l[0] + reach_r[0] if self.left and (self.right or self.flux) else 0.0
+        s_max = max(paired, reach_l[1], reach_r[1])
+        self.t_s = min(t_end, (self.L / s_max) ** 2)
+
+    def wall_layers(self, times, rtol: float, atol: float, record) -> list:
+        """The flux layer's H at the times (None for each if there is none)."""
+        if self.flux is None:
+            return [None] * len(times)
+        walls = self.flux.march(np.array(times), rtol, atol)
+        record.nfev += self.flux.nfev
+        record.njev += self.flux.njev
+        record.nlu += self.flux.nlu
+        return walls
+
+    def excess(self, t: float, X: np.ndarray, wall=None):
+        """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
+        L = self.L
+        r = np.sqrt(t)
+        dv, g, tail = np.zeros_like(X), np.zeros_like(X), np.zeros_like(X)
+        if self.left is not None:
+            s = X / r
+            dv += self.left.excess(s)
+            g += self.left.slope(s) / r
+            tail += r * (self.left.cumulative(L / r) - self.left.cumulative(s))
+        if self.right is not None:
+            s = (L - X) / r
+            dv += self.right.excess(s)
+            g -= self.right.slope(s) / r
+            tail += r * self.right.cumulative(s)
+        if wall is not None:
+            w_dv, w_g, w_tail = self.flux.excess(wall, t, X, L)
+            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
+        return dv, g, tail
+
+    def nodes(self, rtol: float) -> int:
+        """The fewest Chebyshev intervals that resolve the layers at t_s to ``rtol``.
+
+        The last coefficients of the interpolant of the starting profile must fall
+        below ``RESOLUTION * rtol`` times the jump of v; the layers only widen after t_s.
+        """
+        if self.left is None and self.right is None:
+            return DEFAULT_NODES
+        jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
+        # (a flux layer at t_s is smooth on the scale of the nodes: the edge layers decide)
+        for n in NODE_CHOICES:
+            dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
+            if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
+                return n
+        return NODE_CHOICES[-1]
+
+
+def layer(f, v_edge: float) -> EdgeLayer:
+    """The similarity layer of an edge value, computed once per model and value."""
+    try:
+        hash(f)
+    except TypeError:  # a user law that cannot be hashed: no cache
+        return EdgeLayer(f, v_edge)
+    return cached_layer(f, v_edge)
+
+
+@lru_cache(maxsize=64)
+def cached_layer(f, v_edge: float) -> EdgeLayer:
+    return EdgeLayer(f, v_edge)
+
+
+def wall_layers(start, times, rtol, atol, record, problem):
+    """The early wall layers, or a Failure that says why they cannot be followed: a wall whose
+    pores close under an imposed flux above the largest steady flux (Eq. E1)."""
+    try:
+        return start.wall_layers(times, rtol, atol, record)
+    except (RuntimeError, ArithmeticError, ValueError) as exc:  # NaNs in scipy's Radau, too
+        from poromech.steady import max_values
+
+        cause = f"the wall's early layer could not be followed ({exc})"
+        try:
+            q_max = float(max_values(record.model, problem.at(0.0).load).flux)
+        except ValueError:
+            q_max = math.nan
+        q = problem.at(0.0).flux
+        if q is not None and q > q_max:
+            cause = (
+                f"the imposed flux {q:.6g} m/s exceeds the largest steady flux q_max = "
+                f"{q_max:.6g} m/s (Eq. E1): the pores at the wall close early; "
+                'method="finite-volume" locates the closing'
+            )
+        raise Failure(cause, 0.0, "porosity") from None
+
+
+def step_nodes(f: Lagrangian, protocol: Protocol, rtol: float) -> int:
+    """The fewest Chebyshev intervals that resolve the layers of the protocol's later load
+    steps to ``rtol`` by ``TOL_FROM`` T_pe after each (0 if it has none).
+
+    A step from ``a`` to ``b`` (the values of v at the edge before and after it) opens, at
+    each drained face, the similarity layer of that jump (:class:`Rescaled`): its last
+    Chebyshev coefficients must fall below ``RESOLUTION * rtol * |b - a|``. A step that
+    follows a change of control starts from the reaction, unknown before the run: it is
+    not counted (nor is the first segment, whose layers :class:`Start` resolves).
+    """
+    age = TOL_FROM * f.model.material.T_pe
+    faces = 2 if protocol.drainage == "both" else 1
+    needed, load = 0, 0.0  # from rest, under load control
+    for i, (seg, control) in enumerate(zip(protocol.segments, protocol.controls, strict=True)):
+        if control != "load" or load is None:
+            load = None  # the reaction, from here to the next change of control
+            continue
+        if isinstance(seg, Step) and i > 0 and seg.value != load:
+            try:
+                a, b = float(f.v_of_stress(load, "load")), float(f.v_of_stress(seg.value, "load"))
+            except ValueError:  # past the limits: the run reports it at the step
+                a = b = 1.0
+            if a != b:
+                needed = max(needed, _resolving(f, a, b, faces, age, rtol))
+        load = seg.end(load)
+    return needed
+
+
+def _resolving(f: Lagrangian, a: float, b: float, faces: int, age: float, rtol: float) -> int:
+    """The fewest intervals that resolve the layers of a jump from a to b at this age."""
+    layer = cached_layer(Rescaled(f, a), b / a)
+    L, r = f.length, math.sqrt(age)
+    for n in NODE_CHOICES:
+        X = Chebyshev(n, L).X
+        dv = layer.excess(X / r) + (layer.excess((L - X) / r) if faces == 2 else 0.0)
+        if np.max(np.abs(coefficients(a * dv)[-3:])) <= RESOLUTION * rtol * abs(b - a):
+            return n
+    return NODE_CHOICES[-1]
