@@ -246,6 +246,21 @@ def measure_poromech(m, problem, s: Settings, ref: Reference, target: float, rep
     return Result("poromech", s.label(), error, seconds, spatial_error=spatial)
 
 
+def measure_engine(m, problem, ref: Reference, target: float, repeat: int) -> Result:
+    """The engine as users run it: ``solve(..., tol=target)``, its check run included."""
+
+    def run():
+        return solve(m, problem, T_END, T_EVAL, tol=target)
+
+    sol = run()
+    seconds = best_time(run, repeat)
+    label = (
+        f"solve(..., tol={target:g}): {sol.x.shape[1] - 1} intervals, "
+        f"estimate {sol.error.largest:.1e}"
+    )
+    return Result("engine", label, relative_error(sol.delta, ref.delta), seconds)
+
+
 def measure_defaults(m, problem, ref: Reference, repeat: int) -> Result:
     fv = {"method": "finite-volume"}  # (the finite volumes' defaults; the engine is solve's)
     error = relative_error(solve(m, problem, T_END, T_EVAL, **fv).delta, ref.delta)
@@ -682,6 +697,8 @@ def run_case(case: Case, quick: bool = False, echo=print) -> dict:
         passing = [r for r in measured if r.meets(target)]
         chosen = min(passing, key=lambda r: r.seconds) if passing else None
         entry = {"measured": measured, "chosen": chosen, "settings": settings}
+        echo(f"[{case.key}] target {target:g}: the engine")
+        entry["engine"] = measure_engine(m, problem, ref, target, repeat)
         grids = cheapest_grids(measured, settings, target)
         if grids is None:  # nothing passed: the baselines run on the most accurate
             best = min(range(len(measured)), key=lambda i: measured[i].max_error)
@@ -726,6 +743,7 @@ def run(quick: bool = False, cases=CASES, echo=print) -> dict:
 # ---------------------------------------------------------------- report
 
 CONTENDER_NAMES = {
+    "engine": "poromech's engine, tol = target",
     "defaults": "poromech, defaults",
     "poromech": "poromech, fastest settings",
     "rk45": "paper's method (RK45, moving grid)",
@@ -762,11 +780,15 @@ def report(results: dict) -> str:
         "`python benchmarks/bench_contenders.py --write` (10 to 20 minutes; part of `make bench`)",
         "solves three problems (phi0 = 0.5, default material, t/T_pe from 0 to 1) to three",
         "accuracy targets, 1e-3, 1e-4 and 1e-6 relative in delta(t) at the paper's output",
-        "times t/T_pe = " + ", ".join(f"{t:g}" for t in T_EVAL) + ", with five contenders in",
+        "times t/T_pe = " + ", ".join(f"{t:g}" for t in T_EVAL) + ", with six contenders in",
         "one process:",
         "",
-        "* **poromech, defaults**: `solve(model, problem, 1, t_eval)`;",
-        "* **poromech, fastest settings**: the fastest of a short list of settings per target,",
+        "* **poromech's engine**: `solve(model, problem, 1, t_eval, tol=target)`, as users",
+        "  run it (solve's default method, its check run and error estimate included);",
+        "* **poromech, defaults**: the finite volumes' defaults,",
+        '  `solve(model, problem, 1, t_eval, method="finite-volume")`;',
+        "* **poromech, fastest settings**: the finite volumes' fastest of a short list of",
+        "  settings per target,",
         "  plain or Richardson (4 d_2N - d_N)/3 of N and 2N cells, that meets the target, and",
         f"  meets it too with the same grids at rtol = {TIGHT_RTOL:g} (no pass by cancelling",
         f"  errors); best of {REPEAT} runs;",
@@ -798,10 +820,19 @@ def report(results: dict) -> str:
         "",
     ]
     summary = [
-        "**Ratios at 1e-6** (contender time / poromech's fastest time; target in brackets):",
+        "**Ratios at 1e-6** (contender time / the finite volumes' fastest time; target in",
+        "brackets):",
         "",
         "| problem | poromech [s] | RK45 (>= 30) | dense FD (>= 10) | FiPy (>= 10) |",
         "|---|---:|---:|---:|---:|",
+    ]
+    against_engine = [
+        "**Against the engine at 1e-6** (contender time / the time of `solve(..., tol=1e-6)`,",
+        "which meets it with its own estimate; the engine issue's target: 100x today's",
+        "finite volumes and 100x the dense-Jacobian BDF):",
+        "",
+        "| problem | engine [s] | finite volumes, fastest | dense FD | RK45 | FiPy |",
+        "|---|---:|---:|---:|---:|---:|",
     ]
     for c in results["cases"]:
         case, ref = c["case"], c["reference"]
@@ -821,7 +852,8 @@ def report(results: dict) -> str:
         d = c["defaults"]
         for target in TARGETS:
             e = c["targets"][target]
-            rows = [("defaults", d), ("poromech", e["chosen"]), ("rk45", e["rk45"])]
+            rows = [("engine", e["engine"]), ("defaults", d), ("poromech", e["chosen"])]
+            rows += [("rk45", e["rk45"])]
             rows += [("dense", e["dense"]), ("fipy", e["fipy"])]
             for key, r in rows:
                 label = "-" if r is None else r.label
@@ -871,6 +903,13 @@ def report(results: dict) -> str:
             for k in ("rk45", "dense", "fipy")
         ]
         summary.append(f"| {case.title} | {_time(p6)} | " + " | ".join(cells) + " |")
+        g6 = e6["engine"]
+        versus = [
+            f"{ratio(r, g6):.0f}{'' if r is None or r.measured else ' (extrap.)'}"
+            for r in (p6, e6["dense"], e6["rk45"], e6["fipy"])
+        ]
+        met = "" if g6.meets(1e-6) else f" (missed: {g6.max_error:.1e})"
+        against_engine.append(f"| {case.title} | {_time(g6)}{met} | " + " | ".join(versus) + " |")
     cons = results["cases"][0]
     c4 = cons["targets"][1e-4]["chosen"]
     summary += [
@@ -884,6 +923,7 @@ def report(results: dict) -> str:
         else "poromech's consolidation run at 1e-4: no candidate met the target.",
         "",
     ]
+    summary += [*against_engine, ""]
     head = lines[: lines.index("### " + results["cases"][0]["case"].title)]
     rest = lines[len(head) :]
     return "\n".join(head + summary + rest) + "\n"
@@ -984,6 +1024,7 @@ def _fipy_version() -> str:
 # ---------------------------------------------------------------- plots
 
 MARKERS = {
+    "engine": ("*", "tab:purple"),
     "defaults": ("s", "tab:gray"),
     "poromech": ("o", "tab:blue"),
     "rk45": ("^", "tab:red"),
@@ -1026,6 +1067,7 @@ def plot_case(c: dict, path: Path) -> None:
             if r.reached_all:
                 ax.loglog(r.seconds, r.max_error, ".", color="tab:blue", alpha=0.35)
         point("poromech", e["chosen"])
+        point("engine", e["engine"])
         point("rk45", e["rk45"], target)
         point("dense", e["dense"], target)
         if e["fipy"] is not None and not e["fipy"].measured:

@@ -8,7 +8,10 @@ paper's output times up to t_end.
    of the integrator, residual and Jacobian evaluations, LU factorisations,
    the cost per step and per step and cell, and the peak of the memory that
    Python allocates during the run (``tracemalloc``, in a separate run);
-2. t_end = 0.01 ... 100 T_pe at the default N = 500: the same.
+2. t_end = 0.01 ... 100 T_pe at the default N = 500: the same;
+3. the engine (``method="lagrangian"``, solve's default) against its accuracy ``tol``
+   and against t_end: wall time, the intervals it chose, the work of the run it
+   reports, its estimate and its true error against the converged engine.
 
 Run: ``python benchmarks/bench_scaling.py`` (a few minutes) and ``--write`` to
 update the "Scaling" section of benchmarks/README.md; ``--quick`` for tiny
@@ -37,6 +40,10 @@ T_ENDS = (0.01, 0.1, 1.0, 10.0, 100.0)
 DEFAULT_N = 500
 QUICK_CELLS = (20, 40, 80)
 QUICK_T_ENDS = (0.01, 0.1)
+TOLS = (1e-4, 1e-6, 1e-8, 1e-10)
+QUICK_TOLS = (1e-4, 1e-6)
+#: The converged engine that judges the runs of part 3.
+TRUTH = dict(method="lagrangian", rtol=1e-12, atol=1e-14, nodes=128)
 
 
 def case():
@@ -82,6 +89,35 @@ def measure(cells: int, t_end: float, repeat: int) -> Point:
     return Point(cells, t_end, seconds, steps, run.nfev, run.njev, run.nlu, peak)
 
 
+@dataclass(frozen=True)
+class EnginePoint:
+    tol: float
+    t_end: float
+    seconds: float
+    nodes: int
+    nfev: int
+    nlu: int
+    estimate: float
+    error: float
+
+
+def measure_engine(tol: float, t_end: float, repeat: int) -> EnginePoint:
+    """solve's engine to ``tol`` (its check run included), judged against TRUTH."""
+    m, problem = case()
+    t_eval = output_times(t_end)
+
+    def once():
+        return solve(m, problem, t_end, t_eval, method="lagrangian", tol=tol)
+
+    sol = once()
+    seconds = _common.best_time(once, repeat)
+    truth = solve(m, problem, t_end, t_eval, **TRUTH).delta
+    counted = sol.error.counted
+    error = float(np.max(np.abs(sol.delta - truth)[counted] / np.abs(truth[counted])))
+    estimate = float(np.max(sol.error.relative["delta"][counted]))
+    return EnginePoint(tol, t_end, seconds, sol.x.shape[1] - 1, sol.nfev, sol.nlu, estimate, error)
+
+
 def run(quick: bool = False) -> dict:
     cells = QUICK_CELLS if quick else CELLS
     t_ends = QUICK_T_ENDS if quick else T_ENDS
@@ -94,6 +130,10 @@ def run(quick: bool = False) -> dict:
         "quick": quick,
         "load": _common.load_average(),
         "fit": fit_per_step(by_cells),
+        "engine_by_tol": [
+            measure_engine(tol, 1.0, 1 if quick else 3) for tol in (QUICK_TOLS if quick else TOLS)
+        ],  # fmt: skip
+        "engine_by_t_end": [measure_engine(1e-6, t, 1 if quick else 3) for t in t_ends],
     }
 
 
@@ -116,6 +156,19 @@ def _table(points: list[Point]) -> list[str]:
             f"| {p.cells} | {p.t_end:g} | {p.seconds:.3f} | {p.steps} | {p.nfev} | {p.njev} "
             f"| {p.nlu} | {1e3 * p.per_step:.2f} | {1e6 * p.per_step / p.cells:.2f} "
             f"| {p.peak_bytes / 1e6:.1f} |"
+        )
+    return lines
+
+
+def _engine_table(points: list[EnginePoint]) -> list[str]:
+    lines = [
+        "| tol | t_end/T_pe | time [ms] | intervals | rhs evals | LU | estimate | true error |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for p in points:
+        lines.append(
+            f"| {p.tol:g} | {p.t_end:g} | {1e3 * p.seconds:.1f} | {p.nodes} | {p.nfev} "
+            f"| {p.nlu} | {p.estimate:.1e} | {p.error:.1e} |"
         )
     return lines
 
@@ -159,6 +212,24 @@ def report(results: dict) -> str:
         "Past about T_pe the approach to the steady state is exponential and the",
         "integrator's steps grow with t, so the cost grows only slowly (about",
         "logarithmically) with t_end.",
+        "",
+        '**The engine** (`method="lagrangian"`, solve\'s default: a run and its check run',
+        "ten times tighter; time: best of 3, both runs; the work columns are the reported",
+        "run's; the estimate is `Solution.error`'s for delta and the true error the",
+        "largest relative error of delta, both over the counted outputs (from 1e-3 T_pe",
+        "on), against the engine at rtol = 1e-12 on 128 intervals, itself good to about",
+        "1e-12, which bounds what the last row can show). Against `tol` (t_end = T_pe):",
+        "",
+        *_engine_table(results["engine_by_tol"]),
+        "",
+        "Against t_end (tol = 1e-6):",
+        "",
+        *_engine_table(results["engine_by_t_end"]),
+        "",
+        "The engine's cost grows by about 2-3x per two decades of `tol` (more intervals",
+        "and more steps of an order-5 method) and, like the finite volumes', slowly with",
+        "t_end past T_pe. Its intervals do not grow with t_end: the similarity start",
+        "resolves the early layers, and the profile only smooths after it.",
         "",
     ]
     return "\n".join(lines)
