@@ -58,134 +58,153 @@ def check_state(model, problem, row: dict, t: float, solid_tol: float = SOLID_TO
     StateCheckError
         Naming the failed check and the values.
     """
-    finite = np.isfinite(np.concatenate([np.ravel(v) for v in row.values()])).all()
-    bad = [] if finite else [k for k, v in row.items() if not np.all(np.isfinite(v))]
-    if bad:
-        if "phi" in bad and not np.isfinite(np.asarray(row["phi"])[-1]):
-            raise StateCheckError(
-                "the porosity at the wall has no value on the stable branch of the stress "
-                "law: the wall has closed (a flux above the largest steady flux?)",
-                "porosity",
-            )
-        raise StateCheckError(f"the fields {', '.join(bad)} are not finite", "integration")
-    phi = np.asarray(row["phi"], dtype=float)
-    if not (np.all(phi > 0.0) and np.all(phi < 1.0)):
-        raise StateCheckError(
-            f"the porosity left (0, 1): min {phi.min():.6g}, max {phi.max():.6g}", "porosity"
-        )
-    if model.exact:
-        J = np.asarray(row["J"], dtype=float)
-        limit = model.tension_limit_J
-        if np.any(J > limit * (1.0 + 1e-12)):
-            raise StateCheckError(
-                f"the state left the stable branch of the stress law: J = {J.max():.9g} "
-                f"beyond the tension limit {limit:.9g}, where the stress stops increasing",
-                "porosity",
-            )
-        _check_solid(model, row, solid_tol)
-    _check_edges(model, problem, row, t)
+    batch = {k: np.asarray(v)[None] for k, v in row.items()}
+    failed = first_failure(model, problem, batch, [t], solid_tol)
+    if failed is not None:
+        raise failed[1]
 
 
 def first_failure(
     model, problem, batch: dict, times, solid_tol: float = SOLID_TOL
 ) -> tuple[int, StateCheckError] | None:
-    """The first of several recorded states that fails :func:`check_state`, or None.
+    """The first of several recorded states that fails a check, or None.
 
     ``batch`` holds the fields of the states stacked along a first axis, one per time of
-    ``times``. They are checked together (the same conditions, vectorised); only where
-    some fail is :func:`check_state` run on them, in order, to name the first failure:
-    (its index, the error).
+    ``times``. Each check runs on all of them at once; the first state that fails one is
+    named by the first check it fails, in the order of the module docstring: (its index,
+    the error).
     """
     times = np.asarray(times, dtype=float)
-    ok = _rows_pass(model, problem, batch, times, solid_tol)
-    for i in np.flatnonzero(~ok):
-        try:
-            check_state(model, problem, {k: v[i] for k, v in batch.items()}, times[i], solid_tol)
-        except StateCheckError as exc:
-            return int(i), exc
-    return None
-
-
-def _rows_pass(model, problem, batch: dict, times: np.ndarray, tol: float) -> np.ndarray:
-    """Whether each state of ``batch`` passes :func:`check_state`'s conditions (vectorised)."""
     k = times.size
-    ok = np.ones(k, dtype=bool)
-    for v in batch.values():
-        ok &= np.isfinite(np.asarray(v, dtype=float).reshape(k, -1)).all(axis=1)
-    phi = np.asarray(batch["phi"], dtype=float)
-    ok &= ((phi > 0.0) & (phi < 1.0)).all(axis=1)
-    material = model.material
-    if model.exact:
-        J = np.asarray(batch["J"], dtype=float)
-        ok &= ~(J > model.tension_limit_J * (1.0 + 1e-12)).any(axis=1)
-        faces = np.asarray(batch.get("x_faces", np.empty((k, 0))), dtype=float)
-        if faces.shape[-1] >= 2:
-            solid = np.sum((1.0 - phi[:, 1:-1]) * np.diff(faces, axis=-1), axis=-1)
-            ok &= np.abs(solid - (1.0 - model.phi0) * material.L) <= tol * material.L
-    sigma = np.asarray(batch["sigma_xx"], dtype=float)
-    load = np.asarray(batch["load"], dtype=float)
-    scale = STRESS_TOL * np.maximum(np.abs(load), material.M)
+    fails = []  # (failed states, the message of one of them, the kind), in order
+    for check in (_finite, _porosity, _stable, _solid, _edges):
+        fails += check(model, problem, {n: np.asarray(v) for n, v in batch.items()}, times,
+                       k, solid_tol)  # fmt: skip
+    bad = np.zeros(k, dtype=bool)
+    for mask, _, _ in fails:
+        bad |= mask
+    if not bad.any():
+        return None
+    i = int(np.argmax(bad))
+    mask, message, kind = next(f for f in fails if f[0][i])
+    return i, StateCheckError(message(i), kind)
+
+
+def _finite(model, problem, batch, times, k, tol):
+    finite = {n: np.isfinite(v.astype(float)).reshape(k, -1).all(axis=1) for n, v in batch.items()}
+    bad = ~np.logical_and.reduce(list(finite.values()))
+    wall_closed = ~np.isfinite(batch["phi"].astype(float).reshape(k, -1)[:, -1])
+    closed = (
+        bad & wall_closed,
+        lambda i: (
+            "the porosity at the wall has no value on the stable branch of the stress "
+            "law: the wall has closed (a flux above the largest steady flux?)"
+        ),
+        "porosity",
+    )
+
+    def fields(i):
+        names = ", ".join(n for n, ok in finite.items() if not ok[i])
+        return f"the fields {names} are not finite"
+
+    return [closed, (bad & ~wall_closed, fields, "integration")]
+
+
+def _porosity(model, problem, batch, times, k, tol):
+    phi = batch["phi"].astype(float).reshape(k, -1)
+    bad = ~((phi > 0.0) & (phi < 1.0)).all(axis=1)
+    return [
+        (
+            bad,
+            lambda i: f"the porosity left (0, 1): min {phi[i].min():.6g}, max {phi[i].max():.6g}",
+            "porosity",
+        )
+    ]
+
+
+def _stable(model, problem, batch, times, k, tol):
+    if not model.exact:
+        return []
+    J, limit = batch["J"].astype(float).reshape(k, -1), model.tension_limit_J
+    bad = (J > limit * (1.0 + 1e-12)).any(axis=1)
+    return [
+        (
+            bad,
+            lambda i: (
+                f"the state left the stable branch of the stress law: J = "
+                f"{J[i].max():.9g} beyond the tension limit {limit:.9g}, where the stress stops "
+                "increasing"
+            ),
+            "porosity",
+        )
+    ]
+
+
+def _solid(model, problem, batch, times, k, tol):
+    faces = batch.get("x_faces", np.empty((k, 0))).astype(float).reshape(k, -1)
+    if not model.exact or faces.shape[-1] < 2:
+        return []
+    L, phi0 = model.material.L, model.phi0
+    cells = batch["phi"].astype(float).reshape(k, -1)[:, 1:-1]
+    solid = np.sum((1.0 - cells) * np.diff(faces, axis=-1), axis=-1)
+    expected = (1.0 - phi0) * L
+    bad = ~(np.abs(solid - expected) <= tol * L)
+    return [
+        (
+            bad,
+            lambda i: (
+                f"the solid volume {solid[i]:.12g} m is not the material's (1 - phi0) L "
+                f"= {expected:.12g} m (off by {abs(solid[i] - expected) / L:.2g} L, more than "
+                f"{tol:g} L)"
+            ),
+            "integration",
+        )
+    ]
+
+
+def _edges(model, problem, batch, times, k, tol):
+    M = model.material.M
+    sigma = batch["sigma_xx"].astype(float).reshape(k, -1)
+    load = batch["load"].astype(float).reshape(k)
+    scale = STRESS_TOL * np.maximum(np.abs(load), M)
     loads = [problem.at(t) for t in times]
     imposed = np.array([np.nan if ld.load is None else ld.load for ld in loads])
-    ok &= np.isnan(imposed) | (np.abs(load - imposed) <= scale)
     flux = np.array([np.nan if ld.flux is None else ld.flux for ld in loads])
-    q = np.asarray(batch["flux"], dtype=float)
-    ok &= np.isnan(flux) | (
-        np.abs(q - flux) <= STRESS_TOL * np.maximum(np.abs(flux), material.flux_scale)
-    )
-    ok &= np.abs(sigma[:, 0] - load) <= scale
-    if getattr(problem, "imposed", None) == "pressure_drop":
-        wall = load - np.asarray(batch["pressure_drop"], dtype=float)
-        ok &= np.abs(sigma[:, -1] - wall) <= scale
-    return ok
-
-
-def _check_solid(model, row: dict, tol: float) -> None:
-    faces = np.asarray(row.get("x_faces", ()), dtype=float)
-    if faces.size < 2:
-        return
-    L, phi0 = model.material.L, model.phi0
-    cells = np.asarray(row["phi"], dtype=float)[1:-1]
-    solid = float(np.sum((1.0 - cells) * np.diff(faces)))
-    expected = (1.0 - phi0) * L
-    if not abs(solid - expected) <= tol * L:
-        raise StateCheckError(
-            f"the solid volume {solid:.12g} m is not the material's (1 - phi0) L = "
-            f"{expected:.12g} m (off by {abs(solid - expected) / L:.2g} L, more than "
-            f"{tol:g} L)",
+    q = batch["flux"].astype(float).reshape(k)
+    flux_scale = STRESS_TOL * np.maximum(np.abs(flux), model.material.flux_scale)
+    out = [
+        (
+            ~np.isnan(imposed) & ~(np.abs(load - imposed) <= scale),
+            lambda i: f"the load {load[i]:.12g} Pa is not the imposed {imposed[i]:.12g} Pa",
             "integration",
-        )
-
-
-def _check_edges(model, problem, row: dict, t: float) -> None:
-    sigma = np.asarray(row["sigma_xx"], dtype=float)
-    load = float(row["load"])
-    scale = STRESS_TOL * max(abs(load), model.material.M)
-    loads = problem.at(t)
-    if loads.load is not None and not abs(load - loads.load) <= scale:
-        raise StateCheckError(
-            f"the load {load:.12g} Pa is not the imposed {loads.load:.12g} Pa", "integration"
-        )
-    if loads.flux is not None:
-        q = float(row["flux"])
-        if not abs(q - loads.flux) <= STRESS_TOL * max(abs(loads.flux), model.material.flux_scale):
-            raise StateCheckError(
-                f"the flux {q:.12g} m/s is not the imposed {loads.flux:.12g} m/s", "integration"
-            )
-    if not abs(sigma[0] - load) <= scale:
-        raise StateCheckError(
-            f"the effective stress at the free edge, {sigma[0]:.12g} Pa, is not the load "
-            f"{load:.12g} Pa",
+        ),
+        (
+            ~np.isnan(flux) & ~(np.abs(q - flux) <= flux_scale),
+            lambda i: f"the flux {q[i]:.12g} m/s is not the imposed {flux[i]:.12g} m/s",
             "integration",
-        )
+        ),
+        (
+            ~(np.abs(sigma[:, 0] - load) <= scale),
+            lambda i: (
+                f"the effective stress at the free edge, {sigma[i, 0]:.12g} Pa, is not "
+                f"the load {load[i]:.12g} Pa"
+            ),
+            "integration",
+        ),
+    ]
     if getattr(problem, "imposed", None) == "pressure_drop":
-        wall = load - float(row["pressure_drop"])
-        if not abs(sigma[-1] - wall) <= scale:
-            raise StateCheckError(
-                f"the effective stress at the wall, {sigma[-1]:.12g} Pa, is not load - "
-                f"pressure_drop = {wall:.12g} Pa",
+        wall = load - batch["pressure_drop"].astype(float).reshape(k)
+        out.append(
+            (
+                ~(np.abs(sigma[:, -1] - wall) <= scale),
+                lambda i: (
+                    f"the effective stress at the wall, {sigma[i, -1]:.12g} Pa, is not "
+                    f"load - pressure_drop = {wall[i]:.12g} Pa"
+                ),
                 "integration",
             )
+        )
+    return out
 
 
 def vanishing_diffusivity(model, edge: str, phi: float, d: float) -> str | None:
