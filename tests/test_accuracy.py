@@ -241,7 +241,7 @@ def test_outputs_all_within_fresh_layers_are_judged_at_the_last():
     m = pm.model("nonlinear-kKC")
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(0.5), pm.Step(load=0.0), pm.Hold(0.5))
     with pytest.warns(pm.AccuracyWarning):
-        sol = lagrangian(m, p, 1.0, [0.5002, 0.5005], tol=1e-6)
+        sol = lagrangian(m, p, 1.0, [0.50001, 0.50002], tol=1e-6)  # 1e-5 T_pe after the step
     assert sol.error.counted.tolist() == [False, True] and not sol.error.met
 
 

@@ -85,7 +85,9 @@ def test_a_multi_step_protocol_meets_its_tolerance():
         warnings.simplefilter("error", pm.AccuracyWarning)
         sol = pm.solve(m, p, 1.5, t, tol=1e-6)
     assert sol.error.met and sol.error.counted.all()
-    truth = pm.solve(m, p, 1.5, t, method="lagrangian", rtol=1e-11, atol=1e-13, nodes=96)
+    # (96 intervals are 4e-7 off in the flux just after the swelling step; 128 are within
+    # 1e-8 of 192)
+    truth = pm.solve(m, p, 1.5, t, method="lagrangian", rtol=1e-11, atol=1e-13, nodes=128)
     delta = np.abs(sol.delta - truth.delta) / np.abs(truth.delta)
     flux = np.abs(sol.flux - truth.flux) / np.abs(truth.flux).max()
     assert delta.max() <= 1e-6 and flux.max() <= 1e-6

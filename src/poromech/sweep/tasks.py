@@ -88,7 +88,8 @@ class Dynamics:
 
     Runs :func:`~poromech.solver.solve` to the last time and returns
     ``delta`` [m], ``flux`` [m/s] and ``pressure_drop`` [Pa] (less any that
-    is a parameter) along a dimension ``t``.
+    is a parameter) along a dimension ``t``. The options are checked when the
+    task is made, by the rules of :func:`~poromech.solver.method_options`.
 
     Parameters
     ----------
@@ -109,9 +110,6 @@ class Dynamics:
         The engine's: the accuracy asked (default 1e-6 when neither ``rtol``,
         ``atol`` nor ``nodes`` is given; :mod:`poromech.accuracy`), or its
         Chebyshev intervals.
-
-    The options are checked when the task is made, as :func:`~poromech.solver.solve`
-    would check them (:func:`~poromech.solver.method_options`).
     """
 
     times: tuple[float, ...] = (0.01, 0.1, 1.0)
