@@ -20,7 +20,9 @@ sys.argv = ["probe", "--bogus-option"]
 with warnings.catch_warnings():
     warnings.simplefilter("error")
     import poromech
-heavy = [m for m in ("matplotlib", "xarray", "tqdm", "h5netcdf", "pandas") if m in sys.modules]
+heavy = [
+    m for m in ("matplotlib", "xarray", "tqdm", "h5netcdf", "pandas", "numba") if m in sys.modules
+]
 print(json.dumps({"heavy": heavy, "new_files": sorted(set(os.listdir(".")) - before)}))
 """
 

@@ -42,12 +42,14 @@ Everything here is a function of plain arrays and the model's laws.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 
 from poromech import histories
 from poromech.checks import pressure_drop_limit, vanishing_diffusivity
+from poromech.engine import kernels
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
@@ -121,10 +123,19 @@ class Lagrangian:
         return self.v_of_phi(self.model.phi_of_stress(s, name))
 
     # --- the diffusivity ---------------------------------------------------------------
+    @cached_property
+    def kernel(self) -> kernels.Kernel | None:
+        """The compiled kernels' arguments when both laws are shipped ones that have them
+        (:mod:`poromech.engine.kernels`), else None: the laws are evaluated through numpy."""
+        return kernels.kernel_for(self.model)
+
     def diffusivity(self, v):
         """D(v) [m^2/s], with w = -D(v) dv/dX: k (d sigma'/dJ) / (mu J) for the exact
         kinematics (v = J, d sigma'/d phi = (d sigma'/dJ) J^2/(1 - phi0)), and
-        (1 - phi0) k (d sigma'/d phi) / mu for the linear model."""
+        (1 - phi0) k (d sigma'/d phi) / mu for the linear model. Compiled for the
+        shipped laws where numba is installed (the same arithmetic)."""
+        if kernels.ENABLED and self.kernel is not None and kernels.ready():
+            return kernels.diffusivity(v, self.kernel)
         m = self.model
         v = np.asarray(v, dtype=float)
         phi = self.phi_of_v(v)
@@ -136,7 +147,10 @@ class Lagrangian:
         r"""The Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'`
         [m^2/s], elementwise (Gauss-Legendre from the relaxed v = 1): the Darcy flux is
         :math:`w = -\partial G/\partial X`, which stays right where D vanishes at an edge
-        (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e)."""
+        (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e). Compiled
+        for the shipped laws where numba is installed (the same rule and arithmetic)."""
+        if kernels.ENABLED and self.kernel is not None and kernels.ready():
+            return kernels.potential(v, self.kernel, POTENTIAL_NODES, POTENTIAL_WEIGHTS)
         v = np.asarray(v, dtype=float)
         span = v - 1.0
         d = self.diffusivity(1.0 + span[..., None] * POTENTIAL_NODES)

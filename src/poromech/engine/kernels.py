@@ -1,0 +1,185 @@
+r"""Compiled kernels of the engine's diffusivity and Kirchhoff potential for the shipped laws.
+
+The engine's right-hand side is the Kirchhoff potential
+:math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'` at every unknown, by the
+Gauss-Legendre rule of :mod:`poromech.engine.formulation`: sixteen evaluations of
+the diffusivity per unknown per call, each a dozen numpy operations on small arrays
+through the law objects. Here the same arithmetic, operation for operation, is one
+compiled loop (numba), for the shipped laws only:
+
+- elasticity: Hencky, :math:`\mathrm{d}\sigma'_{xx}/\mathrm{d}J = \mathcal{M}(1-\ln J)/J^2`
+  (from Eq. 32, the law of Eq. 35's nonlinear models), or linear elasticity,
+  :math:`\mathrm{d}\sigma'_{xx}/\mathrm{d}J = \mathcal{M}/J^2` (Eq. 44);
+- permeability: constant, :math:`k = k_0`, or the normalised Kozeny-Carman law,
+  :math:`k = k_0 (1-\phi_{f,0})^2 \phi_f^3 / (\phi_{f,0}^3 (1-\phi_f)^2)` (Eqs. 12, 36);
+- kinematics: exact, :math:`\mathcal{D} = k(\phi_f)\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}J)/(\mu J)`
+  with :math:`\phi_f = 1 - (1-\phi_{f,0})/J` (Eq. 27), or linear,
+  :math:`\mathcal{D} = (1-\phi_{f,0})\,k(\phi_{f,0})\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}\phi_f)/\mu`
+  (Eqs. 42-43, the permeability frozen).
+
+The results agree with the numpy path to rounding (the logarithm and the order of the
+rule's sum may differ in the last bit), NaN and infinity where it gives them. numba
+is optional (the ``fast`` extra): without it, or with ``POROMECH_KERNELS=0`` in the
+environment, or for any other law (a user's, a subclass, a lab law), the engine
+evaluates the laws through numpy as before. numba is imported and the kernels are
+compiled (or loaded from numba's cache) at the first use, not when poromech imports.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from poromech.laws.elasticity import Hencky, LinearElastic
+from poromech.laws.permeability import Constant, KozenyCarman
+
+__all__ = ["ENABLED", "Kernel", "diffusivity", "kernel_for", "potential", "ready"]
+
+#: Whether the engine uses the compiled kernels for the shipped laws: numba is installed
+#: and POROMECH_KERNELS is not "0". Read at every call (a test may switch it).
+ENABLED = (
+    importlib.util.find_spec("numba") is not None and os.environ.get("POROMECH_KERNELS") != "0"
+)
+
+#: The elasticity laws and permeability laws with kernels, by their codes in the kernels.
+ELASTICITY_CODES = {LinearElastic: 0, Hencky: 1}
+PERMEABILITY_CODES = {Constant: 0, KozenyCarman: 1}
+
+
+@dataclass(frozen=True)
+class Kernel:
+    """A model's laws as the kernels' arguments.
+
+    exact : 1 for the exact kinematics (v = J), 0 for the linear model.
+    elasticity : 0 linear elasticity, 1 Hencky.
+    permeability : 0 constant, 1 Kozeny-Carman (exact kinematics only).
+    phi0, M, mu : the material's [-], [Pa], [Pa s].
+    kperm : k0 (constant), k0 (1 - phi0)^2/phi0^3 (Kozeny-Carman's prefactor, as the
+        law computes it), or the frozen k(phi0) of the linear model [m^2].
+    """
+
+    exact: int
+    elasticity: int
+    permeability: int
+    phi0: float
+    M: float
+    mu: float
+    kperm: float
+
+    def arguments(self) -> tuple:
+        return (
+            self.exact,
+            self.elasticity,
+            self.permeability,
+            self.phi0,
+            self.M,
+            self.mu,
+            self.kperm,
+        )
+
+
+def kernel_for(model) -> Kernel | None:
+    """The kernel's arguments for ``model``, or None unless both laws are exactly shipped
+    classes with kernels (not subclasses: a subclass may change the arithmetic)."""
+    e = ELASTICITY_CODES.get(type(model.elasticity))
+    p = PERMEABILITY_CODES.get(type(model.permeability))
+    if e is None or p is None:
+        return None
+    mat = model.material
+    if not model.exact:
+        kperm, p = float(model.permeability.k(mat.phi0, mat)), 0  # frozen (Eq. 43a)
+    elif p == 1:
+        kperm = float(KozenyCarman._c(mat))
+    else:
+        kperm = float(mat.k0)
+    return Kernel(int(model.exact), e, p, float(mat.phi0), float(mat.M), float(mat.mu), kperm)
+
+
+def diffusivity(v, kernel: Kernel):
+    """D(v) [m^2/s] elementwise, as :meth:`Lagrangian.diffusivity` computes it."""
+    v = np.asarray(v, dtype=float)
+    out = _compiled()[0](np.ascontiguousarray(v).reshape(-1), *kernel.arguments())
+    return out.reshape(v.shape) if v.ndim else out[0]
+
+
+def potential(v, kernel: Kernel, nodes: np.ndarray, weights: np.ndarray):
+    """G(v) [m^2/s] elementwise by the Gauss-Legendre rule (nodes, weights) on [0, 1]
+    from v = 1, as :meth:`Lagrangian.potential` computes it."""
+    v = np.asarray(v, dtype=float)
+    flat = np.ascontiguousarray(v).reshape(-1)
+    out = _compiled()[1](flat, nodes, weights, *kernel.arguments())
+    return out.reshape(v.shape) if v.ndim else out[0]
+
+
+def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm):
+    """D at one v: the numpy path's operations in its order (Lagrangian.diffusivity, the laws)."""
+    if exact:
+        J = v  # v = J; phi of J by Eq. 27
+        if permeability == 1:  # KozenyCarman.k (Eqs. 12, 36)
+            phi = 1.0 - (1.0 - phi0) / v
+            solid = 1.0 - phi
+            k = kperm * (phi * phi * phi) / (solid * solid)
+        else:  # Constant.k
+            k = kperm
+    else:  # the linearised J: phi of v, then J of phi (Eq. 27)
+        phi = phi0 + (1.0 - phi0) * (v - 1.0)
+        J = (1.0 - phi0) / (1.0 - phi)
+        k = kperm
+    if elasticity == 1:  # Hencky.dstress (from Eq. 32)
+        ds = M * (1.0 - np.log(J)) / (J * J)
+    else:  # LinearElastic.dstress (Eq. 44)
+        ds = M / (J * J)
+    if exact:  # k (d sigma'/dJ) / (mu J)
+        return k * ds / (mu * v)
+    # (1 - phi0) k0 (d sigma'/d phi) / mu, d sigma'/d phi = (d sigma'/dJ) J^2/(1 - phi0)
+    return k * (ds * (J * J) / (1.0 - phi0)) * ((1.0 - phi0) / mu)
+
+
+def _diffusivity(v, exact, elasticity, permeability, phi0, M, mu, kperm):
+    """D at every v (a 1-D array)."""
+    out = np.empty(v.size)
+    for i in range(v.size):
+        out[i] = _point(v[i], exact, elasticity, permeability, phi0, M, mu, kperm)
+    return out
+
+
+def _potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, kperm):
+    """G at every v (a 1-D array): span * sum_j w_j D(1 + span x_j), span = v - 1."""
+    out = np.empty(v.size)
+    for i in range(v.size):
+        span = v[i] - 1.0
+        total = 0.0
+        for j in range(nodes.size):
+            x = 1.0 + span * nodes[j]
+            total += _point(x, exact, elasticity, permeability, phi0, M, mu, kperm) * weights[j]
+        out[i] = span * total
+    return out
+
+
+def ready() -> bool:
+    """Whether the kernels run: numba imports (a broken install counts as none; the kernels
+    are then switched off) and the kernels are compiled or loaded. The first call does
+    the work, once per process."""
+    return _compiled() is not None
+
+
+@cache
+def _compiled():
+    """The compiled (diffusivity, potential), or None if numba does not import: numba
+    imported, and the kernels compiled or loaded from numba's on-disk cache, once per
+    process. ``_point`` is compiled first and bound in this module, so that the other
+    two call the compiled one."""
+    global ENABLED, _point
+    try:
+        import numba
+    except ImportError:
+        ENABLED = False
+        return None
+    # error_model="numpy": x/0 is inf and 0/0 NaN, as in numpy, not a ZeroDivisionError.
+    jit = numba.njit(cache=True, error_model="numpy")
+    _point = numba.njit(cache=True, error_model="numpy", inline="always")(_point)
+    return jit(_diffusivity), jit(_potential)
