@@ -143,3 +143,14 @@ def test_the_accuracy_benchmark_judges_the_estimate():
         assert r["t_tol"] > r["t_plain"] > 0  # the check costs a run
     text = bench.table(rows)
     assert "| 1e-06 | 1 | 1 |" in text and "| 0.0001 | 1 | 1 |" in text
+
+
+def test_the_kernels_benchmark_times_both_paths(capsys):
+    pytest.importorskip("numba")
+    bench = _load("bench_kernels")
+    rows = bench.rows(repeat=1, rounds=1)
+    assert [r["rtol"] for r in rows] == [1e-6, 1e-8]
+    assert all(r["numpy"] > 0.0 and r["kernels"] > 0.0 for r in rows)
+    assert all(r["delta_rel_diff"] <= 1e-12 for r in rows)  # the same solution to rounding
+    text = bench.report(rows, None)
+    assert text.count("x |") == 2
