@@ -2,9 +2,10 @@
 
 The problem of benchmarks/bench_engine.py (nonlinear-kKC consolidation under
 sigma'*/M = -0.5, phi0 = 0.5, to t/T_pe = 1, delta at the paper's seven output
-times), at its rows rtol = 1e-6 and 1e-8 (the engine's choice of N): the best of
-REPEAT solves with poromech.engine.kernels.ENABLED on and off, alternated, and the
-largest difference of delta between the two. Then, in fresh processes: the first
+times), at bench_engine.py's fastest runs to its targets (an error of 1e-6: rtol = 3e-5,
+N = 24; of 1e-8: rtol = 1e-6, the engine's N, also the defaults) and at rtol = 1e-8: the
+best of REPEAT solves with poromech.engine.kernels.ENABLED on and off, alternated, and
+the largest difference of delta between the two. Then, in fresh processes: the first
 solve with an empty numba cache (the kernels compiled) and with the cache filled
 (loaded), against the first solve without the kernels. One core: OpenBLAS is held to
 one thread before numpy loads.
@@ -38,7 +39,12 @@ from poromech.engine import kernels  # noqa: E402
 MODEL = "nonlinear-kKC"
 LOAD = -0.5
 T_END = 1.0
-ROWS = ((1e-6, 1e-8), (1e-8, 1e-10))
+#: (what, rtol, atol, nodes or None for the engine's choice)
+ROWS = (
+    ("error 1e-6 (fastest)", 3e-5, 3e-7, 24),
+    ("error 1e-8 (fastest), defaults", 1e-6, 1e-8, None),
+    ("rtol 1e-8", 1e-8, 1e-10, None),
+)
 REPEAT = 7
 ROUNDS = 3  # on/off alternated, so that a slow spell of the machine hits both
 
@@ -56,7 +62,7 @@ print(json.dumps({"import": t1 - t0, "first solve": t2 - t1}))
 """
 
 
-def solve(rtol, atol):
+def solve(rtol, atol, nodes=None):
     m = pm.model(MODEL, phi0=0.5)
     return pm.solve(
         m,
@@ -66,29 +72,39 @@ def solve(rtol, atol):
         method="lagrangian",
         rtol=rtol,
         atol=atol,
+        nodes=nodes,
     )
 
 
-def timed(rtol, atol, enabled: bool, repeat: int) -> tuple[float, np.ndarray]:
+def timed(rtol, atol, nodes, enabled: bool, repeat: int) -> tuple[float, np.ndarray]:
     saved, kernels.ENABLED = kernels.ENABLED, enabled
     try:
-        delta = solve(rtol, atol).delta  # warm: the similarity layer, the kernels compiled
-        return _common.best_time(lambda: solve(rtol, atol), repeat), delta
+        delta = solve(rtol, atol, nodes).delta  # warm: the similarity layer, the kernels
+        return _common.best_time(lambda: solve(rtol, atol, nodes), repeat), delta
     finally:
         kernels.ENABLED = saved
 
 
 def rows(repeat: int, rounds: int) -> list[dict]:
     out = []
-    for rtol, atol in ROWS:
+    for what, rtol, atol, nodes in ROWS:
         on, off = [], []
         for _ in range(rounds):
-            t_off, d_off = timed(rtol, atol, False, repeat)
-            t_on, d_on = timed(rtol, atol, True, repeat)
+            t_off, d_off = timed(rtol, atol, nodes, False, repeat)
+            t_on, d_on = timed(rtol, atol, nodes, True, repeat)
             off.append(t_off)
             on.append(t_on)
         diff = float(np.max(np.abs(d_on - d_off) / np.abs(d_off)))
-        out.append(dict(rtol=rtol, numpy=min(off), kernels=min(on), delta_rel_diff=diff))
+        out.append(
+            dict(
+                what=what,
+                settings=f"rtol={rtol:g} atol={atol:g} N={'auto' if nodes is None else nodes}",
+                rtol=rtol,
+                numpy=min(off),
+                kernels=min(on),
+                delta_rel_diff=diff,
+            )
+        )
     return out
 
 
@@ -116,15 +132,17 @@ def start_up() -> dict:
 def report(res: list[dict], startup: dict | None) -> str:
     lines = [
         f"Engine on {MODEL} consolidation, sigma'*/M = {LOAD}, to t/T_pe = {T_END:g}, "
-        "N = auto; best of the runs",
+        "best of the runs",
         "",
-        "| rtol | numpy laws [ms] | compiled kernels [ms] | speed-up | max rel. diff. of delta |",
-        "| --- | --- | --- | --- | --- |",
+        "| row | settings | numpy laws [ms] | compiled kernels [ms] | speed-up "
+        "| max rel. diff. of delta |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for r in res:
         lines.append(
-            f"| {r['rtol']:g} | {1e3 * r['numpy']:.1f} | {1e3 * r['kernels']:.1f} | "
-            f"{r['numpy'] / r['kernels']:.2f}x | {r['delta_rel_diff']:.1e} |"
+            f"| {r['what']} | {r['settings']} | {1e3 * r['numpy']:.1f} | "
+            f"{1e3 * r['kernels']:.1f} | {r['numpy'] / r['kernels']:.2f}x | "
+            f"{r['delta_rel_diff']:.1e} |"
         )
     if startup:
         lines += [
