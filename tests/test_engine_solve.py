@@ -402,8 +402,11 @@ def test_a_flux_past_the_largest_steady_flux_is_the_engines_own_error(flux):
 
 
 def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
+    from poromech.engine import fast_radau
     from poromech.engine.collocation import Collocation
 
+    monkeypatch.setattr(fast_radau, "ENABLED", False)  # the numpy steps call rhs (the
+    # compiled integrator's own Ctrl-C: tests/test_compiled.py)
     calls = {"n": 0}
     for name in ("rhs", "rhs_stages"):
         real = getattr(Collocation, name)

@@ -31,6 +31,7 @@ from scipy.special import erfcinv
 
 from poromech import fields
 from poromech.checks import first_failure
+from poromech.engine import fast_radau
 from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.flux_layer import FluxLayer
@@ -211,7 +212,7 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
                 if integrator is not None:
                     record.count(integrator)
                     h = integrator.step_size
-                integrator = _integrator(system, t_a, u, target, rtol, atol, h)
+                integrator = _integrator(system, t_a, u, target, rtol, atol, h, outs is not None)
             while integrator.status == "running":
                 step(integrator, system, _Sink(), None)
                 if outs is None and integrator.t < target:
@@ -245,9 +246,17 @@ def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
     record.last_u = integrator.y
 
 
-def _integrator(system, t, u, t_bound, rtol, atol, h):
+def _integrator(system, t, u, t_bound, rtol, atol, h, whole=False):
     """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known; a law that
-    raises as it starts (its first residual and Jacobian) is the model's failure there."""
+    raises as it starts (its first residual and Jacobian) is the model's failure there.
+    With ``whole`` (the steps between t and t_bound are not outputs), the compiled one
+    (:mod:`~poromech.engine.fast_radau`) where it applies: the same steps, one call."""
+    if whole and INTEGRATOR == "numpy" and fast_radau.usable(system):
+        first = None if h is None else min(h, t_bound - t)
+        e = system.boundaries(t)
+        return fast_radau.CompiledRadau(
+            system.col, e, t, u, t_bound, rtol=rtol, atol=atol, first_step=first
+        )
     try:
         return _started(system, t, u, t_bound, rtol, atol, h)
     except ModelRaised as exc:

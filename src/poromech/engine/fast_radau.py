@@ -1,0 +1,210 @@
+"""The compiled Radau IIA (:mod:`~poromech.engine.compiled`) behind the numpy one's interface.
+
+:class:`CompiledRadau` has the interface of :class:`~poromech.engine.radau.RadauIIA`
+(``step()``, ``status``, ``t``, ``y``, ``t_old``, ``step_size``, ``dense_output()``,
+``retarget``, ``nfev``/``njev``/``nlu``), but one ``step()`` takes every step to
+``t_bound`` in compiled code, stopping early only after a step whose end fails the
+driver's checks (the porosity, the wall's potential) or when the integration fails.
+The driver (:func:`poromech.stepping.step`) then checks the state reached as after any
+step, and locates a failure on the last step's polynomial, as for the numpy integrator:
+the same steps, the same results to rounding, the same errors at the same times.
+
+It is used (:func:`usable`) where that is so: the engine's own system (no
+sensitivities), the shipped laws with kernels (:mod:`~poromech.engine.kernels`), boundary
+data constant over the interval (a consolidation, a fluid-driven problem under a
+constant pressure drop or flux; a protocol's constant segment), edge conditions
+``"values"`` or ``"wall flux"``, and outputs landed on (the driver's steps between
+them are not its outputs). ``ENABLED = False`` (or ``POROMECH_KERNELS=0``) switches it off.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from poromech.engine import compiled, kernels
+from poromech.engine.formulation import POTENTIAL_NODES, POTENTIAL_WEIGHTS
+from poromech.engine.radau import RadauIIA, _Constant, _Dense
+
+__all__ = ["ENABLED", "KINDS", "CompiledRadau", "usable"]
+
+#: Whether the driver uses the compiled integrator where it can (a test may switch it).
+ENABLED = True
+#: The edge conditions it handles: an imposed load at the free edge, and at the wall an
+#: imposed pressure drop or flux.
+KINDS = ("values", "wall flux")
+
+_F = {name: i for i, name in enumerate(compiled.FLOATS)}
+_I = {name: i for i, name in enumerate(compiled.INTS)}
+
+
+def usable(system) -> bool:
+    """Whether :class:`CompiledRadau` integrates ``system`` (a driver's ``_System``) as the
+    numpy integrator would: see the module docstring."""
+    col = getattr(system, "col", None)
+    loads = getattr(system, "boundaries", None)
+    problem = getattr(loads, "problem", None)
+    return (
+        ENABLED
+        and kernels.ENABLED
+        and getattr(system, "m", None) is None  # sensitivities ride along: not here
+        and col is not None
+        and col.kind in KINDS
+        and problem is not None
+        and problem.is_constant
+        and col.f.kernel is not None
+        and compiled.functions() is not None
+    )
+
+
+class CompiledRadau:
+    """Radau IIA of order 5 on dv/dt = K G(v) + Kc c with c constant, compiled.
+
+    Parameters
+    ----------
+    col : Collocation
+        The collocated problem (its K, Kc, the edges' rows for the wall's check).
+    edges : Edges
+        The boundary data (constant).
+    t0, y0, t_bound, rtol, atol, first_step
+        As for :class:`~poromech.engine.radau.RadauIIA`.
+    """
+
+    TOO_SMALL_STEP = RadauIIA.TOO_SMALL_STEP
+
+    def __init__(self, col, edges, t0, y0, t_bound, *, rtol, atol, first_step=None):
+        y0 = np.asarray(y0)
+        if np.iscomplexobj(y0) or y0.ndim != 1 or not np.isfinite(y0).all():
+            raise ValueError("y0 must be a real, finite, one-dimensional array")
+        self._advance, start = compiled.functions()
+        n = self.n = y0.size
+        self.t_old, self.t, self.t_bound = None, float(t0), float(t_bound)
+        self.status = "running"
+        self._y = np.array(y0, dtype=float)
+        self.y = self._y.copy()
+        self._f = np.empty(n)
+        self._J = np.empty((n, n))
+        self._LUr, self._LUc = np.empty((n, n)), np.empty((n, n), dtype=complex)
+        self._pivr, self._pivc = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+        self._Q, self._y_sol = np.zeros((n, 3)), np.zeros(n)
+        self._ws = (
+            *(np.zeros((3, n)) for _ in range(4)),  # Z, W, F, dW
+            np.zeros(n),  # G
+            np.zeros(n),  # the real right side
+            np.zeros(n, dtype=complex),  # the complex right side
+            np.zeros((3, n)),  # the predicted stages
+            np.zeros((3, n)),  # the new state, the error, E Z / h
+            np.zeros(n),  # the error's scale
+        )
+        self._K, self._Kc = np.ascontiguousarray(col.K), np.ascontiguousarray(col.Kc)
+        self._c = np.ascontiguousarray(col.data(edges), dtype=float)
+        self._rule = (POTENTIAL_NODES, POTENTIAL_WEIGHTS)
+        self._law = col.f.kernel.arguments()
+        self._checks = (_edge_values(edges), _wall(col, self._c))
+        start(
+            self._y,
+            self._f,
+            self._J,
+            self._K,
+            self._Kc,
+            self._c,
+            self._rule,
+            self._law,
+            self._ws[4],
+        )
+        if first_step is None:  # RadauIIA's estimate
+            scale = atol + rtol * np.abs(self._y)
+            d0, d1 = _norm(self._y, scale), _norm(self._f, scale)
+            first_step = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+        self._fs = np.full(len(compiled.FLOATS), np.nan)
+        self._fs[_F["t"]] = self.t
+        self._fs[_F["h_abs"]] = min(float(first_step), abs(t_bound - t0))
+        self._fs[_F["rtol"]], self._fs[_F["atol"]] = rtol, atol
+        self._fs[_F["newton_tol"]] = max(10 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
+        self._ints = np.zeros(len(compiled.INTS), dtype=np.int64)
+        self._ints[_I["nfev"]] = self._ints[_I["njev"]] = 1
+        self._ints[_I["current_jac"]] = 1
+
+    nfev = property(lambda self: int(self._ints[_I["nfev"]]))
+    njev = property(lambda self: int(self._ints[_I["njev"]]))
+    nlu = property(lambda self: int(self._ints[_I["nlu"]]))
+    steps = property(lambda self: int(self._ints[_I["steps"]]), doc="The steps taken.")
+
+    @property
+    def step_size(self):
+        """The length of the last step (None before the first)."""
+        return None if self.t_old is None else abs(self.t - self.t_old)
+
+    def retarget(self, t_bound: float) -> None:
+        """Go on to a later ``t_bound``, keeping the step size, the Jacobian and its LUs."""
+        self.t_bound = float(t_bound)
+        self.status = "running"
+
+    def step(self):
+        """Steps to ``t_bound``, or to the first step whose end fails the checks: None, or why
+        the integration failed (``status`` then "failed")."""
+        if self.status != "running":
+            raise RuntimeError("Attempt to step on a failed or finished solver.")
+        if self.n == 0 or self.t == self.t_bound:  # nothing to integrate
+            self.t_old, self.t, self.status = self.t, self.t_bound, "finished"
+            return None
+        fs = self._fs
+        fs[_F["t_bound"]] = self.t_bound
+        with np.errstate(all="ignore"):
+            code = self._advance(
+                self._y,
+                self._f,
+                self._J,
+                self._LUr,
+                self._pivr,
+                self._LUc,
+                self._pivc,
+                self._Q,
+                self._y_sol,
+                fs,
+                self._ints,
+                self._ws,
+                self._K,
+                self._Kc,
+                self._c,
+                self._rule,
+                self._law,
+                self._checks,
+            )
+        if self._ints[_I["has_sol"]]:
+            self.t_old = float(fs[_F["sol_t_old"]])
+        self.t, self.y = float(fs[_F["t"]]), self._y.copy()
+        if code == compiled.FAILED:
+            self.status = "failed"
+            return self.TOO_SMALL_STEP
+        if self.t - self.t_bound >= 0:
+            self.status = "finished"
+        return None
+
+    def dense_output(self):
+        """The last step's collocation polynomial: y(t) for a time or an array of times."""
+        if self.t_old is None:
+            raise RuntimeError("Dense output is available after a successful step was made.")
+        if self.t == self.t_old:
+            return _Constant(self.t_old, self.t, self.y)
+        fs = self._fs
+        t_old, t = float(fs[_F["sol_t_old"]]), float(fs[_F["sol_t"]])
+        return _Dense(t_old, t, self._y_sol.copy(), self._Q.copy())
+
+
+def _norm(x, scale) -> np.floating:
+    r = (x / scale).ravel()
+    return np.sqrt(r @ r / r.size)
+
+
+def _edge_values(edges) -> np.ndarray:
+    """The imposed edge values, checked with the interior ones (as ``_System.porosity``)."""
+    return np.array([v for v in (edges.v_left, edges.v_right) if v is not None], dtype=float)
+
+
+def _wall(col, c) -> np.ndarray:
+    """The wall's check for :func:`compiled._passes`: (on, P_N, R_N, c, g_lo, g_hi); off where
+    the wall's value is imposed."""
+    if col.kind == "values":
+        return np.zeros(col.size + 7)
+    g_lo, g_hi = col._potential_bounds
+    return np.array([1.0, *col.P[1], *col.R[1], *c, g_lo, g_hi], dtype=float)
