@@ -313,7 +313,7 @@ def _step(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule,
         error_norm = _norm(ws[8][1:2], scale)
         safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
         if rejected and error_norm > 1:
-            ints[_NFEV] += 1
+            ints[_NFEV] += 2  # counted as RadauIIA counts it (its fun() counts it, too)
             for i in range(n):
                 ws[3][0, i] = y[i] + err[i]
             _rhs(ws[3][0], ws[3][1], g, K, Kc, c, nodes, weights, law)
