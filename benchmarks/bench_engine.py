@@ -33,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import driver  # noqa: E402
+from poromech.engine import driver, fast_radau  # noqa: E402
 from poromech.engine.collocation import Collocation  # noqa: E402
 from poromech.engine.formulation import Lagrangian  # noqa: E402
 
@@ -123,14 +123,15 @@ def count_steps(fun) -> int:
 def engine_run(rtol, atol, nodes, ref, repeat=REPEAT, integrator="numpy") -> Run:
     m, problem = case()
 
-    def run():
-        saved, driver.INTEGRATOR = driver.INTEGRATOR, integrator
+    def run():  # the numpy integrators (the compiled intervals: bench_kernels.py)
+        saved = driver.INTEGRATOR, fast_radau.ENABLED
+        driver.INTEGRATOR, fast_radau.ENABLED = integrator, False
         try:
             return pm.solve(
                 m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
             )
         finally:
-            driver.INTEGRATOR = saved
+            driver.INTEGRATOR, fast_radau.ENABLED = saved
 
     sol = run()  # warm: the similarity layer is cached per model and edge value
     seconds = _common.best_time(run, repeat)
@@ -274,6 +275,14 @@ def floor(nodes: int, run: Run) -> dict[str, float]:
 
 
 def run(quick: bool = False) -> dict:
+    saved, fast_radau.ENABLED = fast_radau.ENABLED, False  # the numpy integrators throughout
+    try:
+        return _run(quick)
+    finally:
+        fast_radau.ENABLED = saved
+
+
+def _run(quick: bool) -> dict:
     m, problem = case()
     ref = _common.reference(
         m, problem, T_END, T_EVAL, QUICK_REFERENCE_CELLS if quick else REFERENCE_CELLS
@@ -423,10 +432,10 @@ def report(res: dict) -> str:
             "per step at that count. The arithmetic of a step at these sizes is",
             f"about {step_us:.0f} us in numpy (above), most of it the Python overhead of numpy "
             "calls on",
-            "arrays of 30-50 numbers, so the targets need compiled kernels (a residual, a",
-            "Jacobian and the Radau step in one compiled function; numba is not in the venv",
-            "and would be a new dependency) or markedly fewer steps (the start at t_s is",
-            "already exact; the steps after it are set by the order-5 error control).",
+            "arrays of 30-50 numbers, so the targets need compiled code (the whole interval",
+            "between outputs in one numba function, poromech.engine.compiled, with the fast",
+            "extra: timed by benchmarks/bench_kernels.py) or markedly fewer steps (the start",
+            "at t_s is already exact; the steps after it are set by the order-5 error control).",
         ]
     return "\n".join(lines) + "\n"
 

@@ -1,14 +1,17 @@
-"""Time the engine with and without the compiled law kernels (numba), in one process.
+"""Time the engine with and without the compiled law kernels and Radau IIA (numba), in one process.
 
 The problem of benchmarks/bench_engine.py (nonlinear-kKC consolidation under
 sigma'*/M = -0.5, phi0 = 0.5, to t/T_pe = 1, delta at the paper's seven output
 times), at bench_engine.py's fastest runs to its targets (an error of 1e-6: rtol = 3e-5,
-N = 24; of 1e-8: rtol = 1e-6, the engine's N, also the defaults) and at rtol = 1e-8: the
-best of REPEAT solves with poromech.engine.kernels.ENABLED on and off, alternated, and
-the largest difference of delta between the two. Then, in fresh processes: the first
-solve with an empty numba cache (the kernels compiled) and with the cache filled
-(loaded), against the first solve without the kernels. One core: OpenBLAS is held to
-one thread before numpy loads.
+N = 24; of 1e-8: rtol = 1e-6, the engine's N, also the defaults), at rtol = 1e-8, and
+as ``solve`` makes it by default (tol = 1e-6: a run and its check run): the best of
+REPEAT solves three ways, alternated: the laws through numpy (POROMECH_KERNELS=0), the
+compiled law kernels in the numpy Radau IIA (poromech.engine.kernels), and the whole
+interval between outputs compiled (poromech.engine.compiled, the default with numba);
+the largest difference of delta from the numpy run. For the fastest run, where its time
+goes (the compiled intervals, the rest in Python). Then, in fresh processes: the first
+solve with an empty numba cache (compiled) and with the cache filled (loaded), against
+the first solve without numba. One core: OpenBLAS is held to one thread before numpy loads.
 
     python benchmarks/bench_kernels.py           # about 30 s; prints the table
     python benchmarks/bench_kernels.py --quick   # one repeat, no fresh processes
@@ -34,7 +37,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import kernels  # noqa: E402
+from poromech.engine import fast_radau, kernels  # noqa: E402
 
 MODEL = "nonlinear-kKC"
 LOAD = -0.5
@@ -44,7 +47,10 @@ ROWS = (
     ("error 1e-6 (fastest)", 3e-5, 3e-7, 24),
     ("error 1e-8 (fastest), defaults", 1e-6, 1e-8, None),
     ("rtol 1e-8", 1e-8, 1e-10, None),
+    ("solve's default: tol 1e-6", None, None, None),
 )
+#: The three ways: (label, kernels on, compiled interval on).
+WAYS = (("numpy", False, False), ("kernels", True, False), ("compiled", True, True))
 REPEAT = 7
 ROUNDS = 3  # on/off alternated, so that a slow spell of the machine hits both
 
@@ -64,48 +70,90 @@ print(json.dumps({"import": t1 - t0, "first solve": t2 - t1}))
 
 def solve(rtol, atol, nodes=None):
     m = pm.model(MODEL, phi0=0.5)
+    problem = pm.Consolidation(LOAD * m.material.M)
+    if rtol is None:  # the default: tol = 1e-6, a run and its check run
+        return pm.solve(m, problem, T_END, _common.T_EVAL)
     return pm.solve(
-        m,
-        pm.Consolidation(LOAD * m.material.M),
-        T_END,
-        _common.T_EVAL,
-        method="lagrangian",
-        rtol=rtol,
-        atol=atol,
-        nodes=nodes,
+        m, problem, T_END, _common.T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
     )
 
 
-def timed(rtol, atol, nodes, enabled: bool, repeat: int) -> tuple[float, np.ndarray]:
-    saved, kernels.ENABLED = kernels.ENABLED, enabled
+def switched(fun, kernels_on: bool, compiled_on: bool):
+    saved = kernels.ENABLED, fast_radau.ENABLED
+    kernels.ENABLED, fast_radau.ENABLED = kernels_on, compiled_on
     try:
+        return fun()
+    finally:
+        kernels.ENABLED, fast_radau.ENABLED = saved
+
+
+def timed(rtol, atol, nodes, way, repeat: int) -> tuple[float, np.ndarray]:
+    _, on, whole = way
+
+    def run():
         delta = solve(rtol, atol, nodes).delta  # warm: the similarity layer, the kernels
         return _common.best_time(lambda: solve(rtol, atol, nodes), repeat), delta
-    finally:
-        kernels.ENABLED = saved
+
+    return switched(run, on, whole)
 
 
 def rows(repeat: int, rounds: int) -> list[dict]:
     out = []
     for what, rtol, atol, nodes in ROWS:
-        on, off = [], []
+        best = {label: np.inf for label, _, _ in WAYS}
+        deltas = {}
         for _ in range(rounds):
-            t_off, d_off = timed(rtol, atol, nodes, False, repeat)
-            t_on, d_on = timed(rtol, atol, nodes, True, repeat)
-            off.append(t_off)
-            on.append(t_on)
-        diff = float(np.max(np.abs(d_on - d_off) / np.abs(d_off)))
-        out.append(
-            dict(
-                what=what,
-                settings=f"rtol={rtol:g} atol={atol:g} N={'auto' if nodes is None else nodes}",
-                rtol=rtol,
-                numpy=min(off),
-                kernels=min(on),
-                delta_rel_diff=diff,
-            )
+            for way in WAYS:
+                t, deltas[way[0]] = timed(rtol, atol, nodes, way, repeat)
+                best[way[0]] = min(best[way[0]], t)
+        diff = max(
+            float(np.max(np.abs(deltas[k][1:] - deltas["numpy"][1:]) / deltas["numpy"][1:]))
+            for k in ("kernels", "compiled")
         )
+        settings = "tol=1e-6" if rtol is None else f"rtol={rtol:g} atol={atol:g} "
+        if rtol is not None:
+            settings += f"N={'auto' if nodes is None else nodes}"
+        out.append(dict(what=what, settings=settings, rtol=rtol, **best, delta_rel_diff=diff))
     return out
+
+
+class _Timed(fast_radau.CompiledRadau):
+    """The compiled integrator, timed: the integrators made, the seconds in their steps."""
+
+    made: list = []
+    seconds = 0.0
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        _Timed.made.append(self)
+
+    def step(self):
+        t0 = time.perf_counter()
+        try:
+            return super().step()
+        finally:
+            _Timed.seconds += time.perf_counter() - t0
+
+
+def parts(rtol=3e-5, atol=3e-7, nodes=24, repeat: int = REPEAT) -> dict:
+    """The fastest run's time, its steps, and its time in the compiled intervals."""
+    saved = fast_radau.CompiledRadau
+    fast_radau.CompiledRadau = _Timed
+    try:
+        solve(rtol, atol, nodes)
+        best = None
+        for _ in range(repeat):
+            _Timed.made, _Timed.seconds = [], 0.0
+            t0 = time.perf_counter()
+            sol = solve(rtol, atol, nodes)
+            total = time.perf_counter() - t0
+            if best is None or total < best["total"]:
+                steps = sum(c.steps for c in _Timed.made)
+                best = dict(total=total, compiled=_Timed.seconds, steps=steps)
+    finally:
+        fast_radau.CompiledRadau = saved
+    best["nodes"] = sol.x.shape[1] - 1
+    return best
 
 
 def fresh(env_extra: dict) -> dict:
@@ -129,21 +177,32 @@ def start_up() -> dict:
     return {"without kernels": plain, "compiled (empty cache)": compiled, "from cache": cached}
 
 
-def report(res: list[dict], startup: dict | None) -> str:
+def report(res: list[dict], startup: dict | None, split: dict | None = None) -> str:
     lines = [
         f"Engine on {MODEL} consolidation, sigma'*/M = {LOAD}, to t/T_pe = {T_END:g}, "
         "best of the runs",
         "",
-        "| row | settings | numpy laws [ms] | compiled kernels [ms] | speed-up "
-        "| max rel. diff. of delta |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| row | settings | numpy laws [ms] | compiled kernels [ms] | compiled intervals [ms] "
+        "| speed-up | max rel. diff. of delta |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in res:
         lines.append(
             f"| {r['what']} | {r['settings']} | {1e3 * r['numpy']:.1f} | "
-            f"{1e3 * r['kernels']:.1f} | {r['numpy'] / r['kernels']:.2f}x | "
-            f"{r['delta_rel_diff']:.1e} |"
+            f"{1e3 * r['kernels']:.1f} | {1e3 * r['compiled']:.1f} | "
+            f"{r['numpy'] / r['compiled']:.1f}x | {r['delta_rel_diff']:.1e} |"
         )
+    if split:
+        rest = split["total"] - split["compiled"]
+        lines += [
+            "",
+            f"The fastest run (rtol=3e-5, N={split['nodes']}), compiled: "
+            f"{1e3 * split['total']:.2f} ms in all, {1e3 * split['compiled']:.2f} ms in the "
+            f"compiled intervals ({split['steps']} steps, "
+            f"{1e6 * split['compiled'] / max(split['steps'], 1):.0f} us per step), "
+            f"{1e3 * rest:.2f} ms in Python (the similarity start, the outputs' fields and "
+            "checks, the driver).",
+        ]
     if startup:
         lines += [
             "",
@@ -164,8 +223,9 @@ def main(argv=None) -> int:
         return 1
     t0 = time.perf_counter()
     res = rows(1 if args.quick else REPEAT, 1 if args.quick else ROUNDS)
+    split = parts(repeat=1 if args.quick else REPEAT)
     startup = None if args.quick else start_up()
-    print(report(res, startup))
+    print(report(res, startup, split))
     print(f"\n({time.perf_counter() - t0:.0f} s)")
     return 0
 

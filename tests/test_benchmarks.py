@@ -149,8 +149,10 @@ def test_the_kernels_benchmark_times_both_paths(capsys):
     pytest.importorskip("numba")
     bench = _load("bench_kernels")
     rows = bench.rows(repeat=1, rounds=1)
-    assert [r["rtol"] for r in rows] == [3e-5, 1e-6, 1e-8]
-    assert all(r["numpy"] > 0.0 and r["kernels"] > 0.0 for r in rows)
+    assert [r["rtol"] for r in rows] == [3e-5, 1e-6, 1e-8, None]
+    assert all(r["numpy"] > 0.0 and r["kernels"] > 0.0 and r["compiled"] > 0.0 for r in rows)
     assert all(r["delta_rel_diff"] <= 1e-12 for r in rows)  # the same solution to rounding
-    text = bench.report(rows, None)
-    assert text.count("x |") == 3
+    split = bench.parts(repeat=1)
+    assert 0.0 < split["compiled"] < split["total"] and split["steps"] > 0
+    text = bench.report(rows, None, split)
+    assert text.count("x |") == 4 and "us per step" in text
