@@ -420,9 +420,9 @@ def functions():
             fun
         )
 
-    _abs1 = jit(_abs1, inline=True)
+    _abs1 = jit(_abs1)
     _factor, _solve = jit(_factor), jit(_solve)
-    _potential = jit(_potential, inline=True)
+    _potential = jit(_potential)
     _rhs, _jacobian, _norm = jit(_rhs), jit(_jacobian), jit(_norm)
     _predict_factor = jit(_predict_factor)
     _newton, _step, _passes = jit(_newton), jit(_step), jit(_passes)
