@@ -34,7 +34,7 @@ import _common  # noqa: E402
 from bench_contenders import dense_jacobian_run  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import driver, fast_radau, start  # noqa: E402
+from poromech.engine import driver, fast_radau, kernels, start  # noqa: E402
 from poromech.engine.collocation import Collocation  # noqa: E402
 from poromech.engine.formulation import Lagrangian  # noqa: E402
 
@@ -189,8 +189,12 @@ def default_run(ref, repeat=REPEAT) -> Run:
     """``solve`` with no settings: the engine to tol = 1e-6, its check run included."""
     m, problem = case()
 
-    def run():
-        return pm.solve(m, problem, T_END, T_EVAL)
+    def run():  # on the numpy integrator, as the other rows (compiled: bench_kernels.py)
+        saved, fast_radau.ENABLED = fast_radau.ENABLED, False
+        try:
+            return pm.solve(m, problem, T_END, T_EVAL)
+        finally:
+            fast_radau.ENABLED = saved
 
     sol = run()
     seconds = _common.best_time(run, repeat)
@@ -551,6 +555,7 @@ def main(argv=None) -> int:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="coarse reference, few settings")
     args = parser.parse_args(argv)
+    kernels.ENABLED = False  # the numpy path throughout (the compiled one: bench_kernels.py)
     res = run(quick=args.quick)
     text = report(res)
     print(text)

@@ -443,23 +443,30 @@ def sensitivities(
 def _solve_lagrangian(
     model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, variants=None
 ):
+    import time
+
+    from poromech.engine import kernels
     from poromech.engine.driver import solve_lagrangian
 
     if not isinstance(problem, Protocol) and problem.control == "displacement":
         # (the run's clock starts at 0 whatever the state's time: so do the histories)
         check_continuous(model, problem, 0.0 if initial is None else float(initial.delta), 0.0)
-    return solve_lagrangian(
-        model,
-        problem,
-        t_end,
-        t_eval,
-        nodes=nodes,
-        rtol=rtol,
-        atol=atol,
-        progress=progress,
-        variants=variants,
-        initial=initial,
-    )
+    started = time.perf_counter()
+    try:
+        return solve_lagrangian(
+            model,
+            problem,
+            t_end,
+            t_eval,
+            nodes=nodes,
+            rtol=rtol,
+            atol=atol,
+            progress=progress,
+            variants=variants,
+            initial=initial,
+        )
+    finally:  # the engine's time, toward loading its compiled code (kernels.LOAD_AFTER)
+        kernels.spend(time.perf_counter() - started)
 
 
 class _Recorder:

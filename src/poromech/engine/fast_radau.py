@@ -52,6 +52,7 @@ def usable(system) -> bool:
         and problem is not None
         and problem.is_constant
         and col.f.kernel is not None
+        and kernels.active()
         and compiled.functions() is not None
     )
 

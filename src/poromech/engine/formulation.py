@@ -134,7 +134,7 @@ class Lagrangian:
         kinematics (v = J, d sigma'/d phi = (d sigma'/dJ) J^2/(1 - phi0)), and
         (1 - phi0) k (d sigma'/d phi) / mu for the linear model. Compiled for the
         shipped laws where numba is installed (the same arithmetic)."""
-        if kernels.ENABLED and self.kernel is not None and kernels.ready():
+        if self.kernel is not None and kernels.active():
             return kernels.diffusivity(v, self.kernel)
         m = self.model
         v = np.asarray(v, dtype=float)
@@ -149,7 +149,7 @@ class Lagrangian:
         :math:`w = -\partial G/\partial X`, which stays right where D vanishes at an edge
         (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e). Compiled
         for the shipped laws where numba is installed (the same rule and arithmetic)."""
-        if kernels.ENABLED and self.kernel is not None and kernels.ready():
+        if self.kernel is not None and kernels.active():
             return kernels.potential(v, self.kernel, POTENTIAL_NODES, POTENTIAL_WEIGHTS)
         v = np.asarray(v, dtype=float)
         span = v - 1.0

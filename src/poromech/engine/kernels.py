@@ -21,8 +21,18 @@ The results agree with the numpy path to rounding (the logarithm and the order o
 rule's sum may differ in the last bit), NaN and infinity where it gives them. numba
 is optional (the ``fast`` extra): without it, or with ``POROMECH_KERNELS=0`` in the
 environment, or for any other law (a user's, a subclass, a lab law), the engine
-evaluates the laws through numpy as before. numba is imported and the kernels are
-compiled (or loaded from numba's cache) at the first use, not when poromech imports.
+evaluates the laws through numpy as before.
+
+**When numba is loaded.** Loading it costs a process about 0.4 s (its import, 0.15 s,
+and its first dispatch, which loads the cached code, 0.23 s: benchmarks/README.md),
+more than a whole engine solve (about 30 ms), so a process that solves a few times is
+faster without it. By default (``POROMECH_KERNELS`` unset or ``"auto"``) the engine
+runs on numpy until it has spent ``LOAD_AFTER`` seconds in this process, about the
+load's cost, and then loads numba: the rule of renting until the rent paid equals the
+price, which never costs more than twice the better of the two choices made with
+hindsight. Fits, sweeps and long protocols switch within their first solves; one solve
+in a fresh process stays within the start-up target. ``POROMECH_KERNELS=1`` loads numba
+at the first solve, and ``0`` never. The two paths give the same results to rounding.
 """
 
 from __future__ import annotations
@@ -37,13 +47,31 @@ import numpy as np
 from poromech.laws.elasticity import Hencky, LinearElastic
 from poromech.laws.permeability import Constant, KozenyCarman
 
-__all__ = ["ENABLED", "Kernel", "diffusivity", "kernel_for", "potential", "ready"]
+__all__ = [
+    "ENABLED",
+    "LOAD_AFTER",
+    "MODE",
+    "Kernel",
+    "active",
+    "diffusivity",
+    "kernel_for",
+    "potential",
+    "ready",
+    "spend",
+]
 
-#: Whether the engine uses the compiled kernels for the shipped laws: numba is installed
+#: Whether the engine may use the compiled kernels for the shipped laws: numba is installed
 #: and POROMECH_KERNELS is not "0". Read at every call (a test may switch it).
 ENABLED = (
     importlib.util.find_spec("numba") is not None and os.environ.get("POROMECH_KERNELS") != "0"
 )
+#: When numba is loaded: "auto" (after ``LOAD_AFTER`` seconds in the engine) or "1" (at the
+#: first solve); from POROMECH_KERNELS (see the module docstring).
+MODE = "1" if os.environ.get("POROMECH_KERNELS") == "1" else "auto"
+#: The engine time [s] after which "auto" loads numba: about what loading it costs.
+LOAD_AFTER = 0.4
+#: The engine time spent in this process so far [s] (see :func:`spend`).
+_spent = [0.0]
 
 #: The elasticity laws and permeability laws with kernels, by their codes in the kernels.
 ELASTICITY_CODES = {LinearElastic: 0, Hencky: 1}
@@ -158,6 +186,22 @@ def _potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, 
             total += _point(x, exact, elasticity, permeability, phi0, M, mu, kperm) * weights[j]
         out[i] = span * total
     return out
+
+
+def spend(seconds: float) -> None:
+    """Count ``seconds`` of engine time (the driver, after each run) toward ``LOAD_AFTER``."""
+    _spent[0] += seconds
+
+
+def active() -> bool:
+    """Whether the engine uses the compiled code now: numba is allowed, and loaded already,
+    or worth loading (``MODE`` "1", or "auto" after ``LOAD_AFTER`` seconds of engine time);
+    then it is loaded (:func:`ready`)."""
+    if not ENABLED:
+        return False
+    if MODE == "auto" and _spent[0] < LOAD_AFTER and _compiled.cache_info().currsize == 0:
+        return False
+    return ready()
 
 
 def ready() -> bool:
