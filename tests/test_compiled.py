@@ -333,3 +333,31 @@ def test_without_the_kernels_numba_is_not_even_imported(hidden):
     )
     assert run.returncode == 0, run.stderr
     assert run.stdout.split()[-1] == "False"
+
+
+TIERS = """
+import sys
+import poromech as pm
+from poromech.engine import kernels
+m, p = pm.model("nonlinear-kKC"), pm.Consolidation(-0.5)
+pm.solve(m, p, 1.0, [0.1, 1.0])
+first = "numba" in sys.modules
+kernels.LOAD_AFTER = 3 * kernels._spent[0]  # (a few solves' worth, whatever the machine)
+while kernels._spent[0] < kernels.LOAD_AFTER:  # (its last run may load numba already)
+    pm.solve(m, p, 1.0, [0.1, 1.0])
+pm.solve(m, p, 1.0, [0.1, 1.0])
+print(first, "numba" in sys.modules, kernels.active())
+"""
+
+
+@pytest.mark.parametrize(("setting", "expected"), [(None, "False True True"),
+                                                    ("1", "True True True")])  # fmt: skip
+def test_numba_is_loaded_once_the_engine_has_spent_what_loading_it_costs(numba, setting, expected):
+    env = {k: v for k, v in os.environ.items() if k != "POROMECH_KERNELS"}
+    if setting is not None:
+        env["POROMECH_KERNELS"] = setting
+    run = subprocess.run(
+        [sys.executable, "-c", TIERS], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.split() == expected.split()
