@@ -519,3 +519,12 @@ def test_runs_of_protocols_and_displacements_display_their_loading(model):
     assert cells(page, "imposed displacement") == [
         f"ramp 0 → {num(0.05)} L over {num(0.1)} Tpe, then held"
     ]
+
+
+def test_the_paper_scale_is_the_materials_own():
+    from poromech.display import is_default_scale
+
+    assert pm.Material().is_paper_scale and is_default_scale(pm.Material())
+    for changed in ({"M": 2.0}, {"L": 0.5}, {"k0": 3.0}, {"mu": 1e-3}):
+        assert not pm.Material(**changed).is_paper_scale
+    assert pm.Material(phi0=0.3, poisson=0.1).is_paper_scale  # (only the scales count)

@@ -126,6 +126,12 @@ class Material:
         return dataclasses.replace(self, **changes)
 
     @property
+    def is_paper_scale(self) -> bool:
+        """Whether M = L = k0 = mu = 1: the values are then the paper's dimensionless groups
+        (stresses in M, lengths in L, times in T_pe), as shown and printed."""
+        return (self.M, self.L, self.k0, self.mu) == (1.0, 1.0, 1.0, 1.0)
+
+    @property
     def poisson_ratio(self) -> float:
         """Drained Poisson ratio nu = Lambda / (M + Lambda) [-]."""
         return self.Lambda / (self.M + self.Lambda)

@@ -6,7 +6,6 @@ import argparse
 import sys
 import textwrap
 
-from poromech.material import Material
 from poromech.models import Model
 from poromech.problems import Consolidation, Problem, Ramp, RampHold, Table
 from poromech.protocols import Protocol
@@ -65,11 +64,6 @@ def error_line(prog: str, message: str) -> None:
 def num(value: float) -> str:
     """A number with 6 significant digits."""
     return f"{float(value):.6g}"
-
-
-def is_dimensionless(material: Material) -> bool:
-    """Whether the material is the default one, whose values are the paper's groups."""
-    return (material.M, material.L, material.k0, material.mu) == (1.0, 1.0, 1.0, 1.0)
 
 
 def describe_model(m: Model) -> str:

@@ -23,7 +23,6 @@ from .output import (
     UNITS_NOTE,
     describe_model,
     describe_problem,
-    is_dimensionless,
     num,
 )
 
@@ -177,7 +176,7 @@ def format_steady_table(state) -> str:
             "sigma'*/M",
         ),
     ]
-    scaled = not is_dimensionless(mat)
+    scaled = not mat.is_paper_scale
     lines = [
         f"Steady state of the {s['model']} model ({describe_model(state.model)})",
         f"problem:  {describe_problem(state.problem)}",

@@ -162,12 +162,9 @@ KINDS = {
 
 
 def is_default_scale(material) -> bool:
-    """Whether the material's values are the paper's dimensionless groups (M = L = k0 = mu = 1).
-
-    The test of ``poromech.cli.output.is_dimensionless``, which the library below
-    the command line does not import.
-    """
-    return (material.M, material.L, material.k0, material.mu) == (1.0, 1.0, 1.0, 1.0)
+    """Whether the material's values are the paper's dimensionless groups
+    (:attr:`poromech.Material.is_paper_scale`)."""
+    return material.is_paper_scale
 
 
 def unit(kind: str, material) -> Html:
