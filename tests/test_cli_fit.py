@@ -307,6 +307,11 @@ def test_ctrl_c_gives_one_line_and_status_130_and_writes_nothing(capsys, data, m
         "written (see 'poromech fit --help')"
     ]
     assert sorted(p.name for p in data.iterdir()) == ["creep.csv", "perm.csv"]
+    # nor is a folder made for the outputs left behind
+    out = data / "reports" / "creep"
+    argv = ["fit", data / "creep.csv", "--free", "M", "k0", "--out", out, *CREEP_OPTIONS]
+    assert run(capsys, *argv)[0] == 130
+    assert not (data / "reports").exists()
 
 
 BAD_HEADERS = {

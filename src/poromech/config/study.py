@@ -601,11 +601,15 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     for path in files.values():
         if path.exists() and not force:
             raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
-    out_dir.mkdir(parents=True, exist_ok=True)
+    made = [p for p in (out_dir, *out_dir.parents) if not p.exists()]  # the leaf first
+    out_dir.mkdir(parents=True, exist_ok=True)  # (an unwritable folder fails before the fit)
     try:
         result, ranking = spec.run(study.model, study.material)
-    except KeyboardInterrupt as exc:
-        exc.add_note("the fit stopped before it ended; nothing was written")
+    except BaseException as exc:
+        for folder in made:  # nothing was written: no folder is left behind either
+            folder.rmdir()
+        if isinstance(exc, KeyboardInterrupt):
+            exc.add_note("the fit stopped before it ended; nothing was written")
         raise
     text = fitted_text(study, result, out_dir)
     notes = [f"data: {', '.join(d.file for d in spec.data)}"]
