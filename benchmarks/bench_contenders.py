@@ -784,7 +784,9 @@ def report(results: dict) -> str:
         "one process:",
         "",
         "* **poromech's engine**: `solve(model, problem, 1, t_eval, tol=target)`, as users",
-        "  run it (solve's default method, its check run and error estimate included);",
+        "  run it (solve's default method, its check run and error estimate included), with",
+        "  the `fast` extra's compiled intervals (numba loaded from the start,",
+        "  `POROMECH_KERNELS=1`; the numpy path's times: the Engine section);",
         "* **poromech, defaults**: the finite volumes' defaults,",
         '  `solve(model, problem, 1, t_eval, method="finite-volume")`;',
         "* **poromech, fastest settings**: the finite volumes' fastest of a short list of",
@@ -1121,6 +1123,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="update the README and plots")
     parser.add_argument("--quick", action="store_true", help="tiny grids (a smoke test)")
     args = parser.parse_args(argv)
+    from poromech.engine import kernels
+
+    kernels.MODE = "1"  # the engine's compiled intervals from its first run (if numba is here)
     results = run(quick=args.quick)
     print_summary(results)
     if args.write:
