@@ -213,7 +213,8 @@ def report(results: dict) -> str:
         "integrator's steps grow with t, so the cost grows only slowly (about",
         "logarithmically) with t_end.",
         "",
-        '**The engine** (`method="lagrangian"`, solve\'s default: a run and its check run',
+        "**The engine** (`method=\"lagrangian\"`, solve's default, with the `fast` extra's",
+        "compiled intervals from the first run (POROMECH_KERNELS=1): a run and its check run",
         "ten times tighter; time: best of 3, both runs; the work columns are the reported",
         "run's; the estimate is `Solution.error`'s for delta and the true error the",
         "largest relative error of delta, both over the counted outputs (from 1e-3 T_pe",
@@ -240,6 +241,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="tiny sizes (a smoke test)")
     args = parser.parse_args(argv)
+    from poromech.engine import kernels
+
+    kernels.MODE = "1"  # the engine's compiled intervals from its first run (if numba is here)
     results = run(quick=args.quick)
     text = report(results)
     print(text)
