@@ -120,7 +120,8 @@ def solve_lagrangian(
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
             walls = wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
-            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
+            dv, g, tail = start.profiles([*early, start.t_s], col.cheb.X, walls)
+            u = 1.0 + dv[-1, 1:-1]
             if aug is not None:  # and the neighbours' layers, for the sensitivities
                 u = aug.start(
                     u,
@@ -129,8 +130,8 @@ def solve_lagrangian(
                     lambda f, e: Start(f, problem, e, t_end),
                     lambda s, times: wall_layers(s, times, rtol, atol, record, problem),
                 )
-            for t_out, wall in zip(early, walls, strict=False):
-                record.add_early(t_out, start, wall)
+            if early:
+                record.add_early(early, dv[:-1], g[:-1], tail[:-1])
             t = start.t_s
             if t_eval is None or (t_eval == t).any():
                 record.add(t, u)
@@ -527,18 +528,18 @@ class _Recorder:
         V, W = self.col.states(u[None], [self.loads(0.0)])
         self._rows([0.0], V, W, -((v0 - 1.0) @ self.col.Q.T)[None])
 
-    def add_early(self, t: float, start: Start, wall) -> None:
-        """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
+    def add_early(self, times, dv: np.ndarray, g: np.ndarray, tail: np.ndarray) -> None:
+        """0 < t < t_s: the exact layers (which the nodes need not resolve yet), from their
+        v - 1, dv/dX and int_X^L (v - 1) dX' at the times (rows, :meth:`Start.profiles`)."""
         self.flush()
-        e = self.loads(t)
-        dv, g, tail = start.excess(t, self.col.cheb.X, wall)
         v = 1.0 + dv
         w = -self.col.f.diffusivity(v) * g
-        if e.flux is not None:
-            w[-1] = e.flux
+        fluxes = [self.loads(t).flux for t in times]
+        if fluxes[0] is not None:
+            w[:, -1] = fluxes
         if self.aug is not None:
-            self._slopes.append(self.aug.early_slopes(t))
-        self._row(t, v, w, -tail)
+            self._slopes.extend(self.aug.early_slopes(t) for t in times)
+        self._rows(times, v, w, -tail)
 
     def solution(self, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names

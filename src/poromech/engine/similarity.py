@@ -127,18 +127,25 @@ class EdgeLayer:
         j = np.arange(c.n + 1)
         self._bary = np.where((j == 0) | (j == c.n), 0.5, 1.0) * (-1.0) ** j
 
-    def _interpolate(self, s, row: int) -> np.ndarray:
-        """Barycentric interpolation of one of the tabulated functions at s (clipped)."""
+    def _interpolate(self, s, rows: int | slice, sets: bool = False) -> np.ndarray:
+        """Barycentric interpolation of the tabulated functions ``rows`` (an index: one, its
+        values shaped as s; a slice: several, stacked first) at s (clipped). With ``sets``,
+        each row of s along its last axis is a set of its own: the weights of all the points
+        are formed at once, and each set's values are exactly those of a call with that set
+        alone (one matrix-vector product per set and function)."""
         s = np.asarray(s, dtype=float)
-        x = np.minimum(s, self.width).ravel()
-        d = x[:, None] - self._cheb.X[None, :]
+        x = np.minimum(s, self.width)
+        x = x.reshape(-1, x.shape[-1]) if sets and x.ndim else x.reshape(1, -1)
+        d = x[..., None] - self._cheb.X
         exact = d == 0.0
         d[exact] = 1.0
         k = self._bary / d
-        out = (k @ self._values[row]) / k.sum(axis=1)
-        hit = exact.any(axis=1)
-        out[hit] = self._values[row][np.argmax(exact[hit], axis=1)]
-        return out.reshape(s.shape)
+        values = np.atleast_2d(self._values[rows])
+        out = np.array([[block @ y for block in k] for y in values])
+        out /= k.sum(axis=2)
+        hit = exact.any(axis=2)
+        out[:, hit] = values[:, np.argmax(exact[hit], axis=1)]
+        return out.reshape(self._values[rows].shape[:-1] + s.shape)
 
     def excess(self, s) -> np.ndarray:
         """F(s) - 1 (0 beyond the truncated range)."""
@@ -160,6 +167,17 @@ class EdgeLayer:
         if self.trivial:
             return np.zeros_like(s)
         return self._interpolate(s, 2)
+
+    def profile(self, s) -> np.ndarray:
+        """(F(s) - 1, dF/ds, G(s)) stacked, (3, *s.shape): :meth:`excess`, :meth:`slope` and
+        :meth:`cumulative` in one interpolation, each row of s (its last axis) as they give
+        it alone, to the last bit."""
+        s = np.asarray(s, dtype=float)
+        if self.trivial:
+            return np.zeros((3, *s.shape))
+        out = self._interpolate(s, slice(0, 3), sets=True)
+        out[:2] = np.where(s < self.width, out[:2], 0.0)
+        return out
 
     def reach(self, tol: float) -> float:
         """An s beyond which |F - 1| < tol * |v_e - 1| [m/s^(1/2)].

@@ -101,22 +101,30 @@ class Start:
 
     def excess(self, t: float, X: np.ndarray, wall=None):
         """The layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at time t > 0."""
+        dv, g, tail = self.profiles([t], X, [wall])
+        return dv[0], g[0], tail[0]
+
+    def profiles(self, times, X: np.ndarray, walls=None):
+        """:meth:`excess` at several times > 0 (and the flux layer's H at each, or None):
+        arrays (times, positions), each edge layer interpolated once for all of them."""
         L = self.L
-        r = np.sqrt(t)
-        dv, g, tail = np.zeros_like(X), np.zeros_like(X), np.zeros_like(X)
+        r = np.sqrt(np.asarray(times, dtype=float))[:, None]
+        dv, g, tail = (np.zeros((r.shape[0], X.size)) for _ in range(3))
         if self.left is not None:
             s = X / r
-            dv += self.left.excess(s)
-            g += self.left.slope(s) / r
-            tail += r * (self.left.cumulative(L / r) - self.left.cumulative(s))
+            F, dF, G = self.left.profile(s)
+            dv += F
+            g += dF / r
+            tail += r * (self.left.profile(L / r)[2] - G)
         if self.right is not None:
-            s = (L - X) / r
-            dv += self.right.excess(s)
-            g -= self.right.slope(s) / r
-            tail += r * self.right.cumulative(s)
-        if wall is not None:
-            w_dv, w_g, w_tail = self.flux.excess(wall, t, X, L)
-            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
+            F, dF, G = self.right.profile((L - X) / r)
+            dv += F
+            g -= dF / r
+            tail += r * G
+        for i, wall in enumerate([None] * r.shape[0] if walls is None else walls):
+            if wall is not None:
+                w_dv, w_g, w_tail = self.flux.excess(wall, float(times[i]), X, L)
+                dv[i], g[i], tail[i] = dv[i] + w_dv, g[i] + w_g, tail[i] + w_tail
         return dv, g, tail
 
     def nodes(self, rtol: float) -> int:
