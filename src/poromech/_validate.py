@@ -15,6 +15,8 @@ import numpy as np
 
 def finite(name: str, value) -> np.ndarray | float:
     """Return ``value`` as a float (or float array) after checking it is finite."""
+    if type(value) is float and math.isfinite(value):  # the common case, at once
+        return value
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):

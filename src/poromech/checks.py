@@ -77,9 +77,9 @@ def first_failure(
     times = np.asarray(times, dtype=float)
     k = times.size
     fails = []  # (failed states, the message of one of them, the kind), in order
+    arrays = {n: np.asarray(v, dtype=float) for n, v in batch.items()}
     for check in (_finite, _porosity, _stable, _solid, _edges):
-        fails += check(model, problem, {n: np.asarray(v) for n, v in batch.items()}, times,
-                       k, solid_tol)  # fmt: skip
+        fails += check(model, problem, arrays, times, k, solid_tol)
     bad = np.zeros(k, dtype=bool)
     for mask, _, _ in fails:
         bad |= mask
@@ -91,9 +91,10 @@ def first_failure(
 
 
 def _finite(model, problem, batch, times, k, tol):
-    finite = {n: np.isfinite(v.astype(float)).reshape(k, -1).all(axis=1) for n, v in batch.items()}
-    bad = ~np.logical_and.reduce(list(finite.values()))
-    wall_closed = ~np.isfinite(batch["phi"].astype(float).reshape(k, -1)[:, -1])
+    bad = ~np.isfinite(np.concatenate([v.reshape(k, -1) for v in batch.values()], axis=1)).all(
+        axis=1
+    )
+    wall_closed = ~np.isfinite(batch["phi"].reshape(k, -1)[:, -1])
     closed = (
         bad & wall_closed,
         lambda i: (
@@ -104,14 +105,14 @@ def _finite(model, problem, batch, times, k, tol):
     )
 
     def fields(i):
-        names = ", ".join(n for n, ok in finite.items() if not ok[i])
+        names = ", ".join(n for n, v in batch.items() if not np.isfinite(v.reshape(k, -1)[i]).all())
         return f"the fields {names} are not finite"
 
     return [closed, (bad & ~wall_closed, fields, "integration")]
 
 
 def _porosity(model, problem, batch, times, k, tol):
-    phi = batch["phi"].astype(float).reshape(k, -1)
+    phi = batch["phi"].reshape(k, -1)
     bad = ~((phi > 0.0) & (phi < 1.0)).all(axis=1)
     return [
         (
@@ -125,7 +126,7 @@ def _porosity(model, problem, batch, times, k, tol):
 def _stable(model, problem, batch, times, k, tol):
     if not model.exact:
         return []
-    J, limit = batch["J"].astype(float).reshape(k, -1), model.tension_limit_J
+    J, limit = batch["J"].reshape(k, -1), model.tension_limit_J
     bad = (J > limit * (1.0 + 1e-12)).any(axis=1)
     return [
         (
@@ -141,11 +142,11 @@ def _stable(model, problem, batch, times, k, tol):
 
 
 def _solid(model, problem, batch, times, k, tol):
-    faces = batch.get("x_faces", np.empty((k, 0))).astype(float).reshape(k, -1)
+    faces = batch.get("x_faces", np.empty((k, 0))).reshape(k, -1)
     if not model.exact or faces.shape[-1] < 2:
         return []
     L, phi0 = model.material.L, model.phi0
-    cells = batch["phi"].astype(float).reshape(k, -1)[:, 1:-1]
+    cells = batch["phi"].reshape(k, -1)[:, 1:-1]
     solid = np.sum((1.0 - cells) * np.diff(faces, axis=-1), axis=-1)
     expected = (1.0 - phi0) * L
     bad = ~(np.abs(solid - expected) <= tol * L)
@@ -164,13 +165,16 @@ def _solid(model, problem, batch, times, k, tol):
 
 def _edges(model, problem, batch, times, k, tol):
     M = model.material.M
-    sigma = batch["sigma_xx"].astype(float).reshape(k, -1)
-    load = batch["load"].astype(float).reshape(k)
+    sigma = batch["sigma_xx"].reshape(k, -1)
+    load = batch["load"].reshape(k)
     scale = STRESS_TOL * np.maximum(np.abs(load), M)
-    loads = [problem.at(t) for t in times]
+    if getattr(problem, "is_constant", False):  # the same loads at every time
+        loads = [problem.at(times[0])] * k
+    else:
+        loads = [problem.at(t) for t in times]
     imposed = np.array([np.nan if ld.load is None else ld.load for ld in loads])
     flux = np.array([np.nan if ld.flux is None else ld.flux for ld in loads])
-    q = batch["flux"].astype(float).reshape(k)
+    q = batch["flux"].reshape(k)
     flux_scale = STRESS_TOL * np.maximum(np.abs(flux), model.material.flux_scale)
     out = [
         (
@@ -193,7 +197,7 @@ def _edges(model, problem, batch, times, k, tol):
         ),
     ]
     if getattr(problem, "imposed", None) == "pressure_drop":
-        wall = load - batch["pressure_drop"].astype(float).reshape(k)
+        wall = load - batch["pressure_drop"].reshape(k)
         out.append(
             (
                 ~(np.abs(sigma[:, -1] - wall) <= scale),

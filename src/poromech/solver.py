@@ -398,7 +398,7 @@ def _arguments(t_end, t_eval, rtol, atol):
                 f"t_eval holds {t_eval.size} times; at most {MAX_OUTPUT_TIMES} are recorded "
                 f"(valid range: [1, {MAX_OUTPUT_TIMES}])"
             )
-        if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0):
+        if t_eval.ndim != 1 or not (t_eval[1:] > t_eval[:-1]).all():
             raise ValueError("t_eval must be a 1-D array of strictly increasing times")
         if t_eval[0] < 0 or t_eval[-1] > t_end:
             raise ValueError(

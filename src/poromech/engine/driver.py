@@ -26,7 +26,7 @@ import numpy as np
 
 from poromech import fields
 from poromech.checks import first_failure
-from poromech.engine import fast_radau
+from poromech.engine import fast_radau, memo
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
@@ -85,7 +85,7 @@ def solve_lagrangian(
     failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
     the bar.
     """
-    f = Lagrangian(model)
+    f = memo.formulation(model)
     plan = problem.plan() if isinstance(problem, Protocol) else None
     spans = _spans(problem, t_end)
     delta0 = 0.0 if initial is None else float(initial.delta)
@@ -94,8 +94,8 @@ def solve_lagrangian(
         raise ValueError("the sensitivities of a protocol's run are not available")
     if initial is not None and variants is not None:
         raise ValueError("the sensitivities of a run from an initial state are not available")
-    loads = _Loads(f, first)
-    e0 = f.edges(first, 0.0)  # loads past the limits at the start: a ValueError
+    e0 = memo.initial_edges(f, first)  # loads past the limits at the start: a ValueError
+    loads = _Loads(f, first, e0)
     start = Start(f, first, e0, spans[0][1], relaxed=initial is None)
     # the nodes resolve the start (or the state), and a protocol's later steps' layers
     steps = 0 if nodes is not None or plan is None else step_nodes(f, problem, rtol)
@@ -105,7 +105,7 @@ def solve_lagrangian(
             nodes, v0 = initial_profile(f, initial, steps, NODE_CHOICES, RESOLUTION * rtol)
     elif nodes is None:
         nodes = max(start.nodes(rtol), steps)
-    col = Collocation(f, nodes, edge_kind(e0))
+    col = memo.collocation(f, nodes, edge_kind(e0))
     cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
@@ -147,7 +147,7 @@ def solve_lagrangian(
                 except ValueError as exc:
                     raise Failure(f"{exc} (at the start of a segment)", s0, "load") from None
                 if kind not in cols:
-                    cols[kind] = Collocation(f, col.n, kind)
+                    cols[kind] = memo.collocation(f, col.n, kind)
                 col = record.col = cols[kind]
                 record.checked = span_problem
             for t_a, t_b in _phases(span_problem, max(t, s0), s1):
@@ -319,9 +319,11 @@ def _phases(problem, t_start: float, t_end: float):
 class _Loads:
     """The boundary data over time, with loads past the limits as LoadLimitError."""
 
-    def __init__(self, f: Lagrangian, problem):
-        self.f, self.problem = f, problem
-        self._cache = f.edges(problem, 0.0) if problem.is_constant else None
+    def __init__(self, f: Lagrangian, problem, e0: Edges | None = None):
+        self.f, self.problem = f, problem  # (e0: the data at t = 0, if known)
+        self._cache = None
+        if problem.is_constant:
+            self._cache = f.edges(problem, 0.0) if e0 is None else e0
         self.span: tuple[float, float] | None = None  # the piece's, if restricted
 
     def restrict(self, t_a: float, t_b: float) -> _Loads:
@@ -367,10 +369,11 @@ class _System:
         """The porosity at the interior nodes and the edges whose values are imposed (an edge
         under a flux is checked by :meth:`wall_open` and :meth:`piston_open`)."""
         e = self.boundaries(t)
-        v = [e.v_left] if e.v_left is not None else []
-        v = [*v, *u, *([e.v_right] if e.v_right is not None else [])]
+        left = [] if e.v_left is None else [e.v_left]
+        v = np.concatenate([left, u, [] if e.v_right is None else [e.v_right]])
         with np.errstate(invalid="ignore"):
-            return np.nan_to_num(self.col.f.phi_of_v(np.array(v)), nan=-1.0)
+            phi = self.col.f.phi_of_v(v)
+        return phi if np.isfinite(phi).all() else np.nan_to_num(phi, nan=-1.0)
 
     def wall_open(self, t, u) -> bool:
         """Whether a wall value on the stable branch carries the imposed flux (always, under

@@ -134,6 +134,8 @@ class EdgeLayer:
         are formed at once, and each set's values are exactly those of a call with that set
         alone (one matrix-vector product per set and function)."""
         s = np.asarray(s, dtype=float)
+        if s.size and np.all(s >= self.width):  # all clipped to the last node: its values
+            return np.multiply.outer(self._values[rows][..., -1], np.ones(s.shape))
         x = np.minimum(s, self.width)
         x = x.reshape(-1, x.shape[-1]) if sets and x.ndim else x.reshape(1, -1)
         d = x[..., None] - self._cheb.X
@@ -141,10 +143,14 @@ class EdgeLayer:
         d[exact] = 1.0
         k = self._bary / d
         values = np.atleast_2d(self._values[rows])
-        out = np.array([[block @ y for block in k] for y in values])
+        out = np.empty((values.shape[0], *x.shape))
+        for i, y in enumerate(values):
+            for j, block in enumerate(k):
+                np.dot(block, y, out=out[i, j])
         out /= k.sum(axis=2)
-        hit = exact.any(axis=2)
-        out[:, hit] = values[:, np.argmax(exact[hit], axis=1)]
+        point, node = np.divmod(np.flatnonzero(exact), exact.shape[-1])  # at a node: its value
+        out = out.reshape(values.shape[0], -1)
+        out[:, point] = values[:, node]
         return out.reshape(self._values[rows].shape[:-1] + s.shape)
 
     def excess(self, s) -> np.ndarray:
@@ -161,12 +167,13 @@ class EdgeLayer:
             return np.zeros_like(s)
         return np.where(s < self.width, self._interpolate(s, 1), 0.0)
 
-    def cumulative(self, s) -> np.ndarray:
-        """G(s) = integral_0^s (F - 1) ds' (-I beyond the truncated range)."""
+    def cumulative(self, s, sets: bool = False) -> np.ndarray:
+        """G(s) = integral_0^s (F - 1) ds' (-I beyond the truncated range); with ``sets``,
+        each row of s as :meth:`profile` takes it."""
         s = np.asarray(s, dtype=float)
         if self.trivial:
             return np.zeros_like(s)
-        return self._interpolate(s, 2)
+        return self._interpolate(s, 2, sets)
 
     def profile(self, s) -> np.ndarray:
         """(F(s) - 1, dF/ds, G(s)) stacked, (3, *s.shape): :meth:`excess`, :meth:`slope` and

@@ -115,7 +115,7 @@ class Start:
             F, dF, G = self.left.profile(s)
             dv += F
             g += dF / r
-            tail += r * (self.left.profile(L / r)[2] - G)
+            tail += r * (self.left.cumulative(L / r, sets=True) - G)
         if self.right is not None:
             F, dF, G = self.right.profile((L - X) / r)
             dv += F
