@@ -107,23 +107,10 @@ class Start:
     def profiles(self, times, X: np.ndarray, walls=None):
         """:meth:`excess` at several times > 0 (and the flux layer's H at each, or None):
         arrays (times, positions), each edge layer interpolated once for all of them."""
-        L = self.L
-        r = np.sqrt(np.asarray(times, dtype=float))[:, None]
-        dv, g, tail = (np.zeros((r.shape[0], X.size)) for _ in range(3))
-        if self.left is not None:
-            s = X / r
-            F, dF, G = self.left.profile(s)
-            dv += F
-            g += dF / r
-            tail += r * (self.left.cumulative(L / r, sets=True) - G)
-        if self.right is not None:
-            F, dF, G = self.right.profile((L - X) / r)
-            dv += F
-            g -= dF / r
-            tail += r * G
-        for i, wall in enumerate([None] * r.shape[0] if walls is None else walls):
+        dv, g, tail = _edge_profiles(self.left, self.right, self.L, times, X)
+        for i, wall in enumerate([None] * len(dv) if walls is None else walls):
             if wall is not None:
-                w_dv, w_g, w_tail = self.flux.excess(wall, float(times[i]), X, L)
+                w_dv, w_g, w_tail = self.flux.excess(wall, float(times[i]), X, self.L)
                 dv[i], g[i], tail[i] = dv[i] + w_dv, g[i] + w_g, tail[i] + w_tail
         return dv, g, tail
 
@@ -132,16 +119,46 @@ class Start:
 
         The last coefficients of the interpolant of the starting profile must fall
         below ``RESOLUTION * rtol`` times the jump of v; the layers only widen after t_s.
+        (Found once per layers, t_s and rtol: the edge layers are cached, so every solve
+        of one model and load to one rtol shares the choice.)
         """
         if self.left is None and self.right is None:
             return DEFAULT_NODES
-        jump = max(abs(y.v_edge - 1.0) for y in (self.left, self.right) if y is not None)
         # (a flux layer at t_s is smooth on the scale of the nodes: the edge layers decide)
-        for n in NODE_CHOICES:
-            dv, _, _ = self.excess(self.t_s, Chebyshev(n, self.L).X)
-            if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
-                return n
-        return NODE_CHOICES[-1]
+        return _start_nodes(self.left, self.right, self.L, self.t_s, float(rtol))
+
+
+def _edge_profiles(left, right, L: float, times, X: np.ndarray):
+    """The edge layers' (v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X at the times,
+    arrays (times, positions) (see :meth:`Start.profiles`)."""
+    r = np.sqrt(np.asarray(times, dtype=float))[:, None]
+    nt = r.shape[0]
+    dv, g, tail = (np.zeros((nt, X.size)) for _ in range(3))
+    both = None  # one layer at both edges (no pressure drop): interpolated once for both
+    if left is not None and left is right:
+        both = left.profile(np.concatenate([X / r, (L - X) / r]))
+    if left is not None:
+        F, dF, G = left.profile(X / r) if both is None else both[:, :nt]
+        dv += F
+        g += dF / r
+        tail += r * (left.cumulative(L / r, sets=True) - G)
+    if right is not None:
+        F, dF, G = right.profile((L - X) / r) if both is None else both[:, nt:]
+        dv += F
+        g -= dF / r
+        tail += r * G
+    return dv, g, tail
+
+
+@lru_cache(maxsize=16)  # (keyed by the layers themselves: cached ones, see layer)
+def _start_nodes(left, right, L: float, t_s: float, rtol: float) -> int:
+    """:meth:`Start.nodes` for these edge layers (either may be None)."""
+    jump = max(abs(y.v_edge - 1.0) for y in (left, right) if y is not None)
+    for n in NODE_CHOICES:
+        dv = _edge_profiles(left, right, L, [t_s], Chebyshev(n, L).X)[0][0]
+        if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
+            return n
+    return NODE_CHOICES[-1]
 
 
 def layer(f, v_edge: float) -> EdgeLayer:
