@@ -37,7 +37,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import _common  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import fast_radau, kernels  # noqa: E402
+from poromech.engine import driver, fast_radau, kernels, start  # noqa: E402
 
 MODEL = "nonlinear-kKC"
 LOAD = -0.5
@@ -135,23 +135,49 @@ class _Timed(fast_radau.CompiledRadau):
             _Timed.seconds += time.perf_counter() - t0
 
 
+#: The Python parts of a run timed besides the compiled intervals: (label, class, method).
+PARTS = (
+    ("start", start.Start, "profiles"),  # the similarity profiles of the early outputs, t_s
+    ("outputs", driver._Recorder, "_rows"),  # the outputs' fields and checks
+)
+
+
+def _timing(seconds: dict, label: str, method):
+    def timed_method(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return method(*args, **kwargs)
+        finally:
+            seconds[label] += time.perf_counter() - t0
+
+    return timed_method
+
+
 def parts(rtol=3e-5, atol=3e-7, nodes=24, repeat: int = REPEAT) -> dict:
-    """The fastest run's time, its steps, and its time in the compiled intervals."""
+    """The fastest run's time, its steps, its time in the compiled intervals, and in the
+    Python parts of ``PARTS``."""
     saved = fast_radau.CompiledRadau
+    methods = [(cls, name, getattr(cls, name)) for _, cls, name in PARTS]
+    seconds = {label: 0.0 for label, _, _ in PARTS}
     fast_radau.CompiledRadau = _Timed
+    for (label, _, _), (cls, name, method) in zip(PARTS, methods, strict=True):
+        setattr(cls, name, _timing(seconds, label, method))
     try:
         solve(rtol, atol, nodes)
         best = None
         for _ in range(repeat):
             _Timed.made, _Timed.seconds = [], 0.0
+            seconds.update({k: 0.0 for k in seconds})
             t0 = time.perf_counter()
             sol = solve(rtol, atol, nodes)
             total = time.perf_counter() - t0
             if best is None or total < best["total"]:
                 steps = sum(c.steps for c in _Timed.made)
-                best = dict(total=total, compiled=_Timed.seconds, steps=steps)
+                best = dict(total=total, compiled=_Timed.seconds, steps=steps, **seconds)
     finally:
         fast_radau.CompiledRadau = saved
+        for cls, name, method in methods:
+            setattr(cls, name, method)
     best["nodes"] = sol.x.shape[1] - 1
     return best
 
@@ -193,15 +219,17 @@ def report(res: list[dict], startup: dict | None, split: dict | None = None) -> 
             f"{r['numpy'] / r['compiled']:.1f}x | {r['delta_rel_diff']:.1e} |"
         )
     if split:
-        rest = split["total"] - split["compiled"]
+        rest = split["total"] - split["compiled"] - split["start"] - split["outputs"]
         lines += [
             "",
             f"The fastest run (rtol=3e-5, N={split['nodes']}), compiled: "
             f"{1e3 * split['total']:.2f} ms in all, {1e3 * split['compiled']:.2f} ms in the "
             f"compiled intervals ({split['steps']} steps, "
-            f"{1e6 * split['compiled'] / max(split['steps'], 1):.0f} us per step), "
-            f"{1e3 * rest:.2f} ms in Python (the similarity start, the outputs' fields and "
-            "checks, the driver).",
+            f"{1e6 * split['compiled'] / max(split['steps'], 1):.0f} us per step); in Python "
+            f"{1e3 * split['start']:.2f} ms in the similarity profiles of the early outputs "
+            f"and the start, {1e3 * split['outputs']:.2f} ms in the outputs' fields and "
+            f"checks, {1e3 * rest:.2f} ms in the rest (the driver, solve's arguments and "
+            "result).",
         ]
     if startup:
         lines += [
