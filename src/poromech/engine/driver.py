@@ -429,7 +429,8 @@ class _Recorder:
         self.batches: list[dict] = []  # the fields of the recorded states, a row per time
         self.nfev = self.njev = self.nlu = 0
         self.last_u = None
-        self._pending: list[tuple[float, np.ndarray, _Loads]] = []
+        #: (t, the state or None, its loads, None or its fields' (v, w, u_s) rows if known)
+        self._pending: list[tuple[float, np.ndarray | None, _Loads, tuple | None]] = []
 
     def count(self, integrator) -> None:
         """Add the work of an integrator that has finished (or failed)."""
@@ -462,7 +463,7 @@ class _Recorder:
 
     def add(self, t: float, u: np.ndarray) -> None:
         """Record the state u at t; its fields are made (and checked) at :meth:`flush`."""
-        self._pending.append((float(t), np.array(u), self.loads))
+        self._pending.append((float(t), np.array(u), self.loads, None))
         if len(self._pending) >= FLUSH_EVERY:
             self.flush()
 
@@ -477,16 +478,28 @@ class _Recorder:
             loads = pending[0][2]
             n = next((i for i, p in enumerate(pending) if p[2] is not loads), len(pending))
             batch, pending = pending[:n], pending[n:]
-            times = [t for t, _, _ in batch]
-            Y = np.array([u for _, u, _ in batch])
+            times = [p[0] for p in batch]
+            given = [p[3] for p in batch if p[3] is not None]  # the early layers' (first)
+            states = [(t, u) for t, u, _, rows in batch if rows is None]
+            if not states:
+                self._rows(times, *(np.array(a) for a in zip(*given, strict=True)), loads)
+                continue
+            at = [t for t, _ in states]
+            Y = np.array([u for _, u in states])
             try:
                 with np.errstate(all="ignore"):
                     if self.aug is not None:
-                        self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
-                    V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
+                        self._slopes.append(self.aug.slopes(at, Y, loads, loads.span))
+                    V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in at])
             except Exception as exc:  # a law that raises where the edge values are found
-                raise _raised(exc, times[0]) from exc
-            self._rows(times, V, W, loads=loads)
+                raise _raised(exc, at[0]) from exc
+            if not given:
+                self._rows(times, V, W, loads=loads)
+                continue
+            U_s = -((V - 1.0) @ self.col.Q.T)  # (as the fields make it from V alone)
+            early = [np.array(a) for a in zip(*given, strict=True)]
+            V, W, U_s = (np.concatenate([e, x]) for e, x in zip(early, (V, W, U_s), strict=True))
+            self._rows(times, V, W, U_s, loads)
 
     def reached(self, u: np.ndarray, t: float) -> tuple[float, float]:
         """The load (applied, or the reaction) and delta of the state u at t."""
@@ -542,7 +555,10 @@ class _Recorder:
             w[:, -1] = fluxes
         if self.aug is not None:
             self._slopes.extend(self.aug.early_slopes(t) for t in times)
-        self._rows(times, v, w, -tail)
+        # made and checked with the next states (the failure of an early one is still the
+        # first: a failure after it flushes them, and the earlier one is reported)
+        for i, t in enumerate(times):
+            self._pending.append((float(t), None, self.loads, (v[i], w[i], -tail[i])))
 
     def solution(self, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names
