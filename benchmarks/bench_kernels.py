@@ -228,8 +228,8 @@ def report(res: list[dict], startup: dict | None, split: dict | None = None) -> 
             f"{1e6 * split['compiled'] / max(split['steps'], 1):.0f} us per step); in Python "
             f"{1e3 * split['start']:.2f} ms in the similarity profiles of the early outputs "
             f"and the start, {1e3 * split['outputs']:.2f} ms in the outputs' fields and "
-            f"checks, {1e3 * rest:.2f} ms in the rest (the driver, solve's arguments and "
-            "result).",
+            f"checks, {1e3 * rest:.2f} ms in the rest (the driver, the integrators' set-up, "
+            "the outputs' edge values, solve's arguments and result).",
         ]
     if startup:
         lines += [
