@@ -26,7 +26,7 @@ import numpy as np
 
 from poromech import fields
 from poromech.checks import first_failure
-from poromech.engine import fast_radau
+from poromech.engine import fast_radau, memo
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.radau import RadauIIA
@@ -85,7 +85,7 @@ def solve_lagrangian(
     failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
     the bar.
     """
-    f = Lagrangian(model)
+    f = memo.formulation(model)
     plan = problem.plan() if isinstance(problem, Protocol) else None
     spans = _spans(problem, t_end)
     delta0 = 0.0 if initial is None else float(initial.delta)
@@ -94,8 +94,8 @@ def solve_lagrangian(
         raise ValueError("the sensitivities of a protocol's run are not available")
     if initial is not None and variants is not None:
         raise ValueError("the sensitivities of a run from an initial state are not available")
-    loads = _Loads(f, first)
-    e0 = f.edges(first, 0.0)  # loads past the limits at the start: a ValueError
+    e0 = memo.initial_edges(f, first)  # loads past the limits at the start: a ValueError
+    loads = _Loads(f, first, e0)
     start = Start(f, first, e0, spans[0][1], relaxed=initial is None)
     # the nodes resolve the start (or the state), and a protocol's later steps' layers
     steps = 0 if nodes is not None or plan is None else step_nodes(f, problem, rtol)
@@ -105,7 +105,7 @@ def solve_lagrangian(
             nodes, v0 = initial_profile(f, initial, steps, NODE_CHOICES, RESOLUTION * rtol)
     elif nodes is None:
         nodes = max(start.nodes(rtol), steps)
-    col = Collocation(f, nodes, edge_kind(e0))
+    col = memo.collocation(f, nodes, edge_kind(e0))
     cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
@@ -120,7 +120,8 @@ def solve_lagrangian(
         if start.t_s > 0.0:  # the early phase: the layers, exact until they interact
             early = [] if t_eval is None else list(t_eval[(t_eval > 0) & (t_eval < start.t_s)])
             walls = wall_layers(start, [*early, start.t_s], rtol, atol, record, problem)
-            u = 1.0 + start.excess(start.t_s, col.cheb.X, walls[-1])[0][1:-1]
+            dv, g, tail = start.profiles([*early, start.t_s], col.cheb.X, walls)
+            u = 1.0 + dv[-1, 1:-1]
             if aug is not None:  # and the neighbours' layers, for the sensitivities
                 u = aug.start(
                     u,
@@ -129,8 +130,8 @@ def solve_lagrangian(
                     lambda f, e: Start(f, problem, e, t_end),
                     lambda s, times: wall_layers(s, times, rtol, atol, record, problem),
                 )
-            for t_out, wall in zip(early, walls, strict=False):
-                record.add_early(t_out, start, wall)
+            if early:
+                record.add_early(early, dv[:-1], g[:-1], tail[:-1])
             t = start.t_s
             if t_eval is None or (t_eval == t).any():
                 record.add(t, u)
@@ -146,7 +147,7 @@ def solve_lagrangian(
                 except ValueError as exc:
                     raise Failure(f"{exc} (at the start of a segment)", s0, "load") from None
                 if kind not in cols:
-                    cols[kind] = Collocation(f, col.n, kind)
+                    cols[kind] = memo.collocation(f, col.n, kind)
                 col = record.col = cols[kind]
                 record.checked = span_problem
             for t_a, t_b in _phases(span_problem, max(t, s0), s1):
@@ -318,9 +319,11 @@ def _phases(problem, t_start: float, t_end: float):
 class _Loads:
     """The boundary data over time, with loads past the limits as LoadLimitError."""
 
-    def __init__(self, f: Lagrangian, problem):
-        self.f, self.problem = f, problem
-        self._cache = f.edges(problem, 0.0) if problem.is_constant else None
+    def __init__(self, f: Lagrangian, problem, e0: Edges | None = None):
+        self.f, self.problem = f, problem  # (e0: the data at t = 0, if known)
+        self._cache = None
+        if problem.is_constant:
+            self._cache = f.edges(problem, 0.0) if e0 is None else e0
         self.span: tuple[float, float] | None = None  # the piece's, if restricted
 
     def restrict(self, t_a: float, t_b: float) -> _Loads:
@@ -366,10 +369,11 @@ class _System:
         """The porosity at the interior nodes and the edges whose values are imposed (an edge
         under a flux is checked by :meth:`wall_open` and :meth:`piston_open`)."""
         e = self.boundaries(t)
-        v = [e.v_left] if e.v_left is not None else []
-        v = [*v, *u, *([e.v_right] if e.v_right is not None else [])]
+        left = [] if e.v_left is None else [e.v_left]
+        v = np.concatenate([left, u, [] if e.v_right is None else [e.v_right]])
         with np.errstate(invalid="ignore"):
-            return np.nan_to_num(self.col.f.phi_of_v(np.array(v)), nan=-1.0)
+            phi = self.col.f.phi_of_v(v)
+        return phi if np.isfinite(phi).all() else np.nan_to_num(phi, nan=-1.0)
 
     def wall_open(self, t, u) -> bool:
         """Whether a wall value on the stable branch carries the imposed flux (always, under
@@ -425,7 +429,8 @@ class _Recorder:
         self.batches: list[dict] = []  # the fields of the recorded states, a row per time
         self.nfev = self.njev = self.nlu = 0
         self.last_u = None
-        self._pending: list[tuple[float, np.ndarray, _Loads]] = []
+        #: (t, the state or None, its loads, None or its fields' (v, w, u_s) rows if known)
+        self._pending: list[tuple[float, np.ndarray | None, _Loads, tuple | None]] = []
 
     def count(self, integrator) -> None:
         """Add the work of an integrator that has finished (or failed)."""
@@ -458,7 +463,7 @@ class _Recorder:
 
     def add(self, t: float, u: np.ndarray) -> None:
         """Record the state u at t; its fields are made (and checked) at :meth:`flush`."""
-        self._pending.append((float(t), np.array(u), self.loads))
+        self._pending.append((float(t), np.array(u), self.loads, None))
         if len(self._pending) >= FLUSH_EVERY:
             self.flush()
 
@@ -473,16 +478,28 @@ class _Recorder:
             loads = pending[0][2]
             n = next((i for i, p in enumerate(pending) if p[2] is not loads), len(pending))
             batch, pending = pending[:n], pending[n:]
-            times = [t for t, _, _ in batch]
-            Y = np.array([u for _, u, _ in batch])
+            times = [p[0] for p in batch]
+            given = [p[3] for p in batch if p[3] is not None]  # the early layers' (first)
+            states = [(t, u) for t, u, _, rows in batch if rows is None]
+            if not states:
+                self._rows(times, *(np.array(a) for a in zip(*given, strict=True)), loads)
+                continue
+            at = [t for t, _ in states]
+            Y = np.array([u for _, u in states])
             try:
                 with np.errstate(all="ignore"):
                     if self.aug is not None:
-                        self._slopes.append(self.aug.slopes(times, Y, loads, loads.span))
-                    V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in times])
+                        self._slopes.append(self.aug.slopes(at, Y, loads, loads.span))
+                    V, W = self.col.states(Y[:, : self.col.size], [loads(t) for t in at])
             except Exception as exc:  # a law that raises where the edge values are found
-                raise _raised(exc, times[0]) from exc
-            self._rows(times, V, W, loads=loads)
+                raise _raised(exc, at[0]) from exc
+            if not given:
+                self._rows(times, V, W, loads=loads)
+                continue
+            U_s = -((V - 1.0) @ self.col.Q.T)  # (as the fields make it from V alone)
+            early = [np.array(a) for a in zip(*given, strict=True)]
+            V, W, U_s = (np.concatenate([e, x]) for e, x in zip(early, (V, W, U_s), strict=True))
+            self._rows(times, V, W, U_s, loads)
 
     def reached(self, u: np.ndarray, t: float) -> tuple[float, float]:
         """The load (applied, or the reaction) and delta of the state u at t."""
@@ -527,18 +544,21 @@ class _Recorder:
         V, W = self.col.states(u[None], [self.loads(0.0)])
         self._rows([0.0], V, W, -((v0 - 1.0) @ self.col.Q.T)[None])
 
-    def add_early(self, t: float, start: Start, wall) -> None:
-        """0 < t < t_s: the exact layers (which the nodes need not resolve yet)."""
+    def add_early(self, times, dv: np.ndarray, g: np.ndarray, tail: np.ndarray) -> None:
+        """0 < t < t_s: the exact layers (which the nodes need not resolve yet), from their
+        v - 1, dv/dX and int_X^L (v - 1) dX' at the times (rows, :meth:`Start.profiles`)."""
         self.flush()
-        e = self.loads(t)
-        dv, g, tail = start.excess(t, self.col.cheb.X, wall)
         v = 1.0 + dv
         w = -self.col.f.diffusivity(v) * g
-        if e.flux is not None:
-            w[-1] = e.flux
+        fluxes = [self.loads(t).flux for t in times]
+        if fluxes[0] is not None:
+            w[:, -1] = fluxes
         if self.aug is not None:
-            self._slopes.append(self.aug.early_slopes(t))
-        self._row(t, v, w, -tail)
+            self._slopes.extend(self.aug.early_slopes(t) for t in times)
+        # made and checked with the next states (the failure of an early one is still the
+        # first: a failure after it flushes them, and the earlier one is reported)
+        for i, t in enumerate(times):
+            self._pending.append((float(t), None, self.loads, (v[i], w[i], -tail[i])))
 
     def solution(self, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names
