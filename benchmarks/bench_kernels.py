@@ -191,12 +191,12 @@ def fresh(env_extra: dict) -> dict:
 
 
 def start_up() -> dict:
-    """First solves in fresh processes: no kernels, kernels compiled, kernels from cache."""
+    """First solves in fresh processes: no kernels, kernels compiled, kernels from cache
+    (numba loaded at the first solve, POROMECH_KERNELS=1, so that it is what is timed)."""
     with tempfile.TemporaryDirectory() as cache:
-        compiled = fresh({"NUMBA_CACHE_DIR": cache})
-        cached = min(
-            (fresh({"NUMBA_CACHE_DIR": cache}) for _ in range(3)), key=lambda r: r["first solve"]
-        )
+        now = {"NUMBA_CACHE_DIR": cache, "POROMECH_KERNELS": "1"}
+        compiled = fresh(now)
+        cached = min((fresh(now) for _ in range(3)), key=lambda r: r["first solve"])
     plain = min(
         (fresh({"POROMECH_KERNELS": "0"}) for _ in range(3)), key=lambda r: r["first solve"]
     )
