@@ -80,12 +80,20 @@ def rows(quick: bool = False) -> list[dict]:
 
 
 def table(results: list[dict]) -> str:
+    from poromech.engine import kernels
+
+    path = (
+        "the compiled intervals (numba, loaded at the first solve)"
+        if kernels.ENABLED and kernels.MODE == "1"
+        else "the numpy path"
+    )
     lines = [
-        f"Measured on {machine()}, one core; times best of 3, in one process.",
+        f"Measured on {machine()}, one core, on {path}; times best of 3, in one process.",
         "",
         "| tol | cases | meet tol | largest true error | estimate / true error | "
-        "tightened | time to tol / plain run (median, max) | median time to tol [ms] |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "tightened | time to tol / plain run (median, max) | time to tol [ms] (median, max) "
+        "| the plain run [ms] (median, max) |",
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for tol in sorted({r["tol"] for r in results}, reverse=True):
         rs = [r for r in results if r["tol"] == tol]
@@ -95,7 +103,10 @@ def table(results: list[dict]) -> str:
             f"{max(r['true'] for r in rs):.1e} | "
             f"{min(r['ratio_min'] for r in rs):.2f} - {max(r['ratio_max'] for r in rs):.2f} | "
             f"{sum(r['rounds'] > 1 for r in rs)} | {np.median(cost):.1f}x, {max(cost):.1f}x | "
-            f"{1e3 * np.median([r['t_tol'] for r in rs]):.0f} |"
+            f"{1e3 * np.median([r['t_tol'] for r in rs]):.0f}, "
+            f"{1e3 * max(r['t_tol'] for r in rs):.0f} | "
+            f"{1e3 * np.median([r['t_plain'] for r in rs]):.1f}, "
+            f"{1e3 * max(r['t_plain'] for r in rs):.1f} |"
         )
     worst = max(results, key=lambda r: r["true"] / r["tol"])
     lines += [
@@ -111,6 +122,9 @@ def main() -> None:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="phi0 = 0.5, tol = 1e-6 only")
     args = parser.parse_args()
+    from poromech.engine import kernels
+
+    kernels.MODE = "1"  # the compiled intervals from the first solve, where numba is installed
     text = table(rows(args.quick))
     print(text)
     if args.write:
