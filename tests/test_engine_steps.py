@@ -93,3 +93,36 @@ def test_a_multi_step_protocol_meets_its_tolerance():
     assert delta.max() <= 1e-6 and flux.max() <= 1e-6
     for name, err in (("delta", delta.max()), ("flux", flux.max())):  # the estimate: honest
         assert err <= np.max(sol.error.relative[name]) <= 10 * err
+
+
+def test_a_protocol_of_laws_that_cannot_be_hashed_chooses_its_nodes_uncached():
+    from dataclasses import dataclass
+
+    @dataclass  # not frozen: cannot be hashed, so no layer of it is cached
+    class NeoHookean:
+        def stress(self, J, material):
+            J = np.asarray(J, dtype=float)
+            return 0.5 * material.M * (J - 1.0 / J)
+
+        def lateral_stress(self, J, material):
+            return 0.0 * np.asarray(J, dtype=float)
+
+        def dstress(self, J, material):
+            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+
+    user = pm.Model(pm.Material(), NeoHookean(), pm.model("nonlinear-k0").permeability)
+    p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(0.5), pm.Step(load=-0.1), pm.Hold(0.5))
+    n = step_nodes(Lagrangian(user), p, 1e-6)
+    assert n in NODE_CHOICES and n > 0
+    sol = pm.solve(user, p, 1.0, [0.5, 1.0], method="lagrangian", rtol=1e-6)
+    assert sol.success and sol.x.shape[1] - 1 >= n
+
+
+def test_a_load_step_after_a_later_one_after_a_switch_of_control_counts():
+    f = Lagrangian(pm.model("nonlinear-kKC", phi0=0.5))
+    switched = [pm.RampTo(displacement=-0.05, over=0.1), pm.Hold(0.5), pm.Step(load=-0.6)]
+    then = pm.Protocol(*switched, pm.Hold(0.5), pm.Step(load=-0.1), pm.Hold(0.5))
+    # the step to -0.6 M starts from the reaction (not counted); the one from -0.6 M to
+    # -0.1 M is known, as in a protocol that starts under load
+    direct = pm.Protocol(pm.Step(load=-0.6), pm.Hold(0.5), pm.Step(load=-0.1), pm.Hold(0.5))
+    assert step_nodes(f, then, 1e-6) == step_nodes(f, direct, 1e-6) > 0

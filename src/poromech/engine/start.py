@@ -154,9 +154,15 @@ def _edge_profiles(left, right, L: float, times, X: np.ndarray):
 def _start_nodes(left, right, L: float, t_s: float, rtol: float) -> int:
     """:meth:`Start.nodes` for these edge layers (either may be None)."""
     jump = max(abs(y.v_edge - 1.0) for y in (left, right) if y is not None)
+    return _fewest(lambda X: _edge_profiles(left, right, L, [t_s], X)[0][0], L, rtol * jump)
+
+
+def _fewest(profile, L: float, scale: float) -> int:
+    """The fewest of ``NODE_CHOICES`` whose interpolant of ``profile(X)`` (the excess of v at
+    the nodes X) has its last coefficients below ``RESOLUTION * scale`` (rtol times the
+    jump of v); the most if none."""
     for n in NODE_CHOICES:
-        dv = _edge_profiles(left, right, L, [t_s], Chebyshev(n, L).X)[0][0]
-        if np.max(np.abs(coefficients(dv)[-3:])) <= RESOLUTION * rtol * jump:
+        if np.max(np.abs(coefficients(profile(Chebyshev(n, L).X))[-3:])) <= RESOLUTION * scale:
             return n
     return NODE_CHOICES[-1]
 
@@ -204,16 +210,20 @@ def step_nodes(f: Lagrangian, protocol: Protocol, rtol: float) -> int:
 
     A step from ``a`` to ``b`` (the values of v at the edge before and after it) opens, at
     each drained face, the similarity layer of that jump (:class:`Rescaled`): its last
-    Chebyshev coefficients must fall below ``RESOLUTION * rtol * |b - a|``. A step that
-    follows a change of control starts from the reaction, unknown before the run: it is
-    not counted (nor is the first segment, whose layers :class:`Start` resolves).
+    Chebyshev coefficients must fall below ``RESOLUTION * rtol * |b - a|``. A segment that
+    follows a change of control starts from the reaction, unknown before the run: its step
+    is not counted, and the load is known again only at the next step's (nor is the first
+    segment counted, whose layers :class:`Start` resolves).
     """
     age = TOL_FROM * f.model.material.T_pe
     faces = 2 if protocol.drainage == "both" else 1
     needed, load = 0, 0.0  # from rest, under load control
     for i, (seg, control) in enumerate(zip(protocol.segments, protocol.controls, strict=True)):
-        if control != "load" or load is None:
-            load = None  # the reaction, from here to the next change of control
+        if control != "load":
+            load = None  # the reaction, until a load step sets it again
+            continue
+        if load is None:
+            load = seg.value if isinstance(seg, Step) else None
             continue
         if isinstance(seg, Step) and i > 0 and seg.value != load:
             try:
@@ -228,11 +238,10 @@ def step_nodes(f: Lagrangian, protocol: Protocol, rtol: float) -> int:
 
 def _resolving(f: Lagrangian, a: float, b: float, faces: int, age: float, rtol: float) -> int:
     """The fewest intervals that resolve the layers of a jump from a to b at this age."""
-    layer = cached_layer(Rescaled(f, a), b / a)
+    jump = layer(Rescaled(f, a), b / a)  # (cached unless the laws cannot be hashed)
     L, r = f.length, math.sqrt(age)
-    for n in NODE_CHOICES:
-        X = Chebyshev(n, L).X
-        dv = layer.excess(X / r) + (layer.excess((L - X) / r) if faces == 2 else 0.0)
-        if np.max(np.abs(coefficients(a * dv)[-3:])) <= RESOLUTION * rtol * abs(b - a):
-            return n
-    return NODE_CHOICES[-1]
+
+    def excess(X):
+        return a * (jump.excess(X / r) + (jump.excess((L - X) / r) if faces == 2 else 0.0))
+
+    return _fewest(excess, L, rtol * abs(b - a))
