@@ -82,6 +82,26 @@ def test_the_flux_layer_of_the_linear_model_is_an_ierfc():
     np.testing.assert_allclose(H, exact, atol=1e-9)
 
 
+@pytest.mark.parametrize("name, q", [("nonlinear-kKC", 0.05), ("intermediate-k0", -0.3)])
+def test_the_flux_layer_meets_its_wall_condition_and_its_equation(name, q):
+    """H_sigma = 2 (D(1 + tau H) H_s)_s + s H_s - H inside, D (D_1 H)_0 = q at the wall,
+    with H_sigma from a centred difference of three outputs (independent of the integrator)."""
+    f = Lagrangian(pm.model(name))
+    layer = FluxLayer(f, q)
+    t, d = 0.01, 1e-3  # d: the step in sigma = ln sqrt(t)
+    lo, H, hi = layer.march(t * np.exp(2 * d * np.array([-1.0, 0.0, 1.0])), 1e-11, 1e-13)
+    tau, D1, s = np.sqrt(t), layer.cheb.D1, layer.cheb.X
+    dsigma = (hi - lo) / (2 * d)
+    flux = f.diffusivity(1 + tau * H) * (D1 @ H)
+    assert flux[0] == pytest.approx(q, rel=1e-10)
+    flux[0] = q
+    rhs = 2 * (D1 @ flux) + s * (D1 @ H) - H
+    scale = np.max(np.abs(dsigma))
+    assert scale > 1e-3 * np.max(np.abs(H))  # the layer is still changing: a real test
+    np.testing.assert_allclose(dsigma[1:-1], rhs[1:-1], atol=1e-5 * scale)
+    assert H[-1] == 0.0
+
+
 # --- the linear model: the analytic series ------------------------------------------------------
 
 
@@ -375,6 +395,54 @@ def test_radau_iia_integrates_a_stiff_linear_system_to_its_tolerance():
     while theirs.status == "running":
         theirs.step()
     assert abs(solver.nfev / theirs.nfev - 1) < 0.05 and solver.nlu <= theirs.nlu
+
+
+def test_radau_iia_solves_an_index_1_dae_with_a_mass_matrix():
+    """y' = -z, 0 = z - y^2 (y = 1/(1 + t)), with a stiff y2' = -500 (y2 - z): the algebraic
+    equation holds at every step's end (to Newton's tolerance), and the error falls with
+    the tolerance."""
+    from poromech.engine.radau import RadauIIA
+
+    def stages(ts, Y):
+        y, z, y2 = Y.T
+        return np.stack([-z, z - y**2, -500 * (y2 - z)], axis=-1)
+
+    def jac(t, Y):
+        y = Y[0]
+        return np.array([[0.0, -1.0, 0.0], [-2 * y, 1.0, 0.0], [0.0, 500.0, -500.0]])
+
+    errors = []
+    for rtol in (1e-6, 1e-9):
+        solver = RadauIIA(
+            lambda t, y: stages(None, y[None])[0], 0.0, np.array([1.0, 1.0, 1.0]), 2.0,
+            jac=jac, stages=stages, rtol=rtol, atol=rtol * 1e-2, mass=[1.0, 0.0, 1.0],
+        )  # fmt: skip
+        while solver.status == "running":
+            assert solver.step() is None
+            assert abs(solver.y[1] - solver.y[0] ** 2) < 1e-3 * rtol  # (Newton's tolerance)
+        y, z, _ = solver.y
+        errors.append(max(abs(y - 1 / 3), abs(z - 1 / 9)))
+    assert errors[0] < 1e-5 and errors[1] < 1e-8 and errors[1] < 1e-2 * errors[0]
+    # a mass of ones is no mass: the same steps and the same numbers
+    A = np.array([[-3.0, 1.0], [0.5, -2.0]])
+    runs = [
+        RadauIIA(
+            lambda t, y: A @ y,
+            0.0,
+            np.array([1.0, 2.0]),
+            1.0,
+            jac=lambda t, y: A,
+            stages=lambda ts, Y: Y @ A.T,
+            rtol=1e-8,
+            atol=1e-10,
+            mass=mass,
+        )  # fmt: skip
+        for mass in (None, [1.0, 1.0])
+    ]
+    for r in runs:
+        while r.status == "running":
+            r.step()
+    assert runs[0].nfev == runs[1].nfev and np.array_equal(runs[0].y, runs[1].y)
 
 
 def test_the_numpy_and_scipy_integrators_agree():

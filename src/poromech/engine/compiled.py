@@ -259,7 +259,7 @@ def _step(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule,
         h = h_abs
         t_new = t + h
         planned = h_abs
-        if t_new - fs[_T_BOUND] > 0:
+        if t_new - fs[_T_BOUND] > -min_step:  # (a step that ends a few ulps short lands)
             t_new = fs[_T_BOUND]
         h = t_new - t
         h_abs = abs(h)

@@ -15,14 +15,23 @@ the linear layer :math:`H_0 = -(2q/\sqrt{\mathcal{D}_1})\,\mathrm{ierfc}(s/2\sqr
 in s is fixed). It is collocated on Chebyshev nodes in s and integrated in
 :math:`\ln\tau` from a tiny :math:`\tau` where :math:`H = H_0`; perturbations of the
 start decay like :math:`\tau^{-1}` or faster.
+
+The wall's flux condition is kept as an algebraic equation beside the collocated PDE, an
+index-1 DAE that the engine's Radau IIA integrates with a singular mass matrix
+(:class:`~poromech.engine.radau.RadauIIA`, ``mass``): the three stages are evaluated in
+one call, and no wall value is solved for inside the residual.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
+from numpy.polynomial.chebyshev import chebder, chebint, chebvander
 from scipy.special import erfc, erfcinv
 
 from poromech.engine.chebyshev import Chebyshev, coefficients
+from poromech.engine.radau import RadauIIA
 
 __all__ = ["FluxLayer"]
 
@@ -32,6 +41,9 @@ FLUX_LAYER_NODES = 40
 FLUX_LAYER_TAIL = 1e-16
 #: The start, as a fraction of sqrt(T) with T = L^2 / D(1).
 START_FRACTION = 1e-8
+#: A step that would end this close short of an output (a fraction of the step) is
+#: stretched onto it: the next would be a stub.
+STRETCH = 1.1
 
 
 class FluxLayer:
@@ -51,7 +63,6 @@ class FluxLayer:
         self.width = 2.0 * np.sqrt(d1) * float(erfcinv(FLUX_LAYER_TAIL)) * 1.2
         self.cheb = Chebyshev(FLUX_LAYER_NODES, self.width)
         self.tau0 = START_FRACTION * formulation.length / np.sqrt(d1)
-        self._guess = None
 
     def linear(self) -> np.ndarray:
         """H_0 at the nodes: the limit tau -> 0 (the linear layer)."""
@@ -59,90 +70,126 @@ class FluxLayer:
         ierfc = np.exp(-(x**2)) / np.sqrt(np.pi) - x * erfc(x)
         return -(2.0 * self.q / np.sqrt(self.d1)) * ierfc
 
-    # --- the system in sigma = ln tau ---------------------------------------------------
-    def _full(self, u: np.ndarray, tau: float) -> np.ndarray:
-        H = np.empty(self.cheb.n + 1)
-        H[1:-1] = u
-        H[-1] = 0.0
-        H[0] = self._wall(H, tau)
+    # --- the system in sigma = ln tau: an index-1 DAE ----------------------------------
+    # The unknowns are H at the nodes but the last (H = 0 far away). The wall's row is the
+    # flux condition D(1 + tau H_0) (D_1 H)_0 = q, an algebraic equation (mass 0), so no
+    # wall value is solved for inside the residual; the others are the PDE's.
+    def _full(self, Y: np.ndarray) -> np.ndarray:
+        H = np.zeros((*Y.shape[:-1], self.cheb.n + 1))
+        H[..., :-1] = Y
         return H
 
-    def _wall(self, H: np.ndarray, tau: float) -> float:
-        """H_0 with D(1 + tau H_0) (D_1 H)_0 = q (Newton)."""
-        row = self.cheb.D1[0]
-        a, b = float(row[1:] @ H[1:]), float(row[0])
-        x = self._guess if self._guess is not None else float(H[1])
-        f = self.f
-        for _ in range(30):
-            g = a + b * x
-            d = float(f.diffusivity(1.0 + tau * x))
-            step = (d * g - self.q) / (tau * float(f.ddiffusivity(1.0 + tau * x)) * g + d * b)
-            x -= step
-            if not np.isfinite(x):
-                return float("nan")
-            if abs(step) < 1e-15 * max(abs(x), abs(self.q), 1e-300):
-                break
-        self._guess = x
-        return x
-
-    def _rhs(self, sigma: float, u: np.ndarray) -> np.ndarray:
-        tau = np.exp(sigma)
-        H = self._full(u, tau)
+    def _stages(self, sigma: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        """The residuals at the times sigma (k,) and states Y (k, N)."""
+        tau = np.exp(sigma)[:, None]
+        H = self._full(Y)
         D1, s = self.cheb.D1, self.cheb.X
-        g = D1 @ H
+        g = H @ D1.T
         p = self.f.diffusivity(1.0 + tau * H) * g
-        p[0] = self.q
-        return (2.0 * (D1 @ p) + s * g - H)[1:-1]
+        wall = p[:, 0] - self.q
+        p[:, 0] = self.q
+        F = 2.0 * (p @ D1.T) + s * g - H
+        F[:, 0] = wall
+        return F[:, :-1]
 
-    def _jac(self, sigma: float, u: np.ndarray) -> np.ndarray:
+    def _rhs(self, sigma: float, y: np.ndarray) -> np.ndarray:
+        return self._stages(np.array([sigma]), y[None])[0]
+
+    def _jac(self, sigma: float, y: np.ndarray) -> np.ndarray:
         tau = np.exp(sigma)
-        H = self._full(u, tau)
+        H = self._full(y)
         D1, s = self.cheb.D1, self.cheb.X
         g = D1 @ H
-        d = self.f.diffusivity(1.0 + tau * H)
-        dd = tau * self.f.ddiffusivity(1.0 + tau * H)
-        inner = d[:, None] * D1
-        inner[np.diag_indices_from(inner)] += dd * g
+        v = 1.0 + tau * H
+        inner = self.f.diffusivity(v)[:, None] * D1  # d(D g)/dH
+        inner[np.diag_indices_from(inner)] += tau * self.f.ddiffusivity(v) * g
+        wall = inner[0].copy()
         inner[0] = 0.0  # the wall flux is imposed
-        A = 2.0 * (D1[1:-1] @ inner) + s[1:-1, None] * D1[1:-1]
-        A[:, 1:-1] -= np.eye(self.cheb.n - 1)
-        dwall = -d[0] * D1[0, 1:-1] / (dd[0] * g[0] + d[0] * D1[0, 0])
-        return A[:, 1:-1] + np.outer(A[:, 0], dwall)
+        A = 2.0 * (D1 @ inner) + s[:, None] * D1
+        A[np.diag_indices_from(A)] -= 1.0
+        A[0] = wall
+        return A[:-1, :-1]
+
+    def _consistent(self, tau: float) -> np.ndarray:
+        """H_0 at the start, with the linear layer inside, satisfying the wall's condition."""
+        H = self.linear()
+        row, f = self.cheb.D1[0], self.f
+        a, b = float(row[1:] @ H[1:]), float(row[0])
+        x = float(H[0])
+        for _ in range(50):  # Newton on D(1 + tau x) (a + b x) = q, from the linear value
+            d = float(f.diffusivity(1.0 + tau * x))
+            step = (d * (a + b * x) - self.q) / (
+                tau * float(f.ddiffusivity(1.0 + tau * x)) * (a + b * x) + d * b
+            )
+            x -= step
+            if not abs(step) <= 1e-15 * max(abs(x), abs(self.q), 1e-300):
+                continue
+            break
+        H[0] = x
+        return H[:-1]
 
     def march(self, times: np.ndarray, rtol: float, atol: float) -> list[np.ndarray]:
         """H at the nodes at each of the (increasing, positive) times [s]."""
-        from scipy.integrate import solve_ivp  # only here: scipy.integrate is slow to import
-
-        taus = np.sqrt(np.asarray(times, dtype=float))
-        sigma = np.log(taus)
-        H0 = self.linear()
-        sol = solve_ivp(
+        sigma = np.log(np.sqrt(np.asarray(times, dtype=float)))
+        sigma0 = float(np.log(self.tau0))
+        y0 = self._consistent(self.tau0)
+        if not np.all(np.isfinite(y0)):
+            raise RuntimeError("the wall's flux layer has no consistent start")
+        mass = np.ones(y0.size)
+        mass[0] = 0.0
+        radau = RadauIIA(
             self._rhs,
-            (np.log(self.tau0), sigma[-1]),
-            H0[1:-1],
-            method="Radau",
-            t_eval=sigma,
+            sigma0,
+            y0,
+            float(sigma[-1]),
+            jac=self._jac,
+            stages=self._stages,
             rtol=rtol,
             atol=atol,
-            jac=self._jac,
+            mass=mass,
         )
-        if not sol.success:
-            raise RuntimeError(f"the wall's flux layer could not be integrated: {sol.message}")
-        self.nfev, self.njev, self.nlu = sol.nfev, sol.njev, sol.nlu
-        return [self._full(sol.y[:, i], tau) for i, tau in enumerate(taus)]
+        out = []
+        for target in sigma:
+            radau.retarget(float(target))
+            while radau.status == "running":
+                rest = target - radau.t
+                if radau.h_abs < rest <= STRETCH * radau.h_abs:  # land, rather than leave a stub
+                    radau.h_abs = rest
+                message = radau.step()
+                if radau.status == "failed" or not np.all(np.isfinite(radau.y)):
+                    raise RuntimeError(
+                        f"the wall's flux layer could not be integrated past "
+                        f"t = {np.exp(2 * radau.t):.3g} s: {message or 'non-finite values'}"
+                    )
+            out.append(self._full(radau.y.copy()))
+        self.nfev, self.njev, self.nlu = radau.nfev, radau.njev, radau.nlu
+        return out
 
     # --- the layer in X ------------------------------------------------------------------
-    def excess(self, H: np.ndarray, t: float, X: np.ndarray, length: float):
-        """(v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X, from H at time t."""
-        tau = np.sqrt(t)
+    def excess(self, walls, times, X: np.ndarray, length: float):
+        """(v - 1, dv/dX, int_X^L (v - 1) dX') at the positions X, arrays (times, positions),
+        from H at each time (``walls``, as :meth:`march` gives them)."""
+        n = self.cheb.n
+        tau = np.sqrt(np.asarray(times, dtype=float))[:, None]
         s = (length - np.asarray(X, dtype=float)) / tau
         inside = s < self.width
-        r = 1.0 - 2.0 * np.minimum(s, self.width) / self.width
-        c = coefficients(H)
-        dc = np.polynomial.chebyshev.chebder(c) * (-2.0 / self.width)
-        ic = np.polynomial.chebyshev.chebint(c, lbnd=1.0) * (-self.width / 2.0)
-        cheb = np.polynomial.chebyshev.chebval
-        dv = np.where(inside, tau * cheb(r, c), 0.0)
-        g = -np.where(inside, cheb(r, dc), 0.0)  # dv/dX = -dv/dxi = -H_s
-        tail = tau**2 * cheb(r, ic)
+        basis = chebvander(1.0 - 2.0 * np.minimum(s, self.width) / self.width, n + 1)
+        c = coefficients(np.asarray(walls, dtype=float))  # (times, n + 1)
+        dc = c @ _derivative(n).T * (-2.0 / self.width)
+        ic = c @ _integral(n).T * (-self.width / 2.0)
+        dv = np.where(inside, tau * np.einsum("tpk,tk->tp", basis[..., : n + 1], c), 0.0)
+        g = -np.where(inside, np.einsum("tpk,tk->tp", basis[..., :n], dc), 0.0)  # -H_s
+        tail = tau**2 * np.einsum("tpk,tk->tp", basis, ic)
         return dv, g, tail
+
+
+@lru_cache(maxsize=4)
+def _derivative(n: int) -> np.ndarray:
+    """The Chebyshev coefficients of the derivative from those of a degree-n series."""
+    return chebder(np.eye(n + 1))
+
+
+@lru_cache(maxsize=4)
+def _integral(n: int) -> np.ndarray:
+    """The coefficients of the antiderivative vanishing at 1, from those of a degree-n series."""
+    return chebint(np.eye(n + 1), lbnd=1.0)

@@ -80,6 +80,11 @@ class RadauIIA:
         How many leading entries of y the error control and Newton's stopping test weigh
         (all by default): the rest ride along (e.g. sensitivities, which are linear in
         themselves and follow the state's steps).
+    mass : array_like, optional
+        The diagonal of a mass matrix M, for M dy/dt = f(t, y) (the identity by default):
+        zeros make algebraic equations of index 1 (f_i(t, y) = 0), which Radau IIA, being
+        stiffly accurate, satisfies at the end of every step (Hairer & Wanner, VI.1, with
+        RADAU5's error estimate LU_real^-1 (f + M Z E / h)). y0 must satisfy them.
 
     Attributes
     ----------
@@ -96,7 +101,19 @@ class RadauIIA:
     TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
 
     def __init__(
-        self, fun, t0, y0, t_bound, *, jac, stages, rtol, atol, first_step=None, controlled=None
+        self,
+        fun,
+        t0,
+        y0,
+        t_bound,
+        *,
+        jac,
+        stages,
+        rtol,
+        atol,
+        first_step=None,
+        controlled=None,
+        mass=None,
     ):
         self._start(fun, t0, y0, t_bound)
         self.k = self.n if controlled is None else int(controlled)
@@ -116,7 +133,8 @@ class RadauIIA:
         self.sol = None
         self.current_jac = True
         self.LU_real = self.LU_complex = None
-        self.I = np.eye(self.n)
+        self.mass = None if mass is None else np.asarray(mass, dtype=float)
+        self.I = np.eye(self.n) if mass is None else np.diag(self.mass)
 
     def _start(self, fun, t0, y0, t_bound) -> None:
         """What :class:`scipy.integrate.OdeSolver`'s constructor sets, for real states."""
@@ -190,6 +208,7 @@ class RadauIIA:
         M_real, M_complex = MU_REAL / h, MU_COMPLEX / h
         W = TI @ Z0
         Z = Z0
+        mass = 1.0 if self.mass is None else self.mass
         ts = t + h * C
         dW_norm_old = None
         rate = None
@@ -198,8 +217,8 @@ class RadauIIA:
             self.nfev += 3
             if not np.all(np.isfinite(F)):
                 break
-            f_real = TI_REAL @ F - M_real * W[0]
-            f_complex = TI_COMPLEX @ F - M_complex * (W[1] + 1j * W[2])
+            f_real = TI_REAL @ F - M_real * (mass * W[0])
+            f_complex = TI_COMPLEX @ F - M_complex * (mass * (W[1] + 1j * W[2]))
             dW_real = _solve(self.LU_real, f_real)
             dW_complex = _solve(self.LU_complex, f_complex)
             dW = np.stack([dW_real, dW_complex.real, dW_complex.imag])
@@ -232,8 +251,8 @@ class RadauIIA:
             h = h_abs * self.direction
             t_new = t + h
             planned = h_abs  # a step cut short to land on t_bound does not shrink the next
-            if self.direction * (t_new - self.t_bound) > 0:
-                t_new = self.t_bound
+            if self.direction * (t_new - self.t_bound) > -min_step:  # (or a few ulps short:
+                t_new = self.t_bound  # the next step would be below the floor)
             h = t_new - t
             h_abs = abs(h)
             # the last step's polynomial predicts the stages, unless it would extrapolate far
@@ -258,7 +277,7 @@ class RadauIIA:
                 self.LU_real = self.LU_complex = None
                 continue
             y_new = y + Z[-1]
-            ZE = E @ Z / h
+            ZE = E @ Z / h if self.mass is None else self.mass * (E @ Z) / h
             error = _solve(self.LU_real, f + ZE)
             scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
             error_norm = self._norm(error, scale)

@@ -108,10 +108,9 @@ class Start:
         """:meth:`excess` at several times > 0 (and the flux layer's H at each, or None):
         arrays (times, positions), each edge layer interpolated once for all of them."""
         dv, g, tail = _edge_profiles(self.left, self.right, self.L, times, X)
-        for i, wall in enumerate([None] * len(dv) if walls is None else walls):
-            if wall is not None:
-                w_dv, w_g, w_tail = self.flux.excess(wall, float(times[i]), X, self.L)
-                dv[i], g[i], tail[i] = dv[i] + w_dv, g[i] + w_g, tail[i] + w_tail
+        if walls is not None and any(w is not None for w in walls):
+            w_dv, w_g, w_tail = self.flux.excess(walls, times, X, self.L)
+            dv, g, tail = dv + w_dv, g + w_g, tail + w_tail
         return dv, g, tail
 
     def nodes(self, rtol: float) -> int:
