@@ -36,6 +36,8 @@ README = HERE / "README.md"
 START, END = "<!-- accuracy:start -->", "<!-- accuracy:end -->"
 TOLS = (1e-4, 1e-6, 1e-8)
 CONVERGED = dict(rtol=1e-11, atol=1e-13, nodes=96)
+#: Issue 10's target: every problem of the matrix to 1e-6 in at most 10 ms.
+TARGET_TOL, TARGET_TIME = 1e-6, 10e-3
 #: Series whose true error is below this are at round-off (imposed): no ratio is taken.
 ROUND_OFF = 1e-12
 
@@ -65,6 +67,8 @@ def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict
         "rounds": est.rounds,
         "t_tol": best_time(lambda: run(tol=tol), repeat),
         "t_plain": best_time(lambda: run(**plain), repeat),
+        "nodes": est.nodes,
+        "rtol": est.rtol,
     }
 
 
@@ -114,6 +118,24 @@ def table(results: list[dict]) -> str:
         f"Closest to its tolerance: {worst['case']} at tol = {worst['tol']:g}, true error "
         f"{worst['true']:.1e}, estimate {worst['estimate']:.1e}.",
     ]
+    at = [r for r in results if r["tol"] == TARGET_TOL]
+    if at:
+        slow = sorted((r for r in at if r["t_plain"] > TARGET_TIME), key=lambda r: -r["t_plain"])
+        lines += [
+            "",
+            f"At tol = {TARGET_TOL:g} the plain run takes at most {1e3 * TARGET_TIME:g} ms "
+            f"(issue 10's target for every problem) in {len(at) - len(slow)} of {len(at)} cases"
+            + (": above it, " if slow else "."),
+        ]
+        if slow:
+            lines[-1] += (
+                ", ".join(
+                    f"{r['case']} {1e3 * r['t_plain']:.1f} ms "
+                    f"(N = {r['nodes']}, rtol {r['rtol']:.2g})"
+                    for r in slow
+                )
+                + "."
+            )
     return "\n".join(lines)
 
 

@@ -65,7 +65,12 @@ def test_tol_is_for_the_engine():
     assert pm.solve(m, problem, 1.0, [1.0], tol=1e-5).error.tol == 1e-5  # the default
 
 
-def test_the_engine_defaults_to_tol_and_expert_settings_make_no_estimate():
+def test_the_engine_defaults_to_tol_and_expert_settings_make_no_estimate(monkeypatch):
+    from poromech.engine import kernels
+
+    # both runs on one path (the compiled code where numba is installed): the engine's
+    # default rule may switch to it between them, which changes the last bit
+    monkeypatch.setattr(kernels, "MODE", "1")
     m, problem = pm.model("nonlinear-kKC"), pm.Consolidation(-0.5)
     default = lagrangian(m, problem, 1.0, TIMES)
     assert isinstance(default.error, pm.ErrorEstimate)

@@ -143,6 +143,12 @@ def test_the_accuracy_benchmark_judges_the_estimate():
         assert r["t_tol"] > r["t_plain"] > 0  # the check costs a run
     text = bench.table(rows)
     assert "| 1e-06 | 1 | 1 |" in text and "| 0.0001 | 1 | 1 |" in text
+    # the 10 ms target at 1e-6: the runs above it are named
+    slow = dict(rows[0], t_plain=0.02)
+    assert "in 1 of 1 cases." in bench.table([rows[0] | {"t_plain": 0.005}])
+    assert "in 0 of 1 cases: above it, nonlinear-kKC/0.5/consolidation 20.0 ms" in bench.table(
+        [slow]
+    )
 
 
 def test_the_engine_benchmark_times_its_contenders_in_one_process(tmp_path):
