@@ -228,3 +228,44 @@ def test_the_eliminated_edges_meet_their_conditions(kind):
         [(col.rhs(u + h * ei, e) - col.rhs(u - h * ei, e)) / (2 * h) for ei in np.eye(u.size)]
     )
     np.testing.assert_allclose(col.jacobian(u, e), fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
+
+
+# --- the potential's rule -------------------------------------------------------------------------
+
+
+def test_the_cheaper_potential_rule_is_taken_only_where_it_holds_to_the_tolerance():
+    from poromech.engine.formulation import CHEAP_POINTS, CHEAP_TOL, potential_points
+
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    f = Lagrangian(m)
+    lo = float(f.v_of_stress(-0.9))  # near the closing pores: the rule's error shows
+    v = np.linspace(lo, 1.0, 401)
+    exact = f.potential(v)
+    error = np.max(np.abs(f.potential(v, CHEAP_POINTS) - exact)) / np.max(np.abs(exact))
+    for rtol in (1e-4, 1e-6, 1e-8, 1e-10):
+        points = potential_points(f, lo, 1.0, rtol)
+        assert points == (CHEAP_POINTS if error <= CHEAP_TOL * rtol else 16)
+    assert potential_points(f, lo, 1.0, 1e-6) == CHEAP_POINTS  # both rules occur above
+    assert potential_points(f, lo, 1.0, 1e-8) == 16
+    assert potential_points(f, 1.0, 1.0, 1e-6) == 16  # no range: the default
+
+
+def test_a_run_on_the_cheaper_rule_agrees_with_the_default_rule(monkeypatch):
+    from poromech.engine import driver, memo
+
+    m, problem = pm.model("nonlinear-kKC", phi0=0.5), pm.Consolidation(-0.9)
+    t = np.array([1e-3, 1e-2, 0.1, 1.0])
+    f = memo.formulation(m)
+    e0 = memo.initial_edges(f, problem)
+    assert driver._points(f, problem, e0, 1e-6) == 8
+    # a flux at the wall, or loads that change in time: the range is not known, the default
+    flux = pm.FluidDriven(flux=0.05)
+    assert driver._points(f, flux, memo.initial_edges(f, flux), 1e-6) == 16
+    ramp = pm.Consolidation(lambda s: -0.9 * min(s, 1.0))
+    assert driver._points(f, ramp, f.edges(ramp, 0.0), 1e-6) == 16
+    kw = dict(method="lagrangian", rtol=1e-6, atol=1e-8, nodes=48)
+    cheap = pm.solve(m, problem, 1.0, t, **kw)
+    monkeypatch.setattr(driver, "_points", lambda *args: 16)
+    default = pm.solve(m, problem, 1.0, t, **kw)
+    difference = np.max(np.abs(cheap.delta / default.delta - 1))
+    assert 0.0 < difference < 1e-3 * 1e-6  # a different rule, CHEAP_TOL * rtol at most

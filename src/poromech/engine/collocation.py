@@ -49,7 +49,14 @@ import numpy as np
 
 from poromech import fields
 from poromech.engine.chebyshev import Chebyshev, to_wall
-from poromech.engine.formulation import POTENTIAL_NODES, POTENTIAL_WEIGHTS, Edges, Lagrangian
+from poromech.engine.formulation import (
+    POTENTIAL_NODES,
+    POTENTIAL_POINTS,
+    POTENTIAL_WEIGHTS,
+    Edges,
+    Lagrangian,
+    potential_rule,
+)
 
 __all__ = ["DEFAULT_NODES", "EDGE_KINDS", "Collocation", "edge_kind"]
 
@@ -83,12 +90,19 @@ class Collocation:
         N, the number of Chebyshev intervals.
     kind : str
         The edge conditions, one of :data:`EDGE_KINDS`.
+    points : int, optional
+        The points of the potential's Gauss-Legendre rule (16 by default; see
+        :func:`~poromech.engine.formulation.potential_points`).
     """
 
-    def __init__(self, formulation: Lagrangian, nodes: int, kind: str):
+    def __init__(
+        self, formulation: Lagrangian, nodes: int, kind: str, points: int = POTENTIAL_POINTS
+    ):
         if kind not in EDGE_KINDS:
             raise ValueError(f"unknown edge conditions {kind!r}; choose one of {EDGE_KINDS}")
         self.f = formulation
+        self.points = int(points)
+        self.rule = potential_rule(self.points)
         self.cheb = Chebyshev(nodes, formulation.length)
         self.n = self.cheb.n
         self.kind = kind
@@ -103,6 +117,10 @@ class Collocation:
         if kind != "values":  # an edge under a flux is open while its potential is in range
             self._potential_bounds  # noqa: B018  (now, not inside a step's checks)
 
+    def potential(self, v):
+        """G(v) by this collocation's rule (:meth:`Lagrangian.potential` with ``points``)."""
+        return self.f.potential(v, self.points)
+
     @property
     def size(self) -> int:
         """The number of unknowns, N - 1 (the interior nodes)."""
@@ -114,11 +132,10 @@ class Collocation:
         imposed Darcy flux, or the rate d delta/dt (``"tied"``)."""
         if self._data_memo[0] == e:
             return self._data_memo[1]
-        f = self.f
         if self.kind == "values":
-            c = f.potential(np.array([e.v_left, e.v_right]))
+            c = self.potential(np.array([e.v_left, e.v_right]))
         elif self.kind == "wall flux":
-            c = np.array([float(f.potential(e.v_left)), -e.flux])
+            c = np.array([float(self.potential(e.v_left)), -e.flux])
         elif self.kind == "fluxes":
             c = np.array([-(e.flux - e.rate), -e.flux])
         else:
@@ -129,14 +146,14 @@ class Collocation:
     # --- the state ------------------------------------------------------------------
     def edge_potentials(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """(g_0, g_N), the potentials at the two edges."""
-        return self.P @ self.f.potential(u) + self.R @ self.data(e)
+        return self.P @ self.potential(u) + self.R @ self.data(e)
 
     def states(self, U: np.ndarray, edges: list[Edges]) -> tuple[np.ndarray, np.ndarray]:
         """v and the Darcy flux w at all the nodes for several states (rows of U), one Edges
         each: the edge values imposed, or the roots of G(v) = g there (NaN where none), all
         found at once; imposed edge fluxes exactly."""
         U = np.atleast_2d(U)
-        G = self.f.potential(U)
+        G = self.potential(U)
         C = np.array([self.data(e) for e in edges])
         V = np.empty((U.shape[0], self.n + 1))
         V[:, 1:-1] = U
@@ -194,7 +211,7 @@ class Collocation:
         t = np.where(ok, target, 0.0)
         done = ~ok
         for _ in range(EDGE_MAX):
-            r = f.potential(x) - t
+            r = self.potential(x) - t
             done |= np.abs(r) <= ROUND * np.abs(t)
             if done.all():
                 break
@@ -237,7 +254,7 @@ class Collocation:
             with np.errstate(all="ignore"):
                 try:
                     g = float(np.sum((b - a)[:, 0] * (f.diffusivity(v) @ POTENTIAL_WEIGHTS)))
-                    single = float(f.potential(end))
+                    single = float(self.potential(end))
                 except Exception:  # noqa: BLE001  a law that cannot go there: no end
                     g = single = np.nan
             ends.append((g, single))
@@ -253,12 +270,12 @@ class Collocation:
 
     def rhs(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """dv/dt at the interior nodes."""
-        return self.K @ self.f.potential(u) + self.Kc @ self.data(e)
+        return self.K @ self.potential(u) + self.Kc @ self.data(e)
 
     def rhs_stages(self, U: np.ndarray, edges: list[Edges]) -> np.ndarray:
         """dv/dt at the interior nodes for several states at once (rows of U), one Edges each."""
         C = np.array([self.data(e) for e in edges])
-        return self.f.potential(U) @ self.K.T + C @ self.Kc.T
+        return self.potential(U) @ self.K.T + C @ self.Kc.T
 
     def jacobian(self, u: np.ndarray, e: Edges) -> np.ndarray:
         """The dense Jacobian of :meth:`rhs` with respect to the interior values."""

@@ -28,7 +28,7 @@ from poromech import fields
 from poromech.checks import first_failure
 from poromech.engine import fast_radau, memo
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
-from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.formulation import POTENTIAL_POINTS, Edges, Lagrangian, potential_points
 from poromech.engine.radau import RadauIIA
 from poromech.engine.restart import initial_profile
 from poromech.engine.sensitivity import SERIES, Augmented, Variants
@@ -105,7 +105,10 @@ def solve_lagrangian(
             nodes, v0 = initial_profile(f, initial, steps, NODE_CHOICES, RESOLUTION * rtol)
     elif nodes is None:
         nodes = max(start.nodes(rtol), steps)
-    col = memo.collocation(f, nodes, edge_kind(e0))
+    simple = variants is None and initial is None and plan is None
+    col = memo.collocation(
+        f, nodes, edge_kind(e0), _points(f, first, e0, rtol) if simple else POTENTIAL_POINTS
+    )
     cols = {col.kind: col}  # one per kind of edge conditions a protocol's segments use
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
@@ -147,7 +150,7 @@ def solve_lagrangian(
                 except ValueError as exc:
                     raise Failure(f"{exc} (at the start of a segment)", s0, "load") from None
                 if kind not in cols:
-                    cols[kind] = memo.collocation(f, col.n, kind)
+                    cols[kind] = memo.collocation(f, col.n, kind, col.points)
                 col = record.col = cols[kind]
                 record.checked = span_problem
             for t_a, t_b in _phases(span_problem, max(t, s0), s1):
@@ -188,6 +191,16 @@ def solve_lagrangian(
             bar.close()
     solution = record.solution("the integration reached t_end", success=True)
     return solution if aug is None else (solution, record.slopes())
+
+
+def _points(f, problem, e0: Edges, rtol: float) -> int:
+    """The points of the potential's rule (:func:`potential_points`): the cheaper rule is
+    tried where the run's range of v is known before it, between 1 and the imposed edge
+    values of constant loads (the maximum principle); elsewhere the default."""
+    if not problem.is_constant or edge_kind(e0) != "values":
+        return POTENTIAL_POINTS
+    values = (1.0, e0.v_left, e0.v_right)
+    return potential_points(f, min(values), max(values), rtol)
 
 
 def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):

@@ -22,7 +22,6 @@ from __future__ import annotations
 import numpy as np
 
 from poromech.engine import compiled, kernels
-from poromech.engine.formulation import POTENTIAL_NODES, POTENTIAL_WEIGHTS
 from poromech.engine.radau import RadauIIA, _Constant, _Dense
 
 __all__ = ["ENABLED", "KINDS", "CompiledRadau", "usable"]
@@ -98,7 +97,7 @@ class CompiledRadau:
         )
         self._K, self._Kc = np.ascontiguousarray(col.K), np.ascontiguousarray(col.Kc)
         self._c = np.ascontiguousarray(col.data(edges), dtype=float)
-        self._rule = (POTENTIAL_NODES, POTENTIAL_WEIGHTS)
+        self._rule = col.rule
         self._law = col.f.kernel.arguments()
         self._checks = (_edge_values(edges), _wall(col, self._c))
         start(

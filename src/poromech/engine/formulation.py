@@ -42,7 +42,7 @@ Everything here is a function of plain arrays and the model's laws.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -53,14 +53,31 @@ from poromech.engine import kernels
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
-__all__ = ["Edges", "Lagrangian"]
+__all__ = ["Edges", "Lagrangian", "potential_points", "potential_rule"]
 
 #: Relative step of the centred difference for d D/d v.
 DIFFUSIVITY_STEP = 1e-6
-#: Gauss-Legendre rule on [0, 1] for the Kirchhoff potential G(v) from v = 1 (nodes, weights).
-_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
-POTENTIAL_NODES = 0.5 * (_GL_NODES + 1.0)
-POTENTIAL_WEIGHTS = 0.5 * _GL_WEIGHTS
+#: The Gauss-Legendre rules on [0, 1] for the Kirchhoff potential G(v) from v = 1, by their
+#: points: the default, and the cheaper one a run takes where it holds to its tolerance
+#: (:func:`potential_points`).
+POTENTIAL_POINTS = 16
+CHEAP_POINTS = 8
+#: The cheaper rule holds where it agrees with the default to this times rtol (relative to
+#: the largest |G| over the run's range of v).
+CHEAP_TOL = 1e-3
+
+
+@lru_cache(maxsize=4)
+def potential_rule(points: int = POTENTIAL_POINTS) -> tuple[np.ndarray, np.ndarray]:
+    """The Gauss-Legendre rule of ``points`` on [0, 1]: (nodes, weights), read-only."""
+    x, w = np.polynomial.legendre.leggauss(int(points))
+    nodes, weights = 0.5 * (x + 1.0), 0.5 * w
+    nodes.setflags(write=False)
+    weights.setflags(write=False)
+    return nodes, weights
+
+
+POTENTIAL_NODES, POTENTIAL_WEIGHTS = potential_rule()
 
 
 class Edges(NamedTuple):
@@ -143,18 +160,20 @@ class Lagrangian:
             return m.k(phi) * m.dstress_dJ(v) / (m.material.mu * v)
         return m.k(phi) * m.dstress(phi) * ((1.0 - m.phi0) / m.material.mu)
 
-    def potential(self, v):
+    def potential(self, v, points: int = POTENTIAL_POINTS):
         r"""The Kirchhoff potential :math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'`
-        [m^2/s], elementwise (Gauss-Legendre from the relaxed v = 1): the Darcy flux is
-        :math:`w = -\partial G/\partial X`, which stays right where D vanishes at an edge
-        (the pores closing under Kozeny-Carman, Hencky's stiffness at M/e). Compiled
-        for the shipped laws where numba is installed (the same rule and arithmetic)."""
+        [m^2/s], elementwise (Gauss-Legendre of ``points`` from the relaxed v = 1): the
+        Darcy flux is :math:`w = -\partial G/\partial X`, which stays right where D
+        vanishes at an edge (the pores closing under Kozeny-Carman, Hencky's stiffness at
+        M/e). Compiled for the shipped laws where numba is installed (the same rule and
+        arithmetic)."""
+        nodes, weights = potential_rule(points)
         if self.kernel is not None and kernels.active():
-            return kernels.potential(v, self.kernel, POTENTIAL_NODES, POTENTIAL_WEIGHTS)
+            return kernels.potential(v, self.kernel, nodes, weights)
         v = np.asarray(v, dtype=float)
         span = v - 1.0
-        d = self.diffusivity(1.0 + span[..., None] * POTENTIAL_NODES)
-        return span * (d @ POTENTIAL_WEIGHTS)
+        d = self.diffusivity(1.0 + span[..., None] * nodes)
+        return span * (d @ weights)
 
     def v_bounds(self) -> tuple[float, float]:
         """The values of v from the closed pores (phi = 0) to the end of the stable branch:
@@ -214,3 +233,28 @@ class Lagrangian:
     def darcy(self, v, dv_dX):
         """The Darcy flux w = phi (v_f - v_s) = -D(v) dv/dX [m/s] (Eq. 10)."""
         return -self.diffusivity(v) * dv_dX
+
+
+def potential_points(f: Lagrangian, lo: float, hi: float, rtol: float) -> int:
+    """The points of the potential's rule for a run whose v stays in [lo, hi] (around 1):
+    ``CHEAP_POINTS`` where that rule agrees with the default one to ``CHEAP_TOL * rtol``
+    times the largest |G| on the range (at 17 Chebyshev points of it), else the default.
+    The rule is part of the discretisation: its error is then three decades below what
+    the run asks, and a tight rtol keeps the default."""
+    try:
+        return _potential_points(f, float(lo), float(hi), float(rtol))
+    except TypeError:  # laws that cannot be hashed: not cached
+        return _potential_points.__wrapped__(f, float(lo), float(hi), float(rtol))
+
+
+@lru_cache(maxsize=64)
+def _potential_points(f: Lagrangian, lo: float, hi: float, rtol: float) -> int:
+    if not lo < hi:
+        return POTENTIAL_POINTS
+    v = 0.5 * (lo + hi) - 0.5 * (hi - lo) * np.cos(np.linspace(0.0, np.pi, 17))
+    with np.errstate(all="ignore"):
+        exact, cheap = f.potential(v), f.potential(v, CHEAP_POINTS)
+    if not (np.isfinite(exact).all() and np.isfinite(cheap).all()):
+        return POTENTIAL_POINTS
+    close = np.max(np.abs(cheap - exact)) <= CHEAP_TOL * rtol * np.max(np.abs(exact))
+    return CHEAP_POINTS if close else POTENTIAL_POINTS

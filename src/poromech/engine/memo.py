@@ -20,7 +20,7 @@ import numpy as np
 
 from poromech.engine import kernels
 from poromech.engine.collocation import Collocation
-from poromech.engine.formulation import Edges, Lagrangian
+from poromech.engine.formulation import POTENTIAL_POINTS, Edges, Lagrangian
 
 __all__ = ["collocation", "formulation", "initial_edges"]
 
@@ -51,19 +51,23 @@ def initial_edges(f: Lagrangian, problem) -> Edges:
     return f.edges(problem, 0.0)
 
 
-def collocation(f: Lagrangian, nodes: int, kind: str) -> Collocation:
-    """``Collocation(f, nodes, kind)``, made once per formulation, nodes and edge conditions.
+def collocation(
+    f: Lagrangian, nodes: int, kind: str, points: int = POTENTIAL_POINTS
+) -> Collocation:
+    """``Collocation(f, nodes, kind, points)``, made once per formulation, nodes, edge
+    conditions and rule of the potential.
 
     Whether the laws run compiled is part of the key: the range of the potential (under an
     edge flux) is computed through them, and the compiled laws agree with numpy's only to
     rounding.
     """
     if isinstance(nodes, bool) or not isinstance(nodes, int | np.integer):
-        return Collocation(f, nodes, kind)  # (which says what nodes must be)
+        return Collocation(f, nodes, kind, points)  # (which says what nodes must be)
     try:
-        return _collocation(f, int(nodes), kind, f.kernel is not None and kernels.active())
+        compiled = f.kernel is not None and kernels.active()
+        return _collocation(f, int(nodes), kind, int(points), compiled)
     except TypeError:
-        return Collocation(f, nodes, kind)
+        return Collocation(f, nodes, kind, points)
 
 
 @lru_cache(maxsize=CACHED)
@@ -77,5 +81,5 @@ def _initial_edges(f: Lagrangian, problem, shown: str) -> Edges:
 
 
 @lru_cache(maxsize=CACHED)
-def _collocation(f: Lagrangian, nodes: int, kind: str, compiled: bool) -> Collocation:
-    return Collocation(f, nodes, kind)
+def _collocation(f: Lagrangian, nodes: int, kind: str, points: int, compiled: bool) -> Collocation:
+    return Collocation(f, nodes, kind, points)

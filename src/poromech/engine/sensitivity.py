@@ -91,7 +91,7 @@ class Augmented:
             pair = []
             for neighbour in (plus, minus):
                 f = Lagrangian(neighbour)
-                pair.append((Collocation(f, col.n, col.kind), type(loads)(f, problem)))
+                pair.append((Collocation(f, col.n, col.kind, col.points), type(loads)(f, problem)))
             pairs.append(pair)
         self.pairs = pairs  # [(plus (col, loads), minus (col, loads)) per parameter]
         #: d ln D/dp per parameter where the neighbours' diffusivities are the model's times
@@ -167,8 +167,8 @@ class Augmented:
 
             def explicit(v, cp=cp, cm=cm, a=self.scales[i]):  # dG/dp at fixed v
                 if a is not None:
-                    return a * f.potential(v)
-                return (cp.f.potential(v) - cm.f.potential(v)) / (2.0 * h)
+                    return a * col.potential(v)
+                return (cp.potential(v) - cm.potential(v)) / (2.0 * h)
 
             dc = (np.array([cp.data(e) for e in ep]) - np.array([cm.data(e) for e in em])) / (
                 2.0 * h
@@ -276,7 +276,7 @@ class _AugmentedSystem:
         U = Y[:, : self.m]
         S = Y[:, self.m :].reshape(k, -1, self.m)
         col = self.base.col
-        G, D = col.f.potential(U), col.f.diffusivity(U)
+        G, D = col.potential(U), col.f.diffusivity(U)
         KG = G @ col.K.T
         C = np.array([col.data(self.boundaries(t)) for t in ts])
         out = [KG + C @ col.Kc.T]
