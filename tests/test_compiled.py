@@ -174,6 +174,20 @@ def test_the_wall_closing_under_a_flux_is_the_same_error_at_the_same_time(numba,
     assert a.partial.t.size == 3
 
 
+def test_the_compiled_integrator_says_when_its_steps_passed_the_checks(numba):
+    """``checked`` lets the driver skip its own checks: True only when every step's end
+    passed them; the call that stops at a failing step says False, and that state fails."""
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    for q, passes in ((0.05, True), (1.5 * pm.max_values(m).flux, False)):
+        system, _, fast = _started(pm.FluidDriven(flux=q), np.ones(15), 1e-4)
+        with np.errstate(all="ignore"):
+            fast.step()  # one call: to t_bound, or to the first step that fails the checks
+        phi = system.porosity(fast.t, fast.y)
+        ok = bool(np.all((phi > 0) & (phi < 1)) and system.wall_open(fast.t, fast.y))
+        assert fast.checked == ok == passes
+        assert fast.status == ("finished" if passes else "running")
+
+
 def _started(kind_problem, y0, h):
     """The numpy and the compiled integrators of the engine's system, from y0 at t = 0 with
     a first step h."""

@@ -118,6 +118,9 @@ def step(integrator, system, record, t_eval) -> None:
     if integrator.status == "failed":
         raise _integration_failure(system, integrator, message)
     t_new = integrator.t
+    if getattr(integrator, "checked", False):  # it ran these checks on every step's end
+        record.step(integrator, t_eval)
+        return
     phi = system.porosity(t_new, integrator.y)
     if not (np.all(phi > 0.0) and np.all(phi < 1.0)):
         lo, hi = float(phi.min()), float(phi.max())

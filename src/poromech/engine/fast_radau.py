@@ -67,6 +67,12 @@ class CompiledRadau:
         The boundary data (constant).
     t0, y0, t_bound, rtol, atol, first_step
         As for :class:`~poromech.engine.radau.RadauIIA`.
+
+    Attributes
+    ----------
+    checked : bool
+        Whether every step of the last call passed the driver's checks (the porosity in
+        (0, 1), the wall open), which :func:`poromech.stepping.step` then does not repeat.
     """
 
     TOO_SMALL_STEP = RadauIIA.TOO_SMALL_STEP
@@ -79,6 +85,7 @@ class CompiledRadau:
         n = self.n = y0.size
         self.t_old, self.t, self.t_bound = None, float(t0), float(t_bound)
         self.status = "running"
+        self.checked = False
         self._y = np.array(y0, dtype=float)
         self.y = self._y.copy()
         self._f = np.empty(n)
@@ -173,6 +180,7 @@ class CompiledRadau:
         if self._ints[_I["has_sol"]]:
             self.t_old = float(fs[_F["sol_t_old"]])
         self.t, self.y = float(fs[_F["t"]]), self._y.copy()
+        self.checked = code == compiled.FINISHED  # every step's end passed the checks
         if code == compiled.FAILED:
             self.status = "failed"
             return self.TOO_SMALL_STEP

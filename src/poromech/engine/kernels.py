@@ -3,7 +3,8 @@ r"""Compiled kernels of the engine's diffusivity and Kirchhoff potential for the
 The engine's right-hand side is the Kirchhoff potential
 :math:`G(v) = \int_1^v \mathcal{D}(v')\,\mathrm{d}v'` at every unknown, by the
 Gauss-Legendre rule of :mod:`poromech.engine.formulation`: sixteen (or eight, where
-that rule holds to the run's tolerance) evaluations of the diffusivity per unknown per call, each a dozen numpy operations on small arrays
+that rule holds to the run's tolerance) evaluations of the diffusivity per unknown per
+call, each a dozen numpy operations on small arrays
 through the law objects. Here the same arithmetic, operation for operation, is one
 compiled loop (numba), for the shipped laws only:
 
