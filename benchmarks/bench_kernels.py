@@ -24,6 +24,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
+import functools  # noqa: E402
 import json  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -68,9 +69,15 @@ print(json.dumps({"import": t1 - t0, "first solve": t2 - t1}))
 """
 
 
-def solve(rtol, atol, nodes=None):
+@functools.cache
+def case():
+    """The model and the problem, made once: what is timed is the solve."""
     m = pm.model(MODEL, phi0=0.5)
-    problem = pm.Consolidation(LOAD * m.material.M)
+    return m, pm.Consolidation(LOAD * m.material.M)
+
+
+def solve(rtol, atol, nodes=None):
+    m, problem = case()
     if rtol is None:  # the default: tol = 1e-6, a run and its check run
         return pm.solve(m, problem, T_END, _common.T_EVAL)
     return pm.solve(
