@@ -102,6 +102,30 @@ def test_the_flux_layer_meets_its_wall_condition_and_its_equation(name, q):
     assert H[-1] == 0.0
 
 
+@pytest.mark.parametrize("name, q", [("nonlinear-kKC", 0.05), ("intermediate-k0", -0.3)])
+def test_the_flux_layer_s_first_order_start_is_off_by_tau_squared(name, q):
+    """H = H_0 + tau H_1 + O(tau^2): against the layer marched at rtol 1e-12 from the
+    earliest start, the error falls 4x when tau halves; the march from the first-order
+    start (START_TOL) agrees with it."""
+    f = Lagrangian(pm.model(name))
+    layer = FluxLayer(f, q)
+    taus = layer.tau0 * 1e5 * np.array([1.0, 2.0, 4.0])
+    marched = layer.march(taus**2, 1e-12, 1e-14)
+    assert layer.start(taus[0], 1e-12) < 1e-2 * taus[0]
+    H0, H1 = layer.linear(), layer.first_order
+    errors = [np.max(np.abs(H0 + t * H1 - H)) for t, H in zip(taus, marched, strict=True)]
+    assert errors[0] > 100 * 1e-12 * np.max(np.abs(H0))  # above the march's accuracy
+    for small, big in zip(errors, errors[1:], strict=False):
+        assert 3.5 < big / small < 4.5
+    with pytest.raises(ValueError, match="positive and increasing"):
+        layer.march(taus[::-1] ** 2, 1e-8, 1e-10)
+    late = FluxLayer(f, q).march(np.array([1e-4, 1e-2]), 1e-8, 1e-10)
+    early = FluxLayer(f, q)
+    early.start = lambda tau_first, rtol: early.tau0  # from START_FRACTION, as it was
+    np.testing.assert_allclose(late[-1], early.march(np.array([1e-4, 1e-2]), 1e-8, 1e-10)[-1],
+                               atol=1e-9 * np.max(np.abs(late[-1])))  # fmt: skip
+
+
 # --- the linear model: the analytic series ------------------------------------------------------
 
 

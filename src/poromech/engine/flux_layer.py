@@ -13,8 +13,9 @@ a problem that is smooth in :math:`\ln\tau` and tends, as :math:`\tau \to 0`, to
 the linear layer :math:`H_0 = -(2q/\sqrt{\mathcal{D}_1})\,\mathrm{ierfc}(s/2\sqrt{\mathcal{D}_1})`,
 :math:`\mathcal{D}_1 = \mathcal{D}(1)` (no layer is ever under-resolved: its width
 in s is fixed). It is collocated on Chebyshev nodes in s and integrated in
-:math:`\ln\tau` from a tiny :math:`\tau` where :math:`H = H_0`; perturbations of the
-start decay like :math:`\tau^{-1}` or faster.
+:math:`\ln\tau` from a small :math:`\tau_0` where its first order,
+:math:`H = H_0 + \tau H_1` (:meth:`FluxLayer.first_order`, a linear problem), holds to
+``START_TOL`` rtol; perturbations of the start decay like :math:`\tau^{-1}` or faster.
 
 The wall's flux condition is kept as an algebraic equation beside the collocated PDE, an
 index-1 DAE that the engine's Radau IIA integrates with a singular mass matrix
@@ -24,7 +25,7 @@ one call, and no wall value is solved for inside the residual.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.polynomial.chebyshev import chebder, chebint, chebvander
@@ -39,8 +40,10 @@ __all__ = ["FluxLayer"]
 FLUX_LAYER_NODES = 40
 #: The range of s, where the linear layer has fallen to this fraction of its wall value.
 FLUX_LAYER_TAIL = 1e-16
-#: The start, as a fraction of sqrt(T) with T = L^2 / D(1).
+#: The earliest start, as a fraction of sqrt(T) with T = L^2 / D(1).
 START_FRACTION = 1e-8
+#: The first-order start's error, relative to rtol (see ``FluxLayer.start``).
+START_TOL = 1e-3
 #: A step that would end this close short of an output (a fraction of the step) is
 #: stretched onto it: the next would be a stub.
 STRETCH = 1.1
@@ -110,9 +113,38 @@ class FluxLayer:
         A[0] = wall
         return A[:-1, :-1]
 
+    @cached_property
+    def first_order(self) -> np.ndarray:
+        r"""H_1 at the nodes, with H = H_0 + tau H_1 + O(tau^2): the linear problem
+        :math:`2\mathcal{D}_1 H_1'' + s H_1' - 2 H_1 = -2\mathcal{D}'_1 (H_0 H_0')'`,
+        :math:`\mathcal{D}_1 H_1'(0) = -\mathcal{D}'_1 H_0(0) H_0'(0)`, :math:`H_1(\infty) = 0`
+        (the terms of order tau of the system above)."""
+        D1, D2, s = self.cheb.D1, self.cheb.D2, self.cheb.X
+        H0 = self.linear()
+        dd1 = float(self.f.ddiffusivity(1.0))
+        A = 2.0 * self.d1 * D2 + s[:, None] * D1
+        A[np.diag_indices_from(A)] -= 2.0
+        b = -2.0 * dd1 * (D1 @ (H0 * (D1 @ H0)))
+        A[0], b[0] = self.d1 * D1[0], -dd1 * H0[0] * (D1 @ H0)[0]
+        A[-1], b[-1] = 0.0, 0.0
+        A[-1, -1] = 1.0
+        return np.linalg.solve(A, b)
+
+    def start(self, tau_first: float, rtol: float) -> float:
+        """The start tau_0 of the march: where the first-order start H_0 + tau H_1 is off
+        by about (tau |H_1| / |H_0|)^2 = ``START_TOL`` rtol (relative; the error then
+        decays like 1/tau), between ``START_FRACTION`` sqrt(T) and a tenth of the first
+        output's tau."""
+        H0, H1 = self.linear(), self.first_order
+        ratio = np.max(np.abs(H1)) / max(np.max(np.abs(H0)), 1e-300)
+        lo, hi = self.tau0, 0.1 * tau_first
+        if ratio == 0.0:
+            return max(lo, hi)
+        return float(np.clip(np.sqrt(START_TOL * rtol) / ratio, lo, max(lo, hi)))
+
     def _consistent(self, tau: float) -> np.ndarray:
-        """H_0 at the start, with the linear layer inside, satisfying the wall's condition."""
-        H = self.linear()
+        """H at the start, H_0 + tau H_1 inside, the wall's value satisfying its condition."""
+        H = self.linear() + tau * self.first_order
         row, f = self.cheb.D1[0], self.f
         a, b = float(row[1:] @ H[1:]), float(row[0])
         x = float(H[0])
@@ -130,9 +162,13 @@ class FluxLayer:
 
     def march(self, times: np.ndarray, rtol: float, atol: float) -> list[np.ndarray]:
         """H at the nodes at each of the (increasing, positive) times [s]."""
-        sigma = np.log(np.sqrt(np.asarray(times, dtype=float)))
-        sigma0 = float(np.log(self.tau0))
-        y0 = self._consistent(self.tau0)
+        times = np.asarray(times, dtype=float)
+        if times.size == 0 or not (times[0] > 0 and np.all(np.diff(times) > 0)):
+            raise ValueError(f"the times must be positive and increasing, got {times!r}")
+        sigma = np.log(np.sqrt(times))
+        tau0 = self.start(float(np.exp(sigma[0])), rtol)
+        sigma0 = float(np.log(tau0))
+        y0 = self._consistent(tau0)
         if not np.all(np.isfinite(y0)):
             raise RuntimeError("the wall's flux layer has no consistent start")
         mass = np.ones(y0.size)
