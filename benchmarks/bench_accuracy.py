@@ -10,7 +10,7 @@ solves to the tolerance and measures, in one process:
 * the ratio of the error estimate to the true error (target: at least 1, at most 10,
   on the largest of each case);
 * the time of the solve to the tolerance against the plain run it reports (the same
-  settings without the check), best of 3.
+  settings without the check), best of 3 (the plain run best of 5).
 
 Usage: python benchmarks/bench_accuracy.py [--write] [--quick]
 Runtime: about 2 minutes (``--quick``: phi0 = 0.5 and tol = 1e-6 only).
@@ -66,7 +66,7 @@ def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict
         "met": max(true.values()) <= tol,
         "rounds": est.rounds,
         "t_tol": best_time(lambda: run(tol=tol), repeat),
-        "t_plain": best_time(lambda: run(**plain), repeat),
+        "t_plain": best_time(lambda: run(**plain), repeat + 2),
         "nodes": est.nodes,
         "rtol": est.rtol,
     }
@@ -92,7 +92,8 @@ def table(results: list[dict]) -> str:
         else "the numpy path"
     )
     lines = [
-        f"Measured on {machine()}, one core, on {path}; times best of 3, in one process.",
+        f"Measured on {machine()}, one core, on {path}; times best of 3 (the plain run best "
+        "of 5), in one process.",
         "",
         "| tol | cases | meet tol | largest true error | estimate / true error | "
         "tightened | time to tol / plain run (median, max) | time to tol [ms] (median, max) "
