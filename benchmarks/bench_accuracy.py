@@ -72,6 +72,68 @@ def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict
     }
 
 
+#: The settings tried for a case's fastest run to TARGET_TOL (the engine benchmark's way of
+#: finding its fastest run: each judged by its true error).
+SCAN_RTOLS = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7)
+SCAN_NODES = (24, 32, 40, 48, 64)
+
+
+def fastest(label: str, repeat: int = 5) -> dict | None:
+    """The fastest settings (rtol, nodes) whose run of the case ``name/phi0/kind`` meets
+    ``TARGET_TOL`` in its true error, with their time (best of ``repeat``); None if none."""
+    name, phi0, kind = label.split("/")
+    m = pm.model(name, phi0=float(phi0))
+    problem = cases(m)[kind]
+    t = np.array(TIMES) * m.material.T_pe
+
+    def run(**kw):
+        return pm.solve(m, problem, t[-1], t, method="lagrangian", **kw)
+
+    truth = run(**CONVERGED)
+    counted = run(tol=TARGET_TOL).error.counted
+    best = None
+    for rtol in SCAN_RTOLS:
+        for nodes in SCAN_NODES:
+            settings = dict(rtol=rtol, atol=rtol / 100, nodes=nodes)
+            try:
+                error = max(series_errors(run(**settings), truth, counted).values())
+            except pm.SolverError:
+                continue
+            if error <= TARGET_TOL:
+                seconds = best_time(lambda s=settings: run(**s), repeat)
+                if best is None or seconds < best["seconds"]:
+                    best = dict(case=label, seconds=seconds, error=error, **settings)
+    return best
+
+
+def fastest_lines(results: list[dict]) -> list[str]:
+    """For the cases whose plain run at TARGET_TOL is above TARGET_TIME: their fastest run."""
+    slow = [r["case"] for r in results if r["tol"] == TARGET_TOL and r["t_plain"] > TARGET_TIME]
+    if not slow:
+        return []
+    found = [fastest(c) for c in slow]
+    lines = [
+        "",
+        f"Their fastest runs to {TARGET_TOL:g} (rtol in {SCAN_RTOLS}, N in {SCAN_NODES}, "
+        "judged by the true error, best of 5, as bench_engine.py finds the engine's fastest "
+        "run):",
+        "",
+        "| case | fastest run to 1e-6 [ms] | rtol | N | true error |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for c, b in zip(slow, found, strict=True):
+        if b is None:
+            lines.append(f"| {c} | none meets it | | | |")
+        else:
+            lines.append(
+                f"| {c} | {1e3 * b['seconds']:.1f} | {b['rtol']:g} | {b['nodes']} | "
+                f"{b['error']:.1e} |"
+            )
+    met = sum(b is not None and b["seconds"] <= TARGET_TIME for b in found)
+    lines += ["", f"{met} of these {len(slow)} reach {TARGET_TOL:g} within the target."]
+    return lines
+
+
 def rows(quick: bool = False) -> list[dict]:
     phi0s, tols = ((0.5,), (1e-6,)) if quick else (PHI0S, TOLS)
     return [
@@ -148,7 +210,8 @@ def main() -> None:
     from poromech.engine import kernels
 
     kernels.MODE = "1"  # the compiled intervals from the first solve, where numba is installed
-    text = table(rows(args.quick))
+    results = rows(args.quick)
+    text = "\n".join([table(results), *fastest_lines(results)])
     print(text)
     if args.write:
         write_between(text, START, END, README)

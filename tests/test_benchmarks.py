@@ -134,7 +134,7 @@ def test_the_start_up_benchmark_times_fresh_processes(capsys):
     assert float(rows[" import poromech "]) > 0.0 and float(rows[" first solve (engine) "]) > 0.0
 
 
-def test_the_accuracy_benchmark_judges_the_estimate():
+def test_the_accuracy_benchmark_judges_the_estimate(monkeypatch):
     bench = _load("bench_accuracy")
     rows = [bench.case("nonlinear-kKC", 0.5, "consolidation", 1e-6, repeat=1)]
     rows.append(bench.case("linear", 0.5, "flux", 1e-4, repeat=1))
@@ -149,6 +149,14 @@ def test_the_accuracy_benchmark_judges_the_estimate():
     assert "in 0 of 1 cases: above it, nonlinear-kKC/0.5/consolidation 20.0 ms" in bench.table(
         [slow]
     )
+    # a case above the target gets its fastest run to 1e-6, judged by its true error
+    monkeypatch.setattr(bench, "SCAN_RTOLS", (1e-5, 1e-6))
+    monkeypatch.setattr(bench, "SCAN_NODES", (40,))
+    lines = bench.fastest_lines([slow])
+    assert "| nonlinear-kKC/0.5/consolidation |" in "\n".join(lines)
+    best = bench.fastest("nonlinear-kKC/0.5/consolidation", repeat=1)
+    assert best["error"] <= 1e-6 and best["nodes"] == 40 and best["seconds"] > 0
+    assert bench.fastest_lines([rows[0] | {"t_plain": 0.005}]) == []
 
 
 def test_the_engine_benchmark_times_its_contenders_in_one_process(tmp_path):
