@@ -42,7 +42,8 @@ TARGET_TOL, TARGET_TIME = 1e-6, 10e-3
 ROUND_OFF = 1e-12
 
 
-def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict:
+def runner(name: str, phi0: float, kind: str):
+    """run(**settings): the engine on the case, at the matrix's output times."""
     m = pm.model(name, phi0=phi0)
     problem = cases(m)[kind]
     t = np.array(TIMES) * m.material.T_pe
@@ -50,6 +51,11 @@ def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict
     def run(**kw):
         return pm.solve(m, problem, t[-1], t, method="lagrangian", **kw)
 
+    return run
+
+
+def case(name: str, phi0: float, kind: str, tol: float, repeat: int = 3) -> dict:
+    run = runner(name, phi0, kind)
     sol = run(tol=tol)
     est = sol.error
     truth = run(**CONVERGED)
@@ -82,13 +88,7 @@ def fastest(label: str, repeat: int = 5) -> dict | None:
     """The fastest settings (rtol, nodes) whose run of the case ``name/phi0/kind`` meets
     ``TARGET_TOL`` in its true error, with their time (best of ``repeat``); None if none."""
     name, phi0, kind = label.split("/")
-    m = pm.model(name, phi0=float(phi0))
-    problem = cases(m)[kind]
-    t = np.array(TIMES) * m.material.T_pe
-
-    def run(**kw):
-        return pm.solve(m, problem, t[-1], t, method="lagrangian", **kw)
-
+    run = runner(name, float(phi0), kind)
     truth = run(**CONVERGED)
     counted = run(tol=TARGET_TOL).error.counted
     best = None

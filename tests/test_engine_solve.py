@@ -299,17 +299,7 @@ def test_loading_then_unloading_returns_to_the_relaxed_state():
 
 
 def test_user_defined_laws_work():
-    @dataclass  # not frozen: cannot be hashed, so the similarity layer is not cached
-    class NeoHookean:
-        def stress(self, J, material):
-            J = np.asarray(J, dtype=float)
-            return 0.5 * material.M * (J - 1.0 / J)
-
-        def lateral_stress(self, J, material):
-            return 0.0 * np.asarray(J, dtype=float)
-
-        def dstress(self, J, material):
-            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+    from user_laws import NeoHookean  # (cannot be hashed: the layer is not cached)
 
     @dataclass(frozen=True)
     class Exponential:
@@ -467,6 +457,11 @@ def test_radau_iia_solves_an_index_1_dae_with_a_mass_matrix():
         while r.status == "running":
             r.step()
     assert runs[0].nfev == runs[1].nfev and np.array_equal(runs[0].y, runs[1].y)
+    with pytest.raises(ValueError, match=r"mass must be the diagonal, shape \(2,\)"):
+        RadauIIA(
+            lambda t, y: A @ y, 0.0, np.array([1.0, 2.0]), 1.0, jac=lambda t, y: A,
+            stages=lambda ts, Y: Y @ A.T, rtol=1e-8, atol=1e-10, mass=[1.0, 0.0, 1.0],
+        )  # fmt: skip
 
 
 def test_the_numpy_and_scipy_integrators_agree():

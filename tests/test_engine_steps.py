@@ -96,19 +96,7 @@ def test_a_multi_step_protocol_meets_its_tolerance():
 
 
 def test_a_protocol_of_laws_that_cannot_be_hashed_chooses_its_nodes_uncached():
-    from dataclasses import dataclass
-
-    @dataclass  # not frozen: cannot be hashed, so no layer of it is cached
-    class NeoHookean:
-        def stress(self, J, material):
-            J = np.asarray(J, dtype=float)
-            return 0.5 * material.M * (J - 1.0 / J)
-
-        def lateral_stress(self, J, material):
-            return 0.0 * np.asarray(J, dtype=float)
-
-        def dstress(self, J, material):
-            return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+    from user_laws import NeoHookean  # (cannot be hashed: no layer of it is cached)
 
     user = pm.Model(pm.Material(), NeoHookean(), pm.model("nonlinear-k0").permeability)
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(0.5), pm.Step(load=-0.1), pm.Hold(0.5))

@@ -154,9 +154,8 @@ class FluxLayer:
                 tau * float(f.ddiffusivity(1.0 + tau * x)) * (a + b * x) + d * b
             )
             x -= step
-            if not abs(step) <= 1e-15 * max(abs(x), abs(self.q), 1e-300):
-                continue
-            break
+            if not np.isfinite(x) or abs(step) <= 1e-15 * max(abs(x), abs(self.q), 1e-300):
+                break  # (a NaN start is refused by the march)
         H[0] = x
         return H[:-1]
 

@@ -134,7 +134,9 @@ class RadauIIA:
         self.current_jac = True
         self.LU_real = self.LU_complex = None
         self.mass = None if mass is None else np.asarray(mass, dtype=float)
-        self.I = np.eye(self.n) if mass is None else np.diag(self.mass)
+        if self.mass is not None and self.mass.shape != (self.n,):
+            raise ValueError(f"mass must be the diagonal, shape ({self.n},), got {self.mass.shape}")
+        self.M = np.eye(self.n) if mass is None else np.diag(self.mass)  # the mass matrix
 
     def _start(self, fun, t0, y0, t_bound) -> None:
         """What :class:`scipy.integrate.OdeSolver`'s constructor sets, for real states."""
@@ -262,8 +264,8 @@ class RadauIIA:
             converged = False
             while not converged:
                 if self.LU_real is None or self.LU_complex is None:
-                    self.LU_real = self._lu(MU_REAL / h * self.I - J)
-                    self.LU_complex = self._lu(MU_COMPLEX / h * self.I - J)
+                    self.LU_real = self._lu(MU_REAL / h * self.M - J)
+                    self.LU_complex = self._lu(MU_COMPLEX / h * self.M - J)
                 converged, n_iter, Z, rate = self._collocation(t, y, h, Z0, scale)
                 if not converged:
                     if current_jac:

@@ -1,0 +1,24 @@
+"""A user's stress law for the tests, written as a user would write it.
+
+A plain (not frozen) dataclass cannot be hashed, so the engine caches nothing made from it
+(its similarity layers, the node choice): the tests that use it run the uncached paths.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class NeoHookean:
+    """sigma' = (M/2)(J - 1/J), no lateral stress."""
+
+    def stress(self, J, material):
+        J = np.asarray(J, dtype=float)
+        return 0.5 * material.M * (J - 1.0 / J)
+
+    def lateral_stress(self, J, material):
+        return 0.0 * np.asarray(J, dtype=float)
+
+    def dstress(self, J, material):
+        return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
