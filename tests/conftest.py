@@ -8,6 +8,8 @@
   tests start, through ``MPLBACKEND``).
 * ``cluster`` and ``client``: a local Dask cluster of two worker processes and
   a client of it, one per test module that asks (skipped without distributed).
+  ``fresh_client``: a cluster and client of its own for one test, for the tests that kill
+  workers: no later test waits for a nanny to bring a killed worker back.
 """
 
 import os
@@ -43,4 +45,19 @@ def client(cluster):
     from distributed import Client
 
     with Client(cluster) as c:
+        yield c
+
+
+@pytest.fixture
+def fresh_client():
+    distributed = pytest.importorskip("distributed")
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+        ) as lc,
+        distributed.Client(lc) as c,
+    ):
         yield c

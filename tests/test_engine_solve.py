@@ -179,12 +179,27 @@ def test_the_reference_covers_the_matrix():
 @pytest.mark.slow
 @pytest.mark.parametrize("phi0", PHI0S)
 def test_the_stored_reference_regenerates(phi0):
-    """One case recomputed as make_engine_reference.py does: the stored numbers are its output."""
+    """One case recomputed as make_engine_reference.py does: the stored numbers are its output,
+    to the reference's own stated uncertainty.
+
+    The runs are adaptive (rtol 1e-10), so their last digits follow the CPU's floating-point
+    paths; what the file claims is its error estimate ``change`` (the largest over the matrix,
+    relative: about 1.2e-7), and a regenerated value must agree with the stored one within it.
+    """
     m = pm.model("nonlinear-kKC", phi0=phi0)
     problem = cases(m)["consolidation"]
     ref = REFERENCE["cases"][key("nonlinear-kKC", phi0, "consolidation")]["delta"]
     coarse, fine = (fv_delta(m, problem, n) for n in CELLS)
-    np.testing.assert_allclose(richardson(coarse, fine), ref, rtol=1e-12)
+    np.testing.assert_allclose(richardson(coarse, fine), ref, rtol=REFERENCE_UNCERTAINTY)
+
+
+def _uncertainty() -> float:
+    """The stored references' own error estimate, relative, the largest over the matrix."""
+    stored = REFERENCE["cases"].values()
+    return max(float(np.max(np.array(c["change"]) / np.abs(c["delta"]))) for c in stored)
+
+
+REFERENCE_UNCERTAINTY = _uncertainty()
 
 
 STEADY = [("nonlinear-kKC", "flux"), ("intermediate-k0", "pressure-drop")]

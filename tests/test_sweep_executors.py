@@ -100,13 +100,13 @@ def test_unreachable_scheduler_is_an_os_error(monkeypatch):
         sweep(poly, executor="tcp://127.0.0.1:1", progress=False, a=[1], b=1)
 
 
-def test_killed_dask_worker_loses_no_point(tmp_path, client):
+def test_killed_dask_worker_loses_no_point(tmp_path, fresh_client):
+    client = fresh_client
     serial = sweep(poly, executor="serial", progress=False, **USER_AXES)
     marker = tmp_path / "crashed"
     ds = sweep(crash_once, executor=client, progress=False, marker=str(marker), **USER_AXES)
     assert marker.exists()  # a worker did die
     assert_same_points(ds, serial)
-    client.wait_for_workers(2, timeout=300)  # the nanny restarts it
 
 
 def test_killed_process_worker_loses_no_point(tmp_path):
@@ -133,7 +133,8 @@ def test_point_that_always_kills_its_worker_fails_alone(tmp_path):
 
 
 @pytest.mark.slow
-def test_point_that_always_kills_its_dask_worker_fails_alone(tmp_path, client):
+def test_point_that_always_kills_its_dask_worker_fails_alone(tmp_path, fresh_client):
+    client = fresh_client
     ds = sweep(crash_always, executor=client, store=tmp_path, progress=False, **USER_AXES)
     assert ds.error.sel(a=1, b=1).item().startswith("KilledWorker:")
     # Dask also blames the points that were queued on a worker when it died; on a loaded
@@ -146,7 +147,6 @@ def test_point_that_always_kills_its_dask_worker_fails_alone(tmp_path, client):
         xr.testing.assert_identical(ds[name].where(~killed, 0), serial[name].where(~killed, 0))
     # the points given up are not stored, so that a rerun tries them again
     assert len(list((tmp_path / "points").glob("*.nc"))) == 12 - int(killed.sum())
-    client.wait_for_workers(2, timeout=300)
 
 
 def test_interrupted_process_sweep_keeps_its_points(tmp_path):
