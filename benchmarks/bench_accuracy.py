@@ -1,4 +1,4 @@
-"""Accuracy on request: solve(..., method="lagrangian", tol=...) over the test matrix.
+"""Accuracy on request: solve(..., method="engine", tol=...) over the test matrix.
 
 For the five models at phi0 = 0.3, 0.5 and 0.8 and the five problems of the engine's
 test matrix (``tests/make_engine_reference.py``), at tol = 1e-4, 1e-6 and 1e-8, the script
@@ -49,7 +49,7 @@ def runner(name: str, phi0: float, kind: str):
     t = np.array(TIMES) * m.material.T_pe
 
     def run(**kw):
-        return pm.solve(m, problem, t[-1], t, method="lagrangian", **kw)
+        return pm.solve(m, problem, t[-1], t, method="engine", **kw)
 
     return run
 

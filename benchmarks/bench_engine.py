@@ -1,4 +1,4 @@
-"""Time solve(..., method="lagrangian") against today's finite volumes, in one process.
+"""Time solve(..., method="engine") against today's finite volumes, in one process.
 
 The problem of benchmarks/bench_dynamics.py: nonlinear-kKC consolidation under
 sigma'*/M = -0.5 (phi0 = 0.5, default material) to t/T_pe = 1, delta(t) at the
@@ -137,7 +137,7 @@ def engine_run(rtol, atol, nodes, ref, repeat=REPEAT, integrator="numpy") -> Run
         driver.INTEGRATOR, fast_radau.ENABLED = integrator, False
         try:
             return pm.solve(
-                m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
+                m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes
             )
         finally:
             driver.INTEGRATOR, fast_radau.ENABLED = saved
@@ -235,7 +235,7 @@ def plot(res: dict, path: Path = PLOT) -> None:
 
     fig, ax = plt.subplots(figsize=(9.0, 4.2), dpi=90)
     groups = (
-        ("engine (method='lagrangian')", res["engine"], "o", "tab:blue"),
+        ("engine (method='engine')", res["engine"], "o", "tab:blue"),
         ("engine, solve's default (tol=1e-6)", [res["default"]], "*", "tab:purple"),
         ("engine on scipy's Radau", res["scipy"], "s", "tab:cyan"),
         ("finite volumes (method='finite-volume')", res["fv"], "D", "tab:orange"),
@@ -269,7 +269,7 @@ def cold_first_call(rtol, atol) -> float:
     m, problem = case()
     start.cached_layer.cache_clear()
     t0 = time.perf_counter()
-    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    pm.solve(m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol)
     return time.perf_counter() - t0
 
 
@@ -303,10 +303,10 @@ PROFILE_PARTS = (
 
 def profile(rtol, atol) -> tuple[float, list[tuple[str, float]]]:
     m, problem = case()
-    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    pm.solve(m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol)
     prof = cProfile.Profile()
     prof.enable()
-    pm.solve(m, problem, T_END, T_EVAL, method="lagrangian", rtol=rtol, atol=atol)
+    pm.solve(m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol)
     prof.disable()
     stats = pstats.Stats(prof).stats
     total = max(v[3] for v in stats.values())
@@ -412,10 +412,10 @@ def _run(quick: bool) -> dict:
 def report(res: dict) -> str:
     ref = res["reference"]
     lines = [
-        '## Engine (method="lagrangian")',
+        '## Engine (method="engine")',
         "",
         "`python benchmarks/bench_engine.py` (about 2 minutes; `--write` updates this section)",
-        'times `poromech.solve(..., method="lagrangian")` (Chebyshev collocation in the',
+        'times `poromech.solve(..., method="engine")` (Chebyshev collocation in the',
         "material coordinate, Radau IIA with the dense analytic Jacobian, a similarity",
         "start) on the problem of the Dynamics section, against today's finite volumes",
         "and scipy's BDF with a dense finite-difference Jacobian on their",
@@ -561,7 +561,7 @@ def main(argv=None) -> int:
     print(text)
     plot(res)
     if args.write:
-        _common.write_section(text, 'Engine (method="lagrangian")')
+        _common.write_section(text, 'Engine (method="engine")')
     return 0
 
 

@@ -63,7 +63,7 @@ import poromech as pm
 t1 = time.perf_counter()
 m = pm.model("nonlinear-kKC", phi0=0.5)
 pm.solve(m, pm.Consolidation(-0.5), 1.0, [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0],
-         method="lagrangian", rtol=1e-6, atol=1e-8)
+         method="engine", rtol=1e-6, atol=1e-8)
 t2 = time.perf_counter()
 print(json.dumps({"import": t1 - t0, "first solve": t2 - t1}))
 """
@@ -81,7 +81,7 @@ def solve(rtol, atol, nodes=None):
     if rtol is None:  # the default: tol = 1e-6, a run and its check run
         return pm.solve(m, problem, T_END, _common.T_EVAL)
     return pm.solve(
-        m, problem, T_END, _common.T_EVAL, method="lagrangian", rtol=rtol, atol=atol, nodes=nodes
+        m, problem, T_END, _common.T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes
     )
 
 

@@ -9,7 +9,7 @@ paper's output times up to t_end.
    the cost per step and per step and cell, and the peak of the memory that
    Python allocates during the run (``tracemalloc``, in a separate run);
 2. t_end = 0.01 ... 100 T_pe at the default N = 500: the same;
-3. the engine (``method="lagrangian"``, solve's default) against its accuracy ``tol``
+3. the engine (``method="engine"``, solve's default) against its accuracy ``tol``
    and against t_end: wall time, the intervals it chose, the work of the run it
    reports, its estimate and its true error against the converged engine.
 
@@ -43,7 +43,7 @@ QUICK_T_ENDS = (0.01, 0.1)
 TOLS = (1e-4, 1e-6, 1e-8, 1e-10)
 QUICK_TOLS = (1e-4, 1e-6)
 #: The converged engine that judges the runs of part 3.
-TRUTH = dict(method="lagrangian", rtol=1e-12, atol=1e-14, nodes=128)
+TRUTH = dict(method="engine", rtol=1e-12, atol=1e-14, nodes=128)
 
 
 def case():
@@ -107,7 +107,7 @@ def measure_engine(tol: float, t_end: float, repeat: int) -> EnginePoint:
     t_eval = output_times(t_end)
 
     def once():
-        return solve(m, problem, t_end, t_eval, method="lagrangian", tol=tol)
+        return solve(m, problem, t_end, t_eval, method="engine", tol=tol)
 
     sol = once()
     seconds = _common.best_time(once, repeat)
@@ -213,7 +213,7 @@ def report(results: dict) -> str:
         "integrator's steps grow with t, so the cost grows only slowly (about",
         "logarithmically) with t_end.",
         "",
-        "**The engine** (`method=\"lagrangian\"`, solve's default, with the `fast` extra's",
+        "**The engine** (`method=\"engine\"`, solve's default, with the `fast` extra's",
         "compiled intervals from the first run (POROMECH_KERNELS=1): a run and its check run",
         "ten times tighter; time: best of 3, both runs; the work columns are the reported",
         "run's; the estimate is `Solution.error`'s for delta and the true error the",

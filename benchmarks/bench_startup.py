@@ -2,7 +2,7 @@
 
 Each measurement is a new Python process (nothing imported, nothing cached in memory),
 best of ``--repeat``: the time to ``import poromech``, then to a first
-``solve(..., method="lagrangian")`` of the engine benchmark's problem (nonlinear-kKC
+``solve(..., method="engine")`` of the engine benchmark's problem (nonlinear-kKC
 consolidation under -0.5 M to T_pe, at the paper's seven output times). For scale, the
 same processes time ``import numpy`` and ``import scipy.linalg`` alone, which poromech needs
 (the engine's LU factorisations are LAPACK's, through scipy.linalg), and ``import
@@ -40,7 +40,7 @@ if "{module}" == "poromech":
     m = poromech.model("nonlinear-kKC", phi0=0.5)
     times = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
     poromech.solve(m, poromech.Consolidation(-0.5 * m.material.M), 1.0, times,
-                   method="lagrangian")
+                   method="engine")
     out["solve"] = time.perf_counter() - t1
 print(json.dumps(out))
 """

@@ -1,4 +1,4 @@
-"""Accuracy on request: solve(..., method="lagrangian", tol=...) and its error estimate."""
+"""Accuracy on request: solve(..., method="engine", tol=...) and its error estimate."""
 
 import json
 import sys
@@ -22,7 +22,7 @@ CONVERGED = dict(rtol=1e-11, atol=1e-13, nodes=96)
 
 
 def lagrangian(model, problem, t_end, t_eval=None, **kwargs):
-    return pm.solve(model, problem, t_end, t_eval, method="lagrangian", **kwargs)
+    return pm.solve(model, problem, t_end, t_eval, method="engine", **kwargs)
 
 
 def assert_honest(solution, truth, floor=1e-12):
@@ -58,9 +58,9 @@ def test_tol_with_expert_settings_is_an_error_naming_them(expert):
 
 def test_tol_is_for_the_engine():
     m, problem = pm.model("linear"), pm.Consolidation(-0.5)
-    with pytest.raises(ValueError, match='tol applies to method="lagrangian"'):
+    with pytest.raises(ValueError, match='tol applies to method="engine"'):
         pm.solve(m, problem, 1.0, tol=1e-6, method="finite-volume")
-    with pytest.raises(ValueError, match='tol applies to method="lagrangian"'):
+    with pytest.raises(ValueError, match='tol applies to method="engine"'):
         pm.solve(m, problem, 1.0, tol=1e-6, cells=100)  # cells: the finite volumes
     assert pm.solve(m, problem, 1.0, [1.0], tol=1e-5).error.tol == 1e-5  # the default
 

@@ -162,7 +162,7 @@ def test_the_accuracy_benchmark_judges_the_estimate(monkeypatch):
 def test_the_engine_benchmark_times_its_contenders_in_one_process(tmp_path):
     bench = _load("bench_engine")
     m, problem = bench.case()
-    ref = solve(m, problem, bench.T_END, bench.T_EVAL, method="lagrangian",
+    ref = solve(m, problem, bench.T_END, bench.T_EVAL, method="engine",
                 rtol=1e-10, atol=1e-12, nodes=48).delta  # fmt: skip
     default = bench.default_run(ref, repeat=1)
     assert default.error.max() <= 1e-6 and default.steps > 0 and default.nfev is None

@@ -74,7 +74,7 @@ def test_a_broken_state_stops_the_lagrangian_run(monkeypatch):
     # the engine makes the fields of its outputs together, a row each: the last one broken
     _breaking(monkeypatch, Collocation, "fields", _set("sigma_xx", (-1, 0), add=1e-3))
     with pytest.raises(pm.SolverError, match="at the free edge") as err:
-        pm.solve(KKC, pm.Consolidation(-0.3), 1.0, t_eval=[0.1, 0.5, 1.0], method="lagrangian")
+        pm.solve(KKC, pm.Consolidation(-0.3), 1.0, t_eval=[0.1, 0.5, 1.0], method="engine")
     assert err.value.t == 1.0
     np.testing.assert_array_equal(err.value.partial.t, [0.1, 0.5])
 

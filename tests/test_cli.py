@@ -291,28 +291,28 @@ BAD = {
     "run times past t_end": (["run", "--t-end", "1", "--times", "0,2"], "--times"),
     "run unknown method": (["run", "--method", "lagrange"], "invalid choice: 'lagrange'"),
     "run tol on the finite volumes": (
-        ["run", "--tol", "1e-6"],
-        "--tol applies to --method lagrangian",
+        ["run", "--cells", "40", "--tol", "1e-6"],
+        "--tol applies to the engine only",
     ),
     "run nodes on the finite volumes": (
         ["run", "--method", "finite-volume", "--nodes", "24"],
-        "--nodes applies to --method lagrangian",
+        "--nodes applies to the engine only",
     ),
     "run cells on the engine": (
-        ["run", "--method", "lagrangian", "--cells", "40"],
-        "--cells applies to --method finite-volume only",
+        ["run", "--method", "engine", "--cells", "40"],
+        "--cells applies to the finite volumes only",
     ),
     "run tol and rtol": (
-        ["run", "--method", "lagrangian", "--tol", "1e-6", "--rtol", "1e-6"],
+        ["run", "--method", "engine", "--tol", "1e-6", "--rtol", "1e-6"],
         "give either --tol or --rtol",
     ),
     "run tol too loose": (
-        ["run", "--method", "lagrangian", "--tol", "0.1"],
+        ["run", "--method", "engine", "--tol", "0.1"],
         "--tol must lie in [1e-10, 0.01]",
     ),
-    "run tol negative": (["run", "--method", "lagrangian", "--tol=-1e-6"], "> 0"),
-    "run too many nodes": (["run", "--method", "lagrangian", "--nodes", "513"], "in [2, 512]"),
-    "run too few nodes": (["run", "--method", "lagrangian", "--nodes", "1"], "in [2, 512]"),
+    "run tol negative": (["run", "--method", "engine", "--tol=-1e-6"], "> 0"),
+    "run too many nodes": (["run", "--method", "engine", "--nodes", "513"], "in [2, 512]"),
+    "run too few nodes": (["run", "--method", "engine", "--nodes", "1"], "in [2, 512]"),
     "run negative time": (["run", "--times=-1,0.5"], ">= 0"),
     "run bad times": (["run", "--times", "0.1,,0.2"], "comma-separated"),
     "run both drives": (["run", "--pressure-drop", "0.5", "--flux", "0.1"], "not allowed"),
@@ -459,13 +459,13 @@ def test_run_writes_netcdf_matching_solve(capsys, tmp_path):
 
 def test_run_on_the_engine_to_a_tolerance_matches_solve(capsys, tmp_path):
     path = tmp_path / "engine.nc"
-    argv = ["run", "--method", "lagrangian", "--tol", "1e-5", "--load", "-0.5", "--t-end", "0.1"]
+    argv = ["run", "--method", "engine", "--tol", "1e-5", "--load", "-0.5", "--t-end", "0.1"]
     code, out, err = run(capsys, *argv, "--out", str(path))
     assert code == 0, err
     from poromech.solver import solve
 
     m, problem = model("nonlinear-kKC"), Consolidation(load=-0.5)
-    expected = solve(m, problem, 0.1, default_times(0.1), method="lagrangian", tol=1e-5)
+    expected = solve(m, problem, 0.1, default_times(0.1), method="engine", tol=1e-5)
     assert read_netcdf(path) == expected  # the estimate included
     error = expected.error
     assert error is not None and error.met
@@ -485,10 +485,10 @@ def test_run_on_the_engine_with_expert_settings_and_the_default_method(capsys, t
     times = [0.0, 0.01, 0.1]
     common = ["--load", "-0.5", "--t-end", "0.1", "--times", "0,0.01,0.1"]
     path = tmp_path / "expert.nc"
-    argv = ["run", "--method", "lagrangian", "--rtol", "1e-7", "--nodes", "24", *common]
+    argv = ["run", "--method", "engine", "--rtol", "1e-7", "--nodes", "24", *common]
     code, out, err = run(capsys, *argv, "--out", str(path))
     assert code == 0, err
-    expected = solve(m, problem, 0.1, times, method="lagrangian", rtol=1e-7, nodes=24)
+    expected = solve(m, problem, 0.1, times, method="engine", rtol=1e-7, nodes=24)
     assert read_netcdf(path) == expected and expected.error is None
     assert expected.x.shape[-1] == 25  # 24 intervals: N + 1 nodes
     text = " ".join(out.split())
@@ -723,7 +723,7 @@ def test_run_and_plot_help(capsys):
     for option in (
         "--model", "--phi0", "--load", "--pressure-drop", "--flux", "--M", "--poisson",
         "--k0", "--mu", "--L", "--t-end", "--times", "--cells", "--rtol", "--atol", "--out",
-        "--no-progress", "--method", "--tol", "--nodes", "lagrangian", "finite-volume",
+        "--no-progress", "--method", "--tol", "--nodes", "engine", "finite-volume",
     ):  # fmt: skip
         assert option in text, option
     for words in ("[s]", "T_pe", ".partial.nc", "NetCDF", "exit status"):

@@ -122,7 +122,7 @@ def test_cells_alone_ask_for_the_finite_volumes():
     from poromech.fitting.fitter import resolve_solver
 
     assert resolve_solver({"cells": 30})["method"] == "finite-volume"
-    assert resolve_solver({"cells": 30, "method": "lagrangian"})["method"] == "lagrangian"
+    assert resolve_solver({"cells": 30, "method": "engine"})["method"] == "engine"
     assert resolve_solver(None) == pm.fitting.FIT_SOLVER
 
 

@@ -62,12 +62,15 @@ class _Counted:
         return sum(c.steps for c in self.compiled)
 
 
+USABLE = fast_radau.usable
+
+
 def _both(monkeypatch, run):
     """run() with the compiled integrator and with the numpy one: (compiled, numpy, counts)."""
     counted = _Counted(monkeypatch)
-    monkeypatch.setattr(fast_radau, "ENABLED", True)
+    monkeypatch.setattr(fast_radau, "usable", USABLE)
     on = run()
-    monkeypatch.setattr(fast_radau, "ENABLED", False)
+    monkeypatch.setattr(fast_radau, "usable", lambda system: False)  # the numpy integrator
     made = len(counted.compiled)
     off = run()
     assert len(counted.compiled) == made, "switched off, it is not used"
@@ -113,7 +116,7 @@ def test_the_compiled_steps_are_the_numpy_steps(numba, monkeypatch, name, label)
     T = m.material.T_pe
 
     def run():
-        return pm.solve(m, problem, T, np.array(T_EVAL) * T, method="lagrangian", rtol=1e-7)
+        return pm.solve(m, problem, T, np.array(T_EVAL) * T, method="engine", rtol=1e-7)
 
     on, off, counted = _both(monkeypatch, run)
     assert counted.compiled, "the compiled integrator was used"
@@ -163,9 +166,9 @@ def test_the_wall_closing_under_a_flux_is_the_same_error_at_the_same_time(numba,
     problem = pm.FluidDriven(flux=1.5 * pm.max_values(m).flux)
     errors = []
     for on in (True, False):
-        monkeypatch.setattr(fast_radau, "ENABLED", on)
+        monkeypatch.setattr(fast_radau, "usable", USABLE if on else lambda system: False)
         with pytest.raises(pm.SolverError) as info:
-            pm.solve(m, problem, 5.0, [0.1, 0.2, 0.3, 1.0, 5.0], method="lagrangian", rtol=1e-6)
+            pm.solve(m, problem, 5.0, [0.1, 0.2, 0.3, 1.0, 5.0], method="engine", rtol=1e-6)
         errors.append(info.value)
     a, b = errors
     assert a.kind == b.kind == "porosity" and a.cause == b.cause
@@ -192,7 +195,7 @@ def _started(kind_problem, y0, h):
     """The numpy and the compiled integrators of the engine's system, from y0 at t = 0 with
     a first step h."""
     m = pm.model("nonlinear-kKC", phi0=0.5)
-    f = Lagrangian(m)
+    f = Lagrangian(m, compiled=True)
     loads = driver._Loads(f, kind_problem)
     e = loads(0.0)
     col = Collocation(f, 16, edge_kind(e))
@@ -238,7 +241,7 @@ def test_ctrl_c_between_the_compiled_intervals_keeps_what_was_computed(numba, mo
     monkeypatch.setattr(fast_radau.CompiledRadau, "step", interrupt_late)
     m = pm.model("nonlinear-k0", phi0=0.5)
     with pytest.raises(KeyboardInterrupt) as info:
-        pm.solve(m, pm.Consolidation(-0.5), 1.0, T_EVAL, method="lagrangian", rtol=1e-6)
+        pm.solve(m, pm.Consolidation(-0.5), 1.0, T_EVAL, method="engine", rtol=1e-6)
     partial = info.value.partial
     assert not partial.success and 0 < partial.t.size < len(T_EVAL)
 
@@ -293,10 +296,11 @@ def test_the_numpy_integrator_where_the_compiled_one_does_not_apply(monkeypatch,
     m = pm.model("nonlinear-kKC", phi0=0.5)
     problem = pm.Consolidation(-0.5)
     t_eval = T_EVAL
+    options = {}
     if case == "a user's law":
         m = Model(pm.Material(phi0=0.5), StiffHencky(), KozenyCarman())
-    elif case == "kernels off":  # as POROMECH_KERNELS=0
-        monkeypatch.setattr(kernels, "ENABLED", False)
+    elif case == "kernels off":  # as POROMECH_KERNELS=0 does by default
+        options["compiled"] = False
     elif case == "a ramp":
         problem = pm.Consolidation(lambda t: -0.5 * min(t, 0.1) / 0.1)
     elif case == "every step":
@@ -306,7 +310,7 @@ def test_the_numpy_integrator_where_the_compiled_one_does_not_apply(monkeypatch,
     else:
         monkeypatch.setattr(driver, "INTEGRATOR", "scipy")
     counted = _Counted(monkeypatch)
-    sol = pm.solve(m, problem, 1.0, t_eval, method="lagrangian", rtol=1e-5)
+    sol = pm.solve(m, problem, 1.0, t_eval, method="engine", rtol=1e-5, **options)
     assert sol.success and not counted.compiled
 
 
@@ -328,7 +332,7 @@ FALLBACK = """
 import sys
 import poromech as pm
 m = pm.model("nonlinear-kKC", phi0=0.5)
-sol = pm.solve(m, pm.Consolidation(-0.5), 1.0, [0.1, 1.0], method="lagrangian", rtol=1e-6)
+sol = pm.solve(m, pm.Consolidation(-0.5), 1.0, [0.1, 1.0], method="engine", rtol=1e-6)
 assert sol.success and sol.delta[-1] > 0
 print(sys.modules.get("numba") is not None)
 """
@@ -349,29 +353,46 @@ def test_without_the_kernels_numba_is_not_even_imported(hidden):
     assert run.stdout.split()[-1] == "False"
 
 
-TIERS = """
+CHOSEN = """
 import sys
 import poromech as pm
-from poromech.engine import kernels
 m, p = pm.model("nonlinear-kKC"), pm.Consolidation(-0.5)
-pm.solve(m, p, 1.0, [0.1, 1.0])
-first = "numba" in sys.modules
-kernels.LOAD_AFTER = 3 * kernels._spent[0]  # (a few solves' worth, whatever the machine)
-while kernels._spent[0] < kernels.LOAD_AFTER:  # (its last run may load numba already)
-    pm.solve(m, p, 1.0, [0.1, 1.0])
-pm.solve(m, p, 1.0, [0.1, 1.0])
-print(first, "numba" in sys.modules, kernels.active())
+first = pm.solve(m, p, 1.0, [0.1, 1.0])
+for _ in range(5):
+    again = pm.solve(m, p, 1.0, [0.1, 1.0])
+    assert again == first, "a later call differs from the first"
+print("numba" in sys.modules)
 """
 
 
-@pytest.mark.parametrize(("setting", "expected"), [(None, "False True True"),
-                                                    ("1", "True True True")])  # fmt: skip
-def test_numba_is_loaded_once_the_engine_has_spent_what_loading_it_costs(numba, setting, expected):
+@pytest.mark.parametrize(("setting", "expected"), [(None, "True"), ("0", "False")])
+def test_the_compiled_path_is_chosen_once_by_the_option_not_by_time(numba, setting, expected):
+    """By default the first solve of a process runs compiled (numba imported), and every
+    later one the same, bit for bit; POROMECH_KERNELS=0 keeps numba out from the start."""
     env = {k: v for k, v in os.environ.items() if k != "POROMECH_KERNELS"}
     if setting is not None:
         env["POROMECH_KERNELS"] = setting
     run = subprocess.run(
-        [sys.executable, "-c", TIERS], capture_output=True, text=True, env=env, timeout=300
+        [sys.executable, "-c", CHOSEN], capture_output=True, text=True, env=env, timeout=300
     )
     assert run.returncode == 0, run.stderr
-    assert run.stdout.split() == expected.split()
+    assert run.stdout.split() == [expected]
+
+
+@pytest.mark.parametrize("compiled_path", [False, True])
+@pytest.mark.parametrize("problem", [pm.Consolidation(-0.5), pm.FluidDriven(pressure_drop=0.3)])
+def test_the_same_call_twice_gives_the_same_bits(compiled_path, problem):
+    if compiled_path:
+        pytest.importorskip("numba")
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    runs = [pm.solve(m, problem, 1.0, T_EVAL, compiled=compiled_path) for _ in range(3)]
+    for run in runs[1:]:
+        assert run == runs[0]  # every array bit for bit, the error estimate too
+        assert run.error == runs[0].error
+
+
+def test_compiled_and_numpy_agree_to_rounding():
+    pytest.importorskip("numba")
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    runs = [pm.solve(m, pm.Consolidation(-0.5), 1.0, T_EVAL, compiled=c) for c in (False, True)]
+    np.testing.assert_allclose(runs[1].delta, runs[0].delta, rtol=RTOL, atol=0)

@@ -105,7 +105,7 @@ report = "gel-fit"
     # the defaults, named after the file
     d = load(folder, 'data = ["perm.csv"]\nfree = ["M"]\n').fit
     assert (d.profile, d.compare, d.criterion, d.search, d.seed) == (False, (), "aic", None, None)
-    assert (d.cells, d.rtol, d.report, d.method) == (60, 1e-5, "gel", "lagrangian")
+    assert (d.cells, d.rtol, d.report, d.method) == (60, 1e-5, "gel", "engine")
 
 
 def test_the_forward_method_is_chosen_in_the_fit_section(folder):

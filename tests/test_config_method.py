@@ -1,4 +1,5 @@
-"""Run files choose the method: [run] method = "finite-volume" (the default) or "lagrangian"."""
+"""Run files choose the method: [run] method = "engine" (the default, as for every entry
+point) or "finite-volume"."""
 
 import tomllib
 
@@ -42,46 +43,58 @@ def run_errors(run: str) -> dict[str, config.Issue]:
     return {issue.key: issue for issue in info.value.errors}
 
 
-def test_the_default_is_the_finite_volumes_as_before():
+def test_the_default_is_the_engine_as_for_every_entry_point():
     study = config.loads(case_text(""))
-    assert study.method == "finite-volume"
+    assert study.method == "engine" == pm.solving.DEFAULT_METHOD
     assert (study.cells, study.rtol, study.atol, study.tol, study.nodes) == (
-        500, 1e-6, 1e-8, None, None
+        None, None, None, 1e-6, None
     )  # fmt: skip
-    assert study.solve_options() == {
-        "method": "finite-volume", "cells": 500, "rtol": 1e-6, "atol": 1e-8
-    }  # fmt: skip
+    assert study.solve_options() == {"method": "engine", "tol": 1e-6}
     data = tomllib.loads(config.dumps(study))["run"]
-    assert list(data) == ["t_end", "times", "method", "cells", "rtol", "atol"]
-    assert data["method"] == "finite-volume"
-    assert config.loads(case_text('method = "finite-volume"')) == study
+    assert list(data) == ["t_end", "times", "method", "tol"]
+    assert data["method"] == "engine"
+    assert config.loads(case_text('method = "engine"')) == study
+
+
+def test_cells_without_a_method_ask_for_the_finite_volumes():
+    study = config.loads(case_text("cells = 40"))
+    assert study.solve_options() == {
+        "method": "finite-volume", "cells": 40, "rtol": 1e-6, "atol": 1e-8
+    }  # fmt: skip
+    assert config.loads(case_text('method = "finite-volume"\ncells = 40')) == study
+
+
+def test_the_former_name_of_the_engine_still_reads():
+    with pytest.warns(DeprecationWarning, match="now called 'engine'"):
+        study = config.loads(case_text('method = "lagrangian"'))
+    assert study == config.loads(case_text('method = "engine"'))
 
 
 def test_the_engine_defaults_to_tol():
-    study = config.loads(case_text('method = "lagrangian"'))
-    assert (study.method, study.tol) == ("lagrangian", pm.accuracy.DEFAULT_TOL)
+    study = config.loads(case_text('method = "engine"'))
+    assert (study.method, study.tol) == ("engine", pm.accuracy.DEFAULT_TOL)
     assert (study.cells, study.rtol, study.atol, study.nodes) == (None, None, None, None)
-    assert study.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    assert study.solve_options() == {"method": "engine", "tol": 1e-6}
     data = tomllib.loads(config.dumps(study))["run"]
     assert list(data) == ["t_end", "times", "method", "tol"]
-    assert (data["method"], data["tol"]) == ("lagrangian", 1e-6)
+    assert (data["method"], data["tol"]) == ("engine", 1e-6)
 
 
 def test_the_engines_expert_settings_fill_in_their_defaults():
-    study = config.loads(case_text('method = "lagrangian"\nnodes = 24'))
+    study = config.loads(case_text('method = "engine"\nnodes = 24'))
     assert study.solve_options() == {
-        "method": "lagrangian", "rtol": 1e-6, "atol": 1e-8, "nodes": 24
+        "method": "engine", "rtol": 1e-6, "atol": 1e-8, "nodes": 24
     }  # fmt: skip
-    study = config.loads(case_text('method = "lagrangian"\natol = 1e-9'))
-    assert study.solve_options() == {"method": "lagrangian", "rtol": 1e-6, "atol": 1e-9}
+    study = config.loads(case_text('method = "engine"\natol = 1e-9'))
+    assert study.solve_options() == {"method": "engine", "rtol": 1e-6, "atol": 1e-9}
     assert study.tol is None and study.nodes is None
 
 
 ROUND_TRIPS = {
     "finite volumes": "cells = 40\nrtol = 1e-7",
-    "engine to tol": 'method = "lagrangian"\ntol = 3e-8',
-    "engine, rtol": 'method = "lagrangian"\nrtol = 1e-7\natol = 1e-10',
-    "engine, nodes": 'method = "lagrangian"\nnodes = 40',
+    "engine to tol": 'method = "engine"\ntol = 3e-8',
+    "engine, rtol": 'method = "engine"\nrtol = 1e-7\natol = 1e-10',
+    "engine, nodes": 'method = "engine"\nnodes = 40',
 }
 
 
@@ -93,44 +106,44 @@ def test_the_resolved_inputs_reload_to_the_same_study(run):
     assert again == study
     assert again.solve_options() == study.solve_options()
     assert config.dumps(again) == resolved  # a fixed point
-    other = "lagrangian" if study.method == "finite-volume" else "finite-volume"
+    other = "engine" if study.method == "finite-volume" else "finite-volume"
     assert f'method = "{study.method}"' in resolved and f'"{other}"' not in resolved
 
 
 BAD = {
-    "unknown method": ('method = "lagrange"', "run.method", "did you mean 'lagrangian'?"),
+    "unknown method": ('method = "engin"', "run.method", "did you mean 'engine'?"),
     "method in capitals": ('method = "Finite-Volume"', "run.method", "'finite-volume'"),
-    "method not a string": ("method = 1", "run.method", "finite-volume, lagrangian"),
+    "method not a string": ("method = 1", "run.method", "engine, finite-volume"),
     "cells with the engine": (
-        'method = "lagrangian"\ncells = 40',
+        'method = "engine"\ncells = 40',
         "run.cells",
-        'for method = "finite-volume" only',
+        "run.cells applies to the finite volumes only",
     ),
-    "tol with the finite volumes by default": ("tol = 1e-6", "run.tol", '"lagrangian" only'),
+    "tol with cells": ("cells = 40\ntol = 1e-6", "run.tol", "applies to the engine only"),
     "tol with the finite volumes": (
         'method = "finite-volume"\ntol = 1e-6',
         "run.tol",
-        '"lagrangian" only',
+        "applies to the engine only",
     ),
-    "nodes with the finite volumes": ("nodes = 24", "run.nodes", '"lagrangian" only'),
+    "nodes with cells": ("cells = 40\nnodes = 24", "run.nodes", "applies to the engine only"),
     "tol and rtol": (
-        'method = "lagrangian"\ntol = 1e-6\nrtol = 1e-6',
+        'method = "engine"\ntol = 1e-6\nrtol = 1e-6',
         "run.tol",
         "give either run.tol or run.rtol",
     ),
     "tol and nodes": (
-        'method = "lagrangian"\ntol = 1e-6\nnodes = 24\natol = 1e-9',
+        'method = "engine"\ntol = 1e-6\nnodes = 24\natol = 1e-9',
         "run.tol",
         "give either run.tol or run.atol, run.nodes",
     ),
-    "tol too tight": ('method = "lagrangian"\ntol = 1e-11', "run.tol", "in [1e-10, 0.01]"),
-    "tol too loose": ('method = "lagrangian"\ntol = 0.1', "run.tol", "in [1e-10, 0.01]"),
-    "tol zero": ('method = "lagrangian"\ntol = 0', "run.tol", "in [1e-10, 0.01]"),
-    "tol not a number": ('method = "lagrangian"\ntol = true', "run.tol", "a number"),
-    "too few nodes": ('method = "lagrangian"\nnodes = 1', "run.nodes", "integer >= 2"),
-    "too many nodes": ('method = "lagrangian"\nnodes = 513', "run.nodes", "in [2, 512]"),
-    "nodes not an integer": ('method = "lagrangian"\nnodes = 24.0', "run.nodes", "integer"),
-    "engine rtol negative": ('method = "lagrangian"\nrtol = -1e-6', "run.rtol", "> 0"),
+    "tol too tight": ('method = "engine"\ntol = 1e-11', "run.tol", "in [1e-10, 0.01]"),
+    "tol too loose": ('method = "engine"\ntol = 0.1', "run.tol", "in [1e-10, 0.01]"),
+    "tol zero": ('method = "engine"\ntol = 0', "run.tol", "in [1e-10, 0.01]"),
+    "tol not a number": ('method = "engine"\ntol = true', "run.tol", "a number"),
+    "too few nodes": ('method = "engine"\nnodes = 1', "run.nodes", "integer in [2, 512]"),
+    "too many nodes": ('method = "engine"\nnodes = 513', "run.nodes", "in [2, 512]"),
+    "nodes not an integer": ('method = "engine"\nnodes = 24.0', "run.nodes", "integer"),
+    "engine rtol negative": ('method = "engine"\nrtol = -1e-6', "run.rtol", "in [1e-13, 0.1]"),
 }
 
 
@@ -143,17 +156,18 @@ def test_each_bad_combination_names_its_key(run, key, fragment):
 
 def test_a_study_built_in_python_refuses_settings_its_method_does_not_take():
     base = {"material": pm.Material(), "model": model("linear"), "problem": Consolidation(-0.1)}
-    with pytest.raises(ValueError, match="not cells, rtol, atol"):
-        Study(**base, t_end=1.0, method="lagrangian", tol=1e-6)
-    with pytest.raises(ValueError, match="not tol"):
-        Study(**base, t_end=1.0, tol=1e-6)
-    with pytest.raises(ValueError, match="method must be one of finite-volume, lagrangian"):
+    with pytest.raises(ValueError, match="cells applies to the finite volumes only"):
+        Study(**base, t_end=1.0, method="engine", cells=40)
+    with pytest.raises(ValueError, match="tol applies to the engine only"):
+        Study(**base, t_end=1.0, cells=40, tol=1e-6)
+    with pytest.raises(ValueError, match="unknown method 'spectral'"):
         Study(**base, t_end=1.0, method="spectral")
-    with pytest.raises(ValueError, match="missing cells"):
-        Study(**base, t_end=1.0, cells=None)
-    engine = Study(**base, t_end=1.0, method="lagrangian", cells=None, rtol=None, atol=None,
-                   tol=1e-6)  # fmt: skip
-    assert engine.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    grid = Study(**base, t_end=1.0, method="finite-volume")  # (its defaults filled in)
+    assert grid.solve_options() == {
+        "method": "finite-volume", "cells": 500, "rtol": 1e-6, "atol": 1e-8
+    }  # fmt: skip
+    engine = Study(**base, t_end=1.0, tol=1e-6)
+    assert engine.solve_options() == {"method": "engine", "tol": 1e-6}
     again = config.loads(config.dumps(engine))  # (its times' first is filled in)
     assert again.solve_options() == engine.solve_options()
     assert again == engine.replace(times=again.times)
@@ -161,11 +175,11 @@ def test_a_study_built_in_python_refuses_settings_its_method_does_not_take():
 
 def test_a_run_file_on_the_engine_writes_what_solve_gives(tmp_path):
     path = tmp_path / "engine.toml"
-    path.write_text(case_text('method = "lagrangian"\ntol = 1e-5'), encoding="utf-8")
+    path.write_text(case_text('method = "engine"\ntol = 1e-5'), encoding="utf-8")
     study = config.load(path)
     solution = config.execute(study, tmp_path)
     expected = pm.solve(
-        model("nonlinear-kKC"), Consolidation(-0.5), 0.1, TIMES, method="lagrangian", tol=1e-5
+        model("nonlinear-kKC"), Consolidation(-0.5), 0.1, TIMES, method="engine", tol=1e-5
     )
     assert expected.error is not None and expected.error.met
     assert solution == expected  # the estimate included
@@ -176,14 +190,14 @@ def test_a_run_file_on_the_engine_writes_what_solve_gives(tmp_path):
 
 def test_a_run_file_on_the_engine_with_expert_settings(tmp_path):
     path = tmp_path / "expert.toml"
-    path.write_text(case_text('method = "lagrangian"\nrtol = 1e-7\nnodes = 24'), "utf-8")
+    path.write_text(case_text('method = "engine"\nrtol = 1e-7\nnodes = 24'), "utf-8")
     solution = config.execute(config.load(path), tmp_path)
     expected = pm.solve(
         model("nonlinear-kKC"),
         Consolidation(-0.5),
         0.1,
         TIMES,
-        method="lagrangian",
+        method="engine",
         rtol=1e-7,
         atol=1e-8,
         nodes=24,
@@ -195,7 +209,7 @@ def test_a_run_file_on_the_engine_with_expert_settings(tmp_path):
 
 def test_poromech_run_of_a_run_file_on_the_engine_says_so(capsys, tmp_path):
     path = tmp_path / "engine.toml"
-    path.write_text(case_text('method = "lagrangian"\ntol = 1e-5'), encoding="utf-8")
+    path.write_text(case_text('method = "engine"\ntol = 1e-5'), encoding="utf-8")
     code, out, err = cli_run(capsys, "run", path, "--no-progress")
     assert code == 0, err
     solution = pm.read_netcdf(tmp_path / "engine.nc")
@@ -206,7 +220,7 @@ def test_poromech_run_of_a_run_file_on_the_engine_says_so(capsys, tmp_path):
         f"{error.largest:.2g}:" in text
     )
     assert "cells" not in text
-    code, out, err = cli_run(capsys, "run", path, "--method", "lagrangian", "--force")
+    code, out, err = cli_run(capsys, "run", path, "--method", "engine", "--force")
     assert code == 2 and "not both" in err and "--method" in err
 
 
@@ -214,11 +228,11 @@ def test_the_templates_engine_settings_are_valid():
     text = config.template()
     assert 'method = "finite-volume"' in text and "#   tol = 1e-6 " in text
     assert "#   nodes = 64 " in text
-    run = 'method = "lagrangian"\ntimes = { spacing = "log", count = 100, first = "10 ms" }\n'
+    run = 'method = "engine"\ntimes = { spacing = "log", count = 100, first = "10 ms" }\n'
     head = text[: text.index("[run]")]
     engine = config.loads(head + "[run]\n" + run + "tol = 1e-6\n")
-    assert engine.solve_options() == {"method": "lagrangian", "tol": 1e-6}
+    assert engine.solve_options() == {"method": "engine", "tol": 1e-6}
     expert = config.loads(head + "[run]\n" + run + "rtol = 1e-6\natol = 1e-8\nnodes = 64\n")
     assert expert.solve_options() == {
-        "method": "lagrangian", "rtol": 1e-6, "atol": 1e-8, "nodes": 64
+        "method": "engine", "rtol": 1e-6, "atol": 1e-8, "nodes": 64
     }  # fmt: skip

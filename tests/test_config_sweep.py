@@ -74,7 +74,7 @@ def test_a_dynamics_sweep_file_chooses_the_engine():
         """task = "dynamics"
 [sweep.options]
 times = [0.1]
-method = "lagrangian"
+method = "engine"
 tol = 1e-6
 [sweep.axes]
 model = "linear"
@@ -82,11 +82,11 @@ load = [-0.1]
 """
     )
     task, _ = config.loads(text).sweep.arguments()
-    assert task == Dynamics(times=(0.1,), method="lagrangian", tol=1e-6)
+    assert task == Dynamics(times=(0.1,), method="engine", tol=1e-6)
     bad = sweep_file(
         """task = "dynamics"
 [sweep.options]
-method = "lagrangian"
+method = "engine"
 cells = 50
 [sweep.axes]
 model = "linear"

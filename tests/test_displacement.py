@@ -40,7 +40,7 @@ def test_piston_drainage_is_the_fluid_driven_problem_with_no_flux():
     assert np.all(a.flux == 0.0)
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_piston_drainage_is_half_of_a_sample_twice_as_long(method):
     # J_t = (D J_X)_X with J(0) = J(2L) = J* is symmetric about X = L: no flux there
     short, long_ = _model(L=1.0), _model(L=2.0)
@@ -78,7 +78,7 @@ def test_the_engine_honours_the_displacement_from_1e3_t_pe_after_each_corner():
     assert np.max(error[~young]) < 1e-9 and np.max(error) < 5e-7
 
 
-METHODS = ["finite-volume", "lagrangian"]
+METHODS = ["finite-volume", "engine"]
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -120,7 +120,7 @@ def test_the_engine_honours_the_imposed_displacement_to_its_tolerance(drainage):
     history = Table((0.0, 0.05, 0.3, 0.4), (0.0, top / 2.4, top / 2.4, top))
     problem = Consolidation(displacement=history, drainage=drainage)
     for rtol in (1e-6, 1e-9):
-        sol = pm.solve(m, problem, 1.0, method="lagrangian", rtol=rtol)
+        sol = pm.solve(m, problem, 1.0, method="engine", rtol=rtol)
         since = np.min([np.where(sol.t >= c, sol.t - c, np.inf) for c in history.times], axis=0)
         late = since >= 1e-3 * m.material.T_pe
         assert late.sum() > 50
@@ -171,7 +171,7 @@ def test_piston_drained_relaxation_is_half_of_a_sample_twice_as_long(method):
     both = pm.solve(
         long_, Consolidation(displacement=RampHold(0.1, 0.3)), 1.0, t_eval=t, method=method
     )
-    np.testing.assert_allclose(half.load, both.load, rtol=2e-3 if method != "lagrangian" else 1e-6)
+    np.testing.assert_allclose(half.load, both.load, rtol=2e-3 if method != "engine" else 1e-6)
 
 
 @pytest.mark.parametrize("drainage", ["both", "piston"])
@@ -343,7 +343,7 @@ def test_the_engine_s_relaxation_is_the_converged_finite_volumes(drainage):
     ]
     reference = (4.0 * fine[1] - fine[0]) / 3.0
     assert np.max(np.abs(fine[1] - reference)) > 1e-7  # the extrapolation matters at this scale
-    run = pm.solve(m, problem, 2.0, t_eval=t, method="lagrangian", rtol=1e-8, atol=1e-10)
+    run = pm.solve(m, problem, 2.0, t_eval=t, method="engine", rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(run.load, reference, rtol=0, atol=1e-6 * np.max(np.abs(reference)))
 
 

@@ -263,7 +263,7 @@ def test_a_run_on_the_cheaper_rule_agrees_with_the_default_rule(monkeypatch):
     assert driver._points(f, flux, memo.initial_edges(f, flux), 1e-6) == 16
     ramp = pm.Consolidation(lambda s: -0.9 * min(s, 1.0))
     assert driver._points(f, ramp, f.edges(ramp, 0.0), 1e-6) == 16
-    kw = dict(method="lagrangian", rtol=1e-6, atol=1e-8, nodes=48)
+    kw = dict(method="engine", rtol=1e-6, atol=1e-8, nodes=48)
     cheap = pm.solve(m, problem, 1.0, t, **kw)
     monkeypatch.setattr(driver, "_points", lambda *args: 16)
     default = pm.solve(m, problem, 1.0, t, **kw)

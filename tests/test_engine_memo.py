@@ -61,7 +61,7 @@ def test_a_model_that_cannot_be_hashed_is_solved_uncached():
 def test_repeated_solves_are_identical_to_a_solve_with_the_caches_cleared():
     m = pm.model("nonlinear-kKC", phi0=0.5)
     problem = pm.FluidDriven(pressure_drop=0.3)
-    opts = dict(method="lagrangian", rtol=3e-5, atol=3e-7, nodes=24)
+    opts = dict(method="engine", rtol=3e-5, atol=3e-7, nodes=24)
     first = pm.solve(m, problem, 1.0, T_EVAL, **opts)
     again = pm.solve(m, problem, 1.0, T_EVAL, **opts)
     for cache in (memo._formulation, memo._initial_edges, memo._collocation):

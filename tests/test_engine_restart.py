@@ -1,4 +1,4 @@
-"""Restarts of the engine: Solution.final_state and solve(..., method="lagrangian", initial=...)."""
+"""Restarts of the engine: Solution.final_state and solve(..., method="engine", initial=...)."""
 
 import sys
 from pathlib import Path
@@ -18,7 +18,7 @@ T = np.array([0.01, 0.1, 0.5, 1.0])
 
 
 def lagrangian(model, problem, t_end, t_eval=None, **kwargs):
-    return pm.solve(model, problem, t_end, t_eval, method="lagrangian", **kwargs)
+    return pm.solve(model, problem, t_end, t_eval, method="engine", **kwargs)
 
 
 @pytest.fixture(scope="module")
@@ -132,7 +132,7 @@ def test_an_analytic_solution_has_no_state():
 
 def test_a_state_is_checked_before_any_work(kkc, crept):
     state = crept.final_state
-    for method in ("lagrangian", "finite-volume"):
+    for method in ("engine", "finite-volume"):
         with pytest.raises(ValueError, match="initial must be a poromech.State"):
             pm.solve(kkc, pm.Consolidation(0.0), 1.0, initial=crept, method=method)
     half = pm.State(phi=state.phi, delta=state.delta, faces=0.5 * state.faces)
@@ -148,7 +148,7 @@ def test_a_history_starts_on_the_run_s_clock(kkc, crept):
     """The run starts at t = 0 whatever the state's time: a ramp from 0 does not start at
     the state's delta, on either method."""
     ramp = pm.Consolidation(displacement=pm.Ramp(0.0, 0.21, 1.0))
-    for method in ("lagrangian", "finite-volume"):
+    for method in ("engine", "finite-volume"):
         with pytest.raises(ValueError, match="cannot be\\s+displaced instantly"):
             pm.solve(kkc, ramp, 0.5, [0.5], method=method, initial=crept.final_state)
 

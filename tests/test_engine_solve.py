@@ -1,4 +1,4 @@
-"""solve(..., method="lagrangian") against the series, the finite volumes and the steady states."""
+"""solve(..., method="engine") against the series, the finite volumes and the steady states."""
 
 import json
 import sys
@@ -40,7 +40,7 @@ REFERENCE = json.loads(OUT.read_text())
 
 
 def lagrangian(model, problem, t_end, t_eval=None, **kwargs):
-    return pm.solve(model, problem, t_end, t_eval, method="lagrangian", **kwargs)
+    return pm.solve(model, problem, t_end, t_eval, method="engine", **kwargs)
 
 
 # --- the early layers ---------------------------------------------------------------------------
@@ -498,7 +498,7 @@ def test_a_flux_past_the_largest_steady_flux_is_the_engines_own_error(flux):
     # found by the property tests: the early wall layer of a closing wall
     m = pm.model("nonlinear-kKC", phi0=0.25)
     with pytest.raises(pm.SolverError, match="exceeds the largest steady flux") as err:
-        pm.solve(m, pm.FluidDriven(flux=flux), 0.05, [0.01, 0.05], method="lagrangian")
+        pm.solve(m, pm.FluidDriven(flux=flux), 0.05, [0.01, 0.05], method="engine")
     assert err.value.kind == "porosity"
     assert flux > pm.max_values(m).flux
 
@@ -507,7 +507,7 @@ def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
     from poromech.engine import fast_radau
     from poromech.engine.collocation import Collocation
 
-    monkeypatch.setattr(fast_radau, "ENABLED", False)  # the numpy steps call rhs (the
+    monkeypatch.setattr(fast_radau, "usable", lambda system: False)  # the numpy steps call rhs (the
     # compiled integrator's own Ctrl-C: tests/test_compiled.py)
     calls = {"n": 0}
     for name in ("rhs", "rhs_stages"):
@@ -523,7 +523,7 @@ def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
     m = pm.model("nonlinear-k0", phi0=0.5)
     times = [0.0, 0.01, 0.03, 0.1, 0.3, 1.0]
     with pytest.raises(KeyboardInterrupt) as info:
-        pm.solve(m, pm.Consolidation(-0.5), 1.0, times, method="lagrangian")
+        pm.solve(m, pm.Consolidation(-0.5), 1.0, times, method="engine")
     partial = info.value.partial
     assert not partial.success and partial.t.size > 0 and partial.t[-1] < 1.0
     assert any("solve interrupted after t = " in n for n in info.value.__notes__)
@@ -537,7 +537,7 @@ def test_an_impermeable_wall_stays_open_under_a_law_without_a_tension_limit():
     m = pm.model("intermediate-k0", material=mat)
     problem = pm.Consolidation(load=-20e3, drainage="piston")
     t = np.geomspace(0.01, 3.0, 20) * mat.T_pe
-    ours = pm.solve(m, problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-8)
+    ours = pm.solve(m, problem, t[-1], t_eval=t, method="engine", rtol=1e-8)
     theirs = pm.solve(m, problem, t[-1], t_eval=t, cells=400, rtol=1e-8)
     np.testing.assert_allclose(ours.delta, theirs.delta, rtol=0, atol=1e-4 * theirs.delta.max())
 

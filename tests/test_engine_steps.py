@@ -65,7 +65,7 @@ def test_the_later_steps_choose_the_nodes():
     )
     assert step_nodes(f, switched, 1e-6) == 0
     # the run takes them
-    run = pm.solve(kkc, unloading, 1.0, [0.5, 1.0], method="lagrangian", rtol=1e-6)
+    run = pm.solve(kkc, unloading, 1.0, [0.5, 1.0], method="engine", rtol=1e-6)
     assert run.x.shape[1] - 1 == counts[3]
 
 
@@ -87,7 +87,7 @@ def test_a_multi_step_protocol_meets_its_tolerance():
     assert sol.error.met and sol.error.counted.all()
     # (96 intervals are 4e-7 off in the flux just after the swelling step; 128 are within
     # 1e-8 of 192)
-    truth = pm.solve(m, p, 1.5, t, method="lagrangian", rtol=1e-11, atol=1e-13, nodes=128)
+    truth = pm.solve(m, p, 1.5, t, method="engine", rtol=1e-11, atol=1e-13, nodes=128)
     delta = np.abs(sol.delta - truth.delta) / np.abs(truth.delta)
     flux = np.abs(sol.flux - truth.flux) / np.abs(truth.flux).max()
     assert delta.max() <= 1e-6 and flux.max() <= 1e-6
@@ -102,7 +102,7 @@ def test_a_protocol_of_laws_that_cannot_be_hashed_chooses_its_nodes_uncached():
     p = pm.Protocol(pm.Step(load=-0.3), pm.Hold(0.5), pm.Step(load=-0.1), pm.Hold(0.5))
     n = step_nodes(Lagrangian(user), p, 1e-6)
     assert n in NODE_CHOICES and n > 0
-    sol = pm.solve(user, p, 1.0, [0.5, 1.0], method="lagrangian", rtol=1e-6)
+    sol = pm.solve(user, p, 1.0, [0.5, 1.0], method="engine", rtol=1e-6)
     assert sol.success and sol.x.shape[1] - 1 >= n
 
 

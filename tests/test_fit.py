@@ -15,7 +15,7 @@ from poromech.fitting.forward import evaluate, scale_exponents
 TRUE = pm.Material(phi0=0.8, M=50e3, poisson=0.25, k0=1e-14, mu=1e-3, L=1.2e-3)
 #: Two factors of 2 off the truth: the hard start of the issue.
 START = pm.Material(phi0=0.8, M=100e3, poisson=0.25, k0=2e-14, mu=1e-3, L=1.2e-3)
-SOLVER = {"method": "lagrangian", "rtol": 1e-5}
+SOLVER = {"method": "engine", "rtol": 1e-5}
 CREEP = pm.Consolidation(load=-20e3, drainage="piston")
 RELAX = pm.Consolidation(
     displacement=pm.RampHold(0.1e-3, ramp_time=1.0 * TRUE.T_pe), drainage="piston"

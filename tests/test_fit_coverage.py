@@ -12,7 +12,7 @@ import poromech as pm
 
 TRUE = pm.Material(phi0=0.8, M=50e3, poisson=0.25, k0=1e-14, mu=1e-3, L=1.2e-3)
 START = pm.Material(phi0=0.8, M=70e3, poisson=0.25, k0=1.5e-14, mu=1e-3, L=1.2e-3)
-SOLVER = {"method": "lagrangian", "rtol": 1e-4}
+SOLVER = {"method": "engine", "rtol": 1e-4}
 REALISATIONS = 50
 
 

@@ -4,6 +4,7 @@ Every test but the fallback's needs numba (the ``fast`` and ``test`` extras) and
 without it.
 """
 
+import dataclasses
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -28,11 +29,8 @@ def numba():
 def _both(f: Lagrangian, method: str, v, monkeypatch):
     """f.method(v) through the kernels and through the numpy path."""
     with np.errstate(all="ignore"):
-        monkeypatch.setattr(kernels, "ENABLED", True)
-        compiled = getattr(f, method)(v)
-        monkeypatch.setattr(kernels, "ENABLED", False)
-        plain = getattr(f, method)(v)
-    monkeypatch.undo()
+        compiled = getattr(dataclasses.replace(f, compiled=True), method)(v)
+        plain = getattr(dataclasses.replace(f, compiled=False), method)(v)
     return compiled, plain
 
 
@@ -57,7 +55,7 @@ def _assert_agree(compiled, plain, rtol=1e-13, where=True):
 @pytest.mark.parametrize("phi0", [0.1, 0.5, 0.9])
 @pytest.mark.parametrize("method", ["diffusivity", "potential"])
 def test_kernels_agree_with_the_laws_over_the_bounds(numba, monkeypatch, name, phi0, method):
-    f = Lagrangian(pm.model(name, phi0=phi0))
+    f = Lagrangian(pm.model(name, phi0=phi0), compiled=True)
     assert f.kernel is not None
     compiled, plain = _both(f, method, _grid(f), monkeypatch)
     # finite inside the bounds (the linear model's D is 0 * inf at phi = 1, its upper end)
@@ -74,7 +72,7 @@ def test_kernels_agree_for_the_other_shipped_combinations(numba, monkeypatch, pa
     """The linear model with the permeability frozen at k(phi0) of Kozeny-Carman, and
     a material in SI units."""
     mat = pm.Material(phi0=0.3, M=10e3, poisson=0.2, k0=1e-12, mu=1e-3, L=5e-3)
-    f = Lagrangian(model_from_parts(*parts, material=mat))
+    f = Lagrangian(model_from_parts(*parts, material=mat), compiled=True)
     for method in ("diffusivity", "potential"):
         _assert_agree(*_both(f, method, _grid(f), monkeypatch))
 
@@ -84,7 +82,7 @@ def test_kernels_give_nan_and_inf_where_the_laws_do(numba, monkeypatch, name):
     """Outside the bounds (the pores closed, v <= 0, phi >= 1): the same NaN and inf. For
     v < 0 the rule's path crosses J = 0, where D is singular: values there are rounding
     left of a cancellation, compared by their NaN and inf only."""
-    f = Lagrangian(pm.model(name, phi0=0.4))
+    f = Lagrangian(pm.model(name, phi0=0.4), compiled=True)
     lo, hi = f.v_bounds()
     v = np.concatenate([np.linspace(-1.0, lo, 7), [0.0, hi, min(2 * hi, 3e6), np.inf, np.nan]])
     for method in ("diffusivity", "potential"):
@@ -94,7 +92,7 @@ def test_kernels_give_nan_and_inf_where_the_laws_do(numba, monkeypatch, name):
 
 
 def test_kernels_take_scalars_and_any_shape(numba, monkeypatch):
-    f = Lagrangian(pm.model("nonlinear-kKC", phi0=0.5))
+    f = Lagrangian(pm.model("nonlinear-kKC", phi0=0.5), compiled=True)
     for method in ("diffusivity", "potential"):
         compiled, plain = _both(f, method, 1.3, monkeypatch)
         assert np.ndim(compiled) == 0 and compiled == pytest.approx(float(plain), rel=1e-14)
@@ -105,7 +103,7 @@ def test_kernels_take_scalars_and_any_shape(numba, monkeypatch):
 
 def test_potential_kernel_is_the_integral_of_the_diffusivity(numba):
     """G' = D (Eq. 35's flux w = -dG/dX = -D dv/dX), independently of the numpy path."""
-    f = Lagrangian(pm.model("nonlinear-kKC", phi0=0.5))
+    f = Lagrangian(pm.model("nonlinear-kKC", phi0=0.5), compiled=True)
     v = np.linspace(0.6, 2.5, 9)
     h = 1e-5
     slope = (f.potential(v + h) - f.potential(v - h)) / (2 * h)
@@ -125,12 +123,11 @@ def test_a_solve_with_and_without_kernels_agrees(numba, monkeypatch, name):
         return compiled_potential(*args)
 
     monkeypatch.setattr(kernels, "potential", counted)
-    monkeypatch.setattr(kernels, "ENABLED", True)
-    on = pm.solve(m, problem, 1.0, T_EVAL, method="lagrangian", rtol=1e-8, atol=1e-10)
+    settings = dict(method="engine", rtol=1e-8, atol=1e-10)
+    on = pm.solve(m, problem, 1.0, T_EVAL, compiled=True, **settings)
     assert calls, "the kernels were used"
-    monkeypatch.setattr(kernels, "ENABLED", False)
     n = len(calls)
-    off = pm.solve(m, problem, 1.0, T_EVAL, method="lagrangian", rtol=1e-8, atol=1e-10)
+    off = pm.solve(m, problem, 1.0, T_EVAL, compiled=False, **settings)
     assert len(calls) == n, "the numpy path does not call the kernels"
     np.testing.assert_allclose(on.delta, off.delta, rtol=1e-12, atol=0)
 
@@ -164,7 +161,7 @@ class UserPermeability:
 def test_user_and_lab_laws_take_the_numpy_path(monkeypatch, elasticity, permeability):
     """No kernel for them (with or without numba): their own arithmetic is evaluated."""
     m = Model(pm.Material(phi0=0.5), elasticity, permeability)
-    f = Lagrangian(m)
+    f = Lagrangian(m, compiled=True)
     assert kernels.kernel_for(m) is None and f.kernel is None
 
     def refuse(*args):
@@ -172,7 +169,6 @@ def test_user_and_lab_laws_take_the_numpy_path(monkeypatch, elasticity, permeabi
 
     monkeypatch.setattr(kernels, "potential", refuse)
     monkeypatch.setattr(kernels, "diffusivity", refuse)
-    monkeypatch.setattr(kernels, "ENABLED", True)
     v = np.linspace(0.7, 1.5, 5)
     phi = f.phi_of_v(v)
     expected = m.k(phi) * m.dstress_dJ(v) / (m.material.mu * v)
@@ -182,9 +178,8 @@ def test_user_and_lab_laws_take_the_numpy_path(monkeypatch, elasticity, permeabi
 
 def test_the_subclass_keeps_its_own_stiffness(numba, monkeypatch):
     """The shipped law's kernel is not used for a subclass: its D is twice Hencky's."""
-    plain = Lagrangian(Model(pm.Material(phi0=0.5), Hencky(), KozenyCarman()))
-    stiff = Lagrangian(Model(pm.Material(phi0=0.5), StiffHencky(), KozenyCarman()))
-    monkeypatch.setattr(kernels, "ENABLED", True)
+    plain = Lagrangian(Model(pm.Material(phi0=0.5), Hencky(), KozenyCarman()), compiled=True)
+    stiff = Lagrangian(Model(pm.Material(phi0=0.5), StiffHencky(), KozenyCarman()), compiled=True)
     v = np.linspace(0.7, 2.0, 6)
     np.testing.assert_allclose(stiff.diffusivity(v), 2.0 * plain.diffusivity(v), rtol=1e-14)
 
@@ -197,13 +192,13 @@ import poromech as pm
 from poromech.engine import kernels
 from poromech.engine.formulation import Lagrangian
 m = pm.model("nonlinear-kKC", phi0=0.5)
-f = Lagrangian(m)
+f = Lagrangian(m, compiled=True)
 v = np.linspace(0.7, 1.5, 5)
 phi = f.phi_of_v(v)
 assert np.array_equal(f.diffusivity(v), m.k(phi) * m.dstress_dJ(v) / (m.material.mu * v))
-sol = pm.solve(m, pm.Consolidation(-0.5), 1.0, [0.1, 1.0], method="lagrangian")
+sol = pm.solve(m, pm.Consolidation(-0.5), 1.0, [0.1, 1.0], method="engine")
 assert np.all(np.isfinite(sol.delta)) and sol.delta[-1] > 0  # compressed
-print(kernels.ENABLED, "numba" in sys.modules and sys.modules["numba"] is not None)
+print(kernels.ready(), "numba" in sys.modules and sys.modules["numba"] is not None)
 """
 
 

@@ -35,7 +35,7 @@ def finite_volumes(model, problem, t_end, t_eval, cells, **kw):
 
 
 def lagrangian(model, problem, t_end, t_eval=None, **kw):
-    return pm.solve(model, problem, t_end, t_eval, method="lagrangian", **kw)
+    return pm.solve(model, problem, t_end, t_eval, method="engine", **kw)
 
 
 # --- the largest steady flux (Eq. E1) -----------------------------------------------------------
@@ -89,10 +89,10 @@ def test_near_the_largest_steady_flux_every_model_reaches_its_steady_state(name)
     [
         ("nonlinear-kKC", 1.0005, "finite-volume", {}),  # the default cells
         ("nonlinear-kKC", 1.001, "finite-volume", {"cells": 100}),
-        ("nonlinear-kKC", 1.001, "lagrangian", {}),
-        ("intermediate-kKC", 1.001, "lagrangian", {}),
+        ("nonlinear-kKC", 1.001, "engine", {}),
+        ("intermediate-kKC", 1.001, "engine", {}),
         ("linear", 1.001, "finite-volume", {"cells": 100}),  # once Delta p = nan, exit 0
-        ("linear", 1.001, "lagrangian", {}),
+        ("linear", 1.001, "engine", {}),
     ],
 )
 def test_just_past_the_largest_steady_flux_the_wall_closes(name, factor, method, options):
@@ -174,7 +174,7 @@ def test_near_the_largest_pressure_drop_both_methods_converge():
     assert engine[1].delta[0] == pytest.approx(ref, rel=3e-5)
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 @pytest.mark.parametrize("factor", [1.0, 1.001])
 def test_at_the_largest_pressure_drop_the_run_is_refused(method, factor):
     dp_max = pm.max_values(KC).pressure_drop
@@ -182,7 +182,7 @@ def test_at_the_largest_pressure_drop_the_run_is_refused(method, factor):
         pm.solve(KC, pm.FluidDriven(pressure_drop=factor * dp_max), 1.0, method=method)
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_a_pressure_drop_that_grows_past_its_limit_stops_there(method):
     dp_max = pm.max_values(KC).pressure_drop
     problem = pm.FluidDriven(pressure_drop=lambda t: dp_max * (0.5 + t))
@@ -214,7 +214,7 @@ def test_consolidation_near_the_compressive_limit_converges_in_both_methods():
     assert ref < pm.steady_state(m, problem).delta
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 @pytest.mark.parametrize("load", [-math.log(4.0), -1.4])
 def test_at_the_compressive_limit_the_run_is_refused(method, load):
     m = pm.model("nonlinear-kKC", phi0=0.5)
@@ -222,7 +222,7 @@ def test_at_the_compressive_limit_the_run_is_refused(method, load):
         pm.solve(m, pm.Consolidation(load), 1.0, method=method)
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_a_compression_that_grows_past_the_limit_stops_there(method):
     m = pm.model("nonlinear-kKC", phi0=0.5)
     with pytest.raises(pm.SolverError) as info:
@@ -257,7 +257,7 @@ def test_tension_up_to_the_limit_converges_in_both_methods(fraction, fv_order):
     assert engine[1].delta[-1] < -0.78  # stretched, not frozen at delta = 0
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_tension_exactly_at_the_limit_is_refused(method):
     """At M/e the stiffness vanishes at the free edge, which then never moves: once accepted
     with delta = 0 at all times; now a ValueError naming the tensile stress and the range."""
@@ -270,7 +270,7 @@ def test_tension_exactly_at_the_limit_is_refused(method):
         pm.solve(HENCKY_K0, pm.Consolidation(0.37), 1.0, method=method)
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_a_tension_that_reaches_the_limit_stops_there(method):
     limit = HENCKY_K0.max_stress
     problem = pm.Consolidation(lambda t: min(0.2 + t, limit))
@@ -285,7 +285,7 @@ def test_a_tension_that_reaches_the_limit_stops_there(method):
 # --- tolerances and values that are not numbers ------------------------------------------------
 
 
-@pytest.mark.parametrize("method", ["finite-volume", "lagrangian"])
+@pytest.mark.parametrize("method", ["finite-volume", "engine"])
 def test_tolerances_past_the_range_are_refused_and_the_loosest_keeps_the_sign(method):
     """rtol >= 1 once gave delta of the wrong sign: refused; rtol = 0.1, the loosest accepted,
     still gives the compression within a few per cent of a tight run."""

@@ -102,7 +102,7 @@ def test_a_first_engine_solve_loads_no_heavy_scipy_subpackage():
         "import poromech\n"
         "m = poromech.model('nonlinear-kKC', phi0=0.5)\n"
         "poromech.solve(m, poromech.Consolidation(-0.5), 1.0, [0.1, 1.0],"
-        " method='lagrangian', rtol=1e-6)"
+        " method='engine', rtol=1e-6)"
     )
     assert _heavy_after(code) == "[]"
 

@@ -175,7 +175,7 @@ def test_protocols_run_consistently_or_are_refused(name, phi0, protocol):
 def test_the_lagrangian_method_is_consistent_or_refuses(name, phi0, problem):
     m = pm.model(name, phi0=phi0)
     try:
-        sol = pm.solve(m, problem, 0.05, [0.01, 0.05], method="lagrangian")
+        sol = pm.solve(m, problem, 0.05, [0.01, 0.05], method="engine")
     except (ValueError, pm.SolverError):
         return
     assert sol.success and _finite(sol.delta, sol.flux, sol.pressure_drop, sol.phi, sol.x)
@@ -206,7 +206,7 @@ SCALARS = st.one_of(
             "9**9**9 Pa",
             "../x.nc",
             "table",
-            "lagrangian",
+            "engine",
             "finite-volume",
         ]
     ),

@@ -11,7 +11,7 @@ import poromech as pm
 from poromech.histories import RampHold
 from poromech.problems import Consolidation
 
-METHODS = ["finite-volume", "lagrangian"]
+METHODS = ["finite-volume", "engine"]
 
 
 @pytest.fixture(scope="module")
@@ -125,7 +125,7 @@ def test_oscillation_about_the_prestrain(kkc, method):
     run = pm.solve(kkc, p, p.duration, method=method)
     after = run.t >= 1.1
     atol = 1e-9
-    if method == "lagrangian":  # delta is the solid's integral: the oscillation's start (a
+    if method == "engine":  # delta is the solid's integral: the oscillation's start (a
         # corner of delta) opens fresh edge layers, resolved 1e-3 T_pe later (2e-8 L off
         # before); then delta is within the integration's atol on J (1e-8; measured 1.3e-9)
         after = run.t >= 1.1 + 1e-3 * kkc.material.T_pe
@@ -385,7 +385,7 @@ def test_the_engine_runs_a_protocol_as_the_converged_finite_volumes(kkc, drainag
     ]
     load = (4 * fine[1].load - fine[0].load) / 3
     delta = (4 * fine[1].delta - fine[0].delta) / 3
-    run = pm.solve(kkc, p, p.duration, t_eval=t, method="lagrangian", rtol=1e-8, atol=1e-10)
+    run = pm.solve(kkc, p, p.duration, t_eval=t, method="engine", rtol=1e-8, atol=1e-10)
     np.testing.assert_allclose(run.load, load, rtol=0, atol=2e-6 * np.abs(load).max())
     np.testing.assert_allclose(run.delta, delta, rtol=0, atol=2e-6 * np.abs(delta).max())
 

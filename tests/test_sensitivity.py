@@ -75,7 +75,7 @@ def test_sensitivities_are_the_derivatives_of_whole_runs(label, problem, observe
     for j, name in enumerate(names):
         ys = [
             getattr(
-                pm.solve(m, problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-11, atol=1e-13,
+                pm.solve(m, problem, t[-1], t_eval=t, method="engine", rtol=1e-11, atol=1e-13,
                          nodes=nodes),
                 observed,
             )
@@ -114,7 +114,7 @@ def test_a_shape_parameter_s_sensitivity_is_the_derivative_of_whole_runs():
     nodes = run.phi.shape[1] - 1
     fine = _neighbours(model, ["beta"], 1e-4)
     ys = [
-        pm.solve(m[0], problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-11, atol=1e-13,
+        pm.solve(m[0], problem, t[-1], t_eval=t, method="engine", rtol=1e-11, atol=1e-13,
                  nodes=nodes).delta
         for m in fine
     ]  # fmt: skip
@@ -168,7 +168,7 @@ def test_a_fit_s_slopes_come_from_the_sensitivities_not_differences():
     assert counter.solves == 2  # the base run and one run of the sensitivities
     fine = _neighbours(model, ["M"], 1e-4)
     ys = [
-        pm.solve(m[0], problem, t[-1], t_eval=t, method="lagrangian", rtol=1e-11, atol=1e-13).delta
+        pm.solve(m[0], problem, t[-1], t_eval=t, method="engine", rtol=1e-11, atol=1e-13).delta
         for m in fine
     ]
     reference = (ys[0] - ys[1]) / 2e-4

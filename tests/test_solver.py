@@ -382,8 +382,8 @@ def test_a_load_that_jumps_mid_run():
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "kw",
-    [dict(cells=60, rtol=1e-9, atol=1e-11), dict(method="lagrangian", rtol=1e-9, atol=1e-11)],
-    ids=["finite-volume", "lagrangian"],
+    [dict(cells=60, rtol=1e-9, atol=1e-11), dict(method="engine", rtol=1e-9, atol=1e-11)],
+    ids=["finite-volume", "engine"],
 )
 def test_the_located_failure_time_agrees_with_bisection_on_runs(kw):
     """Where the wall porosity reaches 0 under a flux above q_max: event location on the

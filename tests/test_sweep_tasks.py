@@ -105,7 +105,7 @@ def test_dynamics_sweep_matches_the_linear_series():
 
 def test_dynamics_sweep_on_the_engine_meets_its_tolerance_against_the_series():
     times = (0.01, 0.1, 0.5)
-    task = Dynamics(times=times, method="lagrangian", tol=1e-7)
+    task = Dynamics(times=times, method="engine", tol=1e-7)
     ds = sweep(task, executor="serial", progress=False, model="linear", load=[-0.1, -0.3])
     material = Material()
     t = np.asarray(times) * material.T_pe
@@ -113,7 +113,7 @@ def test_dynamics_sweep_on_the_engine_meets_its_tolerance_against_the_series():
         ref = linear_solution(model("linear", material=material), Consolidation(load), t)
         np.testing.assert_allclose(ds.sel(load=load).delta, ref.delta, rtol=1e-7)
     expert = sweep(
-        Dynamics(times=times, method="lagrangian", rtol=1e-9, atol=1e-11, nodes=32),
+        Dynamics(times=times, method="engine", rtol=1e-9, atol=1e-11, nodes=32),
         executor="serial",
         progress=False,
         model="linear",
@@ -125,17 +125,19 @@ def test_dynamics_sweep_on_the_engine_meets_its_tolerance_against_the_series():
 
 def test_the_dynamics_task_checks_its_method_options_when_made():
     with pytest.raises(ValueError, match="cells applies to the finite volumes only"):
-        Dynamics(method="lagrangian", cells=100)
-    with pytest.raises(ValueError, match='tol applies to method="lagrangian" only'):
-        Dynamics(tol=1e-6)
-    with pytest.raises(ValueError, match='nodes applies to method="lagrangian" only'):
-        Dynamics(nodes=32)
+        Dynamics(method="engine", cells=100)
+    with pytest.raises(ValueError, match="tol applies to the engine only"):
+        Dynamics(cells=100, tol=1e-6)
+    with pytest.raises(ValueError, match="nodes applies to the engine only"):
+        Dynamics(method="finite-volume", nodes=32)
     with pytest.raises(ValueError, match="give either tol or rtol"):
-        Dynamics(method="lagrangian", tol=1e-6, rtol=1e-5)
+        Dynamics(method="engine", tol=1e-6, rtol=1e-5)
     with pytest.raises(ValueError, match=r"tol must lie in \[1e-10, 0.01\]"):
-        Dynamics(method="lagrangian", tol=0.5)
-    with pytest.raises(ValueError, match="method must be 'finite-volume' or 'lagrangian'"):
+        Dynamics(method="engine", tol=0.5)
+    with pytest.raises(ValueError, match="unknown method 'spectral'"):
         Dynamics(method="spectral")
+    assert Dynamics().method == "engine" == Dynamics(tol=1e-7).method  # every entry point's
+    assert Dynamics(cells=100).method == "finite-volume"
 
 
 def test_task_options_are_checked():
@@ -200,14 +202,14 @@ def test_task_keys_name_the_task_and_its_options():
         "poromech.sweep.Dynamics(times=(0.5,), time_scale='T_pe', cells=40, rtol="
     )
     # the finite volumes' key is the one stored before the engine's options existed
-    assert task_key(Dynamics(times=(0.5,))) == (
+    assert task_key(Dynamics(times=(0.5,), method="finite-volume")) == (
         "poromech.sweep.Dynamics(times=(0.5,), time_scale='T_pe', cells=500, rtol=1e-06, "
         "atol=1e-08)"
     )
-    assert task_key(Dynamics(times=(0.5,), method="lagrangian")) == (
-        "poromech.sweep.Dynamics(times=(0.5,), time_scale='T_pe', method='lagrangian', tol=1e-06)"
+    assert task_key(Dynamics(times=(0.5,))) == (
+        "poromech.sweep.Dynamics(times=(0.5,), time_scale='T_pe', method='engine', tol=1e-06)"
     )
-    engine = {task_key(Dynamics(method="lagrangian", **kw)) for kw in
+    engine = {task_key(Dynamics(method="engine", **kw)) for kw in
               ({}, {"tol": 1e-8}, {"rtol": 1e-8}, {"rtol": 1e-8, "nodes": 40})}  # fmt: skip
     assert len(engine) == 4  # different settings, different stored points
     assert task_key(resolve_task("steady")) == task_key(Steady())

@@ -1,4 +1,4 @@
-"""Accuracy on request: ``solve(..., method="lagrangian", tol=1e-6)`` (issue 10, Deliver 3).
+"""Accuracy on request: ``solve(..., method="engine", tol=1e-6)`` (issue 10, Deliver 3).
 
 A tolerance ``tol`` asks for the series of the solution (delta(t), the flux q, the
 pressure drop and the load) to be within ``tol``, relative, from t = 1e-3 T_pe on. The
@@ -41,14 +41,13 @@ from types import MappingProxyType
 import numpy as np
 
 from poromech import _validate
+from poromech.solving.options import DEFAULT_TOL, MAX_TOL, MIN_TOL
 from poromech.stepping import SolverError
 
 __all__ = ["DEFAULT_TOL", "AccuracyWarning", "ErrorEstimate", "solve_to_tolerance"]
 
-#: The tolerance of ``solve(..., method="lagrangian")`` when no rtol, atol or nodes is given.
-DEFAULT_TOL = 1e-6
-#: The range of tolerances accepted: the tightest round's rtol stays within the integrator's.
-MIN_TOL, MAX_TOL = 1e-10, 1e-2
+# The default tol and its range are the option rules' (:mod:`poromech.solving.options`):
+# the tightest round's rtol stays within the integrator's.
 #: The tolerance holds from this time on, in units of T_pe.
 TOL_FROM = 1e-3
 #: The check run's rtol is the reported run's divided by this; its intervals at least

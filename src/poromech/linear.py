@@ -193,6 +193,7 @@ def linear_solution(
         x_faces=none,
         X_faces=none,
         message="the linear model's analytic series (Eqs. 55, 67)",
+        method="linear-series",
     )
 
 

@@ -179,7 +179,11 @@ class Solution:
         analytic solution).
     error : ErrorEstimate or None
         The estimated error of the series, for a solution made to a tolerance
-        (``solve(..., method="lagrangian", tol=...)``, :mod:`poromech.accuracy`).
+        (``solve(..., tol=...)`` with the engine, :mod:`poromech.accuracy`).
+    method : str
+        The method that computed it: ``"engine"`` or ``"finite-volume"``
+        (:mod:`poromech.solving.options`), ``"linear-series"`` for
+        :func:`~poromech.linear_solution`; also the NetCDF attribute ``method``.
     """
 
     profile_names = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p", "v_s", "v_f")
@@ -211,6 +215,7 @@ class Solution:
     njev: int = 0
     nlu: int = 0
     error: object = None
+    method: str = ""
 
     def __post_init__(self):
         for name in ("t", *self.face_names, *self.profile_names, *self.series_names):
@@ -227,6 +232,7 @@ class Solution:
             and (self.success, self.message, self.nfev, self.njev, self.nlu)
             == (other.success, other.message, other.nfev, other.njev, other.nlu)
             and self.error == other.error
+            and self.method == other.method
         )
 
     __hash__ = None
@@ -355,6 +361,7 @@ class Solution:
         if self.error is not None:
             ds.attrs.update({f"error_{k}": getattr(self.error, k) for k in self.error.settings})
         ds.attrs.update(
+            method=self.method,
             success=int(self.success),
             message=self.message,
             nfev=self.nfev,
@@ -473,6 +480,7 @@ def read_netcdf(path, model=None) -> Solution:
         nfev=int(attrs.get("nfev", 0)),
         njev=int(attrs.get("njev", 0)),
         nlu=int(attrs.get("nlu", 0)),
+        method=str(attrs.get("method", "")),
     )
     if "delta_error" not in ds.variables:
         return solution

@@ -1,6 +1,6 @@
 """The driver: ``solve(...) -> Solution`` (paper Secs. IV.B, V.B).
 
-``solve`` runs one of two methods. The default is the engine (``method="lagrangian"``,
+``solve`` runs one of two methods. The default is the engine (``method="engine"``,
 :mod:`poromech.engine`), to the accuracy ``tol`` with an error estimate
 (:mod:`poromech.accuracy`). The paper's finite volumes (``method="finite-volume"``, the
 default when ``cells``, ``grading`` or ``relax`` is given) are integrated here: the method
@@ -24,8 +24,6 @@ import numpy as np
 from poromech import _validate, accuracy, units
 from poromech.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
 from poromech.finite_volume import (
-    DEFAULT_CELLS,
-    DEFAULT_GRADING,
     State,
     System,
     default_grid,
@@ -37,6 +35,15 @@ from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Protocol, RampTo
 from poromech.results import Solution
+from poromech.solving.options import (
+    DEFAULT_ATOL,
+    DEFAULT_CELLS,
+    DEFAULT_GRADING,
+    DEFAULT_RTOL,
+    ENGINE,
+    FINITE_VOLUME,
+    resolve,
+)
 from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
 __all__ = [
@@ -49,17 +56,9 @@ __all__ = [
     "solve",
 ]
 
-#: Default relative and absolute (porosity units) tolerances of the time integration.
-DEFAULT_RTOL = 1e-6
-DEFAULT_ATOL = 1e-8
-#: The range of relative tolerances solve accepts (scipy's floor; 1 or more is no tolerance).
-MIN_RTOL = 1e-13
-MAX_RTOL = 0.1
 #: The most output times solve records (checked before anything is allocated).
 MAX_OUTPUT_TIMES = 100_000
-Method = Literal["finite-volume", "lagrangian"]
-#: The methods of :func:`solve` by name.
-METHODS = ("finite-volume", "lagrangian")
+Method = Literal["engine", "finite-volume"]
 
 
 def solve(
@@ -78,6 +77,7 @@ def solve(
     method: Method | None = None,
     nodes: int | None = None,
     tol: float | None = None,
+    compiled: bool | None = None,
 ) -> Solution:
     """Solve the time-dependent problem on the moving grid (paper Sec. IV.B, V.B, App. C).
 
@@ -100,7 +100,7 @@ def solve(
     rtol, atol : float, optional
         Relative and absolute tolerance of the time integration; ``atol`` is
         in units of porosity (and of L for delta). Default: 1e-6 and 1e-8.
-        Settings for experts: with ``method="lagrangian"``, ``tol`` chooses them.
+        Settings for experts: with the engine, ``tol`` chooses them.
     grading : float, optional
         Strength of the initial clustering of cells toward the drained edges (see
         :class:`~poromech.finite_volume.Grid`; default 6); 0 gives equal cells.
@@ -115,24 +115,30 @@ def solve(
         Start from this state instead of the relaxed one (phi = phi0, delta = 0).
     progress : bool
         Show a progress bar on the terminal.
-    method : {"lagrangian", "finite-volume"}, optional
-        "lagrangian" (the default): the engine of :mod:`poromech.engine`
-        (Chebyshev collocation in the material coordinate, Radau IIA, similarity
-        start), to the accuracy ``tol``; ``atol`` is in units of J there, and its
+    method : {"engine", "finite-volume"}, optional
+        "engine" (the default of every entry point, :mod:`poromech.solving.options`):
+        :mod:`poromech.engine` (Chebyshev collocation in the material coordinate, Radau
+        IIA, similarity start), to the accuracy ``tol``; ``atol`` is in units of J there, and its
         solutions have no cells (``x_faces`` is (nt, 0)). "finite-volume": the
         paper's moving grid, the default when ``cells``, ``grading`` or ``relax`` is
         given. Either starts from an ``initial`` State of either
         (:mod:`poromech.engine.restart`).
     nodes : int, optional
-        For ``method="lagrangian"``: the number N of Chebyshev intervals.
+        For the engine: the number N of Chebyshev intervals.
         Default: the fewest that resolve the starting profile to ``rtol``.
     tol : float, optional
-        For ``method="lagrangian"``: the accuracy asked of delta(t), q, the pressure
+        For the engine: the accuracy asked of delta(t), q, the pressure
         drop and the load, relative, from t = 1e-3 T_pe on (:mod:`poromech.accuracy`).
         The engine chooses ``rtol``, ``atol`` and ``nodes`` to meet it, checks the run
         against a tighter one, and tightens until the estimate is within ``tol``; the
         estimate is ``Solution.error``. Default 1e-6 when none of ``rtol``, ``atol`` and
         ``nodes`` is given (which are the alternative: no estimate is made then).
+    compiled : bool, optional
+        For the engine: evaluate the shipped laws and whole intervals between outputs by
+        compiled code (numba; :mod:`poromech.engine.kernels`), the same results to
+        rounding. Default: True where numba is installed, unless the environment variable
+        ``POROMECH_KERNELS`` is ``"0"``. Resolved once per call: the same call gives the
+        same bits every time.
 
     Returns
     -------
@@ -149,7 +155,7 @@ def solve(
         model's limits, a law raises, or the integration fails; ``.kind`` says
         which, ``.t`` when, and ``.partial`` holds what was computed until then.
     """
-    method, tol = method_options(
+    options = resolve(
         method,
         cells=cells,
         grading=grading,
@@ -158,7 +164,9 @@ def solve(
         atol=atol,
         nodes=nodes,
         tol=tol,
+        compiled=compiled,
     )
+    method, tol = options.method, options.tol
     if initial is not None and not isinstance(initial, State):  # (either method)
         raise ValueError(
             f"initial must be a poromech.State (e.g. solution.final_state), got "
@@ -172,22 +180,23 @@ def solve(
         DEFAULT_RTOL if rtol is None else rtol,
         DEFAULT_ATOL if atol is None else atol,
     )
-    if relax is not None and not (relax > 0):
-        raise ValueError(f"relax must be > 0 (or inf), got {relax!r}")
     _check_reachable(model, problem, t_end)
-    if method == "lagrangian" and tol is not None:
+    kernels = options.use_compiled()
+    if method == ENGINE and tol is not None:
         from poromech.engine.start import NODE_CHOICES
 
         def run(times, rtol, atol, nodes, role):
             bar = f"{role} (rtol {rtol:.2g})" if progress else False
-            return _solve_lagrangian(model, problem, t_end, times, nodes, rtol, atol, initial, bar)
+            return _solve_engine(
+                model, problem, t_end, times, nodes, rtol, atol, initial, bar, kernels
+            )
 
         return accuracy.solve_to_tolerance(
             run, NODE_CHOICES, t_eval, tol, model.material.T_pe, problem.breakpoints
         )
-    if method == "lagrangian":
-        return _solve_lagrangian(
-            model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress
+    if method == ENGINE:
+        return _solve_engine(
+            model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, kernels
         )
     cuts = sorted({t for t in problem.breakpoints if 0.0 < t < t_end})
     spans = list(zip([0.0, *cuts], [*cuts, t_end], strict=True))
@@ -327,68 +336,21 @@ def _check_reachable(model: Model, problem, t_end: float) -> None:
             )
 
 
-def method_options(
-    method=None, *, cells=None, grading=None, relax=None, rtol=None, atol=None, nodes=None, tol=None
-) -> tuple[str, float | None]:
+def method_options(method=None, **given) -> tuple[str, float | None]:
     """The method :func:`solve` runs for these options, and the engine's accuracy ``tol``
-    (None for the finite volumes, or for the engine's expert settings).
-
-    ``method=None`` is the engine unless ``cells``, ``grading`` or ``relax`` is given.
-    Tasks that call :func:`solve` later (a sweep's) check their options here, at once.
-
-    Raises
-    ------
-    ValueError
-        For an unknown method, a combination :func:`solve` refuses (the finite volumes'
-        options with the engine, ``nodes`` or ``tol`` with the finite volumes, ``tol``
-        with ``rtol``, ``atol`` or ``nodes``), or ``tol`` out of its range.
-    """
-    given = (("cells", cells), ("grading", grading), ("relax", relax))
-    grid_options = [name for name, value in given if value is not None]
-    if method is None:
-        method = "finite-volume" if grid_options else "lagrangian"
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
-    if method == "lagrangian":
-        if grid_options:
-            raise ValueError(
-                f"{', '.join(grid_options)} applies to the finite volumes only; the engine "
-                '(method="lagrangian") takes nodes, or tol'
-            )
-        return method, _tolerance(tol, rtol, atol, nodes)
-    if tol is not None:
-        raise ValueError(
-            'tol applies to method="lagrangian" only; the finite volumes take rtol and cells'
-        )
-    if nodes is not None:
-        raise ValueError('nodes applies to method="lagrangian" only; use cells')
-    return method, None
-
-
-def _tolerance(tol, rtol, atol, nodes) -> float | None:
-    """The engine's tolerance: ``tol`` checked, the default when no expert setting is given,
-    None when they are (a ValueError for both)."""
-    experts = [k for k, v in (("rtol", rtol), ("atol", atol), ("nodes", nodes)) if v is not None]
-    if tol is None:
-        return None if experts else accuracy.DEFAULT_TOL
-    if experts:
-        raise ValueError(
-            f"tol chooses rtol, atol and nodes itself; give either tol or {', '.join(experts)}"
-        )
-    return accuracy.check_tol(tol)
+    (None for the finite volumes, or for the engine's expert settings): the rules of
+    :func:`poromech.solving.options.resolve`, which this calls."""
+    options = resolve(method, **given)
+    return options.method, options.tol
 
 
 def _arguments(t_end, t_eval, rtol, atol):
-    """t_end, t_eval, rtol and atol checked and in SI (a ValueError naming the bad one)."""
+    """t_end and t_eval checked and in SI (a ValueError naming the bad one); rtol and atol
+    as floats (checked by :func:`~poromech.solving.options.resolve`)."""
     t_end = _validate.positive("t_end", units.to_si("t_end", t_end))
     if t_eval is not None:
         t_eval = units.to_si("t_eval", t_eval)
-    rtol = _validate.positive("rtol", rtol)
-    if not MIN_RTOL <= rtol <= MAX_RTOL:
-        raise ValueError(
-            f"rtol must lie in [{MIN_RTOL:g}, {MAX_RTOL:g}] (a relative tolerance), got {rtol!r}"
-        )
-    atol = _validate.positive("atol", atol)
+    rtol, atol = float(rtol), float(atol)  # (checked by resolve)
     if t_eval is not None:
         t_eval = np.atleast_1d(np.asarray(_validate.finite("t_eval", t_eval), dtype=float))
         if t_eval.size == 0:
@@ -421,7 +383,7 @@ def sensitivities(
 ):
     """The engine's solution with the derivatives of its series to some parameters.
 
-    Arguments as :func:`solve` with ``method="lagrangian"``; ``variants`` is a
+    Arguments as :func:`solve` with the engine; ``variants`` is a
     :class:`poromech.engine.sensitivity.Variants`, the model's neighbours in each
     parameter. The derivatives come from the forward sensitivity equations integrated with
     the state (:mod:`poromech.engine.sensitivity`).
@@ -433,40 +395,35 @@ def sensitivities(
         (parameters, output times) of its derivatives. A SolverError carries those of
         the outputs before the failure as ``.slopes``.
     """
+    resolve(ENGINE, rtol=rtol, atol=atol, nodes=nodes)
     t_end, t_eval, rtol, atol = _arguments(t_end, t_eval, rtol, atol)
     _check_reachable(model, problem, t_end)
-    return _solve_lagrangian(
-        model, problem, t_end, t_eval, nodes, rtol, atol, None, False, variants
+    return _solve_engine(
+        model, problem, t_end, t_eval, nodes, rtol, atol, None, False, False, variants
     )
 
 
-def _solve_lagrangian(
-    model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, variants=None
+def _solve_engine(
+    model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, compiled, variants=None
 ):
-    import time
-
-    from poromech.engine import kernels
     from poromech.engine.driver import solve_lagrangian
 
     if not isinstance(problem, Protocol) and problem.control == "displacement":
         # (the run's clock starts at 0 whatever the state's time: so do the histories)
         check_continuous(model, problem, 0.0 if initial is None else float(initial.delta), 0.0)
-    started = time.perf_counter()
-    try:
-        return solve_lagrangian(
-            model,
-            problem,
-            t_end,
-            t_eval,
-            nodes=nodes,
-            rtol=rtol,
-            atol=atol,
-            progress=progress,
-            variants=variants,
-            initial=initial,
-        )
-    finally:  # the engine's time, toward loading its compiled code (kernels.LOAD_AFTER)
-        kernels.spend(time.perf_counter() - started)
+    return solve_lagrangian(
+        model,
+        problem,
+        t_end,
+        t_eval,
+        nodes=nodes,
+        rtol=rtol,
+        atol=atol,
+        progress=progress,
+        variants=variants,
+        initial=initial,
+        compiled=compiled,
+    )
 
 
 class _Recorder:
@@ -534,4 +491,5 @@ class _Recorder:
             nfev=int(self.counts[0] + (integrator.nfev if integrator else 0)),
             njev=int(self.counts[1] + (integrator.njev if integrator else 0)),
             nlu=int(self.counts[2] + (integrator.nlu if integrator else 0)),
+            method=FINITE_VOLUME,
         )

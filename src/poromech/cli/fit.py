@@ -15,7 +15,7 @@ from poromech.fitting import FIT_SOLVER, OBSERVABLES
 from poromech.fitting.parameters import MATERIAL_RANGES, free_parameters, model_parameters
 from poromech.laws import REGISTRIES, law_parameters
 from poromech.models import MODELS
-from poromech.solver import METHODS
+from poromech.solving.options import METHODS
 
 from .options import (
     add_loading_options,

@@ -10,12 +10,23 @@ from pathlib import Path
 import numpy as np
 
 from poromech import config
-from poromech.accuracy import DEFAULT_TOL, MAX_TOL, MIN_TOL
-from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME, MAX_NODES, RUN_METHOD
-from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS
+from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
 from poromech.problems import Consolidation
 from poromech.protocols import Protocol
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, METHODS, SolverError, solve
+from poromech.solver import SolverError, solve
+from poromech.solving.options import (
+    ALIASES,
+    DEFAULT_ATOL,
+    DEFAULT_CELLS,
+    DEFAULT_RTOL,
+    DEFAULT_TOL,
+    MAX_CELLS,
+    MAX_NODES,
+    MAX_TOL,
+    METHODS,
+    MIN_TOL,
+    resolve,
+)
 from poromech.steady import steady_state
 
 from .options import (
@@ -42,7 +53,7 @@ from .output import (
 _RUN_DESCRIPTION = """\
 Integrate one model in time from its relaxed state (phi = phi0, delta = 0)
 under a step load at t = 0+ (paper Secs. IV.B and V.B, finite-volume method of
-Appendix C on a moving grid; or, with --method lagrangian, the engine of
+Appendix C on a moving grid; or, with --method engine, the engine of
 poromech.engine to the accuracy --tol, its error estimated and written with the
 solution), write the solution to a NetCDF file (read it
 with poromech.read_netcdf or xarray; draw it with 'poromech plot') and print
@@ -65,7 +76,7 @@ examples:
   poromech run --model nonlinear-kKC --phi0 0.5 --load -0.5 --t-end 1 --out run.nc
   poromech run --model nonlinear-k0 --pressure-drop 0.5 --t-end 0.3 --out fluid.nc
   poromech run --model linear --flux 0.2 --cells 100 --times 0,0.01,0.1,1 --out flux.nc
-  poromech run --method lagrangian --tol 1e-8 --load -0.5 --out engine.nc
+  poromech run --method engine --tol 1e-8 --load -0.5 --out engine.nc
   poromech run --M "10 kPa" --k0 "1e-12 m^2" --mu "1 mPa s" --L "5 mm" --load "-5 kPa"
   poromech run --M "10 kPa" --k0 "1e-15 m^2" --mu "1 mPa s" --L "2 mm" --drainage piston \
       --displacement "ramp 0.1 mm over 100 s, hold 2000 s" --t-end 2100
@@ -133,17 +144,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     numerics.add_argument(
         "--method",
-        choices=METHODS,
+        choices=(*METHODS, *ALIASES),
         default=None,
-        help="finite-volume: the paper's moving grid (the default); lagrangian: the engine "
-        "(Chebyshev collocation in the material coordinate) to the accuracy --tol",
+        help="engine (the default, as for every entry point): Chebyshev collocation "
+        "in the material coordinate to the accuracy --tol; finite-volume: the paper's moving "
+        "grid, with --cells",
     )
     numerics.add_argument(
         "--tol",
         type=positive,
         default=None,
         metavar="TOL",
-        help=f"with --method lagrangian: the accuracy asked of delta, q, the pressure drop "
+        help=f"with --method engine: the accuracy asked of delta, q, the pressure drop "
         f"and the load, relative, in [{MIN_TOL:g}, {MAX_TOL:g}] (default {DEFAULT_TOL:g}); "
         "the engine chooses its settings and estimates its error",
     )
@@ -159,7 +171,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=at_least(2, hi=MAX_NODES),
         default=None,
         metavar="N",
-        help="with --method lagrangian and --rtol/--atol instead of --tol: the number of "
+        help="with --method engine and --rtol/--atol instead of --tol: the number of "
         "Chebyshev intervals (default: the engine's choice)",
     )
     numerics.add_argument(
@@ -197,47 +209,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def solve_options(args: argparse.Namespace) -> dict:
-    """The method and its settings from the options, as keyword arguments of ``solve``.
-
-    Without --method, the finite volumes (with their defaults). A setting the method does
-    not take, or --tol with --rtol, --atol or --nodes, is a ValueError naming them.
-    """
-    method = args.method or RUN_METHOD
-    if method == "finite-volume":
-        for name in ("tol", "nodes"):
-            if getattr(args, name) is not None:
-                raise ValueError(
-                    f"--{name} applies to --method lagrangian only (the engine); the finite "
-                    "volumes take --cells, --rtol and --atol"
-                )
-        cells = DEFAULT_CELLS if args.cells is None else args.cells
-        rtol = DEFAULT_RTOL if args.rtol is None else args.rtol
-        atol = DEFAULT_ATOL if args.atol is None else args.atol
-        return {"method": method, "cells": cells, "rtol": rtol, "atol": atol}
-    if args.cells is not None:
-        raise ValueError(
-            "--cells applies to --method finite-volume only; the engine (--method lagrangian) "
-            "takes --tol, or --rtol, --atol and --nodes"
-        )
-    experts = [f"--{k}" for k in ("rtol", "atol", "nodes") if getattr(args, k) is not None]
-    if not experts:
-        tol = DEFAULT_TOL if args.tol is None else args.tol
-        if not MIN_TOL <= tol <= MAX_TOL:
-            raise ValueError(
-                f"--tol must lie in [{MIN_TOL:g}, {MAX_TOL:g}] (a relative accuracy), got {tol:g}"
-            )
-        return {"method": method, "tol": tol}
-    if args.tol is not None:
-        raise ValueError(
-            f"--tol chooses --rtol, --atol and --nodes itself; give either --tol or "
-            f"{', '.join(experts)}"
-        )
-    options = {
-        "method": method,
-        "rtol": DEFAULT_RTOL if args.rtol is None else args.rtol,
-        "atol": DEFAULT_ATOL if args.atol is None else args.atol,
-    }
-    return options if args.nodes is None else {**options, "nodes": args.nodes}
+    """The method and its settings from the options, as keyword arguments of ``solve``,
+    by the rules every entry point shares (:func:`poromech.solving.options.resolve`):
+    without --method, the engine. A setting the method does not take, or --tol with
+    --rtol, --atol or --nodes, is a ValueError naming them."""
+    given = {k: getattr(args, k) for k in ("tol", "rtol", "atol", "nodes", "cells")}
+    return resolve(args.method, **given, spell=lambda name: f"--{name}").settings()
 
 
 def describe_numerics(solution, options: dict) -> str:

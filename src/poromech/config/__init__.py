@@ -22,7 +22,7 @@ The file's sections and keys::
     [problem]   type = "consolidation" | "fluid-driven", load,
                 pressure_drop | flux
     [run]       t_end, times, method = "finite-volume" (cells, rtol, atol) |
-                "lagrangian" (tol | rtol, atol, nodes)
+                "engine" (tol | rtol, atol, nodes)
     [output]    netcdf, inputs
     [sweep]     task, options, axes, fixed, executor, scheduler, workers, store
     [fit]       data, free, bounds, profile, compare, criterion, search, seed,

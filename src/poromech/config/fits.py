@@ -11,7 +11,7 @@
     criterion = "aic"               # or "bic", for the ranking
     search = "multistart"           # optional global first stage (or "differential-evolution")
     seed = 1                        # of the global stage
-    method = "lagrangian"           # the forward runs' method (or "finite-volume")
+    method = "engine"           # the forward runs' method (or "finite-volume")
     cells = 60                      # with method = "finite-volume" (cells alone imply it)
     rtol = 1e-5
     observed = "delta"              # the measured column, where a file has several
@@ -40,7 +40,7 @@ from poromech.finite_volume import MAX_CELLS
 from poromech.fitting import FIT_SOLVER, OBSERVABLES, Experiment, compare_models, fit
 from poromech.fitting.parameters import MATERIAL_RANGES, model_parameters
 from poromech.models import MODELS, model
-from poromech.solver import METHODS
+from poromech.solving.options import ALIASES, METHODS, canonical
 
 from .schema import MISSING, PROBLEM_KEYS, Checker, problem_table, with_unit
 from .sections import read_problem
@@ -121,7 +121,7 @@ class Fit:
     criterion : {"aic", "bic"}
     search : {"multistart", "differential-evolution"} or None
     seed : int or None
-    method : {"lagrangian", "finite-volume"}
+    method : {"engine", "finite-volume"}
     cells : int
     rtol : float
         The forward runs' method, the cells of runs on the finite volumes, and the
@@ -288,7 +288,8 @@ def read_fit(
         seed = c.integer("fit.seed", t["seed"], 0)
     # cells without a method: the finite volumes (the method cells belong to)
     default = "finite-volume" if "cells" in t else FIT_SOLVER["method"]
-    method = c.choice("fit.method", t.get("method", default), METHODS)
+    method = t.get("method", default)
+    method = c.choice("fit.method", canonical(method) if method in ALIASES else method, METHODS)
     cells = c.integer("fit.cells", t.get("cells", FIT_SOLVER["cells"]), 3, MAX_CELLS)
     rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
                     lambda v: 0 < v <= 0.1)  # fmt: skip

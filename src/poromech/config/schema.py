@@ -40,11 +40,6 @@ MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics", *LAW_PARAMETER
 PROBLEM_KEYS = ("type", "load", "pressure_drop", "flux", "displacement", "drainage")
 SEGMENT_TYPES = ("step", "ramp", "hold", "sine")
 RUN_KEYS = ("t_end", "times", "method", "tol", "cells", "nodes", "rtol", "atol")
-#: The method of a run file's [run] when it names none: the finite volumes (the library's
-#: default is the engine; a run file keeps the method it always had).
-RUN_METHOD = "finite-volume"
-#: The most Chebyshev intervals a run file (or ``poromech run``) gives the engine.
-MAX_NODES = 512
 OUTPUT_KEYS = ("netcdf", "inputs")
 SWEEP_KEYS = ("task", "options", "axes", "fixed", "executor", "scheduler", "workers", "store")
 

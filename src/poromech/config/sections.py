@@ -15,8 +15,7 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech import units
-from poromech.accuracy import DEFAULT_TOL, MAX_TOL, MIN_TOL
-from poromech.finite_volume import DEFAULT_CELLS, MAX_CELLS, BoundaryData
+from poromech.finite_volume import BoundaryData
 from poromech.laws import (
     ELASTICITY,
     PERMEABILITY,
@@ -28,7 +27,8 @@ from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Ramp, Table
 from poromech.protocols import Hold, Oscillate, Protocol, RampTo, Step
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, MAX_OUTPUT_TIMES, METHODS
+from poromech.solver import MAX_OUTPUT_TIMES
+from poromech.solving.options import ALIASES, METHODS, OptionError, canonical, resolve
 
 from .schema import (
     DEFAULT_TIMES,
@@ -38,14 +38,12 @@ from .schema import (
     LOAD_UNITS,
     MATERIAL_KEYS,
     MATERIAL_RULES,
-    MAX_NODES,
     MISSING,
     MODEL_KEYS,
     OUTPUT_KEYS,
     PROBLEM_KEYS,
     PROBLEM_TYPES,
     RUN_KEYS,
-    RUN_METHOD,
     SEGMENT_TYPES,
     Checker,
 )
@@ -400,10 +398,12 @@ def _first_failing(model: Model, stresses: np.ndarray) -> int:
 def read_run(c: Checker, section: Any, material: Material | None) -> dict:
     """The run settings: t_end, times, the method and its settings.
 
-    ``method = "finite-volume"`` (the default) takes cells, rtol and atol;
-    ``"lagrangian"`` (the engine) takes the accuracy ``tol`` (default 1e-6), or instead
-    the expert ``rtol`` and ``atol`` (their defaults filled in) with optional ``nodes``.
-    The settings a method does not use are None.
+    The method and its settings follow the rules of every entry point
+    (:func:`poromech.solving.options.resolve`): no method is the engine, to the accuracy
+    ``tol`` (default 1e-6) or instead the expert ``rtol`` and ``atol`` with optional
+    ``nodes``; ``method = "finite-volume"`` (or ``cells`` without a method) takes cells,
+    rtol and atol. The settings are filled in with their defaults; the ones a method does
+    not use are None.
     """
     t = c.table("run", section, RUN_KEYS)
     out: dict[str, Any] = {}
@@ -413,60 +413,36 @@ def read_run(c: Checker, section: Any, material: Material | None) -> dict:
         out["t_end"] = material.T_pe
     else:
         out["t_end"] = None
-    out["method"] = c.choice("run.method", t.get("method", RUN_METHOD), METHODS)
-    if out["method"] == "lagrangian":
-        out.update(_engine_settings(c, t))
-    elif out["method"] == "finite-volume":
-        for key in ("tol", "nodes"):
-            if key in t:
-                c.add(
-                    f"run.{key}",
-                    t[key],
-                    'for method = "lagrangian" only (the engine); the finite volumes take '
-                    "cells, rtol and atol",
-                )
-        out["cells"] = c.integer("run.cells", t.get("cells", DEFAULT_CELLS), 3, MAX_CELLS)
-        out.update(_tolerances(c, t))
+    out.update(_method_settings(c, t))
     out["times"] = read_times(c, t.get("times", MISSING), out["t_end"])
     return out
 
 
-def _tolerances(c: Checker, t: dict) -> dict:
-    """run.rtol and run.atol, their defaults filled in."""
-    return {
-        name: c.number(f"run.{name}", t.get(name, default), "dimensionless", "> 0", lambda v: v > 0)
-        for name, default in (("rtol", DEFAULT_RTOL), ("atol", DEFAULT_ATOL))
-    }
-
-
-def _engine_settings(c: Checker, t: dict) -> dict:
-    """The engine's settings: tol (default DEFAULT_TOL), or rtol, atol and nodes instead."""
-    if "cells" in t:
-        c.add(
-            "run.cells",
-            t["cells"],
-            'for method = "finite-volume" only; the engine (method = "lagrangian") takes '
-            "tol, or rtol, atol and nodes",
-        )
-    experts = [f"run.{k}" for k in ("rtol", "atol", "nodes") if k in t]
-    out: dict[str, Any] = {"cells": None, "tol": None, "rtol": None, "atol": None, "nodes": None}
-    if "tol" in t and experts:
-        c.add(
-            "run.tol",
-            t["tol"],
-            f"tol chooses rtol, atol and nodes itself; give either run.tol or {', '.join(experts)}",
-        )
-    if not experts:
-        rule = f"in [{MIN_TOL:g}, {MAX_TOL:g}] (a relative accuracy)"
-        tol = t.get("tol", DEFAULT_TOL)
-        out["tol"] = c.number(
-            "run.tol", tol, "dimensionless", rule, lambda v: MIN_TOL <= v <= MAX_TOL
-        )
+def _method_settings(c: Checker, t: dict) -> dict:
+    """[run] method, tol, cells, nodes, rtol and atol: their types here, their rules by
+    :func:`~poromech.solving.options.resolve` (an issue keyed on the option it names)."""
+    out: dict[str, Any] = dict.fromkeys(("method", "tol", "cells", "nodes", "rtol", "atol"))
+    issues = len(c.issues)
+    method = t.get("method")
+    if method in ALIASES:
+        method = canonical(method)
+    if method is not None:
+        method = c.choice("run.method", method, METHODS)
+    given = {}
+    for key in ("tol", "rtol", "atol"):
+        if key in t:
+            given[key] = c.number(f"run.{key}", t[key], "dimensionless")
+    for key in ("cells", "nodes"):
+        if key in t:
+            given[key] = c.integer(f"run.{key}", t[key], 1)
+    if len(c.issues) > issues:
         return out
-    out.update(_tolerances(c, t))
-    if "nodes" in t:
-        out["nodes"] = c.integer("run.nodes", t["nodes"], 2, MAX_NODES)
-    return out
+    try:
+        options = resolve(method, **given, spell=lambda name: f"run.{name}")
+    except OptionError as exc:
+        c.add(f"run.{exc.option}", t.get(exc.option, exc.value), str(exc))
+        return out
+    return out | options.settings()
 
 
 def read_times(c: Checker, value: Any, t_end: float | None) -> OutputTimes | None:

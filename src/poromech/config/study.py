@@ -20,19 +20,18 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech import __version__
-from poromech.finite_volume import DEFAULT_CELLS
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters, registered_name
 from poromech.material import Material
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, METHODS, SolverError, solve
+from poromech.solver import SolverError, solve
+from poromech.solving.options import resolve
 
 from .fits import Fit, fit_table, read_fit, relative_names
 from .schema import (
     FIRST_TIME,
     MISSING,
-    RUN_METHOD,
     SECTIONS,
     Checker,
     Issue,
@@ -71,17 +70,19 @@ class Study:
         Final time [s].
     times : OutputTimes
     cells : int or None
-        Finite-volume cells; None with ``method = "lagrangian"``.
+        Finite-volume cells; None with ``method = "engine"``.
     rtol, atol : float or None
         Tolerances of the time integration (see :func:`poromech.solve`); None for the
         engine run to an accuracy ``tol``, which chooses them.
-    method : {"finite-volume", "lagrangian"}
-        The method of :func:`poromech.solve` (a run file's default: the finite volumes).
+    method : {"engine", "finite-volume"}
+        The method of :func:`poromech.solve`; the default, the engine, is every entry
+        point's (:mod:`poromech.solving.options`). The settings are filled in with their
+        defaults as the study is made; a setting the method does not take is a ValueError.
     tol : float or None
-        For ``method = "lagrangian"``: the accuracy asked (:mod:`poromech.accuracy`), or
+        For ``method = "engine"``: the accuracy asked (:mod:`poromech.accuracy`), or
         None when ``rtol`` and ``atol`` (and ``nodes``) are given instead.
     nodes : int or None
-        For ``method = "lagrangian"`` with rtol and atol: the Chebyshev intervals (None:
+        For ``method = "engine"`` with rtol and atol: the Chebyshev intervals (None:
         the engine's choice).
     netcdf, inputs : str
         File names of the solution and of the resolved inputs, relative to the
@@ -100,10 +101,10 @@ class Study:
     problem: Consolidation | FluidDriven | None
     t_end: float
     times: OutputTimes = OutputTimes()
-    cells: int | None = DEFAULT_CELLS
-    rtol: float | None = DEFAULT_RTOL
-    atol: float | None = DEFAULT_ATOL
-    method: str = RUN_METHOD
+    cells: int | None = None
+    rtol: float | None = None
+    atol: float | None = None
+    method: str | None = None
     tol: float | None = None
     nodes: int | None = None
     netcdf: str = "study.nc"
@@ -114,37 +115,17 @@ class Study:
     source: str = field(default="", compare=False)
 
     def __post_init__(self):
-        self.solve_options()  # a ValueError for settings the method does not take
+        # the method and its settings by the rules of every entry point, defaults filled in
+        given = {k: getattr(self, k) for k in ("cells", "rtol", "atol", "tol", "nodes")}
+        settings = resolve(self.method, **given).settings()
+        for key in ("method", *given):
+            object.__setattr__(self, key, settings.get(key))
 
     def solve_options(self) -> dict[str, Any]:
-        """The method and its settings, as keyword arguments of :func:`poromech.solve`.
-
-        Raises
-        ------
-        ValueError
-            For settings the method does not take (cells with the engine; tol or nodes
-            with the finite volumes; tol with rtol, atol or nodes), or missing ones.
-        """
-        given = {k: getattr(self, k) for k in ("cells", "rtol", "atol", "tol", "nodes")}
-        given = {k: v for k, v in given.items() if v is not None}
-        if self.method == "finite-volume":
-            wanted, allowed = ("cells", "rtol", "atol"), ("cells", "rtol", "atol")
-        elif self.method == "lagrangian":
-            wanted = ("tol",) if "tol" in given else ("rtol", "atol")
-            allowed = ("tol",) if "tol" in given else ("rtol", "atol", "nodes")
-        else:
-            raise ValueError(f"method must be one of {', '.join(METHODS)}, got {self.method!r}")
-        extra = [k for k in given if k not in allowed]
-        missing = [k for k in wanted if k not in given]
-        if extra or missing:
-            engine = " (the engine: tol, or rtol and atol with optional nodes)"
-            raise ValueError(
-                f"method = {self.method!r} takes {', '.join(allowed)}"
-                + (f", not {', '.join(extra)}" if extra else "")
-                + (f"; missing {', '.join(missing)}" if missing else "")
-                + (engine if self.method == "lagrangian" else "")
-            )
-        return {"method": self.method, **given}
+        """The method and its settings, as keyword arguments of :func:`poromech.solve`
+        (checked as the study was made, by :func:`poromech.solving.options.resolve`)."""
+        keys = ("method", "tol", "cells", "rtol", "atol", "nodes")
+        return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
     @property
     def t_eval(self) -> np.ndarray:

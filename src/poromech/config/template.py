@@ -95,13 +95,13 @@ t_end = "20 s"          # final time, > 0 (default: the poroelastic time
 # times spaced "linear" from 0 to t_end
 # (default: spacing = "log", count = 200, first = 1e-4 t_end).
 times = { spacing = "log", count = 100, first = "10 ms" }
-method = "finite-volume"  # the paper's moving grid (the default), or "lagrangian":
+method = "finite-volume"  # the paper's moving grid (the default), or "engine":
                         # the engine (Chebyshev collocation), to an accuracy `tol`
 cells = 200             # finite-volume cells, >= 3 (default 500)
 rtol = 1e-6             # relative tolerance of the time integration, > 0 (default 1e-6)
 atol = 1e-8             # absolute tolerance, in porosity (and L for delta), > 0
                         # (default 1e-8)
-# With method = "lagrangian", instead of cells, rtol and atol:
+# With method = "engine", instead of cells, rtol and atol:
 #   tol = 1e-6          # the accuracy asked of delta, q, the pressure drop and the
 #                       # load, relative, in [1e-10, 1e-2] (default 1e-6); the engine
 #                       # chooses its settings and writes its error estimate
@@ -158,7 +158,7 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   criterion = "aic"           # the ranking's criterion, or "bic"
 #   search = "multistart"       # optional global first stage, or "differential-evolution"
 #   seed = 1                    # of the global stage
-#   method = "lagrangian"       # the forward runs' method (or "finite-volume")
+#   method = "engine"       # the forward runs' method (or "finite-volume")
 #   cells = 60                  # their cells on the finite volumes (alone: that method)
 #   rtol = 1e-5                 # and their tolerance (default 1e-5)
 #   observed = "delta"          # the measured column, if a file has several

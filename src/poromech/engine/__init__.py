@@ -6,7 +6,7 @@ diffusion equation on the fixed reference domain X in [0, L];
 :mod:`~poromech.engine.collocation` the collocated residual and Jacobian;
 :mod:`~poromech.engine.similarity` and :mod:`~poromech.engine.flux_layer` give the
 early boundary layers of a step load; :mod:`~poromech.engine.driver` integrates in
-time (``poromech.solve(..., method="lagrangian")``).
+time (``poromech.solve(..., method="engine")``).
 """
 
 from poromech.engine.formulation import Edges, Lagrangian

@@ -27,35 +27,54 @@ stay in the arrays given, so that :mod:`~poromech.engine.fast_radau` can go on f
 there or hand the step to the driver's checks, which locate the event on that
 polynomial as for the numpy integrator.
 
-numba is imported and the functions compiled (or loaded from numba's on-disk cache)
-at the first use, not when poromech imports.
+This module imports numba: it is imported by the first run with compiled kernels
+(:func:`poromech.engine.kernels.ready`), not when poromech imports. Each function is
+compiled (or loaded from numba's on-disk cache) at its first call; the names are bound
+once, as the module is imported.
 """
 
 from __future__ import annotations
 
-from functools import cache
-
+import numba
 import numpy as np
 
 from poromech.engine import kernels, radau
+from poromech.engine.fast_radau import FAILED, FINISHED, FLOATS, INTS, STOPPED
 
-__all__ = ["FAILED", "FINISHED", "FLOATS", "INTS", "STOPPED", "functions"]
+__all__ = ["FAILED", "FINISHED", "FLOATS", "INTS", "STOPPED", "diffusivity", "functions"]
 
-#: The status codes of :func:`_advance`: t_bound reached; a step's end failed a check;
-#: the step size fell below its floor.
-FINISHED, STOPPED, FAILED = 0, 1, 2
-
-#: The slots of the float state: the time, the step size, the last step's size and error
-#: norm (NaN for none), the times of the last step's polynomial (its start, its end), the
-#: end of the interval, rtol, atol, Newton's tolerance.
-FLOATS = ("t", "h_abs", "h_abs_old", "error_norm_old", "sol_t_old", "sol_t", "t_bound")
-FLOATS += ("rtol", "atol", "newton_tol")
-#: The slots of the integer state: the counters, whether the Jacobian is the current
-#: state's, whether the LU factors are valid, whether a polynomial exists, the steps taken.
-INTS = ("nfev", "njev", "nlu", "current_jac", "lu_valid", "has_sol", "steps")
+#: error_model="numpy": x/0 is inf and 0/0 NaN, as in numpy, not a ZeroDivisionError.
+_jit = numba.njit(cache=True, error_model="numpy")
 
 _T, _H, _H_OLD, _E_OLD, _SOL_T_OLD, _SOL_T, _T_BOUND, _RTOL, _ATOL, _NEWTON_TOL = range(10)
 _NFEV, _NJEV, _NLU, _CURRENT_JAC, _LU_VALID, _HAS_SOL, _STEPS = range(7)
+
+#: D at one v (:func:`poromech.engine.kernels._point`, the laws' arithmetic), inlined.
+_point = numba.njit(cache=True, error_model="numpy", inline="always")(kernels._point)
+
+
+@_jit
+def diffusivity(v, exact, elasticity, permeability, phi0, M, mu, kperm):
+    """D at every v (a 1-D array)."""
+    out = np.empty(v.size)
+    for i in range(v.size):
+        out[i] = _point(v[i], exact, elasticity, permeability, phi0, M, mu, kperm)
+    return out
+
+
+@_jit
+def potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, kperm):
+    """G at every v (a 1-D array): span * sum_j w_j D(1 + span x_j), span = v - 1."""
+    out = np.empty(v.size)
+    for i in range(v.size):
+        span = v[i] - 1.0
+        total = 0.0
+        for j in range(nodes.size):
+            x = 1.0 + span * nodes[j]
+            total += _point(x, exact, elasticity, permeability, phi0, M, mu, kperm) * weights[j]
+        out[i] = span * total
+    return out
+
 
 C = radau.C
 E = radau.E
@@ -73,11 +92,13 @@ MAX_FACTOR = radau.MAX_FACTOR
 BIG = np.finfo(float).max  # np.nan_to_num's value for an infinite Jacobian entry
 
 
+@_jit
 def _abs1(x):
     """|Re x| + |Im x|: the size LAPACK's pivot search compares (|x| for a real x)."""
     return abs(x.real) + abs(x.imag)
 
 
+@_jit
 def _factor(A, piv):
     """A = P L U in place, partial pivoting (getrf's choice of pivots); a zero pivot is
     left in place (the solves then give non-finite values, as getrs does)."""
@@ -105,6 +126,7 @@ def _factor(A, piv):
                     A[i, j] -= m * A[k, j]
 
 
+@_jit
 def _solve(A, piv, x):
     """x <- A^-1 x with the factors of :func:`_factor`, in place."""
     n = A.shape[0]
@@ -124,17 +146,19 @@ def _solve(A, piv, x):
         x[i] = s / A[i, i]
 
 
+@_jit
 def _potential(v, nodes, weights, law):
-    """G(v) by the rule of :func:`kernels._potential` (the same sum)."""
+    """G(v) by the rule of :func:`potential` (the same sum)."""
     span = v - 1.0
     total = 0.0
     for j in range(nodes.size):
         x = 1.0 + span * nodes[j]
-        d = kernels._point(x, law[0], law[1], law[2], law[3], law[4], law[5], law[6])
+        d = _point(x, law[0], law[1], law[2], law[3], law[4], law[5], law[6])
         total += d * weights[j]
     return span * total
 
 
+@_jit
 def _rhs(u, out, g, K, Kc, c, nodes, weights, law):
     """out = K G(u) + Kc c; g receives G(u)."""
     n = u.size
@@ -147,11 +171,12 @@ def _rhs(u, out, g, K, Kc, c, nodes, weights, law):
         out[i] = s + (Kc[i, 0] * c[0] + Kc[i, 1] * c[1])
 
 
+@_jit
 def _jacobian(u, J, K, law):
     """J = K diag(D(u)), NaN as 0 and infinities as the largest floats (np.nan_to_num)."""
     n = u.size
     for j in range(n):
-        d = kernels._point(u[j], law[0], law[1], law[2], law[3], law[4], law[5], law[6])
+        d = _point(u[j], law[0], law[1], law[2], law[3], law[4], law[5], law[6])
         for i in range(n):
             x = K[i, j] * d
             if np.isnan(x):
@@ -161,6 +186,7 @@ def _jacobian(u, J, K, law):
             J[i, j] = x
 
 
+@_jit
 def _norm(x, scale):
     """The RMS norm of x / scale over all of x's entries (rows of length scale.size)."""
     total = 0.0
@@ -172,6 +198,7 @@ def _norm(x, scale):
     return np.sqrt(total / (m * n))
 
 
+@_jit
 def _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old):
     """Gustafsson's factor, as :func:`radau._predict_factor` (NaN for None)."""
     if np.isnan(error_norm_old) or np.isnan(h_abs_old) or error_norm == 0:
@@ -182,6 +209,7 @@ def _predict_factor(h_abs, h_abs_old, error_norm, error_norm_old):
     return low * error_norm**-0.25
 
 
+@_jit
 def _newton(t, y, h, Z0, scale, LUr, pivr, LUc, pivc, fs, ints, ws, K, Kc, c, rule, law):
     """RadauIIA._collocation: (converged, iterations, rate); Z (ws[0]) the stages."""
     Z, W, F, dW, g = ws[0], ws[1], ws[2], ws[3], ws[4]
@@ -237,6 +265,7 @@ def _newton(t, y, h, Z0, scale, LUr, pivr, LUc, pivc, fs, ints, ws, K, Kc, c, ru
     return False, k + 1, rate
 
 
+@_jit
 def _step(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule, law):
     """One step of RadauIIA._step_impl; True if taken (the state arrays updated)."""
     Z, Z0, g = ws[0], ws[7], ws[4]
@@ -363,6 +392,7 @@ def _step(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule,
     return True
 
 
+@_jit
 def _passes(y, g, edge_v, wall, law):
     """The driver's checks of a step's end: the porosity at the interior nodes and the
     imposed edge values in (0, 1) (Eq. 27; NaN fails), and with ``wall`` = (on, P_N...,
@@ -384,6 +414,7 @@ def _passes(y, g, edge_v, wall, law):
     return True
 
 
+@_jit
 def _advance(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule, law, checks):
     """Steps from fs[t] to fs[t_bound]: FINISHED there, STOPPED after a step whose end fails
     :func:`_passes`, FAILED when a step cannot be taken (the state is then the last step's)."""
@@ -397,33 +428,13 @@ def _advance(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, ru
     return FINISHED
 
 
+@_jit
 def _start(y, f, J, K, Kc, c, rule, law, g):
     """f and the Jacobian at the start (RadauIIA's constructor)."""
     _rhs(y, f, g, K, Kc, c, rule[0], rule[1], law)
     _jacobian(y, J, K, law)
 
 
-@cache
 def functions():
-    """The compiled (advance, start), or None if the kernels do not run (numba missing or
-    broken): compiled or loaded from numba's cache once per process. The helpers are
-    compiled first and bound in this module, so that the callers call the compiled ones."""
-    if not kernels.ready():
-        return None
-    import numba
-
-    global _abs1, _factor, _solve, _potential, _rhs, _jacobian, _norm, _predict_factor
-    global _newton, _step, _passes
-
-    def jit(fun, inline=False):
-        return numba.njit(cache=True, error_model="numpy", inline="always" if inline else "never")(
-            fun
-        )
-
-    _abs1 = jit(_abs1)
-    _factor, _solve = jit(_factor), jit(_solve)
-    _potential = jit(_potential)
-    _rhs, _jacobian, _norm = jit(_rhs), jit(_jacobian), jit(_norm)
-    _predict_factor = jit(_predict_factor)
-    _newton, _step, _passes = jit(_newton), jit(_step), jit(_passes)
-    return jit(_advance), jit(_start)
+    """The compiled (advance, start) of :class:`~poromech.engine.fast_radau.CompiledRadau`."""
+    return _advance, _start

@@ -1,4 +1,4 @@
-"""The engine's time integration: ``solve(..., method="lagrangian")``.
+"""The engine's time integration: ``solve(..., method="engine")``.
 
 The Lagrangian problem (:mod:`~poromech.engine.formulation`) is collocated on
 Chebyshev nodes (:mod:`~poromech.engine.collocation`) and integrated with
@@ -46,6 +46,7 @@ from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Protocol
 from poromech.results import Solution
+from poromech.solving.options import ENGINE
 from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
 
 __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "NODE_CHOICES", "solve_lagrangian"]
@@ -71,6 +72,7 @@ def solve_lagrangian(
     progress: bool | str = False,
     variants: Variants | None = None,
     initial=None,
+    compiled: bool = False,
 ):
     """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
 
@@ -85,7 +87,7 @@ def solve_lagrangian(
     failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
     the bar.
     """
-    f = memo.formulation(model)
+    f = memo.formulation(model, compiled)
     plan = problem.plan() if isinstance(problem, Protocol) else None
     spans = _spans(problem, t_end)
     delta0 = 0.0 if initial is None else float(initial.delta)
@@ -593,4 +595,5 @@ class _Recorder:
             nfev=self.nfev,
             njev=self.njev,
             nlu=self.nlu,
+            method=ENGINE,
         )

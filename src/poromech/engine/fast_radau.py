@@ -14,26 +14,36 @@ sensitivities), the shipped laws with kernels (:mod:`~poromech.engine.kernels`),
 data constant over the interval (a consolidation, a fluid-driven problem under a
 constant pressure drop or flux; a protocol's constant segment), edge conditions
 ``"values"`` or ``"wall flux"``, and outputs landed on (the driver's steps between
-them are not its outputs). ``ENABLED = False`` (or ``POROMECH_KERNELS=0``) switches it off.
+them are not its outputs), in a run with compiled kernels (``solve(..., compiled=True)``,
+the default where numba is installed): the kernels' formulation carries them
+(:class:`~poromech.engine.formulation.Lagrangian` ``compiled``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from poromech.engine import compiled, kernels
 from poromech.engine.radau import RadauIIA, _Constant, _Dense
 
-__all__ = ["ENABLED", "KINDS", "CompiledRadau", "usable"]
+__all__ = ["FAILED", "FINISHED", "FLOATS", "INTS", "KINDS", "STOPPED", "CompiledRadau", "usable"]
 
-#: Whether the driver uses the compiled integrator where it can (a test may switch it).
-ENABLED = True
+#: The status codes of the compiled advance: t_bound reached; a step's end failed a check;
+#: the step size fell below its floor.
+FINISHED, STOPPED, FAILED = 0, 1, 2
+#: The slots of the float state: the time, the step size, the last step's size and error
+#: norm (NaN for none), the times of the last step's polynomial (its start, its end), the
+#: end of the interval, rtol, atol, Newton's tolerance.
+FLOATS = ("t", "h_abs", "h_abs_old", "error_norm_old", "sol_t_old", "sol_t", "t_bound")
+FLOATS += ("rtol", "atol", "newton_tol")
+#: The slots of the integer state: the counters, whether the Jacobian is the current
+#: state's, whether the LU factors are valid, whether a polynomial exists, the steps taken.
+INTS = ("nfev", "njev", "nlu", "current_jac", "lu_valid", "has_sol", "steps")
 #: The edge conditions it handles: an imposed load at the free edge, and at the wall an
 #: imposed pressure drop or flux.
 KINDS = ("values", "wall flux")
 
-_F = {name: i for i, name in enumerate(compiled.FLOATS)}
-_I = {name: i for i, name in enumerate(compiled.INTS)}
+_F = {name: i for i, name in enumerate(FLOATS)}
+_I = {name: i for i, name in enumerate(INTS)}
 
 
 def usable(system) -> bool:
@@ -43,16 +53,12 @@ def usable(system) -> bool:
     loads = getattr(system, "boundaries", None)
     problem = getattr(loads, "problem", None)
     return (
-        ENABLED
-        and kernels.ENABLED
-        and getattr(system, "m", None) is None  # sensitivities ride along: not here
+        getattr(system, "m", None) is None  # sensitivities ride along: not here
         and col is not None
         and col.kind in KINDS
         and problem is not None
         and problem.is_constant
-        and col.f.kernel is not None
-        and kernels.active()
-        and compiled.functions() is not None
+        and col.f.kernel is not None  # (a formulation with compiled kernels)
     )
 
 
@@ -81,6 +87,8 @@ class CompiledRadau:
         y0 = np.asarray(y0)
         if np.iscomplexobj(y0) or y0.ndim != 1 or not np.isfinite(y0).all():
             raise ValueError("y0 must be a real, finite, one-dimensional array")
+        from poromech.engine import compiled  # (loaded with the kernels: Lagrangian.kernel)
+
         self._advance, start = compiled.functions()
         n = self.n = y0.size
         self.t_old, self.t, self.t_bound = None, float(t0), float(t_bound)
@@ -122,12 +130,12 @@ class CompiledRadau:
             scale = atol + rtol * np.abs(self._y)
             d0, d1 = _norm(self._y, scale), _norm(self._f, scale)
             first_step = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-        self._fs = np.full(len(compiled.FLOATS), np.nan)
+        self._fs = np.full(len(FLOATS), np.nan)
         self._fs[_F["t"]] = self.t
         self._fs[_F["h_abs"]] = min(float(first_step), abs(t_bound - t0))
         self._fs[_F["rtol"]], self._fs[_F["atol"]] = rtol, atol
         self._fs[_F["newton_tol"]] = max(10 * np.finfo(float).eps / rtol, min(0.03, rtol**0.5))
-        self._ints = np.zeros(len(compiled.INTS), dtype=np.int64)
+        self._ints = np.zeros(len(INTS), dtype=np.int64)
         self._ints[_I["nfev"]] = self._ints[_I["njev"]] = 1
         self._ints[_I["current_jac"]] = 1
 
@@ -180,8 +188,8 @@ class CompiledRadau:
         if self._ints[_I["has_sol"]]:
             self.t_old = float(fs[_F["sol_t_old"]])
         self.t, self.y = float(fs[_F["t"]]), self._y.copy()
-        self.checked = code == compiled.FINISHED  # every step's end passed the checks
-        if code == compiled.FAILED:
+        self.checked = code == FINISHED  # every step's end passed the checks
+        if code == FAILED:
             self.status = "failed"
             return self.TOO_SMALL_STEP
         if self.t - self.t_bound >= 0:

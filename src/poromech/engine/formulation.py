@@ -105,9 +105,15 @@ class Lagrangian:
     ----------
     model : Model
         Any model: exact kinematics (v = J) or linear (v = the linearised J).
+    compiled : bool
+        Evaluate the shipped laws by the compiled kernels (:mod:`poromech.engine.kernels`),
+        where numba runs; the integrator then takes whole intervals compiled
+        (:mod:`poromech.engine.fast_radau`). The same results to rounding; fixed for the
+        formulation's life, so that a run's bits never depend on what ran before.
     """
 
     model: Model
+    compiled: bool = False
 
     @property
     def exact(self) -> bool:
@@ -142,8 +148,11 @@ class Lagrangian:
     # --- the diffusivity ---------------------------------------------------------------
     @cached_property
     def kernel(self) -> kernels.Kernel | None:
-        """The compiled kernels' arguments when both laws are shipped ones that have them
-        (:mod:`poromech.engine.kernels`), else None: the laws are evaluated through numpy."""
+        """The compiled kernels' arguments when they are asked for (``compiled``), run here,
+        and both laws are shipped ones that have them (:mod:`poromech.engine.kernels`);
+        else None: the laws are evaluated through numpy."""
+        if not self.compiled or not kernels.ready():
+            return None
         return kernels.kernel_for(self.model)
 
     def diffusivity(self, v):
@@ -151,7 +160,7 @@ class Lagrangian:
         kinematics (v = J, d sigma'/d phi = (d sigma'/dJ) J^2/(1 - phi0)), and
         (1 - phi0) k (d sigma'/d phi) / mu for the linear model. Compiled for the
         shipped laws where numba is installed (the same arithmetic)."""
-        if self.kernel is not None and kernels.active():
+        if self.kernel is not None:
             return kernels.diffusivity(v, self.kernel)
         m = self.model
         v = np.asarray(v, dtype=float)
@@ -168,7 +177,7 @@ class Lagrangian:
         M/e). Compiled for the shipped laws where numba is installed (the same rule and
         arithmetic)."""
         nodes, weights = potential_rule(points)
-        if self.kernel is not None and kernels.active():
+        if self.kernel is not None:
             return kernels.potential(v, self.kernel, nodes, weights)
         v = np.asarray(v, dtype=float)
         span = v - 1.0

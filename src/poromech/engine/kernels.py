@@ -20,26 +20,17 @@ compiled loop (numba), for the shipped laws only:
 
 The results agree with the numpy path to rounding (the logarithm and the order of the
 rule's sum may differ in the last bit), NaN and infinity where it gives them. numba
-is optional (the ``fast`` extra): without it, or with ``POROMECH_KERNELS=0`` in the
-environment, or for any other law (a user's, a subclass, a lab law), the engine
-evaluates the laws through numpy as before.
-
-**When numba is loaded.** Loading it costs a process about 0.4 s (its import, 0.15 s,
-and its first dispatch, which loads the cached code, 0.23 s: benchmarks/README.md),
-more than a whole engine solve (about 30 ms), so a process that solves a few times is
-faster without it. By default (``POROMECH_KERNELS`` unset or ``"auto"``) the engine
-runs on numpy until it has spent ``LOAD_AFTER`` seconds in this process, about the
-load's cost, and then loads numba: the rule of renting until the rent paid equals the
-price, which never costs more than twice the better of the two choices made with
-hindsight. Fits, sweeps and long protocols switch within their first solves; one solve
-in a fresh process stays within the start-up target. ``POROMECH_KERNELS=1`` loads numba
-at the first solve, and ``0`` never. The two paths give the same results to rounding.
+is optional (the ``fast`` extra). Whether a run uses the kernels is its ``compiled``
+option (:func:`poromech.solve`), resolved once per call by
+:mod:`poromech.solving.options`: by default where numba is installed, unless
+``POROMECH_KERNELS=0`` is set in the environment; any other law (a user's, a subclass, a
+lab law) is evaluated through numpy. The compiled loops live in
+:mod:`~poromech.engine.compiled`, imported (with numba) by the first compiled run, so
+that the same call gives the same bits every time in a process.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import os
 from dataclasses import dataclass
 from functools import cache
 
@@ -48,31 +39,7 @@ import numpy as np
 from poromech.laws.elasticity import Hencky, LinearElastic
 from poromech.laws.permeability import Constant, KozenyCarman
 
-__all__ = [
-    "ENABLED",
-    "LOAD_AFTER",
-    "MODE",
-    "Kernel",
-    "active",
-    "diffusivity",
-    "kernel_for",
-    "potential",
-    "ready",
-    "spend",
-]
-
-#: Whether the engine may use the compiled kernels for the shipped laws: numba is installed
-#: and POROMECH_KERNELS is not "0". Read at every call (a test may switch it).
-ENABLED = (
-    importlib.util.find_spec("numba") is not None and os.environ.get("POROMECH_KERNELS") != "0"
-)
-#: When numba is loaded: "auto" (after ``LOAD_AFTER`` seconds in the engine) or "1" (at the
-#: first solve); from POROMECH_KERNELS (see the module docstring).
-MODE = "1" if os.environ.get("POROMECH_KERNELS") == "1" else "auto"
-#: The engine time [s] after which "auto" loads numba: about what loading it costs.
-LOAD_AFTER = 0.4
-#: The engine time spent in this process so far [s] (see :func:`spend`).
-_spent = [0.0]
+__all__ = ["Kernel", "diffusivity", "kernel_for", "potential", "ready"]
 
 #: The elasticity laws and permeability laws with kernels, by their codes in the kernels.
 ELASTICITY_CODES = {LinearElastic: 0, Hencky: 1}
@@ -130,17 +97,21 @@ def kernel_for(model) -> Kernel | None:
 
 def diffusivity(v, kernel: Kernel):
     """D(v) [m^2/s] elementwise, as :meth:`Lagrangian.diffusivity` computes it."""
+    from poromech.engine import compiled
+
     v = np.asarray(v, dtype=float)
-    out = _compiled()[0](np.ascontiguousarray(v).reshape(-1), *kernel.arguments())
+    out = compiled.diffusivity(np.ascontiguousarray(v).reshape(-1), *kernel.arguments())
     return out.reshape(v.shape) if v.ndim else out[0]
 
 
 def potential(v, kernel: Kernel, nodes: np.ndarray, weights: np.ndarray):
     """G(v) [m^2/s] elementwise by the Gauss-Legendre rule (nodes, weights) on [0, 1]
     from v = 1, as :meth:`Lagrangian.potential` computes it."""
+    from poromech.engine import compiled
+
     v = np.asarray(v, dtype=float)
     flat = np.ascontiguousarray(v).reshape(-1)
-    out = _compiled()[1](flat, nodes, weights, *kernel.arguments())
+    out = compiled.potential(flat, nodes, weights, *kernel.arguments())
     return out.reshape(v.shape) if v.ndim else out[0]
 
 
@@ -168,63 +139,12 @@ def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm):
     return k * (ds * (J * J) / (1.0 - phi0)) * ((1.0 - phi0) / mu)
 
 
-def _diffusivity(v, exact, elasticity, permeability, phi0, M, mu, kperm):
-    """D at every v (a 1-D array)."""
-    out = np.empty(v.size)
-    for i in range(v.size):
-        out[i] = _point(v[i], exact, elasticity, permeability, phi0, M, mu, kperm)
-    return out
-
-
-def _potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, kperm):
-    """G at every v (a 1-D array): span * sum_j w_j D(1 + span x_j), span = v - 1."""
-    out = np.empty(v.size)
-    for i in range(v.size):
-        span = v[i] - 1.0
-        total = 0.0
-        for j in range(nodes.size):
-            x = 1.0 + span * nodes[j]
-            total += _point(x, exact, elasticity, permeability, phi0, M, mu, kperm) * weights[j]
-        out[i] = span * total
-    return out
-
-
-def spend(seconds: float) -> None:
-    """Count ``seconds`` of engine time (the driver, after each run) toward ``LOAD_AFTER``."""
-    _spent[0] += seconds
-
-
-def active() -> bool:
-    """Whether the engine uses the compiled code now: numba is allowed, and loaded already,
-    or worth loading (``MODE`` "1", or "auto" after ``LOAD_AFTER`` seconds of engine time);
-    then it is loaded (:func:`ready`)."""
-    if not ENABLED:
-        return False
-    if MODE == "auto" and _spent[0] < LOAD_AFTER and _compiled.cache_info().currsize == 0:
-        return False
-    return ready()
-
-
-def ready() -> bool:
-    """Whether the kernels run: numba imports (a broken install counts as none; the kernels
-    are then switched off) and the kernels are compiled or loaded. The first call does
-    the work, once per process."""
-    return _compiled() is not None
-
-
 @cache
-def _compiled():
-    """The compiled (diffusivity, potential), or None if numba does not import: numba
-    imported, and the kernels compiled or loaded from numba's on-disk cache, once per
-    process. ``_point`` is compiled first and bound in this module, so that the other
-    two call the compiled one."""
-    global ENABLED, _point
+def ready() -> bool:
+    """Whether the compiled code runs here: numba imports (a broken install counts as none)
+    and :mod:`~poromech.engine.compiled` with it. Once per process."""
     try:
-        import numba
+        from poromech.engine import compiled  # noqa: F401  (imports numba)
     except ImportError:
-        ENABLED = False
-        return None
-    # error_model="numpy": x/0 is inf and 0/0 NaN, as in numpy, not a ZeroDivisionError.
-    jit = numba.njit(cache=True, error_model="numpy")
-    _point = numba.njit(cache=True, error_model="numpy", inline="always")(_point)
-    return jit(_diffusivity), jit(_potential)
+        return False
+    return True

@@ -18,7 +18,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from poromech.engine import kernels
 from poromech.engine.collocation import Collocation
 from poromech.engine.formulation import POTENTIAL_POINTS, Edges, Lagrangian
 
@@ -28,12 +27,12 @@ __all__ = ["collocation", "formulation", "initial_edges"]
 CACHED = 16
 
 
-def formulation(model) -> Lagrangian:
+def formulation(model, compiled: bool = False) -> Lagrangian:
     """The model's :class:`Lagrangian` (with its compiled laws' arguments found once)."""
     try:
-        return _formulation(model)
+        return _formulation(model, bool(compiled))
     except TypeError:  # a model that cannot be hashed: made afresh
-        return Lagrangian(model)
+        return Lagrangian(model, bool(compiled))
 
 
 def initial_edges(f: Lagrangian, problem) -> Edges:
@@ -57,22 +56,21 @@ def collocation(
     """``Collocation(f, nodes, kind, points)``, made once per formulation, nodes, edge
     conditions and rule of the potential.
 
-    Whether the laws run compiled is part of the key: the range of the potential (under an
-    edge flux) is computed through them, and the compiled laws agree with numpy's only to
-    rounding.
+    Whether the laws run compiled is part of the key (the formulation's ``compiled``): the
+    range of the potential (under an edge flux) is computed through them, and the compiled
+    laws agree with numpy's only to rounding.
     """
     if isinstance(nodes, bool) or not isinstance(nodes, int | np.integer):
         return Collocation(f, nodes, kind, points)  # (which says what nodes must be)
     try:
-        compiled = f.kernel is not None and kernels.active()
-        return _collocation(f, int(nodes), kind, int(points), compiled)
+        return _collocation(f, int(nodes), kind, int(points))
     except TypeError:
         return Collocation(f, nodes, kind, points)
 
 
 @lru_cache(maxsize=CACHED)
-def _formulation(model) -> Lagrangian:
-    return Lagrangian(model)
+def _formulation(model, compiled: bool) -> Lagrangian:
+    return Lagrangian(model, compiled)
 
 
 @lru_cache(maxsize=4 * CACHED)
@@ -81,5 +79,5 @@ def _initial_edges(f: Lagrangian, problem, shown: str) -> Edges:
 
 
 @lru_cache(maxsize=CACHED)
-def _collocation(f: Lagrangian, nodes: int, kind: str, points: int, compiled: bool) -> Collocation:
+def _collocation(f: Lagrangian, nodes: int, kind: str, points: int) -> Collocation:
     return Collocation(f, nodes, kind, points)

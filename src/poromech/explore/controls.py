@@ -5,7 +5,7 @@ its level and drainage, a time scale and the duration); :func:`setup` turns
 them into the model, the problem and the output times of :func:`poromech.solve`,
 and :func:`outcome` runs it once per set of values (cached), catching the
 library's errors so the page can show their messages. Runs are coarse, so
-they follow a slider: a loose tolerance, and the engine (``method="lagrangian"``)
+they follow a slider: a loose tolerance, and the engine (``method="engine"``)
 for the constant loads, the moving grid on 40 cells for what the engine does
 not run (imposed displacements, protocols) or where it fails. Everything is in the
 paper's dimensionless groups: the default material (M = L = k0 = mu = 1) with
@@ -37,6 +37,8 @@ from poromech.problems import DRAINAGES, Consolidation, FluidDriven
 from poromech.protocols import Oscillate, Protocol, Step
 from poromech.results import Solution
 from poromech.solver import SolverError, solve
+from poromech.solving.options import ENGINE as ENGINE_METHOD
+from poromech.solving.options import FINITE_VOLUME
 
 __all__ = [
     "CELLS",
@@ -62,7 +64,7 @@ RTOL = 1e-4
 #: The methods of :func:`poromech.solve`: the engine (Chebyshev collocation, a few times
 #: faster) for constant loads, the moving grid for what the engine does not run yet
 #: (imposed displacements, protocols), or where the engine fails.
-ENGINE, GRID = "lagrangian", "finite-volume"
+ENGINE, GRID = ENGINE_METHOD, FINITE_VOLUME
 #: Output times per run: the frames of the time slider.
 OUTPUT_TIMES = 61
 #: The first positive output time of the log-spaced loadings, over the duration.
@@ -100,7 +102,7 @@ class Loading:
         The Solution series the "load" view draws.
     spacing : {"log", "linear"}
         Output times log-spaced (a step load: layers grow as sqrt t) or equally spaced.
-    method : {"lagrangian", "finite-volume"}
+    method : {"engine", "finite-volume"}
         The method tried first (:data:`ENGINE` where it runs the problem).
     """
 
@@ -110,7 +112,7 @@ class Loading:
     drained: bool
     series: Literal["load", "pressure_drop"]
     spacing: Literal["log", "linear"]
-    method: Literal["lagrangian", "finite-volume"]
+    method: Literal["engine", "finite-volume"]
 
 
 #: The loadings by name, in the order of the page.

@@ -31,12 +31,10 @@ import numpy as np
 
 from poromech import _validate
 
-#: Default number of cells.
-DEFAULT_CELLS = 500
-#: The most cells a grid may have (checked before anything is allocated).
-MAX_CELLS = 100_000
-#: Default strength b of the initial tanh clustering toward both edges.
-DEFAULT_GRADING = 6.0
+# The default cells and grading b of the initial tanh clustering toward both edges, and the
+# most cells a grid may have (checked before anything is allocated): the option rules'.
+from poromech.solving.options import DEFAULT_CELLS, DEFAULT_GRADING, MAX_CELLS
+
 #: Default relaxation time t_r of the clustering, in units of the drainage time (T_pe):
 #: a step load's edge layers are strongest at the start, and spread.
 DEFAULT_RELAX = 0.01

@@ -23,17 +23,18 @@ from poromech.fitting.result import FitResult, build_result
 from poromech.material import Material
 from poromech.models import Model
 from poromech.models import model as named_model
+from poromech.solving.options import DEFAULT_METHOD
 
 __all__ = ["FIT_SOLVER", "fit", "resolve_model", "resolve_solver"]
 
 #: The options of :func:`poromech.solve` a fit uses unless told otherwise: the engine
-#: (``method="lagrangian"``, its nodes chosen to the tolerance) at a tolerance of 1e-5; the
+#: (``method="engine"``, its nodes chosen to the tolerance) at a tolerance of 1e-5; the
 #: cells serve ``method="finite-volume"``. Measured on a creep test of 150 points
 #: (nonlinear-kKC, phi0 = 0.8, drained through the piston, against a run converged on 800
 #: cells): the engine's deflection is within 3e-6 of its largest value, 1 % of the 3e-4 of 60
 #: cells (which biased M by 0.04 and k0 by 0.2 of their standard errors at 1 % noise), in a
 #: quarter of the time.
-FIT_SOLVER = {"method": "lagrangian", "rtol": 1e-5, "cells": 60}
+FIT_SOLVER = {"method": DEFAULT_METHOD, "rtol": 1e-5, "cells": 60}
 
 
 def resolve_solver(solver: dict | None) -> dict:

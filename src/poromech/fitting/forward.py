@@ -52,6 +52,7 @@ from poromech.fitting.experiment import inputs
 from poromech.fitting.parameters import FreeParameter, apply
 from poromech.protocols import Protocol
 from poromech.solver import SolverError, sensitivities, solve
+from poromech.solving.options import DEFAULT_METHOD, ENGINE, canonical
 from poromech.steady import steady_state
 from poromech.stepping import ModelRaised
 
@@ -202,8 +203,9 @@ def run_options(problem, solver: dict) -> dict:
     """The options of :func:`poromech.solve` for one test: ``solver``'s, with the method's own
     resolution only (``nodes`` for the engine, ``cells`` for the finite volumes)."""
     options = dict(solver)
-    method = options.get("method", "finite-volume")
-    options.pop("cells" if method == "lagrangian" else "nodes", None)
+    method = canonical(options.get("method")) or DEFAULT_METHOD
+    options["method"] = method
+    options.pop("cells" if method == ENGINE else "nodes", None)
     return options
 
 
@@ -245,7 +247,7 @@ def _sensitive_columns(
     if target.t is None or not len(columns):
         return {}
     options = run_options(target.problem, solver)
-    if options.get("method") != "lagrangian" or isinstance(target.problem, Protocol):
+    if options.get("method") != "engine" or isinstance(target.problem, Protocol):
         return {}  # (a protocol's segments start from the state reached: not differentiated)
     plus, minus, taken = [], [], []
     h = SENSITIVITY_STEP

@@ -19,8 +19,8 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech.analysis import METHODS, Method, relaxation_time
-from poromech.finite_volume.grid import DEFAULT_CELLS
-from poromech.solver import DEFAULT_ATOL, DEFAULT_RTOL, method_options, solve
+from poromech.solver import solve
+from poromech.solving.options import resolve
 from poromech.steady import steady_state
 from poromech.sweep.points import PARAMETERS, Scalar, make_case
 
@@ -99,10 +99,10 @@ class Dynamics:
         material).
     time_scale : {"T_pe", "s"}
         Units of ``times`` (and of the coordinate ``t``).
-    method : {"finite-volume", "lagrangian"}
-        The finite volumes on the paper's moving grid (the default, as the sweeps
-        stored before the engine), or the engine (:mod:`poromech.engine`), much
-        faster at the same accuracy.
+    method : {"engine", "finite-volume"}
+        The engine (:mod:`poromech.engine`; the default, as for every entry point:
+        :mod:`poromech.solving.options`), or the finite volumes on the paper's moving
+        grid (the default when ``cells`` is given), 20-100 times slower.
     cells, rtol, atol
         The finite volumes' settings (default 500 cells, rtol 1e-6, atol 1e-8); with
         the engine, ``rtol``, ``atol`` and ``nodes`` are the experts' settings.
@@ -117,7 +117,7 @@ class Dynamics:
     cells: int | None = None
     rtol: float | None = None
     atol: float | None = None
-    method: Literal["finite-volume", "lagrangian"] = "finite-volume"
+    method: Literal["engine", "finite-volume"] | None = None
     tol: float | None = None
     nodes: int | None = None
     name = "dynamics"
@@ -132,9 +132,7 @@ class Dynamics:
         object.__setattr__(self, "times", times)
         if self.time_scale not in ("T_pe", "s"):
             raise ValueError(f"time_scale must be 'T_pe' or 's', got {self.time_scale!r}")
-        if self.method not in ("finite-volume", "lagrangian"):  # (None is solve's, not ours)
-            raise ValueError(f"method must be 'finite-volume' or 'lagrangian', got {self.method!r}")
-        method_options(self.method, **self._given())
+        object.__setattr__(self, "method", resolve(self.method, **self._given()).method)
 
     def _given(self) -> dict[str, Any]:
         """The options given to solve (None: solve's default)."""
@@ -143,11 +141,9 @@ class Dynamics:
 
     def _settings(self) -> dict[str, Any]:
         """The options of :func:`solve` for this task, its defaults resolved."""
-        if self.method == "finite-volume":
-            given = dict(cells=DEFAULT_CELLS, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL)
-            return given | self._given()
-        _, tol = method_options(self.method, **self._given())
-        return {k: v for k, v in (self._given() | {"tol": tol}).items() if v is not None}
+        settings = resolve(self.method, **self._given()).settings()
+        del settings["method"]
+        return settings
 
     def __repr__(self) -> str:
         """The task with its settings resolved: the key of its stored points. The finite
