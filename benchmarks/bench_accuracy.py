@@ -147,10 +147,11 @@ def rows(quick: bool = False) -> list[dict]:
 
 def table(results: list[dict]) -> str:
     from poromech.engine import kernels
+    from poromech.solving.options import resolve
 
     path = (
-        "the compiled intervals (numba, loaded at the first solve)"
-        if kernels.ENABLED and kernels.MODE == "1"
+        "the compiled intervals (numba, solve's default where it is installed)"
+        if resolve().use_compiled() and kernels.ready()
         else "the numpy path"
     )
     lines = [
@@ -207,9 +208,6 @@ def main() -> None:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="phi0 = 0.5, tol = 1e-6 only")
     args = parser.parse_args()
-    from poromech.engine import kernels
-
-    kernels.MODE = "1"  # the compiled intervals from the first solve, where numba is installed
     results = rows(args.quick)
     text = "\n".join([table(results), *fastest_lines(results)])
     print(text)

@@ -1123,9 +1123,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="update the README and plots")
     parser.add_argument("--quick", action="store_true", help="tiny grids (a smoke test)")
     args = parser.parse_args(argv)
-    from poromech.engine import kernels
-
-    kernels.MODE = "1"  # the engine's compiled intervals from its first run (if numba is here)
     results = run(quick=args.quick)
     print_summary(results)
     if args.write:

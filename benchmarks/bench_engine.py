@@ -34,7 +34,7 @@ import _common  # noqa: E402
 from bench_contenders import dense_jacobian_run  # noqa: E402
 
 import poromech as pm  # noqa: E402
-from poromech.engine import driver, fast_radau, kernels, start  # noqa: E402
+from poromech.engine import driver, fast_radau, start  # noqa: E402
 from poromech.engine.collocation import Collocation  # noqa: E402
 from poromech.engine.formulation import Lagrangian  # noqa: E402
 
@@ -133,14 +133,14 @@ def engine_run(rtol, atol, nodes, ref, repeat=REPEAT, integrator="numpy") -> Run
     m, problem = case()
 
     def run():  # the numpy integrators (the compiled intervals: bench_kernels.py)
-        saved = driver.INTEGRATOR, fast_radau.ENABLED
-        driver.INTEGRATOR, fast_radau.ENABLED = integrator, False
+        saved, driver.INTEGRATOR = driver.INTEGRATOR, integrator
         try:
             return pm.solve(
-                m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes
-            )
+                m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes,
+                compiled=False,
+            )  # fmt: skip
         finally:
-            driver.INTEGRATOR, fast_radau.ENABLED = saved
+            driver.INTEGRATOR = saved
 
     sol = run()  # warm: the similarity layer is cached per model and edge value
     seconds = _common.best_time(run, repeat)
@@ -190,11 +190,7 @@ def default_run(ref, repeat=REPEAT) -> Run:
     m, problem = case()
 
     def run():  # on the numpy integrator, as the other rows (compiled: bench_kernels.py)
-        saved, fast_radau.ENABLED = fast_radau.ENABLED, False
-        try:
-            return pm.solve(m, problem, T_END, T_EVAL)
-        finally:
-            fast_radau.ENABLED = saved
+        return pm.solve(m, problem, T_END, T_EVAL, compiled=False)
 
     sol = run()
     seconds = _common.best_time(run, repeat)
@@ -363,11 +359,11 @@ def floor(nodes: int, run: Run) -> dict[str, float]:
 
 
 def run(quick: bool = False) -> dict:
-    saved, fast_radau.ENABLED = fast_radau.ENABLED, False  # the numpy integrators throughout
+    saved, fast_radau.usable = fast_radau.usable, lambda system: False  # numpy throughout
     try:
         return _run(quick)
     finally:
-        fast_radau.ENABLED = saved
+        fast_radau.usable = saved
 
 
 def _run(quick: bool) -> dict:
@@ -555,7 +551,7 @@ def main(argv=None) -> int:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="coarse reference, few settings")
     args = parser.parse_args(argv)
-    kernels.ENABLED = False  # the numpy path throughout (the compiled one: bench_kernels.py)
+    os.environ["POROMECH_KERNELS"] = "0"  # the numpy path throughout (compiled: bench_kernels)
     res = run(quick=args.quick)
     text = report(res)
     print(text)

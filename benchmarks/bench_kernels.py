@@ -79,19 +79,28 @@ def case():
 def solve(rtol, atol, nodes=None):
     m, problem = case()
     if rtol is None:  # the default: tol = 1e-6, a run and its check run
-        return pm.solve(m, problem, T_END, _common.T_EVAL)
+        return pm.solve(m, problem, T_END, _common.T_EVAL, compiled=COMPILED[0])
     return pm.solve(
-        m, problem, T_END, _common.T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes
-    )
+        m, problem, T_END, _common.T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes,
+        compiled=COMPILED[0],
+    )  # fmt: skip
+
+
+#: The ``compiled`` option of the solves timed now (set by :func:`switched`).
+COMPILED = [True]
 
 
 def switched(fun, kernels_on: bool, compiled_on: bool):
-    saved = kernels.ENABLED, fast_radau.ENABLED
-    kernels.ENABLED, fast_radau.ENABLED = kernels_on, compiled_on
+    """fun() with the compiled kernels on or off (solve's ``compiled``), and with the
+    compiled intervals (fast_radau) or the numpy integrator under the kernels."""
+    saved = COMPILED[0], fast_radau.usable
+    COMPILED[0] = kernels_on
+    if not compiled_on:
+        fast_radau.usable = lambda system: False
     try:
         return fun()
     finally:
-        kernels.ENABLED, fast_radau.ENABLED = saved
+        COMPILED[0], fast_radau.usable = saved
 
 
 def timed(rtol, atol, nodes, way, repeat: int) -> tuple[float, np.ndarray]:
@@ -253,7 +262,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="one repeat, no fresh processes")
     args = parser.parse_args(argv)
-    if not kernels.ENABLED:
+    if not kernels.ready():
         print("numba is not installed (or POROMECH_KERNELS=0): nothing to compare")
         return 1
     t0 = time.perf_counter()

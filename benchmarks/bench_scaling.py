@@ -241,9 +241,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--write", action="store_true", help="update benchmarks/README.md")
     parser.add_argument("--quick", action="store_true", help="tiny sizes (a smoke test)")
     args = parser.parse_args(argv)
-    from poromech.engine import kernels
-
-    kernels.MODE = "1"  # the engine's compiled intervals from its first run (if numba is here)
     results = run(quick=args.quick)
     text = report(results)
     print(text)

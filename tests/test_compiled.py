@@ -15,7 +15,7 @@ import pytest
 import scipy.linalg
 
 import poromech as pm
-from poromech.engine import compiled, driver, fast_radau, kernels, radau
+from poromech.engine import compiled, driver, fast_radau, radau
 from poromech.engine.collocation import Collocation, edge_kind
 from poromech.engine.formulation import Lagrangian
 from poromech.laws import Hencky, KozenyCarman
