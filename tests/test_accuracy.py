@@ -58,19 +58,15 @@ def test_tol_with_expert_settings_is_an_error_naming_them(expert):
 
 def test_tol_is_for_the_engine():
     m, problem = pm.model("linear"), pm.Consolidation(-0.5)
-    with pytest.raises(ValueError, match='tol applies to method="engine"'):
+    with pytest.raises(ValueError, match="tol applies to the engine only"):
         pm.solve(m, problem, 1.0, tol=1e-6, method="finite-volume")
-    with pytest.raises(ValueError, match='tol applies to method="engine"'):
+    with pytest.raises(ValueError, match="tol applies to the engine only"):
         pm.solve(m, problem, 1.0, tol=1e-6, cells=100)  # cells: the finite volumes
     assert pm.solve(m, problem, 1.0, [1.0], tol=1e-5).error.tol == 1e-5  # the default
 
 
 def test_the_engine_defaults_to_tol_and_expert_settings_make_no_estimate(monkeypatch):
-    from poromech.engine import kernels
-
-    # both runs on one path (the compiled code where numba is installed): the engine's
-    # default rule may switch to it between them, which changes the last bit
-    monkeypatch.setattr(kernels, "MODE", "1")
+    # both runs on one path, solve's compiled default resolved the same way for each
     m, problem = pm.model("nonlinear-kKC"), pm.Consolidation(-0.5)
     default = lagrangian(m, problem, 1.0, TIMES)
     assert isinstance(default.error, pm.ErrorEstimate)

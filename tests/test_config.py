@@ -146,7 +146,7 @@ def test_malformed_file_reports_every_error_at_once():
         "material.Lx": "unknown key",
         # out-of-range values
         "material.phi0": "(0, 1)",
-        "run.rtol": "> 0",
+        "run.rtol": "must lie in [1e-13, 0.1]",
         "run.t_end": "> 0",
         "run.times[2]": "after 2 s",
         # wrong types
@@ -350,8 +350,8 @@ def test_defaults_are_filled_in(tmp_path):
     assert study.model == model("linear")
     assert study.problem == Consolidation(-0.1)
     assert study.t_end == Material().T_pe == 1.0
-    assert (study.method, study.cells, study.rtol, study.atol) == ("finite-volume", 500, 1e-6, 1e-8)
-    assert (study.tol, study.nodes) == (None, None)
+    assert (study.method, study.cells, study.rtol, study.atol) == ("engine", None, None, None)
+    assert (study.tol, study.nodes) == (1e-6, None)
     t = study.t_eval
     assert t.size == 201 and t[0] == 0.0 and t[1] == pytest.approx(1e-4) and t[-1] == 1.0
     assert (study.netcdf, study.inputs) == ("mine.nc", "mine.inputs.toml")
@@ -361,10 +361,8 @@ def test_defaults_are_filled_in(tmp_path):
     assert data["run"] == {
         "t_end": "1.0 s",
         "times": {"spacing": "log", "count": 200, "first": "0.0001 s"},
-        "method": "finite-volume",
-        "cells": 500,
-        "rtol": 1e-6,
-        "atol": 1e-8,
+        "method": "engine",
+        "tol": 1e-6,
     }
     assert data["model"] == {
         "name": "linear",

@@ -140,7 +140,7 @@ BAD = {
     "tol too loose": ('method = "engine"\ntol = 0.1', "run.tol", "in [1e-10, 0.01]"),
     "tol zero": ('method = "engine"\ntol = 0', "run.tol", "in [1e-10, 0.01]"),
     "tol not a number": ('method = "engine"\ntol = true', "run.tol", "a number"),
-    "too few nodes": ('method = "engine"\nnodes = 1', "run.nodes", "integer in [2, 512]"),
+    "too few nodes": ('method = "engine"\nnodes = 1', "run.nodes", "integer >= 2"),
     "too many nodes": ('method = "engine"\nnodes = 513', "run.nodes", "in [2, 512]"),
     "nodes not an integer": ('method = "engine"\nnodes = 24.0', "run.nodes", "integer"),
     "engine rtol negative": ('method = "engine"\nrtol = -1e-6', "run.rtol", "in [1e-13, 0.1]"),

@@ -177,7 +177,7 @@ def test_a_grid_too_large_is_refused_before_anything_is_allocated():
 
     with pytest.raises(ValueError, match=rf"cells must be at most {MAX_CELLS}"):
         Grid(100_000_000)
-    with pytest.raises(ValueError, match="at most"):
+    with pytest.raises(ValueError, match=rf"cells must be an integer in \[3, {MAX_CELLS}\]"):
         pm.solve(pm.model("linear"), pm.Consolidation(-0.1), 1.0, cells=10**8)
 
 

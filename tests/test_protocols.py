@@ -224,7 +224,7 @@ def test_run_takes_a_displacement_protocol(tmp_path, capsys, kkc):
         pm.Protocol(pm.RampTo(displacement=0.1, over=0.2), pm.Hold(1.0), drainage="piston"),
         1.2,
         t_eval=[0.2, 1.2],
-        cells=500,  # the run file's default: the finite volumes
+        # (the default method of every entry point: the engine, to tol 1e-6)
     )
     np.testing.assert_allclose(got.load, direct.load, rtol=1e-12)
     assert "drained through the piston only" in capsys.readouterr().out

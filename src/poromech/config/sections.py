@@ -28,7 +28,16 @@ from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Ramp, Table
 from poromech.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.solver import MAX_OUTPUT_TIMES
-from poromech.solving.options import ALIASES, METHODS, OptionError, canonical, resolve
+from poromech.solving.options import (
+    ALIASES,
+    METHODS,
+    MIN_CELLS,
+    MIN_NODES,
+    OptionError,
+    canonical,
+    check,
+    resolve,
+)
 
 from .schema import (
     DEFAULT_TIMES,
@@ -429,12 +438,19 @@ def _method_settings(c: Checker, t: dict) -> dict:
     if method is not None:
         method = c.choice("run.method", method, METHODS)
     given = {}
-    for key in ("tol", "rtol", "atol"):
-        if key in t:
+    for key in ("tol", "rtol", "atol", "cells", "nodes"):
+        if key not in t:
+            continue
+        if key in ("cells", "nodes"):
+            lo = MIN_CELLS if key == "cells" else MIN_NODES
+            given[key] = c.integer(f"run.{key}", t[key], lo)
+        else:
             given[key] = c.number(f"run.{key}", t[key], "dimensionless")
-    for key in ("cells", "nodes"):
-        if key in t:
-            given[key] = c.integer(f"run.{key}", t[key], 1)
+        if given[key] is not None:
+            try:  # each value's range, so that every bad one is listed at once
+                check(key, given[key], spell=lambda name: f"run.{name}")
+            except OptionError as exc:
+                c.add(f"run.{key}", t[key], str(exc))
     if len(c.issues) > issues:
         return out
     try:

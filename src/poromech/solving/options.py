@@ -248,25 +248,31 @@ def resolve(
             "compiled",
             compiled,
         )
-    rules = {
-        "tol": lambda name, v: _within(name, v, MIN_TOL, MAX_TOL),
-        "rtol": lambda name, v: _within(name, v, MIN_RTOL, MAX_RTOL),
-        "atol": _positive,
-        "nodes": lambda name, v: _count(name, v, MIN_NODES, MAX_NODES),
-        "cells": lambda name, v: _count(name, v, MIN_CELLS, MAX_CELLS),
-        "grading": _at_least_zero,
-        "relax": lambda name, v: _positive(name, v, inf=True),
-        "compiled": _flag,
-    }
     values.update(tol=tol)
-    checked = {}
-    for key, rule in rules.items():
-        value = values[key]
-        try:
-            checked[key] = None if value is None else rule(spell(key), value)
-        except ValueError as exc:
-            raise OptionError(str(exc), key, value) from None
+    checked = {k: None if v is None else check(k, v, spell) for k, v in values.items()}
     return SolveOptions(method=method, **checked)
+
+
+#: The range of each option's value, by name (the combinations: :func:`resolve`).
+_RULES = {
+    "tol": lambda name, v: _within(name, v, MIN_TOL, MAX_TOL),
+    "rtol": lambda name, v: _within(name, v, MIN_RTOL, MAX_RTOL),
+    "atol": lambda name, v: _positive(name, v),
+    "nodes": lambda name, v: _count(name, v, MIN_NODES, MAX_NODES),
+    "cells": lambda name, v: _count(name, v, MIN_CELLS, MAX_CELLS),
+    "grading": lambda name, v: _at_least_zero(name, v),
+    "relax": lambda name, v: _positive(name, v, inf=True),
+    "compiled": lambda name, v: _flag(name, v),
+}
+
+
+def check(option: str, value, spell: Callable[[str], str] = str):
+    """``value`` of ``option`` checked against its range (an :class:`OptionError` naming
+    it, its value and the valid range), as :func:`resolve` checks it."""
+    try:
+        return _RULES[option](spell(option), value)
+    except ValueError as exc:
+        raise OptionError(str(exc), option, value) from None
 
 
 def _number(name: str, value) -> float:
