@@ -5,7 +5,7 @@ test matrix (``tests/make_engine_reference.py``), at tol = 1e-4, 1e-6 and 1e-8, 
 solves to the tolerance and measures, in one process:
 
 * the true error of each series (delta, q, the pressure drop, the load; relative as
-  :mod:`poromech.accuracy` defines it) against the converged engine (rtol = 1e-11,
+  :mod:`poromech.solving.accuracy` defines it) against the converged engine (rtol = 1e-11,
   96 intervals), and whether it meets the tolerance;
 * the ratio of the error estimate to the true error (target: at least 1, at most 10,
   on the largest of each case);

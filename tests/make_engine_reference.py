@@ -78,16 +78,16 @@ def fv_delta(model: pm.Model, problem, cells: int) -> np.ndarray:
 
 def series_errors(solution, truth, counted) -> dict[str, float]:
     """The largest relative error of each series at the counted times, measured as
-    poromech.accuracy defines it (scales from the truth, floored)."""
+    poromech.solving.accuracy defines it (scales from the truth, floored)."""
     mat = solution.model.material
     natural = {"delta": mat.L, "flux": mat.flux_scale, "pressure_drop": mat.M, "load": mat.M}
     out = {}
-    for name in pm.accuracy.SERIES:
+    for name in pm.solving.accuracy.SERIES:
         value, exact = getattr(solution, name)[counted], getattr(truth, name)[counted]
         largest = np.max(np.abs(exact))
-        floor = pm.accuracy.NATURAL_FLOOR * natural[name]
+        floor = pm.solving.accuracy.NATURAL_FLOOR * natural[name]
         if name == "delta":
-            scale = np.maximum(np.abs(exact), max(pm.accuracy.FLOOR * largest, floor))
+            scale = np.maximum(np.abs(exact), max(pm.solving.accuracy.FLOOR * largest, floor))
         else:
             scale = max(largest, floor)
         out[name] = float(np.max(np.abs(value - exact) / scale))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import poromech as pm
-from poromech import accuracy
+from poromech.solving import accuracy
 
 sys.path.insert(0, str(Path(__file__).parent))
 from make_engine_reference import OUT, PHI0S, TIMES, cases, key, series_errors  # noqa: E402

@@ -20,7 +20,7 @@ from poromech.engine.collocation import Collocation, edge_kind
 from poromech.engine.formulation import Lagrangian
 from poromech.laws import Hencky, KozenyCarman
 from poromech.models import MODELS, Model
-from poromech.stepping import Failure, step
+from poromech.solving.stepping import Failure, step
 
 T_EVAL = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
 #: The outputs and fields agree to this, relative (rounding, carried over the steps).

@@ -72,7 +72,7 @@ def test_the_former_name_of_the_engine_still_reads():
 
 def test_the_engine_defaults_to_tol():
     study = config.loads(case_text('method = "engine"'))
-    assert (study.method, study.tol) == ("engine", pm.accuracy.DEFAULT_TOL)
+    assert (study.method, study.tol) == ("engine", pm.solving.accuracy.DEFAULT_TOL)
     assert (study.cells, study.rtol, study.atol, study.nodes) == (None, None, None, None)
     assert study.solve_options() == {"method": "engine", "tol": 1e-6}
     data = tomllib.loads(config.dumps(study))["run"]

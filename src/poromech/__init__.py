@@ -8,7 +8,6 @@ analytic solutions, and moving-boundary dynamics.
 
 from typing import TYPE_CHECKING
 
-from poromech.accuracy import AccuracyWarning, ErrorEstimate
 from poromech.analysis import relaxation_time
 from poromech.finite_volume import semi_discretize
 from poromech.histories import Ramp, RampHold, Sine, Table
@@ -26,6 +25,7 @@ from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.solver import SolverError, State, solve
+from poromech.solving.accuracy import AccuracyWarning, ErrorEstimate
 from poromech.steady import max_values, steady_state
 from poromech.sweep import sweep
 from poromech.units import with_units

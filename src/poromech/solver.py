@@ -2,7 +2,7 @@
 
 ``solve`` runs one of two methods. The default is the engine (``method="engine"``,
 :mod:`poromech.engine`), to the accuracy ``tol`` with an error estimate
-(:mod:`poromech.accuracy`). The paper's finite volumes (``method="finite-volume"``, the
+(:mod:`poromech.solving.accuracy`). The paper's finite volumes (``method="finite-volume"``, the
 default when ``cells``, ``grading`` or ``relax`` is given) are integrated here: the method
 (:func:`poromech.finite_volume.semi_discretize`) turns a model and a problem into a stiff
 system of ODEs, integrated by the method of lines with scipy's variable-order,
@@ -21,20 +21,20 @@ from typing import Literal
 
 import numpy as np
 
-from poromech import _validate, accuracy, units
-from poromech.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
+from poromech import _validate, units
 from poromech.finite_volume import (
     State,
     System,
     default_grid,
     semi_discretize,
 )
-from poromech.finite_volume.edges import LawNotFinite
 from poromech.histories import Sine
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Protocol, RampTo
 from poromech.results import Solution
+from poromech.solving import accuracy
+from poromech.solving.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
 from poromech.solving.options import (
     DEFAULT_ATOL,
     DEFAULT_CELLS,
@@ -44,7 +44,15 @@ from poromech.solving.options import (
     FINITE_VOLUME,
     resolve,
 )
-from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
+from poromech.solving.stepping import (
+    Failure,
+    LawNotFinite,
+    ModelRaised,
+    SolverError,
+    guarded,
+    progress_bar,
+    step,
+)
 
 __all__ = [
     "DEFAULT_ATOL",
@@ -55,6 +63,30 @@ __all__ = [
     "sensitivities",
     "solve",
 ]
+
+
+def _register_methods() -> None:
+    """What each method adds to its solutions (final_state, solid_volume), for the results
+    (which know no method)."""
+    from poromech.engine import restart as engine_restart
+    from poromech.finite_volume import restart as grid_restart
+    from poromech.results import register
+
+    register(
+        ENGINE,
+        state=engine_restart.state_of,
+        solid_volume=engine_restart.solid_volume,
+        owns=engine_restart.is_engine_solution,
+    )
+    register(
+        FINITE_VOLUME,
+        state=grid_restart.state_of,
+        solid_volume=grid_restart.solid_volume,
+        owns=grid_restart.is_grid_solution,
+    )
+
+
+_register_methods()
 
 #: The most output times solve records (checked before anything is allocated).
 MAX_OUTPUT_TIMES = 100_000
@@ -128,7 +160,7 @@ def solve(
         Default: the fewest that resolve the starting profile to ``rtol``.
     tol : float, optional
         For the engine: the accuracy asked of delta(t), q, the pressure
-        drop and the load, relative, from t = 1e-3 T_pe on (:mod:`poromech.accuracy`).
+        drop and the load, relative, from t = 1e-3 T_pe on (:mod:`poromech.solving.accuracy`).
         The engine chooses ``rtol``, ``atol`` and ``nodes`` to meet it, checks the run
         against a tighter one, and tightens until the estimate is within ``tol``; the
         estimate is ``Solution.error``. Default 1e-6 when none of ``rtol``, ``atol`` and

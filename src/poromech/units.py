@@ -313,10 +313,39 @@ def quantity(value, unit: str):
     return registry().Quantity(value, unit)
 
 
-def _result_units() -> dict[str, str]:
-    from poromech.results import _VARIABLES
+#: Every field and series of a result by name: (its unit, its description). The one table
+#: of them: NetCDF attributes (:meth:`poromech.Solution.to_xarray`), sweeps' outputs and
+#: :func:`with_units` read it.
+FIELDS: dict[str, tuple[str, str]] = {
+    "t": ("s", "time"),
+    "delta": ("m", "deflection of the free edge"),
+    "flux": ("m/s", "total volume flux q"),
+    "pressure_drop": ("Pa", "pressure drop p(delta) - p(L)"),
+    "load": (
+        "Pa",
+        "effective stress at the free edge: applied, or the reaction under displacement control",
+    ),
+    "x": ("m", "Eulerian position"),
+    "X": ("m", "Lagrangian position"),
+    "phi": ("1", "porosity"),
+    "J": ("1", "Jacobian determinant"),
+    "u_s": ("m", "solid displacement"),
+    "sigma_xx": ("Pa", "axial effective stress"),
+    "sigma_yy": ("Pa", "lateral effective stress"),
+    "p": ("Pa", "pore pressure"),
+    "v_s": ("m/s", "solid velocity"),
+    "v_f": ("m/s", "fluid velocity"),
+    "wall_pressure": ("Pa", "pore pressure at the wall p(L)"),
+    "expelled": ("m", "fluid volume expelled per unit area"),
+    "force": ("N", "force on the piston (load times area)"),
+    "expelled_volume": ("m^3", "fluid volume expelled"),
+    "x_faces": ("m", "Eulerian position of the cell faces"),
+    "X_faces": ("m", "Lagrangian position of the cell faces"),
+}
 
-    table = {k: ("dimensionless" if u == "1" else u) for k, (u, _) in _VARIABLES.items()}
+
+def _result_units() -> dict[str, str]:
+    table = {k: ("dimensionless" if u == "1" else u) for k, (u, _) in FIELDS.items()}
     table["load"] = "Pa"
     return table
 

@@ -79,7 +79,7 @@ class Study:
         point's (:mod:`poromech.solving.options`). The settings are filled in with their
         defaults as the study is made; a setting the method does not take is a ValueError.
     tol : float or None
-        For ``method = "engine"``: the accuracy asked (:mod:`poromech.accuracy`), or
+        For ``method = "engine"``: the accuracy asked (:mod:`poromech.solving.accuracy`), or
         None when ``rtol`` and ``atol`` (and ``nodes``) are given instead.
     nodes : int or None
         For ``method = "engine"`` with rtol and atol: the Chebyshev intervals (None:

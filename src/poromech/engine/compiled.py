@@ -18,7 +18,7 @@ them), and the constants, the step control and the Newton iteration of
 the order of the sums (loops here, BLAS there): the two agree to rounding, step for step.
 
 After each step the function checks what the driver checks for these problems
-(:func:`poromech.stepping.step`): the porosity at the nodes in (0, 1) (NaN failing),
+(:func:`poromech.solving.stepping.step`): the porosity at the nodes in (0, 1) (NaN failing),
 and under an imposed wall flux the wall's potential inside the range of G (the wall
 open, :meth:`Collocation.edges_open`). It stops at the first step that fails them, or
 when the integration fails (the step size below its floor), and returns a status

@@ -25,7 +25,6 @@ from __future__ import annotations
 import numpy as np
 
 from poromech import fields
-from poromech.checks import first_failure
 from poromech.engine import fast_radau, memo
 from poromech.engine.collocation import DEFAULT_NODES, Collocation, edge_kind
 from poromech.engine.formulation import POTENTIAL_POINTS, Edges, Lagrangian, potential_points
@@ -40,14 +39,21 @@ from poromech.engine.start import (
     step_nodes,
     wall_layers,
 )
-from poromech.finite_volume import LoadLimitError
-from poromech.finite_volume.system import CLOSING_RATIO
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.protocols import Protocol
 from poromech.results import Solution
+from poromech.solving.checks import CLOSING_RATIO, first_failure
 from poromech.solving.options import ENGINE
-from poromech.stepping import Failure, ModelRaised, SolverError, guarded, progress_bar, step
+from poromech.solving.stepping import (
+    Failure,
+    LoadLimitError,
+    ModelRaised,
+    SolverError,
+    guarded,
+    progress_bar,
+    step,
+)
 
 __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "NODE_CHOICES", "solve_lagrangian"]
 
@@ -307,7 +313,7 @@ def _started(system, t, u, t_bound, rtol, atol, h):
 
 
 class _Sink:
-    """The recorder interface of :func:`poromech.stepping.step`, with nothing to record."""
+    """The recorder interface of :func:`poromech.solving.stepping.step`, with nothing to record."""
 
     def step(self, integrator, t_eval) -> None:
         pass
@@ -365,7 +371,7 @@ class _Loads:
 
 
 class _System:
-    """What :func:`poromech.stepping.step` needs: the residual, Jacobian, porosity, loads."""
+    """What :func:`poromech.solving.stepping.step` needs: residual, Jacobian, porosity, loads."""
 
     def __init__(self, col: Collocation, boundaries):
         self.col, self.boundaries = col, boundaries
@@ -392,7 +398,8 @@ class _System:
 
     def wall_open(self, t, u) -> bool:
         """Whether a wall value on the stable branch carries the imposed flux (always, under
-        an imposed pressure drop): the check of :func:`poromech.stepping.step` after a step."""
+        an imposed pressure drop): the check of :func:`poromech.solving.stepping.step` after
+        a step."""
         return self.col.edges_open(u, self.boundaries(t))[1]
 
     def piston_open(self, t, u) -> bool:

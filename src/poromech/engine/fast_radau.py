@@ -5,7 +5,7 @@
 ``retarget``, ``nfev``/``njev``/``nlu``), but one ``step()`` takes every step to
 ``t_bound`` in compiled code, stopping early only after a step whose end fails the
 driver's checks (the porosity, the wall's potential) or when the integration fails.
-The driver (:func:`poromech.stepping.step`) then checks the state reached as after any
+The driver (:func:`poromech.solving.stepping.step`) then checks the state reached as after any
 step, and locates a failure on the last step's polynomial, as for the numpy integrator:
 the same steps, the same results to rounding, the same errors at the same times.
 
@@ -78,7 +78,7 @@ class CompiledRadau:
     ----------
     checked : bool
         Whether every step of the last call passed the driver's checks (the porosity in
-        (0, 1), the wall open), which :func:`poromech.stepping.step` then does not repeat.
+        (0, 1), the wall open), which :func:`poromech.solving.stepping.step` then does not repeat.
     """
 
     TOO_SMALL_STEP = RadauIIA.TOO_SMALL_STEP

@@ -48,10 +48,10 @@ from typing import NamedTuple
 import numpy as np
 
 from poromech import histories
-from poromech.checks import pressure_drop_limit, vanishing_diffusivity
 from poromech.engine import kernels
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
+from poromech.solving.checks import pressure_drop_limit, vanishing_diffusivity
 
 __all__ = ["Edges", "Lagrangian", "potential_points", "potential_rule"]
 

@@ -23,9 +23,9 @@ import numpy as np
 
 from poromech.engine.chebyshev import Chebyshev, coefficients, interpolate, to_wall
 from poromech.engine.formulation import Lagrangian
-from poromech.finite_volume.system import SOLID_RTOL, check_solid
+from poromech.solving.state import SOLID_RTOL, State, check_solid
 
-__all__ = ["initial_profile", "is_engine_solution", "state_of"]
+__all__ = ["initial_profile", "is_engine_solution", "solid_volume", "state_of"]
 
 #: A state's faces are taken as Chebyshev nodes when they match them to this (relative to L).
 NODES_MATCH = 1e-12
@@ -33,8 +33,6 @@ NODES_MATCH = 1e-12
 
 def state_of(solution, row: int = -1):
     """The :class:`~poromech.State` of an engine solution at output ``row``."""
-    from poromech.finite_volume import State
-
     f = Lagrangian(solution.model)
     X, x = solution.X[row], solution.x[row]
     zeta = x if f.exact else X
@@ -46,6 +44,13 @@ def state_of(solution, row: int = -1):
         cumulative = _cumulative(X.size - 1, f.length, solution.phi[row])
         phi = np.diff(cumulative) / np.diff(X)
     return State(phi=phi, delta=float(solution.delta[row]), faces=faces, t=float(solution.t[row]))
+
+
+def solid_volume(solution):
+    """The solid volume per unit area of an engine solution at each output time: the
+    Clenshaw-Curtis integral of (1 - phi) J over X on its nodes (Eq. 41)."""
+    w = Chebyshev(solution.x.shape[-1] - 1, solution.model.material.L).weights
+    return np.sum(w * (1.0 - solution.phi) * solution.J, axis=-1)
 
 
 def initial_profile(f: Lagrangian, state, nodes: int | None, choices, tol: float):

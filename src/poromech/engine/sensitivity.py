@@ -252,7 +252,7 @@ class Augmented:
 
 
 class _AugmentedSystem:
-    """The state and its sensitivities as one system, for :func:`poromech.stepping.step`.
+    """The state and its sensitivities as one system, for :func:`poromech.solving.stepping.step`.
 
     The explicit derivative of the residual in each parameter, at the fixed state: a
     central difference of the neighbours' residuals, or, for a pure scale a of the

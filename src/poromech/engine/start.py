@@ -10,7 +10,7 @@ time t_s and chooses the fewest Chebyshev intervals that resolve the profile the
 A protocol's later steps start fresh layers from a state that is no longer uniform,
 so no similarity start is exact there; the integrator's step control follows them
 from the jump. What the nodes must then resolve is the layer by the time the accuracy
-counts again, ``TOL_FROM`` T_pe after the step (:mod:`poromech.accuracy`): that layer
+counts again, ``TOL_FROM`` T_pe after the step (:mod:`poromech.solving.accuracy`): that layer
 is the similarity solution of the jump from the edge's value before the step, which
 :func:`step_nodes` tests the nodes on.
 """
@@ -23,14 +23,14 @@ from functools import lru_cache
 import numpy as np
 from scipy.special import erfcinv
 
-from poromech.accuracy import TOL_FROM
 from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.similarity import EdgeLayer, Rescaled
 from poromech.protocols import Protocol, Step
-from poromech.stepping import Failure
+from poromech.solving.accuracy import TOL_FROM
+from poromech.solving.stepping import Failure
 
 __all__ = [
     "INTERACTION_TOL",

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from poromech.finite_volume.scheme import FiniteVolume
+from poromech.solving.stepping import LawNotFinite
 
 __all__ = ["LawNotFinite", "bracket", "secant", "wall_is_open", "wall_porosity"]
 
@@ -95,10 +96,6 @@ def _wall_bracket(fv: FiniteVolume, centre: float, phi_c: float, flux: float):
 
     a, b = (0.0, phi_c) if flux >= 0 else (phi_c, min(1.0, phi_stable))
     return excess, a, b, excess(a), excess(b)
-
-
-class LawNotFinite(ValueError):
-    """The laws of a model give a non-finite diffusivity where an edge's root is sought."""
 
 
 def _check_laws(fv: FiniteVolume, a: float, b: float) -> None:

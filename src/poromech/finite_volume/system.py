@@ -18,7 +18,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from poromech import fields, histories
-from poromech.checks import check_continuous, pressure_drop_limit, vanishing_diffusivity
 from poromech.finite_volume.edges import bracket, secant, wall_is_open, wall_porosity
 from poromech.finite_volume.grid import (
     DEFAULT_CELLS,
@@ -30,6 +29,14 @@ from poromech.finite_volume.grid import (
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
+from poromech.solving.checks import (
+    CLOSING_RATIO,
+    check_continuous,
+    pressure_drop_limit,
+    vanishing_diffusivity,
+)
+from poromech.solving.state import State, check_solid
+from poromech.solving.stepping import LoadLimitError
 
 if TYPE_CHECKING:
     import scipy.sparse as sp
@@ -37,52 +44,8 @@ if TYPE_CHECKING:
 #: The porosity range searched for the piston's under displacement control is
 #: [_PISTON_FLOOR, 1 - _PISTON_FLOOR] (and the stable branch).
 _PISTON_FLOOR = 1e-12
-#: A failed integration is put down to an edge's pores closing when the diffusivity there has
-#: fallen below this fraction of the relaxed one (System.explain).
-CLOSING_RATIO = 0.05
-#: How closely an initial state must hold the material's solid volume, relative to L.
-SOLID_RTOL = 1e-9
 
 __all__ = ["BoundaryData", "LoadLimitError", "State", "System", "default_grid", "semi_discretize"]
-
-
-class LoadLimitError(ValueError):
-    """A load, at time ``t``, lies past what the model can carry.
-
-    Attributes
-    ----------
-    t : float
-        The time at which the load was evaluated [s].
-    """
-
-    def __init__(self, message: str, t: float):
-        super().__init__(message)
-        self.t = t
-
-
-@dataclass(frozen=True)
-class State:
-    """A state to start a run from: cell porosities on a grid and the edge position.
-
-    ``Solution.final_state`` gives one; ``solve(..., initial=state)`` starts
-    from it, remapping conservatively onto the new grid if the grids differ.
-
-    Attributes
-    ----------
-    phi : ndarray
-        Cell porosities [-].
-    delta : float
-        Position of the free edge [m].
-    faces : ndarray
-        The cell faces in the grid's mapped coordinate, from 0 to 1.
-    t : float
-        The time of the state [s].
-    """
-
-    phi: np.ndarray
-    delta: float
-    faces: np.ndarray
-    t: float = 0.0
 
 
 class BoundaryData:
@@ -505,19 +468,6 @@ def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
         L = model.material.L
         check_solid(model, (L - y[-1]) - float(np.sum(y[:-1])), float(initial.delta))
     return y
-
-
-def check_solid(model: Model, solid: float, delta: float) -> None:
-    """An initial state must hold this material's solid, (1 - phi0) L, to ``SOLID_RTOL`` L:
-    a ValueError otherwise (a state of another L or phi0)."""
-    L = model.material.L
-    expected = (1.0 - model.phi0) * L
-    if not abs(solid - expected) <= SOLID_RTOL * L:
-        raise ValueError(
-            f"initial holds a solid volume {solid:.6g} m, not this material's "
-            f"(1 - phi0) L = {expected:.6g} m: it comes from another material (another "
-            f"L or phi0?); start from a state of this model (delta = {delta:.6g} m)"
-        )
 
 
 def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: float) -> dict:

@@ -53,8 +53,8 @@ from poromech.fitting.parameters import FreeParameter, apply
 from poromech.protocols import Protocol
 from poromech.solver import SolverError, sensitivities, solve
 from poromech.solving.options import DEFAULT_METHOD, ENGINE, canonical
+from poromech.solving.stepping import ModelRaised
 from poromech.steady import steady_state
-from poromech.stepping import ModelRaised
 
 __all__ = [
     "Budgeted",

@@ -58,7 +58,7 @@ ALIASES = {"lagrangian": ENGINE}
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-8
 MIN_RTOL, MAX_RTOL = 1e-13, 0.1
-#: The engine's accuracy: default and range (relative, :mod:`poromech.accuracy`).
+#: The engine's accuracy: default and range (relative, :mod:`poromech.solving.accuracy`).
 DEFAULT_TOL = 1e-6
 MIN_TOL, MAX_TOL = 1e-10, 1e-2
 #: The finite volumes' grid: default cells and grading, and the range of cells.

@@ -23,14 +23,11 @@ from poromech.solver import solve
 from poromech.solving.options import resolve
 from poromech.steady import steady_state
 from poromech.sweep.points import PARAMETERS, Scalar, make_case
+from poromech.units import FIELDS
 
 #: The outputs of the built-in tasks: name -> (units, meaning).
-_OUTPUTS = {
-    "delta": ("m", "deflection of the free edge"),
-    "flux": ("m/s", "total volume flux q"),
-    "pressure_drop": ("Pa", "pressure drop p(delta) - p(L)"),
-    "tau": ("s", "relaxation time"),
-}
+_OUTPUTS = {name: FIELDS[name] for name in ("delta", "flux", "pressure_drop")}
+_OUTPUTS["tau"] = ("s", "relaxation time")
 
 #: How the keys of the built-in tasks start (part of the store format).
 BUILTIN_PREFIX = "poromech.sweep."
@@ -108,7 +105,7 @@ class Dynamics:
         the engine, ``rtol``, ``atol`` and ``nodes`` are the experts' settings.
     tol, nodes
         The engine's: the accuracy asked (default 1e-6 when neither ``rtol``,
-        ``atol`` nor ``nodes`` is given; :mod:`poromech.accuracy`), or its
+        ``atol`` nor ``nodes`` is given; :mod:`poromech.solving.accuracy`), or its
         Chebyshev intervals.
     """
 

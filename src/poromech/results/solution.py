@@ -1,148 +1,23 @@
-"""Result objects: immutable containers of named fields.
+"""The result of a time-dependent run, :class:`Solution`, and its NetCDF files.
 
 Every array a result holds is made read-only, so that a result cannot be
-changed in place after it is returned; derived quantities are new arrays.
+changed in place after it is returned; derived quantities are new arrays. A solution
+knows no method: what a method adds (its restart state, its solid-volume rule) it
+registers here (:func:`register`) as it is imported.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, fields
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-
-def _frozen_array(value) -> np.ndarray:
-    """A read-only float view of ``value`` (a copy only if it is not a float array)."""
-    arr = np.asarray(value, dtype=float).view()
-    arr.setflags(write=False)
-    return arr
-
-
-def _frozen_number(value) -> float | np.ndarray:
-    """A float for a 0-d value, a read-only float array otherwise."""
-    arr = np.asarray(value, dtype=float)
-    return float(arr) if arr.ndim == 0 else _frozen_array(arr)
-
-
-@dataclass(frozen=True)
-class SteadyFields:
-    r"""The profiles of a steady state, each shaped ``load_shape + (npoints,)``.
-
-    Attributes
-    ----------
-    x : ndarray
-        Eulerian position [m], from the free edge :math:`x=\delta^\star` to the
-        wall :math:`x=L` (for the linear model, :math:`x = X + u_s`).
-    X : ndarray
-        Lagrangian (reference) position :math:`X = x - u_s` [m], in [0, L].
-    phi : ndarray
-        Porosity :math:`\phi_f` [-].
-    J : ndarray
-        Jacobian determinant :math:`J=(1-\phi_{f,0})/(1-\phi_f)` [-] (Eq. 27).
-    u_s : ndarray
-        Solid displacement [m]; :math:`u_s(\delta^\star)=\delta^\star`, :math:`u_s(L)=0` (Eq. 34).
-    sigma_xx : ndarray
-        Axial effective stress :math:`\sigma'_{xx}` [Pa] (negative in compression).
-    sigma_yy : ndarray
-        Lateral effective stress :math:`\sigma'_{yy}=\sigma'_{zz}` on the confining walls [Pa].
-    p : ndarray
-        Fluid pressure [Pa], with :math:`p(L) = 0` (Eq. D7).
-    """
-
-    x: np.ndarray
-    X: np.ndarray
-    phi: np.ndarray
-    J: np.ndarray
-    u_s: np.ndarray
-    sigma_xx: np.ndarray
-    sigma_yy: np.ndarray
-    p: np.ndarray
-
-    def __post_init__(self):
-        for f in fields(self):
-            object.__setattr__(self, f.name, _frozen_array(getattr(self, f.name)))
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """The names of the profiles, in order."""
-        return tuple(f.name for f in fields(self))
-
-
-@dataclass(frozen=True)
-class SteadyState:
-    r"""A steady state of a model under a problem (paper Secs. IV.A, V.A, App. D).
-
-    Scalars are floats for scalar loads, and arrays shaped like the broadcast
-    loads otherwise.
-
-    Attributes
-    ----------
-    model : Model
-        The model solved.
-    problem : Consolidation or FluidDriven
-        The problem solved.
-    load : float or ndarray
-        Effective stress :math:`\sigma'^\star` applied at the free edge [Pa].
-    delta : float or ndarray
-        Deflection of the free edge :math:`\delta^\star` [m] (positive towards the wall).
-    flux : float or ndarray
-        Total volume flux :math:`q^\star` [m/s].
-    pressure_drop : float or ndarray
-        :math:`\Delta p^\star = p(\delta^\star) - p(L)` [Pa].
-    fields : SteadyFields
-        The profiles.
-    """
-
-    model: Any
-    problem: Any
-    load: float | np.ndarray
-    delta: float | np.ndarray
-    flux: float | np.ndarray
-    pressure_drop: float | np.ndarray
-    fields: SteadyFields
-
-    def __post_init__(self):
-        for name in ("load", "delta", "flux", "pressure_drop"):
-            object.__setattr__(self, name, _frozen_number(getattr(self, name)))
-
-    def _repr_html_(self) -> str:
-        """The steady state as an HTML table and figure, for Jupyter."""
-        from poromech import display
-
-        return display.steady_html(self)
-
-    @property
-    def shape(self) -> tuple[int, ...]:
-        """The shape of the broadcast loads (``()`` for scalar loads)."""
-        return np.shape(self.delta)
-
-
-@dataclass(frozen=True)
-class MaxValues:
-    r"""The largest steady flux, pressure drop and deflection for a load (paper App. E).
-
-    They occur together, when the porosity vanishes at the wall,
-    :math:`\phi_f(L) = 0` (Eqs. E1-E3).
-
-    Attributes
-    ----------
-    flux : float or ndarray
-        :math:`q^\star_\mathrm{max}` [m/s] (Eq. E1).
-    pressure_drop : float or ndarray
-        :math:`\Delta p^\star_\mathrm{max}` [Pa] (Eq. E2).
-    delta : float or ndarray
-        :math:`\delta^\star_\mathrm{max}` [m] (Eq. E3).
-    """
-
-    flux: float | np.ndarray
-    pressure_drop: float | np.ndarray
-    delta: float | np.ndarray
-
-    def __post_init__(self):
-        for name in ("flux", "pressure_drop", "delta"):
-            object.__setattr__(self, name, _frozen_number(getattr(self, name)))
+from poromech.results._frozen import _frozen_array
+from poromech.results.estimate import ErrorEstimate
+from poromech.units import FIELDS
 
 
 @dataclass(frozen=True, eq=False)
@@ -179,7 +54,7 @@ class Solution:
         analytic solution).
     error : ErrorEstimate or None
         The estimated error of the series, for a solution made to a tolerance
-        (``solve(..., tol=...)`` with the engine, :mod:`poromech.accuracy`).
+        (``solve(..., tol=...)`` with the engine, :mod:`poromech.solving.accuracy`).
     method : str
         The method that computed it: ``"engine"`` or ``"finite-volume"``
         (:mod:`poromech.solving.options`), ``"linear-series"`` for
@@ -252,33 +127,22 @@ class Solution:
     def final_state(self):
         """The last output state, to start another run from (``solve(initial=...)``).
 
-        A finite-volume solution gives its cells; an engine solution the intervals between
-        its Chebyshev nodes, with their exact average porosities
-        (:func:`poromech.engine.restart.state_of`).
+        As the method that made the solution gives it (:func:`register`): a finite-volume
+        solution its cells, an engine solution the intervals between its Chebyshev nodes
+        with their exact average porosities (:func:`poromech.engine.restart.state_of`).
 
         Raises
         ------
         ValueError
             For an analytic solution, or one without output times.
         """
-        from poromech.engine.restart import is_engine_solution, state_of
-        from poromech.fields import grid_coordinate
-        from poromech.finite_volume import State
-
-        if is_engine_solution(self):
-            return state_of(self)
-        if self.cells == 0 or self.t.size == 0:
+        hooks = _hooks_of(self)
+        if hooks is None or self.t.size == 0:
             raise ValueError(
                 "this solution has no cell states to start from (an analytic solution, or "
                 "no output times); start from a poromech.solve run"
             )
-        faces = grid_coordinate(self.model, self.x_faces[-1], self.X_faces[-1])
-        return State(
-            phi=self.phi[-1, 1:-1].copy(),
-            delta=float(self.delta[-1]),
-            faces=(faces - faces[0]) / (faces[-1] - faces[0]),
-            t=float(self.t[-1]),
-        )
+        return hooks.state(self)
 
     @property
     def wall_pressure(self) -> np.ndarray:
@@ -308,22 +172,16 @@ class Solution:
     def solid_volume(self) -> np.ndarray:
         """Solid volume per unit area, the integral of (1 - phi) dx, at each output time (Eq. 41).
 
-        The sum of (1 - phi_i) dx_i over the cells; for an engine solution, the
-        Clenshaw-Curtis integral of (1 - phi) J over X on its nodes; for an analytic
-        solution, the trapezoidal rule over the nodes.
+        By the rule of the method that made it (:func:`register`): the sum of
+        (1 - phi_i) dx_i over the cells; for an engine solution, the Clenshaw-Curtis
+        integral of (1 - phi) J over X on its nodes; for an analytic solution, the
+        trapezoidal rule over the nodes.
         """
-        from poromech.engine.restart import is_engine_solution
-
-        if is_engine_solution(self):
-            from poromech.engine.chebyshev import Chebyshev
-
-            w = Chebyshev(self.x.shape[-1] - 1, self.model.material.L).weights
-            return np.sum(w * (1.0 - self.phi) * self.J, axis=-1)
-        if self.cells == 0:
-            f = 1.0 - self.phi
-            return np.sum(0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(self.x, axis=-1), axis=-1)
-        dx = np.diff(self.x_faces, axis=-1)
-        return np.sum((1.0 - self.phi[:, 1:-1]) * dx, axis=-1)
+        hooks = _hooks_of(self)
+        if hooks is not None:
+            return hooks.solid_volume(self)
+        f = 1.0 - self.phi
+        return np.sum(0.5 * (f[:, 1:] + f[:, :-1]) * np.diff(self.x, axis=-1), axis=-1)
 
     def to_xarray(self):
         """The solution as an xarray Dataset.
@@ -350,7 +208,7 @@ class Solution:
                 data[f"{name}_error"] = ("t", np.asarray(getattr(self.error, name)))
             data["error_counted"] = ("t", self.error.counted.astype(np.int8))
         ds = xr.Dataset(data, coords={"t": np.asarray(self.t)})
-        for name, (units, long_name) in _VARIABLES.items():
+        for name, (units, long_name) in FIELDS.items():
             if name in ds.variables:
                 ds[name].attrs.update(units=units, long_name=long_name)
             if f"{name}_error" in ds.variables:
@@ -375,32 +233,38 @@ class Solution:
         self.to_xarray().to_netcdf(path, engine="h5netcdf")
 
 
-_VARIABLES = {
-    "t": ("s", "time"),
-    "delta": ("m", "deflection of the free edge"),
-    "flux": ("m/s", "total volume flux q"),
-    "pressure_drop": ("Pa", "pressure drop p(delta) - p(L)"),
-    "load": (
-        "Pa",
-        "effective stress at the free edge: applied, or the reaction under displacement control",
-    ),
-    "x": ("m", "Eulerian position"),
-    "X": ("m", "Lagrangian position"),
-    "phi": ("1", "porosity"),
-    "J": ("1", "Jacobian determinant"),
-    "u_s": ("m", "solid displacement"),
-    "sigma_xx": ("Pa", "axial effective stress"),
-    "sigma_yy": ("Pa", "lateral effective stress"),
-    "p": ("Pa", "pore pressure"),
-    "v_s": ("m/s", "solid velocity"),
-    "v_f": ("m/s", "fluid velocity"),
-    "wall_pressure": ("Pa", "pore pressure at the wall p(L)"),
-    "expelled": ("m", "fluid volume expelled per unit area"),
-    "force": ("N", "force on the piston (load times area)"),
-    "expelled_volume": ("m^3", "fluid volume expelled"),
-    "x_faces": ("m", "Eulerian position of the cell faces"),
-    "X_faces": ("m", "Lagrangian position of the cell faces"),
-}
+@dataclass(frozen=True)
+class MethodHooks:
+    """What a method adds to its solutions (:func:`register`).
+
+    state : Solution -> State, its last output state (:attr:`Solution.final_state`).
+    solid_volume : Solution -> ndarray, by the method's quadrature.
+    owns : Solution -> bool, whether a solution that names no method (a file written
+        before solutions named theirs) is this method's.
+    """
+
+    state: Callable
+    solid_volume: Callable
+    owns: Callable
+
+
+#: The methods' hooks by method name, filled as :mod:`poromech.solver` is imported.
+_HOOKS: dict[str, MethodHooks] = {}
+
+
+def register(method: str, *, state: Callable, solid_volume: Callable, owns: Callable) -> None:
+    """Register what ``method`` adds to its solutions (``Solution.method == method``)."""
+    _HOOKS[method] = MethodHooks(state, solid_volume, owns)
+
+
+def _hooks_of(solution) -> MethodHooks | None:
+    if solution.method in _HOOKS:
+        return _HOOKS[solution.method]
+    if not solution.method:  # (an older file)
+        return next((h for h in _HOOKS.values() if h.owns(solution)), None)
+    return None
+
+
 _MATERIAL_ATTRS = ("phi0", "M", "Lambda", "k0", "mu", "L")
 _LOAD_ATTRS = ("load", "pressure_drop", "flux", "displacement")
 
@@ -484,8 +348,6 @@ def read_netcdf(path, model=None) -> Solution:
     )
     if "delta_error" not in ds.variables:
         return solution
-    from poromech.accuracy import ErrorEstimate
-
     kinds = {"nodes": int, "check_nodes": int, "rounds": int}
     settings = {k: kinds.get(k, float)(attrs[f"error_{k}"]) for k in ErrorEstimate.settings}
     absolute = {k: ds[f"{k}_error"].values for k in Solution.series_names}

@@ -2,7 +2,7 @@
 
 Each output time of :func:`poromech.solve` (both methods) goes through
 :func:`check_state` as it is recorded. A state that fails stops the run with
-a :class:`~poromech.stepping.SolverError` naming the check, the time and the
+a :class:`~poromech.solving.stepping.SolverError` naming the check, the time and the
 values, and the outputs before it are kept (``.partial``). The checks are
 cheap (a few vector operations per output time) and always on:
 
@@ -22,6 +22,10 @@ cheap (a few vector operations per output time) and always on:
 from __future__ import annotations
 
 import numpy as np
+
+#: A failed integration is put down to an edge's pores closing when the diffusivity there has
+#: fallen below this fraction of the relaxed one (the methods' ``explain``).
+CLOSING_RATIO = 0.05
 
 __all__ = [
     "check_continuous",

@@ -15,9 +15,6 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from poromech.finite_volume import LoadLimitError
-from poromech.finite_volume.edges import LawNotFinite
-
 if TYPE_CHECKING:
     from poromech.results import Solution
 
@@ -25,6 +22,8 @@ __all__ = [
     "FAILURE_TIME_RTOL",
     "Failure",
     "FailureKind",
+    "LawNotFinite",
+    "LoadLimitError",
     "SolverError",
     "first_failing_time",
     "guarded",
@@ -64,6 +63,24 @@ class SolverError(RuntimeError):
         self.t = t
         self.kind = kind
         self.partial = partial
+
+
+class LoadLimitError(ValueError):
+    """A load, at time ``t``, lies past what the model can carry.
+
+    Attributes
+    ----------
+    t : float
+        The time at which the load was evaluated [s].
+    """
+
+    def __init__(self, message: str, t: float):
+        super().__init__(message)
+        self.t = t
+
+
+class LawNotFinite(ValueError):
+    """The laws of a model give a non-finite diffusivity where an edge's root is sought."""
 
 
 class Failure(Exception):
