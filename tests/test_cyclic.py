@@ -1,4 +1,4 @@
-"""The dynamic modulus under cyclic piston displacement (poromech.cyclic).
+"""The dynamic modulus under cyclic piston displacement (poromech.analysis.cyclic).
 
 The closed form E* = f'(J0) lambda coth(lambda) is checked against what does not
 use it: a Chebyshev solution of the linearised boundary-value problem in the
@@ -17,7 +17,7 @@ from scipy.integrate import solve_ivp
 from scipy.special import polygamma
 
 import poromech as pm
-from poromech import cyclic
+from poromech.analysis import cyclic
 from poromech.engine import Lagrangian
 
 PHI0 = 0.5

@@ -19,8 +19,8 @@ from scipy.interpolate import CubicSpline
 import poromech as pm
 from poromech.finite_volume import DEFAULT_RELAX, DEFAULT_RELAX_DRIVEN, Grid, default_grid
 from poromech.finite_volume.edges import bracket
-from poromech.histories import RampHold, Table
 from poromech.problems import Consolidation, FluidDriven
+from poromech.problems.histories import RampHold, Table
 
 
 def _model(name="nonlinear-kKC", L=1.0):

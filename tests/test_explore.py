@@ -14,11 +14,11 @@ import pytest
 from poromech.cli import COMMANDS, main
 from poromech.explore import controls as ctl
 from poromech.explore import scripts, views
-from poromech.histories import RampHold
 from poromech.models import MODELS, model
 from poromech.plot.style import PALETTES
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Oscillate, Protocol, Step
+from poromech.problems.histories import RampHold
+from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.solver import SolverError, solve
 
 bokeh = pytest.importorskip("bokeh")

@@ -15,7 +15,7 @@ import pytest
 from scipy.interpolate import CubicSpline
 
 import poromech as pm
-from poromech.cyclic import modulus_from_history
+from poromech.analysis.cyclic import modulus_from_history
 from poromech.finite_volume import DEFAULT_RELAX_DRIVEN
 from poromech.linear import linear_reaction
 

@@ -119,8 +119,36 @@ def test_the_probe_sees_a_heavy_import():  # the probe can fail: the finite volu
 def test_lazy_names_and_submodules_resolve():
     assert poromech.fit is poromech.fitting.fit
     assert poromech.linear_solution is poromech.linear.linear_solution
-    assert poromech.dynamic_modulus is poromech.cyclic.dynamic_modulus
+    assert poromech.dynamic_modulus is poromech.analysis.cyclic.dynamic_modulus
     assert {"fit", "fitting", "linear_solution"} <= set(dir(poromech))
     assert callable(poromech.sweep)  # the function, not the subpackage of the same name
     with pytest.raises(AttributeError, match="no_such_name"):
         poromech.no_such_name  # noqa: B018
+
+
+@pytest.mark.parametrize("old, new", sorted(poromech.MOVED.items()))
+def test_a_moved_module_still_imports_by_its_former_name_with_a_warning(old, new):
+    """``import poromech.cyclic`` (a module that moved into a package) still works: it is
+    the module under its new name, and a DeprecationWarning says where it went."""
+    code = f"""
+import importlib, warnings
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    old = importlib.import_module("{old}")
+new = importlib.import_module("{new}")
+assert old is new, (old, new)
+assert any(issubclass(w.category, DeprecationWarning) and "{new}" in str(w.message)
+           for w in caught), [str(w.message) for w in caught]
+print("ok")
+"""
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.strip() == "ok"
+
+
+def test_the_engines_former_method_name_still_runs_with_a_warning():
+    m, problem = poromech.model("linear"), poromech.Consolidation(-0.1)
+    with pytest.warns(DeprecationWarning, match="now called 'engine'"):
+        old = poromech.solve(m, problem, 1.0, [0.5, 1.0], method="lagrangian")
+    assert old.method == "engine"
+    assert old == poromech.solve(m, problem, 1.0, [0.5, 1.0], method="engine")

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import poromech as pm
-from poromech.histories import RampHold
 from poromech.problems import Consolidation
+from poromech.problems.histories import RampHold
 
 METHODS = ["finite-volume", "engine"]
 
@@ -162,7 +162,7 @@ def test_segments_take_units():
 
 
 def test_protocol_text_reads_as_the_api():
-    from poromech import protocols
+    from poromech.problems import protocols
 
     p = protocols.parse(
         "ramp 0.1 mm over 100 s, hold 2000 s, ramp load 0 Pa over 1 min", "displacement", "piston"
@@ -188,7 +188,7 @@ def test_protocol_text_reads_as_the_api():
     ],
 )
 def test_protocol_text_errors_name_the_segment(text, expected):
-    from poromech import protocols
+    from poromech.problems import protocols
 
     with pytest.raises(ValueError, match=re.escape(expected)):
         protocols.parse(text, "displacement")
@@ -331,8 +331,8 @@ def test_run_file_protocol_errors(extra, expected):
 @pytest.mark.parametrize("drainage", ["both", "piston"])
 def test_cyclic_displacement_gives_the_dynamic_modulus(kkc, drainage):
     # the full nonlinear moving-grid solver, driven by a small oscillation about a prestrain,
-    # against the closed form of the linearised problem (poromech.cyclic)
-    from poromech.cyclic import modulus_from_history
+    # against the closed form of the linearised problem (poromech.analysis.cyclic)
+    from poromech.analysis.cyclic import modulus_from_history
 
     omega, amplitude, prestrain = 2.0 * np.pi, 2e-4, 0.1
     p = pm.Protocol(

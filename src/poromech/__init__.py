@@ -6,11 +6,15 @@ uniaxial confined deformation, with exact steady states, the linear model's
 analytic solutions, and moving-boundary dynamics.
 """
 
+import importlib
+import importlib.abc
+import importlib.util
+import sys
+import warnings
 from typing import TYPE_CHECKING
 
 from poromech.analysis import relaxation_time
 from poromech.finite_volume import semi_discretize
-from poromech.histories import Ramp, RampHold, Sine, Table
 from poromech.laws import (
     Constant,
     Elasticity,
@@ -22,7 +26,8 @@ from poromech.laws import (
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Hold, Oscillate, Protocol, RampTo, Step
+from poromech.problems.histories import Ramp, RampHold, Sine, Table
+from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.solver import SolverError, State, solve
 from poromech.solving.accuracy import AccuracyWarning, ErrorEstimate
@@ -31,14 +36,14 @@ from poromech.sweep import sweep
 from poromech.units import with_units
 
 if TYPE_CHECKING:
-    from poromech.cyclic import dynamic_modulus
+    from poromech.analysis.cyclic import dynamic_modulus
     from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
     from poromech.linear import linear_solution
 
 #: Public names imported on first use (PEP 562), by their modules: the fitting and the
 #: linear model's series are not needed to solve, and importing them costs start-up time.
 _LAZY = {
-    "dynamic_modulus": "poromech.cyclic",
+    "dynamic_modulus": "poromech.analysis.cyclic",
     "Experiment": "poromech.fitting",
     "FitResult": "poromech.fitting",
     "ModelComparison": "poromech.fitting",
@@ -47,18 +52,54 @@ _LAZY = {
     "linear_solution": "poromech.linear",
 }
 #: Submodules that ``import poromech`` no longer loads, still reachable as attributes.
-_LAZY_MODULES = ("cyclic", "dynamic_test", "fitting", "linear")
+_LAZY_MODULES = ("fitting", "linear")
+#: Modules that moved into packages, by their former names: still imported by those names
+#: (the module itself, under its new name), with a DeprecationWarning.
+MOVED = {
+    "poromech.accuracy": "poromech.solving.accuracy",
+    "poromech.checks": "poromech.solving.checks",
+    "poromech.stepping": "poromech.solving.stepping",
+    "poromech.histories": "poromech.problems.histories",
+    "poromech.protocols": "poromech.problems.protocols",
+    "poromech.cyclic": "poromech.analysis.cyclic",
+    "poromech.dynamic_test": "poromech.analysis.lab_cycles",
+}
+
+
+def _moved(old: str):
+    new = MOVED[old]
+    warnings.warn(f"{old} has moved to {new}", DeprecationWarning, stacklevel=3)
+    return importlib.import_module(new)
+
+
+class _MovedModules(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    """Imports a moved module by its former name: ``import poromech.cyclic`` binds
+    :mod:`poromech.analysis.cyclic` (the same module object) and warns."""
+
+    def find_spec(self, name, path=None, target=None):
+        return importlib.util.spec_from_loader(name, self) if name in MOVED else None
+
+    def create_module(self, spec):
+        return _moved(spec.name)
+
+    def exec_module(self, module):
+        pass  # (executed under its new name)
+
+
+if not any(isinstance(f, _MovedModules) for f in sys.meta_path):
+    sys.meta_path.append(_MovedModules())
 
 
 def __getattr__(name: str):
-    import importlib
-
     if name in _LAZY:
         value = getattr(importlib.import_module(_LAZY[name]), name)
         globals()[name] = value
         return value
     if name in _LAZY_MODULES:
         return importlib.import_module(f"{__name__}.{name}")
+    if f"{__name__}.{name}" in MOVED:
+        module = globals()[name] = _moved(f"{__name__}.{name}")  # (warned once)
+        return module
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

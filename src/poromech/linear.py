@@ -583,8 +583,8 @@ def linear_reaction(model: Model, displacement, t: ArrayLike, drainage: str = "b
     ndarray
         sigma'(0, t) [Pa], each to about ``TRUNCATION_TOL`` relative.
     """
-    from poromech.histories import Ramp, RampHold, Table
     from poromech.problems import DRAINAGES
+    from poromech.problems.histories import Ramp, RampHold, Table
 
     if model.exact:
         raise ValueError(

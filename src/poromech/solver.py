@@ -28,10 +28,10 @@ from poromech.finite_volume import (
     default_grid,
     semi_discretize,
 )
-from poromech.histories import Sine
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Protocol, RampTo
+from poromech.problems.histories import Sine
+from poromech.problems.protocols import Protocol, RampTo
 from poromech.results import Solution
 from poromech.solving import accuracy
 from poromech.solving.checks import SOLID_TOL, StateCheckError, check_continuous, check_state
@@ -44,6 +44,7 @@ from poromech.solving.options import (
     FINITE_VOLUME,
     resolve,
 )
+from poromech.solving.record import make_solution
 from poromech.solving.stepping import (
     Failure,
     LawNotFinite,
@@ -507,17 +508,14 @@ class _Recorder:
     def solution(self, integrator, message: str, success: bool) -> Solution:
         keys = Solution.profile_names + Solution.series_names + Solution.face_names
         n = self.system.grid.cells
-        if self.rows:
-            data = {k: np.array([row[k] for row in self.rows]) for k in keys}
-        else:
-            data = {k: np.empty((0, n + 2)) for k in Solution.profile_names}
-            data.update({k: np.empty(0) for k in Solution.series_names})
-            data.update({k: np.empty((0, n + 1)) for k in Solution.face_names})
-        return Solution(
-            model=self.system.model,
-            problem=self.problem,
-            t=np.array(self.times),
-            **data,
+        data = {k: np.array([row[k] for row in self.rows]) for k in keys} if self.rows else None
+        return make_solution(
+            self.system.model,
+            self.problem,
+            self.times,
+            data,
+            nodes=n + 2,
+            faces=n + 1,
             success=success,
             message=message,
             nfev=int(self.counts[0] + (integrator.nfev if integrator else 0)),

@@ -29,6 +29,8 @@ from typing import Any
 
 import numpy as np
 
+from poromech import _validate
+
 #: The SI unit of each named parameter (a pint unit expression).
 SI_UNITS: dict[str, str] = {
     "phi0": "dimensionless",
@@ -431,3 +433,37 @@ def with_units(result) -> Quantities:
     if not items:
         raise ValueError(f"result = {result!r} holds none of the quantities of a poromech result")
     return Quantities(items)
+
+
+def angular_frequency(value) -> np.ndarray:
+    """The frequency as an array of angular frequencies [rad/s], checked finite and > 0."""
+    items = value if isinstance(value, list | tuple) else [value]
+    for item in items:
+        q = parse("frequency", item) if _is_unit_string(item) else item
+        if is_quantity(q) and "hertz" in str(q.units):
+            raise ValueError(
+                f"frequency = {item!r} is in Hz, which pint cannot tell from rad/s: give the "
+                "angular frequency, omega = 2 pi f, in rad/s (e.g. '6.283 rad/s' for 1 Hz)"
+            )
+    omega = to_si("frequency", value, "rad/s")
+    if np.iscomplexobj(omega):
+        raise ValueError(f"frequency must be real, got {value!r}")
+    omega = np.asarray(_validate.finite("frequency", omega), dtype=float)
+    if omega.size == 0:
+        raise ValueError("frequency is empty: give at least one angular frequency")
+    if np.any(omega <= 0):
+        first = float(omega.ravel()[int(np.argmax(omega.ravel() <= 0))])
+        raise ValueError(
+            f"frequency must be positive [rad/s], got {first:g} (valid range: 0 < frequency)"
+        )
+    return omega
+
+
+def _is_unit_string(item) -> bool:
+    if not isinstance(item, str):
+        return False
+    try:
+        float(item)
+    except ValueError:
+        return True
+    return False

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from poromech import protocols, units
+from poromech import units
 from poromech.laws import (
     ELASTICITY,
     PERMEABILITY,
@@ -29,7 +29,7 @@ from poromech.laws import (
 )
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
-from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Problem
+from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Problem, protocols
 from poromech.solver import MAX_OUTPUT_TIMES
 
 from .output import wrap

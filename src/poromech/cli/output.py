@@ -8,7 +8,7 @@ import textwrap
 
 from poromech.models import Model
 from poromech.problems import Consolidation, Problem, Ramp, RampHold, Table
-from poromech.protocols import Protocol
+from poromech.problems.protocols import Protocol
 
 PROG = "poromech"
 

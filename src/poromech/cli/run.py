@@ -12,7 +12,7 @@ import numpy as np
 from poromech import config
 from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
 from poromech.problems import Consolidation
-from poromech.protocols import Protocol
+from poromech.problems.protocols import Protocol
 from poromech.solver import SolverError, solve
 from poromech.solving.options import (
     ALIASES,

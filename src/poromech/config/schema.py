@@ -18,7 +18,7 @@ from poromech import units
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters
 from poromech.models import MODELS
 from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Ramp, Table
-from poromech.protocols import Hold, Protocol, RampTo, Step
+from poromech.problems.protocols import Hold, Protocol, RampTo, Step
 
 #: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
 DEFAULT_TIMES = 200

@@ -26,7 +26,7 @@ from poromech.laws import (
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Ramp, Table
-from poromech.protocols import Hold, Oscillate, Protocol, RampTo, Step
+from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.solver import MAX_OUTPUT_TIMES
 from poromech.solving.options import (
     ALIASES,

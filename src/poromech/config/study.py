@@ -535,7 +535,7 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     data by :func:`poromech.fit` (:func:`poromech.compare_models`), from the values of
     [material] and [model]. After the fit, and only then, three files are written (see
     :func:`fit_outputs`): the report as markdown and as a self-contained HTML page with
-    the figure (:mod:`poromech.fitting.document`), and the resolved inputs at the fitted
+    the figure (:mod:`poromech.display.fit_documents`), and the resolved inputs at the fitted
     values, a run file of the preferred model that ``poromech run`` runs at the data's
     times and whose [fit] fits again from there (left out when the data lie outside
     ``out_dir``, where a run file cannot name them).
@@ -565,7 +565,7 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     KeyboardInterrupt
         On Ctrl-C, with a note that nothing was written.
     """
-    from poromech.fitting.document import html_document, markdown_document
+    from poromech.display.fit_documents import html_document, markdown_document
 
     spec = study.fit
     if spec is None:

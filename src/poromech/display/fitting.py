@@ -41,7 +41,7 @@ def fit_html(result) -> str:
 
 
 def _fit_figure(result) -> str | None:
-    from poromech.fitting.figure import axis_label, draw_experiment
+    from poromech.plot.fits import axis_label, draw_experiment
     from poromech.plot.style import model_style
 
     e, fitted = result.experiments[0], result.best_fit[0]

@@ -123,7 +123,7 @@ def _material_text(m) -> str:
 def problem_text(problem) -> str:
     """The kind of problem, in words."""
     from poromech.problems import Consolidation
-    from poromech.protocols import Protocol
+    from poromech.problems.protocols import Protocol
 
     if problem is None:
         return "not known (loads that were functions of time, read from a file)"
@@ -144,7 +144,7 @@ def load_rows(problem, material) -> list[tuple]:
     """The problem's kind and each of its loads: a constant's value, or a history in words
     (a protocol's segments: :func:`segment_rows`)."""
     from poromech.problems import Consolidation
-    from poromech.protocols import Protocol
+    from poromech.problems.protocols import Protocol
 
     rows = [("problem", problem_text(problem))]
     if problem is None:
@@ -167,7 +167,7 @@ def load_rows(problem, material) -> list[tuple]:
 
 def segment_rows(protocol, material) -> list[tuple]:
     """One row per segment of a protocol, in words with units."""
-    from poromech.protocols import Hold, Oscillate, RampTo, Step
+    from poromech.problems.protocols import Hold, Oscillate, RampTo, Step
 
     tu = unit("time", material)
     rows = []
@@ -209,7 +209,7 @@ def protocol_html(protocol, material=None) -> str:
 def segment_html(segment) -> str:
     """The HTML display of one protocol segment (Step, RampTo, Hold, Oscillate)."""
     from poromech.material import Material
-    from poromech.protocols import Protocol
+    from poromech.problems.protocols import Protocol
 
     rows = segment_rows(Protocol(segment), Material())
     return table(type(segment).__name__, [("segment", rows[0][1])])

@@ -41,10 +41,10 @@ from poromech.engine.start import (
 )
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Protocol
-from poromech.results import Solution
+from poromech.problems.protocols import Protocol
 from poromech.solving.checks import CLOSING_RATIO, first_failure
 from poromech.solving.options import ENGINE
+from poromech.solving.record import FIELD_NAMES, make_solution
 from poromech.solving.stepping import (
     Failure,
     LoadLimitError,
@@ -582,21 +582,17 @@ class _Recorder:
         for i, t in enumerate(times):
             self._pending.append((float(t), None, self.loads, (v[i], w[i], -tail[i])))
 
-    def solution(self, message: str, success: bool) -> Solution:
-        keys = Solution.profile_names + Solution.series_names + Solution.face_names
-        n = self.col.n + 1
+    def solution(self, message: str, success: bool):
+        data = None
         if self.batches:
-            data = {k: np.concatenate([b[k] for b in self.batches]) for k in keys}
-        else:
-            data = {k: np.empty((0, n)) for k in Solution.profile_names}
-            data.update({k: np.empty(0) for k in Solution.series_names})
-        for k in Solution.face_names:
-            data[k] = np.empty((len(self.times), 0))
-        return Solution(
-            model=self.model,
-            problem=self.problem,
-            t=np.array(self.times),
-            **data,
+            data = {k: np.concatenate([b[k] for b in self.batches]) for k in FIELD_NAMES}
+        return make_solution(
+            self.model,
+            self.problem,
+            self.times,
+            data,
+            nodes=self.col.n + 1,
+            faces=0,
             success=success,
             message=message,
             nfev=self.nfev,

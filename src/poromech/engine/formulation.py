@@ -47,10 +47,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from poromech import histories
 from poromech.engine import kernels
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, histories
 from poromech.solving.checks import pressure_drop_limit, vanishing_diffusivity
 
 __all__ = ["Edges", "Lagrangian", "potential_points", "potential_rule"]

@@ -28,7 +28,7 @@ from poromech.engine.collocation import DEFAULT_NODES
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
 from poromech.engine.similarity import EdgeLayer, Rescaled
-from poromech.protocols import Protocol, Step
+from poromech.problems.protocols import Protocol, Step
 from poromech.solving.accuracy import TOL_FROM
 from poromech.solving.stepping import Failure
 

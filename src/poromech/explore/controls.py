@@ -30,11 +30,11 @@ from typing import Literal
 
 import numpy as np
 
-from poromech.histories import RampHold
 from poromech.material import Material
 from poromech.models import MODELS, Model
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven
-from poromech.protocols import Oscillate, Protocol, Step
+from poromech.problems.histories import RampHold
+from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.results import Solution
 from poromech.solver import SolverError, solve
 from poromech.solving.options import ENGINE as ENGINE_METHOD

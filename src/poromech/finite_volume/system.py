@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from poromech import fields, histories
+from poromech import fields
 from poromech.finite_volume.edges import bracket, secant, wall_is_open, wall_porosity
 from poromech.finite_volume.grid import (
     DEFAULT_CELLS,
@@ -28,7 +28,7 @@ from poromech.finite_volume.grid import (
 )
 from poromech.finite_volume.scheme import Boundary, FiniteVolume
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, histories
 from poromech.solving.checks import (
     CLOSING_RATIO,
     check_continuous,

@@ -30,7 +30,7 @@ import numpy as np
 
 from poromech import units
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Protocol
+from poromech.problems.protocols import Protocol
 
 __all__ = ["OBSERVABLES", "SI_UNITS", "Experiment", "default_observed", "inputs"]
 

@@ -50,7 +50,7 @@ import numpy as np
 from poromech.engine.sensitivity import Variants
 from poromech.fitting.experiment import inputs
 from poromech.fitting.parameters import FreeParameter, apply
-from poromech.protocols import Protocol
+from poromech.problems.protocols import Protocol
 from poromech.solver import SolverError, sensitivities, solve
 from poromech.solving.options import DEFAULT_METHOD, ENGINE, canonical
 from poromech.solving.stepping import ModelRaised

@@ -25,7 +25,7 @@ from poromech.fitting.experiment import (
 from poromech.fitting.forward import evaluate, jacobian
 from poromech.fitting.statistics import LEVEL, quantile
 from poromech.problems import Consolidation, FluidDriven
-from poromech.protocols import Protocol
+from poromech.problems.protocols import Protocol
 
 __all__ = ["Prediction", "predict"]
 

@@ -135,7 +135,7 @@ class FitResult:
 
     def plot(self, fig=None):
         """A figure of the data, the fit and the residuals, a column per experiment."""
-        from poromech.fitting.figure import plot_fit
+        from poromech.plot.fits import plot_fit
 
         return plot_fit(self, fig)
 

@@ -107,7 +107,7 @@ class _Run:
 
         load = self.loads.get("load")
         parts = []
-        from poromech.protocols import Protocol
+        from poromech.problems.protocols import Protocol
 
         problem = self.solution.problem if self.solution is not None else None
         if problem is None:  # read from a file whose loads were functions of time

@@ -107,8 +107,8 @@ used for what the amplitude changes:
   (constant D, linear law) has no second-order terms at all: its E* is exact at any
   amplitude.
 
-:func:`~poromech.dynamic_test.harmonic` and
-:func:`~poromech.dynamic_test.modulus_from_history` take the same quantities from a
+:func:`~poromech.analysis.lab_cycles.harmonic` and
+:func:`~poromech.analysis.lab_cycles.modulus_from_history` take the same quantities from a
 computed time series (uniform samples over whole periods), to compare a simulation of
 the full problem with the closed forms; :func:`uniform_state` gives the prestrained
 state and the coefficients there.
@@ -124,10 +124,11 @@ import numpy as np
 from scipy.special import bernoulli
 
 from poromech import _validate, units
-from poromech.dynamic_test import harmonic, modulus_from_history, simulate
+from poromech.analysis.lab_cycles import harmonic, modulus_from_history, simulate
 from poromech.engine.formulation import Lagrangian
 from poromech.models import Model
 from poromech.problems import DRAINAGES
+from poromech.units import angular_frequency
 
 __all__ = [
     "DRAINAGES",
@@ -323,40 +324,6 @@ def _harmonic_factor(lam) -> np.ndarray:
     coth_s2 = (1.0 + np.exp(-2.0 * s2)) / (-np.expm1(-2.0 * s2))
     sech2 = 2.0 * e2 / (1.0 + e4)
     return np.sqrt(2.0) * tanh * coth_s2 - 2.0 / (1.0 + sech2)
-
-
-def angular_frequency(value) -> np.ndarray:
-    """The frequency as an array of angular frequencies [rad/s], checked finite and > 0."""
-    items = value if isinstance(value, list | tuple) else [value]
-    for item in items:
-        q = units.parse("frequency", item) if _is_unit_string(item) else item
-        if units.is_quantity(q) and "hertz" in str(q.units):
-            raise ValueError(
-                f"frequency = {item!r} is in Hz, which pint cannot tell from rad/s: give the "
-                "angular frequency, omega = 2 pi f, in rad/s (e.g. '6.283 rad/s' for 1 Hz)"
-            )
-    omega = units.to_si("frequency", value, "rad/s")
-    if np.iscomplexobj(omega):
-        raise ValueError(f"frequency must be real, got {value!r}")
-    omega = np.asarray(_validate.finite("frequency", omega), dtype=float)
-    if omega.size == 0:
-        raise ValueError("frequency is empty: give at least one angular frequency")
-    if np.any(omega <= 0):
-        first = float(omega.ravel()[int(np.argmax(omega.ravel() <= 0))])
-        raise ValueError(
-            f"frequency must be positive [rad/s], got {first:g} (valid range: 0 < frequency)"
-        )
-    return omega
-
-
-def _is_unit_string(item) -> bool:
-    if not isinstance(item, str):
-        return False
-    try:
-        float(item)
-    except ValueError:
-        return True
-    return False
 
 
 # --- the result -----------------------------------------------------------------------------

@@ -33,8 +33,8 @@ from itertools import accumulate
 from typing import ClassVar, Literal
 
 from poromech import _validate, units
-from poromech.histories import Linear, Sine
-from poromech.problems import DRAINAGES, Consolidation
+from poromech.problems.histories import Linear, Sine
+from poromech.problems.slab import DRAINAGES, Consolidation
 
 __all__ = ["Hold", "Oscillate", "Protocol", "RampTo", "Segment", "Step"]
 
@@ -162,9 +162,7 @@ class Oscillate:
         control, amplitude = _target("Oscillate", load, displacement)
         object.__setattr__(self, "control", control)
         object.__setattr__(self, "amplitude", amplitude)
-        from poromech.cyclic import angular_frequency  # Hz refused: pint takes it for rad/s
-
-        omega = _validate.positive("frequency", angular_frequency(frequency))
+        omega = _validate.positive("frequency", units.angular_frequency(frequency))  # (Hz refused)
         object.__setattr__(self, "frequency", omega)
         object.__setattr__(self, "cycles", _validate.positive("cycles", cycles))
         object.__setattr__(self, "duration", 2.0 * math.pi * self.cycles / omega)

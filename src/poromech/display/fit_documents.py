@@ -3,7 +3,7 @@
 Both hold the same parts: what was fitted (``notes``, such as the data files), the ranking of
 the models when several were fitted (:class:`~poromech.ModelComparison`), the parameters with
 their standard errors and 95 % intervals, the statistics, the correlations and the warnings.
-The HTML page carries the figure of :func:`~poromech.fitting.figure.plot_fit` as inline SVG
+The HTML page carries the figure of :func:`~poromech.plot.fits.plot_fit` as inline SVG
 and its own style: it loads nothing from anywhere (no script, no stylesheet, no font, no
 link), so that it reads the same offline, archived or mailed.
 """
@@ -151,7 +151,7 @@ def html_document(result, comparison=None, *, notes: Sequence[str] = ()) -> str:
 
 
 def figure_svg(result) -> str | None:
-    """The figure of a fit (:func:`~poromech.fitting.figure.plot_fit`) as inline SVG, or
+    """The figure of a fit (:func:`~poromech.plot.fits.plot_fit`) as inline SVG, or
     None without matplotlib.
 
     Drawn on a bare :class:`matplotlib.figure.Figure` (no pyplot state, no backend), its
@@ -164,7 +164,7 @@ def figure_svg(result) -> str | None:
         from matplotlib.figure import Figure
     except ImportError:  # pragma: no cover - matplotlib is a dependency of the plots
         return None
-    from poromech.fitting.figure import plot_fit
+    from poromech.plot.fits import plot_fit
 
     n = len(result.experiments)
     with matplotlib.rc_context({"svg.fonttype": "none", "font.size": 9}):

@@ -18,8 +18,9 @@ from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 
-from poromech import _validate, histories, units
-from poromech.histories import Ramp, RampHold, Sine, Table
+from poromech import _validate, units
+from poromech.problems import histories
+from poromech.problems.histories import Ramp, RampHold, Sine, Table
 
 __all__ = [
     "DRAINAGES",

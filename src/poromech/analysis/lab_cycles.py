@@ -5,7 +5,7 @@ sampled over whole periods; :func:`modulus_from_history` the dynamic modulus
 E* = -L sigma_1/delta_1 from a piston's displacement and reaction; :func:`simulate`
 runs the full nonlinear problem (:func:`poromech.solve` on a protocol) to its periodic
 steady state at each frequency, for ``dynamic_modulus(..., method="simulation")``
-(:mod:`poromech.cyclic`).
+(:mod:`poromech.analysis.cyclic`).
 """
 
 from __future__ import annotations
@@ -28,12 +28,12 @@ SIMULATION_RTOL = 1e-9
 def simulate(model, state, omega, a: float, drainage: str):
     """E*, the mean shift and the second harmonic from time integrations of the full problem.
 
-    ``state`` is the prestrained :class:`~poromech.cyclic.UniformState`, ``omega`` the
+    ``state`` is the prestrained :class:`~poromech.analysis.cyclic.UniformState`, ``omega`` the
     angular frequencies (an array), ``a`` the stroke [m]; one run per frequency: a ramp to
     the prestrain and a hold while it relaxes, then cycles until the transient has died,
     the harmonics taken over the last one.
     """
-    from poromech.protocols import Hold, Oscillate, Protocol, RampTo
+    from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo
     from poromech.solver import solve
 
     if not a > 0:

@@ -1,0 +1,8 @@
+"""The analysis built on solves: relaxation times (:mod:`~poromech.analysis.relaxation`),
+the dynamic modulus of cyclic tests (:mod:`~poromech.analysis.cyclic`) and the lab's
+cyclic test, its harmonics and its simulation (:mod:`~poromech.analysis.lab_cycles`).
+"""
+
+from poromech.analysis.relaxation import METHODS, Method, relaxation_time
+
+__all__ = ["METHODS", "Method", "relaxation_time"]

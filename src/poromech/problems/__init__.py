@@ -1,0 +1,43 @@
+"""The problems: what is imposed on the sample, and when (paper Secs. III-V).
+
+:mod:`~poromech.problems.slab` holds the paper's uniaxial problems, consolidation under a
+load or a displacement of the piston (:class:`Consolidation`) and fluid-driven
+deformation under a pressure drop or a flux (:class:`FluidDriven`);
+:mod:`~poromech.problems.histories` the loads' histories in time (:class:`Ramp`,
+:class:`RampHold`, :class:`Sine`, :class:`Table`); :mod:`~poromech.problems.protocols`
+the lab protocols that chain them (:class:`Protocol` of :class:`Step`, :class:`RampTo`,
+:class:`Hold`, :class:`Oscillate`).
+"""
+
+from poromech.problems.histories import Linear, Ramp, RampHold, Sine, Table
+from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Segment, Step
+from poromech.problems.slab import (
+    DRAINAGES,
+    PROBLEMS,
+    Consolidation,
+    FluidDriven,
+    History,
+    Loads,
+    Problem,
+)
+
+__all__ = [
+    "DRAINAGES",
+    "PROBLEMS",
+    "Consolidation",
+    "FluidDriven",
+    "History",
+    "Hold",
+    "Linear",
+    "Loads",
+    "Oscillate",
+    "Problem",
+    "Protocol",
+    "Ramp",
+    "RampHold",
+    "RampTo",
+    "Segment",
+    "Sine",
+    "Step",
+    "Table",
+]
