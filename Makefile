@@ -1,5 +1,5 @@
 # poromech: `make run` reproduces the paper (figures and report in out/),
-# `make test` runs lint and the whole test suite.
+# `make test` runs lint and the whole test suite on every core; `make test-fast` the quick loop.
 # Both create the virtual environment .venv when it is missing and install the package into it
 # (editable); they need only Python >= 3.11 with pip and venv.
 
@@ -17,11 +17,12 @@ TEST_STAMP := $(VENV)/.installed-test
 BENCH_STAMP := $(VENV)/.installed-bench
 DOCS_STAMP := $(VENV)/.installed-docs
 
-.PHONY: help run test lint format clean distclean docs
+.PHONY: help run test test-fast lint format clean distclean docs
 
 help:
 	@echo "make run        create .venv if needed, install poromech, reproduce the paper: poromech reproduce --out $(OUT)"
-	@echo "make test       create .venv if needed, install poromech[test,docs,bench], run ruff check and pytest"
+	@echo "make test       create .venv if needed, install poromech[test,docs,bench], run ruff check and pytest (all tests, every core)"
+	@echo "make test-fast  the same without the tests marked slow: the developers' loop"
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
 	@echo "make docs       install poromech[docs], build the documentation site into site/"
@@ -44,9 +45,14 @@ run: $(RUN_STAMP)
 	$(BIN)/poromech reproduce --out $(OUT)
 	@echo "The report is $(OUT)/report.html (open it in a browser; also $(OUT)/report.md)."
 
+# pytest-xdist spreads the tests over the cores (-n auto); --durations=15 names the slowest.
 test: $(TEST_STAMP)
 	$(BIN)/ruff check $(LINT_PATHS)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --durations=15
+
+test-fast: $(TEST_STAMP)
+	$(BIN)/ruff check $(LINT_PATHS)
+	$(BIN)/python -m pytest -n auto -m "not slow" -q
 
 $(DOCS_STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[docs]"

@@ -25,7 +25,7 @@ from poromech.laws import (
 )
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, SelfWeight
 from poromech.problems.histories import Ramp, RampHold, Sine, Table
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
@@ -134,6 +134,7 @@ __all__ = [
     "Ramp",
     "RampHold",
     "RampTo",
+    "SelfWeight",
     "Sine",
     "Solution",
     "SolverError",

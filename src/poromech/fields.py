@@ -60,7 +60,7 @@ def grid_coordinate(model, x, X):
     return x if model.exact else X
 
 
-def node_fields(model, zeta, phi, u_s, darcy, q) -> dict:
+def node_fields(model, zeta, phi, u_s, darcy, q, below=0.0) -> dict:
     """Every field at a set of nodes, from the porosity, displacement and Darcy flux there.
 
     Parameters
@@ -75,6 +75,10 @@ def node_fields(model, zeta, phi, u_s, darcy, q) -> dict:
     q : float or ndarray
         Total flux q = phi v_f + (1 - phi) v_s, uniform in space [m/s] (Eq. 31b);
         one per row of the fields.
+    below : float or ndarray
+        Under a body force, the force per unit area on the solid between each node and
+        the wall [Pa] (:mod:`poromech.problems.body_force`): the pore pressure is then
+        the excess over the hydrostatic, p = sigma' - sigma'(L) - below.
 
     Returns
     -------
@@ -92,7 +96,7 @@ def node_fields(model, zeta, phi, u_s, darcy, q) -> dict:
         "u_s": u_s,
         "sigma_xx": sigma,
         "sigma_yy": model.lateral_stress(phi),
-        "p": sigma - sigma[..., -1:],
+        "p": sigma - sigma[..., -1:] - below,
         "v_s": q - darcy,
         "v_f": q + (1.0 - phi) * darcy / phi,
     }

@@ -282,7 +282,7 @@ class Collocation:
         return self.K * self.f.diffusivity(u)[None, :]
 
     # --- observables ----------------------------------------------------------------
-    def fields(self, V: np.ndarray, W: np.ndarray, loads=None, U_s=None) -> dict:
+    def fields(self, V: np.ndarray, W: np.ndarray, loads=None, U_s=None, force=None) -> dict:
         """Every field of the states V (rows), with their Darcy fluxes W at the nodes.
 
         Returns the fields of :func:`poromech.fields.node_fields` on the nodes, one row
@@ -290,15 +290,24 @@ class Collocation:
         pressure_drop and load. ``loads`` are the applied loads, one per state; None under
         displacement control, where the load is the reaction, the effective stress at the
         free edge. The displacement u_s(X) = -int_X^L (v - 1) dX' (u_s(L) = 0,
-        delta = u_s(0)) is integrated from v unless given.
+        delta = u_s(0)) is integrated from v unless given. With a body force ``force``
+        (linear kinematics: :meth:`Lagrangian.body_force_of`), W are the potential's fluxes
+        -G_X, the Darcy flux is W - b, and the pore pressure is the excess over the
+        hydrostatic.
         """
         f = self.f
         V, W = np.atleast_2d(V), np.atleast_2d(W)
         U_s = -((V - 1.0) @ self.Q.T) if U_s is None else np.atleast_2d(U_s)
         zeta = self.cheb.X + U_s if f.exact else np.broadcast_to(self.cheb.X, V.shape)
         phi = f.phi_of_v(V)
+        below, weight = 0.0, 0.0
+        if force is not None:
+            m = f.model
+            W = W - float(force.drift(m, m.phi0))
+            below = force.per_length(m) * (f.length - self.cheb.X)
+            weight = float(force.weight(m))
         q = W[:, -1]  # at the wall v_s = 0: the total flux is the Darcy flux
-        out = fields.node_fields(f.model, zeta, phi, U_s, W, q)
+        out = fields.node_fields(f.model, zeta, phi, U_s, W, q, below)
         load = out["sigma_xx"][:, 0] if loads is None else np.asarray(loads, dtype=float)
         empty = np.empty((V.shape[0], 0))
         out.update(
@@ -306,7 +315,7 @@ class Collocation:
             X_faces=empty,
             delta=U_s[:, 0].copy(),
             flux=q.copy(),
-            pressure_drop=load - out["sigma_xx"][:, -1],
+            pressure_drop=load - out["sigma_xx"][:, -1] - weight,
             load=np.array(load, dtype=float),
         )
         return out

@@ -445,6 +445,7 @@ class _Recorder:
         self.col, self.loads = col, loads
         self.model, self.problem = model, problem
         self.aug = aug
+        self.force = col.f.body_force_of(problem)  # (a body force's drift and weight)
         self.checked = problem  # the problem the states are checked against (a segment's)
         self._slopes: list[np.ndarray] = []  # with sensitivities: (series, p, times) each
         self.times: list[float] = []
@@ -468,7 +469,8 @@ class _Recorder:
         applied = None if applied[0] is None else applied
         try:
             with np.errstate(all="ignore"):
-                batch = fields.gauged(self.problem, self.col.fields(V, W, applied, U_s))
+                batch = self.col.fields(V, W, applied, U_s, self.force)
+                batch = fields.gauged(self.problem, batch)
         except Exception as exc:  # a law that raises where the fields are made
             raise _raised(exc, times[0]) from exc
         failed = first_failure(self.model, self.checked, batch, times)
@@ -527,7 +529,7 @@ class _Recorder:
         """The load (applied, or the reaction) and delta of the state u at t."""
         V, W = self.col.states(u[None], [self.loads(t)])
         applied = self.loads.load(t)
-        row = self.col.fields(V, W, None if applied is None else [applied])
+        row = self.col.fields(V, W, None if applied is None else [applied], force=self.force)
         return float(row["load"][0]), float(row["delta"][0])
 
     def slopes(self) -> dict[str, np.ndarray]:

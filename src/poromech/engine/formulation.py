@@ -206,6 +206,10 @@ class Lagrangian:
         """
         loads = problem.at(t)
         if loads.displacement is not None:
+            if getattr(problem, "body_force", None) is not None:
+                raise ValueError(
+                    "a body force under displacement control is not available yet; impose the load"
+                )
             history = problem.displacement  # a plain function of time: its rate differenced
             if not hasattr(history, "rate"):
                 history = histories.piece(history, t, t, self.model.material.T_pe)
@@ -213,15 +217,39 @@ class Lagrangian:
             return Edges(None, None, loads.flux, rate)
         left = float(self.v_of_stress(loads.load, "load"))
         self._check_edge("free edge", left)
-        if loads.flux is not None:
-            return Edges(left, None, float(loads.flux))
+        force = self.body_force_of(problem)
+        if loads.flux is not None:  # (the potential carries the flux and the force's drift)
+            drift = 0.0 if force is None else float(force.drift(self.model, self.model.phi0))
+            return Edges(left, None, float(loads.flux) + drift)
         closed = pressure_drop_limit(self.model, loads.load, loads.pressure_drop)
         if closed is not None:
             raise ValueError(closed)
         wall = loads.load - loads.pressure_drop
-        right = float(self.v_of_stress(wall, "load - pressure_drop (the stress at the wall)"))
+        what = "load - pressure_drop (the stress at the wall)"
+        if force is not None:  # the wall carries the layer's weight too
+            wall -= float(force.weight(self.model))
+            what = "load - pressure_drop - the layer's weight (the stress at the wall)"
+        right = float(self.v_of_stress(wall, what))
         self._check_edge("wall", right)
         return Edges(left, right, None)
+
+    def body_force_of(self, problem):
+        """The problem's body force (:mod:`poromech.problems.body_force`), or None.
+
+        The engine takes one under linear kinematics, where its drift b of the Darcy flux
+        is uniform (k and 1 - phi frozen, Eq. 43a): it then enters through the edges
+        alone, the wall's stress carrying the layer's weight and an imposed flux the
+        drift, w = -G_X - b. Under the exact kinematics b varies with v and would enter
+        the interior equations: a ValueError names the finite volumes, which take it.
+        """
+        force = getattr(problem, "body_force", None)
+        if force is not None and self.model.exact:
+            raise ValueError(
+                f"the engine takes a body force under linear kinematics only (model "
+                f"{self.model.name!r} has exact kinematics); solve it with "
+                'method="finite-volume"'
+            )
+        return force
 
     def _check_edge(self, edge: str, v: float) -> None:
         """An edge value where the diffusivity vanishes (the tensile limit): a ValueError."""

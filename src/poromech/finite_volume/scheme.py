@@ -140,6 +140,15 @@ class FiniteVolume:
 
     model: Model
     grid: Grid
+    #: A force on the solid along +x (:mod:`poromech.problems.body_force`), or None.
+    body_force: object = None
+
+    def drift(self, phi):
+        """The body force's drift b(phi) of the Darcy flux, w = -(k/mu) d sigma'/dx - b
+        (0 without one)."""
+        if self.body_force is None:
+            return np.zeros_like(np.asarray(phi, dtype=float))
+        return self.body_force.drift(self.model, phi)
 
     @property
     def size(self) -> int:
@@ -273,17 +282,17 @@ class FiniteVolume:
         lam = g.weights
         phif = lam * phi[:-1] + (1.0 - lam) * phi[1:]
         sig = m.stress(phi)
-        wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing)
+        wf = -(m.k(phif) / mu) * np.diff(sig) / (ell * g.spacing) - self.drift(phif)
         # edge fluxes: w = -dG/dx from the cell averages of the Kirchhoff potential G
         if bc.w_left is None:
             edges = self._edges(bc, phi, g)
-            w0 = -edges[0][0] / ell
+            w0 = -edges[0][0] / ell - float(self.drift(bc.phi_left))
         else:  # imposed: the edge porosity does not enter
             if bc.flux is None:
                 raise ValueError("an imposed free-edge flux needs an imposed wall flux")
             edges, w0 = None, bc.w_left
         if bc.flux is None:
-            wn = q = edges[0][1] / ell
+            wn = q = edges[0][1] / ell - float(self.drift(bc.phi_right))
         else:
             wn = q = bc.flux
         ddelta = wn - w0
@@ -325,6 +334,9 @@ class FiniteVolume:
         # d w_f / d phi_left-cell and / d phi_right-cell (interior faces)
         dw_l = -(dkf * lam * dsig_diff - kf * dsig[:-1]) / (mu * d)
         dw_r = -(dkf * (1.0 - lam) * dsig_diff + kf * dsig[1:]) / (mu * d)
+        if self.body_force is not None:  # the drift at the faces
+            db = self.body_force.ddrift(m, phif)
+            dw_l, dw_r = dw_l - lam * db, dw_r - (1.0 - lam) * db
         # edge fluxes: sensitivities to the first/last two cells
         imposed = bc.w_left is not None  # the free edge's flux: then a constant
         if imposed:
@@ -375,12 +387,16 @@ class FiniteVolume:
         np.add.at(dd_row, ecols, d_dd)
         if exact:
             dphi_ddelta = phi / ell
-            dwn_x = fx.w_right / ell if bc.flux is None else 0.0
-            dw0_x = 0.0 if imposed else fx.w_left / ell
+            # (w = -dG/dz / ell - b: the gradient's part scales with 1/ell, the drift not)
+            b_left = 0.0 if imposed else float(self.drift(bc.phi_left))
+            b_right = float(self.drift(bc.phi_right)) if bc.flux is None else 0.0
+            dwn_x = (fx.w_right + b_right) / ell if bc.flux is None else 0.0
+            dw0_x = 0.0 if imposed else (fx.w_left + b_left) / ell
             d_dd_x = dwn_x - dw0_x
             d_q_x = dwn_x
             dF_x = np.empty(n + 1)
-            dF_x[1:-1] = phif * (d_q_x - omega * d_dd_x + g.rates) + (1.0 - phif) * wf / ell
+            wf_x = (wf + self.drift(phif)) / ell
+            dF_x[1:-1] = phif * (d_q_x - omega * d_dd_x + g.rates) + (1.0 - phif) * wf_x
             dF_x[0], dF_x[-1] = dw0_x, dwn_x
             jphi_v = np.bincount(rows_a, weights=vals_a * dphi_ddelta[cols_a], minlength=n)
             j_cd = jphi_v + (dF_x[:-1] - dF_x[1:])

@@ -96,9 +96,12 @@ class BoundaryData:
                 closed = pressure_drop_limit(m, loads.load, loads.pressure_drop)
                 if closed is not None:
                     raise ValueError(closed)
+                weight = _weight(m, self.problem)
                 phi_right = m.phi_of_stress(
-                    loads.load - loads.pressure_drop,
-                    "load - pressure_drop (the stress at the wall)",
+                    loads.load - loads.pressure_drop - weight,
+                    "load - pressure_drop (the stress at the wall)"
+                    if weight == 0.0
+                    else "load - pressure_drop - the layer's weight (the stress at the wall)",
                 )
         except ValueError as exc:
             raise LoadLimitError(str(exc), t) from None
@@ -151,7 +154,7 @@ def default_grid(
         and isinstance(problem.flux, int | float)
         and problem.flux == 0.0
     )
-    if sealed:
+    if sealed and getattr(problem, "body_force", None) is None:  # (a weight opens one there)
         return Grid(cells, grading, 4.0 * relax * T, sides="piston")
     return Grid(cells, grading, relax * T)
 
@@ -354,15 +357,16 @@ class System:
             flux = self.boundaries.flux
         else:
             flux = self.boundaries(t).flux
-        if flux is None or flux == 0.0:  # no flux: the wall's porosity is its cell's
-            return True
+        if flux is None or (flux == 0.0 and self.scheme.body_force is None):
+            return True  # no flux: the wall's porosity is its cell's
         y = self.imposed(t, y)
         bc = self.boundary(t, y)
         g = self.grid.geometry(t)
         n = self.grid.cells
         ell = self.scheme.length(y[n])
         phi_c = float(y[n - 1] / (ell * g.widths[-1]))
-        return wall_is_open(self.scheme, ell * (1.0 - g.centers[-1]), phi_c, bc.flux)
+        carried = bc.flux + float(self.scheme.drift(phi_c))  # (a body force's drift too)
+        return wall_is_open(self.scheme, ell * (1.0 - g.centers[-1]), phi_c, carried)
 
     def piston_open(self, t: float, y: np.ndarray) -> bool:
         """Under displacement control, whether a piston porosity drives the imposed rate."""
@@ -434,7 +438,11 @@ def semi_discretize(
         an initial state that is not a porosity per cell in (0, 1).
     """
     grid = default_grid(model, problem) if grid is None else grid
-    scheme = FiniteVolume(model, grid)
+    if problem.body_force is not None and problem.control == "displacement":
+        raise ValueError(
+            "a body force under displacement control is not available yet; impose the load"
+        )
+    scheme = FiniteVolume(model, grid, problem.body_force)
     boundaries = BoundaryData(model, problem)
     boundaries(0.0)  # loads past the limits at the start: an error before any work
     y0 = _initial_state(scheme, initial)
@@ -470,6 +478,12 @@ def _initial_state(fv: FiniteVolume, initial: State | None) -> np.ndarray:
     return y
 
 
+def _weight(model: Model, problem) -> float:
+    """The body force on the whole layer per unit area, W [Pa] (0 without one)."""
+    force = getattr(problem, "body_force", None)
+    return 0.0 if force is None else float(force.weight(model))
+
+
 def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: float) -> dict:
     """Fields on the N + 2 nodes (free edge, cell centres, wall) of the state y at time t.
 
@@ -487,7 +501,9 @@ def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: f
     if bc.flux is None:
         phi_wall = bc.phi_right
     else:
-        phi_wall = wall_porosity(fv, ell * (1.0 - g.centers[-1]), float(fx.phi[-1]), bc.flux)
+        phi_c = float(fx.phi[-1])  # (the drift taken at the last cell, over half a cell)
+        carried = bc.flux + float(fv.drift(phi_c))
+        phi_wall = wall_porosity(fv, ell * (1.0 - g.centers[-1]), phi_c, carried)
     phi = np.concatenate([[bc.phi_left], fx.phi, [phi_wall]])
     z0 = delta if m.exact else 0.0  # the grid lives on x (exact) or on X (linear)
     zeta = np.concatenate([[z0], z0 + ell * g.centers, [L]])
@@ -496,11 +512,12 @@ def reconstruct(fv: FiniteVolume, t: float, y: np.ndarray, bc: Boundary, load: f
     u = np.concatenate([[u_faces[0]], u_faces[1:] - 0.5 * strain, [0.0]])
     w_faces = np.concatenate([[fx.w_left], fx.w_face, [fx.w_right]])
     darcy = np.concatenate([[fx.w_left], 0.5 * (w_faces[:-1] + w_faces[1:]), [fx.w_right]])
-    if bc.flux is not None:
-        pressure_drop = load - float(m.stress(phi_wall))
-    else:
-        pressure_drop = load - float(m.stress(bc.phi_right))
-    out = fields.node_fields(m, zeta, phi, u, darcy, float(fx.q))
+    force = fv.body_force
+    weight = 0.0 if force is None else float(force.weight(m))
+    pressure_drop = load - float(m.stress(phi_wall)) - weight
+    X = fields.coordinates(m, zeta, u)[1]
+    below = 0.0 if force is None else force.per_length(m) * (L - X)  # the weight to the wall
+    out = fields.node_fields(m, zeta, phi, u, darcy, float(fx.q), below)
     out["x_faces"], out["X_faces"] = fields.coordinates(m, z0 + ell * g.faces, u_faces)
     out.update(delta=delta, flux=float(fx.q), pressure_drop=float(pressure_drop), load=float(load))
     return out

@@ -9,6 +9,7 @@ the lab protocols that chain them (:class:`Protocol` of :class:`Step`, :class:`R
 :class:`Hold`, :class:`Oscillate`).
 """
 
+from poromech.problems.body_force import BodyForce, SelfWeight
 from poromech.problems.histories import Linear, Ramp, RampHold, Sine, Table
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Segment, Step
 from poromech.problems.slab import (
@@ -24,6 +25,8 @@ from poromech.problems.slab import (
 __all__ = [
     "DRAINAGES",
     "PROBLEMS",
+    "BodyForce",
+    "SelfWeight",
     "Consolidation",
     "FluidDriven",
     "History",

@@ -20,6 +20,7 @@ import numpy as np
 
 from poromech import _validate, units
 from poromech.problems import histories
+from poromech.problems.body_force import BodyForce
 from poromech.problems.histories import Ramp, RampHold, Sine, Table
 
 __all__ = [
@@ -70,6 +71,14 @@ def _exactly_one(problem, a: str, b: str) -> None:
             object.__setattr__(problem, name, _validate.loading(name, value))
 
 
+def _check_body_force(body_force) -> None:
+    if body_force is not None and not isinstance(body_force, BodyForce):
+        raise ValueError(
+            f"body_force must be a body force such as poromech.SelfWeight(unit_weight) "
+            f"(or None), got {body_force!r}"
+        )
+
+
 @dataclass(frozen=True)
 class Consolidation:
     """Consolidation under an applied effective stress or an imposed displacement (Sec. IV).
@@ -101,15 +110,21 @@ class Consolidation:
     displacement : float, array or callable
         delta [m], or a history delta(t).
     drainage : {"both", "piston"}
+    body_force : BodyForce, optional
+        A force on the solid along +x, toward the wall: :class:`~poromech.SelfWeight`
+        for a layer under its own weight (:mod:`poromech.problems.body_force`); the
+        pore pressure is then the excess over the hydrostatic one. None: the paper's.
     """
 
     load: Loading | None = None
     displacement: Loading | None = None
     drainage: str = "both"
+    body_force: BodyForce | None = None
     name: ClassVar[str] = "consolidation"
 
     def __post_init__(self):
         _exactly_one(self, "load", "displacement")
+        _check_body_force(self.body_force)
         if self.drainage not in DRAINAGES:
             raise ValueError(
                 f"unknown drainage {self.drainage!r}; valid values are: {', '.join(DRAINAGES)}"
@@ -144,7 +159,7 @@ class Consolidation:
     def held_at(self, t: float) -> Consolidation:
         """The problem with its load (or displacement) held at its value at time t [s]."""
         loads = self.at(t)
-        return Consolidation(loads.load, loads.displacement, self.drainage)
+        return replace(self, load=loads.load, displacement=loads.displacement)
 
     def piece(self, t0: float, t1: float, scale: float = 1.0) -> Consolidation:
         """The problem with its histories replaced by their smooth pieces on [t0, t1]."""
@@ -177,15 +192,19 @@ class FluidDriven:
         q* [m/s].
     load : float, array or callable
         Effective stress sigma'* at the free edge [Pa]; 0 leaves it unconstrained.
+    body_force : BodyForce, optional
+        A force on the solid along +x (see :class:`Consolidation`).
     """
 
     pressure_drop: Loading | None = None
     flux: Loading | None = None
     load: Loading = 0.0
+    body_force: BodyForce | None = None
     name: ClassVar[str] = "fluid-driven"
 
     def __post_init__(self):
         _exactly_one(self, "pressure_drop", "flux")
+        _check_body_force(self.body_force)
         load = units.to_si("load", self.load)
         object.__setattr__(self, "load", _validate.loading("load", load))
 
@@ -204,7 +223,7 @@ class FluidDriven:
     def held_at(self, t: float) -> FluidDriven:
         """The problem with its loads held at their values at time t [s]."""
         loads = self.at(t)
-        return FluidDriven(loads.pressure_drop, loads.flux, loads.load)
+        return replace(self, pressure_drop=loads.pressure_drop, flux=loads.flux, load=loads.load)
 
     def piece(self, t0: float, t1: float, scale: float = 1.0) -> FluidDriven:
         """The problem with its histories replaced by their smooth pieces on [t0, t1]."""

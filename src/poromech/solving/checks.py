@@ -201,13 +201,16 @@ def _edges(model, problem, batch, times, k, tol):
         ),
     ]
     if getattr(problem, "imposed", None) == "pressure_drop":
-        wall = load - batch["pressure_drop"].reshape(k)
+        force = getattr(problem, "body_force", None)
+        weight = 0.0 if force is None else float(force.weight(model))
+        wall = load - batch["pressure_drop"].reshape(k) - weight
+        what = "load - pressure_drop" + (" - the layer's weight" if weight else "")
         out.append(
             (
                 ~(np.abs(sigma[:, -1] - wall) <= scale),
                 lambda i: (
                     f"the effective stress at the wall, {sigma[i, -1]:.12g} Pa, is not "
-                    f"load - pressure_drop = {wall[i]:.12g} Pa"
+                    f"{what} = {wall[i]:.12g} Pa"
                 ),
                 "integration",
             )
