@@ -42,6 +42,7 @@ from poromech.solving.options import (
     DEFAULT_RTOL,
     ENGINE,
     FINITE_VOLUME,
+    check_geometry,
     resolve,
 )
 from poromech.solving.record import make_solution
@@ -200,6 +201,7 @@ def solve(
         compiled=compiled,
     )
     method, tol = options.method, options.tol
+    check_geometry(problem, method)
     if initial is not None and not isinstance(initial, State):  # (either method)
         raise ValueError(
             f"initial must be a poromech.State (e.g. solution.final_state), got "

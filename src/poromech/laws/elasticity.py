@@ -22,6 +22,7 @@ import numpy as np
 from scipy.special import lambertw
 
 from poromech._validate import distinct
+from poromech.laws import principal
 from poromech.laws._parameters import shape_parameter
 
 #: Iteration cap and tolerance of the generic numerical inverse.
@@ -95,6 +96,10 @@ class LinearElastic:
     def dstress(self, J, material):
         return material.M / np.asarray(J, dtype=float) ** 2
 
+    def principal_stresses(self, stretches, material):
+        """The 3-D law (:func:`poromech.laws.principal.linear_elastic`)."""
+        return principal.linear_elastic(np.asarray(stretches, dtype=float), material)
+
     def J_of_stress(self, s, material):
         """Inverse of :meth:`stress`: J = 1/(1 - s/M), for s < M."""
         s = np.asarray(s, dtype=float)
@@ -146,6 +151,10 @@ class Hencky:
     def dstress(self, J, material):
         J = np.asarray(J, dtype=float)
         return material.M * (1.0 - np.log(J)) / J**2
+
+    def principal_stresses(self, stretches, material):
+        """The 3-D law (:func:`poromech.laws.principal.hencky`)."""
+        return principal.hencky(np.asarray(stretches, dtype=float), material)
 
     def J_of_stress(self, s, material):
         """Inverse of :meth:`stress` via the Lambert W function (Eq. 38)."""
@@ -229,6 +238,10 @@ class NeoHookean:
         G, lam = self.shear_modulus(material), material.Lambda
         return G * (1.0 + 1.0 / J**2) + lam * (1.0 - np.log(J)) / J**2
 
+    def principal_stresses(self, stretches, material):
+        """The 3-D law (:func:`poromech.laws.principal.neo_hookean`)."""
+        return principal.neo_hookean(np.asarray(stretches, dtype=float), material)
+
 
 @dataclass(frozen=True)
 class HolmesMowElasticity:
@@ -304,6 +317,10 @@ class HolmesMowElasticity:
         J = np.asarray(J, dtype=float)
         e = J - 1.0 / J
         return 0.5 * material.M * self._factor(J) * (1.0 + 1.0 / J**2 + 2.0 * self.beta * e * e)
+
+    def principal_stresses(self, stretches, material):
+        """The 3-D law (:func:`poromech.laws.principal.holmes_mow`)."""
+        return principal.holmes_mow(self.beta, np.asarray(stretches, dtype=float), material)
 
 
 def invert_stress(law: Elasticity, s, material):

@@ -10,6 +10,7 @@ the lab protocols that chain them (:class:`Protocol` of :class:`Step`, :class:`R
 """
 
 from poromech.problems.body_force import BodyForce, SelfWeight
+from poromech.problems.geometry import SLAB, Geometry, Slab
 from poromech.problems.histories import Linear, Ramp, RampHold, Sine, Table
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Segment, Step
 from poromech.problems.slab import (
@@ -25,8 +26,11 @@ from poromech.problems.slab import (
 __all__ = [
     "DRAINAGES",
     "PROBLEMS",
+    "SLAB",
     "BodyForce",
+    "Geometry",
     "SelfWeight",
+    "Slab",
     "Consolidation",
     "FluidDriven",
     "History",

@@ -21,6 +21,7 @@ import numpy as np
 from poromech import _validate, units
 from poromech.problems import histories
 from poromech.problems.body_force import BodyForce
+from poromech.problems.geometry import SLAB, Geometry
 from poromech.problems.histories import Ramp, RampHold, Sine, Table
 
 __all__ = [
@@ -121,6 +122,7 @@ class Consolidation:
     drainage: str = "both"
     body_force: BodyForce | None = None
     name: ClassVar[str] = "consolidation"
+    geometry: ClassVar[Geometry] = SLAB
 
     def __post_init__(self):
         _exactly_one(self, "load", "displacement")
@@ -201,6 +203,7 @@ class FluidDriven:
     load: Loading = 0.0
     body_force: BodyForce | None = None
     name: ClassVar[str] = "fluid-driven"
+    geometry: ClassVar[Geometry] = SLAB
 
     def __post_init__(self):
         _exactly_one(self, "pressure_drop", "flux")

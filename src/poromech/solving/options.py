@@ -83,6 +83,15 @@ class OptionError(ValueError):
         self.option, self.value = option, value
 
 
+def check_geometry(problem, method: str) -> None:
+    """A ValueError unless ``method`` takes the problem's geometry (today: the slab)."""
+    geometry = getattr(problem, "geometry", None)
+    if geometry is not None and geometry.metric != 0:
+        raise ValueError(
+            f"method {method!r} solves the slab only, not the {geometry.name} of {problem!r}"
+        )
+
+
 def canonical(method: str | None) -> str | None:
     """``method`` by its current name (None stays None), or a ValueError naming the choices."""
     if method is None or method in METHODS:
