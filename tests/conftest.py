@@ -31,12 +31,14 @@ def _raise_on_floating_point_errors():
         np.seterr(**old)
 
 
+#: The test clusters: two worker processes, the dashboard on a free port (none to collide on).
+CLUSTER = dict(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0")
+
+
 @pytest.fixture(scope="module")
 def cluster():
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as lc:
+    with distributed.LocalCluster(**CLUSTER) as lc:
         yield lc
 
 
@@ -51,13 +53,5 @@ def client(cluster):
 @pytest.fixture
 def fresh_client():
     distributed = pytest.importorskip("distributed")
-    with (
-        distributed.LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-        ) as lc,
-        distributed.Client(lc) as c,
-    ):
+    with distributed.LocalCluster(**CLUSTER) as lc, distributed.Client(lc) as c:
         yield c
