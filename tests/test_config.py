@@ -548,7 +548,7 @@ def test_cli_run_of_a_run_file_matches_execute(capsys, tmp_path):
 def test_cli_run_of_the_init_template_with_a_ramp(capsys, tmp_path):
     path = tmp_path / "study.toml"
     assert cli_run(capsys, "init", path)[0] == 0
-    text = path.read_text(encoding="utf-8").replace("cells = 200 ", "cells = 30  ")
+    text = path.read_text(encoding="utf-8")
     text = text.replace('count = 100, first = "10 ms"', 'count = 5, first = "1 s"')
     path.write_text(text, encoding="utf-8")
     code, out, err = cli_run(capsys, "run", path, "--no-progress")

@@ -95,18 +95,18 @@ t_end = "20 s"          # final time, > 0 (default: the poroelastic time
 # times spaced "linear" from 0 to t_end
 # (default: spacing = "log", count = 200, first = 1e-4 t_end).
 times = { spacing = "log", count = 100, first = "10 ms" }
-method = "finite-volume"  # the paper's moving grid (the default), or "engine":
-                        # the engine (Chebyshev collocation), to an accuracy `tol`
-cells = 200             # finite-volume cells, >= 3 (default 500)
-rtol = 1e-6             # relative tolerance of the time integration, > 0 (default 1e-6)
-atol = 1e-8             # absolute tolerance, in porosity (and L for delta), > 0
-                        # (default 1e-8)
-# With method = "engine", instead of cells, rtol and atol:
-#   tol = 1e-6          # the accuracy asked of delta, q, the pressure drop and the
-#                       # load, relative, in [1e-10, 1e-2] (default 1e-6); the engine
-#                       # chooses its settings and writes its error estimate
+method = "engine"       # the engine (the default, as for every entry point):
+                        # Chebyshev collocation, to an accuracy `tol`
+tol = 1e-6              # the accuracy asked of delta, q, the pressure drop and the
+                        # load, relative, in [1e-10, 1e-2] (default 1e-6); the engine
+                        # chooses its settings and writes its error estimate
 # or, for experts and without an estimate, rtol and atol (atol in units of J) and
 #   nodes = 64          # the Chebyshev intervals, in [2, 512] (default: the engine's)
+# With method = "finite-volume" (the paper's moving grid), instead of tol:
+#   cells = 200         # finite-volume cells, >= 3 (default 500)
+#   rtol = 1e-6         # relative tolerance of the time integration, > 0 (default 1e-6)
+#   atol = 1e-8         # absolute tolerance, in porosity (and L for delta), > 0
+#                       # (default 1e-8)
 
 [output]
 # File names relative to the folder of this file (default: named after it).

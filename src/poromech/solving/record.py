@@ -8,10 +8,12 @@ import numpy as np
 
 from poromech.results import Solution
 
-__all__ = ["FIELD_NAMES", "make_solution"]
+__all__ = ["FACE_NAMES", "FIELD_NAMES", "make_solution"]
 
-#: The profiles and series a solution holds at each output time (its faces aside).
+#: The profiles and series a solution holds at each output time (its faces aside), and
+#: the positions of a solution's cell faces.
 FIELD_NAMES = Solution.profile_names + Solution.series_names
+FACE_NAMES = Solution.face_names
 
 
 def make_solution(

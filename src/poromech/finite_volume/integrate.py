@@ -1,0 +1,243 @@
+"""The finite volumes' time integration (paper Secs. IV.B, V.B, App. C): :func:`integrate`.
+
+The method (:func:`~poromech.finite_volume.semi_discretize`) turns a model and a problem
+into a stiff system of ODEs, integrated here by the method of lines with scipy's
+variable-order, variable-step BDF method and the system's analytic sparse Jacobian, so
+that the cost of a step grows linearly with the number of cells. Step sizes are chosen by
+error control alone: the jump of the boundary values at t = 0+ is taken in steps that
+start tiny and grow with the sqrt(t) boundary layers, with no tuning by the caller. The
+run is restarted at every corner of the loading's histories (and at each segment of a
+protocol), never across one; the shared step loop (:mod:`poromech.solving.stepping`)
+records the outputs, checks every recorded state and locates failures.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from poromech.finite_volume.restart import is_grid_solution, solid_volume, state_of
+from poromech.finite_volume.system import System, default_grid, semi_discretize
+from poromech.problems import Protocol
+from poromech.solving.checks import SOLID_TOL, StateCheckError, check_state
+from poromech.solving.options import (
+    DEFAULT_ATOL,
+    DEFAULT_CELLS,
+    DEFAULT_GRADING,
+    DEFAULT_RTOL,
+    FINITE_VOLUME,
+)
+from poromech.solving.record import FACE_NAMES, FIELD_NAMES, make_solution
+from poromech.solving.stepping import (
+    Failure,
+    LawNotFinite,
+    ModelRaised,
+    SolverError,
+    guarded,
+    progress_bar,
+    step,
+)
+
+__all__ = ["FiniteVolumes", "integrate"]
+
+
+class FiniteVolumes:
+    """The finite volumes as a method of :func:`poromech.solve`
+    (:class:`poromech.solving.contract.Method`)."""
+
+    name = FINITE_VOLUME
+
+    def run(self, model, problem, t_end, t_eval, options, initial, progress):
+        return integrate(model, problem, t_end, t_eval, options, initial, progress)
+
+    def state(self, solution, row: int = -1):
+        return state_of(solution, row)
+
+    def solid_volume(self, solution):
+        return solid_volume(solution)
+
+    def owns(self, solution) -> bool:
+        return is_grid_solution(solution)
+
+
+def integrate(model, problem, t_end, t_eval, options, initial=None, progress=False):
+    """Integrate ``problem`` on the moving grid; arguments as the contract's ``run``
+    (:mod:`poromech.solving.contract`): ``options`` holds cells, grading, relax, rtol
+    and atol (None: the defaults)."""
+    cells = DEFAULT_CELLS if options.cells is None else options.cells
+    grading = DEFAULT_GRADING if options.grading is None else options.grading
+    relax = options.relax
+    rtol = DEFAULT_RTOL if options.rtol is None else options.rtol
+    atol = DEFAULT_ATOL if options.atol is None else options.atol
+    cuts = sorted({t for t in problem.breakpoints if 0.0 < t < t_end})
+    spans = list(zip([0.0, *cuts], [*cuts, t_end], strict=True))
+    plan = problem.plan() if isinstance(problem, Protocol) else None
+    first = problem
+    if plan is not None:  # from rest (or the initial state): no load, the edge where it is
+        first = plan.problem(*spans[0], 0.0, 0.0 if initial is None else float(initial.delta))
+    grid = default_grid(model, problem, cells, grading, relax)
+    system = semi_discretize(model, first, grid, initial=initial)
+    # the solid volume: to round-off under load control, to the tolerance under displacement
+    displaced = isinstance(problem, Protocol) or problem.control == "displacement"
+    record = _Recorder(system, problem, max(SOLID_TOL, 100 * rtol) if displaced else SOLID_TOL)
+    from scipy.integrate import BDF  # here, not at import: scipy.integrate is slow to import
+
+    bar = progress_bar(t_end) if progress else None
+    y = system.y0
+    integrator = None
+    piece = system
+    try:
+        if t_eval is None or t_eval[0] == 0.0:  # the start, as the first span's system sees it
+            record.system = system if plan is not None else system.restrict(*spans[0])
+            record.add(0.0, system.y0)
+        for t0, t1 in spans:  # restarted at every corner of the histories, never across one
+            if plan is None:
+                piece = system.restrict(t0, t1)
+            elif t0 > 0.0:  # the next segment, from the state reached
+                row = piece.fields(t0, y)
+                piece = system.with_problem(plan.problem(t0, t1, row["load"], row["delta"]))
+            record.system = piece
+            record.count(integrator)
+            integrator = None
+            _check_start(piece, t0, y)
+            integrator = BDF(
+                guarded(piece.fun),
+                t0,
+                y,
+                t1,
+                rtol=rtol,
+                atol=atol * system.scale,
+                jac=guarded(piece.jac),
+            )
+            stall = _Stall(t0, t_end)
+            while integrator.status == "running":
+                step(integrator, piece, record, t_eval)
+                stall.check(integrator, piece)
+                if bar is not None:
+                    bar.update(integrator.t - bar.n)
+            y = integrator.y
+    except Failure as exc:
+        partial = record.solution(integrator, "failed: " + exc.cause, success=False)
+        raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
+    except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
+        exc.partial = record.solution(integrator, "interrupted", success=False)
+        when = 0.0 if integrator is None else integrator.t
+        exc.add_note(f"solve interrupted at t = {when:.6g}")
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    return record.solution(integrator, "the integration reached t_end", success=True)
+
+
+#: A run has stalled when STALL_STEPS steps advance it by less than STALL_FRACTION of t_end.
+STALL_STEPS = 2000
+STALL_FRACTION = 1e-9
+
+
+class _Stall:
+    """Stops an integration that crawls (steps ever smaller, far from any limit scipy checks)."""
+
+    def __init__(self, t0: float, t_end: float):
+        self.count, self.since, self.t_end = 0, t0, t_end
+
+    def check(self, integrator, system) -> None:
+        self.count += 1
+        if self.count < STALL_STEPS:
+            return
+        t = integrator.t
+        if t - self.since < STALL_FRACTION * self.t_end:
+            found = system.explain(t, integrator.y)
+            why = f"; {found[0]}" if found is not None else ""
+            raise Failure(
+                f"the integration stalled: {STALL_STEPS} steps advanced it by only "
+                f"{t - self.since:.3g} s (last step {integrator.step_size:.3g} s){why}",
+                t,
+                "integration" if found is None else found[1],
+            )
+        self.count, self.since = 0, t
+
+
+def _check_start(system: System, t0: float, y: np.ndarray) -> None:
+    """The rates at the start of a span are finite, or the run fails there, located and
+    explained (a switch of a protocol no porosity at the piston can follow, a law raising)."""
+    try:
+        f0 = guarded(system.fun)(t0, y)
+    except ModelRaised as exc:
+        inner = exc.exc
+        raise Failure(
+            f"evaluating the model raised {type(inner).__name__}: {inner}", t0, "model"
+        ) from inner
+    if not np.all(np.isfinite(f0)):
+        found = system.explain(t0, y)
+        cause, kind = (
+            found
+            if found is not None
+            else ("the rates of the state are not finite at the start of this span", "integration")
+        )
+        raise Failure(cause + " (at the start of a span of the loading)", t0, kind)
+
+
+class _Recorder:
+    """Collects the output times and the fields of the states there."""
+
+    def __init__(self, system: System, problem, solid_tol: float = SOLID_TOL):
+        self.system = system
+        self.problem = problem
+        self.solid_tol = solid_tol
+        self.counts = np.zeros(3, dtype=int)  # nfev, njev, nlu of the integrators done
+        self.times: list[float] = []
+        self.rows: list[dict[str, np.ndarray | float]] = []
+
+    def add(self, t: float, y: np.ndarray) -> None:
+        """Record the fields at t, after checking them: no result is returned unchecked."""
+        try:
+            row = self.system.fields(t, y)
+            check_state(self.system.model, self.system.problem, row, t, self.solid_tol)
+        except StateCheckError as exc:
+            raise Failure(exc.cause, t, exc.kind) from None
+        except LawNotFinite as exc:
+            raise Failure(str(exc), t, "model") from None
+        self.times.append(t)
+        self.rows.append(row)
+
+    def step(self, integrator, t_eval) -> None:
+        """Record the outputs of the step just taken: all steps, or the t_eval inside it."""
+        t_old, t_new = integrator.t_old, integrator.t
+        if t_eval is None:
+            self.add(t_new, integrator.y)
+            return
+        inside = t_eval[(t_eval > t_old) & (t_eval <= t_new)]
+        if inside.size:
+            dense = integrator.dense_output()
+            for t in inside:
+                self.add(float(t), dense(t) if t < t_new else integrator.y)
+
+    def until(self, t_eval, t_old: float, t_fail: float, dense) -> None:
+        """Record the outputs of a failing step that come before the failure (dense output)."""
+        if t_eval is not None:
+            for t in t_eval[(t_eval > t_old) & (t_eval < t_fail)]:
+                self.add(float(t), dense(t))
+
+    def count(self, integrator) -> None:
+        """Add the evaluations of an integrator that is done."""
+        if integrator is not None:
+            self.counts += (integrator.nfev, integrator.njev, integrator.nlu)
+
+    def solution(self, integrator, message: str, success: bool):
+        keys = FIELD_NAMES + FACE_NAMES
+        n = self.system.grid.cells
+        data = {k: np.array([row[k] for row in self.rows]) for k in keys} if self.rows else None
+        return make_solution(
+            self.system.model,
+            self.problem,
+            self.times,
+            data,
+            nodes=n + 2,
+            faces=n + 1,
+            success=success,
+            message=message,
+            nfev=int(self.counts[0] + (integrator.nfev if integrator else 0)),
+            njev=int(self.counts[1] + (integrator.njev if integrator else 0)),
+            nlu=int(self.counts[2] + (integrator.nlu if integrator else 0)),
+            method=FINITE_VOLUME,
+        )
