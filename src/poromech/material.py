@@ -16,6 +16,31 @@ from poromech import _validate, units
 
 #: Drained Poisson ratio used when neither Lambda nor poisson is given.
 DEFAULT_POISSON = 0.25
+#: The open range of each parameter a material is given by (its one owner: run files and
+#: fits read it). Lambda's, (-M/2, M), follows from the Poisson ratio's.
+RANGES = {
+    "phi0": (0.0, 1.0),
+    "M": (0.0, np.inf),
+    "k0": (0.0, np.inf),
+    "mu": (0.0, np.inf),
+    "L": (0.0, np.inf),
+    "area": (0.0, np.inf),
+    "poisson": (-1.0, 0.5),
+}
+
+
+def describe_range(name: str) -> str:
+    """A parameter's range as the error messages write it: "in (0, 1)", "> 0"."""
+    lo, hi = RANGES[name]
+    if hi == np.inf:
+        return f"> {lo:g}"
+    return f"in ({lo:g}, {'1/2' if hi == 0.5 else f'{hi:g}'})"
+
+
+def in_range(name: str, value: float) -> bool:
+    """Whether ``value`` lies in the open range of parameter ``name``."""
+    lo, hi = RANGES[name]
+    return bool(lo < value < hi)
 
 
 @dataclass(frozen=True)
@@ -78,7 +103,7 @@ class Material:
         if self.area is not None:
             area = _validate.positive("area", units.to_si("area", self.area))
             object.__setattr__(self, "area", area)
-        _validate.in_open_interval("phi0", self.phi0, 0.0, 1.0)
+        _validate.in_open_interval("phi0", self.phi0, *RANGES["phi0"])
         for name in ("M", "k0", "mu", "L"):
             object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
         object.__setattr__(self, "phi0", float(self.phi0))
@@ -89,7 +114,7 @@ class Material:
             )
         if self.Lambda is None:
             nu = DEFAULT_POISSON if poisson is None else poisson
-            nu = _validate.in_open_interval("poisson", nu, -1.0, 0.5)
+            nu = _validate.in_open_interval("poisson", nu, *RANGES["poisson"])
             object.__setattr__(self, "Lambda", self.M * nu / (1.0 - nu))
         else:
             lam = _validate.finite("Lambda", self.Lambda)

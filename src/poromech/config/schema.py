@@ -16,9 +16,11 @@ from typing import Any, NamedTuple
 
 from poromech import units
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters
+from poromech.material import RANGES, describe_range, in_range
 from poromech.models import MODELS
 from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Ramp, Table
 from poromech.problems.protocols import Hold, Protocol, RampTo, Step
+from poromech.units import SI_UNITS
 
 #: Default output times: t = 0 and this many log-spaced times from FIRST_TIME t_end to t_end.
 DEFAULT_TIMES = 200
@@ -56,19 +58,13 @@ CHOICES: dict[str, tuple[str, ...]] = {
 }
 
 #: The SI units of the loads.
-LOAD_UNITS = {"load": "Pa", "pressure_drop": "Pa", "flux": "m/s", "displacement": "m"}
+LOAD_UNITS = {name: SI_UNITS[name] for name in ("load", "pressure_drop", "flux", "displacement")}
 
 #: The ranges of the material parameters: name -> (rule in words, test).
 MATERIAL_RULES = {
-    "phi0": ("in (0, 1)", lambda v: 0 < v < 1),
-    "M": ("> 0", lambda v: v > 0),
-    "k0": ("> 0", lambda v: v > 0),
-    "mu": ("> 0", lambda v: v > 0),
-    "L": ("> 0", lambda v: v > 0),
-    "area": ("> 0", lambda v: v > 0),
-    "poisson": ("in (-1, 1/2)", lambda v: -1 < v < 0.5),
-    "Lambda": ("", None),
-}
+    name: (describe_range(name), lambda v, name=name: in_range(name, v)) for name in RANGES
+}  # (the material's own ranges, :data:`poromech.material.RANGES`)
+MATERIAL_RULES["Lambda"] = ("", None)
 
 
 class Issue(NamedTuple):

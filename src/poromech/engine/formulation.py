@@ -129,7 +129,7 @@ class Lagrangian:
         phi0 = self.model.phi0
         phi = np.asarray(phi, dtype=float)
         if self.exact:
-            return (1.0 - phi0) / (1.0 - phi)
+            return self.model.J_of_phi(phi)
         return 1.0 + (phi - phi0) / (1.0 - phi0)
 
     def phi_of_v(self, v):
@@ -137,7 +137,7 @@ class Lagrangian:
         phi0 = self.model.phi0
         v = np.asarray(v, dtype=float)
         if self.exact:
-            return 1.0 - (1.0 - phi0) / v
+            return self.model.phi_of_J(v)
         return phi0 + (1.0 - phi0) * (v - 1.0)
 
     def v_of_stress(self, s, name: str = "stress"):

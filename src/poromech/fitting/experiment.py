@@ -39,14 +39,8 @@ OBSERVABLES = ("delta", "load", "flux", "pressure_drop")
 #: A CSV header: a name and, in brackets, its unit (``delta [mm]``); no brackets means SI.
 HEADER = re.compile(r"^\s*(?P<name>[A-Za-z_]\w*)\s*(?:\[(?P<unit>[^\]]*)\])?\s*$")
 #: The SI unit of each measured quantity and load (pint expressions).
-SI_UNITS = {
-    "t": "s",
-    "delta": "m",
-    "load": "Pa",
-    "flux": "m/s",
-    "pressure_drop": "Pa",
-    "displacement": "m",
-}
+SI_UNITS = {name: units.SI_UNITS[name] for name in ("t", "load", "flux", "pressure_drop")}
+SI_UNITS.update(delta=units.FIELDS["delta"][0], displacement=units.SI_UNITS["displacement"])
 #: The names a column of a data file may have.
 COLUMNS = ("t", *OBSERVABLES, "displacement", "sigma")
 

@@ -21,18 +21,12 @@ from typing import Literal
 import numpy as np
 
 from poromech import units
+from poromech.material import RANGES
 
 __all__ = ["FreeParameter", "apply", "free_parameters"]
 
 #: The material's parameters that can be fitted, and their natural (open) ranges.
-MATERIAL_RANGES = {
-    "phi0": (0.0, 1.0),
-    "M": (0.0, math.inf),
-    "k0": (0.0, math.inf),
-    "mu": (0.0, math.inf),
-    "L": (0.0, math.inf),
-    "poisson": (-1.0, 0.5),
-}
+MATERIAL_RANGES = {name: RANGES[name] for name in ("phi0", "M", "k0", "mu", "L", "poisson")}
 #: Fitted in log space.
 LOG_PARAMETERS = ("M", "k0", "mu", "L")
 #: How far inside an open range a fitted value is kept (relative to the range's width).
