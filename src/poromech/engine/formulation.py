@@ -219,8 +219,10 @@ class Lagrangian:
         self._check_edge("free edge", left)
         force = self.body_force_of(problem)
         if loads.flux is not None:  # (the potential carries the flux and the force's drift)
-            drift = 0.0 if force is None else float(force.drift(self.model, self.model.phi0))
-            return Edges(left, None, float(loads.flux) + drift)
+            flux = float(loads.flux)
+            if force is not None:
+                flux += float(force.drift(self.model, self.model.phi0))
+            return Edges(left, None, flux)
         closed = pressure_drop_limit(self.model, loads.load, loads.pressure_drop)
         if closed is not None:
             raise ValueError(closed)
