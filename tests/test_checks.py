@@ -90,14 +90,20 @@ def test_the_solid_check_follows_the_tolerance_under_displacement_control(monkey
         pm.solve(KKC, pm.Consolidation(-0.1), 1.0, t_eval=[0.5, 1.0], cells=40)
 
 
-def test_a_crawling_integration_stops_with_its_own_error(monkeypatch):
-    # a run whose steps stop advancing it is stopped, located, with what it computed
-    from poromech import solver
+@pytest.mark.parametrize(
+    ("settings", "method"),
+    [({"cells": 20}, "finite-volume"), ({"method": "engine", "rtol": 1e-6}, "engine")],
+)
+def test_a_crawling_integration_stops_with_its_own_error(monkeypatch, settings, method):
+    # a run whose steps stop advancing it is stopped by the shared driver, located, with what
+    # it computed, whichever the method
+    from poromech.solving import driver
 
-    monkeypatch.setattr(solver, "STALL_STEPS", 5)
-    monkeypatch.setattr(solver, "STALL_FRACTION", 1.0)  # five steps short of t_end: stalled
+    monkeypatch.setattr(driver, "STALL_STEPS", 5)
+    monkeypatch.setattr(driver, "STALL_FRACTION", 1.0)  # five steps short of t_end: stalled
     with pytest.raises(pm.SolverError, match="the integration stalled: 5 steps") as err:
-        pm.solve(KKC, pm.Consolidation(-0.3), 1.0, cells=20)
+        pm.solve(KKC, pm.Consolidation(-0.3), 1.0, **settings)
     assert 0.0 < err.value.t < 1.0 and err.value.partial.t.size >= 5
-    monkeypatch.setattr(solver, "STALL_FRACTION", 1e-12)
-    assert pm.solve(KKC, pm.Consolidation(-0.3), 1.0, cells=20).success
+    assert err.value.partial.method == method
+    monkeypatch.setattr(driver, "STALL_FRACTION", 1e-12)
+    assert pm.solve(KKC, pm.Consolidation(-0.3), 1.0, **settings).success

@@ -526,7 +526,7 @@ def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
         pm.solve(m, pm.Consolidation(-0.5), 1.0, times, method="engine")
     partial = info.value.partial
     assert not partial.success and partial.t.size > 0 and partial.t[-1] < 1.0
-    assert any("solve interrupted after t = " in n for n in info.value.__notes__)
+    assert any("solve interrupted at t = " in n for n in info.value.__notes__)
 
 
 def test_an_impermeable_wall_stays_open_under_a_law_without_a_tension_limit():

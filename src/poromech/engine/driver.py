@@ -17,7 +17,7 @@ histories.
 
 Up to ``MAX_LANDINGS`` output times are hit exactly (the integrator is restarted
 at each one, keeping its last step size); failures are located on the dense
-output by :func:`poromech.solver`'s step, as for the finite volumes.
+output by the shared driver (:mod:`poromech.solving.driver`), as for the finite volumes.
 """
 
 from __future__ import annotations
@@ -43,17 +43,10 @@ from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.problems.protocols import Protocol
 from poromech.solving.checks import CLOSING_RATIO, first_failure
+from poromech.solving.driver import drive, steps
 from poromech.solving.options import ENGINE
 from poromech.solving.record import FIELD_NAMES, make_solution
-from poromech.solving.stepping import (
-    Failure,
-    LoadLimitError,
-    ModelRaised,
-    SolverError,
-    guarded,
-    progress_bar,
-    step,
-)
+from poromech.solving.stepping import Failure, LoadLimitError, ModelRaised, SolverError, guarded
 
 __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "NODE_CHOICES", "solve_lagrangian"]
 
@@ -121,8 +114,9 @@ def solve_lagrangian(
     aug = None if variants is None else Augmented(variants, model, problem, col, loads)
     record = _Recorder(col, loads, model, problem, aug)
     record.checked = first
-    bar = progress_bar(t_end, progress if isinstance(progress, str) else None) if progress else None
-    try:
+
+    def march(bar):
+        nonlocal col, loads
         u, t = (np.ones(col.size), 0.0) if initial is None else (v0[1:-1].copy(), 0.0)
         if (t_eval is None or t_eval[0] == 0.0) and initial is None:
             record.add_initial()
@@ -151,7 +145,7 @@ def solve_lagrangian(
         span_problem = first
         for s0, s1 in spans:
             if s0 > 0.0 and plan is not None:  # a protocol's next segment, from the state
-                span_problem = plan.problem(s0, s1, *record.reached(u, s0))
+                span_problem = plan.problem(s0, s1, *record.load_and_delta(u, s0))
                 loads = _Loads(f, span_problem)
                 try:
                     kind = edge_kind(f.edges(span_problem, s0))
@@ -171,33 +165,13 @@ def solve_lagrangian(
                     record.add(t_out, u_out)
                 u = record.last_u
                 record.flush()  # the loads of the next phase are another piece's
-        record.flush()  # (a run that ends within the early layers has no phase after them)
-    except Failure as exc:
-        failure = exc
-        try:  # a state recorded before the failure may have failed its checks first
-            record.flush()
-        except Failure as earlier:
-            failure = earlier
-        except Exception:  # noqa: BLE001  (the states not yet made are dropped)
-            pass
-        partial = record.solution("failed: " + failure.cause, success=False)
-        error = SolverError(failure.cause, failure.t, partial, failure.kind)
+
+    try:
+        solution = drive(march, record, t_end, progress)
+    except SolverError as error:
         if aug is not None:
             error.slopes = record.slopes()
-        raise error from failure.__cause__
-    except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
-        try:
-            record.flush()
-        except Exception:  # noqa: BLE001  (the states not yet made are dropped)
-            pass
-        exc.partial = record.solution("interrupted", success=False)
-        last = record.times[-1] if record.times else 0.0
-        exc.add_note(f"solve interrupted after t = {last:.6g}")
         raise
-    finally:
-        if bar is not None:
-            bar.close()
-    solution = record.solution("the integration reached t_end", success=True)
     return solution if aug is None else (solution, record.slopes())
 
 
@@ -234,12 +208,9 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
                     record.count(integrator)
                     h = integrator.step_size
                 integrator = _integrator(system, t_a, u, target, rtol, atol, h, outs is not None)
-            while integrator.status == "running":
-                step(integrator, system, _Sink(), None)
+            for _ in steps(integrator, system, _Sink(), None, t_b, bar):
                 if outs is None and integrator.t < target:
                     yield integrator.t, integrator.y
-                if bar is not None:
-                    bar.update(integrator.t - bar.n)
             t_a, u = integrator.t, integrator.y
             record.last_u = u
             if outs is None or target in outs:
@@ -252,16 +223,13 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
 def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
     integrator = _integrator(system, t_a, u, t_b, rtol, atol, None)
     try:
-        while integrator.status == "running":
-            step(integrator, system, _Sink(), None)
+        for _ in steps(integrator, system, _Sink(), None, t_b, bar):
             t_old, t_new = integrator.t_old, integrator.t
             inside = outs[(outs > t_old) & (outs <= t_new)]
             if inside.size:
                 dense = integrator.dense_output()
                 for t in inside:
                     yield float(t), (dense(t) if t < t_new else integrator.y)
-            if bar is not None:
-                bar.update(integrator.t - bar.n)
     finally:
         record.count(integrator)
     record.last_u = integrator.y
@@ -455,6 +423,11 @@ class _Recorder:
         #: (t, the state or None, its loads, None or its fields' (v, w, u_s) rows if known)
         self._pending: list[tuple[float, np.ndarray | None, _Loads, tuple | None]] = []
 
+    @property
+    def reached(self) -> float:
+        """The time the run has reached: its last recorded output's."""
+        return self.times[-1] if self.times else 0.0
+
     def count(self, integrator) -> None:
         """Add the work of an integrator that has finished (or failed)."""
         self.nfev += integrator.nfev
@@ -525,7 +498,7 @@ class _Recorder:
             V, W, U_s = (np.concatenate([e, x]) for e, x in zip(early, (V, W, U_s), strict=True))
             self._rows(times, V, W, U_s, loads)
 
-    def reached(self, u: np.ndarray, t: float) -> tuple[float, float]:
+    def load_and_delta(self, u: np.ndarray, t: float) -> tuple[float, float]:
         """The load (applied, or the reaction) and delta of the state u at t."""
         V, W = self.col.states(u[None], [self.loads(t)])
         applied = self.loads.load(t)

@@ -19,6 +19,7 @@ from poromech.finite_volume.restart import is_grid_solution, solid_volume, state
 from poromech.finite_volume.system import System, default_grid, semi_discretize
 from poromech.problems import Protocol
 from poromech.solving.checks import SOLID_TOL, StateCheckError, check_state
+from poromech.solving.driver import drive, steps
 from poromech.solving.options import (
     DEFAULT_ATOL,
     DEFAULT_CELLS,
@@ -27,15 +28,7 @@ from poromech.solving.options import (
     FINITE_VOLUME,
 )
 from poromech.solving.record import FACE_NAMES, FIELD_NAMES, make_solution
-from poromech.solving.stepping import (
-    Failure,
-    LawNotFinite,
-    ModelRaised,
-    SolverError,
-    guarded,
-    progress_bar,
-    step,
-)
+from poromech.solving.stepping import Failure, LawNotFinite, ModelRaised, guarded
 
 __all__ = ["FiniteVolumes", "integrate"]
 
@@ -81,14 +74,11 @@ def integrate(model, problem, t_end, t_eval, options, initial=None, progress=Fal
     record = _Recorder(system, problem, max(SOLID_TOL, 100 * rtol) if displaced else SOLID_TOL)
     from scipy.integrate import BDF  # here, not at import: scipy.integrate is slow to import
 
-    bar = progress_bar(t_end) if progress else None
-    y = system.y0
-    integrator = None
-    piece = system
-    try:
+    def march(bar):
         if t_eval is None or t_eval[0] == 0.0:  # the start, as the first span's system sees it
             record.system = system if plan is not None else system.restrict(*spans[0])
             record.add(0.0, system.y0)
+        y, piece = system.y0, system
         for t0, t1 in spans:  # restarted at every corner of the histories, never across one
             if plan is None:
                 piece = system.restrict(t0, t1)
@@ -96,8 +86,7 @@ def integrate(model, problem, t_end, t_eval, options, initial=None, progress=Fal
                 row = piece.fields(t0, y)
                 piece = system.with_problem(plan.problem(t0, t1, row["load"], row["delta"]))
             record.system = piece
-            record.count(integrator)
-            integrator = None
+            record.start(None)
             _check_start(piece, t0, y)
             integrator = BDF(
                 guarded(piece.fun),
@@ -108,53 +97,12 @@ def integrate(model, problem, t_end, t_eval, options, initial=None, progress=Fal
                 atol=atol * system.scale,
                 jac=guarded(piece.jac),
             )
-            stall = _Stall(t0, t_end)
-            while integrator.status == "running":
-                step(integrator, piece, record, t_eval)
-                stall.check(integrator, piece)
-                if bar is not None:
-                    bar.update(integrator.t - bar.n)
+            record.start(integrator)
+            for _ in steps(integrator, piece, record, t_eval, t_end, bar):
+                pass
             y = integrator.y
-    except Failure as exc:
-        partial = record.solution(integrator, "failed: " + exc.cause, success=False)
-        raise SolverError(exc.cause, exc.t, partial, exc.kind) from exc.__cause__
-    except KeyboardInterrupt as exc:  # Ctrl-C: what was computed goes with the interrupt
-        exc.partial = record.solution(integrator, "interrupted", success=False)
-        when = 0.0 if integrator is None else integrator.t
-        exc.add_note(f"solve interrupted at t = {when:.6g}")
-        raise
-    finally:
-        if bar is not None:
-            bar.close()
-    return record.solution(integrator, "the integration reached t_end", success=True)
 
-
-#: A run has stalled when STALL_STEPS steps advance it by less than STALL_FRACTION of t_end.
-STALL_STEPS = 2000
-STALL_FRACTION = 1e-9
-
-
-class _Stall:
-    """Stops an integration that crawls (steps ever smaller, far from any limit scipy checks)."""
-
-    def __init__(self, t0: float, t_end: float):
-        self.count, self.since, self.t_end = 0, t0, t_end
-
-    def check(self, integrator, system) -> None:
-        self.count += 1
-        if self.count < STALL_STEPS:
-            return
-        t = integrator.t
-        if t - self.since < STALL_FRACTION * self.t_end:
-            found = system.explain(t, integrator.y)
-            why = f"; {found[0]}" if found is not None else ""
-            raise Failure(
-                f"the integration stalled: {STALL_STEPS} steps advanced it by only "
-                f"{t - self.since:.3g} s (last step {integrator.step_size:.3g} s){why}",
-                t,
-                "integration" if found is None else found[1],
-            )
-        self.count, self.since = 0, t
+    return drive(march, record, t_end, progress)
 
 
 def _check_start(system: System, t0: float, y: np.ndarray) -> None:
@@ -185,6 +133,7 @@ class _Recorder:
         self.problem = problem
         self.solid_tol = solid_tol
         self.counts = np.zeros(3, dtype=int)  # nfev, njev, nlu of the integrators done
+        self.integrator = None  # the current span's
         self.times: list[float] = []
         self.rows: list[dict[str, np.ndarray | float]] = []
 
@@ -218,12 +167,26 @@ class _Recorder:
             for t in t_eval[(t_eval > t_old) & (t_eval < t_fail)]:
                 self.add(float(t), dense(t))
 
-    def count(self, integrator) -> None:
-        """Add the evaluations of an integrator that is done."""
-        if integrator is not None:
-            self.counts += (integrator.nfev, integrator.njev, integrator.nlu)
+    def start(self, integrator) -> None:
+        """The integrator of the next span (None before it is made): the work of the one
+        before it is added to the counts."""
+        done = self.integrator
+        if done is not None:
+            self.counts += (done.nfev, done.njev, done.nlu)
+        self.integrator = integrator
 
-    def solution(self, integrator, message: str, success: bool):
+    @property
+    def reached(self) -> float:
+        """The time the run has reached: the current integrator's."""
+        if self.integrator is not None:
+            return float(self.integrator.t)
+        return self.times[-1] if self.times else 0.0
+
+    def flush(self) -> None:
+        """The fields are made (and checked) as the states are recorded: nothing pending."""
+
+    def solution(self, message: str, success: bool):
+        integrator = self.integrator
         keys = FIELD_NAMES + FACE_NAMES
         n = self.system.grid.cells
         data = {k: np.array([row[k] for row in self.rows]) for k in keys} if self.rows else None

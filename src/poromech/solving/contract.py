@@ -1,8 +1,11 @@
 """The contract every method of :func:`poromech.solve` implements.
 
 A method turns a model and a problem into a discretised system and integrates it between
-the output times, recording the fields of its states and locating its failures; it then
-says what its solutions carry that the results cannot know alone. :mod:`poromech.solver`
+the output times, recording the fields of its states its own way (a
+:class:`~poromech.solving.driver.Recorder`); the one driver (:func:`poromech.solving.driver.drive`
+and :func:`~poromech.solving.driver.steps`) owns the step loop, stall detection, progress,
+failures and interrupts for every method. A method then says what its solutions carry that
+the results cannot know alone. :mod:`poromech.solver`
 keeps the one table of methods by name (:data:`poromech.solver.METHODS`) and dispatches to
 it; adding a method is adding an entry.
 
