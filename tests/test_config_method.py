@@ -226,8 +226,8 @@ def test_poromech_run_of_a_run_file_on_the_engine_says_so(capsys, tmp_path):
 
 def test_the_templates_engine_settings_are_valid():
     text = config.template()
-    assert 'method = "finite-volume"' in text and "#   tol = 1e-6 " in text
-    assert "#   nodes = 64 " in text
+    assert 'method = "engine"' in text and "\ntol = 1e-6 " in text
+    assert "#   nodes = 64 " in text and "#   cells = 200 " in text
     run = 'method = "engine"\ntimes = { spacing = "log", count = 100, first = "10 ms" }\n'
     head = text[: text.index("[run]")]
     engine = config.loads(head + "[run]\n" + run + "tol = 1e-6\n")
@@ -236,3 +236,10 @@ def test_the_templates_engine_settings_are_valid():
     assert expert.solve_options() == {
         "method": "engine", "rtol": 1e-6, "atol": 1e-8, "nodes": 64
     }  # fmt: skip
+
+
+@pytest.mark.parametrize("value", ["[]", "{}", "3", "true"])
+def test_a_method_of_the_wrong_type_is_a_run_file_error(value):
+    # (a list once reached the alias table and raised TypeError: unhashable type)
+    with pytest.raises(config.RunFileError, match=r"run.method = .*expected one of engine"):
+        config.loads(f"[material]\nphi0 = 0.5\n[run]\nmethod = {value}\n")

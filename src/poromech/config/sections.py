@@ -433,7 +433,7 @@ def _method_settings(c: Checker, t: dict) -> dict:
     out: dict[str, Any] = dict.fromkeys(("method", "tol", "cells", "nodes", "rtol", "atol"))
     issues = len(c.issues)
     method = t.get("method")
-    if method in ALIASES:
+    if isinstance(method, str) and method in ALIASES:
         method = canonical(method)
     if method is not None:
         method = c.choice("run.method", method, METHODS)
