@@ -1,5 +1,6 @@
 """Suite-wide test settings.
 
+* the tests' folder is on sys.path, for the helpers the folders share.
 * numpy floating-point trouble (invalid values, division by zero, overflow)
   raises ``FloatingPointError`` in every test instead of passing silently as
   a NaN or an inf; code that expects such values must say so with
@@ -13,11 +14,17 @@
 """
 
 import os
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 os.environ["MPLBACKEND"] = "Agg"
+
+# The tests mirror the packages, one folder each; their shared helpers (browser.py, user_laws.py,
+# make_engine_reference.py) and data/ stay here, at the root of the tests.
+sys.path.insert(0, str(Path(__file__).parent))
 
 FP_ERRORS = {"invalid": "raise", "divide": "raise", "over": "raise", "under": "ignore"}
 

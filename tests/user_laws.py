@@ -1,4 +1,4 @@
-"""A user's stress law for the tests, written as a user would write it.
+"""Users' laws for the tests, written as a user would write them.
 
 A plain (not frozen) dataclass cannot be hashed, so the engine caches nothing made from it
 (its similarity layers, the node choice): the tests that use it run the uncached paths.
@@ -22,3 +22,18 @@ class NeoHookean:
 
     def dstress(self, J, material):
         return 0.5 * material.M * (1.0 + 1.0 / np.asarray(J, dtype=float) ** 2)
+
+
+@dataclass(frozen=True)
+class ExponentialPermeability:
+    """k = k0 exp(beta (phi - phi0)/(1 - phi0)); beta is the law's own shape parameter."""
+
+    beta: float = 3.0
+
+    def k(self, phi, material):
+        phi = np.asarray(phi, dtype=float)
+        phi0 = material.phi0
+        return material.k0 * np.exp(self.beta * (phi - phi0) / (1.0 - phi0))
+
+    def dk(self, phi, material):
+        return self.beta / (1.0 - material.phi0) * self.k(phi, material)

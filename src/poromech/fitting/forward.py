@@ -20,7 +20,7 @@ coordinates. Three ways:
   (:func:`poromech.solver.sensitivities`): the sensitivity equations integrated with the
   state in one run for all such parameters (their explicit derivatives, of the laws at a
   fixed state, central differences over :data:`SENSITIVITY_STEP`); measured within 2e-7 of
-  converged differences of whole runs (tests/test_sensitivity.py).
+  converged differences of whole runs (tests/engine/test_sensitivity.py).
 * **Finite differences** as the fallback (runs on the finite volumes; protocols; the
   length L; a sensitivity run that fails), and for steady tests: a forward difference
   with a step matched to the accuracy of the forward model, sqrt(rtol) in the fitted

@@ -8,6 +8,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_sweep import STEADY_AXES, USER_AXES, collide, expected_poly, poly
 
 from poromech.linear import linear_solution
 from poromech.material import Material
@@ -16,7 +17,6 @@ from poromech.problems import Consolidation, FluidDriven
 from poromech.steady import max_values, steady_state
 from poromech.sweep import TASKS, Dynamics, Outcome, Relaxation, Steady, sweep, task_key
 from poromech.sweep.tasks import evaluate, resolve_task
-from test_sweep import STEADY_AXES, USER_AXES, collide, expected_poly, poly
 
 MODELS3 = STEADY_AXES["model"]
 

@@ -9,7 +9,7 @@ states, the uniform Darcy flux of Eq. D2. Random run files (structure and values
 never raise anything but ``RunFileError``.
 
 The examples per test are few in CI (the ``ci`` profile, a few seconds each); run
-them longer with ``HYPOTHESIS_PROFILE=long python -m pytest tests/test_properties.py``.
+them longer with ``HYPOTHESIS_PROFILE=long python -m pytest tests/project/test_properties.py``.
 """
 
 import math

@@ -1,6 +1,6 @@
 """The documentation site in a real browser, offline: every equation is typeset.
 
-The site is built with ``mkdocs build --strict`` (as tests/test_docs.py builds
+The site is built with ``mkdocs build --strict`` (as tests/project/test_docs.py builds
 it) into a temporary folder, once for this module, and each page is opened from
 disk in headless Chromium whose every request off this machine is aborted
 (tests/browser.py). On each page, MathJax (copied into the site from the docs
@@ -29,7 +29,7 @@ import pytest
 
 from browser import is_local, offline_browser, offline_page, unavailable
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 PAGES = sorted(p for p in DOCS.rglob("*.md") if not {"_griffe", "_hooks"} & set(p.parts))
 # The issue's limit on the docs build (seconds).

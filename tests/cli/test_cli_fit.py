@@ -2,7 +2,7 @@
 
 The data are made by poromech at known parameters plus seeded noise, written as a lab
 would (minutes and micrometres in the headers): a creep test of a gel drained through the
-piston (30 points, fitted on 30 cells as in tests/test_fit.py, so that each transient fit
+piston (30 points, fitted on 30 cells as in tests/fitting/test_fit.py, so that each transient fit
 takes about a second) and a permeation test (steady: exact states, fast), for the model
 ranking and the profile intervals. The printed numbers are checked against the truth and
 against the library's own fit of the same data, and the written files against what they

@@ -10,7 +10,7 @@ import pytest
 
 import poromech
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 # Run in a fresh interpreter: other tests import matplotlib into this one.
 IMPORT_PROBE = """

@@ -346,7 +346,7 @@ def test_fields_are_consistent():
 
 
 def test_user_defined_laws_work_in_the_dynamics():
-    from test_steady import ExponentialPermeability  # a law poromech does not ship
+    from user_laws import ExponentialPermeability  # a law poromech does not ship
 
     m = pm.Model(pm.Material(), pm.laws.NeoHookean(), ExponentialPermeability(3.0))
     problem = pm.FluidDriven(pressure_drop=0.4)

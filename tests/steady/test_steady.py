@@ -21,6 +21,7 @@ from poromech.material import Material
 from poromech.models import Model, model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.steady import CLOSED_FORMS, closed_form, max_values, steady_state
+from user_laws import ExponentialPermeability
 
 EXACT = ("nonlinear-k0", "nonlinear-kKC", "intermediate-k0", "intermediate-kKC")
 ALL = ("linear", *EXACT)
@@ -30,21 +31,6 @@ FIELDS = ("x", "X", "phi", "J", "u_s", "sigma_xx", "sigma_yy", "p")
 # --- laws without closed forms -----------------------------------------------------------------
 # The shipped neo-Hookean law (no J_of_stress, so poromech inverts it numerically) and a
 # user-defined law the library does not ship: an exponential in the Eulerian strain.
-
-
-@dataclass(frozen=True)
-class ExponentialPermeability:
-    """k = k0 exp(beta (phi - phi0)/(1 - phi0)); beta is the law's own shape parameter."""
-
-    beta: float = 3.0
-
-    def k(self, phi, material):
-        phi = np.asarray(phi, dtype=float)
-        phi0 = material.phi0
-        return material.k0 * np.exp(self.beta * (phi - phi0) / (1.0 - phi0))
-
-    def dk(self, phi, material):
-        return self.beta / (1.0 - material.phi0) * self.k(phi, material)
 
 
 def user_models(phi0=0.4):

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from test_sweep import USER_AXES, expected_poly, interrupt_once, poly
 
 from poromech.models import model
 from poromech.problems import Consolidation
@@ -26,7 +27,6 @@ from poromech.sweep import (
 )
 from poromech.sweep.store import atomic_write
 from poromech.sweep.tasks import evaluate
-from test_sweep import USER_AXES, expected_poly, interrupt_once, poly
 
 
 def calls(log: Path) -> list[str]:

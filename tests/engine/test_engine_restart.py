@@ -10,7 +10,7 @@ import poromech as pm
 from poromech.engine import Lagrangian
 from poromech.engine.restart import initial_profile
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parents[1]))
 from make_engine_reference import series_errors  # noqa: E402
 
 TIGHT = dict(rtol=1e-9, atol=1e-11)

@@ -24,7 +24,7 @@ from poromech.display.table import DIGITS, MAX_FIGURE_POINTS, thin
 from poromech.laws import Hencky
 from poromech.problems import Ramp, Table
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TUTORIAL = ROOT / "examples" / "tutorial.md"
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "wbr"}
 EVIL = "<script>alert('x')</script>"

@@ -14,7 +14,7 @@ from poromech.problems import Consolidation, FluidDriven, Ramp, Table
 from poromech.solver import SolverError, solve
 from poromech.steady import max_values
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 # a small, quick study in laboratory units
 SMALL = """

@@ -13,16 +13,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-
-from poromech.sweep import (
-    DaskExecutor,
-    Executor,
-    ProcessExecutor,
-    SerialExecutor,
-    sweep,
-)
-from poromech.sweep.executors import default_workers, executor_for
-from poromech.sweep.tasks import evaluate
 from test_sweep import (
     STEADY_AXES,
     USER_AXES,
@@ -33,6 +23,16 @@ from test_sweep import (
     interrupt_once,
     poly,
 )
+
+from poromech.sweep import (
+    DaskExecutor,
+    Executor,
+    ProcessExecutor,
+    SerialExecutor,
+    sweep,
+)
+from poromech.sweep.executors import default_workers, executor_for
+from poromech.sweep.tasks import evaluate
 
 
 def sleep_or_interrupt(a, pids):

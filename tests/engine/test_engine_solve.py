@@ -15,7 +15,7 @@ from poromech.engine.chebyshev import Chebyshev
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.similarity import EdgeLayer
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parents[1]))
 from make_engine_reference import (  # noqa: E402
     CELLS,
     OUT,
@@ -265,7 +265,7 @@ def test_fields_are_consistent():
     np.testing.assert_allclose(q, np.broadcast_to(sol.flux[:, None], q.shape), atol=1e-12)
     assert np.all(sol.v_s[:, -1] == 0.0)  # the wall does not move
     assert sol.delta[0] == 0.0 and sol.success and sol.nfev > 0
-    state = sol.final_state  # its intervals as cells (tests/test_engine_restart.py)
+    state = sol.final_state  # its intervals as cells (tests/engine/test_engine_restart.py)
     assert state.delta == sol.delta[-1] and state.phi.size == sol.x.shape[1] - 1
 
 
@@ -508,7 +508,7 @@ def test_ctrl_c_in_the_lagrangian_method_keeps_what_was_computed(monkeypatch):
     from poromech.engine.collocation import Collocation
 
     monkeypatch.setattr(fast_radau, "usable", lambda system: False)  # the numpy steps call rhs (the
-    # compiled integrator's own Ctrl-C: tests/test_compiled.py)
+    # compiled integrator's own Ctrl-C: tests/engine/test_compiled.py)
     calls = {"n": 0}
     for name in ("rhs", "rhs_stages"):
         real = getattr(Collocation, name)

@@ -22,7 +22,7 @@ import pytest
 
 import poromech
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 PAGES = sorted(p for p in DOCS.rglob("*.md") if "_griffe" not in p.parts)
 

@@ -50,7 +50,7 @@ def server():
     pytest.importorskip("bokeh")
     port = free_port()
     env = dict(os.environ)
-    src = str(Path(__file__).resolve().parents[1] / "src")
+    src = str(Path(__file__).resolve().parents[2] / "src")
     env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
     proc = subprocess.Popen(
         [sys.executable, "-m", "poromech", "explore", "--port", str(port), "--no-browser"],
@@ -216,7 +216,7 @@ def test_the_benchmark_measures_in_this_browser(chromium):
     import importlib.util
     import math
 
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_explore.py"
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_explore.py"
     spec = importlib.util.spec_from_file_location("bench_explore", path)
     bench = importlib.util.module_from_spec(spec)
     sys.modules["bench_explore"] = bench

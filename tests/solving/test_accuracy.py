@@ -11,7 +11,7 @@ import pytest
 import poromech as pm
 from poromech.solving import accuracy
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parents[1]))
 from make_engine_reference import OUT, PHI0S, TIMES, cases, key, series_errors  # noqa: E402
 
 REFERENCE = json.loads(OUT.read_text())
