@@ -493,7 +493,7 @@ def test_run_on_the_engine_with_expert_settings_and_the_default_method(capsys, t
     assert expected.x.shape[-1] == 25  # 24 intervals: N + 1 nodes
     text = " ".join(out.split())
     assert "on the engine (24 Chebyshev intervals) with rtol = 1e-07 and atol = 1e-08:" in text
-    # --method finite-volume is the default: the same run, on the same cells
+    # --cells without --method chooses the finite volumes: the same run as --method finite-volume
     for extra, name in (([], "default.nc"), (["--method", "finite-volume"], "fv.nc")):
         code, out, err = run(capsys, "run", *common, "--cells", "40", *extra, "--out",
                              str(tmp_path / name))  # fmt: skip

@@ -660,6 +660,7 @@ def _table_file(points: list[tuple[float, float]]) -> str:
     )
 
 
+@pytest.mark.slow
 def test_a_long_table_is_checked_in_one_pass_and_its_first_bad_point_named():
     """100,001 points (once quadratic: minutes); a load past the limit at t = 900 s is named."""
     n = 100_001

@@ -23,6 +23,9 @@ from browser import offline_browser, offline_page
 from poromech.explore import controls as ctl
 from poromech.explore import scripts, views
 
+# Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
+pytestmark = pytest.mark.slow
+
 #: How long the server and the page may take to come up [s] (generous: CI shares its cores).
 START_TIMEOUT = 60.0
 #: How long one change may take to show [ms] (generous, as above; the figures are benchmarked).

@@ -9,6 +9,9 @@ import pytest
 
 from poromech.solver import solve
 
+# Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
+pytestmark = pytest.mark.slow
+
 BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
 
 

@@ -22,6 +22,9 @@ import pytest
 
 import poromech
 
+# Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 PAGES = sorted(p for p in DOCS.rglob("*.md") if "_griffe" not in p.parts)

@@ -29,6 +29,9 @@ import pytest
 
 from browser import is_local, offline_browser, offline_page, unavailable
 
+# Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 PAGES = sorted(p for p in DOCS.rglob("*.md") if not {"_griffe", "_hooks"} & set(p.parts))

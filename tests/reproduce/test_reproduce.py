@@ -25,6 +25,9 @@ from poromech.reproduce import FIGURES, PHI0, compute, consolidation_tau_closed_
 from poromech.reproduce.settings import FIG4_TIMES, FIG9_TIMES, PROFILE_LEVELS, RUN_LEVEL, THREE
 from poromech.steady import steady_state
 
+# Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def reproduction(tmp_path_factory):

@@ -150,6 +150,7 @@ def test_the_command_line_just_past_the_largest_steady_flux(capsys, tmp_path):
 # --- the largest pressure drop (Eq. E2) ---------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_near_the_largest_pressure_drop_both_methods_converge():
     """0.99 dp_max (nonlinear-kKC): the wall porosity 0.0041, where the permeability nearly
     vanishes. The finite volumes converge at first order there (measured 0.99 over 400, 800,
@@ -196,6 +197,7 @@ def test_a_pressure_drop_that_grows_past_its_limit_stops_there(method):
 # --- the compressive limit: the porosity and the permeability vanish at the free edge ------------
 
 
+@pytest.mark.slow
 def test_consolidation_near_the_compressive_limit_converges_in_both_methods():
     """Kozeny-Carman at sigma'*/M = -1.38, phi0 = 0.5 (the pores close at -ln 4 = -1.3863;
     the edge porosity 0.0019, its diffusivity 1.7e-7 of the relaxed one). delta(2 T_pe) once
@@ -236,6 +238,7 @@ def test_a_compression_that_grows_past_the_limit_stops_there(method):
 # --- the tensile limit: Hencky's stiffness vanishes at sigma' = M/e ------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "fraction, fv_order",
     [(0.99, (1.5, 2.2)), (1 - 2.0**-52, (0.8, 1.2))],  # the last: one float below M/e

@@ -492,6 +492,7 @@ def test_near_the_largest_steady_flux_the_answer_converges_and_past_it_the_wall_
     assert np.all(np.isfinite(info.value.partial.pressure_drop))
 
 
+@pytest.mark.slow
 def test_consolidation_near_the_compressive_limit_converges():
     """Regression: Kozeny-Carman at sigma'*/M = -1.38 (phi0 = 0.5), where the edge porosity is
     near zero and D vanishes there: delta(2 T_pe) once grew with the cells from 6e-6 to 6e-4.
