@@ -133,14 +133,16 @@ def engine_run(rtol, atol, nodes, ref, repeat=REPEAT, integrator="numpy") -> Run
     m, problem = case()
 
     def run():  # the numpy integrators (the compiled intervals: bench_kernels.py)
-        saved, driver.INTEGRATOR = driver.INTEGRATOR, integrator
-        try:
+        if integrator == "numpy":
             return pm.solve(
                 m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol, nodes=nodes,
                 compiled=False,
             )  # fmt: skip
-        finally:
-            driver.INTEGRATOR = saved
+        # scipy's Radau is the driver's cross-check integrator: the driver called directly
+        return driver.solve_lagrangian(
+            m, problem, T_END, np.asarray(T_EVAL, dtype=float), nodes=nodes, rtol=rtol,
+            atol=atol, compiled=False, integrator=integrator,
+        )  # fmt: skip
 
     sol = run()  # warm: the similarity layer is cached per model and edge value
     seconds = _common.best_time(run, repeat)

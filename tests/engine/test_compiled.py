@@ -200,7 +200,7 @@ def _started(kind_problem, y0, h):
     e = loads(0.0)
     col = Collocation(f, 16, edge_kind(e))
     system = driver._System(col, loads)
-    args = (system, 0.0, y0, 1.0, 1e-6, 1e-8, h)
+    args = ("numpy", system, 0.0, y0, 1.0, 1e-6, 1e-8, h)
     numpy = driver._integrator(*args)
     fast = driver._integrator(*args, whole=True)
     assert isinstance(fast, fast_radau.CompiledRadau) and isinstance(numpy, radau.RadauIIA)
@@ -307,10 +307,14 @@ def test_the_numpy_integrator_where_the_compiled_one_does_not_apply(monkeypatch,
         t_eval = None
     elif case == "displacement":
         problem = pm.Consolidation(displacement=pm.RampHold(0.05, ramp_time=0.1))
-    else:
-        monkeypatch.setattr(driver, "INTEGRATOR", "scipy")
     counted = _Counted(monkeypatch)
-    sol = pm.solve(m, problem, 1.0, t_eval, method="engine", rtol=1e-5, **options)
+    if case == "scipy":  # the cross-check integrator of the engine's driver
+        sol = driver.solve_lagrangian(
+            m, problem, 1.0, np.asarray(t_eval), rtol=1e-5, atol=1e-8, compiled=True,
+            integrator="scipy",
+        )  # fmt: skip
+    else:
+        sol = pm.solve(m, problem, 1.0, t_eval, method="engine", rtol=1e-5, **options)
     assert sol.success and not counted.compiled
 
 

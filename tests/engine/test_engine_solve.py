@@ -480,15 +480,14 @@ def test_radau_iia_solves_an_index_1_dae_with_a_mass_matrix():
 
 
 def test_the_numpy_and_scipy_integrators_agree():
-    from poromech.engine import driver
+    from poromech.engine.driver import solve_lagrangian
 
     m, problem = pm.model("intermediate-kKC"), pm.FluidDriven(flux=0.05, load=-0.2)
     ours = lagrangian(m, problem, 1.0, TIMES, rtol=1e-9, atol=1e-11)
-    saved, driver.INTEGRATOR = driver.INTEGRATOR, "scipy"
-    try:
-        theirs = lagrangian(m, problem, 1.0, TIMES, rtol=1e-9, atol=1e-11)
-    finally:
-        driver.INTEGRATOR = saved
+    theirs = solve_lagrangian(
+        m, problem, 1.0, np.asarray(TIMES), rtol=1e-9, atol=1e-11, integrator="scipy"
+    )
+    assert ours.method == theirs.method == "engine"
     np.testing.assert_allclose(ours.delta, theirs.delta, rtol=1e-8)
     np.testing.assert_allclose(ours.phi, theirs.phi, atol=1e-8)
 

@@ -173,7 +173,9 @@ def test_the_engine_benchmark_times_its_contenders_in_one_process(tmp_path):
     dense = bench.dense_run(ref, coarse)
     assert 1e-6 < dense.error.max() < 1e-2 and dense.nfev > 0 and dense.seconds > 0
     engine = bench.engine_run(1e-5, 1e-7, 32, ref, repeat=1)
-    res = dict(engine=[engine], default=default, scipy=[engine], fv=[dense], dense=dense)
+    scipy = bench.engine_run(1e-5, 1e-7, 32, ref, repeat=1, integrator="scipy")
+    assert scipy.steps > 0 and scipy.error.max() < 1e-3 and "scipy's Radau" in scipy.label
+    res = dict(engine=[engine], default=default, scipy=[scipy], fv=[dense], dense=dense)
     bench.plot(res, tmp_path / "wp.png")
     assert (tmp_path / "wp.png").stat().st_size > 1000
 

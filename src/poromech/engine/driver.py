@@ -50,9 +50,12 @@ from poromech.solving.stepping import Failure, LoadLimitError, ModelRaised, Solv
 
 __all__ = ["DEFAULT_NODES", "INTERACTION_TOL", "NODE_CHOICES", "solve_lagrangian"]
 
-#: The time integrator: "numpy" (:class:`~poromech.engine.radau.RadauIIA`, its stages in one
-#: call) or "scipy" (:class:`scipy.integrate.Radau`); the same method and step control.
-INTEGRATOR = "numpy"
+#: The time integrators, the argument ``integrator`` of :func:`solve_lagrangian`: "numpy"
+#: (:class:`~poromech.engine.radau.RadauIIA`, its stages in one call; compiled as
+#: :mod:`~poromech.engine.fast_radau` where ``compiled`` and the run allow) or "scipy"
+#: (:class:`scipy.integrate.Radau`, the cross-check of the tests and benchmarks); the same
+#: method and step control.
+INTEGRATORS = ("numpy", "scipy")
 #: Up to this many output times, the integrator is restarted at each to land on it.
 MAX_LANDINGS = 32
 #: The recorder makes the fields of this many output states at once (see ``_Recorder.flush``).
@@ -72,6 +75,7 @@ def solve_lagrangian(
     variants: Variants | None = None,
     initial=None,
     compiled: bool = False,
+    integrator: str = "numpy",
 ):
     """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
 
@@ -84,8 +88,10 @@ def solve_lagrangian(
     some parameters, :mod:`~poromech.engine.sensitivity`), also the derivatives of its
     series at the output times: (solution, {name: array (parameters, times)}), and a
     failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
-    the bar.
+    the bar. ``integrator`` is one of :data:`INTEGRATORS`.
     """
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {INTEGRATORS}, not {integrator!r}")
     f = memo.formulation(model, compiled)
     plan = problem.plan() if isinstance(problem, Protocol) else None
     spans = _spans(problem, t_end)
@@ -161,7 +167,9 @@ def solve_lagrangian(
                 if aug is not None:
                     system = aug.system(system, t_a, t_b)
                 outs = None if t_eval is None else t_eval[(t_eval > t_a) & (t_eval <= t_b)]
-                for t_out, u_out in _march(system, u, t_a, t_b, outs, record, rtol, atol, bar):
+                for t_out, u_out in _march(
+                    system, u, t_a, t_b, outs, record, rtol, atol, integrator, bar
+                ):
                     record.add(t_out, u_out)
                 u = record.last_u
                 record.flush()  # the loads of the next phase are another piece's
@@ -185,7 +193,7 @@ def _points(f, problem, e0: Edges, rtol: float) -> int:
     return potential_points(f, min(values), max(values), rtol)
 
 
-def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
+def _march(system, u, t_a, t_b, outs, record, rtol, atol, kind, bar=None):
     """Integrate from t_a to t_b, yielding (t, u) at the outputs (every step if None).
 
     Up to ``MAX_LANDINGS`` outputs, the integrator is restarted at each (keeping its
@@ -194,7 +202,7 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
     benchmarks/README.md, the landings reach a given error with less work).
     """
     if outs is not None and outs.size > MAX_LANDINGS:
-        yield from _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar)
+        yield from _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, kind, bar)
         return
     targets = [t_b] if outs is None else [*outs[(outs > t_a) & (outs < t_b)], t_b]
     integrator = None
@@ -207,7 +215,9 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
                 if integrator is not None:
                     record.count(integrator)
                     h = integrator.step_size
-                integrator = _integrator(system, t_a, u, target, rtol, atol, h, outs is not None)
+                integrator = _integrator(
+                    kind, system, t_a, u, target, rtol, atol, h, outs is not None
+                )
             for _ in steps(integrator, system, _Sink(), None, t_b, bar):
                 if outs is None and integrator.t < target:
                     yield integrator.t, integrator.y
@@ -220,8 +230,8 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, bar=None):
             record.count(integrator)
 
 
-def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
-    integrator = _integrator(system, t_a, u, t_b, rtol, atol, None)
+def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, kind, bar):
+    integrator = _integrator(kind, system, t_a, u, t_b, rtol, atol, None)
     try:
         for _ in steps(integrator, system, _Sink(), None, t_b, bar):
             t_old, t_new = integrator.t_old, integrator.t
@@ -235,29 +245,30 @@ def _march_dense(system, u, t_a, t_b, outs, record, rtol, atol, bar):
     record.last_u = integrator.y
 
 
-def _integrator(system, t, u, t_bound, rtol, atol, h, whole=False):
-    """The integrator of ``INTEGRATOR`` from (t, u), its first step h if known; a law that
-    raises as it starts (its first residual and Jacobian) is the model's failure there.
+def _integrator(kind, system, t, u, t_bound, rtol, atol, h, whole=False):
+    """The integrator of this ``kind`` (:data:`INTEGRATORS`) from (t, u), its first step h if
+    known; a law that raises as it starts (its first residual and Jacobian) is the model's
+    failure there.
     With ``whole`` (the steps between t and t_bound are not outputs), the compiled one
     (:mod:`~poromech.engine.fast_radau`) where it applies: the same steps, one call."""
-    if whole and INTEGRATOR == "numpy" and fast_radau.usable(system):
+    if whole and kind == "numpy" and fast_radau.usable(system):
         first = None if h is None else min(h, t_bound - t)
         e = system.boundaries(t)
         return fast_radau.CompiledRadau(
             system.col, e, t, u, t_bound, rtol=rtol, atol=atol, first_step=first
         )
     try:
-        return _started(system, t, u, t_bound, rtol, atol, h)
+        return _started(kind, system, t, u, t_bound, rtol, atol, h)
     except ModelRaised as exc:
         inner = exc.exc
         cause = f"evaluating the model raised {type(inner).__name__}: {inner}"
         raise Failure(cause, exc.t, "model") from inner
 
 
-def _started(system, t, u, t_bound, rtol, atol, h):
+def _started(kind, system, t, u, t_bound, rtol, atol, h):
     first = None if h is None else min(h, t_bound - t)
     fun, jac = guarded(system.fun), guarded(system.jac)
-    if INTEGRATOR == "scipy":
+    if kind == "scipy":
         from scipy.integrate import Radau  # only here: scipy.integrate is slow to import
 
         return Radau(fun, t, u, t_bound, rtol=rtol, atol=atol, jac=jac, first_step=first)
