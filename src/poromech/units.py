@@ -59,6 +59,14 @@ SI_UNITS: dict[str, str] = {
     "atol": "dimensionless",
 }
 
+
+def attribute_unit(name: str) -> str:
+    """Parameter ``name``'s SI unit (:data:`SI_UNITS`) as data attributes write it (the
+    spelling of :data:`FIELDS`, CF's): ``"1"`` for a dimensionless number, ``"Pa s"``."""
+    unit = SI_UNITS[name]
+    return "1" if unit == "dimensionless" else unit.replace("*", " ")
+
+
 #: What each SI unit measures, in words, for error messages.
 DIMENSION_NAMES: dict[str, str] = {
     "dimensionless": "a dimensionless number",

@@ -340,3 +340,16 @@ def test_the_grammar_keeps_what_labs_write():
     assert units.to_si("k0", "1e-12 m^2") == pytest.approx(1e-12)
     assert units.to_si("flux", "2 um/s") == pytest.approx(2e-6)
     assert units.to_si("L", "5 mm") == pytest.approx(5e-3)
+
+
+def test_the_sweeps_parameter_units_are_the_si_units_spelled_for_attributes():
+    from poromech.sweep.points import PARAMETERS
+    from poromech.units import SI_UNITS, attribute_unit, registry
+
+    quantities = {name: unit for name, (unit, _) in PARAMETERS.items() if unit}
+    assert set(quantities) <= set(SI_UNITS) and {"phi0", "M", "mu", "flux"} <= set(quantities)
+    for name, unit in quantities.items():
+        assert unit == attribute_unit(name)
+        one = registry().Quantity(1.0, "dimensionless" if unit == "1" else unit)
+        assert one.to(SI_UNITS[name]).magnitude == pytest.approx(1.0, rel=1e-15), name
+    assert attribute_unit("mu") == "Pa s" and attribute_unit("phi0") == "1"

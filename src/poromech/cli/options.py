@@ -139,50 +139,44 @@ def add_model_choice(group, default: str = DEFAULT_MODEL, help: str | None = Non
 
 
 #: The quantity options of the model, material and loading groups:
-#: flag -> (SI unit, default, metavar, help).
+#: flag -> (default, metavar, help); the SI unit is the parameter's (units.SI_UNITS).
 QUANTITY_OPTIONS = {
-    "--phi0": ("dimensionless", 0.5, "PHI0", "relaxed porosity phi_f,0 [-], in (0, 1)"),
-    "--M": ("Pa", 1.0, "M", "drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0"),
+    "--phi0": (0.5, "PHI0", "relaxed porosity phi_f,0 [-], in (0, 1)"),
+    "--M": (1.0, "M", "drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0"),
     "--Lambda": (
-        "Pa",
         None,
         "LAMBDA",
         "drained Lame first parameter Lambda = K - 2G/3 [Pa], in (-M/2, M); it sets "
         "only the lateral stress sigma'_yy on the confining walls (default: from --poisson)",
     ),
     "--poisson": (
-        "dimensionless",
         None,
         "NU",
         "drained Poisson ratio [-], in (-1, 1/2); Lambda = M nu/(1 - nu) "
         "(default: 0.25 unless --Lambda is given)",
     ),
-    "--k0": ("m^2", 1.0, "K0", "relaxed permeability k(phi0) [m^2], > 0"),
-    "--mu": ("Pa*s", 1.0, "MU", "pore-fluid viscosity [Pa s], > 0"),
-    "--L": ("m", 1.0, "L", "relaxed sample length [m], > 0"),
+    "--k0": (1.0, "K0", "relaxed permeability k(phi0) [m^2], > 0"),
+    "--mu": (1.0, "MU", "pore-fluid viscosity [Pa s], > 0"),
+    "--L": (1.0, "L", "relaxed sample length [m], > 0"),
     "--area": (
-        "m^2",
         None,
         "A",
         "cross-section of the sample, the piston's area [m^2], > 0: results then give the "
         "force on the piston and the fluid volume expelled (default: per unit area)",
     ),
     "--load": (
-        "Pa",
         0.0,
         "SIGMA",
         "effective stress sigma'* applied at the free edge x = delta [Pa]; negative = "
         "compression (pushes the sample against the wall), positive = tension",
     ),
     "--pressure-drop": (
-        "Pa",
         None,
         "DP",
         "imposed pressure drop Delta p* = p(delta) - p(L) [Pa]; positive drives flow "
         "toward the wall at x = L and compresses the sample against it",
     ),
     "--flux": (
-        "m/s",
         None,
         "Q",
         "imposed total volume flux q* through the sample [m/s]; positive = flow from "
@@ -193,7 +187,8 @@ QUANTITY_OPTIONS = {
 
 def _add_quantities(group, *flags: str) -> None:
     for flag in flags:
-        unit, default, metavar, text = QUANTITY_OPTIONS[flag]
+        default, metavar, text = QUANTITY_OPTIONS[flag]
+        unit = units.SI_UNITS[flag.removeprefix("--").replace("-", "_")]
         group.add_argument(flag, type=quantity(unit), default=default, metavar=metavar, help=text)
 
 
@@ -290,10 +285,10 @@ def add_loading_options(parser: argparse.ArgumentParser, with_protocols: bool = 
         ),
     )
     if with_protocols:  # --load may be a protocol too
-        unit, default, metavar, text = QUANTITY_OPTIONS["--load"]
+        default, metavar, text = QUANTITY_OPTIONS["--load"]
         group.add_argument(
             "--load",
-            type=load_or_protocol(quantity(unit)),
+            type=load_or_protocol(quantity(units.SI_UNITS["load"])),
             default=default,
             metavar=metavar,
             help=text + "; or a protocol, e.g. 'step -5 kPa, hold 10 min, step 0 Pa, hold 10 min'",

@@ -23,6 +23,7 @@ from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
 from poromech.models import MATERIAL_PARAMETERS, MODELS, Kinematics, Model, model_from_parts
 from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Problem
+from poromech.units import attribute_unit
 
 #: Model of a point that names none (the command line's default).
 DEFAULT_MODEL = "nonlinear-kKC"
@@ -41,25 +42,29 @@ def _one_of(name: str) -> str:
     return " or ".join(map(repr, CHOICES[name]))
 
 
-#: The parameters that the built-in tasks understand: name -> (units, meaning).
+_QUANTITIES = {
+    "phi0": "relaxed porosity",
+    "M": "oedometric modulus",
+    "Lambda": "Lame first parameter",
+    "poisson": "drained Poisson ratio",
+    "k0": "relaxed permeability",
+    "mu": "pore-fluid viscosity",
+    "L": "relaxed sample length",
+    "area": "cross-section of the sample (the piston's area)",
+    "load": "applied effective stress at the free edge",
+    "pressure_drop": "imposed pressure drop p(delta) - p(L)",
+    "flux": "imposed total volume flux",
+}
+
+#: The parameters that the built-in tasks understand: name -> (units, meaning); the units
+#: are :data:`poromech.units.SI_UNITS`' (as attributes spell them), "" for the names.
 PARAMETERS: dict[str, tuple[str, str]] = {
     "model": ("", "model name: " + ", ".join(MODELS)),
     "elasticity": ("", "elasticity law: " + _one_of("elasticity")),
     "permeability": ("", "permeability law: " + _one_of("permeability")),
     "kinematics": ("", "kinematics: " + _one_of("kinematics")),
-    "phi0": ("1", "relaxed porosity"),
-    "M": ("Pa", "oedometric modulus"),
-    "Lambda": ("Pa", "Lame first parameter"),
-    "poisson": ("1", "drained Poisson ratio"),
-    "k0": ("m^2", "relaxed permeability"),
-    "mu": ("Pa s", "pore-fluid viscosity"),
-    "L": ("m", "relaxed sample length"),
-    "area": ("m^2", "cross-section of the sample (the piston's area)"),
     "problem": ("", "problem: " + _one_of("problem")),
-    "load": ("Pa", "applied effective stress at the free edge"),
-    "pressure_drop": ("Pa", "imposed pressure drop p(delta) - p(L)"),
-    "flux": ("m/s", "imposed total volume flux"),
-}
+} | {name: (attribute_unit(name), meaning) for name, meaning in _QUANTITIES.items()}
 
 Scalar = str | bool | int | float
 
