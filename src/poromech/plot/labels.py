@@ -23,6 +23,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from poromech.units import FIELDS
+
 __all__ = [
     "DEFAULT_FIELDS",
     "LAGRANGIAN_LABEL",
@@ -73,25 +75,32 @@ class Quantity:
         return self.symbol
 
 
+def _quantity(field: str, name: str, symbol: str, scale: str | None = None) -> Quantity:
+    """A quantity with the SI unit of its field (:data:`poromech.units.FIELDS`, the one
+    table of the fields' units)."""
+    unit = FIELDS[field][0]
+    return Quantity(name, symbol, scale, "" if unit == "1" else unit)
+
+
 #: The quantities by field or series name.
 QUANTITIES = {
-    "phi": Quantity("porosity", r"\phi_f"),
-    "J": Quantity("Jacobian", "J"),
-    "u_s": Quantity("displacement", "u_s", "L", "m"),
-    "sigma_xx": Quantity("effective stress", r"\sigma'_{xx}", "M", "Pa"),
-    "sigma_yy": Quantity("lateral effective stress", r"\sigma'_{yy}", "M", "Pa"),
-    "p": Quantity("pressure", "p", "M", "Pa"),
-    "x": Quantity("position", "x", "L", "m"),
-    "X": Quantity("Lagrangian coordinate", "X", "L", "m"),
-    "v_s": Quantity("solid velocity", "v_s", "flux", "m/s"),
-    "v_f": Quantity("fluid velocity", "v_f", "flux", "m/s"),
-    "t": Quantity("time", "t", "T_pe", "s"),
-    "delta": Quantity("deflection", r"\delta", "L", "m"),
-    "flux": Quantity("flux", "q", "flux", "m/s"),
-    "pressure_drop": Quantity("pressure drop", r"\Delta p", "M", "Pa"),
-    "load": Quantity("applied stress", r"\sigma'^\star", "M", "Pa"),
-    "applied_pressure_drop": Quantity("pressure drop", r"\Delta p^\star", "M", "Pa"),
-    "applied_flux": Quantity("flux", r"q^\star", "flux", "m/s"),
+    "phi": _quantity("phi", "porosity", r"\phi_f"),
+    "J": _quantity("J", "Jacobian", "J"),
+    "u_s": _quantity("u_s", "displacement", "u_s", "L"),
+    "sigma_xx": _quantity("sigma_xx", "effective stress", r"\sigma'_{xx}", "M"),
+    "sigma_yy": _quantity("sigma_yy", "lateral effective stress", r"\sigma'_{yy}", "M"),
+    "p": _quantity("p", "pressure", "p", "M"),
+    "x": _quantity("x", "position", "x", "L"),
+    "X": _quantity("X", "Lagrangian coordinate", "X", "L"),
+    "v_s": _quantity("v_s", "solid velocity", "v_s", "flux"),
+    "v_f": _quantity("v_f", "fluid velocity", "v_f", "flux"),
+    "t": _quantity("t", "time", "t", "T_pe"),
+    "delta": _quantity("delta", "deflection", r"\delta", "L"),
+    "flux": _quantity("flux", "flux", "q", "flux"),
+    "pressure_drop": _quantity("pressure_drop", "pressure drop", r"\Delta p", "M"),
+    "load": _quantity("load", "applied stress", r"\sigma'^\star", "M"),
+    "applied_pressure_drop": _quantity("pressure_drop", "pressure drop", r"\Delta p^\star", "M"),
+    "applied_flux": _quantity("flux", "flux", r"q^\star", "flux"),
 }
 
 
