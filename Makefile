@@ -21,8 +21,8 @@ DOCS_STAMP := $(VENV)/.installed-docs
 
 help:
 	@echo "make run        create .venv if needed, install poromech, reproduce the paper: poromech reproduce --out $(OUT)"
-	@echo "make test       create .venv if needed, install poromech[test,docs,bench], run ruff check and pytest (all tests, every core; about MAKE_TEST min)"
-	@echo "make test-fast  the same without the tests marked slow: the developers' loop (about FAST_MIN min)"
+	@echo "make test       create .venv if needed, install poromech[test,docs,bench], run ruff check and pytest (all tests, every core; about 8 min)"
+	@echo "make test-fast  the same without the tests marked slow: the developers' loop (about 2.5 min)"
 	@echo "make lint       ruff check and ruff format --check"
 	@echo "make format     ruff format (rewrites files)"
 	@echo "make docs       install poromech[docs], build the documentation site into site/"

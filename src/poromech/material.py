@@ -16,16 +16,11 @@ from poromech import _validate, units
 
 #: Drained Poisson ratio used when neither Lambda nor poisson is given.
 DEFAULT_POISSON = 0.25
-#: The open range of each parameter a material is given by (its one owner: run files and
-#: fits read it). Lambda's, (-M/2, M), follows from the Poisson ratio's.
+#: The open range of each parameter a material is given by (from
+#: :data:`poromech.units.PARAMETERS`, their one owner; run files and fits read it here).
+#: Lambda's, (-M/2, M), follows from the Poisson ratio's.
 RANGES = {
-    "phi0": (0.0, 1.0),
-    "M": (0.0, np.inf),
-    "k0": (0.0, np.inf),
-    "mu": (0.0, np.inf),
-    "L": (0.0, np.inf),
-    "area": (0.0, np.inf),
-    "poisson": (-1.0, 0.5),
+    name: units.PARAMETERS[name].range for name in ("phi0", "M", "k0", "mu", "L", "area", "poisson")
 }
 
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 import re
 import sys
 from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
@@ -31,33 +32,53 @@ import numpy as np
 
 from poromech import _validate
 
-#: The SI unit of each named parameter (a pint unit expression).
-SI_UNITS: dict[str, str] = {
-    "phi0": "dimensionless",
-    "poisson": "dimensionless",
-    "M": "Pa",
-    "Lambda": "Pa",
-    "k0": "m^2",
-    "mu": "Pa*s",
-    "L": "m",
-    "area": "m^2",
-    "load": "Pa",
-    "pressure_drop": "Pa",
-    "flux": "m/s",
-    "displacement": "m",
-    "prestrain": "m",
-    "amplitude": "m",
-    "peak": "m",
-    "ramp_time": "s",
-    "frequency": "rad/s",
-    "t": "s",
-    "t_end": "s",
-    "t_eval": "s",
-    "times": "s",
-    "duration": "s",
-    "rtol": "dimensionless",
-    "atol": "dimensionless",
+
+@dataclass(frozen=True)
+class Parameter:
+    """What the library knows of a named input: its SI unit (a pint expression), what it
+    is in words, and, for the material's parameters, their open range (None elsewhere: the
+    loads take any real number, the Lame parameter's range depends on M, and the times' and
+    tolerances' rules are those of the solvers' own checks)."""
+
+    unit: str
+    description: str
+    range: tuple[float, float] | None = None
+
+
+_POSITIVE = (0.0, np.inf)
+
+#: Every named input (the material's parameters, the loads, the times, the tolerances):
+#: the one table of their units, descriptions and ranges. The material
+#: (:data:`poromech.material.RANGES`), run files, the command line, sweeps and fits read it.
+PARAMETERS: dict[str, Parameter] = {
+    "phi0": Parameter("dimensionless", "relaxed porosity", (0.0, 1.0)),
+    "poisson": Parameter("dimensionless", "drained Poisson ratio", (-1.0, 0.5)),
+    "M": Parameter("Pa", "oedometric modulus", _POSITIVE),
+    "Lambda": Parameter("Pa", "Lame first parameter"),
+    "k0": Parameter("m^2", "relaxed permeability", _POSITIVE),
+    "mu": Parameter("Pa*s", "pore-fluid viscosity", _POSITIVE),
+    "L": Parameter("m", "relaxed sample length", _POSITIVE),
+    "area": Parameter("m^2", "cross-section of the sample (the piston's area)", _POSITIVE),
+    "load": Parameter("Pa", "applied effective stress at the free edge"),
+    "pressure_drop": Parameter("Pa", "imposed pressure drop p(delta) - p(L)"),
+    "flux": Parameter("m/s", "imposed total volume flux"),
+    "displacement": Parameter("m", "imposed displacement of the free edge"),
+    "prestrain": Parameter("m", "static displacement of the free edge under an oscillation"),
+    "amplitude": Parameter("m", "displacement amplitude of an oscillation"),
+    "peak": Parameter("m", "largest displacement of a ramp-and-hold"),
+    "ramp_time": Parameter("s", "duration of a ramp"),
+    "frequency": Parameter("rad/s", "angular frequency of an oscillation"),
+    "t": Parameter("s", "time"),
+    "t_end": Parameter("s", "end of a run"),
+    "t_eval": Parameter("s", "output times"),
+    "times": Parameter("s", "output times"),
+    "duration": Parameter("s", "duration of a protocol's step"),
+    "rtol": Parameter("dimensionless", "relative integration tolerance"),
+    "atol": Parameter("dimensionless", "absolute integration tolerance"),
 }
+
+#: The SI unit of each named parameter (a pint unit expression), from :data:`PARAMETERS`.
+SI_UNITS: dict[str, str] = {name: p.unit for name, p in PARAMETERS.items()}
 
 
 def attribute_unit(name: str) -> str:

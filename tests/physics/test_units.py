@@ -353,3 +353,20 @@ def test_the_sweeps_parameter_units_are_the_si_units_spelled_for_attributes():
         one = registry().Quantity(1.0, "dimensionless" if unit == "1" else unit)
         assert one.to(SI_UNITS[name]).magnitude == pytest.approx(1.0, rel=1e-15), name
     assert attribute_unit("mu") == "Pa s" and attribute_unit("phi0") == "1"
+
+
+def test_the_material_holds_every_range_of_the_parameter_table():
+    """units.PARAMETERS owns the ranges: the material refuses each open range's end."""
+    ranged = {name: p.range for name, p in units.PARAMETERS.items() if p.range is not None}
+    assert set(ranged) == {"phi0", "poisson", "M", "k0", "mu", "L", "area"}
+    for name, (lo, hi) in ranged.items():
+        for end in (lo, hi):
+            if np.isfinite(end):
+                with pytest.raises(ValueError, match=name):
+                    Material(**{name: end})
+        inside = 0.5 * (lo + hi) if np.isfinite(hi) else lo + 1.0
+        m = Material(**{name: inside})
+        if name == "poisson":  # held as the Lame parameter, Lambda = M nu / (1 - nu)
+            assert m.Lambda == pytest.approx(m.M * inside / (1 - inside), rel=1e-15)
+        else:
+            assert float(getattr(m, name)) == inside

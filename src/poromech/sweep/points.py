@@ -23,6 +23,7 @@ from poromech.laws import ELASTICITY, PERMEABILITY
 from poromech.material import Material
 from poromech.models import MATERIAL_PARAMETERS, MODELS, Kinematics, Model, model_from_parts
 from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Problem
+from poromech.units import PARAMETERS as PARAMETERS_TABLE
 from poromech.units import attribute_unit
 
 #: Model of a point that names none (the command line's default).
@@ -42,29 +43,20 @@ def _one_of(name: str) -> str:
     return " or ".join(map(repr, CHOICES[name]))
 
 
-_QUANTITIES = {
-    "phi0": "relaxed porosity",
-    "M": "oedometric modulus",
-    "Lambda": "Lame first parameter",
-    "poisson": "drained Poisson ratio",
-    "k0": "relaxed permeability",
-    "mu": "pore-fluid viscosity",
-    "L": "relaxed sample length",
-    "area": "cross-section of the sample (the piston's area)",
-    "load": "applied effective stress at the free edge",
-    "pressure_drop": "imposed pressure drop p(delta) - p(L)",
-    "flux": "imposed total volume flux",
-}
+_QUANTITIES = (
+    "phi0", "M", "Lambda", "poisson", "k0", "mu", "L", "area", "load", "pressure_drop", "flux"
+)  # fmt: skip
 
 #: The parameters that the built-in tasks understand: name -> (units, meaning); the units
-#: are :data:`poromech.units.SI_UNITS`' (as attributes spell them), "" for the names.
+#: and meanings are :data:`poromech.units.PARAMETERS`' (the units as attributes spell
+#: them), "" for the names.
 PARAMETERS: dict[str, tuple[str, str]] = {
     "model": ("", "model name: " + ", ".join(MODELS)),
     "elasticity": ("", "elasticity law: " + _one_of("elasticity")),
     "permeability": ("", "permeability law: " + _one_of("permeability")),
     "kinematics": ("", "kinematics: " + _one_of("kinematics")),
     "problem": ("", "problem: " + _one_of("problem")),
-} | {name: (attribute_unit(name), meaning) for name, meaning in _QUANTITIES.items()}
+} | {name: (attribute_unit(name), PARAMETERS_TABLE[name].description) for name in _QUANTITIES}
 
 Scalar = str | bool | int | float
 
