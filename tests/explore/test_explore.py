@@ -20,6 +20,7 @@ from poromech.problems import Consolidation, FluidDriven
 from poromech.problems.histories import RampHold
 from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.solver import SolverError, solve
+from poromech.solving import DEFAULT_METHOD
 
 bokeh = pytest.importorskip("bokeh")
 from bokeh.palettes import Cividis256, Viridis256  # noqa: E402
@@ -93,15 +94,16 @@ def test_outcome_is_the_solvers_run_and_is_cached():
     assert run.ok and run.message == "" and run.seconds > 0
     s = ctl.setup(c)
     direct = solve(s.model, s.problem, s.t_end, s.t_eval, rtol=ctl.RTOL, method=ctl.ENGINE)
-    assert run.method == ctl.ENGINE  # a constant load: the engine
+    assert run.method == ctl.ENGINE == DEFAULT_METHOD  # every entry point's
     np.testing.assert_array_equal(run.solution.delta, direct.delta)
     np.testing.assert_array_equal(run.solution.phi, direct.phi)
     assert ctl.outcome(ctl.Controls(model="intermediate-k0", level=-0.3)) is run
     assert run.describe().startswith(f"solved by the engine ({direct.x.shape[-1]} points) in ")
-    # an imposed displacement: the moving grid, on the explorer's cells
-    relax = ctl.outcome(c.with_loading("relaxation"))
-    assert relax.method == ctl.GRID and relax.solution.cells == ctl.CELLS
-    assert f"the moving grid ({ctl.CELLS} cells)" in relax.describe()
+    # every loading: the default method first, as pm.solve's
+    for loading in ctl.LOADINGS:
+        other = ctl.outcome(c.with_loading(loading))
+        assert other.ok and other.method == ctl.ENGINE and other.solution.method == ctl.ENGINE
+        assert other.describe().startswith("solved by the engine ("), loading
 
 
 def test_where_the_engine_fails_the_moving_grid_is_tried(monkeypatch):

@@ -37,8 +37,8 @@ from poromech.problems.histories import RampHold
 from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.results import Solution
 from poromech.solver import SolverError, solve
+from poromech.solving.options import DEFAULT_METHOD, FINITE_VOLUME
 from poromech.solving.options import ENGINE as ENGINE_METHOD
-from poromech.solving.options import FINITE_VOLUME
 
 __all__ = [
     "CELLS",
@@ -61,9 +61,8 @@ __all__ = [
 CELLS = 40
 #: Relative tolerance of the explorer's runs (the engine chooses its nodes by it).
 RTOL = 1e-4
-#: The methods of :func:`poromech.solve`: the engine (Chebyshev collocation, a few times
-#: faster) for constant loads, the moving grid for what the engine does not run yet
-#: (imposed displacements, protocols), or where the engine fails.
+#: The methods of :func:`poromech.solve`: the engine (Chebyshev collocation, the default
+#: method, 2-20x faster here for every loading), and the moving grid where the engine fails.
 ENGINE, GRID = ENGINE_METHOD, FINITE_VOLUME
 #: Output times per run: the frames of the time slider.
 OUTPUT_TIMES = 61
@@ -102,8 +101,6 @@ class Loading:
         The Solution series the "load" view draws.
     spacing : {"log", "linear"}
         Output times log-spaced (a step load: layers grow as sqrt t) or equally spaced.
-    method : {"engine", "finite-volume"}
-        The method tried first (:data:`ENGINE` where it runs the problem).
     """
 
     label: str
@@ -112,7 +109,6 @@ class Loading:
     drained: bool
     series: Literal["load", "pressure_drop"]
     spacing: Literal["log", "linear"]
-    method: Literal["engine", "finite-volume"]
 
 
 #: The loadings by name, in the order of the page.
@@ -124,7 +120,6 @@ LOADINGS = {
         True,
         "load",
         "log",
-        ENGINE,
     ),
     "relaxation": Loading(
         "relaxation (ramp and hold)",
@@ -133,7 +128,6 @@ LOADINGS = {
         True,
         "load",
         "linear",
-        GRID,
     ),
     "fluid-driven": Loading(
         "fluid-driven (pressure drop)",
@@ -142,7 +136,6 @@ LOADINGS = {
         False,
         "pressure_drop",
         "log",
-        ENGINE,
     ),
     "cyclic": Loading(
         "cyclic (load between 0 and the level)",
@@ -151,7 +144,6 @@ LOADINGS = {
         True,
         "load",
         "linear",
-        GRID,
     ),
 }
 
@@ -316,16 +308,16 @@ def _solve(s: Setup, method: str) -> Solution:
 def outcome(controls: Controls) -> Outcome:
     """Solve for a set of control values, once (the results are cached by the values).
 
-    The loading's method is tried first; where the engine fails the moving
-    grid is tried. A setting the library refuses (ValueError: a load past the
-    model's limits) or an integration that fails (SolverError: a sealed
-    piston) is an Outcome with the library's message, and for the latter the
+    The engine, the library's default method, is tried first for every loading;
+    where it fails the moving grid is tried. A setting the library refuses
+    (ValueError: a load past the model's limits) or an integration that fails
+    (SolverError: a sealed piston) is an Outcome with the library's message, and for the latter the
     partial solution.
     """
     import time
 
     t0 = time.perf_counter()
-    method = LOADINGS[controls.loading].method
+    method = DEFAULT_METHOD  # every entry point's (solving.options)
     try:
         s = setup(controls)
         try:
