@@ -33,12 +33,16 @@ Fit a model's parameters to measured data: creep, relaxation or protocol tests
 (delta or load against time), or steady tests (a permeation test's flux against
 the pressure drop). Each CSV file is one test of the sample, the loading given by
 the options (--load, --displacement, --drainage, --pressure-drop, --flux); its
-header names the columns with their units in brackets, 't [s]' (or min, h) and
-one of 'delta [mm]', 'load [kPa]', 'flux [um/s]', 'pressure_drop [kPa]', and
-optionally 'sigma [...]', the noise of each point in the units of its column
-(estimated from the residuals otherwise). A file without a t column is a steady
-test, whose column named after the problem's load (pressure_drop) gives the load
-of each point. Several files are fitted jointly: they share the parameters.
+header names the columns with their units as labs write them: 't [s]', 'time
+(min)', 't_h' or 't / s', and one of 'delta [mm]' (or deflection, or a creep
+test's displacement), 'load [kPa]' (or stress; a force in N with --area),
+'flux [um/s]' (a flow rate in mL/min with --area), 'pressure_drop [kPa]' (or dp),
+and optionally 'sigma [...]', the noise of each point in the units of its column
+(estimated from the residuals otherwise); comma, semicolon (decimal commas) or
+tab delimited, UTF-8 with or without a byte-order mark; other columns skipped.
+A file without a t column is a steady test, whose column named after the
+problem's load (pressure_drop) gives the load of each point. Several files are
+fitted jointly: they share the parameters.
 
 The material options give the starting values of the --free parameters and the
 values of the others; the lab laws' shape parameters (--law-param) can be free
@@ -229,7 +233,9 @@ def run(args: argparse.Namespace) -> int:
     problem = problem_from_args(args)
     data = []
     for path in inputs:
-        experiment = read_experiment(path, problem, args.observed, choose="--observed NAME")
+        experiment = read_experiment(
+            path, problem, args.observed, choose="--observed NAME", area=the_model.material.area
+        )
         data.append(DataFile(str(path), problem, args.observed, False, path, experiment))
     spec = Fit(
         data=tuple(data),

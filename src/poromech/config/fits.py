@@ -198,12 +198,14 @@ def read_experiment(
     observed: str | None = None,
     name: str = "",
     choose: str = 'fit.observed = "NAME"',
+    area: float | None = None,
 ) -> Experiment:
     """One test from a CSV file (:meth:`poromech.Experiment.from_csv`), its size checked
     before it is read; every failure a ValueError of one line naming the file.
 
     ``name`` is how the file is named in messages (default: ``path``); ``choose`` how the
-    message for a file of several measured columns says to choose one.
+    message for a file of several measured columns says to choose one; ``area`` the
+    sample's cross-section, to read forces and flow rates.
     """
     shown = name or str(path)
     try:
@@ -220,7 +222,7 @@ def read_experiment(
             "thousand points suffice)"
         )
     try:
-        return Experiment.from_csv(path, problem, observed=observed)
+        return Experiment.from_csv(path, problem, observed=observed, area=area)
     except UnicodeDecodeError:
         raise ValueError(f"{shown}: cannot be read: not UTF-8 text") from None
     except csv.Error as exc:
@@ -414,7 +416,8 @@ def _data(c, value, folder, problem, problem_section, observed, the_model):
             continue  # the problem's issues are noted already
         path = folder / name
         try:
-            experiment = read_experiment(path, test, entry_observed, name)
+            area = None if the_model is None else the_model.material.area
+            experiment = read_experiment(path, test, entry_observed, name, area=area)
         except ValueError as exc:
             c.add(key, name, str(exc))
             continue

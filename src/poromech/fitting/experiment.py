@@ -19,9 +19,7 @@ variables carry a ``units`` attribute (:meth:`Experiment.from_xarray`).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,8 +34,6 @@ __all__ = ["OBSERVABLES", "SI_UNITS", "Experiment", "default_observed", "inputs"
 
 #: What a test can measure: the response series of a Solution and the scalars of a SteadyState.
 OBSERVABLES = ("delta", "load", "flux", "pressure_drop")
-#: A CSV header: a name and, in brackets, its unit (``delta [mm]``); no brackets means SI.
-HEADER = re.compile(r"^\s*(?P<name>[A-Za-z_]\w*)\s*(?:\[(?P<unit>[^\]]*)\])?\s*$")
 #: The SI unit of each measured quantity and load (pint expressions).
 SI_UNITS = {name: units.SI_UNITS[name] for name in ("t", "load", "flux", "pressure_drop")}
 SI_UNITS.update(delta=units.FIELDS["delta"][0], displacement=units.SI_UNITS["displacement"])
@@ -239,17 +235,23 @@ class Experiment:
         observed: str | None = None,
         sigma=None,
         name: str | None = None,
-        delimiter: str = ",",
+        delimiter: str | None = None,
+        area=None,
     ) -> Experiment:
         """A test from a CSV file with a header line whose names carry units.
 
-        Columns are named ``t``, ``delta``, ``load``, ``flux``, ``pressure_drop``,
-        ``displacement`` or ``sigma`` (the noise of each point, in the units of its column),
-        each with its unit in brackets (``t [min]``, ``delta [mm]``, ``load [kPa]``); a
-        column without brackets is SI; other columns are ignored. A file with a ``t``
-        column is a transient test; one without is steady, and the column named after
+        The headers are read as labs write them (:mod:`poromech.fitting.tables`): ``t [s]``,
+        ``time (min)``, ``t_s``, ``delta [mm]``, ``stress (kPa)``, ``force [N]``, with a
+        comma, semicolon or tab between columns, a byte-order mark or not. The columns read
+        are the time ``t``, the observables ``delta``, ``load``, ``flux``,
+        ``pressure_drop``, an imposed ``displacement`` and ``sigma`` (the noise of each
+        point, in the units of its column), each with its unit (none: SI); other columns are
+        skipped. A force or a volume flow rate needs the sample's ``area``. A file with a
+        ``t`` column is a transient test; one without is steady, and the column named after
         one of the problem's loads (``pressure_drop`` of ``FluidDriven(pressure_drop=0)``)
-        replaces that load with one value per row.
+        replaces that load with one value per row. Where the problem imposes no
+        displacement and the file has no ``delta``, a ``displacement`` column is the
+        measured deflection (a creep test's displacement).
 
         Parameters
         ----------
@@ -261,43 +263,35 @@ class Experiment:
             As for :class:`Experiment`; the file's ``sigma`` column otherwise.
         name : str, optional
             Default: the file's stem.
-        delimiter : str
+        delimiter : str, optional
+            Default: found from the header line.
+        area : float, optional
+            The sample's cross-section [m^2], to read forces and flow rates.
 
         Raises
         ------
         ValueError
-            Naming the file and the column, for a header that cannot be read, a unit of
-            the wrong dimension, a value that is not a number, or what
-            :class:`Experiment` refuses.
+            Naming the file and the column, for a file that cannot be read as text, a
+            cell that is not a number, a unit of the wrong dimension, a force without an
+            area, or what :class:`Experiment` refuses; the columns found are listed where
+            the one measured is missing.
         """
+        from poromech.fitting.tables import read_table
+
         path = Path(path)
-        with path.open(newline="", encoding="utf-8") as f:
-            rows = [r for r in csv.reader(f, delimiter=delimiter) if any(c.strip() for c in r)]
-        if len(rows) < 2:
-            raise ValueError(f"{path}: expected a header line and at least one row of data")
-        header, body = rows[0], rows[1:]
-        columns = {}
-        for j, text in enumerate(header):
-            m = HEADER.match(text)
-            if m is None:
-                raise ValueError(
-                    f"{path}: cannot read the header {text!r} of column {j + 1}; write a name "
-                    "and its unit in brackets, e.g. 'delta [mm]'"
-                )
-            if m["name"] not in COLUMNS:
-                continue
-            values = []
-            for i, row in enumerate(body):
-                try:
-                    values.append(float(row[j]))
-                except (IndexError, ValueError):
-                    cell = row[j].strip() if j < len(row) else ""
-                    raise ValueError(
-                        f"{path}, line {i + 2}, column {text.strip()!r}: {cell!r} is not a number"
-                    ) from None
-            columns[m["name"]] = (np.array(values), m["unit"])
+        table = read_table(path, delimiter=delimiter, area=area)
+        columns = dict(table.columns)
+        if "delta" not in columns and "displacement" in columns:
+            if "displacement" not in inputs(problem):  # a creep test's measured displacement
+                columns["delta"] = columns.pop("displacement")
         return _from_columns(
-            columns, problem, observed, sigma, path.stem if name is None else name, str(path)
+            columns,
+            problem,
+            observed,
+            sigma,
+            path.stem if name is None else name,
+            str(path),
+            found=table.describe(),
         )
 
     @classmethod
@@ -333,10 +327,18 @@ class Experiment:
 
 
 def _times(t, n: int, observed: str) -> np.ndarray:
+    from poromech.solver import MAX_OUTPUT_TIMES
+
     t = _array("t", t)
     if t.size != n:
         raise ValueError(
             f"t and {observed} have different lengths ({t.size} and {n}): one time per point"
+        )
+    if t.size > MAX_OUTPUT_TIMES:
+        raise ValueError(
+            f"t holds {t.size} points, more than a run records ({MAX_OUTPUT_TIMES}): thin the "
+            f"data (one point in {-(-t.size // MAX_OUTPUT_TIMES)}, or averages over windows; "
+            "a few thousand points suffice for a fit)"
         )
     if t[0] < 0:
         raise ValueError(f"t must not be negative: t[0] = {float(t[0])!r} s")
@@ -384,8 +386,11 @@ def _sigma(sigma, observed: str, n: int) -> np.ndarray:
     return np.broadcast_to(arr, (n,)).copy()
 
 
-def _from_columns(columns: Mapping, problem, observed, sigma, name, source: str) -> Experiment:
-    """An Experiment from named columns ``name -> (values, unit or None)``."""
+def _from_columns(
+    columns: Mapping, problem, observed, sigma, name, source: str, found: str | None = None
+) -> Experiment:
+    """An Experiment from named columns ``name -> (values, unit or None)``; ``found``
+    describes the source's columns for the messages (default: the names read)."""
     si = {}
     for key, (values, unit) in columns.items():
         target = observed if key == "sigma" else key
@@ -398,18 +403,19 @@ def _from_columns(columns: Mapping, problem, observed, sigma, name, source: str)
             continue
         factor = units.to_si(f"{key} (in {source})", f"1 {str(unit).strip()}", si_unit)
         si[key] = values * factor
-    found = [k for k in OBSERVABLES if k in si and k not in inputs(problem)]
-    found = [k for k in found if k not in imposed(problem)]
+    columns_found = found or (", ".join(si) if si else "none it reads")
+    measured = [k for k in OBSERVABLES if k in si and k not in inputs(problem)]
+    measured = [k for k in measured if k not in imposed(problem)]
     if observed is None:
-        if len(found) != 1:
+        if len(measured) != 1:
             raise ValueError(
-                f"{source}: {'several' if found else 'no'} measured quantities "
-                f"({', '.join(found) or 'none of ' + ', '.join(OBSERVABLES)}); "
-                "pass observed=NAME"
+                f"{source}: {'several' if measured else 'no'} measured quantities "
+                f"({', '.join(measured) or 'none of ' + ', '.join(OBSERVABLES)}); "
+                f"pass observed=NAME (its columns: {columns_found})"
             )
-        observed = found[0]
+        observed = measured[0]
     if observed not in si:
-        raise ValueError(f"{source} has no column {observed!r} (it has {', '.join(si)})")
+        raise ValueError(f"{source} has no column {observed!r} (its columns: {columns_found})")
     if isinstance(si.get("sigma"), tuple):  # its unit is that of the observed column
         values, unit = si["sigma"]
         si["sigma"] = values * units.to_si(f"sigma (in {source})", f"1 {unit}", SI_UNITS[observed])
