@@ -472,3 +472,30 @@ def test_the_help_describes_the_command(capsys):
         assert words in text, words
     code, out, _ = run(capsys, "--help")
     assert "fit material parameters to measured data" in out
+
+
+def test_an_interrupt_while_the_documents_are_made_writes_none_and_the_rerun_goes(
+    capsys, data, monkeypatch
+):
+    """Ctrl-C after the report's text and before its page: no file of the three is written,
+    so the next run needs no --force."""
+    from poromech.display import fit_documents
+
+    text = RUN_FILE.format(fit='data = ["perm.csv"]\nfree = ["M", "k0"]\nreport = "gel"')
+    path = data / "gel.toml"
+    path.write_text(text, encoding="utf-8")
+    real = fit_documents.html_document
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(fit_documents, "html_document", interrupted)
+    code, _, err = run(capsys, "fit", path)
+    assert code == 130 and "interrupted" in err
+    names = ("gel.fit.md", "gel.fit.html", "gel.fitted.toml")
+    assert not any((data / n).exists() for n in names)
+    assert not [p for p in data.iterdir() if p.name.startswith(".")]  # no temporary left
+    monkeypatch.setattr(fit_documents, "html_document", real)
+    code, _, err = run(capsys, "fit", path)
+    assert code == 0, err
+    assert all((data / n).exists() for n in names)

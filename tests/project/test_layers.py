@@ -21,7 +21,10 @@ PACKAGE = SRC / "poromech"
 
 #: The layers from the bottom, each a list of module prefixes (the longest prefix decides).
 LAYERS = [
-    ("physics", ["_validate", "units", "laws", "material", "models", "problems", "fields"]),
+    (
+        "physics",
+        ["_validate", "_files", "units", "laws", "material", "models", "problems", "fields"],
+    ),
     ("results", ["results"]),
     ("exact solutions", ["steady", "linear"]),
     ("solve layer", ["solving"]),

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from poromech import config
+from poromech._files import write_text
 
 from .output import PROG
 
@@ -42,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if path.exists() and not args.force:
         raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
     try:
-        path.write_text(config.template(), encoding="utf-8")
+        write_text(path, config.template())
     except OSError as exc:
         raise ValueError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
     print(f"wrote an example run file to {path}; edit it, then run: {PROG} run {path}")

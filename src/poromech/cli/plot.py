@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from poromech._files import replacing
 from poromech.results import read_netcdf
 
 from .options import positive, times
@@ -102,7 +103,8 @@ def run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise ValueError(f"--times: {exc}" if args.times is not None else str(exc)) from None
     try:
-        fig.savefig(out, dpi=args.dpi)
+        with replacing(out) as temp:
+            fig.savefig(temp, dpi=args.dpi)
     except OSError as exc:
         raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
     finally:

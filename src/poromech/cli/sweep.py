@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from poromech import config
+from poromech._files import replacing
 
 from .options import add_no_progress, progress_wanted
 from .output import PROG
@@ -85,7 +86,8 @@ def run(args: argparse.Namespace) -> int:
         progress=progress_wanted(args),
         allow_network=args.allow_network,
     )
-    ds.to_netcdf(out, engine="h5netcdf")
+    with replacing(out) as temp:
+        ds.to_netcdf(temp, engine="h5netcdf")
     failed = int((ds["error"] != "").sum())
     print(f"swept {ds['error'].size} points ({failed} failed) over {', '.join(ds['error'].dims)}")
     print(f"wrote {out}")

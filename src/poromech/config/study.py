@@ -20,6 +20,7 @@ from typing import Any, Literal
 import numpy as np
 
 from poromech import __version__
+from poromech._files import replacing, replacing_all, write_text
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters, registered_name
 from poromech.material import Material
 from poromech.models import Model
@@ -479,7 +480,7 @@ def execute(
             exc.add_note(f"wrote the partial solution to {partial_path(netcdf)}")
         raise
     _write(solution, netcdf, text, study.inputs)
-    inputs.write_text(text, encoding="utf-8")
+    write_text(inputs, text)
     return solution
 
 
@@ -492,7 +493,8 @@ def _write(solution: Solution, path: Path, text: str, inputs: str) -> None:
     ds = solution.to_xarray()
     ds.attrs["inputs"] = text
     ds.attrs["inputs_file"] = inputs
-    ds.to_netcdf(path, engine="h5netcdf")
+    with replacing(path) as temp:
+        ds.to_netcdf(temp, engine="h5netcdf")
 
 
 # --- fitting ----------------------------------------------------------------------------------
@@ -597,9 +599,15 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     if study.source:
         notes.insert(0, f"run file: {study.source}")
     notes.append(f"the fitted run file: {files['fitted'].name}")
-    files["markdown"].write_text(markdown_document(result, ranking, notes=notes), "utf-8")
-    files["html"].write_text(html_document(result, ranking, notes=notes), "utf-8")
-    files["fitted"].write_text(text, "utf-8")
+    documents = {
+        "markdown": markdown_document(result, ranking, notes=notes),
+        "html": html_document(result, ranking, notes=notes),
+        "fitted": text,
+    }
+    # the three together: none is renamed onto its name before all are whole
+    with replacing_all([files[k] for k in documents]) as temps:
+        for temp, document in zip(temps, documents.values(), strict=True):
+            temp.write_text(document, encoding="utf-8")
     return FitRun(result, ranking, files)
 
 

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from poromech._files import replacing
+
 #: A panel whose values span less than this (relative) is drawn with a fixed range.
 FLAT_RTOL = 1e-9
 
@@ -60,7 +62,8 @@ def save(fig, stem, formats: Sequence[str] = ("png", "pdf"), dpi: int = 130) -> 
     try:
         for fmt in formats:
             path = Path(f"{stem}.{fmt}")
-            fig.savefig(path, dpi=dpi)
+            with replacing(path) as temp:
+                fig.savefig(temp, dpi=dpi)
             paths.append(path)
             # the layout is done: keep it for the other formats instead of solving it again
             fig.set_layout_engine("none")

@@ -312,7 +312,11 @@ def draw_figures(
             "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
         )
         context = multiprocessing.get_context(method)
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+        from poromech.sweep.executors import watch_parent  # killed with the run, not after
+
+        with concurrent.futures.ProcessPoolExecutor(
+            workers, mp_context=context, initializer=watch_parent, initargs=(os.getpid(),)
+        ) as pool:
             futures = {
                 spec.number: pool.submit(
                     _render, spec.draw, spec.data(rep), str(out / spec.stem), dpi

@@ -15,6 +15,7 @@ import platform
 import time
 from pathlib import Path
 
+from poromech._files import replacing_all
 from poromech.reproduce.captions import Facts
 from poromech.reproduce.comparisons import numbers
 from poromech.reproduce.compute import Reproduction
@@ -193,7 +194,8 @@ def write_report(rep: Reproduction, out: Path, files: dict) -> dict:
         "html": out / "report.html",
         "numbers": out / "numbers.json",
     }
-    paths["markdown"].write_text(_markdown(blocks, out), encoding="utf-8")
-    paths["html"].write_text(_html(blocks), encoding="utf-8")
-    paths["numbers"].write_text(json.dumps(nums, indent=1, allow_nan=True), encoding="utf-8")
+    texts = [_markdown(blocks, out), _html(blocks), json.dumps(nums, indent=1, allow_nan=True)]
+    with replacing_all(list(paths.values())) as temps:
+        for temp, text in zip(temps, texts, strict=True):
+            temp.write_text(text, encoding="utf-8")
     return paths

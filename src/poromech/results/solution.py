@@ -229,8 +229,13 @@ class Solution:
         return ds
 
     def to_netcdf(self, path) -> None:
-        """Write :meth:`to_xarray` to a NetCDF-4 file (read back with :func:`read_netcdf`)."""
-        self.to_xarray().to_netcdf(path, engine="h5netcdf")
+        """Write :meth:`to_xarray` to a NetCDF-4 file (read back with :func:`read_netcdf`),
+        whole or not at all: a file already there stays until the new one is complete
+        (:mod:`poromech._files`; a failed write raises ``OSError`` naming the path)."""
+        from poromech._files import replacing
+
+        with replacing(path) as temp:
+            self.to_xarray().to_netcdf(temp, engine="h5netcdf")
 
 
 @dataclass(frozen=True)

@@ -263,6 +263,12 @@ def _start_worker(pids, driver: int) -> None:
     stop the pool)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     pids.put(os.getpid())
+    watch_parent(driver)
+
+
+def watch_parent(driver: int) -> None:
+    """Start the watchdog of a worker process: it exits within WATCHDOG_INTERVAL of the
+    process ``driver`` dying (the initializer of every pool of workers poromech starts)."""
     threading.Thread(target=_watch, args=(driver,), daemon=True, name="poromech-watchdog").start()
 
 

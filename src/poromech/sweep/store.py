@@ -23,12 +23,12 @@ from __future__ import annotations
 import json
 import numbers
 import os
-import uuid
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
+from poromech._files import is_temporary, replacing, write_bytes
 from poromech.sweep.dataset import assemble
 from poromech.sweep.points import Scalar, grid, point_key
 from poromech.sweep.tasks import BUILTIN_PREFIX, Outcome, Output
@@ -76,9 +76,10 @@ class Store:
         self.points.mkdir(parents=True, exist_ok=True)
         if not manifest.exists():
             self.describe({}, {})
-        for stale in self.points.glob(".tmp-*"):  # left by a process killed while writing
-            stale.unlink(missing_ok=True)
-        self._done = {p.stem for p in self.points.glob("*.nc")}
+        for stale in self.points.iterdir():  # left by a process killed while writing
+            if stale.name.startswith(".tmp-") or is_temporary(stale):
+                stale.unlink(missing_ok=True)
+        self._done = {p.stem for p in self.points.glob("*.nc") if not is_temporary(p)}
 
     def describe(self, axes: Mapping[str, list], fixed: Mapping[str, Scalar]) -> None:
         """Record the task and the current sweep's parameters in ``sweep.json``."""
@@ -102,12 +103,8 @@ class Store:
             error=outcome.error,
             parameters=json.dumps({k: _json_scalar(v) for k, v in parameters.items()}),
         )
-        tmp = self.points / f".tmp-{key}-{os.getpid()}-{uuid.uuid4().hex[:8]}.part"
-        try:
+        with replacing(self.points / f"{key}.nc") as tmp:
             ds.to_netcdf(tmp, engine="h5netcdf")
-            os.replace(tmp, self.points / f"{key}.nc")
-        finally:
-            tmp.unlink(missing_ok=True)
         self._done.add(key)
 
     def read(self, key: str) -> Outcome:
@@ -156,12 +153,7 @@ def _point_dataset(outcome: Outcome):
 
 def atomic_write(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file and a rename: all or nothing."""
-    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}-{uuid.uuid4().hex[:8]}")
-    try:
-        tmp.write_bytes(data)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    write_bytes(path, data)
 
 
 def _json_scalar(value: Scalar):
