@@ -29,7 +29,13 @@ def describe_range(name: str) -> str:
     lo, hi = RANGES[name]
     if hi == np.inf:
         return f"> {lo:g}"
-    return f"in ({lo:g}, {'1/2' if hi == 0.5 else f'{hi:g}'})"
+    if hi == 0.5:
+        upper = "1/2"
+    elif 0.99 < hi < 1:
+        upper = f"1 - {1 - hi:.3g}"
+    else:
+        upper = f"{hi:g}"
+    return f"in ({lo:g}, {upper})"
 
 
 def in_range(name: str, value: float) -> bool:
@@ -49,7 +55,8 @@ class Material:
     Parameters
     ----------
     phi0 : float
-        Relaxed porosity phi_{f,0} [-], in (0, 1).
+        Relaxed porosity phi_{f,0} [-], in (1e-6, 1 - 1e-6): closer to 0 or 1 the
+        fluid or solid fraction would keep fewer than 10 digits (units.PHI0_MARGIN).
     M : float
         Drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0.
     Lambda : float, optional
@@ -98,7 +105,12 @@ class Material:
         if self.area is not None:
             area = _validate.positive("area", units.to_si("area", self.area))
             object.__setattr__(self, "area", area)
-        _validate.in_open_interval("phi0", self.phi0, *RANGES["phi0"])
+        phi0 = _validate.finite("phi0", self.phi0)
+        if np.ndim(phi0) != 0 or not in_range("phi0", phi0):
+            raise ValueError(
+                f"phi0 must lie {describe_range('phi0')} (closer to 0 or 1 the fluid or solid "
+                f"fraction keeps fewer than 10 digits), got {self.phi0!r}"
+            )
         for name in ("M", "k0", "mu", "L"):
             object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
         object.__setattr__(self, "phi0", float(self.phi0))

@@ -301,6 +301,23 @@ MODELS: dict[str, ModelSpec] = {
 }
 
 
+def check_model(value, name: str = "model") -> Model:
+    """``value`` if it is a :class:`Model`; otherwise a ValueError naming the argument, what
+    it got and how to make one (a model's name is not a model: ``pm.model(name)``)."""
+    if isinstance(value, Model):
+        return value
+    if isinstance(value, str):
+        hint = (
+            f"make it with poromech.model({value!r})"
+            if value in MODELS
+            else (f"the models by name are {', '.join(MODELS)}")
+        )
+        raise ValueError(f"{name} must be a poromech Model, got the string {value!r}: {hint}")
+    raise ValueError(
+        f"{name} must be a poromech Model (see poromech.model), got {type(value).__name__}"
+    )
+
+
 def model(name: str, phi0: float | None = None, material: Material | None = None) -> Model:
     """One of the paper's five models by name (Sec. III.A).
 

@@ -18,8 +18,8 @@ from typing import Literal
 import numpy as np
 
 from poromech import _validate, units
-from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.models import Model, check_model
+from poromech.problems import Consolidation, FluidDriven, check_problem
 from poromech.problems.histories import Sine
 from poromech.problems.protocols import Protocol, RampTo
 from poromech.results import Solution, register
@@ -169,6 +169,8 @@ def solve(
         compiled=compiled,
     )
     method, tol = options.method, options.tol
+    check_model(model)
+    check_problem(problem)
     check_geometry(problem, method)
     if initial is not None and not isinstance(initial, State):  # (either method)
         raise ValueError(

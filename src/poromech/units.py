@@ -46,12 +46,17 @@ class Parameter:
 
 
 _POSITIVE = (0.0, np.inf)
+#: How close the relaxed porosity may come to 0 or 1.
+PHI0_MARGIN = 1e-6
 
 #: Every named input (the material's parameters, the loads, the times, the tolerances):
 #: the one table of their units, descriptions and ranges. The material
 #: (:data:`poromech.material.RANGES`), run files, the command line, sweeps and fits read it.
 PARAMETERS: dict[str, Parameter] = {
-    "phi0": Parameter("dimensionless", "relaxed porosity", (0.0, 1.0)),
+    # within 1e-6 of 0 or 1, the fluid or solid fraction keeps fewer than 10 of its digits
+    # through phi = 1 - (1 - phi0) / J (Eq. 27), and the permeability laws' powers of it
+    # overflow: such a material is refused, not computed wrongly
+    "phi0": Parameter("dimensionless", "relaxed porosity", (PHI0_MARGIN, 1.0 - PHI0_MARGIN)),
     "poisson": Parameter("dimensionless", "drained Poisson ratio", (-1.0, 0.5)),
     "M": Parameter("Pa", "oedometric modulus", _POSITIVE),
     "Lambda": Parameter("Pa", "Lame first parameter"),

@@ -214,7 +214,7 @@ def test_every_option_is_documented():
         ("--load", ["[Pa]", "negative", "compression"]),
         ("--pressure-drop", ["[Pa]", "positive", "p(delta) - p(L)"]),
         ("--flux", ["[m/s]", "positive"]),
-        ("--phi0", ["(0, 1)"]),
+        ("--phi0", ["(1e-6, 1 - 1e-6)"]),
         ("--M", ["[Pa]"]),
         ("--Lambda", ["[Pa]"]),
         ("--poisson", ["(-1, 1/2)"]),

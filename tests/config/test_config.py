@@ -145,7 +145,7 @@ def test_malformed_file_reports_every_error_at_once():
         "runn": "unknown key",
         "material.Lx": "unknown key",
         # out-of-range values
-        "material.phi0": "(0, 1)",
+        "material.phi0": "(1e-06, 1 - 1e-06)",
         "run.rtol": "must lie in [1e-13, 0.1]",
         "run.t_end": "> 0",
         "run.times[2]": "after 2 s",

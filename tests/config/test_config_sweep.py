@@ -144,7 +144,7 @@ def test_sweep_values_carry_units_and_are_checked_like_the_material():
     issues = issues_of(
         sweep_file('task = "steady"\n[sweep.axes]\nphi0 = [0.5, 1.5]\nload = ["1 m", -1, -1]\n')
     )
-    assert "in (0, 1)" in issues["sweep.axes.phi0[1]"].expected
+    assert "in (1e-06, 1 - 1e-06)" in issues["sweep.axes.phi0[1]"].expected
     assert "wrong units" in issues["sweep.axes.load[0]"].expected
     issues = issues_of(sweep_file('task = "steady"\n[sweep.axes]\nload = [-1, -1]\n'))
     assert "repeat" in issues["sweep.axes.load"].expected

@@ -141,7 +141,7 @@ def add_model_choice(group, default: str = DEFAULT_MODEL, help: str | None = Non
 #: The quantity options of the model, material and loading groups:
 #: flag -> (default, metavar, help); the SI unit is the parameter's (units.SI_UNITS).
 QUANTITY_OPTIONS = {
-    "--phi0": (0.5, "PHI0", "relaxed porosity phi_f,0 [-], in (0, 1)"),
+    "--phi0": (0.5, "PHI0", "relaxed porosity phi_f,0 [-], in (1e-6, 1 - 1e-6)"),
     "--M": (1.0, "M", "drained oedometric (p-wave) modulus M = K + 4G/3 [Pa], > 0"),
     "--Lambda": (
         None,

@@ -196,11 +196,17 @@ def loads(
     ``stem`` names the default output files (``stem.nc``, ``stem.inputs.toml``);
     ``folder`` is where a [fit] finds its data files.
     """
+    deep = "TOML whose arrays and tables nest at most a few hundred deep"
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise RunFileError([Issue("(syntax)", MISSING, f"valid TOML: {exc}")], source) from None
-    return from_dict(data, source=source, stem=stem, need=need, folder=folder)
+    except RecursionError:
+        raise RunFileError([Issue("(syntax)", MISSING, deep)], source) from None
+    try:
+        return from_dict(data, source=source, stem=stem, need=need, folder=folder)
+    except RecursionError:  # a value nested deeply enough to exhaust the checks' recursion
+        raise RunFileError([Issue("(syntax)", MISSING, deep)], source) from None
 
 
 def from_dict(

@@ -23,7 +23,7 @@ _TEMPLATE = """\
 title = "Consolidation of a soft gel under a load applied over two seconds"
 
 [material]
-phi0 = 0.5              # relaxed porosity [-], in (0, 1) (default 0.5)
+phi0 = 0.5              # relaxed porosity [-], in (1e-6, 1 - 1e-6) (default 0.5)
 M = "10 kPa"            # drained oedometric (p-wave) modulus, > 0 (default 1 Pa)
 poisson = 0.25          # drained Poisson ratio, in (-1, 1/2) (default 0.25);
                         # or give the Lame parameter instead: Lambda = "2.5 kPa"

@@ -24,6 +24,7 @@ from poromech.problems.slab import (
 )
 
 __all__ = [
+    "check_problem",
     "DRAINAGES",
     "PROBLEMS",
     "SLAB",
@@ -48,3 +49,19 @@ __all__ = [
     "Step",
     "Table",
 ]
+
+
+def check_problem(value, name: str = "problem"):
+    """``value`` if it is a problem (:class:`Consolidation`, :class:`FluidDriven` or a
+    :class:`Protocol`); otherwise a ValueError naming the argument and what it got."""
+    if isinstance(value, Consolidation | FluidDriven | Protocol):
+        return value
+    raise ValueError(
+        f"{name} must be a poromech problem (Consolidation, FluidDriven or Protocol), got "
+        f"{type(value).__name__}"
+        + (
+            ": give it as, e.g., poromech.Consolidation(load=-0.5)"
+            if isinstance(value, dict)
+            else ""
+        )
+    )

@@ -57,6 +57,9 @@ ALIASES = {"lagrangian": ENGINE}
 #: for the finite volumes, J for the engine), and the range of rtol accepted.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-8
+#: The largest atol: J and the porosity are of order 1, so an absolute tolerance above this
+#: would let a step's error be as large as the solution itself.
+MAX_ATOL = 1e-2
 MIN_RTOL, MAX_RTOL = 1e-13, 0.1
 #: The engine's accuracy: default and range (relative, :mod:`poromech.solving.accuracy`).
 DEFAULT_TOL = 1e-6
@@ -266,7 +269,7 @@ def resolve(
 _RULES = {
     "tol": lambda name, v: _within(name, v, MIN_TOL, MAX_TOL),
     "rtol": lambda name, v: _within(name, v, MIN_RTOL, MAX_RTOL),
-    "atol": lambda name, v: _positive(name, v),
+    "atol": lambda name, v: _absolute(name, v),
     "nodes": lambda name, v: _count(name, v, MIN_NODES, MAX_NODES),
     "cells": lambda name, v: _count(name, v, MIN_CELLS, MAX_CELLS),
     "grading": lambda name, v: _at_least_zero(name, v),
@@ -302,6 +305,16 @@ def _positive(name: str, value, inf: bool = False) -> float:
     if not v > 0 or (math.isinf(v) and not inf) or math.isnan(v):
         valid = "(0, inf]" if inf else "(0, inf)"
         raise ValueError(f"{name} must be > 0 (valid range: {valid}), got {value!r}")
+    return v
+
+
+def _absolute(name: str, value) -> float:
+    v = _positive(name, value)
+    if v > MAX_ATOL:
+        raise ValueError(
+            f"{name} must be > 0 and at most {MAX_ATOL:g} (valid range: (0, {MAX_ATOL:g}]; an "
+            f"absolute tolerance on J or the porosity, which are of order 1), got {value!r}"
+        )
     return v
 
 

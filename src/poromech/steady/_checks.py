@@ -6,7 +6,7 @@ import numpy as np
 
 from poromech import fields
 from poromech._validate import distinct
-from poromech.models import Model
+from poromech.models import Model, check_model
 from poromech.problems import Consolidation, FluidDriven
 
 _METHODS = ("auto", "closed", "quadrature")
@@ -29,11 +29,7 @@ def _first(mask, *arrays):
 
 
 def _check_model(model) -> Model:
-    if not isinstance(model, Model):
-        raise ValueError(
-            f"model must be a poromech Model (see poromech.model), got {type(model).__name__}"
-        )
-    return model
+    return check_model(model)
 
 
 def _check_method(method) -> str:

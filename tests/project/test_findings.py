@@ -1,0 +1,88 @@
+"""Hostile-but-fair calls that once gave a wrong number, a bare traceback or no answer
+(the findings of the lab-data issue, by number): each now gives a clear error or the
+right answer."""
+
+import numpy as np
+import pytest
+
+import poromech as pm
+from poromech import config
+from poromech.config import RunFileError
+
+MODEL = pm.model("nonlinear-kKC")
+CREEP = pm.Consolidation(-0.5)
+
+
+# --- 9: the relaxed porosity within 1e-6 of 0 or 1 ------------------------------------------
+
+
+@pytest.mark.parametrize("phi0", [5e-324, 1e-7, 1 - 1e-12, 1 - 1e-15])
+def test_9_a_porosity_too_close_to_0_or_1_is_refused_naming_the_range(phi0):
+    with pytest.raises(ValueError, match=r"phi0 must lie in \(1e-06, 1 - 1e-06\)"):
+        pm.model("nonlinear-kKC", phi0=phi0)
+
+
+def test_9_the_range_s_ends_are_computed():
+    for phi0 in (2e-6, 1 - 2e-6):
+        load = -0.5 * min(phi0, 0.5)  # within the compressive limit, ln(1 - phi0) M
+        steady = pm.steady_state(pm.model("nonlinear-kKC", phi0=phi0), pm.Consolidation(load))
+        assert np.isfinite(steady.delta) and 0 < steady.delta < 1
+        assert np.all((steady.fields.phi > 0) & (steady.fields.phi < 1))
+
+
+# --- 12: unbounded or unchecked arguments ----------------------------------------------------
+
+
+@pytest.mark.parametrize("method", ["engine", "finite-volume"])
+@pytest.mark.parametrize("atol", [1e300, 1.0, 0.011])
+def test_12_an_absolute_tolerance_as_large_as_the_solution_is_refused(method, atol):
+    with pytest.raises(ValueError, match=r"atol must be > 0 and at most 0.01 .* got"):
+        pm.solve(MODEL, CREEP, 1.0, [1.0], atol=atol, method=method)
+
+
+def test_12_the_largest_absolute_tolerance_runs():
+    assert pm.solve(MODEL, CREEP, 1.0, [1.0], atol=1e-2, rtol=1e-3).success
+
+
+@pytest.mark.parametrize("nodes", [513, 2000, 10**6])
+def test_12_more_nodes_than_the_engine_takes_are_refused_before_any_work(nodes):
+    with pytest.raises(ValueError, match=rf"nodes must be an integer in \[2, 512\], got {nodes}"):
+        pm.solve(MODEL, CREEP, 1.0, nodes=nodes)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: pm.solve("nonlinear-kKC", CREEP, 1.0),
+        lambda: pm.steady_state("nonlinear-kKC", CREEP),
+        lambda: pm.relaxation_time("nonlinear-kKC", CREEP),
+    ],
+)
+def test_12_a_model_s_name_for_a_model_says_how_to_make_one(call):
+    with pytest.raises(ValueError, match=r"got the string 'nonlinear-kKC': make it with"):
+        call()
+
+
+def test_12_an_unknown_name_for_a_model_lists_the_names():
+    with pytest.raises(ValueError, match=r"the models by name are linear, "):
+        pm.solve("gel", CREEP, 1.0)
+
+
+@pytest.mark.parametrize("problem", [{"load": -0.5}, -0.5, None])
+def test_12_a_problem_that_is_not_one_is_named(problem):
+    with pytest.raises(ValueError, match=r"problem must be a poromech problem .* got "):
+        pm.solve(MODEL, problem, 1.0)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "a = " + "[" * 100_000 + "]" * 100_000,
+        "[material]\nphi0 = " + "{x = " * 5000 + "1" + "}" * 5000,
+        "[material]\nphi0 = " + "[" * 900 + "1" + "]" * 900,
+    ],
+    ids=["arrays in the parser", "tables in the parser", "arrays in the checks"],
+)
+def test_12_deeply_nested_toml_is_a_run_file_error(text):
+    with pytest.raises(RunFileError, match=r"nest at most a few hundred deep"):
+        config.loads(text, source="deep.toml")
