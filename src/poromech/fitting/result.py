@@ -17,6 +17,7 @@ from poromech.fitting.statistics import (
     LEVEL,
     deviance,
     identifiability_warnings,
+    lack_of_fit_warnings,
     quantile,
     uncertainty,
 )
@@ -201,6 +202,9 @@ def build_result(obj, ls, estimated, warnings, ci: str, started: float):
     with np.errstate(invalid="ignore"):
         cov_si = unc.covariance * np.outer(scale, scale)
     res_parts = [r[sl] for sl in obj.slices]
+    warnings += lack_of_fit_warnings(
+        float(r @ r), nfree, res_parts, estimated, [e.name for e in obj.experiments]
+    )
     ssr = obj.ssr(u)
     dev = deviance(ssr, [e.size for e in obj.experiments], obj.sigma, res_parts, estimated)
     k = p + sum(estimated)

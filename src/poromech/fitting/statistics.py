@@ -135,3 +135,61 @@ def identifiability_warnings(names, params, unc: Uncertainty) -> list[str]:
                     "mainly a combination of them"
                 )
     return out
+
+
+#: A fit's chi-square with the noise given is a lack of fit below this p-value.
+LACK_OF_FIT_P = 1e-3
+#: Residuals in order with fewer runs of one sign than noise gives, by this many standard
+#: deviations (a p-value of 3e-5), are systematic.
+RUNS_Z = -4.0
+#: Fewer points than this make no runs test.
+RUNS_MIN_POINTS = 20
+
+
+def lack_of_fit_warnings(chisqr, nfree, parts, estimated, names) -> list[str]:
+    """Warnings that the model does not describe the data, whatever its parameters.
+
+    * Where every experiment's noise was given, the chi-square is compared with its
+      distribution on ``nfree`` degrees of freedom: a p-value below
+      :data:`LACK_OF_FIT_P` says the misfit is far larger than the noise allows.
+    * In each experiment of at least :data:`RUNS_MIN_POINTS` points, the runs of residuals
+      of one sign, in order, are counted (Wald and Wolfowitz's runs test): far fewer than
+      independent noise gives (z below :data:`RUNS_Z`) says the residuals are systematic,
+      a curve the model does not follow, noise given or estimated.
+    """
+    from scipy.stats import chi2
+
+    out = []
+    if not any(estimated) and nfree > 0:
+        p = float(chi2.sf(chisqr, nfree))
+        if p < LACK_OF_FIT_P:
+            out.append(
+                f"lack of fit: the chi-square {chisqr:.4g} on {nfree} degrees of freedom "
+                f"(reduced {chisqr / nfree:.3g}, p = {p:.2g}) is far above what the given noise "
+                "allows: the model, or a parameter held fixed, does not describe the data, and "
+                "the intervals, which assume it does, are too narrow"
+            )
+    for name, r in zip(names, parts, strict=True):
+        z, runs, expected = runs_test(r)
+        if z is not None and z < RUNS_Z:
+            out.append(
+                f"lack of fit: the residuals of {name} are systematic ({runs} runs of one sign "
+                f"where noise gives about {expected:.0f}, z = {z:.1f}): the model, or a "
+                "parameter held fixed, does not follow the data's curve"
+            )
+    return out
+
+
+def runs_test(residuals) -> tuple[float | None, int, float]:
+    """The runs of one sign in ``residuals`` (in order): (z, runs, the runs expected of
+    independent noise); z is None for fewer than :data:`RUNS_MIN_POINTS` nonzero points."""
+    r = np.asarray(residuals, dtype=float)
+    r = r[np.isfinite(r) & (r != 0)]
+    n1, n2 = int((r > 0).sum()), int((r < 0).sum())
+    n = n1 + n2
+    if n < RUNS_MIN_POINTS or n1 == 0 or n2 == 0:
+        return None, 1 if n else 0, float("nan")
+    runs = 1 + int(np.count_nonzero(np.diff(np.sign(r))))
+    mean = 2.0 * n1 * n2 / n + 1.0
+    var = 2.0 * n1 * n2 * (2.0 * n1 * n2 - n) / (n * n * (n - 1.0))
+    return (runs - mean) / math.sqrt(var), runs, mean
