@@ -165,6 +165,8 @@ def test_the_fitted_run_file_holds_the_fit_and_fits_again(creep_fit, capsys):
     assert fitted.material.k0 == pytest.approx(rows["k0"][0], rel=1e-4)
     assert fitted.material.phi0 == 0.8 and fitted.problem == CREEP
     assert fitted.fit.free == ("M", "k0") and fitted.fit.cells == 30
+    # [run] is the fit's forward runs: its method and settings, not the default's
+    assert (fitted.method, fitted.cells, fitted.tol) == ("finite-volume", 30, None)
     assert fitted.fit.data[0].file == "creep.csv" and fitted.fit.report == "creep.fitted"
     data = pm.Experiment.from_csv(folder / "creep.csv", CREEP)
     np.testing.assert_array_equal(fitted.t_eval, data.t)  # runs at the data's times

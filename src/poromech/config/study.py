@@ -27,7 +27,7 @@ from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
 from poromech.solver import SolverError, solve
-from poromech.solving.options import resolve
+from poromech.solving.options import ENGINE, resolve
 
 from .fits import Fit, fit_table, read_fit, relative_names
 from .schema import (
@@ -624,7 +624,7 @@ def fitted_text(study: Study, result, out_dir: str | Path) -> str:
     data's last time at their times (a file of steady tests keeps the study's), and the
     [fit], its data named from ``out_dir``, fits again from the fitted values.
     """
-    from poromech.fitting.report import format_value, unit_of
+    from poromech.fitting.report import format_interval, format_value, unit_of
     from poromech.solver import MAX_OUTPUT_TIMES
 
     spec = study.fit
@@ -637,6 +637,16 @@ def fitted_text(study: Study, result, out_dir: str | Path) -> str:
         "netcdf": f"{stem}.fitted.nc",
         "inputs": f"{stem}.fitted.inputs.toml",
     }
+    # the method and the settings the fit's forward runs used (engine: its nodes chosen to
+    # rtol; finite volumes: their cells), so that a run of the file is what the fit saw
+    solver = getattr(result, "solver", None) or {}
+    if "method" in solver:
+        own = ("rtol", "atol", "nodes") if solver["method"] == ENGINE else ("cells", "rtol", "atol")
+        changes["method"] = solver["method"]
+        changes["tol"] = None
+        changes.update(
+            {k: solver.get(k) if k in own else None for k in ("cells", "rtol", "atol", "nodes")}
+        )
     times = [e.t for e in spec.experiments if e.t is not None]
     if times:
         t = np.unique(np.concatenate(times))
@@ -653,8 +663,8 @@ def fitted_text(study: Study, result, out_dir: str | Path) -> str:
         return f"{name} = {format_value(v)}{' ' + unit if unit else ''}"
 
     fitted_values = "; ".join(
-        f"{value(n, result.params[n])} in [{format_value(result.ci95[n][0], 4)}, "
-        f"{format_value(result.ci95[n][1], 4)}]"
+        f"{value(n, result.params[n])} in "
+        f"{format_interval(result.ci95[n][0], result.params[n], result.ci95[n][1])}"
         for n in result.free
     )
     header = [

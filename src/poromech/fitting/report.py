@@ -26,6 +26,25 @@ def format_value(v: float, digits: int = 5) -> str:
     return f"{v:.{digits}g}" if math.isfinite(v) else ("inf" if v > 0 else "-inf")
 
 
+def format_interval(lo: float, value: float, hi: float, digits: int = 4) -> str:
+    """An interval ``[lo, hi]`` around ``value``, each end with as many significant digits as
+    it takes (from ``digits``, at most 15) to lie, as written, on the same side of the value
+    as written by :func:`format_value` as it truly does: "[1.995e+04, 2e+04]" around
+    2.0001e4 becomes "[1.995e+04, 2.0004e+04]", so that one reads whether a value is inside."""
+    shown = float(format_value(value)) if math.isfinite(value) else value
+
+    def end(v: float) -> str:
+        if not (math.isfinite(v) and math.isfinite(shown)) or v == value:
+            return format_value(v)
+        for d in range(digits, 16):  # the end as written on the same side as the value is
+            text = format_value(v, d)
+            if (float(text) < shown) == (v < value) and float(text) != shown:
+                return text
+        return format_value(v, 15)
+
+    return f"[{end(lo)}, {end(hi)}]"
+
+
 def parameter_rows(result) -> list[tuple[str, str, str, str, str, str]]:
     """(name, value, stderr, relative error, 95 % interval, unit) of each free parameter."""
     rows = []
@@ -39,7 +58,7 @@ def parameter_rows(result) -> list[tuple[str, str, str, str, str, str]]:
                 format_value(v),
                 format_value(se, 3),
                 rel,
-                f"[{format_value(lo, 4)}, {format_value(hi, 4)}]",
+                format_interval(lo, v, hi),
                 unit_of(result, name),
             )
         )
