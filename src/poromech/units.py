@@ -470,15 +470,21 @@ def with_units(result) -> Quantities:
 
 
 def angular_frequency(value) -> np.ndarray:
-    """The frequency as an array of angular frequencies [rad/s], checked finite and > 0."""
-    items = value if isinstance(value, list | tuple) else [value]
-    for item in items:
+    """The frequency as an array of angular frequencies [rad/s], checked finite and > 0.
+
+    A frequency in hertz (``"1 Hz"``, ``"50 mHz"``, a pint Quantity in Hz) is a number of
+    cycles per second, f, and becomes omega = 2 pi f: pint alone would take 1 Hz for
+    1 rad/s, since both are 1/s to it. Plain numbers and ``rad/s`` (or ``1/s``) are angular
+    frequencies already.
+    """
+    listed = isinstance(value, list | tuple)
+    items = list(value) if listed else [value]
+    for i, item in enumerate(items):
         q = parse("frequency", item) if _is_unit_string(item) else item
         if is_quantity(q) and "hertz" in str(q.units):
-            raise ValueError(
-                f"frequency = {item!r} is in Hz, which pint cannot tell from rad/s: give the "
-                "angular frequency, omega = 2 pi f, in rad/s (e.g. '6.283 rad/s' for 1 Hz)"
-            )
+            items[i] = 2.0 * np.pi * np.asarray(q.to("Hz").magnitude, dtype=float)
+    if listed or items[0] is not value:
+        value = items if listed else items[0]
     omega = to_si("frequency", value, "rad/s")
     if np.iscomplexobj(omega):
         raise ValueError(f"frequency must be real, got {value!r}")

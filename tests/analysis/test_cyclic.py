@@ -445,6 +445,14 @@ def test_harmonic_extracts_fourier_coefficients():
 # --- (e) input errors --------------------------------------------------------------------------
 
 
+def test_frequencies_in_hz_are_cycles_per_second():
+    m = pm.model("linear")
+    by_hz = pm.dynamic_modulus(m, ["1 Hz", "2 kHz", "50 mHz"])
+    by_omega = pm.dynamic_modulus(m, 2 * np.pi * np.array([1.0, 2000.0, 0.05]))
+    np.testing.assert_array_equal(by_hz.frequency, by_omega.frequency)
+    np.testing.assert_array_equal(by_hz.modulus, by_omega.modulus)
+
+
 @pytest.mark.parametrize(
     "frequency, message",
     [
@@ -454,8 +462,7 @@ def test_harmonic_extracts_fourier_coefficients():
         (np.inf, "frequency must be finite"),
         ([], "empty"),
         ("fast", "neither a number nor a quantity"),
-        ("1 Hz", "in Hz"),
-        (["1 rad/s", "2 kHz"], "in Hz"),
+        ("-1 Hz", r"must be positive \[rad/s\], got -6.28319 "),
         ("1 m", "wrong units"),
         (1 + 2j, "must be real"),
     ],

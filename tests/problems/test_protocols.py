@@ -154,8 +154,10 @@ def test_segments_take_units():
     seg = pm.RampTo(displacement="0.1 mm", over="2 min")
     assert seg.value == pytest.approx(1e-4) and seg.duration == pytest.approx(120.0)
     assert pm.Oscillate(load="1 kPa", frequency="2 rad/s", cycles=1).amplitude == 1000.0
-    with pytest.raises(ValueError, match="in Hz"):  # pint would take 1 Hz for 1 rad/s
-        pm.Oscillate(load="1 kPa", frequency="1 Hz", cycles=1)
+    # a frequency in Hz is cycles per second: 2 pi rad/s each (pint alone would say 1 rad/s)
+    hz = pm.Oscillate(load="1 kPa", frequency="1 Hz", cycles=1)
+    assert hz.frequency == pytest.approx(2 * np.pi, rel=1e-15)
+    assert hz == pm.Oscillate(load="1 kPa", frequency=2 * np.pi, cycles=1)
 
 
 # --- protocols as text, on the command line and in run files -----------------------------------
