@@ -766,3 +766,17 @@ def test_ctrl_c_during_run_writes_the_partial_file_and_exits_130(capsys, tmp_pat
     assert "interrupted" in err and "r.partial.nc" in err
     back = read_netcdf(tmp_path / "r.partial.nc")
     assert not back.success and back.t.size > 0 and not out.exists()
+
+
+def test_a_displacement_run_compares_its_reaction_with_the_steady_one(capsys, tmp_path):
+    """Finding 5 of the lab-data issue: the summary compared the imposed delta with the
+    steady state of a load."""
+    protocol = "ramp 0.1 m over 0.2 s, hold 0.3 s"
+    argv = ["run", "--displacement", protocol, "--t-end", "0.5", "--out", str(tmp_path / "d.nc")]
+    code, out, err = run(capsys, *argv)
+    text = " ".join(out.split())
+    assert code == 0, err
+    assert "delta/delta*" not in text
+    ratio = re.search(r"sigma'/sigma'\* = ([0-9.e+-]+?)\.? ", text)
+    assert ratio is not None, text
+    assert float(ratio.group(1)) == pytest.approx(1.0, abs=1e-3)  # at rest after the ramp

@@ -240,9 +240,18 @@ def run_summary(solution, args: argparse.Namespace) -> str:
     mat = m.material
     t_end = float(solution.t[-1])
     delta, flux, dp = (float(getattr(solution, k)[-1]) for k in ("delta", "flux", "pressure_drop"))
-    # compare with the steady state under the final loads
-    if isinstance(problem, Protocol):  # at rest under the last load, whatever the control
-        final = Consolidation(float(solution.load[-1]), drainage=problem.drainage)
+    # compare with the steady state under the final loads, in what the run did not impose:
+    # the deflection under load control, the reaction under displacement control
+    control = problem.controls[-1] if isinstance(problem, Protocol) else problem.control
+    if isinstance(problem, Protocol):
+        final = Consolidation(
+            **(
+                {"displacement": delta}
+                if control == "displacement"
+                else {"load": float(solution.load[-1])}
+            ),
+            drainage=problem.drainage,
+        )
     else:
         final = problem if problem.is_constant else problem.held_at(t_end)
     try:
@@ -255,7 +264,12 @@ def run_summary(solution, args: argparse.Namespace) -> str:
             f"has delta* = {num(state.delta)} m, "
             f"q* = {num(state.flux)} m/s and Delta p* = {num(state.pressure_drop)} Pa"
         )
-        if float(state.delta) != 0.0:
+        if control == "displacement":
+            load = float(solution.load[-1])
+            steady += f", a reaction sigma'* = {num(state.load)} Pa"
+            if float(state.load) != 0.0:
+                steady += f"; sigma'/sigma'* = {num(load / float(state.load))}"
+        elif float(state.delta) != 0.0:
             steady += f"; delta/delta* = {num(delta / float(state.delta))}"
         steady += "."
     text = (
