@@ -11,7 +11,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
-from pathlib import PurePath
+from pathlib import Path, PurePath
 from typing import Any, NamedTuple
 
 from poromech import units
@@ -195,8 +195,15 @@ class Checker:
         return value
 
     def inside(self, key: str, value: str | None) -> str | None:
-        """A path that stays inside the run file's folder: relative, without '..'."""
+        """A path that stays inside the run file's folder: relative, without '..', without
+        control characters (a NUL, a newline); where the folder's links lead is checked as
+        the files are written (:func:`contained`)."""
         if value is None:
+            return None
+        bad = next((ch for ch in value if ord(ch) < 32 or ord(ch) == 127), None)
+        if bad is not None:
+            why = f"expected a file name without control characters (it has {bad!r})"
+            self.add(key, value, why)
             return None
         path = PurePath(value)
         if path.is_absolute() or path.anchor or ".." in path.parts:
@@ -312,3 +319,19 @@ def problem_table(problem) -> tuple[dict, list | None]:
         name = problem.imposed
         prob[name] = loading_value(getattr(problem, name), LOAD_UNITS[name])
     return prob, protocol
+
+
+def contained(folder, name: str, key: str) -> Path:
+    """``folder / name``, checked to lie inside ``folder`` once every link on the way is
+    followed (a link to a folder elsewhere, a dangling link to a file elsewhere): a
+    ValueError naming the key otherwise, before anything is written."""
+    folder = Path(folder)
+    path = folder / name
+    root = folder.resolve()
+    where = path.resolve()
+    if where != root and root not in where.parents:
+        raise ValueError(
+            f"{key} = {name!r} leads outside the run file's folder {str(root)!r}, to "
+            f"{str(where)!r} (through a link): write outputs inside it"
+        )
+    return path

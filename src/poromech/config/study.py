@@ -37,6 +37,7 @@ from .schema import (
     Checker,
     Issue,
     RunFileError,
+    contained,
     problem_table,
     toml_key,
     toml_value,
@@ -461,7 +462,8 @@ def execute(
     """
     out_dir = Path(out_dir)
     text = dumps(study)
-    netcdf, inputs = out_dir / study.netcdf, out_dir / study.inputs
+    netcdf = contained(out_dir, study.netcdf, "output.netcdf")
+    inputs = contained(out_dir, study.inputs, "output.inputs")
     outputs = (netcdf, inputs, partial_path(netcdf))
     source = Path(study.source).resolve() if study.source else None
     for path in outputs:
@@ -530,9 +532,9 @@ def fit_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
     ``REPORT.fitted.toml`` in ``out_dir``, REPORT being the [fit]'s ``report``."""
     stem, out_dir = study.fit.report, Path(out_dir)
     return {
-        "markdown": out_dir / f"{stem}.fit.md",
-        "html": out_dir / f"{stem}.fit.html",
-        "fitted": out_dir / f"{stem}.fitted.toml",
+        "markdown": contained(out_dir, f"{stem}.fit.md", "fit.report"),
+        "html": contained(out_dir, f"{stem}.fit.html", "fit.report"),
+        "fitted": contained(out_dir, f"{stem}.fitted.toml", "fit.report"),
     }
 
 

@@ -40,7 +40,15 @@ from poromech.laws import law_parameters
 from poromech.models import MODELS, Model
 from poromech.problems import FluidDriven
 
-from .schema import CHOICES, MATERIAL_RULES, MISSING, PROBLEM_TYPES, SWEEP_KEYS, Checker
+from .schema import (
+    CHOICES,
+    MATERIAL_RULES,
+    MISSING,
+    PROBLEM_TYPES,
+    SWEEP_KEYS,
+    Checker,
+    contained,
+)
 
 # the module (the package's attribute ``poromech.sweep`` is the function)
 sweep_module = importlib.import_module("poromech.sweep")
@@ -110,7 +118,7 @@ class Sweep:
         if store is None and self.store is not None:
             store = Path(self.store)
             if base_dir is not None and not store.is_absolute():
-                store = Path(base_dir) / store
+                store = contained(base_dir, self.store, "sweep.store")
         kwargs = {
             "executor": self.executor if executor is None else executor,
             "store": store,
