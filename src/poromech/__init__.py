@@ -37,13 +37,25 @@ from poromech.units import with_units
 
 if TYPE_CHECKING:
     from poromech.analysis.cyclic import dynamic_modulus
+    from poromech.analysis.indentation import (
+        ConicalIndenter,
+        FlatPunch,
+        SphericalIndenter,
+        indentation_force,
+    )
     from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
+    from poromech.fitting.indentation import fit_indentation
     from poromech.linear import linear_solution
 
 #: Public names imported on first use (PEP 562), by their modules: the fitting and the
 #: linear model's series are not needed to solve, and importing them costs start-up time.
 _LAZY = {
     "dynamic_modulus": "poromech.analysis.cyclic",
+    "SphericalIndenter": "poromech.analysis.indentation",
+    "ConicalIndenter": "poromech.analysis.indentation",
+    "FlatPunch": "poromech.analysis.indentation",
+    "indentation_force": "poromech.analysis.indentation",
+    "fit_indentation": "poromech.fitting.indentation",
     "Experiment": "poromech.fitting",
     "FitResult": "poromech.fitting",
     "ModelComparison": "poromech.fitting",
@@ -112,6 +124,11 @@ __version__ = "0.1.0"
 __all__ = [
     "__version__",
     "AccuracyWarning",
+    "ConicalIndenter",
+    "FlatPunch",
+    "SphericalIndenter",
+    "fit_indentation",
+    "indentation_force",
     "Constant",
     "Consolidation",
     "Elasticity",
