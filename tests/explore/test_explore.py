@@ -383,3 +383,44 @@ def test_the_models_are_the_registrys(page):
     assert page.model.options == list(MODELS)
     c = ctl.Controls(model="intermediate-kKC", phi0=0.7)
     assert ctl.setup(c).model.parts == model("intermediate-kKC").parts
+
+
+# --- forged messages: values no control of the page can send (finding 13) ---------------------
+
+
+@pytest.mark.parametrize(
+    "name, value, kept",
+    [
+        ("phi0", 5.0, ctl.PHI0.end),
+        ("phi0", -1.0, ctl.PHI0.start),
+        ("duration", 1e300, ctl.DURATION.end),
+        ("level", float("nan"), ctl.LOADINGS["creep"].level.value),
+    ],
+)
+def test_a_slider_value_past_its_range_is_held_within_it(page, name, value, kept):
+    getattr(page, name).value = value
+    page.refresh()
+    assert getattr(page.outcome.controls, name) == kept
+    assert getattr(page, name).value == kept  # and shown so
+    assert page.outcome.ok or "valid range" in page.outcome.message  # the library's own word
+
+
+def test_a_timescale_far_below_its_slider_is_its_slider_s_start():
+    c = ctl.Controls(loading="cyclic", timescale=1e-300)
+    assert c.timescale == ctl.LOADINGS["cyclic"].timescale.start
+
+
+@pytest.mark.parametrize("name, value", [("model", "../../etc"), ("drainage", "sideways")])
+def test_a_select_value_that_is_no_option_is_put_back(page, name, value):
+    shown = page.outcome
+    getattr(page, name).value = value
+    page.refresh()
+    assert getattr(page, name).value == getattr(shown.controls, name)
+    assert page.outcome.controls == shown.controls and page.outcome.ok
+
+
+def test_an_unknown_loading_is_put_back(page):
+    page.loading.value = "explode"
+    assert page.loading.value == "creep"
+    page.refresh()
+    assert page.outcome.ok and page.outcome.controls.loading == "creep"

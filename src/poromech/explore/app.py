@@ -360,6 +360,9 @@ class Explorer:
         self._schedule()
 
     def _on_loading(self, attr, old, new) -> None:
+        if new not in ctl.LOADINGS:  # not one of the page's options: a forged message
+            self.loading.value = old if old in ctl.LOADINGS else self.controls.loading
+            return
         spec = ctl.LOADINGS[new]
         for slider, s in ((self.level, spec.level), (self.timescale, spec.timescale)):
             if s is not None:
@@ -376,10 +379,28 @@ class Explorer:
         self.doc.add_next_tick_callback(self.refresh)
 
     def refresh(self) -> None:
-        """Solve for the page's control values (or take the cached run) and redraw."""
+        """Solve for the page's control values (or take the cached run) and redraw.
+
+        A select's value that is not one of its options (a forged websocket message) is put
+        back to the last valid one; slider values are held within their ranges
+        (:meth:`~poromech.explore.controls.Slider.clamp`) and put back on the page so."""
         self._pending = False
-        self.controls = self.read_controls()
-        self.show(ctl.outcome(self.controls))
+        try:
+            controls = self.read_controls()
+        except ValueError:  # an unknown model, loading or drainage: keep the last valid
+            controls = self.controls
+            for widget, value in ((self.model, controls.model), (self.drainage, controls.drainage),
+                                  (self.loading, controls.loading)):  # fmt: skip
+                if widget.value != value:
+                    widget.value = value
+            self._pending = False  # (the put-back values are the shown run's: no new run)
+        self.controls = controls
+        for widget, value in ((self.phi0, controls.phi0), (self.level, controls.level),
+                              (self.duration, controls.duration)):  # fmt: skip
+            if widget.value != value:
+                widget.value = value  # the clamped value, shown
+        self._pending = False
+        self.show(ctl.outcome(controls))
 
     def show(self, result: ctl.Outcome) -> None:
         """Draw a run, or its message and what it computed before it failed."""

@@ -82,6 +82,18 @@ class Slider:
     step: float
     value: float
 
+    def clamp(self, value) -> float:
+        """``value`` held within the slider's range (its own value for one that is not a
+        finite number): what the page may ask of the server is what its sliders can show,
+        whatever a websocket message says."""
+        try:
+            v = float(value)
+        except (TypeError, ValueError):
+            return self.value
+        if not math.isfinite(v):
+            return self.value
+        return min(max(v, self.start), self.end)
+
 
 @dataclass(frozen=True)
 class Loading:
@@ -201,8 +213,11 @@ class Controls:
             object.__setattr__(self, "timescale", spec.timescale.value)
         if not spec.drained:
             object.__setattr__(self, "drainage", "both")
-        for name in ("phi0", "level", "timescale", "duration"):
-            object.__setattr__(self, name, float(getattr(self, name)))
+        sliders = {"phi0": PHI0, "level": spec.level, "timescale": spec.timescale,
+                   "duration": DURATION}  # fmt: skip
+        for name, slider in sliders.items():
+            if slider is not None:  # (a loading without a time scale keeps NaN)
+                object.__setattr__(self, name, slider.clamp(getattr(self, name)))
 
     def with_loading(self, loading: str) -> Controls:
         """These controls under another loading, at its own level and time scale."""
