@@ -700,7 +700,7 @@ def test_plot_rejects_other_files(capsys, tmp_path):
     xr.Dataset({"a": ("x", [1.0, 2.0])}).to_netcdf(other, engine="h5netcdf")
     junk = tmp_path / "junk.nc"
     junk.write_text("not a NetCDF file")
-    for path, fragment in ((other, "not a solution"), (junk, "cannot read")):
+    for path, fragment in ((other, "neither a solution"), (junk, "cannot read")):
         code, out, err = run(capsys, "plot", str(path))
         assert code == 2
         assert out == ""

@@ -1,4 +1,5 @@
-"""``poromech plot``: draw a solution written by ``poromech run`` as a PNG."""
+"""``poromech plot``: draw a solution written by ``poromech run``, or a sweep written by
+``poromech sweep``, as a PNG."""
 
 from __future__ import annotations
 
@@ -17,16 +18,19 @@ of the free edge on a linear and on a logarithmic time axis (compare the
 paper's Figs. 5 and 10), and the porosity, displacement, effective stress and
 pressure against the Lagrangian coordinate X at a few times, light to dark
 (Figs. 4 and 9). Colours are the paper's: linear model blue, nonlinear-k0
-red, nonlinear-kKC green; the intermediate models dashed.
+red, nonlinear-kKC green; the intermediate models dashed. A sweep written by
+'poromech sweep' is drawn as its first variable against its first swept axis,
+a curve for each value of the second, the failed points left out.
 
 examples:
   poromech plot run.nc
   poromech plot run.nc --out figures/run.png --times 0.01,0.1,1
+  poromech plot study.sweep.nc
 """
 
 
 #: What ``poromech --help`` says of the command.
-HELP = "draw a NetCDF file written by 'run' as a PNG (delta(t) and profiles)"
+HELP = "draw a NetCDF file written by 'run' (delta(t) and profiles) or 'sweep' as a PNG"
 DESCRIPTION = _PLOT_DESCRIPTION
 EPILOG = wrap(
     "Axes are in the paper's dimensionless groups: t/T_pe, lengths over L, "
@@ -90,10 +94,14 @@ def run(args: argparse.Namespace) -> int:
     except OSError as exc:
         reason = exc.strerror or " ".join(str(exc).split())
         raise ValueError(f"cannot read {str(args.file)!r}: {reason}") from None
-    except ValueError as exc:  # a NetCDF file, but not a poromech solution
-        raise ValueError(
-            f"{str(args.file)!r} is not a solution written by 'poromech run': {exc}"
-        ) from None
+    except ValueError as exc:  # a NetCDF file, but not a poromech solution: a sweep's?
+        swept = _sweep(args.file)
+        if swept is None:
+            raise ValueError(
+                f"{str(args.file)!r} is neither a solution written by 'poromech run' nor a "
+                f"sweep written by 'poromech sweep': {exc}"
+            ) from None
+        return _plot_sweep(swept, args)
     out = args.out if args.out is not None else args.file.with_suffix(".png")
     try:
         if args.instrument:
@@ -110,4 +118,36 @@ def run(args: argparse.Namespace) -> int:
     finally:
         plot.close(fig)
     print(f"wrote the plot of {args.file} ({solution.model.name} model) to {out}")
+    return 0
+
+
+def _sweep(path):
+    """The Dataset of a sweep's NetCDF file (``poromech sweep``), or None for another file."""
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            if "error" in ds.data_vars and "task" in ds.attrs:
+                return ds.load()
+    except (OSError, ValueError):
+        return None
+    return None
+
+
+def _plot_sweep(ds, args) -> int:
+    from poromech import plot
+
+    if args.instrument or args.times is not None:
+        raise ValueError("--instrument and --times draw a run; this file is a sweep")
+    out = args.out if args.out is not None else args.file.with_suffix(".png")
+    fig = plot.sweep_result(ds)
+    try:
+        with replacing(out) as temp:
+            fig.savefig(temp, dpi=args.dpi)
+    except OSError as exc:
+        raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
+    finally:
+        plot.close(fig)
+    failed = int((ds["error"] != "").sum())
+    print(f"wrote the plot of the sweep {args.file} ({failed} failed points left out) to {out}")
     return 0

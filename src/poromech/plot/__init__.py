@@ -30,7 +30,7 @@ dynamics
     figure of a run: :func:`solution_overview`.
 sweeps
     Swept quantities and their ratio to the linear model (Figs. 3, 6, 8, 11):
-    :func:`sweep_curves`.
+    :func:`sweep_curves`; a sweep's result (its Dataset): :func:`sweep_result`.
 schematic
     The problem (Fig. 1): :func:`schematic`.
 instrument
@@ -74,7 +74,7 @@ from poromech.plot.style import (
     model_style,
     palette,
 )
-from poromech.plot.sweeps import sweep_curves
+from poromech.plot.sweeps import sweep_curves, sweep_result
 
 __all__ = [
     "CONSTANT_K_COLOR",
@@ -110,4 +110,5 @@ __all__ = [
     "solution_overview",
     "steady_profiles",
     "sweep_curves",
+    "sweep_result",
 ]

@@ -12,11 +12,11 @@ from poromech.plot.style import model_style
 
 def sweep_curves(
     models: Sequence,
-    x,
-    values,
+    x=None,
+    values=None,
     *,
-    xlabel: str,
-    ylabel: str | Sequence[str],
+    xlabel: str | None = None,
+    ylabel: str | Sequence[str] | None = None,
     ratio_label: str | Sequence[str] | None = None,
     reference: str = "linear",
     axes=None,
@@ -66,6 +66,15 @@ def sweep_curves(
         For shapes that do not match, labels not one per row, an unknown
         reference or palette.
     """
+    if hasattr(models, "dims"):  # an xarray object: a sweep's result, not the paper's arrays
+        raise TypeError(
+            "sweep_curves draws the paper's figures from models, loads and values; draw a "
+            "sweep's result (a Dataset or one of its variables) with plot.sweep_result"
+        )
+    missing = [n for n, v in (("x", x), ("values", values), ("xlabel", xlabel),
+                              ("ylabel", ylabel)) if v is None]  # fmt: skip
+    if missing:
+        raise TypeError(f"sweep_curves needs {', '.join(missing)} (see its docstring)")
     models = list(models)
     x = np.asarray(x, dtype=float)
     values = np.asarray(values, dtype=float)
@@ -117,3 +126,66 @@ def _per_row(labels, nrow: int, name: str) -> list[str]:
     if len(labels) != nrow:
         raise ValueError(f"{name} must hold one label per row ({nrow}), got {len(labels)}")
     return labels
+
+
+def sweep_result(data, y: str | None = None, *, x: str | None = None, ax=None):
+    """A sweep's result (:func:`poromech.sweep`, ``poromech sweep``): one variable against
+    the first swept axis, a curve per value of the second (the failed points left out).
+
+    Parameters
+    ----------
+    data : xarray.Dataset or xarray.DataArray
+        The sweep's Dataset (its ``error`` variable marks the failed points) or one of its
+        variables; at most two swept axes.
+    y : str, optional
+        The variable of a Dataset (default: its first numeric one).
+    x : str, optional
+        The axis along the horizontal (default: the first numeric one).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        For a variable that is not there, more than two axes, or an unknown ``x``.
+    """
+    import matplotlib.pyplot as plt
+
+    failed = None
+    if hasattr(data, "data_vars"):  # a Dataset
+        numeric = [n for n, v in data.data_vars.items() if v.dtype.kind in "fiu" and v.ndim]
+        if y is None and not numeric:
+            raise ValueError("the sweep holds no numeric variable to draw")
+        name = numeric[0] if y is None else y
+        if name not in data.data_vars:
+            raise ValueError(f"y = {name!r} is not a variable of the sweep ({', '.join(numeric)})")
+        if "error" in data.data_vars:
+            failed = data["error"] != ""
+        da = data[name]
+    else:
+        da = data
+    if da.ndim not in (1, 2):
+        raise ValueError(
+            f"{da.name} has {da.ndim} swept axes ({', '.join(da.dims)}); select down to two "
+            "with .sel(...) first"
+        )
+    if failed is not None:
+        da = da.where(~failed)
+    if x is None:
+        numeric_dims = [d for d in da.dims if d in da.coords and da[d].dtype.kind in "fiu"]
+        x = (numeric_dims or list(da.dims))[0]
+    if x not in da.dims:
+        raise ValueError(f"x = {x!r} is not an axis of {da.name} ({', '.join(da.dims)})")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.0, 4.0), layout="constrained")
+    else:
+        fig = ax.figure
+    hue = next((d for d in da.dims if d != x), None)
+    da.plot.line(x=x, hue=hue, ax=ax, marker="o", add_legend=hue is not None)
+    if ax.get_legend() is not None:
+        ax.get_legend().set_title(hue)  # (the axis' name, not its long description)
+    ax.set_title(da.attrs.get("long_name", da.name or ""))
+    return fig
