@@ -411,3 +411,22 @@ def test_a_fast_compression_after_tension_seals_the_piston_where_converged_runs_
         seals.append(err.value.t)
     assert 0.0625 < seals[1] < p.duration
     assert seals[0] == pytest.approx(seals[1], rel=0.02)
+
+
+def test_a_ramp_and_hold_takes_units_as_the_rest_of_the_api():
+    """Finding 5 of the lab-data issue: pm.RampHold refused "0.1 mm"."""
+    given = pm.RampHold("0.1 mm", "2 s")
+    assert given == pm.RampHold(1e-4, 2.0) and given.unit == "m"
+    assert pm.Consolidation(displacement=given).displacement(1.0) == pytest.approx(5e-5)
+    load = pm.RampHold("-5 kPa", "1 min")
+    assert (load.peak, load.ramp_time, load.unit) == (-5000.0, 60.0, "Pa")
+    assert pm.Consolidation(load=load).load(60.0) == -5000.0
+    with pytest.raises(ValueError, match=r"displacement = .* has a peak in Pa \(a stress\)"):
+        pm.Consolidation(displacement=load)
+    with pytest.raises(ValueError, match=r"load = .* has a peak in m \(a length\)"):
+        pm.Consolidation(load=given)
+    with pytest.raises(ValueError, match=r"peak = '3 s' is neither a length"):
+        pm.RampHold("3 s", 1.0)
+    with pytest.raises(ValueError, match=r"ramp_time = '2 m' has the wrong units"):
+        pm.RampHold(1e-4, "2 m")
+    assert pm.RampHold(1e-4, 2.0).unit is None  # plain numbers: SI, whatever they impose

@@ -20,12 +20,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
 
-from poromech import _validate
+from poromech import _validate, units
 
 __all__ = ["Linear", "Ramp", "RampHold", "Sine", "Table", "breakpoints", "piece", "rate"]
 
@@ -90,15 +90,24 @@ class RampHold:
 
     As the displacement of a :class:`~poromech.Consolidation`, ``peak`` is the
     largest edge displacement delta_max [m] (positive in compression) and
-    ``ramp_time`` t0 [s].
+    ``ramp_time`` t0 [s]. Both may be quantities or strings with units
+    (``RampHold("0.1 mm", "2 s")``, or a stress, ``"-5 kPa"``, as a load): ``unit`` then
+    records the SI unit of ``peak`` (m or Pa), and the problem it is given to checks that
+    it is the unit of what it imposes; plain numbers are SI (``unit`` None).
     """
 
     peak: float
     ramp_time: float
+    unit: str | None = field(default=None, compare=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "peak", _validate.finite("peak", self.peak))
-        object.__setattr__(self, "ramp_time", _validate.positive("ramp_time", self.ramp_time))
+        peak, unit = self.peak, self.unit
+        if isinstance(peak, str) or units.is_quantity(peak):
+            peak, unit = _length_or_stress("peak", peak)
+        object.__setattr__(self, "peak", _validate.finite("peak", peak))
+        object.__setattr__(self, "unit", unit)
+        ramp_time = units.to_si("ramp_time", self.ramp_time)
+        object.__setattr__(self, "ramp_time", _validate.positive("ramp_time", ramp_time))
 
     @cached_property
     def _ramp(self) -> Ramp:
@@ -253,3 +262,28 @@ def rate(value, t: float) -> float:
     if not callable(value):
         return 0.0
     return float(value.rate(t))
+
+
+def _length_or_stress(name: str, value) -> tuple[float, str]:
+    """A quantity or a string with units that is a length (to m) or a stress (to Pa): its
+    SI value and that unit; a ValueError naming ``name`` for any other."""
+    for unit in ("m", "Pa"):
+        try:
+            return float(units.to_si(name, value, unit)), unit
+        except units.UnitsError:
+            continue
+    raise ValueError(
+        f"{name} = {value!r} is neither a length (a displacement, m) nor a stress (a load, Pa)"
+    )
+
+
+def check_unit(name: str, history) -> None:
+    """A history given with units (``unit``, as :class:`RampHold` records it) must be in the
+    SI unit of what it is given as, ``name``: a ValueError saying so otherwise."""
+    unit = getattr(history, "unit", None)
+    if unit is not None and unit != units.SI_UNITS[name]:
+        kind = {"m": "a length", "Pa": "a stress"}.get(unit, unit)
+        raise ValueError(
+            f"{name} = {history!r} has a peak in {unit} ({kind}), but a {name} is in "
+            f"{units.SI_UNITS[name]}"
+        )

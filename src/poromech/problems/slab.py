@@ -126,6 +126,8 @@ class Consolidation:
 
     def __post_init__(self):
         _exactly_one(self, "load", "displacement")
+        for name in ("load", "displacement"):
+            histories.check_unit(name, getattr(self, name))
         _check_body_force(self.body_force)
         if self.drainage not in DRAINAGES:
             raise ValueError(
