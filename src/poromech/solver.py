@@ -178,6 +178,7 @@ def solve(
             f"{type(initial).__name__}"
         )
     t_end, t_eval = _times(t_end, t_eval)
+    _check_horizon(model, t_end)
     _check_reachable(model, problem, t_end)
     return METHODS[method].run(model, problem, t_end, t_eval, options, initial, progress)
 
@@ -217,6 +218,24 @@ def method_options(method=None, **given) -> tuple[str, float | None]:
     :func:`poromech.solving.options.resolve`, which this calls."""
     options = resolve(method, **given)
     return options.method, options.tol
+
+
+#: The shortest run, in poroelastic times T_pe: the edge layers then are sqrt(t) thin, below
+#: 1e-4 L, and neither method resolves them to its tolerance (measured: at 1e-9 T_pe the
+#: deflection is 8-17 % off at the defaults, at 1e-12 T_pe wrong in sign or magnitude).
+MIN_T_END = 1e-8
+
+
+def _check_horizon(model: Model, t_end: float) -> None:
+    """A run shorter than MIN_T_END T_pe is refused rather than answered wrongly."""
+    shortest = MIN_T_END * model.material.T_pe
+    if t_end < shortest:
+        raise ValueError(
+            f"t_end = {t_end:g} s is below {MIN_T_END:g} T_pe = {shortest:g} s, where the edge "
+            "layers are thinner than the methods resolve (valid range: t_end >= "
+            f"{shortest:g} s); the response so early is the similarity solution, delta "
+            "growing as sqrt(t)"
+        )
 
 
 def _times(t_end, t_eval):
@@ -270,6 +289,7 @@ def sensitivities(
     """
     resolve(ENGINE, rtol=rtol, atol=atol, nodes=nodes)
     t_end, t_eval = _times(t_end, t_eval)
+    _check_horizon(model, t_end)
     _check_reachable(model, problem, t_end)
     from poromech.engine.method import integrate
 

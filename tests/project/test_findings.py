@@ -86,3 +86,28 @@ def test_12_a_problem_that_is_not_one_is_named(problem):
 def test_12_deeply_nested_toml_is_a_run_file_error(text):
     with pytest.raises(RunFileError, match=r"nest at most a few hundred deep"):
         config.loads(text, source="deep.toml")
+
+
+# --- 8: a horizon shorter than the methods resolve --------------------------------------------
+
+
+@pytest.mark.parametrize("method", ["engine", "finite-volume"])
+@pytest.mark.parametrize("t_end", [1e-300, 1e-12, 5e-9])
+def test_8_a_run_shorter_than_1e_8_t_pe_is_refused(method, t_end):
+    """At 1e-9 T_pe both methods' deflections were 8-17 % off, at 1e-300 T_pe nonsense,
+    marked success."""
+    with pytest.raises(ValueError, match=r"t_end = .* is below 1e-08 T_pe"):
+        pm.solve(MODEL, CREEP, t_end, method=method)
+
+
+@pytest.mark.parametrize("method", ["engine", "finite-volume"])
+def test_8_early_runs_above_it_follow_the_similarity_solution(method):
+    from poromech.engine import Lagrangian
+    from poromech.engine.similarity import EdgeLayer
+
+    m = pm.model("linear")
+    layer = EdgeLayer(Lagrangian(m), float(Lagrangian(m).v_of_stress(-0.5)))
+    t = 1e-6 * m.material.T_pe
+    run = pm.solve(m, pm.Consolidation(-0.5), t, [t], method=method)
+    similarity = 2 * layer.integral * np.sqrt(t)  # delta = 2 (1 - v_e) sqrt(t / pi) here
+    assert run.delta[-1] == pytest.approx(similarity, rel=1e-3)
