@@ -148,6 +148,15 @@ def test_a_sealed_piston_keeps_what_was_computed():
     kept = run.solution.t
     np.testing.assert_array_equal(kept, s.t_eval[: kept.size])
     assert kept[-1] <= info.value.t < s.t_eval[kept.size]
+    assert run.describe().startswith("failed on the moving grid after ")
+
+
+def test_a_refused_setting_is_not_said_to_be_solved():
+    """Finding 7 of the lab-data issue: a refused run said "solved by the engine in 0.00 s"."""
+    refused = ctl.outcome(ctl.Controls(model="nonlinear-kKC", phi0=0.05, level=-1.5))
+    assert not refused.ok and refused.solution is None
+    assert refused.describe().startswith("not run: the library refused")
+    assert "solved" not in refused.describe()
 
 
 # --- the views: what is drawn ---------------------------------------------------------------------

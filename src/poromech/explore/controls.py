@@ -306,8 +306,13 @@ class Outcome:
         return not self.message
 
     def describe(self) -> str:
-        """How the run was solved, in words (for the page)."""
+        """How the run was solved, in words (for the page): for a setting the library
+        refused, that it was not run; for a failed run, where it stopped."""
+        if self.solution is None and self.message:
+            return "not run: the library refused this setting (see the message)"
         how = "the engine" if self.method == ENGINE else "the moving grid"
+        if self.message:  # a failed integration: the part until then
+            return f"failed on {how} after {self.seconds:.2f} s, at t = {self.solution.t[-1]:.4g} s"
         if self.solution is not None and self.solution.t.size:
             points = self.solution.x.shape[-1]
             how += f" ({points} points)" if self.method == ENGINE else f" ({CELLS} cells)"
