@@ -64,7 +64,7 @@ load = [-0.1]
     study = config.loads(text)
     task, kwargs = study.sweep.arguments()
     assert task == Dynamics(times=(0.1,), cells=50)
-    assert kwargs["executor"] == "processes" and kwargs["store"] is None
+    assert kwargs["executor"] == "auto" and kwargs["store"] is None
     ds = study.sweep.run(executor="serial", progress=False)
     assert ds.delta.dims == ("load", "t")
 

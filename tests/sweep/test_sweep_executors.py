@@ -70,12 +70,14 @@ def test_processes_give_the_serial_dataset(steady_serial):
         steady_serial,
     )
     serial = sweep(poly, executor="serial", progress=False, **USER_AXES)
-    xr.testing.assert_identical(sweep(poly, progress=False, **USER_AXES), serial)
+    xr.testing.assert_identical(
+        sweep(poly, executor="processes", progress=False, **USER_AXES), serial
+    )
 
 
 def test_process_workers_run_one_blas_thread_each():
     before = dict(os.environ)
-    ds = sweep(blas_threads, progress=False, a=[1, 2])
+    ds = sweep(blas_threads, executor="processes", progress=False, a=[1, 2])
     assert os.environ == before
     np.testing.assert_array_equal(ds.threads, float(before.get("OPENBLAS_NUM_THREADS", 1)))
 
@@ -113,7 +115,14 @@ def test_killed_process_worker_loses_no_point(tmp_path):
     serial = sweep(poly, executor="serial", progress=False, **USER_AXES)
     marker = tmp_path / "crashed"
     store = tmp_path / "store"
-    ds = sweep(crash_once, store=store, progress=False, marker=str(marker), **USER_AXES)
+    ds = sweep(
+        crash_once,
+        store=store,
+        executor="processes",
+        progress=False,
+        marker=str(marker),
+        **USER_AXES,
+    )
     assert marker.exists()
     assert_same_points(ds, serial)
     assert len(list((store / "points").glob("*.nc"))) == 12
@@ -121,7 +130,7 @@ def test_killed_process_worker_loses_no_point(tmp_path):
 
 @pytest.mark.slow
 def test_point_that_always_kills_its_worker_fails_alone(tmp_path):
-    ds = sweep(crash_always, store=tmp_path, progress=False, **USER_AXES)
+    ds = sweep(crash_always, store=tmp_path, executor="processes", progress=False, **USER_AXES)
     point = ds.sel(a=1, b=1)
     assert point.error.item().startswith("WorkerDied:") and np.isnan(point.total)
     serial = sweep(poly, executor="serial", progress=False, **USER_AXES)
@@ -153,10 +162,26 @@ def test_interrupted_process_sweep_keeps_its_points(tmp_path):
     log, marker, store = tmp_path / "log", tmp_path / "marker", tmp_path / "store"
     fixed = dict(log=str(log), marker=str(marker))
     with pytest.raises(KeyboardInterrupt):
-        sweep(interrupt_once, store=store, workers=2, progress=False, **fixed, **USER_AXES)
+        sweep(
+            interrupt_once,
+            store=store,
+            workers=2,
+            executor="processes",
+            progress=False,
+            **fixed,
+            **USER_AXES,
+        )
     stored = len(list((store / "points").glob("*.nc")))
     assert stored < 12
-    resumed = sweep(interrupt_once, store=store, workers=2, progress=False, **fixed, **USER_AXES)
+    resumed = sweep(
+        interrupt_once,
+        store=store,
+        workers=2,
+        executor="processes",
+        progress=False,
+        **fixed,
+        **USER_AXES,
+    )
     whole = sweep(poly, executor="serial", progress=False, log=str(log), **USER_AXES)
     assert_same_points(resumed, whole)
 
@@ -166,7 +191,14 @@ def test_ctrl_c_stops_the_workers_still_running(tmp_path):
     pids.mkdir()
     start = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        sweep(sleep_or_interrupt, workers=2, progress=False, a=[0, 1, 2], pids=str(pids))
+        sweep(
+            sleep_or_interrupt,
+            workers=2,
+            executor="processes",
+            progress=False,
+            a=[0, 1, 2],
+            pids=str(pids),
+        )
     assert time.monotonic() - start < 60  # the sleeping points did not run to their end
     running = [int(p.name) for p in pids.iterdir()]
     assert running  # a point was running when Ctrl-C came
@@ -272,3 +304,32 @@ def _alive(pid: int) -> bool:
             return f.read().split()[2] != "Z"
     except OSError:
         return False
+
+
+def _cheap(a):
+    return {"y": a * 2.0, "pid": float(os.getpid())}
+
+
+def _slow(a):
+    time.sleep(0.6)
+    return {"pid": float(os.getpid())}
+
+
+def test_auto_keeps_cheap_points_in_this_process():
+    """Finding 6 of the lab-data issue: the default pool was 25x slower than serial for a
+    sweep of cheap points, and ran a script's unguarded top-level code in each worker."""
+    ds = sweep(_cheap, progress=False, a=list(range(20)))  # the default: "auto"
+    assert set(ds["pid"].values) == {float(os.getpid())}
+    np.testing.assert_array_equal(ds["y"].values, 2.0 * np.arange(20))
+
+
+def test_auto_moves_costly_points_to_worker_processes(monkeypatch):
+    from poromech.sweep import executors
+
+    if executors.default_workers() < 2:
+        pytest.skip("one usable core: auto stays in this process")
+    monkeypatch.setattr(executors, "AUTO_POOL_SECONDS", 1.0)  # 0.6 s x 3 points after the first
+    ds = sweep(_slow, progress=False, a=[0, 1, 2, 3])
+    pids = ds["pid"].values
+    assert pids[0] == os.getpid()  # the first, timed here
+    assert os.getpid() not in set(pids[1:])  # the rest on the workers

@@ -4,9 +4,9 @@ The section::
 
     [sweep]
     task = "dynamics"               # "steady", "relaxation" or "dynamics"
-    executor = "processes"          # "serial", "processes" or "dask"
+    executor = "auto"               # "auto", "serial", "processes" or "dask"
     scheduler = "tcp://host:8786"   # with executor = "dask"
-    workers = 2                     # with executor = "processes"
+    workers = 2                     # with executor = "processes" or "auto"
     store = "sweep-out"             # optional: the directory of finished points
     [sweep.options]                 # the task's options (Steady, Relaxation, Dynamics)
     times = [0.01, 0.1, 1.0]
@@ -53,7 +53,7 @@ from .schema import (
 # the module (the package's attribute ``poromech.sweep`` is the function)
 sweep_module = importlib.import_module("poromech.sweep")
 
-EXECUTORS = ("serial", "processes", "dask")
+EXECUTORS = ("auto", "serial", "processes", "dask")
 MODEL_PARAMETERS = ("model", "elasticity", "permeability", "kinematics")
 DRIVE_PARAMETERS = ("problem", "pressure_drop", "flux")
 
@@ -73,7 +73,7 @@ class Sweep:
     fixed : dict of str to scalar
         The parameters held fixed, with the defaults from the rest of the file.
     executor : str
-        ``"serial"``, ``"processes"`` or a Dask scheduler address.
+        ``"auto"`` (the default), ``"serial"``, ``"processes"`` or a Dask scheduler address.
     workers : int or None
         Worker processes of the ``"processes"`` executor.
     store : str or None
@@ -84,7 +84,7 @@ class Sweep:
     axes: dict[str, list]
     fixed: dict[str, Any] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
-    executor: str = "processes"
+    executor: str = "auto"
     workers: int | None = None
     store: str | None = None
 
@@ -277,14 +277,14 @@ def _check_problem(c: Checker, parameters: dict[str, Any]) -> None:
 
 
 def _read_executor(c: Checker, t: dict) -> str | None:
-    executor = t.get("executor", "processes")
+    executor = t.get("executor", "auto")
     scheduler = t.get("scheduler")
     address = isinstance(executor, str) and "://" in executor
     if executor not in EXECUTORS and not address:
         c.add(
             "sweep.executor",
             executor,
-            "expected 'serial', 'processes', 'dask' or a scheduler address",
+            "expected 'auto', 'serial', 'processes', 'dask' or a scheduler address",
         )
     if executor == "dask" and not (isinstance(scheduler, str) and "://" in scheduler):
         c.add(
@@ -298,8 +298,8 @@ def _read_executor(c: Checker, t: dict) -> str | None:
     if workers is not None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             c.add("sweep.workers", workers, "expected an integer >= 1")
-        elif executor != "processes":
-            c.add("sweep.workers", workers, "no workers unless executor = 'processes'")
+        elif executor not in ("processes", "auto"):
+            c.add("sweep.workers", workers, "no workers unless executor = 'processes' or 'auto'")
     return scheduler if executor == "dask" else executor
 
 

@@ -123,8 +123,9 @@ inputs = "study.inputs.toml"    # the resolved inputs
 # single value is held fixed; values may carry units, e.g.
 #   [sweep]
 #   task = "steady"             # "steady", "relaxation" or "dynamics"
-#   executor = "processes"      # "serial", "processes" (default) or "dask"
-#   workers = 2                 # with "processes" (default: the usable cores)
+#   executor = "auto"           # "auto" (default: here while cheap, else a pool),
+#                               # "serial", "processes" or "dask"
+#   workers = 2                 # with "processes" or "auto" (default: the usable cores)
 #   # scheduler = "tcp://host:8786"   (with executor = "dask"; used with --allow-network)
 #   store = "study-sweep"       # optional: the folder of finished points
 #   [sweep.options]             # the task's options, e.g. for "dynamics":

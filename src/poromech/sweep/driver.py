@@ -22,7 +22,7 @@ def sweep(
     task: str | Callable[..., Mapping[str, Any]],
     /,
     *,
-    executor: str | Executor | Any = "processes",
+    executor: str | Executor | Any = "auto",
     store: str | os.PathLike | None = None,
     progress: bool = True,
     workers: int | None = None,
@@ -41,8 +41,11 @@ def sweep(
         callable ``f(**parameters) -> dict`` of numbers, arrays or xarray
         DataArrays.
     executor : str, dask.distributed.Client, concurrent.futures.Executor or Executor
-        ``"serial"`` (in this process), ``"processes"`` (a pool of local
-        worker processes), a Dask scheduler address such as
+        ``"auto"`` (the default: in this process while the points are cheap, on a pool
+        of local worker processes when the rest would take more than a few seconds,
+        :class:`~poromech.sweep.executors.AutoExecutor`), ``"serial"`` (in this
+        process), ``"processes"`` (a pool of local worker processes), a Dask scheduler
+        address such as
         ``"tcp://host:8786"``, a ``dask.distributed.Client``, any
         :class:`concurrent.futures.Executor` (the caller's, left running), or
         an :class:`~poromech.sweep.executors.Executor`.
@@ -52,8 +55,8 @@ def sweep(
     progress : bool
         Show a progress bar (points done, rate, time left) on stderr.
     workers : int, optional
-        Number of worker processes of the ``"processes"`` executor (default:
-        the usable cores).
+        Number of worker processes of the ``"processes"`` and ``"auto"`` executors
+        (default: the usable cores).
     retry_failed : bool
         Compute again the stored points whose task failed.
     **parameters

@@ -102,6 +102,41 @@ class SerialExecutor(Executor):
             record(key, evaluate(task, p))
 
 
+#: An "auto" sweep moves to worker processes when the points after its first would take
+#: longer than this in this process: starting a pool and its workers' imports costs a few
+#: seconds (measured: a pool 25x slower than serial for a sweep of cheap points).
+AUTO_POOL_SECONDS = 5.0
+
+
+class AutoExecutor(Executor):
+    """Runs the first point in this process, timed; the rest in this process too where
+    they would take under :data:`AUTO_POOL_SECONDS` (or only one core is usable, or the
+    task cannot be sent to workers), else on a :class:`ProcessExecutor` of ``workers``."""
+
+    def __init__(self, workers: int | None = None):
+        self.workers = check_workers(workers)
+
+    def run(self, task, todo: Sequence[Point], record: Record) -> None:
+        if not todo:
+            return
+        start = time.perf_counter()
+        key, p = todo[0]
+        record(key, evaluate(task, p))
+        first = time.perf_counter() - start
+        rest = todo[1:]
+        runner: Executor = SerialExecutor()
+        cores = self.workers or default_workers()
+        if rest and cores > 1 and first * len(rest) > AUTO_POOL_SECONDS:
+            pool = ProcessExecutor(self.workers)
+            try:
+                pool.check(task)
+            except ValueError:  # (not picklable: it stays here)
+                pass
+            else:
+                runner = pool
+        runner.run(task, rest, record)
+
+
 def default_workers() -> int:
     """The usable cores of this process."""
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else None
@@ -415,7 +450,8 @@ def executor_for(executor, workers: int | None = None) -> Executor:
     Parameters
     ----------
     executor : str, Executor, dask.distributed.Client or concurrent.futures.Executor
-        ``"serial"``, ``"processes"``, a Dask scheduler address such as
+        ``"auto"`` (:class:`AutoExecutor`), ``"serial"``, ``"processes"``, a Dask
+        scheduler address such as
         ``"tcp://host:8786"``, a Dask client, a
         :class:`concurrent.futures.Executor`, or an :class:`Executor`
         (returned as it is).
@@ -433,6 +469,8 @@ def executor_for(executor, workers: int | None = None) -> Executor:
     if isinstance(executor, str):
         if executor == "serial":
             return SerialExecutor()
+        if executor == "auto":
+            return AutoExecutor(workers)
         if executor == "processes":
             return ProcessExecutor(workers)
         if "://" in executor:
