@@ -117,6 +117,41 @@ class Model:
                 f"relaxed porosity {mat.phi0:g}, where it must be positive and finite (see "
                 "poromech.laws.Permeability)"
             )
+        self._check_derivatives()
+
+    def _check_derivatives(self) -> None:
+        """Each law's derivative against central differences of the law itself, about the
+        relaxed state: a dstress or dk that is not the derivative (both methods step with
+        it) is refused here, naming the law and where they differ."""
+        mat = self.material
+        el, perm = self.elasticity, self.permeability
+        pairs = (
+            ("elasticity", el.stress, el.dstress, "J", 1.0, mat.M, "Pa"),
+            ("permeability", perm.k, perm.dk, "phi", mat.phi0, k_scale(self), "m^2"),
+        )
+        spread = DERIVATIVE_SPREAD * min(mat.phi0, 1.0 - mat.phi0)
+        for kind, f, df, var, x0, scale, unit in pairs:
+            for x in (x0 - spread, x0, x0 + spread):
+                # the step within the variable's range: J > 1 - phi0, phi in (0, 1)
+                room = x - (1.0 - mat.phi0) if var == "J" else min(x, 1.0 - x)
+                h = DERIVATIVE_STEP * room
+                try:
+                    with np.errstate(all="ignore"):
+                        up, down = (float(np.asarray(f(x + step, mat))) for step in (h, -h))
+                        d = float(np.asarray(df(x, mat)))
+                except Exception:  # a law that raises here is the solvers' to report, in place
+                    continue
+                fd = (up - down) / (2 * h)
+                if not (np.isfinite(fd) and np.isfinite(d)):
+                    continue  # (the law's own range: the relaxed-state checks speak of it)
+                if abs(d - fd) > DERIVATIVE_RTOL * max(abs(fd), abs(d), DERIVATIVE_FLOOR * scale):
+                    law = getattr(self, kind)
+                    name = "dstress" if kind == "elasticity" else "dk"
+                    raise ValueError(
+                        f"the {kind} law {law!r} gives {name} = {d:.6g} {unit} at {var} = {x:.6g}, "
+                        f"but its values change at {fd:.6g} {unit} there (central differences): "
+                        f"{name} must be the derivative of the law (see poromech.laws)"
+                    )
 
     def _repr_html_(self) -> str:
         """The model as an HTML table, for Jupyter."""
@@ -299,6 +334,22 @@ MODELS: dict[str, ModelSpec] = {
         ModelSpec("intermediate-kKC", "linear", "kozeny-carman", "exact"),
     )
 }
+
+
+#: The derivative check of the laws (Model._check_derivatives): relative step of the
+#: central differences, the points' spread about the relaxed state (as a fraction of the
+#: smaller of the porosity and the solid fraction), the relative tolerance, and the floor
+#: of the scale it is relative to (of M for the stress, of k0 for the permeability).
+DERIVATIVE_STEP = 1e-6
+DERIVATIVE_SPREAD = 0.05
+DERIVATIVE_RTOL = 1e-4
+DERIVATIVE_FLOOR = 1e-6
+
+
+def k_scale(m: Model) -> float:
+    """The permeability's scale for the derivative check: k at the relaxed porosity."""
+    with np.errstate(all="ignore"):
+        return abs(float(np.asarray(m.permeability.k(m.material.phi0, m.material))))
 
 
 def check_model(value, name: str = "model") -> Model:

@@ -284,8 +284,20 @@ def test_a_singular_matrix_gives_non_finite_solutions(numba):
 class StiffHencky(Hencky):
     """A subclass of a shipped law: its arithmetic is its own, no kernel."""
 
+    def stress(self, J, material):
+        return 2.0 * super().stress(J, material)
+
+    def lateral_stress(self, J, material):
+        return 2.0 * super().lateral_stress(J, material)
+
     def dstress(self, J, material):
         return 2.0 * super().dstress(J, material)
+
+    def max_stress(self, material):
+        return 2.0 * super().max_stress(material)
+
+    def J_of_stress(self, s, material):
+        return super().J_of_stress(0.5 * s, material)
 
 
 @pytest.mark.parametrize(

@@ -136,8 +136,20 @@ def test_a_solve_with_and_without_kernels_agrees(numba, monkeypatch, name):
 class StiffHencky(Hencky):
     """A subclass of a shipped law that changes its stiffness: not a shipped law."""
 
+    def stress(self, J, material):
+        return 2.0 * super().stress(J, material)
+
+    def lateral_stress(self, J, material):
+        return 2.0 * super().lateral_stress(J, material)
+
     def dstress(self, J, material):
         return 2.0 * super().dstress(J, material)
+
+    def max_stress(self, material):
+        return 2.0 * super().max_stress(material)
+
+    def J_of_stress(self, s, material):
+        return super().J_of_stress(0.5 * s, material)
 
 
 @dataclass(frozen=True)

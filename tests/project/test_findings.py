@@ -111,3 +111,34 @@ def test_8_early_runs_above_it_follow_the_similarity_solution(method):
     run = pm.solve(m, pm.Consolidation(-0.5), t, [t], method=method)
     similarity = 2 * layer.integral * np.sqrt(t)  # delta = 2 (1 - v_e) sqrt(t / pi) here
     assert run.delta[-1] == pytest.approx(similarity, rel=1e-3)
+
+
+# --- 12: a user's law whose derivative is not its derivative --------------------------------
+
+
+def test_12_a_law_whose_dstress_is_not_its_derivative_is_refused():
+    """A user's law with dstress 10x its true derivative was accepted (the methods then
+    differed by 12 %)."""
+    from poromech.laws import Hencky, KozenyCarman
+    from poromech.models import Model
+
+    class TenfoldStiffness(Hencky):
+        def dstress(self, J, material):
+            return 10.0 * super().dstress(J, material)
+
+    class SlackPermeability(KozenyCarman):
+        def dk(self, phi, material):
+            return 0.5 * super().dk(phi, material)
+
+    mat = pm.Material(phi0=0.5)
+    with pytest.raises(
+        ValueError, match=r"elasticity law .* gives dstress = .* \(central differences\)"
+    ):
+        Model(mat, TenfoldStiffness(), KozenyCarman())
+    with pytest.raises(
+        ValueError, match=r"permeability law .* gives dk = .* \(central differences\)"
+    ):
+        Model(mat, Hencky(), SlackPermeability())
+    for name in pm.MODELS:  # the shipped laws pass, at the porosities' ends too
+        for phi0 in (2e-6, 0.5, 1 - 2e-6):
+            pm.model(name, phi0=phi0)

@@ -19,8 +19,9 @@ swept parameter (model, load, pressure_drop, flux, phi0, material
 parameters), a built-in task ("steady", "relaxation" or "dynamics"), and an
 executor: "auto" (the default: in this process while the points are
 cheap, on local worker processes when the rest would take more than a few
-seconds), "serial", local "processes" or "dask" with a scheduler address. The file's [material], [model] and constant loads of
-[problem] are the defaults of every point. The whole file is checked first,
+seconds), "serial", local "processes" or "dask" with a scheduler address.
+The file's [material], [model] and constant loads of [problem] are the
+defaults of every point. The whole file is checked first,
 every mistake reported at once. Points are written to the store directory as
 they finish, a rerun skips the points already done, and a point that fails
 is recorded with its error. The Dataset is written as NetCDF beside the file.
