@@ -179,6 +179,7 @@ def solve(
         )
     t_end, t_eval = _times(t_end, t_eval)
     _check_horizon(model, t_end)
+    _check_corners(problem, t_end)
     _check_reachable(model, problem, t_end)
     return METHODS[method].run(model, problem, t_end, t_eval, options, initial, progress)
 
@@ -224,6 +225,22 @@ def method_options(method=None, **given) -> tuple[str, float | None]:
 #: 1e-4 L, and neither method resolves them to its tolerance (measured: at 1e-9 T_pe the
 #: deflection is 8-17 % off at the defaults, at 1e-12 T_pe wrong in sign or magnitude).
 MIN_T_END = 1e-8
+
+
+#: The most corners of the loads' histories a run takes within t_end: the integration
+#: restarts at each (measured: about 3 ms a corner on the engine, a 10,001-point table
+#: 27 s), so a longer table is refused, to be resampled, rather than run for minutes.
+MAX_CORNERS = 10_000
+
+
+def _check_corners(problem, t_end: float) -> None:
+    corners = sum(1 for t in getattr(problem, "breakpoints", ()) if 0.0 < t < t_end)
+    if corners > MAX_CORNERS:
+        raise ValueError(
+            f"the problem's load histories have {corners} corners before t_end (a table's "
+            f"points), more than a run takes ({MAX_CORNERS}: the integration restarts at "
+            "each); resample the table to fewer points (a few hundred describe most tests)"
+        )
 
 
 def _check_horizon(model: Model, t_end: float) -> None:
@@ -290,6 +307,7 @@ def sensitivities(
     resolve(ENGINE, rtol=rtol, atol=atol, nodes=nodes)
     t_end, t_eval = _times(t_end, t_eval)
     _check_horizon(model, t_end)
+    _check_corners(problem, t_end)
     _check_reachable(model, problem, t_end)
     from poromech.engine.method import integrate
 

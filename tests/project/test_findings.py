@@ -142,3 +142,16 @@ def test_12_a_law_whose_dstress_is_not_its_derivative_is_refused():
     for name in pm.MODELS:  # the shipped laws pass, at the porosities' ends too
         for phi0 in (2e-6, 0.5, 1 - 2e-6):
             pm.model(name, phi0=phi0)
+
+
+def test_12_a_load_table_of_more_corners_than_a_run_takes_is_refused_at_once():
+    """A 200,001-point load table ran for minutes; now refused before any integration."""
+    from poromech.solver import MAX_CORNERS
+
+    n = 2 * MAX_CORNERS + 1
+    t = np.linspace(0.0, 1.0, n)
+    problem = pm.Consolidation(pm.Table(tuple(t), tuple(-0.3 * np.minimum(t / 0.1, 1.0))))
+    with pytest.raises(ValueError, match=r"corners before t_end .* more than a run takes"):
+        pm.solve(pm.model("linear"), problem, 1.0)
+    short = pm.Consolidation(pm.Table((0.0, 0.1, 1.0), (0.0, -0.3, -0.3)))
+    assert pm.solve(pm.model("linear"), short, 1.0, [1.0]).success
