@@ -110,13 +110,7 @@ def run(args: argparse.Namespace) -> int:
             fig = plot.solution_overview(solution, args.times)
     except ValueError as exc:
         raise ValueError(f"--times: {exc}" if args.times is not None else str(exc)) from None
-    try:
-        with replacing(out) as temp:
-            fig.savefig(temp, dpi=args.dpi)
-    except OSError as exc:
-        raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
-    finally:
-        plot.close(fig)
+    _save(fig, out, args.dpi)
     print(f"wrote the plot of {args.file} ({solution.model.name} model) to {out}")
     return 0
 
@@ -141,13 +135,20 @@ def _plot_sweep(ds, args) -> int:
         raise ValueError("--instrument and --times draw a run; this file is a sweep")
     out = args.out if args.out is not None else args.file.with_suffix(".png")
     fig = plot.sweep_result(ds)
+    _save(fig, out, args.dpi)
+    failed = int((ds["error"] != "").sum())
+    print(f"wrote the plot of the sweep {args.file} ({failed} failed points left out) to {out}")
+    return 0
+
+
+def _save(fig, out, dpi: float) -> None:
+    """Write the figure as ``out`` (whole or not at all), then close it."""
+    from poromech import plot
+
     try:
         with replacing(out) as temp:
-            fig.savefig(temp, dpi=args.dpi)
+            fig.savefig(temp, dpi=dpi)
     except OSError as exc:
         raise ValueError(f"--out: cannot write {str(out)!r}: {exc.strerror or exc}") from None
     finally:
         plot.close(fig)
-    failed = int((ds["error"] != "").sum())
-    print(f"wrote the plot of the sweep {args.file} ({failed} failed points left out) to {out}")
-    return 0
