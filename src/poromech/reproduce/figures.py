@@ -296,7 +296,6 @@ def draw_figures(
         {figure number: [PNG path, PDF path]}.
     """
     import concurrent.futures
-    import multiprocessing
 
     say = echo or (lambda _line: None)
     dpi = rep.settings.dpi
@@ -308,11 +307,11 @@ def draw_figures(
         for spec in order:
             files[spec.number] = _render(spec.draw, spec.data(rep), str(out / spec.stem), dpi)
     else:
-        method = (
-            "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-        )
-        context = multiprocessing.get_context(method)
-        from poromech.sweep.executors import watch_parent  # killed with the run, not after
+        # the sweeps' workers' context (one BLAS thread each, the fork server started so
+        # whichever starts it first) and their watchdog: killed with the run, not after
+        from poromech.sweep.executors import watch_parent, worker_context
+
+        context = worker_context()
 
         with concurrent.futures.ProcessPoolExecutor(
             workers, mp_context=context, initializer=watch_parent, initargs=(os.getpid(),)

@@ -192,7 +192,7 @@ class ProcessExecutor(Executor):
             ) from None
 
     def run(self, task, todo: Sequence[Point], record: Record) -> None:
-        context = _process_context()
+        context = worker_context()
         pending = deque(todo)
         suspects: deque = deque()  # points in flight when a worker died: run one at a time
         deaths: dict[str, int] = {}
@@ -260,8 +260,9 @@ class ProcessExecutor(Executor):
             pids.close()
 
 
-def _process_context():
-    """The multiprocessing context of the workers: a fork server started with WORKER_ENV.
+def worker_context():
+    """The multiprocessing context of poromech's worker processes (sweeps, the
+    reproduction's figures): a fork server started with WORKER_ENV.
 
     The fork server is started once per session (by a first, empty process)
     with :data:`PRELOAD` imported and :data:`WORKER_ENV` set, which its
