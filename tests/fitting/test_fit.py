@@ -298,8 +298,10 @@ def test_report_figure_and_html(creep_fit):
     assert "Fit of nonlinear-kKC" in html and "<b>k0</b>" in html and "<svg" in html
     fig = creep_fit.plot()
     top, bottom = fig.axes
-    assert top.get_ylabel() == "delta [m]" and bottom.get_xlabel() == "t [s]"
-    np.testing.assert_allclose(top.lines[0].get_ydata(), creep_fit.experiments[0].data)
+    # in units of the data's size (0.1 mm: um), the time logarithmic over its 2.5 decades
+    assert top.get_ylabel() == "delta [µm]" and bottom.get_xlabel() == "t [s]"
+    assert top.get_xscale() == "log"
+    np.testing.assert_allclose(top.lines[0].get_ydata(), 1e6 * creep_fit.experiments[0].data)
     np.testing.assert_allclose(bottom.lines[0].get_ydata(), creep_fit.residuals)
     pm.plot.close(fig)
 

@@ -51,3 +51,16 @@ def test_the_plot_command_draws_a_sweep_file(swept, tmp_path, capsys):
     out, err = capsys.readouterr()
     assert code == 0, err
     assert "wrote the plot of the sweep" in out and (tmp_path / "study.sweep.png").stat().st_size
+
+
+def test_a_fit_figure_shows_its_data_in_units_of_their_size():
+    """Finding 4 of the lab-data issue: labels in raw metres, a linear time axis."""
+    from poromech.plot.fits import display_unit
+
+    assert display_unit("delta", [2e-4, 5e-4]) == (1e-6, "µm")
+    assert display_unit("delta", [2e-3]) == (1e-3, "mm")
+    assert display_unit("load", [-2.5e4]) == (1e3, "kPa")
+    assert display_unit("t", [1.0, 900.0]) == (60.0, "min")
+    assert display_unit("t", [1.0, 50.0]) == (1.0, "s")
+    assert display_unit("t", [4e4]) == (3600.0, "h")
+    assert display_unit("delta", [0.0, np.nan]) == (1.0, "m")

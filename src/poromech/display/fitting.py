@@ -48,8 +48,8 @@ def _fit_figure(result) -> str | None:
     style = model_style(result.model)
 
     def draw(ax):
-        draw_experiment(ax, e, fitted, style)
-        ax.set_xlabel(axis_label(e.abscissa[0]))
+        _, unit = draw_experiment(ax, e, fitted, style)
+        ax.set_xlabel(axis_label(e.abscissa[0], unit))
 
     return svg_figure(draw)
 

@@ -14,21 +14,60 @@ from poromech.fitting.experiment import SI_UNITS
 __all__ = ["axis_label", "plot_fit"]
 
 
-def axis_label(name: str) -> str:
-    """``"delta [m]"``: a quantity's name with its SI unit."""
-    unit = units.UNIT_SYMBOLS.get(SI_UNITS.get(name, units.SI_UNITS.get(name, "")), "")
+def axis_label(name: str, unit: str | None = None) -> str:
+    """``"delta [m]"``: a quantity's name with its SI unit (or ``unit``, as shown)."""
+    if unit is None:
+        unit = units.UNIT_SYMBOLS.get(SI_UNITS.get(name, units.SI_UNITS.get(name, "")), "")
     return f"{name} [{unit}]" if unit else name
 
 
-def draw_experiment(ax, experiment, fitted, style: dict) -> None:
-    """Data as markers, the fit as a line, against the experiment's abscissa."""
+#: The units a fit's figure shows each SI unit in: (factor, symbol), the largest factor not
+#: above the data's largest magnitude chosen (so that the numbers are mostly >= 1).
+DISPLAY_UNITS = {
+    "m": ((1e-9, "nm"), (1e-6, "µm"), (1e-3, "mm"), (1.0, "m")),
+    "Pa": ((1.0, "Pa"), (1e3, "kPa"), (1e6, "MPa")),
+    "m/s": ((1e-9, "nm/s"), (1e-6, "µm/s"), (1e-3, "mm/s"), (1.0, "m/s")),
+    "s": ((1.0, "s"), (60.0, "min"), (3600.0, "h")),
+}
+#: A time axis spanning more than this ratio of its positive times is drawn logarithmic: the
+#: early transient, which sets the permeability, is then not squashed against the axis.
+LOG_TIME_SPAN = 100.0
+
+
+def display_unit(name: str, values) -> tuple[float, str]:
+    """(factor, symbol) to show ``values`` of quantity ``name`` in (:data:`DISPLAY_UNITS`):
+    ``values / factor`` in ``symbol``; the SI unit where there is no choice."""
+    si = SI_UNITS.get(name, units.SI_UNITS.get(name, ""))
+    choices = DISPLAY_UNITS.get(si)
+    v = np.abs(np.asarray(values, dtype=float))
+    v = v[np.isfinite(v) & (v > 0)]
+    if not choices or not v.size:
+        return 1.0, units.UNIT_SYMBOLS.get(si, "")
+    top = float(v.max()) / (10.0 if si == "s" else 1.0)  # (time: 10 min shown in min)
+    factor, symbol = choices[0]
+    for f, sym in choices:
+        if f <= top:
+            factor, symbol = f, sym
+    return factor, symbol
+
+
+def draw_experiment(ax, experiment, fitted, style: dict) -> tuple[float, str]:
+    """Data as markers, the fit as a line, against the experiment's abscissa, in units
+    chosen for their size; returns the abscissa's (factor, symbol)."""
     name, x = experiment.abscissa
+    xf, xu = display_unit(name, x)
+    yf, yu = display_unit(experiment.observed, experiment.data)
+    x = np.asarray(x, dtype=float) / xf
     order = np.argsort(x, kind="stable")
-    ax.plot(x, experiment.data, ".", color="0.35", markersize=3, label="data")
-    ax.plot(np.asarray(x)[order], np.asarray(fitted)[order], color=style["color"],
+    ax.plot(x, experiment.data / yf, ".", color="0.35", markersize=3, label="data")
+    ax.plot(x[order], np.asarray(fitted)[order] / yf, color=style["color"],
             linestyle=style["linestyle"], label=style["label"])  # fmt: skip
-    ax.set_ylabel(axis_label(experiment.observed))
+    ax.set_ylabel(axis_label(experiment.observed, yu))
     ax.set_title(experiment.name, fontsize="medium")
+    positive = x[x > 0]
+    if name == "t" and positive.size > 1 and positive.max() > LOG_TIME_SPAN * positive.min():
+        ax.set_xscale("log")
+    return xf, xu
 
 
 def plot_fit(result, fig=None):
@@ -61,13 +100,13 @@ def plot_fit(result, fig=None):
     for j, (e, fitted, r) in enumerate(zip(result.experiments, result.best_fit, residuals,
                                            strict=True)):  # fmt: skip
         top, bottom = axes[0, j], axes[1, j]
-        draw_experiment(top, e, fitted, style)
+        xf, xu = draw_experiment(top, e, fitted, style)
         name, x = e.abscissa
-        bottom.plot(x, r, ".", color=style["color"], markersize=3)
+        bottom.plot(np.asarray(x, dtype=float) / xf, r, ".", color=style["color"], markersize=3)
         bottom.axhline(0.0, color="0.5", linewidth=0.8)
         for level in (-2.0, 2.0):
             bottom.axhline(level, color="0.7", linewidth=0.6, linestyle=":")
-        bottom.set_xlabel(axis_label(name))
+        bottom.set_xlabel(axis_label(name, xu))
         bottom.set_ylabel(r"residual $/\sigma$")
     axes[0, 0].legend(fontsize="small")
     return fig
