@@ -69,3 +69,26 @@ def test_control_characters_in_an_output_name_name_the_key(tmp_path, name):
         config.loads(CASE.format(netcdf=name), source="study.toml")
     (issue,) = info.value.errors
     assert issue.key == "output.netcdf" and "without control characters" in str(issue)
+
+
+def test_the_default_output_times_of_an_oscillation_resolve_its_period():
+    """Finding 5 of the lab-data issue: log-spaced default times aliased a sine into a
+    zig-zag."""
+    import numpy as np
+
+    import poromech as pm
+    from poromech.config import OutputTimes
+    from poromech.config.sections import POINTS_PER_PERIOD
+
+    omega = 2 * np.pi / 0.5  # a period of 0.5 s
+    cyclic = pm.Protocol(pm.Step(load=-0.2), pm.Oscillate(load=-0.1, frequency=omega, cycles=8))
+    t = OutputTimes().resolve(4.0, cyclic)
+    steps = np.diff(t)
+    np.testing.assert_allclose(steps, steps[0], rtol=1e-9)  # equally spaced
+    assert 0.5 / steps[0] >= POINTS_PER_PERIOD and t[0] == 0.0 and t[-1] == 4.0
+    sine = pm.Consolidation(pm.Sine(mean=-0.2, amplitude=0.05, frequency=omega))
+    np.testing.assert_array_equal(OutputTimes().resolve(4.0, sine), t)
+    creep = OutputTimes().resolve(4.0, pm.Consolidation(-0.2))
+    assert creep[1] / creep[-1] < 1e-2  # a step load keeps log-spaced times
+    asked = OutputTimes("log", 10).resolve(4.0, cyclic)  # a spacing asked for is kept
+    assert asked.size == 11 and asked[1] < asked[2] / 1.5

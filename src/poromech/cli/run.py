@@ -85,14 +85,15 @@ examples:
 """
 
 
-def output_times(t_end: float, times: np.ndarray | None = None) -> np.ndarray:
+def output_times(t_end: float, times: np.ndarray | None = None, problem=None) -> np.ndarray:
     """The output times of ``run``: ``times`` checked against t_end, or the default.
 
     The default is a run file's (:class:`~poromech.config.OutputTimes`): t = 0
-    and ``DEFAULT_TIMES`` log-spaced times from ``FIRST_TIME * t_end`` to ``t_end``.
+    and ``DEFAULT_TIMES`` log-spaced times from ``FIRST_TIME * t_end`` to ``t_end``, or,
+    for a problem that oscillates, equally spaced times that resolve its period.
     """
     if times is None:
-        return config.OutputTimes().resolve(t_end)
+        return config.OutputTimes().resolve(t_end, problem)
     if times[-1] > t_end:
         raise ValueError(
             f"--times must lie within [0, --t-end] = [0, {t_end:g}], got {times[-1]:g}"
@@ -324,7 +325,7 @@ def run(args: argparse.Namespace) -> int:
     problem = problem_from_args(args)
     t_end = args.t_end if args.t_end is not None else m.material.T_pe
     args.t_end = t_end
-    t_eval = output_times(t_end, args.times)
+    t_eval = output_times(t_end, args.times, problem)
     folder = args.out.parent
     if not folder.is_dir():
         raise ValueError(f"--out: cannot write {str(args.out)!r}: no directory {str(folder)!r}")

@@ -8,6 +8,7 @@ or None after noting what is wrong.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -26,6 +27,7 @@ from poromech.laws import (
 from poromech.material import Material
 from poromech.models import MODELS, Model, model, model_from_parts
 from poromech.problems import DRAINAGES, Consolidation, FluidDriven, Ramp, Table
+from poromech.problems.histories import Sine
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.solver import MAX_OUTPUT_TIMES
 from poromech.solving.options import (
@@ -57,6 +59,22 @@ from .schema import (
     Checker,
 )
 
+#: The default output times of an oscillating run take at least this many a period.
+POINTS_PER_PERIOD = 24
+
+
+def _shortest_period(problem) -> float | None:
+    """The period [s] of the fastest oscillation a problem imposes, None if none."""
+    if problem is None:
+        return None
+    if isinstance(problem, Protocol):
+        omegas = [s.frequency for s in problem.segments if hasattr(s, "frequency")]
+    else:
+        names = ("load", "displacement", "pressure_drop", "flux")
+        values = (getattr(problem, n, None) for n in names)
+        omegas = [v.frequency for v in values if isinstance(v, Sine)]
+    return 2.0 * math.pi / max(omegas) if omegas else None
+
 
 @dataclass(frozen=True)
 class OutputTimes:
@@ -72,8 +90,17 @@ class OutputTimes:
     first: float | None = None
     values: tuple[float, ...] = ()
 
-    def resolve(self, t_end: float) -> np.ndarray:
-        """The times [s] for a run to ``t_end``."""
+    def resolve(self, t_end: float, problem=None) -> np.ndarray:
+        """The times [s] for a run to ``t_end`` of ``problem``.
+
+        The default (``OutputTimes()``) of a problem that oscillates (a sine history, a
+        protocol's :class:`~poromech.Oscillate`) is equally spaced, at least
+        :data:`POINTS_PER_PERIOD` a period of the fastest oscillation: log-spaced times
+        would alias a sine into a zig-zag."""
+        period = _shortest_period(problem)
+        if self == OutputTimes() and period is not None:
+            count = max(self.count, math.ceil(POINTS_PER_PERIOD * t_end / period) + 1)
+            return np.linspace(0.0, t_end, min(count, MAX_OUTPUT_TIMES))
         if self.spacing == "list":
             return np.array(self.values, dtype=float)
         if self.spacing == "linear":

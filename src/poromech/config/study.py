@@ -132,7 +132,7 @@ class Study:
     @property
     def t_eval(self) -> np.ndarray:
         """The output times [s]."""
-        return self.times.resolve(self.t_end)
+        return self.times.resolve(self.t_end, self.problem)
 
     def replace(self, **changes) -> Study:
         """A copy with some settings changed (``dataclasses.replace``)."""
