@@ -501,3 +501,26 @@ def test_an_interrupt_while_the_documents_are_made_writes_none_and_the_rerun_goe
     code, _, err = run(capsys, "fit", path)
     assert code == 0, err
     assert all((data / n).exists() for n in names)
+
+
+def test_creep_tests_at_several_loads_fit_jointly_from_the_command_line(tmp_path, capsys):
+    """Finding 2 of the lab-data issue: tests at several loads needed run-file syntax."""
+    m = pm.model("nonlinear-kKC", material=TRUE)
+    files = []
+    for i, load in enumerate((-10e3, -20e3)):
+        problem = pm.Consolidation(load=load, drainage="piston")
+        y = pm.solve(m, problem, T[-1], t_eval=T, **SOLVER).delta
+        y = y + 0.01 * y.max() * np.random.default_rng(i).standard_normal(T.size)
+        files.append(write_csv(tmp_path / f"creep{i}.csv", "t [s],delta [m]", [T, y]))
+    options = [o for o in CREEP_OPTIONS if o not in ("--load", "-20 kPa")]
+    argv = ["fit", *map(str, files), "--free", "M", "k0", *options, "--loads", "-10 kPa", "-20 kPa"]
+    code, out, err = run(capsys, *argv)
+    assert code == 0, err
+    rows = table(out)
+    for name, truth in (("M", TRUE.M), ("k0", TRUE.k0)):
+        assert rows[name][2] <= truth <= rows[name][3], (name, rows[name])
+    fitted = config.load(tmp_path / "creep0.fitted.toml", need="fit")
+    assert [d.problem.load for d in fitted.fit.data] == [-10e3, -20e3]
+    code, _, err = run(capsys, "fit", *map(str, files), *options, "--free", "M",
+                       "--loads", "-10 kPa", "--force")  # fmt: skip
+    assert code == 2 and "--loads: 1 loads for 2 data files" in err

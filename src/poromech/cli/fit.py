@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -15,6 +16,7 @@ from poromech.fitting import FIT_SOLVER, OBSERVABLES
 from poromech.fitting.parameters import MATERIAL_RANGES, free_parameters, model_parameters
 from poromech.laws import REGISTRIES, law_parameters
 from poromech.models import MODELS
+from poromech.problems import Protocol
 from poromech.solving.options import METHODS
 
 from .options import (
@@ -25,6 +27,7 @@ from .options import (
     model_from_args,
     positive,
     problem_from_args,
+    quantity,
 )
 from .output import PROG, UNITS_NOTE
 
@@ -124,6 +127,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="NAME=LO:HI",
         help="bounds of free parameters, SI or with units, a side left empty for none, "
         "e.g. 'k0=1e-16 m^2:1e-12 m^2' 'beta=0:5' (default: their natural ranges)",
+    )
+    group.add_argument(
+        "--loads",
+        nargs="+",
+        type=quantity("Pa"),
+        default=None,
+        metavar="LOAD",
+        help="one applied load per data file, in their order, SI or with units (e.g. "
+        "--loads '-5 kPa' '-10 kPa' '-20 kPa' for creep tests at three loads): each file's "
+        "test is the loading of the other options at its own load",
     )
     group.add_argument(
         "--observed",
@@ -231,12 +244,23 @@ def run(args: argparse.Namespace) -> int:
         _check_free(args.free, m)
         free_parameters(m, args.free, bounds)  # the bounds and the start, before any work
     problem = problem_from_args(args)
+    problems = [problem] * len(inputs)
+    if args.loads is not None:
+        if len(args.loads) != len(inputs):
+            raise ValueError(
+                f"--loads: {len(args.loads)} loads for {len(inputs)} data files; give one per file"
+            )
+        if isinstance(problem, Protocol) or getattr(problem, "control", "load") != "load":
+            raise ValueError("--loads: give loads for tests under load control (not a protocol)")
+        problems = [dataclasses.replace(problem, load=float(v)) for v in args.loads]
     data = []
-    for path in inputs:
+    for path, test in zip(inputs, problems, strict=True):
         experiment = read_experiment(
-            path, problem, args.observed, choose="--observed NAME", area=the_model.material.area
+            path, test, args.observed, choose="--observed NAME", area=the_model.material.area
         )
-        data.append(DataFile(str(path), problem, args.observed, False, path, experiment))
+        data.append(
+            DataFile(str(path), test, args.observed, args.loads is not None, path, experiment)
+        )
     spec = Fit(
         data=tuple(data),
         free=tuple(args.free),
