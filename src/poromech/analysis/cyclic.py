@@ -466,8 +466,8 @@ def dynamic_modulus(
         Any model, user laws included.
     frequency : float, array, str or pint Quantity
         Angular frequency omega [rad/s] (rad per T_pe with the default material), > 0;
-        an array gives E* at each. Quantities in Hz are refused (pint treats Hz and
-        rad/s alike): give 2 pi f.
+        an array gives E* at each. A quantity in Hz is cycles per second, f, taken as
+        omega = 2 pi f (:func:`poromech.units.angular_frequency`).
     prestrain : float, str or pint Quantity
         The static piston displacement delta0 [m] (positive compresses).
     amplitude : float, str or pint Quantity

@@ -162,7 +162,7 @@ class Oscillate:
         control, amplitude = _target("Oscillate", load, displacement)
         object.__setattr__(self, "control", control)
         object.__setattr__(self, "amplitude", amplitude)
-        omega = _validate.positive("frequency", units.angular_frequency(frequency))  # (Hz refused)
+        omega = _validate.positive("frequency", units.angular_frequency(frequency))  # (Hz: 2 pi f)
         object.__setattr__(self, "frequency", omega)
         object.__setattr__(self, "cycles", _validate.positive("cycles", cycles))
         object.__setattr__(self, "duration", 2.0 * math.pi * self.cycles / omega)
