@@ -780,3 +780,24 @@ def test_a_displacement_run_compares_its_reaction_with_the_steady_one(capsys, tm
     ratio = re.search(r"sigma'/sigma'\* = ([0-9.e+-]+?)\.? ", text)
     assert ratio is not None, text
     assert float(ratio.group(1)) == pytest.approx(1.0, abs=1e-3)  # at rest after the ramp
+
+
+def test_the_modulus_command_prints_the_dynamic_modulus(capsys):
+    """Finding 5 of the lab-data issue: no command gave the dynamic modulus."""
+    import json
+
+    import poromech as pm
+
+    code, out, err = run(capsys, "modulus", "--model", "nonlinear-kKC", "--frequency", "1", "10",
+                         "1 Hz", "--prestrain", "0.05", "--json")  # fmt: skip
+    assert code == 0, err
+    rows = json.loads(out)["rows"]
+    expected = pm.dynamic_modulus(pm.model("nonlinear-kKC"), [1.0, 10.0, 2 * np.pi], prestrain=0.05)
+    for row, w, e in zip(rows, expected.frequency, expected.modulus, strict=True):
+        assert row["omega_rad_s"] == w
+        assert (row["storage_Pa"], row["loss_Pa"]) == (e.real, e.imag)
+        assert row["phase_deg"] == pytest.approx(np.degrees(np.angle(e)), rel=1e-12)
+    code, out, _ = run(capsys, "modulus", "--model", "linear", "--frequency", "2")
+    assert code == 0 and "E′ [Pa]" in out and len(out.strip().splitlines()) == 3
+    code, _, err = run(capsys, "modulus", "--frequency", "-1")
+    assert code == 2 and "frequency must be positive" in err
