@@ -14,6 +14,8 @@ from typing import Literal
 import numpy as np
 
 from poromech.laws import (
+    ELASTICITY,
+    PERMEABILITY,
     elasticity_law,
     invert_stress,
     law_name,
@@ -131,6 +133,8 @@ class Model:
         )
         spread = DERIVATIVE_SPREAD * min(mat.phi0, 1.0 - mat.phi0)
         for kind, f, df, var, x0, scale, unit in pairs:
+            if type(getattr(self, kind)) in _SHIPPED:  # (their derivatives are tested)
+                continue
             for x in (x0 - spread, x0, x0 + spread):
                 # the step within the variable's range: J > 1 - phi0, phi in (0, 1)
                 room = x - (1.0 - mat.phi0) if var == "J" else min(x, 1.0 - x)
@@ -344,6 +348,11 @@ DERIVATIVE_STEP = 1e-6
 DERIVATIVE_SPREAD = 0.05
 DERIVATIVE_RTOL = 1e-4
 DERIVATIVE_FLOOR = 1e-6
+
+
+#: The shipped laws' classes (exactly: a subclass is a user's law), whose derivatives the
+#: tests check against their values: the models skip the check for them.
+_SHIPPED = frozenset((*ELASTICITY.values(), *PERMEABILITY.values()))
 
 
 def k_scale(m: Model) -> float:

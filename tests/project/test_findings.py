@@ -155,3 +155,17 @@ def test_12_a_load_table_of_more_corners_than_a_run_takes_is_refused_at_once():
         pm.solve(pm.model("linear"), problem, 1.0)
     short = pm.Consolidation(pm.Table((0.0, 0.1, 1.0), (0.0, -0.3, -0.3)))
     assert pm.solve(pm.model("linear"), short, 1.0, [1.0]).success
+
+
+@pytest.mark.parametrize("phi0", [2e-6, 0.3, 0.8, 1 - 2e-6])
+def test_12_every_shipped_law_passes_the_derivative_check_it_is_spared(phi0, monkeypatch):
+    """The models skip the check for the shipped laws (its cost in every fit's models); here
+    it runs on each, so that sparing them stays true."""
+    from poromech import models
+    from poromech.laws import ELASTICITY, PERMEABILITY
+
+    monkeypatch.setattr(models, "_SHIPPED", frozenset())
+    mat = pm.Material(phi0=phi0, M=3.0, k0=2.0)
+    for elasticity in ELASTICITY.values():
+        for permeability in PERMEABILITY.values():
+            models.Model(mat, elasticity(), permeability())  # raises where one is not
