@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from poromech.laws import Hencky
+
 
 @dataclass
 class NeoHookean:
@@ -37,3 +39,24 @@ class ExponentialPermeability:
 
     def dk(self, phi, material):
         return self.beta / (1.0 - material.phi0) * self.k(phi, material)
+
+
+@dataclass(frozen=True)
+class StiffHencky(Hencky):
+    """A subclass of a shipped law, twice as stiff (its stress, inverse and largest stress
+    with it): not a shipped law, so its arithmetic is its own, with no compiled kernel."""
+
+    def stress(self, J, material):
+        return 2.0 * super().stress(J, material)
+
+    def lateral_stress(self, J, material):
+        return 2.0 * super().lateral_stress(J, material)
+
+    def dstress(self, J, material):
+        return 2.0 * super().dstress(J, material)
+
+    def max_stress(self, material):
+        return 2.0 * super().max_stress(material)
+
+    def J_of_stress(self, s, material):
+        return super().J_of_stress(0.5 * s, material)

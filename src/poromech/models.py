@@ -119,17 +119,18 @@ class Model:
                 f"relaxed porosity {mat.phi0:g}, where it must be positive and finite (see "
                 "poromech.laws.Permeability)"
             )
-        self._check_derivatives()
+        self._check_derivatives(k0)
 
-    def _check_derivatives(self) -> None:
+    def _check_derivatives(self, k_relaxed: float) -> None:
         """Each law's derivative against central differences of the law itself, about the
         relaxed state: a dstress or dk that is not the derivative (both methods step with
-        it) is refused here, naming the law and where they differ."""
+        it) is refused here, naming the law and where they differ; ``k_relaxed``, the
+        permeability at the relaxed porosity, is the scale of its floor."""
         mat = self.material
         el, perm = self.elasticity, self.permeability
         pairs = (
             ("elasticity", el.stress, el.dstress, "J", 1.0, mat.M, "Pa"),
-            ("permeability", perm.k, perm.dk, "phi", mat.phi0, k_scale(self), "m^2"),
+            ("permeability", perm.k, perm.dk, "phi", mat.phi0, k_relaxed, "m^2"),
         )
         spread = DERIVATIVE_SPREAD * min(mat.phi0, 1.0 - mat.phi0)
         for kind, f, df, var, x0, scale, unit in pairs:
@@ -353,12 +354,6 @@ DERIVATIVE_FLOOR = 1e-6
 #: The shipped laws' classes (exactly: a subclass is a user's law), whose derivatives the
 #: tests check against their values: the models skip the check for them.
 _SHIPPED = frozenset((*ELASTICITY.values(), *PERMEABILITY.values()))
-
-
-def k_scale(m: Model) -> float:
-    """The permeability's scale for the derivative check: k at the relaxed porosity."""
-    with np.errstate(all="ignore"):
-        return abs(float(np.asarray(m.permeability.k(m.material.phi0, m.material))))
 
 
 def check_model(value, name: str = "model") -> Model:

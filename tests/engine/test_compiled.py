@@ -18,9 +18,10 @@ import poromech as pm
 from poromech.engine import compiled, driver, fast_radau, radau
 from poromech.engine.collocation import Collocation, edge_kind
 from poromech.engine.formulation import Lagrangian
-from poromech.laws import Hencky, KozenyCarman
+from poromech.laws import KozenyCarman
 from poromech.models import MODELS, Model
 from poromech.solving.stepping import Failure, step
+from user_laws import StiffHencky
 
 T_EVAL = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
 #: The outputs and fields agree to this, relative (rounding, carried over the steps).
@@ -279,25 +280,6 @@ def test_a_singular_matrix_gives_non_finite_solutions(numba):
 
 
 # --- where it is not used ----------------------------------------------------------------------
-
-
-class StiffHencky(Hencky):
-    """A subclass of a shipped law: its arithmetic is its own, no kernel."""
-
-    def stress(self, J, material):
-        return 2.0 * super().stress(J, material)
-
-    def lateral_stress(self, J, material):
-        return 2.0 * super().lateral_stress(J, material)
-
-    def dstress(self, J, material):
-        return 2.0 * super().dstress(J, material)
-
-    def max_stress(self, material):
-        return 2.0 * super().max_stress(material)
-
-    def J_of_stress(self, s, material):
-        return super().J_of_stress(0.5 * s, material)
 
 
 @pytest.mark.parametrize(

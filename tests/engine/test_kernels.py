@@ -17,6 +17,7 @@ from poromech.engine import kernels
 from poromech.engine.formulation import Lagrangian
 from poromech.laws import Constant, Hencky, HolmesMowElasticity, KozenyCarman, LinearElastic
 from poromech.models import MODELS, Model, model_from_parts
+from user_laws import StiffHencky
 
 T_EVAL = [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0]
 
@@ -130,26 +131,6 @@ def test_a_solve_with_and_without_kernels_agrees(numba, monkeypatch, name):
     off = pm.solve(m, problem, 1.0, T_EVAL, compiled=False, **settings)
     assert len(calls) == n, "the numpy path does not call the kernels"
     np.testing.assert_allclose(on.delta, off.delta, rtol=1e-12, atol=0)
-
-
-@dataclass(frozen=True)
-class StiffHencky(Hencky):
-    """A subclass of a shipped law that changes its stiffness: not a shipped law."""
-
-    def stress(self, J, material):
-        return 2.0 * super().stress(J, material)
-
-    def lateral_stress(self, J, material):
-        return 2.0 * super().lateral_stress(J, material)
-
-    def dstress(self, J, material):
-        return 2.0 * super().dstress(J, material)
-
-    def max_stress(self, material):
-        return 2.0 * super().max_stress(material)
-
-    def J_of_stress(self, s, material):
-        return super().J_of_stress(0.5 * s, material)
 
 
 @dataclass(frozen=True)

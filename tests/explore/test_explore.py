@@ -433,3 +433,12 @@ def test_an_unknown_loading_is_put_back(page):
     assert page.loading.value == "creep"
     page.refresh()
     assert page.outcome.ok and page.outcome.controls.loading == "creep"
+
+
+def test_values_put_back_ask_for_no_second_run(page, monkeypatch):
+    scheduled = []
+    monkeypatch.setattr(page.doc, "add_next_tick_callback", scheduled.append)
+    page.phi0.value = 5.0  # one change: one run scheduled
+    assert len(scheduled) == 1
+    page.refresh()  # puts phi0 back at its slider's end: no further run
+    assert page.phi0.value == ctl.PHI0.end and len(scheduled) == 1

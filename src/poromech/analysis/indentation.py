@@ -164,7 +164,12 @@ def indentation_force(indenter: Indenter, depth, t, shear_modulus, poisson, diff
     t = np.asarray(_validate.finite("t", units.to_si("t", t, "s")), dtype=float)
     if np.any(t < 0):
         raise ValueError("t must be >= 0")
+    return relaxing_force(indenter, h, t, G, float(nu), D)
+
+
+def relaxing_force(indenter: Indenter, h: float, t: np.ndarray, G: float, nu: float, D: float):
+    """:func:`indentation_force` of checked SI arguments (the fits' forward model)."""
     a = indenter.contact_radius(h)
     f0 = indenter.factor * G * h * a
-    f_inf = f0 / (2.0 * (1.0 - float(nu)))
+    f_inf = f0 / (2.0 * (1.0 - nu))
     return f_inf + (f0 - f_inf) * indenter.relaxation(D * t / a**2)

@@ -149,6 +149,7 @@ class Explorer:
         self.frames: views.Frames | None = None
         self.outcome: ctl.Outcome | None = None
         self._pending = False
+        self._syncing = False
         self._player = None
         self._build_controls()
         self._build_plots()
@@ -360,6 +361,8 @@ class Explorer:
         self._schedule()
 
     def _on_loading(self, attr, old, new) -> None:
+        if self._syncing:  # refresh putting back the shown run's loading: nothing to reset
+            return
         if new not in ctl.LOADINGS:  # not one of the page's options: a forged message
             self.loading.value = old if old in ctl.LOADINGS else self.controls.loading
             return
@@ -372,8 +375,9 @@ class Explorer:
         self._schedule()
 
     def _schedule(self) -> None:
-        """Redraw on the next tick, once for all the changes that came in meanwhile."""
-        if self._pending:
+        """Redraw on the next tick, once for all the changes that came in meanwhile (none
+        for the values :meth:`refresh` puts back itself)."""
+        if self._pending or self._syncing:
             return
         self._pending = True
         self.doc.add_next_tick_callback(self.refresh)
@@ -389,17 +393,22 @@ class Explorer:
             controls = self.read_controls()
         except ValueError:  # an unknown model, loading or drainage: keep the last valid
             controls = self.controls
-            for widget, value in ((self.model, controls.model), (self.drainage, controls.drainage),
-                                  (self.loading, controls.loading)):  # fmt: skip
+        self.controls = controls
+        shown = (
+            (self.model, controls.model),
+            (self.drainage, controls.drainage),
+            (self.loading, controls.loading),
+            (self.phi0, controls.phi0),  # the clamped values
+            (self.level, controls.level),
+            (self.duration, controls.duration),
+        )
+        self._syncing = True  # (putting them back is no change to run again for)
+        try:
+            for widget, value in shown:
                 if widget.value != value:
                     widget.value = value
-            self._pending = False  # (the put-back values are the shown run's: no new run)
-        self.controls = controls
-        for widget, value in ((self.phi0, controls.phi0), (self.level, controls.level),
-                              (self.duration, controls.duration)):  # fmt: skip
-            if widget.value != value:
-                widget.value = value  # the clamped value, shown
-        self._pending = False
+        finally:
+            self._syncing = False
         self.show(ctl.outcome(controls))
 
     def show(self, result: ctl.Outcome) -> None:

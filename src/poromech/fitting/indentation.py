@@ -17,7 +17,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from poromech import _validate, units
-from poromech.analysis.indentation import Indenter, indentation_force
+from poromech.analysis.indentation import Indenter, relaxing_force
 from poromech.fitting.statistics import lack_of_fit_warnings, quantile, uncertainty
 
 __all__ = ["IndentationFit", "fit_indentation"]
@@ -129,7 +129,7 @@ def fit_indentation(
     u0 = _start(indenter, h, a, t, y, start or {})
 
     def model(u):
-        return indentation_force(indenter, h, t, math.exp(u[0]), u[1], math.exp(u[2]))
+        return relaxing_force(indenter, h, t, math.exp(u[0]), float(u[1]), math.exp(u[2]))
 
     scale = sigma if given else float(np.max(y))
     fit = least_squares(

@@ -6,7 +6,7 @@ import numpy as np
 
 from poromech import fields
 from poromech._validate import distinct
-from poromech.models import Model, check_model
+from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 
 _METHODS = ("auto", "closed", "quadrature")
@@ -26,10 +26,6 @@ def _first(mask, *arrays):
     """The first element of each array where ``mask`` holds (for error messages)."""
     i = int(np.flatnonzero(mask)[0])
     return tuple(float(np.ravel(a)[i]) for a in arrays)
-
-
-def _check_model(model) -> Model:
-    return check_model(model)
 
 
 def _check_method(method) -> str:

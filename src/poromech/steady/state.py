@@ -7,12 +7,11 @@ from typing import Literal
 
 import numpy as np
 
-from poromech.models import Model
+from poromech.models import Model, check_model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import MaxValues, SteadyFields, SteadyState
 from poromech.steady._checks import (
     _check_method,
-    _check_model,
     _compression_limit,
     _constant,
     _edge_J,
@@ -96,7 +95,7 @@ def steady_state(
     >>> round(state.delta, 3)
     0.181
     """
-    model = _check_model(model)
+    model = check_model(model)
     method = _check_method(method)
     s = _fractions(points)
     given = problem
@@ -163,7 +162,7 @@ def max_values(model: Model, load=0.0, *, method: Method = "auto") -> MaxValues:
     ValueError
         For a non-finite load, a callable load, or a load the model cannot carry.
     """
-    model = _check_model(model)
+    model = check_model(model)
     method = _check_method(method)
     load = _constant("load", load)
     shape = load.shape
