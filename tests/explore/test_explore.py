@@ -442,3 +442,110 @@ def test_values_put_back_ask_for_no_second_run(page, monkeypatch):
     assert len(scheduled) == 1
     page.refresh()  # puts phi0 back at its slider's end: no further run
     assert page.phi0.value == ctl.PHI0.end and len(scheduled) == 1
+
+
+# --- the solves off the event loop (explore.runs) ----------------------------------------------
+
+
+class Gate:
+    """A solve that waits until the test lets it go, recording what it was asked for."""
+
+    def __init__(self):
+        import threading
+
+        self.asked: list[ctl.Controls] = []
+        self.go = threading.Event()
+
+    def __call__(self, controls):
+        self.asked.append(controls)
+        assert self.go.wait(30), "the test never let the solve go"
+        return ctl.Outcome(controls, None, "")
+
+
+def wait_for(condition, what: str, seconds: float = 30.0) -> None:
+    import time
+
+    deadline = time.monotonic() + seconds
+    while not condition():
+        assert time.monotonic() < deadline, f"waited {seconds} s for {what}"
+        time.sleep(0.01)
+
+
+def test_a_burst_of_requests_costs_the_running_solve_and_the_last():
+    from poromech.explore.runs import Runs
+
+    gate = Gate()
+    runs = Runs(gate)
+    got = []
+    runs.request("page", ctl.Controls(level=-0.05), got.append)
+    wait_for(lambda: len(gate.asked) == 1, "the first solve to start")
+    for k in range(2, 101):  # 99 more while the first runs: each replaces the last waiting
+        runs.request("page", ctl.Controls(level=-k / 1000), got.append)
+        assert runs.waiting == 1
+    gate.go.set()
+    wait_for(lambda: len(got) == 2, "the two results")
+    assert [c.level for c in gate.asked] == [-0.05, -0.1]  # the running one, then the last
+    assert runs.solved == 2 and runs.waiting == 0
+
+
+def test_the_queue_holds_one_request_per_page_in_their_order():
+    from poromech.explore.runs import Runs
+
+    gate = Gate()
+    runs = Runs(gate)
+    runs.request("busy", ctl.Controls(), lambda r: None)
+    wait_for(lambda: len(gate.asked) == 1, "the first solve to start")
+    for page in ("a", "b", "a", "c", "b"):
+        runs.request(page, ctl.Controls(level=-0.2 if page == "a" else -0.3), lambda r: None)
+    assert runs.waiting == 3
+    runs.cancel("c")  # a page closed: its request is dropped
+    gate.go.set()
+    wait_for(lambda: runs.solved == 3, "the waiting solves")
+    assert [c.level for c in gate.asked[1:]] == [-0.2, -0.3]  # a before b, as they first asked
+
+
+def test_a_solve_that_raises_is_a_message_and_the_worker_goes_on(caplog):
+    from poromech.explore.runs import Runs
+
+    def broken(controls):
+        if controls.level == -0.2:
+            raise RuntimeError("a bug")
+        return ctl.Outcome(controls, None, "")
+
+    got = []
+    runs = Runs(broken)
+    runs.request("a", ctl.Controls(level=-0.2), got.append)
+    runs.request("b", ctl.Controls(level=-0.3), got.append)
+    wait_for(lambda: len(got) == 2, "both results")
+    assert got[0].message == "internal error (RuntimeError)" and "Traceback" not in got[0].message
+    assert got[1].ok
+    assert "the solve for" in caplog.text  # the traceback goes to the server's log
+
+
+class Requests:
+    """Stands in for the server's Runs: records the requests, solves none."""
+
+    def __init__(self):
+        self.asked = []
+
+    def request(self, page, controls, deliver):
+        self.asked.append(controls)
+
+
+def test_a_served_page_shows_only_its_latest_request():
+    from bokeh.document import Document
+
+    from poromech.explore.app import Explorer
+
+    runs = Requests()
+    page = Explorer(Document(), runs=runs)  # the first run requested, not solved in the call
+    assert page.outcome is None and runs.asked == [ctl.Controls()]
+    page.level.value = -0.8
+    page.refresh()
+    assert runs.asked[-1] == ctl.Controls(level=-0.8)
+    stale, latest = ctl.outcome(ctl.Controls()), ctl.outcome(ctl.Controls(level=-0.8))
+    page._arrive(stale)  # a result of values the page has left: not shown
+    assert page.outcome is None
+    page._arrive(latest)
+    assert page.outcome is latest
+    np.testing.assert_array_equal(page.frames_data.data["delta"], latest.solution.delta)

@@ -9,25 +9,19 @@ shows the library's message. The timings are measured by
 benchmarks/bench_explore.py, not here.
 """
 
-import os
-import socket
-import subprocess
 import sys
-import time
-import urllib.request
 from pathlib import Path
 
 import pytest
 
 from browser import offline_browser, offline_page
+from explore_server import START_TIMEOUT, served_explorer
 from poromech.explore import controls as ctl
 from poromech.explore import scripts, views
 
 # Whole processes, builds or browsers: out of the fast loop (make test-fast), in make test.
 pytestmark = pytest.mark.slow
 
-#: How long the server and the page may take to come up [s] (generous: CI shares its cores).
-START_TIMEOUT = 60.0
 #: How long one change may take to show [ms] (generous, as above; the figures are benchmarked).
 CHANGE_TIMEOUT = 20_000
 
@@ -41,50 +35,12 @@ LOADED = (
 )
 
 
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def server():
     """``poromech explore`` in a subprocess; yields its address, stops it afterwards."""
-    pytest.importorskip("bokeh")
-    port = free_port()
-    env = dict(os.environ)
-    src = str(Path(__file__).resolve().parents[2] / "src")
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "poromech", "explore", "--port", str(port), "--no-browser"],
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
-    url = f"http://127.0.0.1:{port}/"
-    deadline = time.monotonic() + START_TIMEOUT
-    try:
-        while True:
-            if proc.poll() is not None:
-                pytest.fail(f"poromech explore exited with {proc.returncode}: {proc.stderr.read()}")
-            try:
-                with urllib.request.urlopen(url, timeout=5) as response:
-                    assert response.status == 200
-                    break
-            except OSError:
-                if time.monotonic() > deadline:
-                    pytest.fail(f"poromech explore did not serve {url} in {START_TIMEOUT} s")
-                time.sleep(0.2)
-        yield url
-    finally:
-        proc.terminate()
-        try:
-            out, _ = proc.communicate(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            out, _ = proc.communicate()
-    assert f"serving on {url}" in out
+    with served_explorer() as served:
+        yield served.url
+    assert f"serving on {served.url}" in served.out
 
 
 @pytest.fixture(scope="module")
@@ -180,6 +136,14 @@ def test_the_time_slider_and_a_select_change_the_plots(view):
     page.wait_for_function(
         f"(d) => Math.abs(({DATA})('delta').at(-1) - d) < 1e-12", arg=float(expected[-1])
     )
+
+
+def test_the_page_fits_a_1400_px_window(view):
+    page = view.page
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.wait_for_timeout(200)  # (the layout follows the window on the next frame)
+    width = page.evaluate("() => document.documentElement.scrollWidth")
+    assert width <= 1400, f"the page is {width} px wide: it overflows a 1400-px window"
 
 
 def test_a_load_past_the_limit_shows_the_librarys_message(view):

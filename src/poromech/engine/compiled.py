@@ -43,8 +43,9 @@ from poromech.engine.fast_radau import FAILED, FINISHED, FLOATS, INTS, STOPPED
 
 __all__ = ["FAILED", "FINISHED", "FLOATS", "INTS", "STOPPED", "diffusivity", "functions"]
 
-#: error_model="numpy": x/0 is inf and 0/0 NaN, as in numpy, not a ZeroDivisionError.
-_jit = numba.njit(cache=True, error_model="numpy")
+#: error_model="numpy": x/0 is inf and 0/0 NaN, as in numpy, not a ZeroDivisionError;
+#: nogil: a call releases the interpreter (the explorer solves on a thread beside its server).
+_jit = numba.njit(cache=True, error_model="numpy", nogil=True)
 
 _T, _H, _H_OLD, _E_OLD, _SOL_T_OLD, _SOL_T, _T_BOUND, _RTOL, _ATOL, _NEWTON_TOL = range(10)
 _NFEV, _NJEV, _NLU, _CURRENT_JAC, _LU_VALID, _HAS_SOL, _STEPS = range(7)

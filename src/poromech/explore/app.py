@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import html
 import math
+from functools import partial
 
 import numpy as np
 from bokeh.layouts import column, row
@@ -41,6 +42,7 @@ from bokeh.plotting import figure
 
 from poromech.explore import controls as ctl
 from poromech.explore import scripts, views
+from poromech.explore.runs import Runs
 from poromech.models import MODELS
 from poromech.plot.style import model_style, palette
 
@@ -51,8 +53,8 @@ COLOR_MAPS = {"viridis": Viridis256, "cividis": Cividis256}
 
 #: Time between two frames of the play button [ms].
 PLAY_INTERVAL_MS = 120
-#: Size of each plot [px].
-PLOT_WIDTH, PLOT_HEIGHT = 380, 250
+#: Size of each plot [px]: the page fits a 1400-px window (the controls and three profiles).
+PLOT_WIDTH, PLOT_HEIGHT = 340, 240
 #: Colour of the initial and final profiles drawn behind the current one.
 REFERENCE_COLORS = ("#cccccc", "#8c8c8c")
 
@@ -104,6 +106,7 @@ def _text_line(name: str, size: int = 10):
     fig = figure(
         width=3 * PLOT_WIDTH,
         height=size * 2 + 8,
+        tools="",
         toolbar_location=None,
         min_border=0,
         outline_line_color=None,
@@ -141,13 +144,25 @@ class Explorer:
     defer : bool
         Solve the first run on the document's next tick instead of now (the server: the page
         is sent first, and the run follows while the browser loads it).
+    runs : Runs, optional
+        Where the page's solves run (the server's, shared by its pages: off its event loop,
+        the latest request of a page winning). Without it each solve runs in the call that
+        asks for it (a script, a test).
     """
 
-    def __init__(self, doc, start: ctl.Controls | None = None, defer: bool = False):
+    def __init__(
+        self,
+        doc,
+        start: ctl.Controls | None = None,
+        defer: bool = False,
+        runs: Runs | None = None,
+    ):
         self.doc = doc
         self.controls = start or ctl.Controls()
         self.frames: views.Frames | None = None
         self.outcome: ctl.Outcome | None = None
+        self.runs = runs
+        self._served = doc.session_context is not None
         self._pending = False
         self._syncing = False
         self._player = None
@@ -196,7 +211,7 @@ class Explorer:
         )
         self.play = Toggle(label="▶ play", active=False, name="play", width=90)
         self.colorblind = Switch(active=False, name="colorblind")
-        self.message = Div(text="", name="message", width=900)
+        self.message = Div(text="", name="message", width=3 * PLOT_WIDTH)
         self.title_line = _text_line("title", 12)
         self.readout_line = _text_line("readout")
         self.title = self.title_line.title  # drawn on a canvas: no page layout on a change
@@ -227,6 +242,7 @@ class Explorer:
             name=name,
             x_axis_label=x_label,
             y_axis_label=y_label,
+            tools="",  # none: the page has no toolbar (and a session's document is smaller)
             toolbar_location=None,
             **options,
         )
@@ -409,7 +425,25 @@ class Explorer:
                     widget.value = value
         finally:
             self._syncing = False
-        self.show(ctl.outcome(controls))
+        if self.runs is None:
+            self.show(ctl.outcome(controls))
+        else:  # solved off the event loop; a later change replaces this request
+            self.runs.request(self, controls, self._deliver)
+
+    @property
+    def closed(self) -> bool:
+        """Whether the page's session has ended (the browser closed it, or it expired)."""
+        return self._served and self.doc.session_context is None
+
+    def _deliver(self, result: ctl.Outcome) -> None:
+        """Hand a solve's result to the document's next tick (called on the solving thread)."""
+        if not self.closed:
+            self.doc.add_next_tick_callback(partial(self._arrive, result))
+
+    def _arrive(self, result: ctl.Outcome) -> None:
+        """Show a solve's result, unless the page has asked for other values since."""
+        if not self.closed and result.controls == self.controls:
+            self.show(result)
 
     def show(self, result: ctl.Outcome) -> None:
         """Draw a run, or its message and what it computed before it failed."""
@@ -516,6 +550,7 @@ class Explorer:
         self.time.value = self.time.value + 1
 
 
-def make_document(doc) -> Explorer:
-    """Build the explorer's page in a Bokeh document (the server calls this per session)."""
-    return Explorer(doc, defer=True)
+def make_document(doc, runs: Runs | None = None) -> Explorer:
+    """Build the explorer's page in a Bokeh document (the server calls this per session, with
+    its shared :class:`~poromech.explore.runs.Runs`)."""
+    return Explorer(doc, defer=True, runs=runs)
