@@ -120,6 +120,35 @@ class Model:
                 "poromech.laws.Permeability)"
             )
         self._check_derivatives(k0)
+        self._check_monotone()
+
+    def _check_monotone(self) -> None:
+        """A user's elasticity law increases with J over the compressive branch (1 - phi0, 1]:
+        a stress that falls there has no unique porosity, so the compressive limit, dp_max
+        and q_max the library computes from the law would be wrong, and the diffusion
+        backward; refused here, saying where it falls. (In tension a law may peak, as Hencky
+        does at J = e: the stable branch ends there, :attr:`tension_limit_J`.)"""
+        if type(self.elasticity) in _SHIPPED:  # (monotone: the tests check them)
+            return
+        mat = self.material
+        low = 1.0 - mat.phi0
+        J = 1.0 - np.geomspace(mat.phi0, MONOTONE_FIRST * mat.phi0, MONOTONE_POINTS)
+        try:
+            with np.errstate(all="ignore"):
+                s = np.asarray(self.elasticity.stress(J, mat), dtype=float) * np.ones_like(J)
+        except Exception:  # a law that raises here is the solvers' to report, in place
+            return
+        ok = np.isfinite(s)
+        falls = np.flatnonzero(ok[:-1] & ok[1:] & (np.diff(s) < 0))
+        if falls.size:
+            i = int(falls[0])
+            raise ValueError(
+                f"the elasticity law {self.elasticity!r} is not monotone in compression: its "
+                f"stress falls from {s[i]:.6g} Pa at J = {J[i]:.6g} to {s[i + 1]:.6g} Pa at "
+                f"J = {J[i + 1]:.6g}, where it must increase with J over (1 - phi0, 1] = "
+                f"({low:g}, 1] (one porosity for each stress: the model's limits and its "
+                "diffusivity depend on it; see poromech.laws.Elasticity)"
+            )
 
     def _check_derivatives(self, k_relaxed: float) -> None:
         """Each law's derivative against central differences of the law itself, about the
@@ -349,6 +378,13 @@ DERIVATIVE_STEP = 1e-6
 DERIVATIVE_SPREAD = 0.05
 DERIVATIVE_RTOL = 1e-4
 DERIVATIVE_FLOOR = 1e-6
+
+
+#: The monotonicity check of a user's elasticity law (Model._check_monotone): the points
+#: where the stress is evaluated, J = 1 - d with d geometrically spaced from phi0 down to
+#: this fraction of it (the compressive branch, J = 1 - phi0 the closed pores).
+MONOTONE_FIRST = 1e-6
+MONOTONE_POINTS = 400
 
 
 #: The shipped laws' classes (exactly: a subclass is a user's law), whose derivatives the

@@ -2,6 +2,9 @@
 (the findings of the lab-data issue, by number): each now gives a clear error or the
 right answer."""
 
+import warnings
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 
@@ -169,3 +172,81 @@ def test_12_every_shipped_law_passes_the_derivative_check_it_is_spared(phi0, mon
     for elasticity in ELASTICITY.values():
         for permeability in PERMEABILITY.values():
             models.Model(mat, elasticity(), permeability())  # raises where one is not
+
+
+def test_8_the_finite_volumes_default_tolerances_scale_with_the_solid_fraction():
+    """At phi0 = 0.999 the unscaled rtol = 1e-6 left the steady state 2e-4 off (100 cells)."""
+    from poromech.solving.options import DEFAULT_RTOL, finite_volume_tolerances
+
+    model = pm.model("nonlinear-kKC", phi0=0.999)
+    problem = pm.FluidDriven(pressure_drop=0.5)
+    run = pm.solve(model, problem, 5.0, t_eval=[5.0], method="finite-volume", cells=100)
+    exact = pm.steady_state(model, problem).delta
+    assert abs(run.delta[-1] - exact) < 2e-5 * exact
+    assert finite_volume_tolerances(0.999, None, None)[0] == pytest.approx(DEFAULT_RTOL / 100)
+    assert finite_volume_tolerances(0.5, None, None)[0] == DEFAULT_RTOL
+    assert finite_volume_tolerances(0.999, 1e-3, 1e-4) == (1e-3, 1e-4)  # given: as given
+
+
+@pytest.mark.parametrize("cells", [100, 200])
+def test_8_near_a_limit_the_finite_volumes_estimate_their_error(cells):
+    """At 0.999 dp_max they are first order, and said nothing; now they warn with an
+    estimate within a factor of two of the true error (the exact steady state)."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.FluidDriven(pressure_drop=0.999 * pm.max_values(model).pressure_drop)
+    with pytest.warns(pm.AccuracyWarning, match="first order") as caught:
+        run = pm.solve(model, problem, 20.0, t_eval=[20.0], method="finite-volume", cells=cells)
+    exact = pm.steady_state(model, problem).delta
+    true = abs(run.delta[-1] - exact) / exact
+    message = str(caught[0].message)
+    estimate = float(message.split("estimated error of delta is ")[1].split()[0])
+    assert 0.5 * true < estimate < 2 * true, (estimate, true)
+    assert f"on {cells} cells" in message and "method='engine'" in message
+
+
+def test_8_away_from_the_limits_the_finite_volumes_do_not_warn():
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.FluidDriven(pressure_drop=0.5 * pm.max_values(model).pressure_drop)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", pm.AccuracyWarning)
+        pm.solve(model, problem, 2.0, t_eval=[2.0], method="finite-volume", cells=50)
+
+
+@dataclass(frozen=True)
+class Softening:
+    """sigma' = M e exp(-e^2 / (2 w^2)), e = J - 1: its stress peaks at e = -w and e = w."""
+
+    w: float = 0.3
+
+    def stress(self, J, material):
+        e = np.asarray(J, dtype=float) - 1.0
+        return material.M * e * np.exp(-(e**2) / (2 * self.w**2))
+
+    def lateral_stress(self, J, material):
+        return 0.0 * np.asarray(J, dtype=float)
+
+    def dstress(self, J, material):
+        e = np.asarray(J, dtype=float) - 1.0
+        return material.M * (1 - e**2 / self.w**2) * np.exp(-(e**2) / (2 * self.w**2))
+
+
+def test_12_a_law_that_softens_in_compression_is_refused_saying_where():
+    """It was taken, and a compression past its peak was said to close the pores at -0.125,
+    a stress the law passes on its way (its peak is -0.18)."""
+    with pytest.raises(ValueError, match=r"not monotone in compression.*at J = 0\.5") as info:
+        pm.Model(pm.Material(phi0=0.5), Softening(), pm.laws.KozenyCarman())
+    assert "(0.5, 1]" in str(info.value)
+    # softening only where the pores are closed is no softening the model meets
+    pm.Model(pm.Material(phi0=0.2), Softening(w=0.5), pm.laws.KozenyCarman())
+
+
+def test_12_a_law_that_peaks_in_tension_names_its_largest_stress():
+    """The message said "largest stress found = 0" for a law whose stress peaks at 0.18 M."""
+    law = Softening(w=0.3)
+    model = pm.Model(pm.Material(phi0=0.2), law, pm.laws.KozenyCarman())
+    peak = 0.3 * np.exp(-0.5)  # at e = w
+    with pytest.raises(ValueError, match="largest stress ") as info:
+        pm.steady_state(model, pm.Consolidation(load=0.25))
+    said = float(str(info.value).split("largest stress ")[1].split()[0])
+    assert said == pytest.approx(peak, rel=1e-5)  # (printed to 6 digits)
+    assert pm.steady_state(model, pm.Consolidation(load=0.9 * peak)).delta < 0

@@ -21,11 +21,10 @@ from poromech.problems import Protocol
 from poromech.solving.checks import SOLID_TOL, StateCheckError, check_state
 from poromech.solving.driver import drive, steps
 from poromech.solving.options import (
-    DEFAULT_ATOL,
     DEFAULT_CELLS,
     DEFAULT_GRADING,
-    DEFAULT_RTOL,
     FINITE_VOLUME,
+    finite_volume_tolerances,
 )
 from poromech.solving.record import FACE_NAMES, FIELD_NAMES, make_solution
 from poromech.solving.stepping import Failure, LawNotFinite, ModelRaised, guarded
@@ -33,14 +32,47 @@ from poromech.solving.stepping import Failure, LawNotFinite, ModelRaised, guarde
 __all__ = ["FiniteVolumes", "integrate"]
 
 
+#: A steady porosity below this fraction of phi0 is near a limit (the compressive limit,
+#: q_max, dp_max: docs/limits.md), where the finite volumes converge at first order.
+NEAR_LIMIT = 0.01
+
+
+def near_limit(model, problem) -> str | None:
+    """Where the steady state of a constant loading lies near a limit, in words (else
+    None): its porosity somewhere below :data:`NEAR_LIMIT` of phi0."""
+    from poromech.steady import steady_state
+
+    try:
+        steady = steady_state(model, problem)
+    except (TypeError, ValueError):  # no steady state: a history, a protocol, past a limit
+        return None
+    phi = float(np.min(steady.fields.phi))
+    if phi >= NEAR_LIMIT * model.phi0:
+        return None
+    return (
+        f"the steady porosity falls to {phi:.2g} ({phi / model.phi0:.2%} of phi0), near a "
+        "limit of the model"
+    )
+
+
 class FiniteVolumes:
     """The finite volumes as a method of :func:`poromech.solve`
-    (:class:`poromech.solving.contract.Method`)."""
+    (:class:`poromech.solving.contract.Method`).
+
+    Near a limit of the model (:func:`near_limit`) they converge at first order in the
+    cells: there a run is repeated on half its cells, and an
+    :class:`~poromech.solving.accuracy.AccuracyWarning` states the difference, which
+    estimates the run's error at first order (measured at 0.999 dp_max on 500 cells:
+    estimated 1.5e-3, true 1.5e-3)."""
 
     name = FINITE_VOLUME
 
     def run(self, model, problem, t_end, t_eval, options, initial, progress):
-        return integrate(model, problem, t_end, t_eval, options, initial, progress)
+        solution = integrate(model, problem, t_end, t_eval, options, initial, progress)
+        near = near_limit(model, problem) if solution.success and initial is None else None
+        if near is not None:
+            _warn_first_order(solution, near, model, problem, t_end, t_eval, options)
+        return solution
 
     def state(self, solution, row: int = -1):
         return state_of(solution, row)
@@ -55,12 +87,12 @@ class FiniteVolumes:
 def integrate(model, problem, t_end, t_eval, options, initial=None, progress=False):
     """Integrate ``problem`` on the moving grid; arguments as the contract's ``run``
     (:mod:`poromech.solving.contract`): ``options`` holds cells, grading, relax, rtol
-    and atol (None: the defaults)."""
+    and atol (None: the defaults, scaled by the solid fraction:
+    :func:`~poromech.solving.options.finite_volume_tolerances`)."""
     cells = DEFAULT_CELLS if options.cells is None else options.cells
     grading = DEFAULT_GRADING if options.grading is None else options.grading
     relax = options.relax
-    rtol = DEFAULT_RTOL if options.rtol is None else options.rtol
-    atol = DEFAULT_ATOL if options.atol is None else options.atol
+    rtol, atol = finite_volume_tolerances(model.phi0, options.rtol, options.atol)
     cuts = sorted({t for t in problem.breakpoints if 0.0 < t < t_end})
     spans = list(zip([0.0, *cuts], [*cuts, t_end], strict=True))
     plan = problem.plan() if isinstance(problem, Protocol) else None
@@ -103,6 +135,32 @@ def integrate(model, problem, t_end, t_eval, options, initial=None, progress=Fal
             y = integrator.y
 
     return drive(march, record, t_end, progress)
+
+
+def _warn_first_order(solution, near, model, problem, t_end, t_eval, options) -> None:
+    """The AccuracyWarning of a run near a limit, with its error estimated from a run on
+    half its cells (first order: the error is about their difference)."""
+    import dataclasses
+    import warnings
+
+    from poromech.solving.accuracy import AccuracyWarning
+
+    cells = DEFAULT_CELLS if options.cells is None else options.cells
+    coarse = integrate(
+        model, problem, t_end, solution.t, dataclasses.replace(options, cells=max(cells // 2, 3))
+    )
+    n = min(coarse.t.size, solution.t.size)
+    scale = max(float(np.max(np.abs(solution.delta))), 1e-300)
+    estimate = float(np.max(np.abs(solution.delta[:n] - coarse.delta[:n]))) / scale
+    warnings.warn(
+        f"finite volumes: {near}, where they converge at first order in the cells: the "
+        f"estimated error of delta is {estimate:.1e} of its largest value on {cells} cells "
+        f"(its difference from a run on {max(cells // 2, 3)}; docs/limits.md). The engine "
+        "(method='engine') estimates its own error and is exact at steady state; twice the "
+        "cells halve this one.",
+        AccuracyWarning,
+        stacklevel=4,
+    )
 
 
 def _check_start(system: System, t0: float, y: np.ndarray) -> None:

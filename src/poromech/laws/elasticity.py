@@ -358,11 +358,27 @@ def invert_stress(law: Elasticity, s, material):
     bad = ~((f_lo <= s_arr) & (s_arr <= f_hi))
     if bad.any():
         v = float(s_arr[bad][0])
+        scan = np.geomspace(1.0, JMAX_SEARCH, 400)  # the largest stress, where a law peaks
+        with np.errstate(all="ignore"):
+            values = np.asarray(law.stress(scan, material), dtype=float) * np.ones_like(scan)
+        top = int(np.nanargmax(np.where(np.isfinite(values), values, -np.inf)))
+        peak_J, peak = float(scan[top]), float(values[top])
+        if 0 < top < scan.size - 1:  # refined between the scan's neighbours
+            from scipy.optimize import minimize_scalar
+
+            found = minimize_scalar(
+                lambda J: -float(np.asarray(law.stress(J, material))),
+                bounds=(float(scan[top - 1]), float(scan[top + 1])),
+                method="bounded",
+                options={"xatol": 1e-10 * float(scan[top])},
+            )
+            if found.success and -found.fun >= peak:
+                peak_J, peak = float(found.x), float(-found.fun)
         raise ValueError(
             f"effective stress {v:g} is outside the range the elasticity law "
             f"{type(law).__name__} can carry for J in [{1 / JMAX_SEARCH:g}, {JMAX_SEARCH:g}] "
             f"(stress({1 / JMAX_SEARCH:g}) = {float(law.stress(1 / JMAX_SEARCH, material)):g}, "
-            f"largest stress found = {float(np.max(f_hi)):g})"
+            f"largest stress {peak:.6g} at J = {peak_J:.6g})"
         )
     y = 0.5 * (lo + hi)
     for _ in range(INVERSE_MAX_ITER):

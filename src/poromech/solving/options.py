@@ -42,6 +42,7 @@ __all__ = [
     "OptionError",
     "SolveOptions",
     "canonical",
+    "finite_volume_tolerances",
     "resolve",
 ]
 
@@ -57,6 +58,13 @@ ALIASES = {"lagrangian": ENGINE}
 #: for the finite volumes, J for the engine), and the range of rtol accepted.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-8
+#: The finite volumes' default tolerances are scaled by the solid fraction 1 - phi0 over
+#: this, where it is smaller: their unknowns are the cells' lengths, and as the solid
+#: fraction falls a step's error in a length is a larger error in the porosity's
+#: departure from 1, which sets the permeability and the stress (measured at phi0 = 0.999
+#: under a pressure drop: 2e-4 off at steady state with the unscaled rtol = 1e-6, 1e-6
+#: scaled; the engine's J is not so amplified).
+SOLID_REFERENCE = 0.1
 #: The largest atol: J and the porosity are of order 1, so an absolute tolerance above this
 #: would let a step's error be as large as the solution itself.
 MAX_ATOL = 1e-2
@@ -187,6 +195,16 @@ class SolveOptions:
     def use_compiled(self) -> bool:
         """Whether the engine runs its compiled kernels (resolved once, here)."""
         return compiled_default() if self.compiled is None else self.compiled
+
+
+def finite_volume_tolerances(phi0: float, rtol: float | None, atol: float | None):
+    """The finite volumes' (rtol, atol) for a relaxed porosity phi0: the ones given, and
+    for the ones not given the defaults scaled by ``min(1, (1 - phi0) / SOLID_REFERENCE)``."""
+    scale = min(1.0, (1.0 - phi0) / SOLID_REFERENCE)
+    return (
+        DEFAULT_RTOL * scale if rtol is None else rtol,
+        DEFAULT_ATOL * scale if atol is None else atol,
+    )
 
 
 def resolve(
