@@ -250,3 +250,53 @@ def test_12_a_law_that_peaks_in_tension_names_its_largest_stress():
     said = float(str(info.value).split("largest stress ")[1].split()[0])
     assert said == pytest.approx(peak, rel=1e-5)  # (printed to 6 digits)
     assert pm.steady_state(model, pm.Consolidation(load=0.9 * peak)).delta < 0
+
+
+SWEEP_SCRIPT = """
+import os
+import poromech as pm
+
+{indent_guard}print("TOP LEVEL", os.getpid(), flush=True)
+{indent_guard}ds = pm.sweep("relaxation", model="nonlinear-kKC", phi0=[0.3, 0.4, 0.5, 0.6],
+{indent_guard}              load=-0.5, executor="processes", workers=2, progress=False)
+{indent_guard}print("POINTS", int((ds["error"] == "").sum()), flush=True)
+"""
+
+
+def run_script(tmp_path, guarded: bool):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    body = SWEEP_SCRIPT.format(indent_guard="    " if guarded else "")
+    if guarded:
+        body = body.replace('\n    print("TOP', '\nif __name__ == "__main__":\n    print("TOP', 1)
+    script = tmp_path / ("guarded.py" if guarded else "unguarded.py")
+    script.write_text(body)
+    env = dict(os.environ)
+    src = str(Path(__file__).resolve().parents[2] / "src")
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
+    return subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=300
+    )
+
+
+@pytest.mark.slow
+def test_6_an_unguarded_script_s_sweep_runs_in_its_process_and_says_why(tmp_path):
+    """Its top-level code ran again in the process pool's server and workers, with a
+    traceback from each; now the points run once, here, with a warning naming the line."""
+    done = run_script(tmp_path, guarded=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("TOP LEVEL") == 1, done.stdout
+    assert "POINTS 4" in done.stdout
+    assert "unguarded.py:6 calls the sweep outside" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+@pytest.mark.slow
+def test_6_a_guarded_script_s_sweep_runs_on_the_workers(tmp_path):
+    done = run_script(tmp_path, guarded=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.count("TOP LEVEL") == 1 and "POINTS 4" in done.stdout
+    assert "calls the sweep outside" not in done.stderr and "Traceback" not in done.stderr

@@ -20,6 +20,7 @@ public APIs of the libraries it uses only:
 
 from __future__ import annotations
 
+import ast
 import concurrent.futures
 import multiprocessing
 import numbers
@@ -30,6 +31,7 @@ import sys
 import threading
 import time
 import uuid
+import warnings
 from collections import deque
 from collections.abc import Callable, Sequence
 from concurrent.futures.process import BrokenProcessPool
@@ -192,6 +194,18 @@ class ProcessExecutor(Executor):
             ) from None
 
     def run(self, task, todo: Sequence[Point], record: Record) -> None:
+        script = unguarded_script()
+        if script is not None:  # its workers would run the whole script again, each
+            warnings.warn(
+                f'sweep: {script} calls the sweep outside `if __name__ == "__main__":`, '
+                "and worker processes import the script they are started from: each would "
+                "run all of it again. The points run in this process instead; put the "
+                "script's work under that guard to run them on worker processes.",
+                RuntimeWarning,
+                stacklevel=_caller_level(),
+            )
+            SerialExecutor().run(task, todo, record)
+            return
         context = worker_context()
         pending = deque(todo)
         suspects: deque = deque()  # points in flight when a worker died: run one at a time
@@ -258,6 +272,66 @@ class ProcessExecutor(Executor):
         finally:
             pool.shutdown(wait=not running, cancel_futures=True)
             pids.close()
+
+
+_PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _caller_level() -> int:
+    """The ``stacklevel`` of a warning from the caller of this function's caller that names
+    the first frame outside poromech (the user's line)."""
+    level, frame = 2, sys._getframe(2)
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_PACKAGE):
+        level, frame = level + 1, frame.f_back
+    return level
+
+
+def _is_main_guard(node: ast.stmt) -> bool:
+    """Whether a statement is ``if __name__ == "__main__":`` (either way round)."""
+    if not isinstance(node, ast.If) or not isinstance(node.test, ast.Compare):
+        return False
+    test = node.test
+    if len(test.ops) != 1 or not isinstance(test.ops[0], ast.Eq):
+        return False
+    sides = [test.left, *test.comparators]
+    names = [s for s in sides if isinstance(s, ast.Name) and s.id == "__name__"]
+    mains = [s for s in sides if isinstance(s, ast.Constant) and s.value == "__main__"]
+    return len(names) == 1 and len(mains) == 1
+
+
+def unguarded_script() -> str | None:
+    """Where the script this process runs calls into poromech outside its
+    ``if __name__ == "__main__":`` guard ("path:line"), else None.
+
+    Worker processes started by a fork server or by spawning import the main
+    script again (Python's "safe importing of the main module"): what it does
+    outside the guard, it does in every worker. The statement of the script's
+    module code that is running now is found on the call stack and looked up in
+    the script's source (:mod:`ast`); None for an interactive session, a
+    notebook, ``python -c``, or a call that does not come from the script's
+    module code.
+    """
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if not path or not str(path).endswith(".py"):
+        return None
+    frame = sys._getframe(1)
+    while frame is not None and not (
+        frame.f_code.co_name == "<module>" and frame.f_globals.get("__name__") == "__main__"
+    ):
+        frame = frame.f_back
+    if frame is None:
+        return None
+    line = frame.f_lineno
+    try:
+        with open(frame.f_code.co_filename, encoding="utf-8") as f:
+            tree = ast.parse(f.read())
+    except (OSError, SyntaxError, ValueError, UnicodeDecodeError):
+        return None
+    for node in tree.body:
+        if node.lineno <= line <= (node.end_lineno or node.lineno):
+            return None if _is_main_guard(node) else f"{path}:{line}"
+    return None
 
 
 def worker_context():
