@@ -44,7 +44,7 @@ if TYPE_CHECKING:
         indentation_force,
     )
     from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
-    from poromech.fitting.indentation import fit_indentation
+    from poromech.fitting.indentation import IndentationTest, fit_indentation
     from poromech.linear import linear_solution
 
 #: Public names imported on first use (PEP 562), by their modules: the fitting and the
@@ -56,6 +56,7 @@ _LAZY = {
     "FlatPunch": "poromech.analysis.indentation",
     "indentation_force": "poromech.analysis.indentation",
     "fit_indentation": "poromech.fitting.indentation",
+    "IndentationTest": "poromech.fitting.indentation",
     "Experiment": "poromech.fitting",
     "FitResult": "poromech.fitting",
     "ModelComparison": "poromech.fitting",
@@ -128,6 +129,7 @@ __all__ = [
     "FlatPunch",
     "SphericalIndenter",
     "fit_indentation",
+    "IndentationTest",
     "indentation_force",
     "Constant",
     "Consolidation",

@@ -801,3 +801,85 @@ def test_the_modulus_command_prints_the_dynamic_modulus(capsys):
     assert code == 0 and "E′ [Pa]" in out and len(out.strip().splitlines()) == 3
     code, _, err = run(capsys, "modulus", "--frequency", "-1")
     assert code == 2 and "frequency must be positive" in err
+
+
+def _indentation_csv(path, noise: float = 0.003):
+    """A force-relaxation test of a gel (G = 10 kPa, nu = 0.3, D = 1e-9 m^2/s) under a 1-mm
+    sphere held at 50 um, as a spreadsheet writes it: minutes and millinewtons, semicolons
+    and decimal commas."""
+    import poromech as pm
+
+    indenter, depth = pm.SphericalIndenter("1 mm"), 50e-6
+    t = np.geomspace(1e-3, 30, 60) * indenter.contact_radius(depth) ** 2 / 1e-9
+    force = pm.indentation_force(indenter, depth, t, 1e4, 0.3, 1e-9)
+    force = force * (1 + noise * np.random.default_rng(1).standard_normal(t.size))
+    rows = [
+        f"{a / 60:.10g};{f * 1e3:.10g}".replace(".", ",") for a, f in zip(t, force, strict=True)
+    ]
+    path.write_text("time (min);Force [mN]\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    return indenter, depth, t, force
+
+
+def test_the_indent_command_fits_an_indentation_test(capsys, tmp_path):
+    """The lab-data issue: indentation through the command line, from a lab's file."""
+    import json
+
+    import poromech as pm
+
+    indenter, depth, t, force = _indentation_csv(tmp_path / "relax.csv")
+    data = str(tmp_path / "relax.csv")
+    code, out, err = run(capsys, "indent", data, "--indenter", "sphere", "--radius", "1 mm",
+                         "--depth", "50 um", "--mu", "1 mPa s", "--json")  # fmt: skip
+    assert code == 0, err
+    got = json.loads(out)
+    direct = pm.fit_indentation(indenter, depth, t, force)
+    for name, truth in (("shear_modulus", 1e4), ("poisson", 0.3), ("diffusivity", 1e-9)):
+        assert got["params"][name] == pytest.approx(direct.params[name], rel=1e-6)
+        lo, hi = got["ci95"][name]
+        assert lo <= truth <= hi, name
+    assert got["permeability_m2"] == pytest.approx(direct.permeability(1e-3), rel=1e-6)
+    code, out, _ = run(capsys, "indent", str(tmp_path / "relax.csv"), "--indenter", "sphere",
+                       "--radius", "1 mm", "--depth", "50 um")  # fmt: skip
+    assert code == 0 and "shear_modulus" in out and "95 % [" in out
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (["--indenter", "cone", "--radius", "1 mm"], "--indenter cone takes --half-angle"),
+        (["--indenter", "sphere", "--half-angle", "70"], "--indenter sphere takes --radius"),
+        (["--indenter", "flat"], "--indenter flat takes --radius"),
+    ],
+)
+def test_the_indent_command_names_what_its_indenter_needs(capsys, tmp_path, options, message):
+    _indentation_csv(tmp_path / "relax.csv")
+    code, _, err = run(capsys, "indent", str(tmp_path / "relax.csv"), "--depth", "50 um", *options)
+    assert code == 2 and message in err and "Traceback" not in err
+
+
+def test_an_indentation_file_without_a_force_lists_its_columns(tmp_path):
+    import poromech as pm
+
+    (tmp_path / "bad.csv").write_text("t [s],delta [mm]\n0,1\n1,2\n")
+    with pytest.raises(ValueError, match=r"no force column among 't \[s\]' as t"):
+        pm.IndentationTest.from_csv(tmp_path / "bad.csv", "50 um")
+
+
+def test_pm_fit_with_an_indenter_is_the_indentation_fit(tmp_path):
+    import poromech as pm
+    from poromech.fitting.indentation import NAMES
+
+    indenter, depth, t, force = _indentation_csv(tmp_path / "relax.csv")
+    test = pm.IndentationTest.from_csv(tmp_path / "relax.csv", "50 um")
+    np.testing.assert_allclose(test.t, t, rtol=1e-9)  # minutes and mN, decimal commas
+    np.testing.assert_allclose(test.force, force, rtol=1e-9)
+    fit = pm.fit(indenter, test, list(reversed(NAMES)))
+    direct = pm.fit_indentation(indenter, depth, t, force)
+    for name in NAMES:
+        assert fit.params[name] == pytest.approx(direct.params[name], rel=1e-6)
+    with pytest.raises(ValueError, match="free must name those three"):
+        pm.fit(indenter, test, ["shear_modulus"])
+    with pytest.raises(ValueError, match="takes no material"):
+        pm.fit(indenter, test, NAMES, material=pm.Material())
+    with pytest.raises(ValueError, match="one IndentationTest"):
+        pm.fit(indenter, pm.Experiment(pm.Consolidation(-0.5), t=[1, 2], delta=[0.1, 0.2]), NAMES)

@@ -24,7 +24,7 @@ from collections.abc import Sequence
 
 from poromech import __version__
 
-from . import animate, explore, fit, init, modulus, plot, reproduce, run, steady, sweep
+from . import animate, explore, fit, indent, init, modulus, plot, reproduce, run, steady, sweep
 from .output import PROG, UNITS_NOTE, Formatter, Parser, error_line
 
 __all__ = ["COMMANDS", "INTERRUPTED", "build_parser", "main"]
@@ -40,6 +40,7 @@ COMMANDS = {
     "init": init,
     "sweep": sweep,
     "fit": fit,
+    "indent": indent,
     "modulus": modulus,
     "reproduce": reproduce,
     "animate": animate,

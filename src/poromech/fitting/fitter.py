@@ -135,9 +135,14 @@ def fit(
 
     Parameters
     ----------
-    model : str or Model
+    model : str, Model or Indenter
         One of the paper's names (:data:`poromech.MODELS`) or any Model, with the lab
-        laws or user laws.
+        laws or user laws; or an indenter (:class:`~poromech.SphericalIndenter`,
+        :class:`~poromech.ConicalIndenter`, :class:`~poromech.FlatPunch`) with an
+        :class:`~poromech.IndentationTest` for the experiment and ``free`` the three of
+        ``shear_modulus``, ``poisson``, ``diffusivity``: then it is
+        :func:`~poromech.fit_indentation`'s fit (the small-strain master curves), which
+        returns an :class:`~poromech.fitting.indentation.IndentationFit`.
     experiments : Experiment or sequence of Experiment
     free : sequence of str
         The parameters to fit: the material's (``phi0``, ``M``, ``k0``, ``mu``, ``L``,
@@ -189,6 +194,10 @@ def fit(
         result = pm.fit("nonlinear-kKC", creep, free=["M", "k0"], material=start)
         print(result.report())
     """
+    from poromech.analysis.indentation import Indenter
+
+    if isinstance(model, Indenter):  # small-strain master curves, not a Model's solve
+        return _fit_indentation(model, experiments, free, material, bounds, search, ci, solver)
     started = time.perf_counter()
     model = resolve_model(model, material)
     experiments = _experiments(experiments)
@@ -413,3 +422,30 @@ def _global(obj: Objective, u0, search: str, starts: int, seed):
         if res.cost < best_cost:
             best, best_cost = res.x, res.cost
     return best
+
+
+def _fit_indentation(indenter, experiments, free, material, bounds, search, ci, solver):
+    """pm.fit with an indenter: the test's checks, then :func:`fit_indentation`."""
+    from poromech.fitting.indentation import NAMES, IndentationTest, fit_indentation
+
+    one = isinstance(experiments, IndentationTest)
+    tests = [experiments] if one else list(experiments) if isinstance(experiments, list) else []
+    if len(tests) != 1 or not isinstance(tests[0], IndentationTest):
+        raise ValueError(
+            "with an indenter for the model, experiments must be one IndentationTest "
+            f"(pm.IndentationTest(depth, t, force), or from_csv), got {experiments!r}"
+        )
+    if isinstance(free, str) or sorted(free) != sorted(NAMES):
+        raise ValueError(
+            f"an indentation fit fits {', '.join(NAMES)} together: free must name those "
+            f"three, got {free!r}"
+        )
+    given = {"material": material, "bounds": bounds, "search": search, "solver": solver}
+    extra = [name for name, value in given.items() if value is not None]
+    if extra or ci != "fisher":
+        raise ValueError(
+            f"an indentation fit takes no {', '.join(extra) or 'ci=' + repr(ci)}: its master "
+            "curves need no material or solver, and its intervals are Fisher intervals"
+        )
+    test = tests[0]
+    return fit_indentation(indenter, test.depth, test.t, test.force, sigma=test.sigma)

@@ -20,12 +20,63 @@ from poromech import _validate, units
 from poromech.analysis.indentation import Indenter, relaxing_force
 from poromech.fitting.statistics import lack_of_fit_warnings, quantile, uncertainty
 
-__all__ = ["IndentationFit", "fit_indentation"]
+__all__ = ["IndentationFit", "IndentationTest", "fit_indentation"]
 
 #: The fitted parameters, in order.
 NAMES = ("shear_modulus", "poisson", "diffusivity")
 #: The Poisson ratio's bounds in the fit: inside (-1, 1/2).
 POISSON_BOUNDS = (-0.99, 0.4999)
+
+
+@dataclass(frozen=True, eq=False)
+class IndentationTest:
+    """A force-relaxation indentation test: the indenter held at ``depth`` [m] from t = 0,
+    the force on it ``force`` [N] measured at times ``t`` [s] (quantities and strings with
+    units are converted), with the force's noise ``sigma`` [N] if known.
+
+    What :func:`poromech.fit` fits with an indenter for the model
+    (``pm.fit(pm.SphericalIndenter(radius="1 mm"), test, free=NAMES)``); read from a data
+    file by :meth:`from_csv`."""
+
+    depth: float
+    t: np.ndarray = field(repr=False)
+    force: np.ndarray = field(repr=False)
+    sigma: float | None = None
+
+    @classmethod
+    def from_csv(cls, path, depth, *, sigma=None, delimiter: str | None = None):
+        """The test in a data file: a time column and a force column, their units in the
+        headers (``t [s]``, ``time (min)``, ``force [mN]``, ``F [N]``: as
+        :func:`~poromech.fitting.tables.read_table` reads them; no header unit means SI).
+        A ``sigma`` column, if any, gives the noise when ``sigma`` is not given.
+
+        Raises
+        ------
+        ValueError
+            Naming the file: a missing time or force column (the columns found listed),
+            or what :func:`~poromech.fitting.tables.read_table` refuses.
+        """
+        from poromech.fitting.tables import read_table
+
+        table = read_table(path, delimiter=delimiter, forces=True)
+        missing = [name for name in ("t", "force") if name not in table.columns]
+        if missing:
+            raise ValueError(
+                f"{table.source}: an indentation test needs a time and a force column; "
+                f"no {' or '.join(missing)} column among {table.describe()}"
+            )
+        t, force = (_in_si(table, name, si) for name, si in (("t", "s"), ("force", "N")))
+        if sigma is None and "sigma" in table.columns:
+            sigma = float(np.mean(_in_si(table, "sigma", "N")))
+        return cls(depth=depth, t=t, force=force, sigma=sigma)
+
+
+def _in_si(table, name: str, si: str) -> np.ndarray:
+    """A column of a read table in SI: its header's unit converted (none: SI already)."""
+    values, unit = table.columns[name]
+    if unit is None:
+        return values
+    return values * units.to_si(f"{name} (in {table.source})", f"1 {unit}", si)
 
 
 @dataclass(frozen=True)

@@ -152,7 +152,8 @@ class Table:
     columns : dict
         The library's name of each column read -> (values, unit as written or None):
         ``t``, ``delta``, ``load``, ``flux``, ``pressure_drop``, ``displacement``,
-        ``sigma``; forces and flow rates already divided by the area (SI, unit None).
+        ``sigma``; forces and flow rates already divided by the area (SI, unit None),
+        or with ``forces`` a ``force`` as written.
     read_as : dict
         Each header read -> the library's name of its column.
     """
@@ -171,7 +172,9 @@ class Table:
         return ", ".join(parts) or "no columns"
 
 
-def read_table(path, *, delimiter: str | None = None, area: float | None = None) -> Table:
+def read_table(
+    path, *, delimiter: str | None = None, area: float | None = None, forces: bool = False
+) -> Table:
     """The columns of a CSV data file (see the module docstring for what it may hold).
 
     Parameters
@@ -182,6 +185,9 @@ def read_table(path, *, delimiter: str | None = None, area: float | None = None)
     area : float, optional
         The sample's cross-section [m^2] (a pint quantity or a string with units is
         converted), to read a force as a stress and a flow rate as a flux.
+    forces : bool
+        Keep a force as a force: the column ``force``, in the unit of its header (an
+        indentation test's; ``area`` is then not needed for it).
 
     Raises
     ------
@@ -215,7 +221,7 @@ def read_table(path, *, delimiter: str | None = None, area: float | None = None)
         if kind is None:
             continue
         values = _numbers(body, j, head, source, decimal_comma=delimiter != ",")
-        kind, values, unit = _per_area(kind, values, unit, head, area, source)
+        kind, values, unit = _per_area(kind, values, unit, head, area, source, forces)
         if kind in columns:
             first = next(h for h, k in read_as.items() if k == kind)
             raise ValueError(
@@ -266,14 +272,14 @@ def _numbers(body, j: int, head: str, source: str, decimal_comma: bool) -> np.nd
     return values
 
 
-def _per_area(kind, values, unit, head, area, source):
+def _per_area(kind, values, unit, head, area, source, forces=False):
     """A force or a volume flow rate (by its name or its unit) over the area; the rest as
-    read."""
+    read (a force too, with ``forces``)."""
     if kind in ("load", "flux") and unit is not None:
         per_area = {"load": "force", "flux": "flow_rate"}[kind]
         if _has_dimension(unit, _READ_AS[per_area][1]):
             kind = per_area
-    if kind not in _READ_AS:
+    if kind not in _READ_AS or (forces and kind == "force"):
         return kind, values, unit
     target, si = _READ_AS[kind]
     if area is None:
