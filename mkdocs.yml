@@ -93,6 +93,7 @@ plugins:
 
 nav:
   - Home: index.md
+  - A tour of the library: guide.md
   - Physics:
       - The equations: theory/equations.md
       - Steady states: theory/steady.md
@@ -114,6 +115,7 @@ nav:
       - Parameter sweeps: tutorials/sweeps.md
       - Run files: tutorials/run-files.md
   - Reproducing the paper: reproduce.md
+  - "Development: tests, layout, benchmarks": development.md
   - API reference:
       - Laws, materials, models, problems: api/models.md
       - Steady states and the linear model: api/steady.md

@@ -1,4 +1,5 @@
-"""The documentation runs: the README's Python blocks and every script in examples/.
+"""The documentation runs: the README's Python blocks, the commands of the README and the
+tour (docs/guide.md), and every script in examples/.
 
 Each ```python block of the README is self-contained and is run on its own, in
 a fresh namespace and a temporary working directory. Each example script is
@@ -73,16 +74,21 @@ def test_readme_block_runs(tmp_path, monkeypatch, line, code):
     exec(compiled, {"__name__": "__readme__"})
 
 
+#: The pages whose "Command line" section lists commands: the README and the tour.
+COMMAND_PAGES = (README, ROOT / "docs" / "guide.md")
+
+
 def readme_commands() -> list[str]:
-    """The ``poromech ...`` lines of the README's Command line section."""
-    text = README.read_text(encoding="utf-8")
-    section = text.split("## Command line", 1)[1].split("\n## ", 1)[0]
+    """The ``poromech ...`` lines of the Command line sections of the README and the tour."""
     lines = []
-    for block in re.findall(r"^```sh\n(.*?)^```", section, re.S | re.M):
-        for line in block.splitlines():
-            command = line.split("#", 1)[0].strip()
-            if command.startswith("poromech "):
-                lines.append(command)
+    for page in COMMAND_PAGES:
+        text = page.read_text(encoding="utf-8")
+        section = text.split("## Command line", 1)[1].split("\n## ", 1)[0]
+        for block in re.findall(r"^```sh\n(.*?)^```", section, re.S | re.M):
+            for line in block.splitlines():
+                command = line.split("#", 1)[0].strip()
+                if command.startswith("poromech ") and command not in lines:
+                    lines.append(command)
     return lines
 
 

@@ -1,6 +1,6 @@
 """The package's layers hold, read from the code's own imports (module- and function-level).
 
-From the bottom (README, "Layout"): the physics (laws, material, models, problems with their
+From the bottom (docs/development.md, "Project layout"): the physics (laws, material, models, problems with their
 histories and protocols, fields, units), the results, the exact solutions every method is
 checked against (steady states, the linear series), the solve layer (option rules, step
 driver, state, errors, checks, accuracy), the methods (engine, finite volumes: peers that
