@@ -127,9 +127,11 @@ def offline_page(browser: Any) -> Iterator[OfflinePage]:
         page.on("pageerror", lambda error: view.errors.append(f"uncaught: {error}"))
         page.on(
             "console",
-            lambda msg: view.errors.append(f"console: {msg.text} ({msg.location.get('url')})")
-            if msg.type == "error"
-            else None,
+            lambda msg: (
+                view.errors.append(f"console: {msg.text} ({msg.location.get('url')})")
+                if msg.type == "error"
+                else None
+            ),
         )
         view.page = page
         yield view

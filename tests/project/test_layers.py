@@ -1,13 +1,14 @@
 """The package's layers hold, read from the code's own imports (module- and function-level).
 
-From the bottom (docs/development.md, "Project layout"): the physics (laws, material, models, problems with their
-histories and protocols, fields, units), the results, the exact solutions every method is
-checked against (steady states, the linear series), the solve layer (option rules, step
-driver, state, errors, checks, accuracy), the methods (engine, finite volumes: peers that
-never import each other), the dispatch ``solve``, the analysis built on solves (relaxation
-times, cyclic tests), fitting, and the presentation (display, plot, config, sweep,
-reproduce, explore, cli). No module imports a layer above its own, except the hooks that
-draw a result (``_repr_html_`` into ``display``, ``plot`` into ``plot``).
+From the bottom (docs/development.md, "Project layout"): the physics (laws, material,
+models, problems with their histories and protocols, fields, units), the results, the exact
+solutions every method is checked against (steady states, the linear series), the solve
+layer (option rules, step driver, state, errors, checks, accuracy), the methods (engine,
+finite volumes: peers that never import each other), the dispatch ``solve``, the analysis
+built on solves (relaxation times, cyclic tests), fitting, and the presentation (display,
+plot, config, sweep, reproduce, explore, cli). No module imports a layer above its own,
+except the hooks that draw a result (``_repr_html_`` into ``display``, ``plot`` into
+``plot``).
 """
 
 import ast
