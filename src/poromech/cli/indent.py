@@ -43,7 +43,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     """The command's options."""
     p.add_argument("data", type=Path, help="the test's CSV file (time and force columns)")
     group = p.add_argument_group("the test")
-    group.add_argument("--indenter", choices=INDENTERS, required=True, help="its shape")
+    group.add_argument(
+        "--indenter",
+        choices=INDENTERS,
+        required=True,
+        help="the indenter's shape: a sphere, a cone or a flat punch",
+    )
     group.add_argument(
         "--radius",
         type=quantity("m", positive=True),
