@@ -122,7 +122,11 @@ def step(integrator, system, record, t_eval) -> None:
     """One step of the integrator, its outputs recorded; failures as :class:`_Failure`."""
     t_old = integrator.t
     try:
-        message = integrator.step()
+        # the integrator's own arithmetic on a trial state's NaNs (guarded above) is how it
+        # rejects the step: not an error, whatever the caller's numpy error state; what
+        # it accepts is checked below
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            message = integrator.step()
     except LoadLimitError as exc:
         t = first_failing_time(lambda t: _load_fails(system, t), t_old, exc.t)
         raise Failure(str(exc), t, "load") from None
