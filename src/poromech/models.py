@@ -132,7 +132,7 @@ class Model:
             return
         mat = self.material
         low = 1.0 - mat.phi0
-        J = 1.0 - np.geomspace(mat.phi0, MONOTONE_FIRST * mat.phi0, MONOTONE_POINTS)
+        J = 1.0 - mat.phi0 * np.geomspace(1.0 - MONOTONE_FIRST, MONOTONE_FIRST, MONOTONE_POINTS)
         try:
             with np.errstate(all="ignore"):
                 s = np.asarray(self.elasticity.stress(J, mat), dtype=float) * np.ones_like(J)
@@ -381,8 +381,9 @@ DERIVATIVE_FLOOR = 1e-6
 
 
 #: The monotonicity check of a user's elasticity law (Model._check_monotone): the points
-#: where the stress is evaluated, J = 1 - d with d geometrically spaced from phi0 down to
-#: this fraction of it (the compressive branch, J = 1 - phi0 the closed pores).
+#: where the stress is evaluated, J = 1 - phi0 d with d geometrically spaced from 1 - this
+#: down to this (the compressive branch inside (1 - phi0, 1): J = 1 - phi0, the closed
+#: pores, left out).
 MONOTONE_FIRST = 1e-6
 MONOTONE_POINTS = 400
 

@@ -58,8 +58,8 @@ def test_the_default_is_the_engine_as_for_every_entry_point():
 
 def test_cells_without_a_method_ask_for_the_finite_volumes():
     study = config.loads(case_text("cells = 40"))
-    assert study.solve_options() == {
-        "method": "finite-volume", "cells": 40, "rtol": 1e-6, "atol": 1e-8
+    assert study.solve_options() == {  # (the tolerances: the default, by the solid fraction)
+        "method": "finite-volume", "cells": 40
     }  # fmt: skip
     assert config.loads(case_text('method = "finite-volume"\ncells = 40')) == study
 
@@ -164,7 +164,7 @@ def test_a_study_built_in_python_refuses_settings_its_method_does_not_take():
         Study(**base, t_end=1.0, method="spectral")
     grid = Study(**base, t_end=1.0, method="finite-volume")  # (its defaults filled in)
     assert grid.solve_options() == {
-        "method": "finite-volume", "cells": 500, "rtol": 1e-6, "atol": 1e-8
+        "method": "finite-volume", "cells": 500
     }  # fmt: skip
     engine = Study(**base, t_end=1.0, tol=1e-6)
     assert engine.solve_options() == {"method": "engine", "tol": 1e-6}

@@ -499,6 +499,7 @@ def test_the_queue_holds_one_request_per_page_in_their_order():
         runs.request(page, ctl.Controls(level=-0.2 if page == "a" else -0.3), lambda r: None)
     assert runs.waiting == 3
     runs.cancel("c")  # a page closed: its request is dropped
+    assert runs.waiting == 2  # (the worker still holds the first: none taken meanwhile)
     gate.go.set()
     wait_for(lambda: runs.solved == 3, "the waiting solves")
     assert [c.level for c in gate.asked[1:]] == [-0.2, -0.3]  # a before b, as they first asked

@@ -5,7 +5,9 @@ loader asks for pages ten at a time (no browser: each is a new session the
 server builds and then lets expire), while two pages opened before it in a
 headless Chromium have a slider pressed sixty times each and are closed while their
 last runs may still be on their way. Throughout, a probe asks for a fresh page
-and times the answer, and the server's memory is sampled. The load stops by
+and times the answer (the explorer, or while the server keeps all the pages it
+may, its note to come back, HTTP 503), and the server's memory is sampled; after
+the load, a fresh page is the explorer again. The load stops by
 itself (:data:`ROUNDS` rounds, a few hundred requests in all).
 """
 
@@ -93,13 +95,13 @@ def test_the_explorer_answers_and_stays_bounded_under_load():
         url = server.url
         fetch(url)
         baseline = rss_mb(server.proc.pid)
-        probes: list[float] = []
+        probes: list[tuple[float, int]] = []  # (seconds, HTTP status) of each probe
         memory: list[float] = []
         done = threading.Event()
 
         def probe() -> None:  # a fresh page, every quarter second, while the load runs
             while not done.is_set():
-                probes.append(fetch(url)[0])
+                probes.append(fetch(url))
                 memory.append(rss_mb(server.proc.pid))
                 time.sleep(0.25)
 
@@ -120,14 +122,19 @@ def test_the_explorer_answers_and_stays_bounded_under_load():
             prober.result(timeout=120)
         # after the load, the pages no browser holds end and a fresh page is the explorer
         deadline = time.monotonic() + UNUSED_SECONDS + 30
-        while fetch(url)[1] == 503:
+        while (after := fetch(url))[1] == 503:
             assert time.monotonic() < deadline, "the server was still busy 30 s after the load"
             time.sleep(0.5)
         peak = max(memory)
     spec = ctl.LOADINGS["creep"].level
     assert all(spec.start <= v < spec.value for v in levels), levels  # the pressed values shown
     assert len(probes) >= 10, f"only {len(probes)} probes ran"
-    assert max(probes) < FRESH_PAGE_SECONDS, f"a fresh page took {max(probes):.2f} s: {probes}"
+    slowest = max(seconds for seconds, _ in probes)
+    assert slowest < FRESH_PAGE_SECONDS, f"a probe took {slowest:.2f} s to answer: {probes}"
+    # answered throughout: the explorer itself, or the note to come back (HTTP 503) while
+    # the server keeps as many pages as it may; the pages held in the browser answered all
+    # along (their slider's last values shown above), and a fresh explorer after the load
+    assert after[0] < FRESH_PAGE_SECONDS, f"the explorer after the load took {after[0]:.2f} s"
     assert peak - baseline < MEMORY_BOUND_MB, (
         f"the server grew from {baseline:.0f} to {peak:.0f} MB under load "
         f"(at most {SESSION_LIMIT} pages kept)"

@@ -199,9 +199,9 @@ def test_8_near_a_limit_the_finite_volumes_estimate_their_error(cells):
     exact = pm.steady_state(model, problem).delta
     true = abs(run.delta[-1] - exact) / exact
     message = str(caught[0].message)
-    estimate = float(message.split("estimated error of delta is ")[1].split()[0])
+    estimate = float(message.split(f"estimated error of delta on {cells} cells is ")[1].split()[0])
     assert 0.5 * true < estimate < 2 * true, (estimate, true)
-    assert f"on {cells} cells" in message and "method='engine'" in message
+    assert f"a run on {cells // 2})" in message and "method='engine'" in message
 
 
 def test_8_away_from_the_limits_the_finite_volumes_do_not_warn():

@@ -107,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
         if k is not None:
             out["permeability_m2"] = k
         print(json.dumps(out, indent=1))
-        return 0
+        return 0 if result.success else 1
     unit = {"shear_modulus": "Pa", "poisson": "", "diffusivity": "m^2/s"}
     print(f"Indentation fit of {args.data}: {indenter!r} held at {result.depth:.6g} m")
     print(f"  {result.ndata} points, reduced chi-square {result.redchi:.4g}")

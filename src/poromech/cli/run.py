@@ -25,6 +25,7 @@ from poromech.solving.options import (
     MAX_TOL,
     METHODS,
     MIN_TOL,
+    finite_volume_tolerances,
     resolve,
 )
 from poromech.steady import steady_state
@@ -222,10 +223,10 @@ def describe_numerics(solution, options: dict) -> str:
     """How a run was made, for its summary: its cells or the engine's intervals, and the
     tolerances (with the engine to a tolerance, the estimated error)."""
     if options["method"] == "finite-volume":
-        return (
-            f"on {options['cells']} cells with rtol = {options['rtol']:g} and atol = "
-            f"{options['atol']:g}"
+        rtol, atol = finite_volume_tolerances(
+            solution.model.phi0, options.get("rtol"), options.get("atol")
         )
+        return f"on {options['cells']} cells with rtol = {rtol:g} and atol = {atol:g}"
     error = solution.error
     intervals = error.nodes if error is not None else solution.x.shape[-1] - 1
     text = f"on the engine ({intervals} Chebyshev intervals)"

@@ -437,8 +437,13 @@ class Explorer:
 
     def _deliver(self, result: ctl.Outcome) -> None:
         """Hand a solve's result to the document's next tick (called on the solving thread)."""
-        if not self.closed:
+        if self.closed:
+            return
+        try:
             self.doc.add_next_tick_callback(partial(self._arrive, result))
+        except Exception:  # the session ended between the check and the call: nothing to show
+            if not self.closed:
+                raise
 
     def _arrive(self, result: ctl.Outcome) -> None:
         """Show a solve's result, unless the page has asked for other values since."""

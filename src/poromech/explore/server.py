@@ -53,8 +53,10 @@ DEFAULT_PORT = 5006
 BLAS_THREADS = 1
 #: Pages (Bokeh sessions) the server keeps at once; each holds a document of a few MB.
 SESSION_LIMIT = 10
-#: A page no browser holds (closed, or never connected) ends after this long [s].
-UNUSED_SECONDS = 5.0
+#: A page no browser holds (closed, or never connected) ends after this long [s]: Bokeh's
+#: default, time enough for a slow first load to connect (a page whose session ended before
+#: its browser connected would be built again, past the limits below).
+UNUSED_SECONDS = 15.0
 #: How often the server looks for such pages [s].
 CHECK_UNUSED_SECONDS = 1.0
 

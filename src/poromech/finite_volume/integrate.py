@@ -44,8 +44,8 @@ def near_limit(model, problem) -> str | None:
 
     try:
         steady = steady_state(model, problem)
-    except (TypeError, ValueError):  # no steady state: a history, a protocol, past a limit
-        return None
+    except Exception:  # no steady state (a history, a protocol, past a limit), or a law's
+        return None  # own trouble: the run stands as it is, without this check
     phi = float(np.min(steady.fields.phi))
     if phi >= NEAR_LIMIT * model.phi0:
         return None
@@ -144,20 +144,28 @@ def _warn_first_order(solution, near, model, problem, t_end, t_eval, options) ->
     import warnings
 
     from poromech.solving.accuracy import AccuracyWarning
+    from poromech.solving.stepping import SolverError
 
     cells = DEFAULT_CELLS if options.cells is None else options.cells
-    coarse = integrate(
-        model, problem, t_end, solution.t, dataclasses.replace(options, cells=max(cells // 2, 3))
-    )
-    n = min(coarse.t.size, solution.t.size)
-    scale = max(float(np.max(np.abs(solution.delta))), 1e-300)
-    estimate = float(np.max(np.abs(solution.delta[:n] - coarse.delta[:n]))) / scale
+    half = max(cells // 2, 3)
+    try:
+        with warnings.catch_warnings():  # (the check run's own warnings are not the run's)
+            warnings.simplefilter("ignore")
+            coarse = integrate(
+                model, problem, t_end, solution.t, dataclasses.replace(options, cells=half)
+            )
+    except SolverError as exc:  # the coarser grid failed: no estimate, the run stands
+        estimate = f"not estimated (a run on {half} cells failed at t = {exc.t:.4g})"
+    else:
+        n = min(coarse.t.size, solution.t.size)
+        scale = max(float(np.max(np.abs(solution.delta))), 1e-300)
+        error = float(np.max(np.abs(solution.delta[:n] - coarse.delta[:n]))) / scale
+        estimate = f"{error:.1e} of its largest value (its difference from a run on {half})"
     warnings.warn(
         f"finite volumes: {near}, where they converge at first order in the cells: the "
-        f"estimated error of delta is {estimate:.1e} of its largest value on {cells} cells "
-        f"(its difference from a run on {max(cells // 2, 3)}; docs/limits.md). The engine "
-        "(method='engine') estimates its own error and is exact at steady state; twice the "
-        "cells halve this one.",
+        f"estimated error of delta on {cells} cells is {estimate}; docs/limits.md. The "
+        "engine (method='engine') estimates its own error and is exact at steady state; "
+        "twice the cells halve this one.",
         AccuracyWarning,
         stacklevel=4,
     )

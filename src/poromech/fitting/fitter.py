@@ -197,7 +197,9 @@ def fit(
     from poromech.analysis.indentation import Indenter
 
     if isinstance(model, Indenter):  # small-strain master curves, not a Model's solve
-        return _fit_indentation(model, experiments, free, material, bounds, search, ci, solver)
+        given = {"material": material, "bounds": bounds, "search": search, "solver": solver,
+                 "seed": seed, "starts": None if starts == 16 else starts}  # fmt: skip
+        return _fit_indentation(model, experiments, free, given, ci)
     started = time.perf_counter()
     model = resolve_model(model, material)
     experiments = _experiments(experiments)
@@ -424,12 +426,14 @@ def _global(obj: Objective, u0, search: str, starts: int, seed):
     return best
 
 
-def _fit_indentation(indenter, experiments, free, material, bounds, search, ci, solver):
-    """pm.fit with an indenter: the test's checks, then :func:`fit_indentation`."""
+def _fit_indentation(indenter, experiments, free, given: dict, ci):
+    """pm.fit with an indenter: the test's checks, then :func:`fit_indentation`; ``given``
+    the other options of pm.fit (None where not given)."""
     from poromech.fitting.indentation import NAMES, IndentationTest, fit_indentation
 
     one = isinstance(experiments, IndentationTest)
-    tests = [experiments] if one else list(experiments) if isinstance(experiments, list) else []
+    many = isinstance(experiments, list | tuple)
+    tests = [experiments] if one else list(experiments) if many else []
     if len(tests) != 1 or not isinstance(tests[0], IndentationTest):
         raise ValueError(
             "with an indenter for the model, experiments must be one IndentationTest "
@@ -440,7 +444,6 @@ def _fit_indentation(indenter, experiments, free, material, bounds, search, ci, 
             f"an indentation fit fits {', '.join(NAMES)} together: free must name those "
             f"three, got {free!r}"
         )
-    given = {"material": material, "bounds": bounds, "search": search, "solver": solver}
     extra = [name for name, value in given.items() if value is not None]
     if extra or ci != "fisher":
         raise ValueError(

@@ -359,9 +359,13 @@ def invert_stress(law: Elasticity, s, material):
     if bad.any():
         v = float(s_arr[bad][0])
         scan = np.geomspace(1.0, JMAX_SEARCH, 400)  # the largest stress, where a law peaks
-        with np.errstate(all="ignore"):
-            values = np.asarray(law.stress(scan, material), dtype=float) * np.ones_like(scan)
-        top = int(np.nanargmax(np.where(np.isfinite(values), values, -np.inf)))
+        try:
+            with np.errstate(all="ignore"):
+                values = np.asarray(law.stress(scan, material), dtype=float) * np.ones_like(scan)
+        except Exception:  # the law on the whole scan at once: the bracket's end instead
+            values = np.full(scan.size, -np.inf)
+            values[-1] = float(np.max(f_hi))
+        top = int(np.argmax(np.where(np.isfinite(values), values, -np.inf)))
         peak_J, peak = float(scan[top]), float(values[top])
         if 0 < top < scan.size - 1:  # refined between the scan's neighbours
             from scipy.optimize import minimize_scalar

@@ -172,14 +172,13 @@ class SolveOptions:
         """The settings of the run, defaults filled in (the ones that name the run: a
         stored point's key, a run file's record). ``compiled`` is not among them: it
         changes the last bits, not the answer."""
-        if self.method == FINITE_VOLUME:
+        if self.method == FINITE_VOLUME:  # (their default tolerances depend on the model:
+            # finite_volume_tolerances; left out here, as not given, they are the defaults)
             out: dict[str, Any] = {
                 "method": self.method,
                 "cells": DEFAULT_CELLS if self.cells is None else self.cells,
-                "rtol": DEFAULT_RTOL if self.rtol is None else self.rtol,
-                "atol": DEFAULT_ATOL if self.atol is None else self.atol,
             }
-            for name in ("grading", "relax"):
+            for name in ("rtol", "atol", "grading", "relax"):
                 if getattr(self, name) is not None:
                     out[name] = getattr(self, name)
             return out

@@ -20,7 +20,7 @@ import numpy as np
 
 from poromech.analysis import METHODS, Method, relaxation_time
 from poromech.solver import solve
-from poromech.solving.options import resolve
+from poromech.solving.options import DEFAULT_ATOL, DEFAULT_RTOL, resolve
 from poromech.steady import steady_state
 from poromech.sweep.points import PARAMETERS, Scalar, make_case
 from poromech.units import FIELDS
@@ -144,9 +144,12 @@ class Dynamics:
 
     def __repr__(self) -> str:
         """The task with its settings resolved: the key of its stored points. The finite
-        volumes' is the same as before the engine's options existed."""
+        volumes' is the same as before the engine's options existed (their default
+        tolerances named as the defaults, whatever the solid fraction makes of them)."""
         settings = self._settings()
         fv = self.method == "finite-volume"
+        if fv:
+            settings = {"rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL, **settings}
         order = ("cells", "rtol", "atol") if fv else ("tol", "rtol", "atol", "nodes")
         shown = [f"times={self.times!r}", f"time_scale={self.time_scale!r}"]
         if not fv:
