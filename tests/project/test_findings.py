@@ -300,3 +300,15 @@ def test_6_a_guarded_script_s_sweep_runs_on_the_workers(tmp_path):
     assert done.returncode == 0, done.stderr
     assert done.stdout.count("TOP LEVEL") == 1 and "POINTS 4" in done.stdout
     assert "calls the sweep outside" not in done.stderr and "Traceback" not in done.stderr
+
+
+def test_8_a_relaxation_time_too_near_a_limit_for_the_mode_names_the_methods_that_work():
+    """At 0.999 q_max the spectral mode does not converge: its RuntimeError came from deep
+    inside the engine's modes; it now names relaxation_time and the methods that converge."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.FluidDriven(flux=0.999 * pm.max_values(model).flux)
+    with pytest.raises(RuntimeError, match=r"relaxation_time \(method='spectral'\).*'eigenvalue'"):
+        pm.relaxation_time(model, problem)
+    tau = pm.relaxation_time(model, problem, method="eigenvalue")
+    below = pm.relaxation_time(model, pm.FluidDriven(flux=0.99 * pm.max_values(model).flux))
+    assert tau > below > 0  # slower still, nearer the limit

@@ -131,6 +131,10 @@ def relaxation_time(
     ValueError
         For an unknown method, loads that are functions of time or arrays, or
         loads past the model's limits (as :func:`poromech.steady_state`).
+    RuntimeError
+        With the spectral method, where its slowest mode does not converge on the
+        largest number of nodes (a steady state very near a limit); the message names
+        the methods that do.
     """
     if method not in METHODS:
         valid = ", ".join(repr(m) for m in METHODS)
@@ -158,7 +162,14 @@ def _spectral(model: Model, problem) -> float:
         )
     form = Lagrangian(model)
     v = form.v_of_phi(state.fields.phi)
-    rate = converged_rate(form, float(v[0]), float(v[-1]), neumann=problem.imposed == "flux")
+    try:
+        rate = converged_rate(form, float(v[0]), float(v[-1]), neumann=problem.imposed == "flux")
+    except RuntimeError as exc:  # the mode near a limit: say what does converge there
+        raise RuntimeError(
+            f"relaxation_time (method='spectral'): {exc}. The finite volumes' slowest "
+            "eigenvalue, method='eigenvalue', converges there (at first order in the cells, "
+            "extrapolated); method='fit' fits a solved run"
+        ) from None
     return 1.0 / rate
 
 
