@@ -256,11 +256,24 @@ SWEEP_SCRIPT = """
 import os
 import poromech as pm
 
+
+def where(x):
+    return {{"pid": os.getpid()}}
+
+
 {indent_guard}print("TOP LEVEL", os.getpid(), flush=True)
-{indent_guard}ds = pm.sweep("relaxation", model="nonlinear-kKC", phi0=[0.3, 0.4, 0.5, 0.6],
-{indent_guard}              load=-0.5, executor="processes", workers=2, progress=False)
+{indent_guard}ds = pm.sweep(where, x=[1, 2, 3, 4], executor="processes", workers=2, progress=False)
 {indent_guard}print("POINTS", int((ds["error"] == "").sum()), flush=True)
+{indent_guard}print("PIDS", *sorted({{int(p) for p in ds["pid"].values}}), flush=True)
 """
+
+
+def pids(out: str) -> tuple[int, set[int]]:
+    """The script's own process id and those its points ran in, from what it printed."""
+    lines = out.splitlines()
+    top = int(next(line for line in lines if line.startswith("TOP LEVEL")).split()[-1])
+    ran = {int(p) for p in next(line for line in lines if line.startswith("PIDS")).split()[1:]}
+    return top, ran
 
 
 def run_script(tmp_path, guarded: bool):
@@ -290,8 +303,10 @@ def test_6_an_unguarded_script_s_sweep_runs_in_its_process_and_says_why(tmp_path
     assert done.returncode == 0, done.stderr
     assert done.stdout.count("TOP LEVEL") == 1, done.stdout
     assert "POINTS 4" in done.stdout
-    assert "unguarded.py:6 calls the sweep outside" in done.stderr
+    assert "unguarded.py:11 calls the sweep outside" in done.stderr
     assert "Traceback" not in done.stderr
+    top, ran = pids(done.stdout)
+    assert ran == {top}  # in the script's own process
 
 
 @pytest.mark.slow
@@ -300,6 +315,8 @@ def test_6_a_guarded_script_s_sweep_runs_on_the_workers(tmp_path):
     assert done.returncode == 0, done.stderr
     assert done.stdout.count("TOP LEVEL") == 1 and "POINTS 4" in done.stdout
     assert "calls the sweep outside" not in done.stderr and "Traceback" not in done.stderr
+    top, ran = pids(done.stdout)
+    assert ran and top not in ran  # on the worker processes
 
 
 def test_8_a_relaxation_time_too_near_a_limit_for_the_mode_names_the_methods_that_work():
