@@ -483,8 +483,7 @@ def angular_frequency(value) -> np.ndarray:
         q = parse("frequency", item) if _is_unit_string(item) else item
         if is_quantity(q) and "hertz" in str(q.units):
             items[i] = 2.0 * np.pi * np.asarray(q.to("Hz").magnitude, dtype=float)
-    if listed or items[0] is not value:
-        value = items if listed else items[0]
+    value = items if listed else items[0]
     omega = to_si("frequency", value, "rad/s")
     if np.iscomplexobj(omega):
         raise ValueError(f"frequency must be real, got {value!r}")

@@ -8,6 +8,7 @@ import json
 import numpy as np
 
 from poromech.analysis.cyclic import dynamic_modulus
+from poromech.problems import DRAINAGES
 
 from .options import add_material_options, add_model_options, model_from_args, quantity
 from .output import UNITS_NOTE, num
@@ -65,7 +66,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     )
     group.add_argument(
         "--drainage",
-        choices=("both", "piston"),
+        choices=DRAINAGES,
         default="both",
         help="fluid leaves through the piston and the wall (default) or the piston only",
     )

@@ -212,7 +212,6 @@ def start(host: str = DEFAULT_HOST, port: int | None = None):
     except OSError as exc:
         raise ValueError(f"--port: cannot listen on {host}:{port}: {exc.strerror or exc}") from None
     server.start()
-    server.runs = runs  # the pages' solves (a test or a benchmark reads its counts)
     return server
 
 

@@ -62,8 +62,9 @@ class FiniteVolumes:
     Near a limit of the model (:func:`near_limit`) they converge at first order in the
     cells: there a run is repeated on half its cells, and an
     :class:`~poromech.solving.accuracy.AccuracyWarning` states the difference, which
-    estimates the run's error at first order (measured at 0.999 dp_max on 500 cells:
-    estimated 1.5e-3, true 1.5e-3)."""
+    estimates the run's error at first order (measured at 0.999 dp_max, nonlinear-kKC,
+    phi0 = 0.5: estimated 6.6e-3 and 3.5e-3 on 100 and 200 cells, true 7.2e-3 and
+    3.7e-3; tests/project/test_findings.py)."""
 
     name = FINITE_VOLUME
 

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from poromech import units
+from poromech.fitting.tables import NO_UNIT, in_si
 from poromech.problems import Consolidation, FluidDriven
 from poromech.problems.protocols import Protocol
 
@@ -395,14 +396,10 @@ def _from_columns(
     for key, (values, unit) in columns.items():
         target = observed if key == "sigma" else key
         si_unit = SI_UNITS.get(target or "", None)
-        if unit is None or str(unit).strip() in ("", "1", "-"):
-            si[key] = values
+        if si_unit is None and not (unit is None or str(unit).strip() in NO_UNIT):
+            si[key] = (values, unit)  # a sigma column before the observed one is known
             continue
-        if si_unit is None:  # a sigma column before the observed one is known
-            si[key] = (values, unit)
-            continue
-        factor = units.to_si(f"{key} (in {source})", f"1 {str(unit).strip()}", si_unit)
-        si[key] = values * factor
+        si[key] = in_si(values, unit, si_unit, f"{key} (in {source})")
     columns_found = found or (", ".join(si) if si else "none it reads")
     measured = [k for k in OBSERVABLES if k in si and k not in inputs(problem)]
     measured = [k for k in measured if k not in imposed(problem)]
@@ -418,7 +415,7 @@ def _from_columns(
         raise ValueError(f"{source} has no column {observed!r} (its columns: {columns_found})")
     if isinstance(si.get("sigma"), tuple):  # its unit is that of the observed column
         values, unit = si["sigma"]
-        si["sigma"] = values * units.to_si(f"sigma (in {source})", f"1 {unit}", SI_UNITS[observed])
+        si["sigma"] = in_si(values, unit, SI_UNITS[observed], f"sigma (in {source})")
     if sigma is None:
         sigma = si.get("sigma")
     if "t" not in si:

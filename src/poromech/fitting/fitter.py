@@ -96,6 +96,10 @@ def _experiments(experiments) -> tuple[Experiment, ...]:
     return experiments
 
 
+#: Points of the global search stage by default (``starts``).
+STARTS = 16
+
+
 def fit(
     model: str | Model,
     experiments: Experiment | Sequence[Experiment],
@@ -104,7 +108,7 @@ def fit(
     bounds: dict | None = None,
     *,
     search: Search | None = None,
-    starts: int = 16,
+    starts: int = STARTS,
     seed: int | None = None,
     ci: Literal["fisher", "profile"] = "fisher",
     solver: dict | None = None,
@@ -198,7 +202,7 @@ def fit(
 
     if isinstance(model, Indenter):  # small-strain master curves, not a Model's solve
         given = {"material": material, "bounds": bounds, "search": search, "solver": solver,
-                 "seed": seed, "starts": None if starts == 16 else starts}  # fmt: skip
+                 "seed": seed, "starts": None if starts == STARTS else starts}  # fmt: skip
         return _fit_indentation(model, experiments, free, given, ci)
     started = time.perf_counter()
     model = resolve_model(model, material)

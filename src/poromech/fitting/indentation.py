@@ -65,18 +65,10 @@ class IndentationTest:
                 f"{table.source}: an indentation test needs a time and a force column; "
                 f"no {' or '.join(missing)} column among {table.describe()}"
             )
-        t, force = (_in_si(table, name, si) for name, si in (("t", "s"), ("force", "N")))
+        t, force = table.in_si("t", "s"), table.in_si("force", "N")
         if sigma is None and "sigma" in table.columns:
-            sigma = float(np.mean(_in_si(table, "sigma", "N")))
+            sigma = float(np.mean(table.in_si("sigma", "N")))
         return cls(depth=depth, t=t, force=force, sigma=sigma)
-
-
-def _in_si(table, name: str, si: str) -> np.ndarray:
-    """A column of a read table in SI: its header's unit converted (none: SI already)."""
-    values, unit = table.columns[name]
-    if unit is None:
-        return values
-    return values * units.to_si(f"{name} (in {table.source})", f"1 {unit}", si)
 
 
 @dataclass(frozen=True)

@@ -38,7 +38,7 @@ import numpy as np
 
 from poromech import units
 
-__all__ = ["NAMES", "Table", "parse_header", "read_table"]
+__all__ = ["NAMES", "Table", "in_si", "parse_header", "read_table"]
 
 #: The names a header may give each column, by the library's name of the column
 #: (``force`` and ``flow_rate`` are read as ``load`` and ``flux`` with the sample's area).
@@ -170,6 +170,24 @@ class Table:
             for h in self.headers
         ]
         return ", ".join(parts) or "no columns"
+
+    def in_si(self, name: str, si: str) -> np.ndarray:
+        """The column ``name`` in the SI unit ``si`` (:func:`in_si`)."""
+        values, unit = self.columns[name]
+        return in_si(values, unit, si, f"{name} (in {self.source})")
+
+
+#: Units that say a column has none (it is in SI, or dimensionless, already).
+NO_UNIT = ("", "1", "-")
+
+
+def in_si(values, unit: str | None, si: str, what: str):
+    """A column's ``values`` in its header's ``unit`` converted to the SI unit ``si``
+    (none, or one of :data:`NO_UNIT`: as they are); ``what`` names the column in the
+    message of a unit of the wrong dimension."""
+    if unit is None or str(unit).strip() in NO_UNIT:
+        return values
+    return values * units.to_si(what, f"1 {str(unit).strip()}", si)
 
 
 def read_table(

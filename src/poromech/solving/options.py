@@ -170,8 +170,9 @@ class SolveOptions:
 
     def settings(self) -> dict[str, Any]:
         """The settings of the run, defaults filled in (the ones that name the run: a
-        stored point's key, a run file's record). ``compiled`` is not among them: it
-        changes the last bits, not the answer."""
+        stored point's key, a run file's record), but for the finite volumes' tolerances,
+        named only when given (their defaults depend on the model's phi0). ``compiled``
+        is not among them: it changes the last bits, not the answer."""
         if self.method == FINITE_VOLUME:  # (their default tolerances depend on the model:
             # finite_volume_tolerances; left out here, as not given, they are the defaults)
             out: dict[str, Any] = {
