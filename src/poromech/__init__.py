@@ -31,6 +31,7 @@ from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.solver import SolverError, State, solve
 from poromech.solving.accuracy import AccuracyWarning, ErrorEstimate
+from poromech.solving.batch import BatchSolution, solve_batch
 from poromech.steady import max_values, steady_state
 from poromech.sweep import sweep
 from poromech.units import with_units
@@ -125,6 +126,7 @@ __version__ = "0.1.0"
 __all__ = [
     "__version__",
     "AccuracyWarning",
+    "BatchSolution",
     "ConicalIndenter",
     "FlatPunch",
     "SphericalIndenter",
@@ -172,6 +174,7 @@ __all__ = [
     "relaxation_time",
     "semi_discretize",
     "solve",
+    "solve_batch",
     "steady_state",
     "sweep",
     "with_units",
