@@ -44,7 +44,15 @@ if TYPE_CHECKING:
         SphericalIndenter,
         indentation_force,
     )
-    from poromech.fitting import Experiment, FitResult, ModelComparison, compare_models, fit
+    from poromech.fitting import (
+        Experiment,
+        FitResult,
+        ModelComparison,
+        PopulationFit,
+        compare_models,
+        fit,
+        fit_population,
+    )
     from poromech.fitting.indentation import IndentationTest, fit_indentation
     from poromech.linear import linear_solution
 
@@ -63,6 +71,8 @@ _LAZY = {
     "ModelComparison": "poromech.fitting",
     "compare_models": "poromech.fitting",
     "fit": "poromech.fitting",
+    "fit_population": "poromech.fitting",
+    "PopulationFit": "poromech.fitting",
     "linear_solution": "poromech.linear",
 }
 #: Submodules that ``import poromech`` no longer loads, still reachable as attributes.
@@ -167,6 +177,8 @@ __all__ = [
     "compare_models",
     "dynamic_modulus",
     "fit",
+    "fit_population",
+    "PopulationFit",
     "linear_solution",
     "max_values",
     "model",

@@ -42,7 +42,7 @@ Rules every function here keeps:
   there; without matplotlib the table is shown alone.
 """
 
-from poromech.display.fitting import comparison_html, fit_html
+from poromech.display.fitting import comparison_html, fit_html, population_html
 from poromech.display.inputs import (
     load_rows,
     material_html,
@@ -71,6 +71,7 @@ __all__ = [
     "comparison_html",
     "escape",
     "fit_html",
+    "population_html",
     "is_default_scale",
     "load_rows",
     "material_html",

@@ -65,3 +65,30 @@ def comparison_html(comparison) -> str:
     weight = float(np.asarray(c.weights)[0])
     note = f"preferred: {best.model.name} (weight {weight:.3g}) by {c.criterion.upper()}"
     return table("Model comparison", rows, note=note)
+
+
+def population_html(fit) -> str:
+    """The HTML display of a :class:`~poromech.fitting.population.PopulationFit`: the
+    population's means and spreads, each sample's estimates (independent and pooled), and
+    the forest plot of the first free parameter."""
+    from poromech.fitting.report import population_rows, sample_rows
+
+    rows = [("parameter", "pooling", "mean", "95%", "spread (SD of ln)", "95%")]
+    rows += population_rows(fit)
+    rows += [("sample", "parameter", "independent", "95%", "pooled", "95%")]
+    rows += sample_rows(fit)
+    warnings = [f"{s}: {w}" for s, r in fit.samples.items() for w in r.warnings]
+    rows += [("warning", w) for w in warnings]
+
+    def draw(ax):
+        from poromech.plot.fits import draw_forest
+
+        draw_forest(ax, fit, fit.free[0])
+
+    first = next(iter(fit.samples.values()))
+    note = (
+        f"SI units; means geometric for log-normal parameters; {fit.nsolves} forward "
+        f"solves in {fit.time:.3g} s; the figure shows {fit.free[0]}"
+    )
+    title = f"Population fit of {first.model.name} to {len(fit.samples)} samples"
+    return table(title, rows, note=note, figure=svg_figure(draw))

@@ -14,6 +14,8 @@ which model describes it?*
   parameters the data cannot identify, the fitted material, a report and a figure.
 * :func:`compare_models` -- several models fitted to the same data, ranked by AIC or BIC.
 * :meth:`FitResult.predict` -- another test predicted, with a band from the covariance.
+* :func:`fit_population` -- several samples at once, each parameter log-normal across them
+  (partially pooled, shared or per sample, shifted by group covariates).
 
 Modules
 -------
@@ -41,11 +43,15 @@ compare
     :func:`compare_models` and :class:`ModelComparison`.
 predict
     :func:`predict` and :class:`Prediction`.
+population, hierarchy
+    :func:`fit_population` (several samples, their parameters drawn from a population:
+    partial pooling by empirical Bayes) and the population's estimate (REML).
 """
 
 from poromech.fitting.compare import ModelComparison, compare_models
 from poromech.fitting.experiment import OBSERVABLES, Experiment
 from poromech.fitting.fitter import FIT_SOLVER, fit
+from poromech.fitting.population import PopulationFit, fit_population
 from poromech.fitting.predict import Prediction, predict
 from poromech.fitting.result import FitResult
 
@@ -55,8 +61,10 @@ __all__ = [
     "Experiment",
     "FitResult",
     "ModelComparison",
+    "PopulationFit",
     "Prediction",
     "compare_models",
     "fit",
+    "fit_population",
     "predict",
 ]

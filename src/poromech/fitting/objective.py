@@ -65,9 +65,15 @@ class Objective:
         The noise level of each experiment's points (given or estimated).
     solver : dict
         Options of :func:`poromech.solve`.
+    prior : (mean, width) of ndarray, optional
+        A normal prior on the fitted coordinates (a population's, in a population fit:
+        :mod:`poromech.fitting.population`): each coordinate j with a finite width adds the
+        residual (u_j - mean_j)/width_j after the data's (``size`` counts the data only).
     """
 
-    def __init__(self, model, params: tuple[FreeParameter, ...], experiments, sigma, solver):
+    def __init__(
+        self, model, params: tuple[FreeParameter, ...], experiments, sigma, solver, prior=None
+    ):
         self.model = model
         self.params = params
         self.experiments = tuple(experiments)
@@ -90,6 +96,11 @@ class Objective:
         #: Carry the differenced columns by Broyden's update instead of new differences.
         self.secant = False
         self.budgets: list[int | None] = [None] * len(self.experiments)
+        self.prior = None
+        if prior is not None:
+            mean, width = (np.asarray(a, dtype=float) for a in prior)
+            rows = np.flatnonzero(np.isfinite(width))
+            self.prior = (rows, mean[rows], width[rows])
 
     def values(self, u) -> list[float]:
         """The SI values of the free parameters at u."""
@@ -129,7 +140,11 @@ class Objective:
     def residuals(self, u) -> np.ndarray:
         """The weighted residuals at u; :data:`PENALTY` where a failed run did not reach."""
         self.nfev += 1
-        return self._residuals(self.outcomes(u))
+        r = self._residuals(self.outcomes(u))
+        if self.prior is None:
+            return r
+        rows, mean, width = self.prior
+        return np.concatenate([r, (np.asarray(u, dtype=float)[rows] - mean) / width])
 
     def _residuals(self, outs) -> np.ndarray:
         r = np.empty(self.size)
@@ -167,7 +182,15 @@ class Objective:
         out = np.zeros((self.size, slopes.shape[1]))
         for s, sl in zip(self.sigma, self.slices, strict=True):
             out[sl] = slopes[sl] / s[:, None]
-        return out
+        if self.prior is None:
+            return out
+        rows, _, width = self.prior
+        cols = list(range(len(self.params))) if columns is None else list(columns)
+        extra = np.zeros((rows.size, len(cols)))
+        for i, (j, w) in enumerate(zip(rows, width, strict=True)):
+            if j in cols:
+                extra[i, cols.index(j)] = 1.0 / w
+        return np.vstack([out, extra])
 
     def _stacked(self, u) -> np.ndarray:
         return np.concatenate([o.values for o in self.outcomes(u)])

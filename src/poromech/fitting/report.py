@@ -169,3 +169,92 @@ def _markdown(r, title, stats, ci) -> str:
     if r.warnings:
         lines += ["", "**Warnings**", ""] + [f"- {w}" for w in r.warnings]
     return "\n".join(lines)
+
+
+def population_rows(fit) -> list[tuple[str, str, str, str, str, str]]:
+    """(name, pooling, mean, its 95 % interval, spread of ln p, its interval) of each
+    pooled parameter of a :class:`~poromech.fitting.population.PopulationFit`; then
+    (name, "shift", factor=level, factor, its interval, "") for each covariate level."""
+    pop = fit.population
+    rows = []
+    for name in pop.free:
+        lo, hi = pop.mean_ci95[name]
+        m = pop.mean[name]
+        s = pop.spread[name]
+        s_lo, s_hi = pop.spread_ci95[name]
+        spread = "0 (shared)" if pop.pooling[name] == "shared" else format_value(s, 3)
+        interval = "" if pop.pooling[name] == "shared" else format_interval(s_lo, s, s_hi)
+        rows.append(
+            (name, pop.pooling[name], format_value(m), format_interval(lo, m, hi), spread, interval)
+        )
+        for label, shift in pop.effects[name].items():
+            a, b = pop.effects_ci95[name][label]
+            rows.append((name, "shift", label, format_value(shift, 4),
+                         format_interval(a, shift, b), ""))  # fmt: skip
+    return rows
+
+
+def sample_rows(fit) -> list[tuple[str, str, str, str, str, str]]:
+    """(sample, name, independent value, its interval, pooled value, its interval)."""
+    rows = []
+    for sample, shrunk in fit.samples.items():
+        alone = fit.independent[sample]
+        for name in fit.free:
+            v0, (a0, b0) = alone.params[name], alone.ci95[name]
+            if name in shrunk.free:
+                v1, (a1, b1) = shrunk.params[name], shrunk.ci95[name]
+                pooled, interval = format_value(v1), format_interval(a1, v1, b1)
+            else:  # held at the population's value
+                pooled, interval = format_value(_held(shrunk, name)), "(shared)"
+            rows.append(
+                (sample, name, format_value(v0), format_interval(a0, v0, b0), pooled, interval)
+            )
+    return rows
+
+
+def _held(result, name: str) -> float:
+    from poromech.fitting.parameters import current, model_parameters
+
+    return current(result.model, name, model_parameters(result.model)[name])
+
+
+def population_report(fit, format: str = "text") -> str:
+    """The population (means, spreads, shifts) and each sample's estimates."""
+    if format not in ("text", "markdown"):
+        raise ValueError(f"unknown format {format!r}; choose 'text' or 'markdown'")
+    first = next(iter(fit.samples.values()))
+    n = len(fit.samples)
+    head = (
+        f"Population fit of {first.model.name} to {n} samples "
+        f"({sum(r.ndata for r in fit.samples.values())} points)"
+    )
+    work = f"{fit.nsolves} forward solves in {fit.time:.3g} s"
+    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln)",
+                "95% interval")  # fmt: skip
+    sample_head = ("sample", "parameter", "independent", "95% interval", "pooled",
+                   "95% interval")  # fmt: skip
+    warnings = [f"{s}: {w}" for s, r in fit.samples.items() for w in r.warnings]
+    if format == "markdown":
+        lines = [f"### {head}", "", f"{work}; means are geometric for the log-normal "
+                 "parameters, SI units.", ""]  # fmt: skip
+        for header, rows in ((pop_head, population_rows(fit)), (sample_head, sample_rows(fit))):
+            lines += [f"| {' | '.join(header)} |", "|" + "---|" * len(header)]
+            lines += [f"| {' | '.join(row)} |" for row in rows] + [""]
+        if warnings:
+            lines += ["**Warnings**", ""] + [f"- {w}" for w in warnings]
+        return "\n".join(lines).rstrip()
+    lines = [f"[[{head}]]", f"    {work}; means geometric for log-normal parameters, SI"]
+    for label, header, rows in (
+        ("Population", pop_head, population_rows(fit)),
+        ("Samples", sample_head, sample_rows(fit)),
+    ):
+        lines.append(f"[[{label}]]")
+        table = [header, *rows]
+        w = [max(len(r[i]) for r in table) for i in range(len(header))]
+        lines += [
+            "    " + "  ".join(c.ljust(w[i]) for i, c in enumerate(r)).rstrip() for r in table
+        ]
+    if warnings:
+        lines.append("[[Warnings]]")
+        lines += [f"    {w}" for w in warnings]
+    return "\n".join(lines)

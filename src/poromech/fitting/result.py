@@ -162,8 +162,8 @@ def build_result(obj, ls, estimated, warnings, ci: str, started: float):
 
     u = np.asarray(ls.x, dtype=float)
     outs = obj.outcomes(u)
-    r = obj.residuals(u)
-    J = obj.jacobian(u)
+    r = obj.residuals(u)[: obj.size]  # the data's (a prior's rows follow them)
+    J = obj.jacobian(u)  # with a prior's rows: the covariance is the posterior's
     unc = uncertainty(J)
     names = tuple(p.name for p in obj.params)
     values = obj.values(u)

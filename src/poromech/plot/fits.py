@@ -11,7 +11,7 @@ import numpy as np
 from poromech import units
 from poromech.fitting.experiment import SI_UNITS
 
-__all__ = ["axis_label", "plot_fit"]
+__all__ = ["axis_label", "draw_forest", "plot_fit", "plot_population"]
 
 
 def axis_label(name: str, unit: str | None = None) -> str:
@@ -109,4 +109,61 @@ def plot_fit(result, fig=None):
         bottom.set_xlabel(axis_label(name, xu))
         bottom.set_ylabel(r"residual $/\sigma$")
     axes[0, 0].legend(fontsize="small")
+    return fig
+
+
+def draw_forest(ax, fit, name: str) -> None:
+    """One parameter's forest plot: each sample's independent and pooled estimate with its
+    95 % interval (a row each), the population's mean with its interval (a line and a band)
+    and the range of 95 % of the samples about it (a lighter band)."""
+    samples = list(fit.samples)
+    pop = fit.population
+    y = np.arange(len(samples))[::-1].astype(float)
+    for offset, results, style in (
+        (0.15, fit.independent, dict(color="0.5", marker="o", mfc="white", label="independent")),
+        (-0.15, fit.samples, dict(color="C0", marker="o", label="pooled")),
+    ):
+        for i, s in enumerate(samples):
+            r = results[s]
+            if name not in r.free:
+                continue
+            lo, hi = r.ci95[name]
+            v = r.params[name]
+            shown = style if i == 0 else {k: x for k, x in style.items() if k != "label"}
+            ax.errorbar(v, y[i] + offset, xerr=[[v - lo], [hi - v]], ls="none", capsize=2, **shown)
+    if name in pop.mean:
+        log = pop.log_scale[name]
+        m, (lo, hi), tau = pop.mean[name], pop.mean_ci95[name], pop.spread[name]
+        ax.axvline(m, color="C3", lw=1, label="population mean")
+        ax.axvspan(lo, hi, color="C3", alpha=0.15)
+        if tau > 0 and not pop.effects[name]:
+            wide = (m * np.exp(-1.96 * tau), m * np.exp(1.96 * tau)) if log else (
+                m - 1.96 * tau, m + 1.96 * tau)  # fmt: skip
+            ax.axvspan(*wide, color="C3", alpha=0.06, label="95% of samples")
+        if log:
+            from matplotlib.ticker import NullFormatter
+
+            ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_yticks(y, samples)
+    first = next(iter(fit.samples.values()))
+    unit = next((p.unit for p in first.parameters if p.name == name), "")
+    ax.set_xlabel(axis_label(name, "" if unit == "dimensionless" else unit))
+    ax.set_title(name)
+
+
+def plot_population(fit, fig=None):
+    """The forest plots of a :class:`~poromech.fitting.population.PopulationFit`: an axes
+    per free parameter."""
+    from poromech.plot.figures import _pyplot
+
+    n = len(fit.free)
+    if fig is None:
+        fig = _pyplot().figure(
+            figsize=(4.0 * n, 0.45 * len(fit.samples) + 1.6), layout="constrained"
+        )
+    axes = fig.subplots(1, n, squeeze=False)[0]
+    for ax, name in zip(axes, fit.free, strict=True):
+        draw_forest(ax, fit, name)
+    axes[0].legend(fontsize="small", loc="best")
     return fig
