@@ -191,7 +191,9 @@ def fit_population(
     solver : dict, optional
         As for :func:`poromech.fit`.
     client : dask.distributed.Client, optional
-        Run each sample's fits as a task on this Dask cluster (the same results).
+        Run each sample's fits as a task on this Dask cluster: the same numbers, bit for
+        bit, where the local run holds BLAS to one thread as Dask's workers do (more
+        threads sum small matrix products in another order: the same to rounding).
 
     Returns
     -------

@@ -1,0 +1,230 @@
+"""Population fits: the REML population against its closed forms, and recovery of a known
+population from synthetic data made by another path (the finite volumes)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.special import ndtri, stdtrit
+
+import poromech as pm
+from poromech.fitting import hierarchy
+
+# --- the population's estimate (numbers only) ---------------------------------------------
+
+
+def test_one_parameter_equal_errors_matches_the_closed_form():
+    """Equal within-sample variances c: REML's spread is tau^2 = max(0, S^2 - c), S^2 the
+    sample variance (n - 1), the mean the plain mean, its error sqrt((tau^2 + c)/n)."""
+    rng = np.random.default_rng(3)
+    n, c = 9, 0.04
+    u = 1.0 + 0.5 * rng.standard_normal(n)
+    h = hierarchy.estimate(u[:, None], np.full((n, 1, 1), c), np.ones((n, 1)), [True])
+    s2 = u.var(ddof=1)
+    assert h.tau[0] == pytest.approx(np.sqrt(s2 - c), rel=1e-4)
+    assert h.coefficients[0, 0] == pytest.approx(u.mean(), rel=1e-10)
+    se = np.sqrt((h.tau[0] ** 2 + c) / n)
+    assert np.sqrt(h.covariance[0, 0]) == pytest.approx(se, rel=1e-4)
+    lo, hi = h.coefficient_ci95()[0, 0]
+    q = stdtrit(n - 1, 0.975)
+    assert (lo, hi) == pytest.approx((u.mean() - q * se, u.mean() + q * se), rel=1e-4)
+    # the spread's profile interval brackets it, and -2 ln L_R rises by 3.84 at its ends
+    t_lo, t_hi = h.tau_ci95[0]
+    assert 0 < t_lo < h.tau[0] < t_hi
+    for end in (t_lo, t_hi):
+        d = hierarchy._gls([end], u[:, None], np.full((n, 1, 1), c), np.ones((n, 1)))[2]
+        assert d - h.deviance == pytest.approx(hierarchy.CHI2_95, abs=1e-3)
+
+
+def test_no_spread_beyond_the_errors_gives_zero():
+    """Estimates that scatter less than their own errors say: no spread (tau = 0)."""
+    n, c = 8, 1.0
+    u = np.linspace(-0.1, 0.1, n)
+    h = hierarchy.estimate(u[:, None], np.full((n, 1, 1), c), np.ones((n, 1)), [True])
+    assert h.tau[0] == 0.0 and h.tau_ci95[0, 0] == 0.0 and h.tau_ci95[0, 1] > 0
+
+
+def test_a_covariate_shifts_the_mean_by_the_group_means():
+    """Equal errors, two groups: the coefficients are the reference group's mean and the
+    difference of the groups' means (least squares)."""
+    rng = np.random.default_rng(4)
+    u = np.concatenate([rng.normal(0.0, 0.3, 6), rng.normal(1.0, 0.3, 6)])
+    X = np.column_stack([np.ones(12), np.r_[np.zeros(6), np.ones(6)]])
+    h = hierarchy.estimate(u[:, None], np.full((12, 1, 1), 0.01), X, [True])
+    assert h.coefficients[0, 0] == pytest.approx(u[:6].mean(), rel=1e-8)
+    assert h.coefficients[1, 0] == pytest.approx(u[6:].mean() - u[:6].mean(), rel=1e-8)
+
+
+def test_too_few_samples_for_the_coefficients():
+    with pytest.raises(ValueError, match="more samples than coefficients"):
+        hierarchy.estimate(np.zeros((2, 1)), np.ones((2, 1, 1)), np.ones((2, 2)), [True])
+
+
+# --- recovery of a known population -------------------------------------------------------
+
+MU = {"M": 50e3, "k0": 1e-14}
+TAU = {"M": 0.2, "k0": 0.25}
+CREEP = pm.Consolidation(load=-20e3, drainage="piston")
+NAMES = [f"plug{i + 1}" for i in range(9)]
+NOISE = 0.12  # of the largest deflection: weak data (10 points per sample)
+
+
+def _material(L, **values):
+    return pm.Material(phi0=0.8, M=values["M"], poisson=0.25, k0=values["k0"], mu=1e-3, L=L)
+
+
+def _population_draw():
+    """Nine samples from the log-normal population: ln p at the nine normal quantiles
+    (i - 1/2)/9 times the spread, about ln of the geometric mean, in a random order for
+    each parameter (so the samples span the population as a draw would, without the draw's
+    luck in their spread)."""
+    rng = np.random.default_rng(11)
+    z = ndtri((np.arange(9) + 0.5) / 9)
+    return {k: MU[k] * np.exp(TAU[k] * rng.permutation(z / z.std(ddof=1))) for k in MU}, rng
+
+
+def make_samples(noise: float = NOISE):
+    """Each sample's creep test, made by the finite volumes (200 cells), with known noise
+    (``noise`` of its largest deflection); and each sample's start and true values."""
+    values, rng = _population_draw()
+    samples, materials, truth = {}, {}, {}
+    for i, name in enumerate(NAMES):
+        L = 1.0e-3 + 0.05e-3 * i
+        true = {k: float(values[k][i]) for k in MU}
+        model = pm.model("nonlinear-kKC", material=_material(L, **true))
+        t = np.geomspace(0.02, 3.0, 10) * _material(L, **MU).T_pe
+        y = pm.solve(model, CREEP, t[-1], t, method="finite-volume", cells=200).delta
+        sigma = noise * np.max(np.abs(y))
+        data = y + sigma * rng.standard_normal(y.size)
+        samples[name] = pm.Experiment(CREEP, t=t, delta=data, sigma=sigma, name="creep")
+        materials[name] = _material(L, M=2 * MU["M"], k0=0.5 * MU["k0"])  # the starts
+        truth[name] = true
+    return samples, materials, truth
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    return make_samples()
+
+
+@pytest.fixture(scope="module")
+def population(synthetic):
+    samples, materials, _ = synthetic
+    return pm.fit_population("nonlinear-kKC", samples, ["M", "k0"], material=materials)
+
+
+def test_the_population_is_recovered(population):
+    pop = population.population
+    for k in MU:
+        lo, hi = pop.mean_ci95[k]
+        assert lo <= MU[k] <= hi, k
+        assert TAU[k] / 2 <= pop.spread[k] <= 2 * TAU[k], k
+        assert pop.spread_ci95[k][0] <= TAU[k] <= pop.spread_ci95[k][1], k
+        assert pop.pooling[k] == "partial"
+
+
+def test_pooled_estimates_are_closer_to_the_truth_than_independent_ones(synthetic, population):
+    """With weak data (each sample's errors about as large as the spread between samples),
+    the pooled estimates are closer to the truth: the RMS of the log error over every
+    sample's estimates (empirical Bayes lowers the total error, Stein's effect; one
+    parameter in one draw may do either)."""
+    _, _, truth = synthetic
+    alone, pooled = [], []
+    for k in MU:
+        alone += [np.log(population.independent[n].params[k] / truth[n][k]) for n in NAMES]
+        pooled += [np.log(population.samples[n].params[k] / truth[n][k]) for n in NAMES]
+        relative = [population.independent[n].stderr[k] / truth[n][k] for n in NAMES]
+        assert np.median(relative) > TAU[k] / 3, k  # weak data: errors near the spread
+    assert np.sqrt(np.mean(np.square(pooled))) < 0.9 * np.sqrt(np.mean(np.square(alone)))
+    for n in NAMES:  # the prior narrows each interval, and each sample keeps its material
+        for k in MU:
+            a, b = population.samples[n].ci95[k]
+            a0, b0 = population.independent[n].ci95[k]
+            assert np.log(b / a) < np.log(b0 / a0)
+        assert population.samples[n].material.L == synthetic[1][n].L
+
+
+def test_report_figure_and_display(population):
+    text = population.report()
+    assert "[[Population]]" in text and "plug9" in text and "partial" in text
+    md = population.report("markdown")
+    assert md.startswith("### Population fit of nonlinear-kKC to 9 samples")
+    fig = population.plot()
+    assert [ax.get_title() for ax in fig.axes] == ["M", "k0"]
+    assert fig.axes[0].get_xscale() == "log"
+    html = population._repr_html_()
+    assert "<svg" in html and "Population fit" in html
+    with pytest.raises(ValueError, match="format"):
+        population.report("pdf")
+
+
+def test_a_shared_parameter_and_a_covariate(synthetic):
+    samples, materials, _ = synthetic
+    bath = {n: ("0.15 M" if i < 5 else "0.015 M") for i, n in enumerate(NAMES)}
+    r = pm.fit_population(
+        "nonlinear-kKC",
+        samples,
+        ["M", "k0"],
+        material=materials,
+        pooling={"M": "shared"},
+        covariates={"bath": bath},
+    )
+    pop = r.population
+    assert pop.pooling == {"M": "shared", "k0": "partial"} and pop.spread["M"] == 0.0
+    held = {n: r.samples[n].material.M for n in NAMES}
+    by_bath = {}
+    for n, value in held.items():
+        by_bath.setdefault(bath[n], set()).add(value)
+    # one value for all samples of a group, the group's population value
+    assert all(len(v) == 1 for v in by_bath.values())
+    for n in NAMES:
+        assert held[n] == pytest.approx(pop.mean_of("M", n), rel=1e-12)
+        assert r.samples[n].free == ("k0",)
+    assert set(pop.effects["k0"]) == {"bath=0.15 M"}  # "0.015 M" sorts first: the reference
+    assert "(shared)" in r.report()
+
+
+@pytest.mark.slow
+def test_the_cluster_gives_the_local_numbers(synthetic):
+    distributed = pytest.importorskip("distributed")
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    samples, materials, _ = synthetic
+    few = {n: samples[n] for n in NAMES[:4]}
+    mats = {n: materials[n] for n in NAMES[:4]}
+    # Dask's workers hold BLAS to one thread; so does the local run here (more threads sum
+    # the fits' small matrix products in another order: the same numbers to rounding)
+    with threadpoolctl.threadpool_limits(1):
+        local = pm.fit_population("nonlinear-kKC", few, ["M", "k0"], material=mats)
+    with distributed.Client(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as client:
+        remote = pm.fit_population("nonlinear-kKC", few, ["M", "k0"], material=mats, client=client)
+    assert remote.population.mean == local.population.mean
+    assert remote.population.spread == local.population.spread
+    for n in few:
+        assert remote.samples[n].params == local.samples[n].params
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (dict(samples="two"), "at least 3"),
+        (dict(material="missing"), "no Material for sample"),
+        (dict(pooling="pooled"), "unknown pooling"),
+        (dict(pooling={"phi0": "shared"}), "not free"),
+        (dict(pooling="shared"), "every free parameter is shared"),
+        (dict(covariates={"bath": {"plug1": "a"}}), "no level for sample"),
+        (dict(free="M"), "non-empty list"),
+    ],
+)
+def test_bad_input_is_refused(synthetic, change, match):
+    samples, materials, _ = synthetic
+    args = dict(samples=samples, material=materials, free=["M", "k0"])
+    if change.get("samples") == "two":
+        change["samples"] = {n: samples[n] for n in NAMES[:2]}
+    if change.get("material") == "missing":
+        change["material"] = {n: materials[n] for n in NAMES[:3]}
+    args.update(change)
+    samples = args.pop("samples")
+    with pytest.raises(ValueError, match=match):
+        pm.fit_population("nonlinear-kKC", samples, **args)
