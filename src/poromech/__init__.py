@@ -54,6 +54,7 @@ if TYPE_CHECKING:
         fit_population,
     )
     from poromech.fitting.indentation import IndentationTest, fit_indentation
+    from poromech.fitting.posterior import LogNormal, Normal, Posterior, Uniform, sample_posterior
     from poromech.linear import linear_solution
 
 #: Public names imported on first use (PEP 562), by their modules: the fitting and the
@@ -72,6 +73,11 @@ _LAZY = {
     "compare_models": "poromech.fitting",
     "fit": "poromech.fitting",
     "fit_population": "poromech.fitting",
+    "sample_posterior": "poromech.fitting.posterior",
+    "Posterior": "poromech.fitting.posterior",
+    "LogNormal": "poromech.fitting.posterior",
+    "Normal": "poromech.fitting.posterior",
+    "Uniform": "poromech.fitting.posterior",
     "PopulationFit": "poromech.fitting",
     "linear_solution": "poromech.linear",
 }
@@ -178,6 +184,11 @@ __all__ = [
     "dynamic_modulus",
     "fit",
     "fit_population",
+    "sample_posterior",
+    "Posterior",
+    "LogNormal",
+    "Normal",
+    "Uniform",
     "PopulationFit",
     "linear_solution",
     "max_values",

@@ -1,0 +1,384 @@
+"""``sample_posterior(model, experiments, free=...) -> Posterior``: Bayesian intervals by MCMC.
+
+The posterior of the free parameters given the data, p(u | d) ~ p(d | u) p(u), sampled by
+emcee's affine-invariant ensemble (Goodman & Weare 2010; Foreman-Mackey et al. 2013) in the
+fitted coordinates of :mod:`poromech.fitting.parameters` (ln p for the positive parameters):
+
+* the likelihood is Gaussian, ln p(d | u) = -chi^2/2, with the noise levels given, or
+  estimated by the least-squares fit (:func:`poromech.fit`) that also starts the walkers
+  (drawn from its normal approximation: its best fit and covariance) and then held fixed;
+* each prior is one of :class:`LogNormal`, :class:`Normal`, :class:`Uniform` (their values
+  with units), on the parameter's value; a parameter without one has a flat prior in its
+  fitted coordinate (log-uniform for a positive one) within its bounds;
+* every step's forward runs are one :func:`poromech.solve_batch` of the walkers (emcee's
+  ``vectorize``), spread over a Dask cluster with ``client=``; a walker whose run fails has
+  probability zero.
+
+The result holds the chain and, from its second half with the walkers grouped into
+:data:`CHAINS` chains, ArviZ's R-hat and effective sample sizes, the posterior means and the
+equal-tailed 95 % credible intervals; :meth:`Posterior.to_arviz` gives the InferenceData and
+:meth:`Posterior.plot` ArviZ's pair plot. emcee and ArviZ come with the ``bayes`` extra.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from poromech import units
+from poromech.fitting.experiment import Experiment
+from poromech.fitting.fitter import _experiments, fit, resolve_model, resolve_solver
+from poromech.fitting.forward import evaluate, run_options
+from poromech.fitting.parameters import apply
+from poromech.material import Material
+
+__all__ = ["CHAINS", "LogNormal", "Normal", "Posterior", "Uniform", "sample_posterior"]
+
+#: The walkers are grouped into this many chains for R-hat and the effective sample sizes.
+CHAINS = 4
+#: The walkers start from the fit's normal approximation of the posterior: about its best fit,
+#: their spread this many times its covariance's (so that little of the chain is burn-in).
+BALL = 1.0
+
+
+def _si(name: str, value) -> float:
+    return float(units.to_si(name, value))
+
+
+@dataclass(frozen=True)
+class LogNormal:
+    """A log-normal prior: ln p normal about ln ``median`` with standard deviation ``sigma``."""
+
+    median: object
+    sigma: float
+
+    def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
+        m, s = math.log(_si(name, self.median)), float(self.sigma)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = (np.log(value) - m) / s
+            return np.where(value > 0, -0.5 * z * z - np.log(value * s), -np.inf)
+
+
+@dataclass(frozen=True)
+class Normal:
+    """A normal prior on the value: ``mean`` and standard deviation ``sd`` (with units)."""
+
+    mean: object
+    sd: object
+
+    def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
+        z = (value - _si(name, self.mean)) / _si(name, self.sd)
+        return -0.5 * z * z
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """A uniform prior on the value between ``lower`` and ``upper`` (with units)."""
+
+    lower: object
+    upper: object
+
+    def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
+        lo, hi = _si(name, self.lower), _si(name, self.upper)
+        return np.where((value >= lo) & (value <= hi), 0.0, -np.inf)
+
+
+PRIORS = (LogNormal, Normal, Uniform)
+
+
+@dataclass(frozen=True, eq=False)
+class Posterior:
+    """The result of :func:`sample_posterior`.
+
+    Attributes
+    ----------
+    free : tuple of str
+    chain : ndarray
+        (steps, walkers, p): the values (SI) of every walker at every step.
+    log_prob : ndarray
+        (steps, walkers): the log posterior there (up to a constant).
+    acceptance : ndarray
+        (walkers,): each walker's acceptance fraction.
+    mean, sd : dict
+        The posterior means and standard deviations (SI) over the second half.
+    ci95 : dict
+        The equal-tailed 95 % credible interval of each parameter (SI).
+    rhat, ess : dict
+        ArviZ's rank-normalised R-hat and bulk effective sample size of each parameter,
+        the walkers grouped into :data:`CHAINS` chains over the second half.
+    fit : FitResult
+        The least-squares fit that started the walkers (and estimated the noise levels).
+    seed : int
+    time : float
+        Of the whole run [s].
+    nsolves : int
+        Forward runs of the sampling.
+    """
+
+    free: tuple[str, ...]
+    chain: np.ndarray
+    log_prob: np.ndarray
+    acceptance: np.ndarray
+    mean: dict
+    sd: dict
+    ci95: dict
+    rhat: dict
+    ess: dict
+    fit: object
+    seed: int
+    time: float
+    nsolves: int
+
+    def draws(self) -> np.ndarray:
+        """(chains, draws, p): the second half, walkers grouped into :data:`CHAINS` chains
+        (each chain one group's walkers one after another)."""
+        return _grouped(self.chain)
+
+    def to_arviz(self):
+        """The draws as an :class:`arviz.InferenceData` (posterior group; the walkers grouped
+        into :data:`CHAINS` chains over the second half), with the log posterior."""
+        az = _arviz()
+        d = self.draws()
+        lp = _grouped(self.log_prob[..., None])[..., 0]
+        posterior = {name: d[..., j] for j, name in enumerate(self.free)}
+        return az.from_dict(posterior=posterior, sample_stats={"lp": lp})
+
+    def plot(self, **kwargs):
+        """ArviZ's pair plot (corner-style: each pair's draws, each marginal's density) of the
+        draws in the fitted coordinates' units (SI); ``kwargs`` go to ``arviz.plot_pair``."""
+        az = _arviz()
+        options = dict(kind="kde", marginals=True)
+        options.update(kwargs)
+        axes = az.plot_pair(self.to_arviz(), **options)
+        return np.ravel(axes)[0].figure
+
+    def report(self) -> str:
+        """The posterior means, standard deviations, credible intervals and diagnostics."""
+        from poromech.fitting.report import format_interval, format_value
+
+        steps, walkers, _ = self.chain.shape
+        lines = [
+            f"[[Posterior of {self.fit.model.name}: {walkers} walkers x {steps} steps, "
+            f"seed {self.seed}]]",
+            f"    {self.nsolves} forward solves in {self.time:.3g} s; acceptance "
+            f"{np.mean(self.acceptance):.2f}; statistics over the second half, the walkers in "
+            f"{CHAINS} chains",
+            "[[Parameters]] mean +/- sd, 95% credible interval, R-hat, ESS",
+        ]
+        for name in self.free:
+            m, (lo, hi) = self.mean[name], self.ci95[name]
+            lines.append(
+                f"    {name} = {format_value(m)} +/- {format_value(self.sd[name], 3)} "
+                f"{format_interval(lo, m, hi)}  R-hat {self.rhat[name]:.4f}  "
+                f"ESS {self.ess[name]:.0f}"
+            )
+        return "\n".join(lines)
+
+
+def _arviz():
+    with warnings.catch_warnings():  # (its notice of a coming refactor, on import)
+        warnings.simplefilter("ignore", FutureWarning)
+        import arviz
+
+    return arviz
+
+
+def _grouped(chain: np.ndarray) -> np.ndarray:
+    """(steps, walkers, q) -> (CHAINS, draws, q) over the second half."""
+    steps, walkers, q = chain.shape
+    half = chain[steps // 2 :]
+    groups = np.array_split(np.arange(walkers), CHAINS)
+    size = min(len(g) for g in groups)
+    out = [half[:, g[:size], :].transpose(1, 0, 2).reshape(-1, q) for g in groups]
+    return np.stack(out)
+
+
+def sample_posterior(
+    model,
+    experiments: Experiment | Sequence[Experiment],
+    free: Sequence[str],
+    material: Material | None = None,
+    *,
+    priors: dict | None = None,
+    walkers: int = 32,
+    steps: int = 2000,
+    seed: int = 0,
+    bounds: dict | None = None,
+    solver: dict | None = None,
+    client=None,
+    progress: bool = False,
+) -> Posterior:
+    """Sample the posterior of a model's free parameters given the data (emcee).
+
+    Parameters
+    ----------
+    model, experiments, free, material, bounds, solver
+        As for :func:`poromech.fit` (which runs first: its best fit starts the walkers and
+        its noise levels, where not given, are used).
+    priors : dict, optional
+        name -> :class:`LogNormal`, :class:`Normal` or :class:`Uniform` (values with
+        units); a parameter not named has a flat prior in its fitted coordinate.
+    walkers : int
+        emcee's walkers: even, at least twice the free parameters plus two.
+    steps : int
+        Steps of every walker (at least 20); the statistics use the second half.
+    seed : int
+        Of the walkers' start and of emcee's moves: the same seed, the same chain.
+    client : dask.distributed.Client, optional
+        Spread each step's forward runs over this Dask cluster.
+    progress : bool
+        emcee's progress bar.
+
+    Returns
+    -------
+    Posterior
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: too few or an odd number of walkers, too few steps, a prior
+        for a parameter that is not free or of an unknown kind; as :func:`poromech.fit`.
+    ImportError
+        Without emcee and ArviZ (``pip install poromech[bayes]``).
+    """
+    started = time.perf_counter()
+    try:
+        import emcee
+    except ImportError as exc:
+        raise ImportError(
+            "sample_posterior needs emcee and ArviZ: pip install 'poromech[bayes]'"
+        ) from exc
+    free = list(free)
+    p = len(free)
+    if not (isinstance(walkers, int) and walkers >= 2 * p + 2 and walkers % 2 == 0):
+        raise ValueError(
+            f"walkers must be an even integer >= 2 * {p} + 2 = {2 * p + 2} (emcee's "
+            f"ensemble for {p} free parameters), got {walkers!r}"
+        )
+    if not (isinstance(steps, int) and steps >= 20):
+        raise ValueError(f"steps must be an integer >= 20, got {steps!r}")
+    priors = dict(priors or {})
+    for name, prior in priors.items():
+        if name not in free:
+            raise ValueError(f"priors names {name!r}, which is not free ({free})")
+        if not isinstance(prior, PRIORS):
+            raise ValueError(
+                f"the prior of {name} must be a LogNormal, Normal or Uniform, got {prior!r}"
+            )
+    experiments = _experiments(experiments)
+    options = resolve_solver(solver)
+    base = resolve_model(model, material)
+    start = fit(base, experiments, free, bounds=bounds, solver=options)
+    held = tuple(e.with_sigma(s) for e, s in zip(start.experiments, start.sigma, strict=True))
+    target = _LogPosterior(start.model, start.parameters, held, priors, options, client)
+    rng = np.random.default_rng(seed)
+    u_hat = np.asarray(start.coordinates, dtype=float)
+    cov = np.nan_to_num(np.asarray(start.fitted_covariance, dtype=float), posinf=1.0)
+    scale = np.sqrt(np.clip(np.diag(cov), 1e-12, 1.0))
+    u0 = u_hat + BALL * scale * rng.standard_normal((walkers, p))
+    lo = np.array([q.fitted_bounds[0] for q in start.parameters])
+    hi = np.array([q.fitted_bounds[1] for q in start.parameters])
+    u0 = np.clip(u0, lo, hi)
+    sampler = emcee.EnsembleSampler(walkers, p, target, vectorize=True)
+    sampler.random_state = np.random.RandomState(seed).get_state()
+    sampler.run_mcmc(u0, steps, progress=progress)
+    coords = sampler.get_chain()  # (steps, walkers, p) in the fitted coordinates
+    values = np.empty_like(coords)
+    for j, q in enumerate(start.parameters):
+        values[..., j] = q.from_fitted(coords[..., j])
+    return _posterior(free, values, sampler, start, seed, started, target.solves)
+
+
+class _LogPosterior:
+    """ln p(u | d) up to a constant for an array of walkers (rows of fitted coordinates)."""
+
+    def __init__(self, model, params, experiments, priors, options, client):
+        self.model, self.params, self.experiments = model, params, experiments
+        self.priors, self.options, self.client = priors, options, client
+        self.solves = 0
+
+    def __call__(self, U: np.ndarray) -> np.ndarray:
+        U = np.atleast_2d(U)
+        out = np.zeros(U.shape[0])
+        models = [None] * U.shape[0]
+        for i, u in enumerate(U):
+            out[i] = self._prior(u)
+            if not np.isfinite(out[i]):
+                continue
+            try:
+                values = [float(q.from_fitted(x)) for q, x in zip(self.params, u, strict=True)]
+                models[i] = apply(self.model, self.params, values)
+            except ValueError:
+                out[i] = -np.inf
+        alive = [i for i, m in enumerate(models) if m is not None]
+        for e in self.experiments:
+            if not alive:
+                break
+            y = self._responses(e, [models[i] for i in alive])
+            r = (y - e.data) / e.sigma
+            chi2 = np.sum(r * r, axis=1)
+            out[alive] += np.where(np.isfinite(chi2), -0.5 * chi2, -np.inf)
+        return out
+
+    def _prior(self, u) -> float:
+        total = 0.0
+        for q, x in zip(self.params, u, strict=True):
+            lo, hi = q.fitted_bounds
+            if not lo <= x <= hi:
+                return -math.inf
+            prior = self.priors.get(q.name)
+            if prior is not None:
+                value = float(q.from_fitted(x))
+                # the density of the fitted coordinate: times dvalue/du (= value in log space)
+                total += float(prior.logpdf(q.name, np.array(value)))
+                total += math.log(value) if q.log else 0.0
+        return total
+
+    def _responses(self, e, models) -> np.ndarray:
+        """(walkers, points): the response of each model to the experiment (NaN where a run
+        failed); one solve_batch for a transient test."""
+        from poromech.solving.batch import solve_batch
+
+        self.solves += len(models)
+        if e.t is None:  # a steady test: the exact steady states
+            return np.array([evaluate(m, e, self.options).values for m in models])
+        options = run_options(e.problem, self.options)
+        batch = solve_batch(models, e.problem, float(e.t[-1]), e.t, client=self.client, **options)
+        return np.asarray(getattr(batch, e.observed), dtype=float)
+
+
+def _posterior(free, values, sampler, start, seed, started, solves) -> Posterior:
+    az = _arviz()
+    chain = np.asarray(values)
+    grouped = _grouped(chain)
+    half = grouped.reshape(-1, len(free))
+    data = {name: grouped[..., j] for j, name in enumerate(free)}
+    rhat = az.rhat(az.convert_to_dataset(data))
+    ess = az.ess(az.convert_to_dataset(data))
+    for a in (chain,):
+        a.setflags(write=False)
+    lp = np.asarray(sampler.get_log_prob())
+    lp.setflags(write=False)
+    return Posterior(
+        free=tuple(free),
+        chain=chain,
+        log_prob=lp,
+        acceptance=np.asarray(sampler.acceptance_fraction),
+        mean={n: float(half[:, j].mean()) for j, n in enumerate(free)},
+        sd={n: float(half[:, j].std(ddof=1)) for j, n in enumerate(free)},
+        ci95={
+            n: tuple(float(v) for v in np.quantile(half[:, j], [0.025, 0.975]))
+            for j, n in enumerate(free)
+        },
+        rhat={n: float(rhat[n]) for n in free},
+        ess={n: float(ess[n]) for n in free},
+        fit=start,
+        seed=int(seed),
+        time=time.perf_counter() - started,
+        nsolves=solves,
+    )
