@@ -15,9 +15,9 @@ TRUE = pm.Material(phi0=0.8, M=50e3, poisson=0.25, k0=1e-14, mu=1e-3, L=1.2e-3)
 FREE = ["M", "k0"]
 
 
-def permeation(points: int = 5, noise: float = 0.01, seed: int = 1) -> pm.Experiment:
+def permeation(points: int = 8, noise: float = 0.002, seed: int = 1) -> pm.Experiment:
     """A steady permeation test (the flux at several pressure drops), exact steady states
-    plus known noise: a cheap forward model, nearly linear in ln M and ln k0 at 1 % noise."""
+    plus known noise: a cheap forward model, nearly linear in ln M and ln k0 at 0.2 % noise."""
     dp = np.linspace(2e3, 20e3, points)
     problem = pm.FluidDriven(pressure_drop=dp)
     flux = pm.steady_state(pm.model("nonlinear-kKC", material=TRUE), problem, points=2).flux
@@ -79,7 +79,7 @@ def test_the_result_its_arviz_data_and_plot(short):
 def test_a_prior_with_units_moves_the_posterior():
     """A tight log-normal prior at 40 kPa (given in kPa) pulls M there from the data's 50."""
     post = pm.sample_posterior(
-        "nonlinear-kKC", permeation(noise=0.05), FREE, material=TRUE, walkers=8, steps=150,
+        "nonlinear-kKC", permeation(noise=0.02), FREE, material=TRUE, walkers=8, steps=150,
         seed=0, priors={"M": pm.LogNormal("40 kPa", 0.01)},
     )  # fmt: skip
     assert post.mean["M"] == pytest.approx(40e3, rel=0.03)
