@@ -59,9 +59,18 @@ the residuals; a page that loads nothing from anywhere) and NAME.fitted.toml (a
 run file of the fitted model: 'poromech run' runs it at the data's times,
 'poromech fit' fits again from it), NAME being the first data file's stem.
 
+With --posterior, the Bayesian posterior is sampled after the fit (emcee, the
+fit's best fit and noise levels as the start): NAME.posterior.md (means, credible
+intervals, R-hat, effective sample sizes) and NAME.posterior.nc (the draws, ArviZ's
+InferenceData as NetCDF) are written with the others.
+
 Instead of the data and the options, give a run file with a [fit] section (see
 'poromech init'): its [material], [model] and [problem] give the start and the
-loading, its data files lie beside it, and its outputs are written beside it.
+loading, its data files lie beside it, and its outputs are written beside it. A
+[fit] with [fit.samples.NAME] tables (each sample's data, its own L, phi0 or area,
+and the levels of fit.covariates) is a population fit (pm.fit_population):
+NAME.population.md and NAME.population.html, the population's means and spreads
+and each sample's estimates, alone and pooled.
 
 exit status: 0 on success; 2 for bad arguments or data (one line naming the
 option, the file or the key); 130 when interrupted (nothing written).
@@ -179,6 +188,26 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="seed of the global stage's random numbers",
     )
     group.add_argument(
+        "--posterior",
+        action="store_true",
+        help="after the fit, sample the Bayesian posterior with emcee (flat priors in the "
+        "fitted coordinates; the bayes extra): writes NAME.posterior.md and NAME.posterior.nc",
+    )
+    group.add_argument(
+        "--walkers",
+        type=at_least(4),
+        default=32,
+        metavar="N",
+        help="the posterior's walkers (even, at least twice the free parameters plus two)",
+    )
+    group.add_argument(
+        "--steps",
+        type=at_least(20),
+        default=2000,
+        metavar="N",
+        help="the posterior's steps per walker (its statistics use the second half)",
+    )
+    group.add_argument(
         "--method",
         choices=METHODS,
         default=None,
@@ -274,6 +303,7 @@ def run(args: argparse.Namespace) -> int:
         rtol=args.rtol,
         method=args.method or ("finite-volume" if args.cells is not None else FIT_SOLVER["method"]),
         report=inputs[0].stem,
+        posterior=_posterior(args),
     )
     study = config.Study(
         material=the_model.material,
@@ -285,6 +315,13 @@ def run(args: argparse.Namespace) -> int:
     )
     out = args.out if args.out is not None else inputs[0].parent
     return _execute(study, out, args.force)
+
+
+def _posterior(args) -> dict | None:
+    """The posterior's settings of ``--posterior`` (None without it); --seed seeds it."""
+    if not args.posterior:
+        return None
+    return {"walkers": args.walkers, "steps": args.steps, "seed": args.seed or 0}
 
 
 def _check_free(free, m) -> None:
@@ -378,6 +415,9 @@ def _execute(study, out: Path, force: bool) -> int:
         print(c.report())
         print()
     print(done.result.report())
+    if done.posterior is not None:
+        print()
+        print(done.posterior.report())
     files = list(done.files.values())
     print(f"Wrote {', '.join(map(str, files[:-1]))} and {files[-1]}.")
     return 0

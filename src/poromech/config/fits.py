@@ -45,7 +45,15 @@ from poromech.solving.options import ALIASES, METHODS, canonical
 from .schema import MISSING, PROBLEM_KEYS, Checker, problem_table, with_unit
 from .sections import read_problem
 
-__all__ = ["DataFile", "Fit", "fit_table", "read_experiment", "read_fit", "relative_names"]
+__all__ = [
+    "DataFile",
+    "Fit",
+    "Sample",
+    "fit_table",
+    "read_experiment",
+    "read_fit",
+    "relative_names",
+]
 
 FIT_KEYS = (
     "data",
@@ -61,7 +69,16 @@ FIT_KEYS = (
     "rtol",
     "observed",
     "report",
+    "samples",
+    "pooling",
+    "covariates",
+    "posterior",
 )
+#: A sample's keys in ``[fit.samples.NAME]``: its data, its own material, its covariates'
+#: levels (the names of ``fit.covariates``).
+SAMPLE_KEYS = ("data", "L", "phi0", "area")
+#: ``fit.posterior``'s keys and their defaults (:func:`poromech.sample_posterior`).
+POSTERIOR_KEYS = {"walkers": 32, "steps": 2000, "seed": 0}
 #: The keys of a data entry given as a table: its file, its measured column, its loading.
 DATA_KEYS = ("file", "observed", *PROBLEM_KEYS)
 CRITERIA = ("aic", "bic")
@@ -104,6 +121,18 @@ class DataFile:
 
 
 @dataclass(frozen=True)
+class Sample:
+    """One sample of a population fit (``[fit.samples.NAME]``): its tests, its material
+    (the [material] with the sample's own thickness, porosity and area) and its covariates'
+    levels."""
+
+    name: str
+    data: tuple[DataFile, ...]
+    material: Any
+    levels: dict = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class Fit:
     """A checked [fit] section: the data, the free parameters and the fit's settings.
 
@@ -128,7 +157,13 @@ class Fit:
         tolerance.
     report : str
         The stem of the outputs: ``report.fit.md``, ``report.fit.html``,
-        ``report.fitted.toml``.
+        ``report.fitted.toml`` (``report.population.md`` and ``.html`` for a population).
+    samples : tuple of Sample
+        A population fit's samples (:func:`poromech.fit_population`; then ``data`` is
+        empty), with ``pooling`` (name -> pooling) and ``covariates`` (their names).
+    posterior : dict or None
+        ``walkers``, ``steps`` and ``seed`` of :func:`poromech.sample_posterior`, run after
+        the fit (``report.posterior.md`` and ``.nc``); None for none.
     """
 
     data: tuple[DataFile, ...]
@@ -143,6 +178,10 @@ class Fit:
     rtol: float = FIT_SOLVER["rtol"]
     method: str = FIT_SOLVER["method"]
     report: str = "study"
+    samples: tuple[Sample, ...] = ()
+    pooling: dict = field(default_factory=dict)
+    covariates: tuple[str, ...] = ()
+    posterior: dict | None = None
 
     def replace(self, **changes) -> Fit:
         """A copy with some settings changed."""
@@ -150,7 +189,8 @@ class Fit:
 
     @property
     def experiments(self) -> tuple[Experiment, ...]:
-        return tuple(d.experiment for d in self.data)
+        data = self.data or tuple(d for s in self.samples for d in s.data)
+        return tuple(d.experiment for d in data)
 
     @property
     def solver(self) -> dict:
@@ -178,7 +218,23 @@ class Fit:
 
     def run(self, the_model, material):
         """Fit: ``(FitResult, None)``, or, with ``compare``, the preferred model's
-        FitResult and the :class:`~poromech.ModelComparison`."""
+        FitResult and the :class:`~poromech.ModelComparison`; with ``samples``, the
+        :class:`~poromech.PopulationFit` and None."""
+        if self.samples:
+            from poromech.fitting.population import fit_population
+
+            covariates = {k: {s.name: s.levels[k] for s in self.samples} for k in self.covariates}
+            result = fit_population(
+                the_model,
+                {s.name: tuple(d.experiment for d in s.data) for s in self.samples},
+                self.free,
+                material={s.name: s.material for s in self.samples},
+                pooling=dict(self.pooling) or "partial",
+                covariates=covariates or None,
+                bounds=dict(self.bounds) or None,
+                solver=self.solver,
+            )
+            return result, None
         if not self.compare:
             return fit(the_model, self.experiments, self.free, **self.options), None
         ranking = compare_models(
@@ -296,7 +352,20 @@ def read_fit(
     rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
                     lambda v: 0 < v <= 0.1)  # fmt: skip
     report = c.inside("fit.report", c.string("fit.report", t.get("report", stem)))
-    data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed, the_model)
+    covariates = _covariates(c, t.get("covariates", MISSING))
+    pooling = _pooling(c, t.get("pooling", MISSING), free or ())
+    posterior = _posterior(c, t.get("posterior", MISSING))
+    samples, data = (), ()
+    if "samples" in t:
+        for key in ("data", "compare"):
+            if key in t:
+                c.add(f"fit.{key}", t[key], "no key of its own beside fit.samples (a "
+                      "population fit fits the [model] to each sample's own data)")  # fmt: skip
+        samples = _samples(c, t["samples"], folder, problem, problem_section, observed,
+                           the_model, covariates or ())  # fmt: skip
+    else:
+        data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed,
+                     the_model)  # fmt: skip
     if len(c.issues) > before:
         return None
     return Fit(
@@ -312,7 +381,94 @@ def read_fit(
         rtol=rtol,
         method=method,
         report=report,
+        samples=samples,
+        pooling=pooling or {},
+        covariates=covariates or (),
+        posterior=posterior,
     )
+
+
+def _covariates(c: Checker, value) -> tuple[str, ...] | None:
+    if value is MISSING:
+        return ()
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        c.add("fit.covariates", value, 'expected a list of the samples\' keys, e.g. ["bath"]')
+        return None
+    return tuple(value)
+
+
+def _pooling(c: Checker, value, free) -> dict | None:
+    from poromech.fitting.population import POOLINGS
+
+    if value is MISSING:
+        return {}
+    if isinstance(value, str):
+        value = {name: value for name in free}
+    if not isinstance(value, dict):
+        c.add("fit.pooling", value, f"expected one of {', '.join(POOLINGS)} or a table of them")
+        return None
+    out = {}
+    for name, kind in value.items():
+        if name not in free:
+            c.add(f"fit.pooling.{name}", kind, f"a free parameter ({', '.join(free)})")
+            continue
+        choice = c.choice(f"fit.pooling.{name}", kind, POOLINGS)
+        if choice is not None:
+            out[name] = choice
+    return out
+
+
+def _posterior(c: Checker, value) -> dict | None:
+    if value is MISSING or value is False:
+        return None
+    if value is True:
+        return dict(POSTERIOR_KEYS)
+    t = c.table("fit.posterior", value, tuple(POSTERIOR_KEYS))
+    if not isinstance(value, dict):
+        c.add("fit.posterior", value, "expected true or a table of walkers, steps and seed")
+        return None
+    out = dict(POSTERIOR_KEYS)
+    for key, lo in (("walkers", 4), ("steps", 20), ("seed", 0)):
+        if key in t:
+            out[key] = c.integer(f"fit.posterior.{key}", t[key], lo)
+    return out
+
+
+def _samples(c, value, folder, problem, problem_section, observed, the_model, covariates):
+    """The samples of ``[fit.samples.NAME]`` tables: their data read, materials checked."""
+    if not isinstance(value, dict) or not value:
+        c.add("fit.samples", value, "expected a table of samples: [fit.samples.NAME] with data")
+        return ()
+    out = []
+    base = None if the_model is None else the_model.material
+    for name, entry in value.items():
+        key = f"fit.samples.{name}"
+        t = c.table(key, entry, (*SAMPLE_KEYS, *covariates))
+        if not isinstance(entry, dict):
+            c.add(key, entry, "expected a table with the sample's data")
+            continue
+        own = {}
+        for k, unit in (("L", "m"), ("phi0", "dimensionless"), ("area", "m^2")):
+            if k in t:
+                own[k] = c.number(f"{key}.{k}", t[k], unit)
+        levels = {}
+        for k in covariates:
+            if k not in t:
+                c.add(f"{key}.{k}", MISSING, f"the sample's level of the covariate {k}")
+            else:
+                levels[k] = str(t[k])
+        if base is None or None in own.values():
+            continue
+        try:
+            material = base.replace(**own)
+        except ValueError as exc:
+            c.add(key, entry, str(exc))
+            continue
+        model = the_model.replace(material=material)
+        data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed,
+                     model, key=f"{key}.data")  # fmt: skip
+        out.append(Sample(str(name), data, material, levels))
+    return tuple(out)
 
 
 def _compare(c: Checker, value) -> tuple[str, ...] | None:
@@ -385,14 +541,15 @@ def _bounds(c: Checker, value, free) -> dict:
     return out
 
 
-def _data(c, value, folder, problem, problem_section, observed, the_model):
+def _data(c, value, folder, problem, problem_section, observed, the_model, key="fit.data"):
     want = 'a non-empty list of CSV files beside the run file, such as ["creep.csv"]'
     if not isinstance(value, list) or not value:
-        c.add("fit.data", value, f"expected {want}")
+        c.add(key, value, f"expected {want}")
         return ()
     out = []
+    head = key
     for i, entry in enumerate(value):
-        key = f"fit.data[{i}]"
+        key = f"{head}[{i}]"
         own = {}
         entry_observed = observed
         if isinstance(entry, dict):

@@ -514,28 +514,34 @@ class FitRun:
 
     Attributes
     ----------
-    result : FitResult
-        The fit (with ``comparison``, the preferred model's).
+    result : FitResult or PopulationFit
+        The fit (with ``comparison``, the preferred model's; with samples, the population's).
     comparison : ModelComparison or None
         The ranking, when the [fit] compares models.
     files : dict
-        ``"markdown"``, ``"html"``, ``"fitted"`` -> the Path written.
+        ``"markdown"``, ``"html"``, ``"fitted"`` (or ``"population"``, ``"population_html"``),
+        and with a posterior ``"posterior"``, ``"posterior_nc"`` -> the Path written.
+    posterior : Posterior or None
+        With ``fit.posterior``: the posterior sampled from the fit.
     """
 
     result: Any
     comparison: Any
     files: dict
+    posterior: Any = None
 
 
 def fit_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
     """The files :func:`execute_fit` writes: ``REPORT.fit.md``, ``REPORT.fit.html`` and
     ``REPORT.fitted.toml`` in ``out_dir``, REPORT being the [fit]'s ``report``."""
     stem, out_dir = study.fit.report, Path(out_dir)
-    return {
-        "markdown": contained(out_dir, f"{stem}.fit.md", "fit.report"),
-        "html": contained(out_dir, f"{stem}.fit.html", "fit.report"),
-        "fitted": contained(out_dir, f"{stem}.fitted.toml", "fit.report"),
-    }
+    if study.fit.samples:
+        names = {"population": ".population.md", "population_html": ".population.html"}
+    else:
+        names = {"markdown": ".fit.md", "html": ".fit.html", "fitted": ".fitted.toml"}
+    if study.fit.posterior is not None:
+        names.update(posterior=".posterior.md", posterior_nc=".posterior.nc")
+    return {k: contained(out_dir, f"{stem}{v}", "fit.report") for k, v in names.items()}
 
 
 def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> FitRun:
@@ -575,7 +581,12 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     KeyboardInterrupt
         On Ctrl-C, with a note that nothing was written.
     """
-    from poromech.display.fit_documents import html_document, markdown_document
+    from poromech.display.fit_documents import (
+        html_document,
+        markdown_document,
+        population_html,
+        population_markdown,
+    )
 
     spec = study.fit
     if spec is None:
@@ -594,29 +605,50 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
             raise ValueError(f"{str(path)!r} exists already; give --force to overwrite it")
     made = [p for p in (out_dir, *out_dir.parents) if not p.exists()]  # the leaf first
     out_dir.mkdir(parents=True, exist_ok=True)  # (an unwritable folder fails before the fit)
+    posterior = None
     try:
         result, ranking = spec.run(study.model, study.material)
+        if spec.posterior is not None:
+            from poromech.fitting.posterior import sample_posterior
+
+            posterior = sample_posterior(
+                result.model, result.experiments, result.free, start=result,
+                solver=spec.solver, **spec.posterior,
+            )  # fmt: skip
     except BaseException as exc:
         for folder in made:  # nothing was written: no folder is left behind either
             folder.rmdir()
         if isinstance(exc, KeyboardInterrupt):
             exc.add_note("the fit stopped before it ended; nothing was written")
         raise
-    text = fitted_text(study, result, out_dir)
-    notes = [f"data: {', '.join(d.file for d in spec.data)}"]
+    data = spec.data or [d for sample in spec.samples for d in sample.data]
+    notes = [f"data: {', '.join(d.file for d in data)}"]
     if study.source:
         notes.insert(0, f"run file: {study.source}")
-    notes.append(f"the fitted run file: {files['fitted'].name}")
-    documents = {
-        "markdown": markdown_document(result, ranking, notes=notes),
-        "html": html_document(result, ranking, notes=notes),
-        "fitted": text,
-    }
-    # the three together: none is renamed onto its name before all are whole
+    if spec.samples:
+        documents = {
+            "population": population_markdown(result, notes=notes),
+            "population_html": population_html(result, notes=notes),
+        }
+    else:
+        text = fitted_text(study, result, out_dir)
+        notes.append(f"the fitted run file: {files['fitted'].name}")
+        documents = {
+            "markdown": markdown_document(result, ranking, notes=notes),
+            "html": html_document(result, ranking, notes=notes),
+            "fitted": text,
+        }
+    if posterior is not None:
+        documents["posterior"] = posterior.report() + "\n"
+        documents["posterior_nc"] = posterior
+    # all together: none is renamed onto its name before all are whole
     with replacing_all([files[k] for k in documents]) as temps:
         for temp, document in zip(temps, documents.values(), strict=True):
-            temp.write_text(document, encoding="utf-8")
-    return FitRun(result, ranking, files)
+            if isinstance(document, str):
+                temp.write_text(document, encoding="utf-8")
+            else:  # the posterior's draws, as ArviZ writes them (NetCDF)
+                document.to_arviz().to_netcdf(str(temp), engine="h5netcdf")
+    return FitRun(result, ranking, files, posterior)
 
 
 def fitted_text(study: Study, result, out_dir: str | Path) -> str:

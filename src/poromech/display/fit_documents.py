@@ -26,7 +26,13 @@ from poromech.fitting.report import (
     title,
 )
 
-__all__ = ["figure_svg", "html_document", "markdown_document"]
+__all__ = [
+    "figure_svg",
+    "html_document",
+    "markdown_document",
+    "population_html",
+    "population_markdown",
+]
 
 #: Inches per experiment (width) and in all (height) of the report's figure.
 FIGURE_WIDTH = 4.2
@@ -159,20 +165,77 @@ def figure_svg(result) -> str | None:
     declarations, which an SVG inside an HTML page does without: nothing in it names an
     address.
     """
+    from poromech.plot.fits import plot_fit
+
+    n = len(result.experiments)
+    return _svg(lambda fig: plot_fit(result, fig), (FIGURE_WIDTH * n, FIGURE_HEIGHT))
+
+
+def _svg(plot, figsize) -> str | None:
+    """What ``plot(fig)`` draws on a bare Figure of ``figsize``, as inline SVG (see
+    :func:`figure_svg`); None without matplotlib."""
     try:
         import matplotlib
         from matplotlib.figure import Figure
     except ImportError:  # pragma: no cover - matplotlib is a dependency of the plots
         return None
-    from poromech.plot.fits import plot_fit
-
-    n = len(result.experiments)
     with matplotlib.rc_context({"svg.fonttype": "none", "font.size": 9}):
-        fig = Figure(figsize=(FIGURE_WIDTH * n, FIGURE_HEIGHT), layout="constrained")
-        plot_fit(result, fig)
+        fig = Figure(figsize=figsize, layout="constrained")
+        plot(fig)
         buf = io.StringIO()
         metadata = {"Date": None, "Creator": None, "Type": None, "Format": None}
         fig.savefig(buf, format="svg", metadata=metadata)
     text = buf.getvalue()
     text = text[text.index("<svg") :]
     return re.sub(r'\s+xmlns(:\w+)?="[^"]*"', "", text)
+
+
+def population_markdown(fit, *, notes: Sequence[str] = ()) -> str:
+    """The report of a population fit (:meth:`PopulationFit.report`) as markdown, with
+    what was fitted (``notes``)."""
+    lines = [f"- {note}" for note in notes]
+    lines.append(f"- written by poromech {__version__}")
+    return fit.report("markdown") + "\n\n" + "\n".join(lines) + "\n"
+
+
+def population_html(fit, *, notes: Sequence[str] = ()) -> str:
+    """The report of a population fit as one self-contained HTML page: the population,
+    each sample's estimates and the forest plot (inline SVG)."""
+    from poromech.fitting.report import population_rows, sample_rows
+    from poromech.plot.fits import plot_population
+
+    first = next(iter(fit.samples.values()))
+    head = f"Population fit of {first.model.name} to {len(fit.samples)} samples"
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{html.escape(head)}</title>",
+        f"<style>{_CSS}</style></head><body>",
+        f"<h1>{html.escape(head)}</h1>",
+        "<ul>",
+    ]
+    parts += [f"<li>{html.escape(note)}</li>" for note in notes]
+    parts += [f"<li>{fit.nsolves} forward solves in {fit.time:.3g} s</li>",
+              f"<li>written by poromech {html.escape(__version__)}</li>", "</ul>"]  # fmt: skip
+    warnings = [f"{s}: {w}" for s, r in fit.samples.items() for w in r.warnings]
+    if warnings:
+        items = "".join(f"<li>{html.escape(w)}</li>" for w in warnings)
+        parts.append(f'<div class="warning"><b>Warnings</b><ul>{items}</ul></div>')
+    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln)",
+                "95% interval")  # fmt: skip
+    parts += ["<h2>Population</h2>", _table(pop_head, population_rows(fit), (2, 4))]
+    n = len(fit.free)
+    figure = _svg(lambda fig: plot_population(fit, fig), (4.0 * n, 0.45 * len(fit.samples) + 1.6))
+    if figure is not None:
+        parts += [
+            "<h2>Samples against the population</h2>",
+            f"<figure>{figure}<figcaption>Each sample's estimate with its 95% interval, fitted "
+            "alone (open) and with the population as its prior (filled); the population's "
+            "mean with its interval (line, band) and the range of 95% of the samples (light "
+            "band).</figcaption></figure>",
+        ]
+    sample_head = ("sample", "parameter", "independent", "95% interval", "pooled",
+                   "95% interval")  # fmt: skip
+    parts += ["<h2>Samples</h2>", _table(sample_head, sample_rows(fit), (2, 4))]
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"

@@ -212,6 +212,7 @@ def sample_posterior(
     solver: dict | None = None,
     client=None,
     progress: bool = False,
+    start=None,
 ) -> Posterior:
     """Sample the posterior of a model's free parameters given the data (emcee).
 
@@ -233,6 +234,8 @@ def sample_posterior(
         Spread each step's forward runs over this Dask cluster.
     progress : bool
         emcee's progress bar.
+    start : FitResult, optional
+        The least-squares fit of these data to start from (default: made here).
 
     Returns
     -------
@@ -273,7 +276,10 @@ def sample_posterior(
     experiments = _experiments(experiments)
     options = resolve_solver(solver)
     base = resolve_model(model, material)
-    start = fit(base, experiments, free, bounds=bounds, solver=options)
+    if start is None:
+        start = fit(base, experiments, free, bounds=bounds, solver=options)
+    elif tuple(start.free) != tuple(free):
+        raise ValueError(f"start fitted {start.free}, not the free parameters {tuple(free)}")
     held = tuple(e.with_sigma(s) for e, s in zip(start.experiments, start.sigma, strict=True))
     target = _LogPosterior(start.model, start.parameters, held, priors, options, client)
     rng = np.random.default_rng(seed)
