@@ -14,6 +14,7 @@ import warnings
 from typing import TYPE_CHECKING
 
 from poromech.analysis import relaxation_time
+from poromech.batch import BatchSolution, solve_batch
 from poromech.finite_volume import semi_discretize
 from poromech.laws import (
     Constant,
@@ -31,7 +32,6 @@ from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.solver import SolverError, State, solve
 from poromech.solving.accuracy import AccuracyWarning, ErrorEstimate
-from poromech.solving.batch import BatchSolution, solve_batch
 from poromech.steady import max_values, steady_state
 from poromech.sweep import sweep
 from poromech.units import with_units

@@ -30,7 +30,7 @@ LAYERS = [
     ("exact solutions", ["steady", "linear"]),
     ("solve layer", ["solving"]),
     ("methods", ["engine", "finite_volume"]),
-    ("dispatch", ["solver"]),
+    ("dispatch", ["solver", "batch"]),
     ("analysis", ["analysis"]),
     ("fitting", ["fitting"]),
     ("presentation", ["display", "plot", "config", "sweep", "reproduce", "explore", "cli"]),

@@ -16,6 +16,15 @@
     rtol = 1e-5
     observed = "delta"              # the measured column, where a file has several
     report = "study"                # the outputs' stem: study.fit.md, .fit.html, .fitted.toml
+    posterior = { walkers = 32, steps = 2000, seed = 0 }   # optional: then study.posterior.*
+
+    # a population fit instead of data: one table per sample (pm.fit_population)
+    covariates = ["bath"]           # optional: the samples' keys that shift the population
+    pooling = { M = "partial" }     # or "shared", "per-sample"; default "partial"
+    [fit.samples.plug1]
+    data = ["plug1.csv"]            # the sample's tests, entries as fit.data's
+    L = "1.1 mm"                    # optional: its own thickness, phi0, area
+    bath = "0.15 M"                 # its level of each covariate
 
 Each data file is one experiment (:meth:`poromech.Experiment.from_csv`) of the file's
 [problem]; an entry may be a table that gives its own loading, the keys of [problem]

@@ -164,6 +164,15 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   rtol = 1e-5                 # and their tolerance (default 1e-5)
 #   observed = "delta"          # the measured column, if a file has several
 #   report = "study"            # the outputs' names (default: this file's)
+#   posterior = { walkers = 32, steps = 2000, seed = 0 }   # optional: sample the
+#                               # posterior after the fit (study.posterior.md, .nc)
+# A population fit (pm.fit_population): instead of data, a table per sample, with
+# its data, its own L, phi0 or area, and its levels of the covariates; written to
+# study.population.md and study.population.html:
+#   covariates = ["bath"]       # optional: sample keys that shift the population
+#   pooling = { M = "partial", k0 = "shared" }   # or "per-sample"; default partial
+#   samples = { plug1 = { data = ["plug1.csv"], L = "1.1 mm", bath = "0.15 M" } }
+#                               # or a table [fit.samples.plug1] for each sample
 """
 
 

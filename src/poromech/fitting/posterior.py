@@ -348,7 +348,7 @@ class _LogPosterior:
     def _responses(self, e, models) -> np.ndarray:
         """(walkers, points): the response of each model to the experiment (NaN where a run
         failed); one solve_batch for a transient test."""
-        from poromech.solving.batch import solve_batch
+        from poromech.batch import solve_batch
 
         self.solves += len(models)
         if e.t is None:  # a steady test: the exact steady states
