@@ -111,6 +111,7 @@ nav:
       - Accuracy on request: tutorials/accuracy.md
       - Exploring in the browser: tutorials/explore.md
       - Fitting material parameters: tutorials/fitting.md
+      - "Many samples: populations, posteriors": tutorials/populations.md
       - Your own laws: tutorials/custom-laws.md
       - Parameter sweeps: tutorials/sweeps.md
       - Run files: tutorials/run-files.md

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from poromech.results._frozen import _frozen_array
 from poromech.results.solution import Solution
 from poromech.solving.options import resolve
 from poromech.solving.stepping import SolverError
@@ -36,12 +37,6 @@ SOLVE_OPTIONS = (
 )  # fmt: skip
 #: The series a batch holds as (members, times) arrays.
 SERIES = ("delta", "flux", "pressure_drop", "load")
-
-
-def _frozen(a) -> np.ndarray:
-    a = np.array(a, dtype=float)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -265,8 +260,8 @@ def _collect(outcomes, times: np.ndarray) -> BatchSolution:
         for k in SERIES:
             series[k][i, :m] = getattr(solution, k)[:m]
     return BatchSolution(
-        t=_frozen(times),
-        **{k: _frozen(v) for k, v in series.items()},
+        t=_frozen_array(np.array(times)),
+        **{k: _frozen_array(v) for k, v in series.items()},
         ok=ok,
         errors=tuple(e for _, e in outcomes),
         solutions=tuple(s for s, _ in outcomes),

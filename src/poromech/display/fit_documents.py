@@ -104,14 +104,9 @@ def _table(head: Sequence[str], rows: Sequence[Sequence[str]], numeric=()) -> st
     return "\n".join(out)
 
 
-def html_document(result, comparison=None, *, notes: Sequence[str] = ()) -> str:
-    """The report of a fit as one self-contained HTML page, its figure inline (SVG).
-
-    The parts and parameters are those of :func:`markdown_document`. The page refers to
-    nothing outside itself.
-    """
-    r = result
-    head = _heading(r, comparison)
+def _page_head(head: str, notes: Sequence[str]) -> list[str]:
+    """The start of a self-contained page: its title, style, heading and the notes (with
+    the version that wrote it), up to the body's first part."""
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -122,6 +117,17 @@ def html_document(result, comparison=None, *, notes: Sequence[str] = ()) -> str:
     ]
     parts += [f"<li>{html.escape(note)}</li>" for note in notes]
     parts += [f"<li>written by poromech {html.escape(__version__)}</li>", "</ul>"]
+    return parts
+
+
+def html_document(result, comparison=None, *, notes: Sequence[str] = ()) -> str:
+    """The report of a fit as one self-contained HTML page, its figure inline (SVG).
+
+    The parts and parameters are those of :func:`markdown_document`. The page refers to
+    nothing outside itself.
+    """
+    r = result
+    parts = _page_head(_heading(r, comparison), notes)
     if r.warnings:
         items = "".join(f"<li>{html.escape(w)}</li>" for w in r.warnings)
         parts.append(f'<div class="warning"><b>Warnings</b><ul>{items}</ul></div>')
@@ -206,17 +212,7 @@ def population_html(fit, *, notes: Sequence[str] = ()) -> str:
 
     first = next(iter(fit.samples.values()))
     head = f"Population fit of {first.model.name} to {len(fit.samples)} samples"
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{html.escape(head)}</title>",
-        f"<style>{_CSS}</style></head><body>",
-        f"<h1>{html.escape(head)}</h1>",
-        "<ul>",
-    ]
-    parts += [f"<li>{html.escape(note)}</li>" for note in notes]
-    parts += [f"<li>{fit.nsolves} forward solves in {fit.time:.3g} s</li>",
-              f"<li>written by poromech {html.escape(__version__)}</li>", "</ul>"]  # fmt: skip
+    parts = _page_head(head, [*notes, f"{fit.nsolves} forward solves in {fit.time:.3g} s"])
     warnings = [f"{s}: {w}" for s, r in fit.samples.items() for w in r.warnings]
     if warnings:
         items = "".join(f"<li>{html.escape(w)}</li>" for w in warnings)
