@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from poromech import _validate, units
 from poromech.results._frozen import _frozen_array
 from poromech.results.solution import Solution
 from poromech.solving.options import resolve
@@ -137,12 +138,15 @@ def _times(t_end, t_eval, n: int) -> tuple[list, np.ndarray]:
             f"t_eval must be a 1-D array of output times or a (members, times) array with "
             f"{n} rows, got shape {np.shape(t_eval)}"
         )
+    if not np.all(np.isfinite(times)) or np.any(times < 0):
+        raise ValueError("t_eval must hold finite times >= 0 [s]")
     ends = np.asarray(t_end, dtype=object)
     if ends.ndim == 0:
         ends = [t_end] * n
     elif ends.shape != (n,):
         raise ValueError(f"t_end must be one time or {n} times (one per member), got {ends.shape}")
-    return list(ends), times
+    ends = [_validate.positive("t_end", units.to_si("t_end", e)) for e in ends]
+    return ends, times
 
 
 def solve_batch(
@@ -206,6 +210,8 @@ def solve_batch(
     ends, times = _times(t_end, t_eval, len(models))
     members = list(zip(models, problems, ends, times, strict=True))
     if client is None:
+        if chunks is not None:
+            raise ValueError("chunks cuts the members into tasks on a cluster: give a client")
         outcomes = _run_members(members, options)
     else:
         outcomes = _on_cluster(client, members, options, chunks)

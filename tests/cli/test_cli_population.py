@@ -132,3 +132,34 @@ def test_the_posterior_from_the_command_line(capsys, folder):
     assert idata.posterior["M"].shape == (4, 30)  # 4 chains of 2 walkers x 15 draws
     for suffix in (".fit.md", ".fit.html", ".fitted.toml"):
         assert (folder / f"plug2{suffix}").exists()
+
+
+def test_an_interrupt_during_the_posterior_writes_nothing(capsys, folder, monkeypatch):
+    """Ctrl-C after the fit, while the posterior samples: no report of the fit either."""
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("poromech.fitting.posterior.sample_posterior", interrupted)
+    out_dir = folder / "interrupted"
+    argv = [
+        "fit", folder / "plug3.csv", "--free", "M", "k0", "--phi0", "0.8", "--L", "1.3 mm",
+        "--M", "100 kPa", "--k0", "2e-14 m^2", "--mu", "1 mPa s", "--load", "-20 kPa",
+        "--drainage", "piston", "--posterior", "--walkers", "8", "--steps", "30",
+        "--out", out_dir,
+    ]  # fmt: skip
+    code, out, err = run(capsys, *argv)
+    assert code == 130 and "nothing was written" in err
+    assert not out_dir.exists()
+
+
+def test_posterior_settings_are_checked_before_the_fit(capsys, folder):
+    argv = ["fit", folder / "plug3.csv", "--free", "M", "k0", "--load", "-20 kPa",
+            "--posterior", "--walkers", "5"]  # fmt: skip
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and "--posterior: walkers must be an even integer >= 2 * 2 + 2" in err
+    text = (folder / "plugs.toml").read_text(encoding="utf-8")
+    bad = folder / "bad-posterior.toml"
+    bad.write_text(text.replace('report = "plugs"', 'report = "plugs"\nposterior = true'))
+    code, out, err = run(capsys, "fit", bad)
+    assert code == 2 and "fit.posterior" in err  # (not beside samples)

@@ -55,6 +55,62 @@ def test_a_covariate_shifts_the_mean_by_the_group_means():
     assert h.coefficients[1, 0] == pytest.approx(u[6:].mean() - u[:6].mean(), rel=1e-8)
 
 
+def _stacked_deviance(tau, U, C, X):
+    """-2 ln L_R written out on the stacked system: every sample's coordinates in one vector,
+    a block-diagonal covariance, the design of each row built entry by entry."""
+    n, p = U.shape
+    k = X.shape[1]
+    V = np.zeros((n * p, n * p))
+    A = np.zeros((n * p, k * p))
+    for s in range(n):
+        V[s * p : (s + 1) * p, s * p : (s + 1) * p] = np.diag(np.square(tau)) + C[s]
+        for j in range(p):
+            for c in range(k):
+                A[s * p + j, c * p + j] = X[s, c]  # mean of parameter j: sum_c x_c B[c, j]
+    y = U.ravel()
+    Vi = np.linalg.inv(V)
+    H = A.T @ Vi @ A
+    beta = np.linalg.solve(H, A.T @ Vi @ y)
+    r = y - A @ beta
+    return np.linalg.slogdet(V)[1] + r @ Vi @ r + np.linalg.slogdet(H)[1], beta.reshape(k, p)
+
+
+def test_two_parameters_and_a_covariate_match_the_stacked_system():
+    """k = 2 coefficients, p = 2 parameters, correlated errors: the estimate's deviance and
+    coefficients are those of the stacked system, and its spreads minimise that."""
+    rng = np.random.default_rng(8)
+    n = 10
+    X = np.column_stack([np.ones(n), np.r_[np.zeros(5), np.ones(5)]])
+    truth = np.array([[1.0, -2.0], [0.5, 0.3]])
+    C = np.empty((n, 2, 2))
+    for s in range(n):
+        a, b = rng.uniform(0.05, 0.2, 2)
+        rho = rng.uniform(-0.8, 0.8)
+        C[s] = [[a * a, rho * a * b], [rho * a * b, b * b]]
+    U = X @ truth + rng.normal(0.0, [0.3, 0.2], (n, 2))
+    U += np.array([rng.multivariate_normal([0, 0], c) for c in C])
+    h = hierarchy.estimate(U, C, X, [True, True])
+    d, B = _stacked_deviance(h.tau, U, C, X)
+    assert h.deviance == pytest.approx(d, rel=1e-10)
+    assert np.allclose(h.coefficients, B, rtol=1e-10)
+    for j in range(2):  # a move of either spread raises the deviance
+        for factor in (0.9, 1.1):
+            tau = h.tau.copy()
+            tau[j] *= factor
+            assert _stacked_deviance(tau, U, C, X)[0] > d
+
+
+def test_a_shared_parameter_has_no_spread_and_the_precision_weighted_mean():
+    """tau fixed at 0: the mean is the precision-weighted mean of the estimates."""
+    u = np.array([1.0, 1.2, 0.9, 1.1])
+    c = np.array([0.01, 0.04, 0.02, 0.05])
+    h = hierarchy.estimate(u[:, None], c[:, None, None], np.ones((4, 1)), [False])
+    w = 1 / c
+    assert h.tau[0] == 0.0
+    assert h.coefficients[0, 0] == pytest.approx(np.sum(w * u) / np.sum(w), rel=1e-12)
+    assert h.covariance[0, 0] == pytest.approx(1 / np.sum(w), rel=1e-12)
+
+
 def test_too_few_samples_for_the_coefficients():
     with pytest.raises(ValueError, match="more samples than coefficients"):
         hierarchy.estimate(np.zeros((2, 1)), np.ones((2, 1, 1)), np.ones((2, 2)), [True])
@@ -215,6 +271,16 @@ def test_the_cluster_gives_the_local_numbers(synthetic):
         (dict(pooling="shared"), "every free parameter is shared"),
         (dict(covariates={"bath": {"plug1": "a"}}), "no level for sample"),
         (dict(free="M"), "non-empty list"),
+        (dict(covariates={"bath": {n: n for n in NAMES}}), "more samples than coefficients"),
+        (
+            dict(
+                covariates={
+                    "bath": {n: str(i % 2) for i, n in enumerate(NAMES)},
+                    "zone": {n: str(i % 2) for i, n in enumerate(NAMES)},
+                }
+            ),
+            "samples of its own level",
+        ),  # fmt: skip
     ],
 )
 def test_bad_input_is_refused(synthetic, change, match):

@@ -96,8 +96,45 @@ def test_a_prior_with_units_moves_the_posterior():
         (dict(steps=5), "steps must be"),
         (dict(priors={"phi0": pm.Uniform(0.1, 0.9)}), "not free"),
         (dict(priors={"M": (1, 2)}), "LogNormal, Normal or Uniform"),
+        (dict(priors={"M": pm.LogNormal("50 kPa", 0.0)}), "sigma > 0"),
+        (dict(priors={"M": pm.Normal("50 kPa", "-1 kPa")}), "sd > 0"),
+        (dict(priors={"k0": pm.Uniform("1e-13 m^2", "1e-15 m^2")}), "lower < upper"),
+        (dict(priors={"M": pm.Normal("40 m", "1 m")}), "the prior of M"),
+        (dict(seed=None), "seed must be"),
+        (dict(seed=-1), "seed must be"),
     ],
 )
-def test_bad_input_is_refused(kwargs, match):
+def test_bad_input_is_refused(kwargs, match, monkeypatch):
+    def no_fit(*args, **kwargs):
+        raise AssertionError("the fit ran before the settings were checked")
+
+    monkeypatch.setattr("poromech.fitting.posterior.fit", no_fit)
     with pytest.raises(ValueError, match=match):
         pm.sample_posterior("nonlinear-kKC", permeation(), FREE, material=TRUE, **kwargs)
+
+
+def test_the_prior_in_the_fitted_coordinate():
+    """A log-normal prior on p is a normal density of u = ln p (the Jacobian dp/du = p
+    taken into the density of u): ln p(u) = -(u - ln m)^2 / (2 s^2) + const."""
+    from poromech.fitting.parameters import free_parameters
+    from poromech.fitting.posterior import _LogPosterior
+
+    model = pm.model("nonlinear-kKC", material=TRUE)
+    params = free_parameters(model, ["M"])
+    target = _LogPosterior(model, params, (), {"M": pm.LogNormal("50 kPa", 0.3)}, {}, None)
+    u = np.log(np.array([20e3, 50e3, 90e3]))
+    got = np.array([target._prior([x]) for x in u])
+    want = -0.5 * ((u - np.log(50e3)) / 0.3) ** 2
+    assert np.allclose(got - got[1], want - want[1], rtol=1e-12, atol=1e-12)
+    # a uniform prior on p is a density growing as p in u
+    target = _LogPosterior(model, params, (), {"M": pm.Uniform("1 kPa", "1 MPa")}, {}, None)
+    got = np.array([target._prior([x]) for x in u])
+    assert np.allclose(got - got[1], u - u[1], rtol=1e-12)
+
+
+def test_a_start_fitted_to_other_data_is_refused():
+    e = permeation()
+    other = pm.fit("nonlinear-kKC", permeation(seed=2), FREE, material=TRUE)
+    with pytest.raises(ValueError, match="start must be the fit of these experiments"):
+        pm.sample_posterior("nonlinear-kKC", e, FREE, material=TRUE, start=other, steps=20,
+                            walkers=8)  # fmt: skip

@@ -52,8 +52,9 @@ def test_batch_agrees_with_looped_solves_and_fails_members_alone():
     assert batch.ok[others].all() and all(e is None for e in np.array(batch.errors)[others])
     for i in np.flatnonzero(others):
         alone = pm.solve(models[i], problems[i], 1.0, T_EVAL, rtol=1e-6)
-        assert _relative(batch.delta[i], alone.delta) <= 1e-8, i
-        assert _relative(batch.load[i], alone.load) <= 1e-8, i
+        # (each member is a solve of its own: the same numbers, bit for bit)
+        assert np.array_equal(batch.delta[i], alone.delta), i
+        assert np.array_equal(batch.load[i], alone.load), i
         assert batch[i].success and np.array_equal(batch[i].t, T_EVAL)
 
 
@@ -103,9 +104,16 @@ def test_times_a_row_per_member_and_the_dataset():
         (dict(t_eval=np.ones((3, 2))), "2 rows"),
         (dict(t_eval=None), "t_eval"),
         (dict(t_end=[1.0, 2.0, 3.0]), "t_end"),
+        (dict(t_end=-1.0), "t_end must be a positive"),
+        (dict(t_eval=np.array([0.1, np.nan])), "finite times"),
+        (dict(chunks=2), "give a client"),
     ],
 )
-def test_bad_arguments_are_refused_before_any_member_runs(kwargs, match):
+def test_bad_arguments_are_refused_before_any_member_runs(kwargs, match, monkeypatch):
+    def no_solve(*args, **kwargs):
+        raise AssertionError("a member ran")
+
+    monkeypatch.setattr("poromech.solver.solve", no_solve)
     args = dict(t_end=1.0, t_eval=T_EVAL)
     args.update({k: kwargs.pop(k) for k in ("t_eval", "t_end") if k in kwargs})
     m = pm.model("linear")

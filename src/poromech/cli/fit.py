@@ -321,7 +321,14 @@ def _posterior(args) -> dict | None:
     """The posterior's settings of ``--posterior`` (None without it); --seed seeds it."""
     if not args.posterior:
         return None
-    return {"walkers": args.walkers, "steps": args.steps, "seed": args.seed or 0}
+    from poromech.fitting.posterior import check_settings
+
+    settings = {"walkers": args.walkers, "steps": args.steps, "seed": args.seed or 0}
+    try:
+        check_settings(len(args.free), *settings.values())
+    except ValueError as exc:
+        raise ValueError(f"--posterior: {exc}") from None
+    return settings
 
 
 def _check_free(free, m) -> None:

@@ -365,11 +365,19 @@ def read_fit(
     pooling = _pooling(c, t.get("pooling", MISSING), free or ())
     posterior = _posterior(c, t.get("posterior", MISSING))
     samples, data = (), ()
+    if posterior is not None and free and None not in posterior.values():
+        from poromech.fitting.posterior import check_settings
+
+        try:
+            check_settings(len(free), *posterior.values())
+        except ValueError as exc:
+            c.add("fit.posterior", t.get("posterior"), str(exc))
     if "samples" in t:
-        for key in ("data", "compare"):
+        for key in ("data", "compare", "posterior", "search", "seed", "profile", "criterion"):
             if key in t:
-                c.add(f"fit.{key}", t[key], "no key of its own beside fit.samples (a "
-                      "population fit fits the [model] to each sample's own data)")  # fmt: skip
+                c.add(f"fit.{key}", t[key], "no such key beside fit.samples: a population "
+                      "fit fits the [model] alone, by least squares with Fisher intervals, "
+                      "to each sample's own data")  # fmt: skip
         samples = _samples(c, t["samples"], folder, problem, problem_section, observed,
                            the_model, covariates or ())  # fmt: skip
     else:
@@ -432,10 +440,10 @@ def _posterior(c: Checker, value) -> dict | None:
         return None
     if value is True:
         return dict(POSTERIOR_KEYS)
-    t = c.table("fit.posterior", value, tuple(POSTERIOR_KEYS))
     if not isinstance(value, dict):
         c.add("fit.posterior", value, "expected true or a table of walkers, steps and seed")
         return None
+    t = c.table("fit.posterior", value, tuple(POSTERIOR_KEYS))
     out = dict(POSTERIOR_KEYS)
     for key, lo in (("walkers", 4), ("steps", 20), ("seed", 0)):
         if key in t:

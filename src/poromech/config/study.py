@@ -532,8 +532,10 @@ class FitRun:
 
 
 def fit_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
-    """The files :func:`execute_fit` writes: ``REPORT.fit.md``, ``REPORT.fit.html`` and
-    ``REPORT.fitted.toml`` in ``out_dir``, REPORT being the [fit]'s ``report``."""
+    """The files :func:`execute_fit` writes in ``out_dir``, REPORT being the [fit]'s
+    ``report``: ``REPORT.fit.md``, ``REPORT.fit.html`` and ``REPORT.fitted.toml``, or for a
+    population ``REPORT.population.md`` and ``.html``; with a posterior also
+    ``REPORT.posterior.md`` and ``REPORT.posterior.nc``."""
     stem, out_dir = study.fit.report, Path(out_dir)
     if study.fit.samples:
         names = {"population": ".population.md", "population_html": ".population.html"}
@@ -581,19 +583,13 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     KeyboardInterrupt
         On Ctrl-C, with a note that nothing was written.
     """
-    from poromech.display.fit_documents import (
-        html_document,
-        markdown_document,
-        population_html,
-        population_markdown,
-    )
-
     spec = study.fit
     if spec is None:
         raise ValueError(f"the study {study.source!r} has no [fit]")
     out_dir = Path(out_dir)
     files = fit_outputs(study, out_dir)
-    kept = {Path(d.path).resolve(): "a data file" for d in spec.data if d.path is not None}
+    every = (*spec.data, *(d for sample in spec.samples for d in sample.data))
+    kept = {Path(d.path).resolve(): "a data file" for d in every if d.path is not None}
     if study.source:
         kept[Path(study.source).resolve()] = "the run file"
     for path in files.values():
@@ -606,7 +602,7 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     made = [p for p in (out_dir, *out_dir.parents) if not p.exists()]  # the leaf first
     out_dir.mkdir(parents=True, exist_ok=True)  # (an unwritable folder fails before the fit)
     posterior = None
-    try:
+    try:  # (the documents are made inside too: an interrupt there leaves nothing either)
         result, ranking = spec.run(study.model, study.material)
         if spec.posterior is not None:
             from poromech.fitting.posterior import sample_posterior
@@ -615,12 +611,33 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
                 result.model, result.experiments, result.free, start=result,
                 solver=spec.solver, **spec.posterior,
             )  # fmt: skip
+        documents = _documents(study, spec, result, ranking, posterior, files, out_dir)
     except BaseException as exc:
         for folder in made:  # nothing was written: no folder is left behind either
             folder.rmdir()
         if isinstance(exc, KeyboardInterrupt):
             exc.add_note("the fit stopped before it ended; nothing was written")
         raise
+    # all together: none is renamed onto its name before all are whole
+    with replacing_all([files[k] for k in documents]) as temps:
+        for temp, document in zip(temps, documents.values(), strict=True):
+            if isinstance(document, str):
+                temp.write_text(document, encoding="utf-8")
+            else:  # the posterior's draws, as ArviZ writes them (NetCDF)
+                document.to_arviz().to_netcdf(str(temp), engine="h5netcdf")
+    return FitRun(result, ranking, files, posterior)
+
+
+def _documents(study, spec, result, ranking, posterior, files, out_dir) -> dict:
+    """What :func:`execute_fit` writes, by the keys of :func:`fit_outputs`: the texts, and the
+    posterior itself for its NetCDF file."""
+    from poromech.display.fit_documents import (
+        html_document,
+        markdown_document,
+        population_html,
+        population_markdown,
+    )
+
     data = spec.data or [d for sample in spec.samples for d in sample.data]
     notes = [f"data: {', '.join(d.file for d in data)}"]
     if study.source:
@@ -641,14 +658,7 @@ def execute_fit(study: Study, out_dir: str | Path, *, force: bool = False) -> Fi
     if posterior is not None:
         documents["posterior"] = posterior.report() + "\n"
         documents["posterior_nc"] = posterior
-    # all together: none is renamed onto its name before all are whole
-    with replacing_all([files[k] for k in documents]) as temps:
-        for temp, document in zip(temps, documents.values(), strict=True):
-            if isinstance(document, str):
-                temp.write_text(document, encoding="utf-8")
-            else:  # the posterior's draws, as ArviZ writes them (NetCDF)
-                document.to_arviz().to_netcdf(str(temp), engine="h5netcdf")
-    return FitRun(result, ranking, files, posterior)
+    return documents
 
 
 def fitted_text(study: Study, result, out_dir: str | Path) -> str:

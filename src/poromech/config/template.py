@@ -165,10 +165,12 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   observed = "delta"          # the measured column, if a file has several
 #   report = "study"            # the outputs' names (default: this file's)
 #   posterior = { walkers = 32, steps = 2000, seed = 0 }   # optional: sample the
-#                               # posterior after the fit (study.posterior.md, .nc)
+#                               # posterior after the fit (study.posterior.md, .nc);
+#                               # not with samples
 # A population fit (pm.fit_population): instead of data, a table per sample, with
-# its data, its own L, phi0 or area, and its levels of the covariates; written to
-# study.population.md and study.population.html:
+# its data, its own L, phi0 or area, and its levels of the covariates (no compare,
+# search, seed, profile or posterior beside it); written to study.population.md and
+# study.population.html:
 #   covariates = ["bath"]       # optional: sample keys that shift the population
 #   pooling = { M = "partial", k0 = "shared" }   # or "per-sample"; default partial
 #   samples = { plug1 = { data = ["plug1.csv"], L = "1.1 mm", bath = "0.15 M" } }

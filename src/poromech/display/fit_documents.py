@@ -217,7 +217,7 @@ def population_html(fit, *, notes: Sequence[str] = ()) -> str:
     if warnings:
         items = "".join(f"<li>{html.escape(w)}</li>" for w in warnings)
         parts.append(f'<div class="warning"><b>Warnings</b><ul>{items}</ul></div>')
-    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln)",
+    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln p or p)",
                 "95% interval")  # fmt: skip
     parts += ["<h2>Population</h2>", _table(pop_head, population_rows(fit), (2, 4))]
     n = len(fit.free)

@@ -73,7 +73,7 @@ def population_html(fit) -> str:
     the forest plot of the first free parameter."""
     from poromech.fitting.report import population_rows, sample_rows
 
-    rows = [("parameter", "pooling", "mean", "95%", "spread (SD of ln)", "95%")]
+    rows = [("parameter", "pooling", "mean", "95%", "spread (SD of ln p or p)", "95%")]
     rows += population_rows(fit)
     rows += [("sample", "parameter", "independent", "95%", "pooled", "95%")]
     rows += sample_rows(fit)

@@ -14,8 +14,9 @@ which model describes it?*
   parameters the data cannot identify, the fitted material, a report and a figure.
 * :func:`compare_models` -- several models fitted to the same data, ranked by AIC or BIC.
 * :meth:`FitResult.predict` -- another test predicted, with a band from the covariance.
-* :func:`fit_population` -- several samples at once, each parameter log-normal across them
-  (partially pooled, shared or per sample, shifted by group covariates).
+* :func:`fit_population` -- several samples at once, each positive parameter log-normal
+  across them (partially pooled, shared or per sample, shifted by group covariates).
+* :func:`~poromech.fitting.posterior.sample_posterior` -- the Bayesian posterior (emcee).
 
 Modules
 -------

@@ -142,6 +142,8 @@ def estimate(U, C, X, spread) -> Hyper:
         (p,): which parameters have a spread to estimate (False: shared, tau = 0).
     """
     U, C, X = np.asarray(U, dtype=float), _clean(C), np.asarray(X, dtype=float)
+    if not np.all(np.isfinite(U)):
+        raise ValueError("the samples' fitted coordinates must be finite (a fit that failed?)")
     spread = np.asarray(spread, dtype=bool)
     n, p = U.shape
     k = X.shape[1]

@@ -11,10 +11,17 @@ covariates. The fit is empirical Bayes in three stages:
    random-effects model on those fits' coordinates and covariances, by restricted maximum
    likelihood (:mod:`poromech.fitting.hierarchy`): ``PopulationFit.population``.
 3. **Shrunk fits.** Each sample fitted again with the population as its prior: a partially
-   pooled parameter gets the residual (u - mean)/spread beside the data's (a penalised least
+   pooled parameter gets the residual (u - mean)/width beside the data's (a penalised least
    squares: the mode of its posterior given the population; its covariance the
-   posterior's), a shared one is held at the population's value, a per-sample one is
-   fitted freely. The noise levels stay those of stage 1: ``PopulationFit.samples``.
+   posterior's), the width being the spread and the uncertainty of the population's mean,
+   sqrt(tau^2 + Var(mean)); a shared one is held at the population's value, as is a
+   partially pooled one whose spread comes out as 0 (the samples scatter no more than their
+   own errors); a per-sample one is fitted freely. The noise levels stay those of stage 1:
+   ``PopulationFit.samples``.
+
+A positive parameter (fitted as ln p) is log-normal across samples, its mean geometric and
+its spread the standard deviation of ln p; a parameter fitted as its value (phi0, the
+Poisson ratio, a law's shape) is normal, its spread the standard deviation of p.
 
 With few or weak data per sample, stage 3 draws each sample's estimate toward the
 population by the ratio of its own uncertainty to the spread; with good data it stays
@@ -185,7 +192,8 @@ def fit_population(
     covariates : mapping, optional
         factor -> {sample: level} (e.g. ``{"bath": {"plug1": "0.15 M", ...}}``): each
         factor's levels shift the population mean of the pooled parameters; the first level
-        in sorted order is the reference. Every sample needs a level of each factor.
+        in sorted order (of the levels as text: "10 mM" before "9 mM") is the reference.
+        Every sample needs a level of each factor.
     bounds : dict, optional
         As for :func:`poromech.fit`.
     solver : dict, optional
@@ -204,14 +212,22 @@ def fit_population(
     ValueError
         Naming the argument: fewer than three samples, a sample without experiments, a
         material or covariate level missing for a sample, an unknown pooling, no parameter
-        left to fit per sample (every one shared), too few samples for the covariates; and
-        as :func:`poromech.fit` raises for a sample (the message names it).
+        left to fit per sample (every one shared), covariates that too few samples or
+        samples of one level only cannot fix, before any fit; and as :func:`poromech.fit`
+        raises for a sample (the message names it).
     """
     started = time.perf_counter()
     names, experiments, materials = _samples(samples, material)
     free = _free(free)
     pools = _pooling(pooling, free)
     groups, X, labels = _design(covariates, names)
+    if len(names) <= X.shape[1] or np.linalg.matrix_rank(X) < X.shape[1]:
+        raise ValueError(
+            f"covariates: {len(names)} samples do not fix the population's mean and the "
+            f"shifts of {', '.join(labels[1:])} ({X.shape[1]} coefficients): each shift "
+            "needs samples of its own level, apart from the others' (and more samples than "
+            "coefficients)"
+        )
     options = resolve_solver(solver)
     models = [resolve_model(model, m) for m in materials]
     tasks = [
@@ -231,7 +247,7 @@ def fit_population(
         width = np.full(len(params), np.inf)
         if hyper is not None:
             mean[pooled] = hyper.mean(X[s])
-            width[pooled] = hyper.tau
+            width[pooled] = _prior_width(hyper, X[s])
         tasks.append((n, independent[n], params, mean, width, bounds, options))
     shrunk = dict(zip(names, _map(client, _shrunk, tasks), strict=True))
     nsolves = sum(r.nsolves for r in (*independent.values(), *shrunk.values()))
@@ -365,6 +381,21 @@ def _shrunk(task) -> FitResult:
     result = _descend(obj, u0)
     notes = [] if result.success else [f"the fit stopped before converging: {result.message}"]
     return build_result(obj, result, (False,) * len(experiments), notes, "fisher", started)
+
+
+def _prior_width(hyper, x) -> np.ndarray:
+    """Each pooled parameter's prior width for a sample of covariates x: the spread and the
+    uncertainty of the population's mean there, sqrt(tau^2 + x^T Cov(B_j) x); 0 where the
+    spread is 0 (a shared parameter, or a spread estimated as none: held at the mean)."""
+    k, p = hyper.coefficients.shape
+    x = np.asarray(x, dtype=float)
+    out = np.zeros(p)
+    for j in range(p):
+        if hyper.tau[j] > 0:
+            idx = np.arange(k) * p + j  # (the coefficients of parameter j in B.ravel())
+            var = x @ hyper.covariance[np.ix_(idx, idx)] @ x
+            out[j] = np.sqrt(hyper.tau[j] ** 2 + max(float(var), 0.0))
+    return out
 
 
 def _population(params, pooled, pools, hyper, labels, groups) -> Population:

@@ -6,13 +6,14 @@ fitted coordinates of :mod:`poromech.fitting.parameters` (ln p for the positive 
 
 * the likelihood is Gaussian, ln p(d | u) = -chi^2/2, with the noise levels given, or
   estimated by the least-squares fit (:func:`poromech.fit`) that also starts the walkers
-  (drawn from its normal approximation: its best fit and covariance) and then held fixed;
+  (drawn about its best fit with its standard errors) and then held fixed;
 * each prior is one of :class:`LogNormal`, :class:`Normal`, :class:`Uniform` (their values
   with units), on the parameter's value; a parameter without one has a flat prior in its
   fitted coordinate (log-uniform for a positive one) within its bounds;
-* every step's forward runs are one :func:`poromech.solve_batch` of the walkers (emcee's
-  ``vectorize``), spread over a Dask cluster with ``client=``; a walker whose run fails has
-  probability zero.
+* the forward runs of each half of the walkers (emcee's stretch move updates the ensemble
+  in two halves, ``vectorize``) are one :func:`poromech.solve_batch` per transient test,
+  spread over a Dask cluster with ``client=``; a steady test's are exact steady states, in
+  this process; a walker whose run fails has probability zero.
 
 The result holds the chain and, from its second half with the walkers grouped into
 :data:`CHAINS` chains, ArviZ's R-hat and effective sample sizes, the posterior means and the
@@ -22,6 +23,7 @@ equal-tailed 95 % credible intervals; :meth:`Posterior.to_arviz` gives the Infer
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
@@ -41,8 +43,8 @@ __all__ = ["CHAINS", "LogNormal", "Normal", "Posterior", "Uniform", "sample_post
 
 #: The walkers are grouped into this many chains for R-hat and the effective sample sizes.
 CHAINS = 4
-#: The walkers start from the fit's normal approximation of the posterior: about its best fit,
-#: their spread this many times its covariance's (so that little of the chain is burn-in).
+#: The walkers start about the fit's best fit, spread by this many of its standard errors
+#: (the posterior's width where it is nearly normal: little of the chain is burn-in).
 BALL = 1.0
 
 
@@ -56,6 +58,15 @@ class LogNormal:
 
     median: object
     sigma: float
+
+    def check(self, name: str) -> None:
+        """A ValueError naming ``name`` unless the median (in its units) is > 0 and
+        sigma > 0."""
+        if not _si(name, self.median) > 0 or not float(self.sigma) > 0:
+            raise ValueError(
+                f"the prior of {name}: LogNormal needs a median > 0 and sigma > 0, got "
+                f"median = {self.median!r}, sigma = {self.sigma!r}"
+            )
 
     def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
         m, s = math.log(_si(name, self.median)), float(self.sigma)
@@ -71,6 +82,12 @@ class Normal:
     mean: object
     sd: object
 
+    def check(self, name: str) -> None:
+        """A ValueError naming ``name`` unless sd (in its units) is > 0."""
+        _si(name, self.mean)
+        if not _si(name, self.sd) > 0:
+            raise ValueError(f"the prior of {name}: Normal needs sd > 0, got {self.sd!r}")
+
     def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
         z = (value - _si(name, self.mean)) / _si(name, self.sd)
         return -0.5 * z * z
@@ -82,6 +99,14 @@ class Uniform:
 
     lower: object
     upper: object
+
+    def check(self, name: str) -> None:
+        """A ValueError naming ``name`` unless lower < upper (in their units)."""
+        if not _si(name, self.lower) < _si(name, self.upper):
+            raise ValueError(
+                f"the prior of {name}: Uniform needs lower < upper, got {self.lower!r} and "
+                f"{self.upper!r}"
+            )
 
     def logpdf(self, name: str, value: np.ndarray) -> np.ndarray:
         lo, hi = _si(name, self.lower), _si(name, self.upper)
@@ -105,9 +130,10 @@ class Posterior:
     acceptance : ndarray
         (walkers,): each walker's acceptance fraction.
     mean, sd : dict
-        The posterior means and standard deviations (SI) over the second half.
+        The posterior means and standard deviations (SI) over the second half (every
+        walker).
     ci95 : dict
-        The equal-tailed 95 % credible interval of each parameter (SI).
+        The equal-tailed 95 % credible interval of each parameter (SI), from the same.
     rhat, ess : dict
         ArviZ's rank-normalised R-hat and bulk effective sample size of each parameter,
         the walkers grouped into :data:`CHAINS` chains over the second half.
@@ -189,13 +215,29 @@ def _arviz():
 
 
 def _grouped(chain: np.ndarray) -> np.ndarray:
-    """(steps, walkers, q) -> (CHAINS, draws, q) over the second half."""
+    """(steps, walkers, q) -> (CHAINS, draws, q) over the second half: the walkers in
+    CHAINS groups of consecutive ones, as many in each (up to CHAINS - 1 left out of the
+    diagnostics where the walkers do not divide evenly; the means and intervals use all)."""
     steps, walkers, q = chain.shape
     half = chain[steps // 2 :]
     groups = np.array_split(np.arange(walkers), CHAINS)
     size = min(len(g) for g in groups)
     out = [half[:, g[:size], :].transpose(1, 0, 2).reshape(-1, q) for g in groups]
     return np.stack(out)
+
+
+def check_settings(p: int, walkers, steps, seed) -> None:
+    """A ValueError naming the setting unless ``walkers`` is even and at least 2 p + 2 (emcee's
+    ensemble for p free parameters), ``steps`` at least 20 and ``seed`` an integer >= 0."""
+    if not (isinstance(walkers, int) and walkers >= 2 * p + 2 and walkers % 2 == 0):
+        raise ValueError(
+            f"walkers must be an even integer >= 2 * {p} + 2 = {2 * p + 2} (emcee's "
+            f"ensemble for {p} free parameters), got {walkers!r}"
+        )
+    if isinstance(steps, bool) or not (isinstance(steps, int) and steps >= 20):
+        raise ValueError(f"steps must be an integer >= 20, got {steps!r}")
+    if isinstance(seed, bool) or not (isinstance(seed, int | np.integer) and seed >= 0):
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
 
 
 def sample_posterior(
@@ -235,7 +277,8 @@ def sample_posterior(
     progress : bool
         emcee's progress bar.
     start : FitResult, optional
-        The least-squares fit of these data to start from (default: made here).
+        The least-squares fit of these experiments and free parameters to start from
+        (default: made here); a fit of other data is refused.
 
     Returns
     -------
@@ -244,8 +287,10 @@ def sample_posterior(
     Raises
     ------
     ValueError
-        Naming the argument: too few or an odd number of walkers, too few steps, a prior
-        for a parameter that is not free or of an unknown kind; as :func:`poromech.fit`.
+        Naming the argument, before any work: too few or an odd number of walkers, too few
+        steps, a seed that is not an integer >= 0, a prior for a parameter that is not
+        free, of an unknown kind, with values out of range or of the wrong units; a start
+        fitted to other data; as :func:`poromech.fit`.
     ImportError
         Without emcee and ArviZ (``pip install poromech[bayes]``).
     """
@@ -258,13 +303,7 @@ def sample_posterior(
         ) from exc
     free = list(free)
     p = len(free)
-    if not (isinstance(walkers, int) and walkers >= 2 * p + 2 and walkers % 2 == 0):
-        raise ValueError(
-            f"walkers must be an even integer >= 2 * {p} + 2 = {2 * p + 2} (emcee's "
-            f"ensemble for {p} free parameters), got {walkers!r}"
-        )
-    if not (isinstance(steps, int) and steps >= 20):
-        raise ValueError(f"steps must be an integer >= 20, got {steps!r}")
+    check_settings(p, walkers, steps, seed)
     priors = dict(priors or {})
     for name, prior in priors.items():
         if name not in free:
@@ -273,13 +312,20 @@ def sample_posterior(
             raise ValueError(
                 f"the prior of {name} must be a LogNormal, Normal or Uniform, got {prior!r}"
             )
+        try:
+            prior.check(name)
+        except units.UnitsError as exc:
+            raise ValueError(f"the prior of {name}: {exc}") from None
     experiments = _experiments(experiments)
     options = resolve_solver(solver)
     base = resolve_model(model, material)
     if start is None:
         start = fit(base, experiments, free, bounds=bounds, solver=options)
-    elif tuple(start.free) != tuple(free):
-        raise ValueError(f"start fitted {start.free}, not the free parameters {tuple(free)}")
+    elif tuple(start.free) != tuple(free) or not _same_data(start.experiments, experiments):
+        raise ValueError(
+            "start must be the fit of these experiments with these free parameters "
+            f"({tuple(free)}); it fitted {start.free} to other data"
+        )
     held = tuple(e.with_sigma(s) for e, s in zip(start.experiments, start.sigma, strict=True))
     target = _LogPosterior(start.model, start.parameters, held, priors, options, client)
     rng = np.random.default_rng(seed)
@@ -298,6 +344,35 @@ def sample_posterior(
     for j, q in enumerate(start.parameters):
         values[..., j] = q.from_fitted(coords[..., j])
     return _posterior(free, values, sampler, start, seed, started, target.solves)
+
+
+def _same_problem(a, b) -> bool:
+    """Whether two problems are equal (their loads may be arrays: compared element-wise)."""
+    if a is b:
+        return True
+    if type(a) is not type(b):
+        return False
+    if not dataclasses.is_dataclass(a):
+        return bool(a == b)
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            if not np.array_equal(np.asarray(x), np.asarray(y)):
+                return False
+        elif x != y:
+            return False
+    return True
+
+
+def _same_data(a, b) -> bool:
+    return len(a) == len(b) and all(
+        _same_problem(x.problem, y.problem)
+        and x.observed == y.observed
+        and np.array_equal(x.data, y.data)
+        and (x.t is None) == (y.t is None)
+        and (x.t is None or np.array_equal(x.t, y.t))
+        for x, y in zip(a, b, strict=True)
+    )
 
 
 class _LogPosterior:
@@ -362,7 +437,7 @@ def _posterior(free, values, sampler, start, seed, started, solves) -> Posterior
     az = _arviz()
     chain = np.asarray(values)
     grouped = _grouped(chain)
-    half = grouped.reshape(-1, len(free))
+    half = chain[chain.shape[0] // 2 :].reshape(-1, len(free))  # every walker's second half
     data = {name: grouped[..., j] for j, name in enumerate(free)}
     rhat = az.rhat(az.convert_to_dataset(data))
     ess = az.ess(az.convert_to_dataset(data))

@@ -229,7 +229,7 @@ def population_report(fit, format: str = "text") -> str:
         f"({sum(r.ndata for r in fit.samples.values())} points)"
     )
     work = f"{fit.nsolves} forward solves in {fit.time:.3g} s"
-    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln)",
+    pop_head = ("parameter", "pooling", "mean", "95% interval", "spread (SD of ln p or p)",
                 "95% interval")  # fmt: skip
     sample_head = ("sample", "parameter", "independent", "95% interval", "pooled",
                    "95% interval")  # fmt: skip
