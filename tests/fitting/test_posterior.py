@@ -138,3 +138,27 @@ def test_a_start_fitted_to_other_data_is_refused():
     with pytest.raises(ValueError, match="start must be the fit of these experiments"):
         pm.sample_posterior("nonlinear-kKC", e, FREE, material=TRUE, start=other, steps=20,
                             walkers=8)  # fmt: skip
+
+
+@pytest.mark.slow
+def test_the_cluster_gives_the_local_chain():
+    """A creep test (transient: the walkers' runs are one solve_batch per half-ensemble, here
+    on a Dask LocalCluster): the same chain as the local run, bit for bit (BLAS held to one
+    thread locally, as on Dask's workers)."""
+    distributed = pytest.importorskip("distributed")
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    creep = pm.Consolidation(load=-20e3, drainage="piston")
+    t = np.geomspace(0.02, 3.0, 8) * TRUE.T_pe
+    y = pm.solve(pm.model("nonlinear-kKC", material=TRUE), creep, t[-1], t).delta
+    sigma = 0.02 * float(np.max(y))
+    noisy = y + sigma * np.random.default_rng(0).standard_normal(t.size)
+    e = pm.Experiment(creep, t=t, delta=noisy, sigma=sigma)
+    args = dict(material=TRUE, walkers=8, steps=20, seed=1)
+    with threadpoolctl.threadpool_limits(1):  # (the fit that starts both runs, here too)
+        local = pm.sample_posterior("nonlinear-kKC", e, FREE, **args)
+        with distributed.Client(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as client:
+            remote = pm.sample_posterior("nonlinear-kKC", e, FREE, client=client, **args)
+    assert np.array_equal(remote.chain, local.chain)
+    assert remote.nsolves == local.nsolves == 8 * 21
