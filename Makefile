@@ -95,3 +95,4 @@ bench: $(BENCH_STAMP)
 	$(BIN)/python benchmarks/bench_accuracy.py --write
 	$(BIN)/python benchmarks/bench_protocols.py --write
 	$(BIN)/python benchmarks/bench_explore.py --write
+	$(BIN)/python benchmarks/bench_population.py --write
