@@ -18,6 +18,7 @@ its Python around the compiled intervals (measured in benchmarks/README.md, "Bat
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -30,7 +31,10 @@ from poromech.results.solution import Solution
 from poromech.solving.options import resolve
 from poromech.solving.stepping import SolverError
 
-__all__ = ["BatchSolution", "solve_batch"]
+__all__ = ["BatchSolution", "connected", "solve_batch"]
+
+#: How long connecting to a Dask scheduler given by its address may take [s].
+CONNECT_TIMEOUT = 30.0
 
 #: The keyword options of :func:`poromech.solve` a batch passes on to every member.
 SOLVE_OPTIONS = (
@@ -170,9 +174,10 @@ def solve_batch(
         The final time [s], one for all or one per member.
     t_eval : array_like
         The output times [s]: one 1-D array for all members, or (members, times).
-    client : dask.distributed.Client, optional
-        Run the members on this Dask cluster, ``chunks`` tasks (default: twice its
-        workers' threads), the members in order; the same numbers as the local run.
+    client : dask.distributed.Client or str, optional
+        Run the members on a Dask cluster (:func:`connected`: a client, a scheduler's
+        address, or ``"local"``), ``chunks`` tasks (default: twice its workers' threads),
+        the members in order; the same numbers as the local run.
     chunks : int, optional
         How many tasks the members are cut into on the cluster.
     **options
@@ -214,8 +219,58 @@ def solve_batch(
             raise ValueError("chunks cuts the members into tasks on a cluster: give a client")
         outcomes = _run_members(members, options)
     else:
-        outcomes = _on_cluster(client, members, options, chunks)
+        with connected(client) as dask:
+            outcomes = _on_cluster(dask, members, options, chunks)
     return _collect(outcomes, times)
+
+
+@contextlib.contextmanager
+def connected(client):
+    """The Dask client of a ``client=`` argument, for the length of a call.
+
+    A :class:`dask.distributed.Client` is used as it is (the caller's: not closed here); a
+    scheduler's address (``"tcp://host:8786"``) is connected to (within
+    :data:`CONNECT_TIMEOUT`) and disconnected from after; ``"local"`` starts a
+    LocalCluster of this machine's cores (worker processes) and closes it after.
+
+    Raises
+    ------
+    ValueError
+        For another value. ImportError without dask.distributed (``poromech[dask]``);
+        OSError for an address that cannot be reached.
+    """
+    if not isinstance(client, str):
+        if not hasattr(client, "map") or not hasattr(client, "gather"):
+            raise ValueError(
+                f'client must be a dask.distributed.Client, a scheduler\'s address or "local", '
+                f"got {client!r}"
+            )
+        yield client
+        return
+    try:
+        import distributed
+    except ImportError:
+        raise ImportError(
+            "a Dask client needs dask.distributed: pip install 'poromech[dask]'"
+        ) from None
+    if client == "local":
+        with distributed.LocalCluster(dashboard_address=None) as cluster:
+            with distributed.Client(cluster) as own:
+                yield own
+        return
+    if "://" not in client:
+        raise ValueError(
+            f'client must be a Dask client, a scheduler\'s address such as "tcp://host:8786" '
+            f'or "local", got {client!r}'
+        )
+    try:
+        own = distributed.Client(client, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError) as exc:
+        raise OSError(f"cannot reach the Dask scheduler at {client!r}: {exc}") from exc
+    try:
+        yield own
+    finally:
+        own.close()
 
 
 def _option_names(options: dict) -> dict:

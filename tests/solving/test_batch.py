@@ -153,3 +153,16 @@ def test_the_numpy_path_gives_the_compiled_answers():
     plain = pm.solve_batch(models, problem, 1.0, T_EVAL, rtol=1e-6, compiled=False)
     for a, b in zip(compiled.delta, plain.delta, strict=True):
         assert _relative(a, b) <= 1e-12
+
+
+@pytest.mark.slow
+def test_a_local_cluster_on_request_and_a_bad_client():
+    pytest.importorskip("distributed")
+    m = pm.model("linear")
+    problems = [pm.Consolidation(load=s) for s in (-0.1, -0.2)]
+    local = pm.solve_batch(m, problems, 1.0, T_EVAL, rtol=1e-6)
+    remote = pm.solve_batch(m, problems, 1.0, T_EVAL, rtol=1e-6, client="local")
+    assert np.array_equal(remote.delta, local.delta)
+    for bad in ("localhost", 3):
+        with pytest.raises(ValueError, match="client must be"):
+            pm.solve_batch(m, problems, 1.0, T_EVAL, rtol=1e-6, client=bad)

@@ -198,8 +198,9 @@ def fit_population(
         As for :func:`poromech.fit`.
     solver : dict, optional
         As for :func:`poromech.fit`.
-    client : dask.distributed.Client, optional
-        Run each sample's fits as a task on this Dask cluster: the same numbers, bit for
+    client : dask.distributed.Client or str, optional
+        Run each sample's fits as a task on a Dask cluster (a client, a scheduler's address
+        or ``"local"``: :func:`poromech.batch.connected`): the same numbers, bit for
         bit, where the local run holds BLAS to one thread as Dask's workers do (more
         threads sum small matrix products in another order: the same to rounding).
 
@@ -346,8 +347,10 @@ def _design(covariates, names):
 def _map(client, function, tasks):
     if client is None:
         return [function(t) for t in tasks]
-    futures = client.map(function, tasks, pure=False)
-    return client.gather(futures)
+    from poromech.batch import connected
+
+    with connected(client) as dask:
+        return dask.gather(dask.map(function, tasks, pure=False))
 
 
 def _independent(task) -> FitResult:

@@ -23,6 +23,7 @@ equal-tailed 95 % credible intervals; :meth:`Posterior.to_arviz` gives the Infer
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import time
@@ -272,8 +273,9 @@ def sample_posterior(
         Steps of every walker (at least 20); the statistics use the second half.
     seed : int
         Of the walkers' start and of emcee's moves: the same seed, the same chain.
-    client : dask.distributed.Client, optional
-        Spread each step's forward runs over this Dask cluster.
+    client : dask.distributed.Client or str, optional
+        Spread each step's forward runs over a Dask cluster (a client, a scheduler's
+        address or ``"local"``: :func:`poromech.batch.connected`, for the whole run).
     progress : bool
         emcee's progress bar.
     start : FitResult, optional
@@ -327,7 +329,7 @@ def sample_posterior(
             f"({tuple(free)}); it fitted {start.free} to other data"
         )
     held = tuple(e.with_sigma(s) for e, s in zip(start.experiments, start.sigma, strict=True))
-    target = _LogPosterior(start.model, start.parameters, held, priors, options, client)
+    target = _LogPosterior(start.model, start.parameters, held, priors, options, None)
     rng = np.random.default_rng(seed)
     u_hat = np.asarray(start.coordinates, dtype=float)
     cov = np.nan_to_num(np.asarray(start.fitted_covariance, dtype=float), posinf=1.0)
@@ -338,7 +340,12 @@ def sample_posterior(
     u0 = np.clip(u0, lo, hi)
     sampler = emcee.EnsembleSampler(walkers, p, target, vectorize=True)
     sampler.random_state = np.random.RandomState(seed).get_state()
-    sampler.run_mcmc(u0, steps, progress=progress)
+    with contextlib.ExitStack() as stack:
+        if client is not None:
+            from poromech.batch import connected
+
+            target.client = stack.enter_context(connected(client))
+        sampler.run_mcmc(u0, steps, progress=progress)
     coords = sampler.get_chain()  # (steps, walkers, p) in the fitted coordinates
     values = np.empty_like(coords)
     for j, q in enumerate(start.parameters):
