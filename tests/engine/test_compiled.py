@@ -229,17 +229,22 @@ def test_a_failed_integration_is_the_same_failure(numba):
     assert fast.status == numpy.status == "failed"
 
 
-def test_ctrl_c_between_the_compiled_intervals_keeps_what_was_computed(numba, monkeypatch):
-    calls = {"n": 0}
-    real = fast_radau.CompiledRadau.step
+def test_ctrl_c_between_the_compiled_calls_keeps_what_was_computed(numba, monkeypatch):
+    """The landings run in compiled calls of at most LAND_STEPS steps: an interrupt between
+    two keeps the outputs landed on before it."""
+    from poromech.engine import compiled
 
-    def interrupt_late(self):
+    calls = {"n": 0}
+    advance, start, land = compiled.functions()
+
+    def interrupt_late(*args):
         calls["n"] += 1
         if calls["n"] > 3:
             raise KeyboardInterrupt
-        return real(self)
+        return land(*args)
 
-    monkeypatch.setattr(fast_radau.CompiledRadau, "step", interrupt_late)
+    monkeypatch.setattr(fast_radau, "LAND_STEPS", 1)  # (a call per interval here)
+    monkeypatch.setattr(compiled, "functions", lambda: (advance, start, interrupt_late))
     m = pm.model("nonlinear-k0", phi0=0.5)
     with pytest.raises(KeyboardInterrupt) as info:
         pm.solve(m, pm.Consolidation(-0.5), 1.0, T_EVAL, method="engine", rtol=1e-6)

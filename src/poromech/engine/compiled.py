@@ -430,6 +430,49 @@ def _advance(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, ru
 
 
 @_jit
+def _land(
+    y,
+    f,
+    J,
+    LUr,
+    pivr,
+    LUc,
+    pivc,
+    Q,
+    y_sol,
+    fs,
+    ints,
+    ws,
+    K,
+    Kc,
+    c,
+    rule,
+    law,
+    checks,
+    targets,
+    out,
+    most,
+):  # noqa: E501
+    """:func:`_advance` to each of ``targets`` in turn, the state at each copied into its row
+    of ``out``, until the targets end or ``most`` steps have been taken (at the end of an
+    interval): (FINISHED, the number of targets reached), or the code of the first interval
+    that did not finish and its index (the state then the last step's, as :func:`_advance`
+    leaves it)."""
+    first = ints[_STEPS]
+    for k in range(targets.size):
+        fs[_T_BOUND] = targets[k]
+        code = _advance(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule,
+                        law, checks)  # fmt: skip
+        if code != FINISHED:
+            return code, k
+        for i in range(y.size):
+            out[k, i] = y[i]
+        if ints[_STEPS] - first >= most:
+            return FINISHED, k + 1
+    return FINISHED, targets.size
+
+
+@_jit
 def _start(y, f, J, K, Kc, c, rule, law, g):
     """f and the Jacobian at the start (RadauIIA's constructor)."""
     _rhs(y, f, g, K, Kc, c, rule[0], rule[1], law)
@@ -437,5 +480,5 @@ def _start(y, f, J, K, Kc, c, rule, law, g):
 
 
 def functions():
-    """The compiled (advance, start) of :class:`~poromech.engine.fast_radau.CompiledRadau`."""
-    return _advance, _start
+    """The compiled (advance, start, land) of :class:`~poromech.engine.fast_radau.CompiledRadau`."""
+    return _advance, _start, _land

@@ -208,7 +208,17 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, kind, bar=None):
     integrator = None
     h = None
     try:
-        for target in targets:
+        done = 0
+        if outs is not None and bar is None:  # the compiled integrator lands on them all at once
+            integrator = _integrator(kind, system, t_a, u, targets[0], rtol, atol, h, True)
+            if hasattr(integrator, "land"):
+                for target, state in integrator.land(targets):
+                    done += 1
+                    t_a, u = target, state
+                    record.last_u = state
+                    if target in outs:
+                        yield target, state
+        for target in targets[done:]:
             if integrator is not None and hasattr(integrator, "retarget"):
                 integrator.retarget(target)
             else:  # scipy's: a new integrator from here, with the last step size

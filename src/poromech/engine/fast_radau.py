@@ -42,6 +42,10 @@ INTS = ("nfev", "njev", "nlu", "current_jac", "lu_valid", "has_sol", "steps")
 #: imposed pressure drop or flux.
 KINDS = ("values", "wall flux")
 
+#: The most steps one compiled call of :meth:`CompiledRadau.land` takes (it returns at the
+#: end of that interval): between calls the interpreter sees an interrupt (Ctrl-C).
+LAND_STEPS = 200
+
 _F = {name: i for i, name in enumerate(FLOATS)}
 _I = {name: i for i, name in enumerate(INTS)}
 
@@ -89,7 +93,8 @@ class CompiledRadau:
             raise ValueError("y0 must be a real, finite, one-dimensional array")
         from poromech.engine import compiled  # (loaded with the kernels: Lagrangian.kernel)
 
-        self._advance, start = compiled.functions()
+        self._advance, start, self._land = compiled.functions()
+        self._pending = None  # a code of land() for the next step() to report
         n = self.n = y0.size
         self.t_old, self.t, self.t_bound = None, float(t0), float(t_bound)
         self.status = "running"
@@ -164,27 +169,46 @@ class CompiledRadau:
             return None
         fs = self._fs
         fs[_F["t_bound"]] = self.t_bound
-        with np.errstate(all="ignore"):
-            code = self._advance(
-                self._y,
-                self._f,
-                self._J,
-                self._LUr,
-                self._pivr,
-                self._LUc,
-                self._pivc,
-                self._Q,
-                self._y_sol,
-                fs,
-                self._ints,
-                self._ws,
-                self._K,
-                self._Kc,
-                self._c,
-                self._rule,
-                self._law,
-                self._checks,
-            )
+        if self._pending is not None:  # the interval land() stopped in, already stepped
+            code, self._pending = self._pending, None
+        else:
+            with np.errstate(all="ignore"):
+                code = self._advance(*self._arguments())
+        return self._after(code)
+
+    def _arguments(self) -> tuple:
+        return (
+            self._y, self._f, self._J, self._LUr, self._pivr, self._LUc, self._pivc, self._Q,
+            self._y_sol, self._fs, self._ints, self._ws, self._K, self._Kc, self._c,
+            self._rule, self._law, self._checks,
+        )  # fmt: skip
+
+    def land(self, targets):
+        """Steps to each of ``targets`` (increasing, after ``t``), yielding (target, state) at
+        each, as ``retarget`` and ``step`` to each in turn would, in compiled calls of up to
+        :data:`LAND_STEPS` steps (between them an interrupt is seen). Where an interval does
+        not finish, the state is left as ``step`` leaves it there, and the next ``retarget``
+        (to that target) and ``step`` report it: the driver's checks then locate the failure
+        as after any step."""
+        targets = np.ascontiguousarray(targets, dtype=float)
+        i = 0
+        while i < targets.size and self.n and self.status == "running":
+            rest = targets[i:]
+            out = np.empty((rest.size, self.n))
+            with np.errstate(all="ignore"):
+                code, k = self._land(*self._arguments(), rest, out, LAND_STEPS)
+            for j in range(k):
+                yield float(rest[j]), out[j]
+            i += k
+            if code != FINISHED:
+                self._pending = code  # (t and y stay as they were: that step() sets them)
+                return
+        if i and i == targets.size:  # the state as step() leaves it at the last target
+            self.t_bound = float(targets[-1])
+            self._after(FINISHED)
+
+    def _after(self, code: int):
+        fs = self._fs
         if self._ints[_I["has_sol"]]:
             self.t_old = float(fs[_F["sol_t_old"]])
         self.t, self.y = float(fs[_F["t"]]), self._y.copy()
