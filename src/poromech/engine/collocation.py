@@ -130,8 +130,9 @@ class Collocation:
     def data(self, e: Edges) -> np.ndarray:
         """The boundary data c of the elimination: G of an imposed edge value, minus an
         imposed Darcy flux, or the rate d delta/dt (``"tied"``)."""
-        if self._data_memo[0] == e:
-            return self._data_memo[1]
+        memo = self._data_memo  # (read once: solves on threads may share this collocation)
+        if memo[0] == e:
+            return memo[1]
         if self.kind == "values":
             c = self.potential(np.array([e.v_left, e.v_right]))
         elif self.kind == "wall flux":
@@ -184,8 +185,9 @@ class Collocation:
         if self.kind == "values":
             return True, True
         key = (np.asarray(u, dtype=float).tobytes(), e)
-        if self._open_memo[0] == key:  # the wall's and the piston's checks of one step
-            return self._open_memo[1]
+        memo = self._open_memo  # (read once, as the data's)
+        if memo[0] == key:  # the wall's and the piston's checks of one step
+            return memo[1]
         g_lo, g_hi = self._potential_bounds
         g = self.edge_potentials(u, e)
         inside = (g_lo < g) & (g < g_hi)
