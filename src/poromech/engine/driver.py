@@ -76,6 +76,7 @@ def solve_lagrangian(
     initial=None,
     compiled: bool = False,
     integrator: str = "numpy",
+    layers: float | None = None,
 ):
     """Integrate the Lagrangian problem; arguments as :func:`poromech.solve` (checked there).
 
@@ -88,7 +89,9 @@ def solve_lagrangian(
     some parameters, :mod:`~poromech.engine.sensitivity`), also the derivatives of its
     series at the output times: (solution, {name: array (parameters, times)}), and a
     failed run's SolverError carries them as ``exc.slopes``. A ``progress`` string labels
-    the bar. ``integrator`` is one of :data:`INTEGRATORS`.
+    the bar. ``integrator`` is one of :data:`INTEGRATORS`. ``layers`` is the rtol the
+    start's similarity layers are made to (:func:`~poromech.engine.similarity.layer_tol`;
+    None: the tightest, as the runs to a tolerance take them).
     """
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, not {integrator!r}")
@@ -103,7 +106,7 @@ def solve_lagrangian(
         raise ValueError("the sensitivities of a run from an initial state are not available")
     e0 = memo.initial_edges(f, first)  # loads past the limits at the start: a ValueError
     loads = _Loads(f, first, e0)
-    start = Start(f, first, e0, spans[0][1], relaxed=initial is None)
+    start = Start(f, first, e0, spans[0][1], relaxed=initial is None, rtol=layers)
     # the nodes resolve the start (or the state), and a protocol's later steps' layers
     steps = 0 if nodes is not None or plan is None else step_nodes(f, problem, rtol)
     if initial is not None:

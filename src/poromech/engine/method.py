@@ -34,9 +34,12 @@ class Engine:
             )
         rtol = DEFAULT_RTOL if options.rtol is None else options.rtol
         atol = DEFAULT_ATOL if options.atol is None else options.atol
+        # (the experts' runs make the start's layers to their rtol; the runs to a tolerance
+        # to the tightest, which their check runs share)
         return integrate(
-            model, problem, t_end, t_eval, options.nodes, rtol, atol, initial, progress, compiled
-        )
+            model, problem, t_end, t_eval, options.nodes, rtol, atol, initial, progress, compiled,
+            layers=rtol,
+        )  # fmt: skip
 
     def state(self, solution, row: int = -1):
         return state_of(solution, row)
@@ -49,7 +52,18 @@ class Engine:
 
 
 def integrate(
-    model, problem, t_end, t_eval, nodes, rtol, atol, initial, progress, compiled, variants=None
+    model,
+    problem,
+    t_end,
+    t_eval,
+    nodes,
+    rtol,
+    atol,
+    initial,
+    progress,
+    compiled,
+    variants=None,
+    layers=None,
 ):
     """One engine run at these settings (:func:`poromech.engine.driver.solve_lagrangian`),
     after the check that an imposed displacement starts where the state is."""
@@ -70,4 +84,5 @@ def integrate(
         variants=variants,
         initial=initial,
         compiled=compiled,
+        layers=layers,
     )

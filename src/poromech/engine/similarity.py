@@ -29,9 +29,21 @@ from poromech.engine.chebyshev import Chebyshev, coefficients, to_wall
 __all__ = ["EdgeLayer", "Rescaled"]
 
 #: Chebyshev intervals on the truncated range of the similarity variable, tried in turn
-#: until the last coefficients of F fall below ``SIMILARITY_TOL`` (relative to |v_e - 1|).
+#: until the last coefficients of F fall below a tolerance (relative to |v_e - 1|):
+#: ``SIMILARITY_TOL`` by default, a run's own through :func:`layer_tol`.
 SIMILARITY_NODES = (40, 56, 80, 112, 160, 224)
 SIMILARITY_TOL = 1e-11
+#: A run to ``rtol`` takes its layers to ``LAYER_SHARE * rtol`` (at least as tight as
+#: SIMILARITY_TOL): a thousandth of what the run's start resolves (RESOLUTION * rtol, in
+#: :mod:`~poromech.engine.start`), so that the layers' error does not show in the run.
+LAYER_SHARE = 1e-3
+
+
+def layer_tol(rtol: float | None) -> float:
+    """The tolerance of the edge layers of a run to ``rtol`` (None: the tightest)."""
+    return SIMILARITY_TOL if rtol is None else max(SIMILARITY_TOL, LAYER_SHARE * float(rtol))
+
+
 #: The range of s, in units of sqrt(D) at the largest diffusivity between v_e and 1.
 SIMILARITY_RANGE = 14.0
 #: Newton's iteration on the similarity ODE: tolerance on the update, iteration cap.
@@ -70,6 +82,8 @@ class EdgeLayer:
         Gives the diffusivity D(v) and its derivative.
     v_edge : float
         The value of v at the edge after the step (1 gives no layer).
+    tol : float
+        The accuracy asked of F, relative to |v_e - 1| (:func:`layer_tol`).
 
     Attributes
     ----------
@@ -79,8 +93,9 @@ class EdgeLayer:
         The truncated range of s [m/s^(1/2)]: F = 1 beyond it to round-off.
     """
 
-    def __init__(self, formulation, v_edge: float):
+    def __init__(self, formulation, v_edge: float, tol: float = SIMILARITY_TOL):
         self.v_edge = float(v_edge)
+        self.tol = float(tol)
         self.trivial = True
         if self.v_edge == 1.0:
             self.width, self.integral = 0.0, 0.0
@@ -95,7 +110,7 @@ class EdgeLayer:
         width = min(width, self.reach(1e-6) + far * (erfcinv(1e-15) - erfcinv(1e-6)))
         for n in SIMILARITY_NODES:
             tail = self._fit(formulation, n, width, scale)
-            if tail < SIMILARITY_TOL * abs(self.v_edge - 1.0):
+            if tail < self.tol * abs(self.v_edge - 1.0):
                 break
         #: The size of the last Chebyshev coefficients: the accuracy of F.
         self.accuracy = float(tail)

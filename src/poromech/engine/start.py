@@ -18,6 +18,7 @@ is the similarity solution of the jump from the edge's value before the step, wh
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 from functools import lru_cache
 
 import numpy as np
@@ -27,7 +28,7 @@ from poromech.engine.chebyshev import Chebyshev, coefficients
 from poromech.engine.collocation import DEFAULT_NODES
 from poromech.engine.flux_layer import FluxLayer
 from poromech.engine.formulation import Edges, Lagrangian
-from poromech.engine.similarity import EdgeLayer, Rescaled
+from poromech.engine.similarity import SIMILARITY_TOL, EdgeLayer, Rescaled, layer_tol
 from poromech.problems.protocols import Protocol, Step
 from poromech.solving.accuracy import TOL_FROM
 from poromech.solving.stepping import Failure
@@ -37,7 +38,6 @@ __all__ = [
     "NODE_CHOICES",
     "RESOLUTION",
     "Start",
-    "cached_layer",
     "layer",
     "step_nodes",
     "wall_layers",
@@ -62,14 +62,23 @@ class Start:
     which they still do not interact (``INTERACTION_TOL``).
     """
 
-    def __init__(self, f: Lagrangian, problem, e0: Edges, t_end: float, relaxed: bool = True):
+    def __init__(
+        self,
+        f: Lagrangian,
+        problem,
+        e0: Edges,
+        t_end: float,
+        relaxed: bool = True,
+        rtol: float | None = None,
+    ):
+        tol = layer_tol(rtol)  # (the layers of a run to rtol; the tightest without one)
         self.L = f.length
         self.left = self.right = self.flux = None
         self.t_s = 0.0
         if not relaxed or not problem.is_constant or e0.v_left is None:  # no step at t = 0+
             return  # (a constant displacement is its steady state's), or a given start
-        left = layer(f, e0.v_left)
-        right = None if e0.flux is not None else layer(f, e0.v_right)
+        left = layer(f, e0.v_left, tol)
+        right = None if e0.flux is not None else layer(f, e0.v_right, tol)
         self.left = None if left.trivial else left
         self.right = None if right is None or right.trivial else right
         if e0.flux is not None and e0.flux != 0.0:
@@ -166,18 +175,30 @@ def _fewest(profile, L: float, scale: float) -> int:
     return NODE_CHOICES[-1]
 
 
-def layer(f, v_edge: float) -> EdgeLayer:
-    """The similarity layer of an edge value, computed once per model and value."""
+def layer(f, v_edge: float, tol: float = SIMILARITY_TOL) -> EdgeLayer:
+    """The similarity layer of an edge value to ``tol``, computed once per model, value and
+    tolerance (the tolerance is part of the key, so that a run's layers, and its numbers,
+    do not depend on what ran before it)."""
     try:
-        hash(f)
+        key = (f, float(v_edge), float(tol))
+        hash(key)
     except TypeError:  # a user law that cannot be hashed: no cache
-        return EdgeLayer(f, v_edge)
-    return cached_layer(f, v_edge)
+        return EdgeLayer(f, v_edge, tol)
+    found = _LAYERS.get(key)
+    if found is not None:
+        _LAYERS.move_to_end(key)
+        return found
+    made = EdgeLayer(f, v_edge, tol)
+    _LAYERS[key] = made
+    _LAYERS.move_to_end(key)
+    while len(_LAYERS) > CACHED_LAYERS:
+        _LAYERS.popitem(last=False)
+    return made
 
 
-@lru_cache(maxsize=64)
-def cached_layer(f, v_edge: float) -> EdgeLayer:
-    return EdgeLayer(f, v_edge)
+#: How many edge layers :func:`layer` keeps (the least recently used go first).
+CACHED_LAYERS = 64
+_LAYERS: OrderedDict = OrderedDict()
 
 
 def wall_layers(start, times, rtol, atol, record, problem):
