@@ -111,6 +111,28 @@ def test_a_shared_parameter_has_no_spread_and_the_precision_weighted_mean():
     assert h.covariance[0, 0] == pytest.approx(1 / np.sum(w), rel=1e-12)
 
 
+def test_a_samples_draws_given_the_population_are_the_conjugate_normal():
+    """One parameter: u_s | (mu, tau) ~ N((u/c + mu/tau^2) / (1/c + 1/tau^2), 1/(1/c +
+    1/tau^2)); a parameter without spread is the population's mean itself."""
+    rng = np.random.default_rng(2)
+    U, C = np.array([[1.0], [3.0]]), np.array([[[0.04]], [[0.25]]])
+    B = np.full((20000, 1, 1), 2.0)
+    tau = np.full((20000, 1), 0.3)
+    d = hierarchy.conditional(B, tau, U, C, np.ones((2, 1)), rng)
+    for s, (u, c) in enumerate([(1.0, 0.04), (3.0, 0.25)]):
+        var = 1 / (1 / c + 1 / 0.09)
+        mean = var * (u / c + 2.0 / 0.09)
+        assert d[:, s, 0].mean() == pytest.approx(mean, abs=4 * np.sqrt(var / 20000))
+        assert d[:, s, 0].var() == pytest.approx(var, rel=0.05)
+    held = hierarchy.conditional(B[:3], np.zeros((3, 1)), U, C, np.ones((2, 1)), rng)
+    assert np.all(held == 2.0)
+    # the likelihood of many (B, tau) at once is the stacked one's, less its REML term
+    X = np.ones((2, 1))
+    ll = hierarchy.log_likelihood(B[:1], tau[:1], U, C, X)[0]
+    V = C[:, 0, 0] + 0.09
+    assert ll == pytest.approx(-0.5 * np.sum(np.log(V) + (U[:, 0] - 2.0) ** 2 / V), rel=1e-12)
+
+
 def test_too_few_samples_for_the_coefficients():
     with pytest.raises(ValueError, match="more samples than coefficients"):
         hierarchy.estimate(np.zeros((2, 1)), np.ones((2, 1, 1)), np.ones((2, 2)), [True])

@@ -162,3 +162,54 @@ def test_the_cluster_gives_the_local_chain():
             remote = pm.sample_posterior("nonlinear-kKC", e, FREE, client=client, **args)
     assert np.array_equal(remote.chain, local.chain)
     assert remote.nsolves == local.nsolves == 8 * 21
+
+
+# --- the hierarchical posterior of a population -------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def permeation_population():
+    """Six samples' permeation tests (exact steady states: cheap), k0 log-normal across them
+    (geometric mean 1e-14 m^2, spread 0.3), fitted with M fixed."""
+    rng = np.random.default_rng(21)
+    samples, materials = {}, {}
+    for i in range(6):
+        mat = TRUE.replace(k0=1e-14 * float(np.exp(0.3 * rng.standard_normal())))
+        dp = np.linspace(2e3, 20e3, 6)
+        problem = pm.FluidDriven(pressure_drop=dp)
+        flux = pm.steady_state(pm.model("nonlinear-kKC", material=mat), problem, points=2).flux
+        sigma = 0.05 * float(np.max(flux))
+        data = flux + sigma * rng.standard_normal(dp.size)
+        samples[f"s{i}"] = pm.Experiment(problem, flux=data, sigma=sigma)
+        materials[f"s{i}"] = TRUE
+    return pm.fit_population("nonlinear-kKC", samples, ["k0"], material=materials)
+
+
+def test_the_population_posterior_agrees_with_the_population_fit(permeation_population):
+    pop = permeation_population
+    post = pm.sample_posterior(pop, walkers=16, steps=800, seed=0)
+    assert post.free == ("mean_k0", "spread_k0") and post.nsolves == 0
+    lo, hi = pop.population.mean_ci95["k0"]
+    a, b = post.ci95["mean_k0"]
+    # flat priors: the mean's credible interval near the REML t interval (in ln k0)
+    assert lo < post.mean["mean_k0"] < hi
+    assert np.log(b / a) == pytest.approx(np.log(hi / lo), rel=0.3)
+    s_lo, s_hi = pop.population.spread_ci95["k0"]
+    assert s_lo <= np.median(post.chain[400:, :, 1]) <= s_hi
+    assert post.rhat["mean_k0"] < 1.05
+    # each sample's draws given the population: between its own fit and the population
+    draws = post.per_sample["k0"]
+    assert draws.shape == (400, 16, 6)
+    for i, name in enumerate(pop.samples):
+        m = np.exp(np.mean(np.log(draws[:, :, i])))
+        assert m == pytest.approx(pop.samples[name].params["k0"], rel=0.1)
+    idata = post.to_arviz()
+    assert idata.posterior["k0"].dims == ("chain", "draw", "sample")
+    assert "population of nonlinear-kKC (6 samples)" in post.report()
+
+
+def test_the_population_posterior_takes_no_data(permeation_population):
+    with pytest.raises(ValueError, match="takes no experiments"):
+        pm.sample_posterior(permeation_population, permeation(), walkers=8, steps=20)
+    with pytest.raises(ValueError, match="walkers must be"):
+        pm.sample_posterior(permeation_population, walkers=2, steps=20)

@@ -214,3 +214,47 @@ def _profile(dev, z, i, d0, box) -> tuple[float, float]:
             a, b = (bound, z[i]) if bound == lo else (z[i], bound)
             ends.append(math.exp(brentq(rise, a, b)))
     return ends[0], ends[1]
+
+
+def log_likelihood(B, tau, U, C, X) -> np.ndarray:
+    """ln L(B, tau) of the normal model (up to a constant), for many (B, tau) at once:
+    ``B`` (w, k, p) and ``tau`` (w, p) give (w,); -1/2 sum_s [ln det V_s + r_s^T V_s^-1 r_s]."""
+    B, tau = np.asarray(B, dtype=float), np.asarray(tau, dtype=float)
+    U, C, X = np.asarray(U, dtype=float), _clean(C), np.asarray(X, dtype=float)
+    V = C[None, :, :, :] + (tau[:, None, :, None] ** 2) * np.eye(U.shape[1])  # (w, n, p, p)
+    r = U[None] - np.einsum("sk,wkp->wsp", X, B)  # (w, n, p)
+    sign, logdet = np.linalg.slogdet(V)
+    quad = np.einsum("wsp,wsp->ws", r, np.linalg.solve(V, r[..., None])[..., 0])
+    out = -0.5 * np.sum(logdet + quad, axis=1)
+    return np.where(np.all(sign > 0, axis=1), out, -np.inf)
+
+
+def conditional(B, tau, U, C, X, rng) -> np.ndarray:
+    """Draws of each sample's coordinates given the population (B, tau), in the normal
+    approximation: u_s ~ N(m_s, W_s), W_s = (C_s^-1 + T^-1)^-1, m_s = W_s (C_s^-1 u_s +
+    T^-1 B^T x_s); a coordinate without spread (tau = 0) is its mean B^T x_s. ``B`` (w, k, p)
+    and ``tau`` (w, p) give (w, n, p)."""
+    B, tau = np.asarray(B, dtype=float), np.asarray(tau, dtype=float)
+    U, C, X = np.asarray(U, dtype=float), _clean(C), np.asarray(X, dtype=float)
+    w, (n, p) = B.shape[0], U.shape
+    mean = np.einsum("sk,wkp->wsp", X, B)
+    out = np.array(np.broadcast_to(mean, (w, n, p)))
+    free = tau > 0  # (w, p)
+    Ci = np.linalg.inv(C)  # (n, p, p)
+    for i in range(w):
+        f = np.flatnonzero(free[i])
+        if not f.size:
+            continue
+        Ti = np.diag(1.0 / tau[i, f] ** 2)
+        for s in range(n):
+            # the free coordinates given the held ones at their mean
+            A = Ci[s][np.ix_(f, f)] + Ti
+            W = np.linalg.inv(A)
+            W = 0.5 * (W + W.T)
+            held = np.flatnonzero(~free[i])
+            b = Ci[s][np.ix_(f, f)] @ U[s, f] + Ti @ mean[i, s, f]
+            if held.size:
+                b -= Ci[s][np.ix_(f, held)] @ (mean[i, s, held] - U[s, held])
+            m = W @ b
+            out[i, s, f] = rng.multivariate_normal(m, W)
+    return out

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -130,6 +130,11 @@ class PopulationFit:
         Of the whole fit [s].
     nsolves : int
         Forward runs of all the fits.
+    inputs : dict
+        What the population was estimated from (:mod:`~poromech.fitting.hierarchy`): the
+        pooled parameters (``params``), the samples' coordinates ``U`` and covariances
+        ``C``, the covariates ``X`` and their ``labels``, which have a ``spread``; for
+        :func:`~poromech.fitting.posterior.sample_posterior` of the population.
     """
 
     population: Population
@@ -139,6 +144,7 @@ class PopulationFit:
     pooling: dict
     time: float
     nsolves: int
+    inputs: dict = field(default=None, repr=False)
 
     def report(self, format: str = "text") -> str:
         """The population and every sample's estimates, pooled beside independent, as text
@@ -260,6 +266,14 @@ def fit_population(
         pooling=dict(pools),
         time=time.perf_counter() - started,
         nsolves=nsolves,
+        inputs={
+            "params": tuple(params[j] for j in pooled),
+            "U": U,
+            "C": C,
+            "X": X,
+            "labels": tuple(labels),
+            "spread": np.array(spread, dtype=bool),
+        },  # fmt: skip
     )
 
 

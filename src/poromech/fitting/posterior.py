@@ -19,6 +19,10 @@ The result holds the chain and, from its second half with the walkers grouped in
 :data:`CHAINS` chains, ArviZ's R-hat and effective sample sizes, the posterior means and the
 equal-tailed 95 % credible intervals; :meth:`Posterior.to_arviz` gives the InferenceData and
 :meth:`Posterior.plot` ArviZ's pair plot. emcee and ArviZ come with the ``bayes`` extra.
+
+Given a :class:`~poromech.fitting.population.PopulationFit`, the posterior is the
+population's, hierarchical: its means, shifts and spreads with every sample's parameters,
+in the normal approximation of each sample's likelihood that the population fit made.
 """
 
 from __future__ import annotations
@@ -138,13 +142,18 @@ class Posterior:
     rhat, ess : dict
         ArviZ's rank-normalised R-hat and bulk effective sample size of each parameter,
         the walkers grouped into :data:`CHAINS` chains over the second half.
-    fit : FitResult
-        The least-squares fit that started the walkers (and estimated the noise levels).
+    fit : FitResult or PopulationFit
+        The least-squares fit that started the walkers (and estimated the noise levels), or
+        the population fit whose hierarchical posterior this is.
     seed : int
     time : float
         Of the whole run [s].
     nsolves : int
         Forward runs of the sampling.
+    per_sample : dict or None
+        For a population: each pooled parameter's draws in every sample, name -> array
+        (steps // 2, walkers, samples) SI, from the second half (the samples in the order
+        of ``fit.samples``).
     """
 
     free: tuple[str, ...]
@@ -160,6 +169,7 @@ class Posterior:
     seed: int
     time: float
     nsolves: int
+    per_sample: dict = None
 
     def draws(self) -> np.ndarray:
         """(chains, draws, p): the second half, walkers grouped into :data:`CHAINS` chains
@@ -173,7 +183,15 @@ class Posterior:
         d = self.draws()
         lp = _grouped(self.log_prob[..., None])[..., 0]
         posterior = {name: d[..., j] for j, name in enumerate(self.free)}
-        return az.from_dict(posterior=posterior, sample_stats={"lp": lp})
+        dims, coords = {}, {}
+        if self.per_sample:
+            coords["sample"] = list(self.fit.samples)
+            for name, values in self.per_sample.items():
+                posterior[name] = _chains(values)
+                dims[name] = ["sample"]
+        return az.from_dict(
+            posterior=posterior, sample_stats={"lp": lp}, dims=dims or None, coords=coords or None
+        )
 
     def plot(self, **kwargs):
         """ArviZ's pair plot (corner-style: each pair's draws, each marginal's density) of the
@@ -189,9 +207,13 @@ class Posterior:
         from poromech.fitting.report import format_interval, format_value
 
         steps, walkers, _ = self.chain.shape
+        if self.per_sample is None:
+            what = self.fit.model.name
+        else:
+            first = next(iter(self.fit.samples.values()))
+            what = f"the population of {first.model.name} ({len(self.fit.samples)} samples)"
         lines = [
-            f"[[Posterior of {self.fit.model.name}: {walkers} walkers x {steps} steps, "
-            f"seed {self.seed}]]",
+            f"[[Posterior of {what}: {walkers} walkers x {steps} steps, seed {self.seed}]]",
             f"    {self.nsolves} forward solves in {self.time:.3g} s; acceptance "
             f"{np.mean(self.acceptance):.2f}; statistics over the second half, the walkers in "
             f"{CHAINS} chains",
@@ -216,11 +238,16 @@ def _arviz():
 
 
 def _grouped(chain: np.ndarray) -> np.ndarray:
-    """(steps, walkers, q) -> (CHAINS, draws, q) over the second half: the walkers in
-    CHAINS groups of consecutive ones, as many in each (up to CHAINS - 1 left out of the
-    diagnostics where the walkers do not divide evenly; the means and intervals use all)."""
-    steps, walkers, q = chain.shape
-    half = chain[steps // 2 :]
+    """(steps, walkers, q) -> (CHAINS, draws, q) over the second half (:func:`_chains`)."""
+    return _chains(chain[chain.shape[0] // 2 :])
+
+
+def _chains(half: np.ndarray) -> np.ndarray:
+    """(steps, walkers, q) -> (CHAINS, draws, q): the walkers in CHAINS groups of
+    consecutive ones, as many in each (up to CHAINS - 1 left out of the diagnostics where
+    the walkers do not divide evenly; the means and intervals use all), each group's
+    walkers one after another."""
+    steps, walkers, q = half.shape
     groups = np.array_split(np.arange(walkers), CHAINS)
     size = min(len(g) for g in groups)
     out = [half[:, g[:size], :].transpose(1, 0, 2).reshape(-1, q) for g in groups]
@@ -243,8 +270,8 @@ def check_settings(p: int, walkers, steps, seed) -> None:
 
 def sample_posterior(
     model,
-    experiments: Experiment | Sequence[Experiment],
-    free: Sequence[str],
+    experiments: Experiment | Sequence[Experiment] | None = None,
+    free: Sequence[str] | None = None,
     material: Material | None = None,
     *,
     priors: dict | None = None,
@@ -258,6 +285,12 @@ def sample_posterior(
     start=None,
 ) -> Posterior:
     """Sample the posterior of a model's free parameters given the data (emcee).
+
+    With a :class:`~poromech.fitting.population.PopulationFit` for ``model`` (and nothing
+    else but ``walkers``, ``steps``, ``seed``, ``progress``), the hierarchical posterior
+    of the population instead: its means (and shifts) and spreads, with each sample's
+    parameters, in the normal approximation of each sample's likelihood that the
+    population fit made (no forward runs; :func:`_population_posterior`).
 
     Parameters
     ----------
@@ -303,6 +336,22 @@ def sample_posterior(
         raise ImportError(
             "sample_posterior needs emcee and ArviZ: pip install 'poromech[bayes]'"
         ) from exc
+    from poromech.fitting.population import PopulationFit
+
+    if isinstance(model, PopulationFit):
+        given = {"experiments": experiments, "free": free, "material": material,
+                 "priors": priors, "bounds": bounds, "solver": solver, "client": client,
+                 "start": start}  # fmt: skip
+        extra = [k for k, v in given.items() if v is not None]
+        if extra:
+            raise ValueError(
+                f"the posterior of a population takes no {', '.join(extra)}: its samples' "
+                "fits and the population's model give them"
+            )
+        check_settings(_population_dims(model), walkers, steps, seed)
+        return _population_posterior(emcee, model, walkers, steps, seed, progress, started)
+    if experiments is None or free is None:
+        raise ValueError("sample_posterior needs the experiments and the free parameters")
     free = list(free)
     p = len(free)
     check_settings(p, walkers, steps, seed)
@@ -470,3 +519,82 @@ def _posterior(free, values, sampler, start, seed, started, solves) -> Posterior
         time=time.perf_counter() - started,
         nsolves=solves,
     )
+
+
+def _population_dims(fit) -> int:
+    """The coordinates of a population's posterior: its coefficients and its spreads."""
+    k = fit.inputs["X"].shape[1]
+    return k * len(fit.inputs["params"]) + int(np.count_nonzero(fit.inputs["spread"]))
+
+
+def _population_posterior(emcee, fit, walkers, steps, seed, progress, started) -> Posterior:
+    """The hierarchical posterior of a population (see :func:`sample_posterior`).
+
+    The coordinates are the coefficients B (the mean of the reference group and the
+    covariates' shifts, in the fitted coordinates) and ln tau of each partially pooled
+    parameter; the likelihood is the normal model of :mod:`~poromech.fitting.hierarchy`
+    (each sample's fit a draw of N(B^T x_s, T + C_s)); the priors are flat in B and in tau
+    (uniform on the spread, within TAU_RANGE: a flat prior in ln tau would not be proper
+    near tau = 0). Each retained draw also draws every sample's parameters given it
+    (:func:`~poromech.fitting.hierarchy.conditional`).
+    """
+    from poromech.fitting import hierarchy
+
+    inputs = fit.inputs
+    params, U, C, X = inputs["params"], inputs["U"], inputs["C"], inputs["X"]
+    spread, labels = inputs["spread"], inputs["labels"]
+    k, p = X.shape[1], len(params)
+    free_tau = np.flatnonzero(spread)
+    lo, hi = (math.log(v) for v in hierarchy.TAU_RANGE)
+
+    def unpack(Z):
+        B = Z[:, : k * p].reshape(-1, k, p)
+        tau = np.zeros((Z.shape[0], p))
+        tau[:, free_tau] = np.exp(Z[:, k * p :])
+        return B, tau
+
+    def log_prob(Z):
+        Z = np.atleast_2d(Z)
+        inside = np.all((Z[:, k * p :] >= lo) & (Z[:, k * p :] <= hi), axis=1)
+        out = np.full(Z.shape[0], -np.inf)
+        if inside.any():
+            B, tau = unpack(Z[inside])
+            # uniform in tau: the density of ln tau carries tau
+            out[inside] = hierarchy.log_likelihood(B, tau, U, C, X) + np.sum(
+                Z[inside, k * p :], axis=1
+            )
+        return out
+
+    est = hierarchy.estimate(U, C, X, spread)
+    rng = np.random.default_rng(seed)
+    se = np.sqrt(np.clip(np.diag(est.covariance), 1e-12, None))
+    z_tau = np.log(np.clip(est.tau[free_tau], 0.05, None))  # (a spread at 0: started at 0.05)
+    z0 = np.concatenate([est.coefficients.ravel(), z_tau])
+    scale = np.concatenate([se, np.full(free_tau.size, 0.3)])
+    Z0 = z0 + BALL * scale * rng.standard_normal((walkers, z0.size))
+    Z0[:, k * p :] = np.clip(Z0[:, k * p :], lo, hi)
+    sampler = emcee.EnsembleSampler(walkers, z0.size, log_prob, vectorize=True)
+    sampler.random_state = np.random.RandomState(seed).get_state()
+    sampler.run_mcmc(Z0, steps, progress=progress)
+    coords = sampler.get_chain()  # (steps, walkers, d)
+    names, columns = [], []
+    B, tau = unpack(coords.reshape(-1, coords.shape[-1]))
+    for j, q in enumerate(params):
+        names.append(f"mean_{q.name}")
+        columns.append(q.from_fitted(B[:, 0, j]))
+        for c in range(1, k):
+            names.append(f"shift_{q.name}[{labels[c]}]")
+            columns.append(np.exp(B[:, c, j]) if q.log else B[:, c, j])
+        if spread[j]:
+            names.append(f"spread_{q.name}")
+            columns.append(tau[:, j])
+    values = np.stack(columns, axis=-1).reshape(*coords.shape[:2], len(names))
+    half = coords[coords.shape[0] // 2 :]
+    Bh, th = unpack(half.reshape(-1, half.shape[-1]))
+    theta = hierarchy.conditional(Bh, th, U, C, X, rng)  # (draws, samples, p)
+    per_sample = {
+        q.name: q.from_fitted(theta[:, :, j]).reshape(*half.shape[:2], U.shape[0])
+        for j, q in enumerate(params)
+    }
+    post = _posterior(names, values, sampler, fit, seed, started, 0)
+    return dataclasses.replace(post, per_sample=per_sample)
