@@ -265,7 +265,7 @@ def plot(res: dict, path: Path = PLOT) -> None:
 def cold_first_call(rtol, atol) -> float:
     """A solve with the similarity layer not yet cached (the first at a new load)."""
     m, problem = case()
-    start.cached_layer.cache_clear()
+    start.clear_layers()
     t0 = time.perf_counter()
     pm.solve(m, problem, T_END, T_EVAL, method="engine", rtol=rtol, atol=atol)
     return time.perf_counter() - t0

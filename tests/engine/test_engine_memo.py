@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import poromech as pm
-from poromech.engine import memo
+from poromech.engine import memo, start
 from poromech.engine.chebyshev import Chebyshev
 from poromech.engine.collocation import Collocation
 from poromech.engine.formulation import Lagrangian
@@ -66,10 +66,26 @@ def test_repeated_solves_are_identical_to_a_solve_with_the_caches_cleared():
     again = pm.solve(m, problem, 1.0, T_EVAL, **opts)
     for cache in (memo._formulation, memo._initial_edges, memo._collocation):
         cache.cache_clear()
+    start.clear_layers()
     cleared = pm.solve(m, problem, 1.0, T_EVAL, **opts)
     for name in ("t", *first.profile_names, *first.series_names):
         np.testing.assert_array_equal(getattr(again, name), getattr(first, name))
         np.testing.assert_array_equal(getattr(cleared, name), getattr(first, name))
+
+
+def test_a_runs_layers_do_not_depend_on_what_ran_before():
+    """An expert run's layers are made to its rtol, a run to a tolerance's to the tightest:
+    each is cached under its own tolerance, so a run gives the same bits whether or not the
+    other ran first."""
+    m = pm.model("nonlinear-kKC", phi0=0.6)
+    problem = pm.Consolidation(load=-0.35)
+    opts = dict(method="engine", rtol=1e-5, atol=1e-7)
+    start.clear_layers()
+    alone = pm.solve(m, problem, 1.0, T_EVAL, **opts)
+    start.clear_layers()
+    pm.solve(m, problem, 1.0, T_EVAL, method="engine", tol=1e-6)  # (the tightest layers)
+    after = pm.solve(m, problem, 1.0, T_EVAL, **opts)
+    np.testing.assert_array_equal(after.delta, alone.delta)
 
 
 @pytest.mark.parametrize(

@@ -36,6 +36,7 @@ from poromech.solving.stepping import Failure
 __all__ = [
     "INTERACTION_TOL",
     "NODE_CHOICES",
+    "clear_layers",
     "RESOLUTION",
     "Start",
     "layer",
@@ -199,6 +200,11 @@ def layer(f, v_edge: float, tol: float = SIMILARITY_TOL) -> EdgeLayer:
 #: How many edge layers :func:`layer` keeps (the least recently used go first).
 CACHED_LAYERS = 64
 _LAYERS: OrderedDict = OrderedDict()
+
+
+def clear_layers() -> None:
+    """Forget the cached edge layers (the next run at each load fits its layer anew)."""
+    _LAYERS.clear()
 
 
 def wall_layers(start, times, rtol, atol, record, problem):
