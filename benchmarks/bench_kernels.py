@@ -150,6 +150,18 @@ class _Timed(fast_radau.CompiledRadau):
         finally:
             _Timed.seconds += time.perf_counter() - t0
 
+    def land(self, targets):  # (the landings' compiled calls, timed as they are made)
+        it = super().land(targets)
+        while True:
+            t0 = time.perf_counter()
+            try:
+                item = next(it)
+            except StopIteration:
+                _Timed.seconds += time.perf_counter() - t0
+                return
+            _Timed.seconds += time.perf_counter() - t0
+            yield item
+
 
 #: The Python parts of a run timed besides the compiled intervals: (label, class, method).
 PARTS = (
