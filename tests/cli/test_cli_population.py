@@ -163,3 +163,27 @@ def test_posterior_settings_are_checked_before_the_fit(capsys, folder):
     bad.write_text(text.replace('report = "plugs"', 'report = "plugs"\nposterior = true'))
     code, out, err = run(capsys, "fit", bad)
     assert code == 2 and "fit.posterior" in err  # (not beside samples)
+
+
+def test_the_samples_as_a_csv_table_fit_as_the_tables_do(capsys, folder):
+    """The same samples as a CSV table (semicolon-delimited, units in the headers, the
+    thickness in mm): the same population as the TOML tables give."""
+    table = "sample;data;L [mm];bath\n" + "".join(
+        f"{n};{n}.csv;{L * 1e3:g};{bath}\n" for n, (_, _, L, bath) in PLUGS.items()
+    )
+    (folder / "samples.csv").write_text(table, encoding="utf-8")
+    text = RUN_FILE.replace('report = "plugs"', 'report = "table"\nsamples = "samples.csv"')
+    (folder / "table.toml").write_text(text, encoding="utf-8")
+    code, out, err = run(capsys, "fit", folder / "table.toml", "--force")
+    assert code == 0, err
+    if not (folder / "plugs.population.md").exists():  # (when this test runs alone)
+        assert run(capsys, "fit", folder / "plugs.toml")[0] == 0
+    tables = (folder / "plugs.population.md").read_text(encoding="utf-8")
+    from_csv = (folder / "table.population.md").read_text(encoding="utf-8")
+    cut = from_csv.index("| sample |")  # (the tables' rows: the same numbers)
+    assert from_csv[cut:].split("\n\n")[0] == tables[tables.index("| sample |") :].split("\n\n")[0]
+    (folder / "bad-samples.csv").write_text("sample,L [mm]\nplug1,1.1\n", encoding="utf-8")
+    bad = RUN_FILE.replace('report = "plugs"', 'samples = "bad-samples.csv"')
+    (folder / "bad-table.toml").write_text(bad, encoding="utf-8")
+    code, out, err = run(capsys, "fit", folder / "bad-table.toml")
+    assert code == 2 and "a column named 'data'" in err

@@ -26,6 +26,11 @@
     L = "1.1 mm"                    # optional: its own thickness, phi0, area
     bath = "0.15 M"                 # its level of each covariate
 
+    # or the samples as a CSV table beside the run file, a row per sample:
+    #   sample,data,L [mm],bath
+    #   plug1,plug1.csv;plug1-b.csv,1.1,0.15 M
+    samples = "samples.csv"
+
 Each data file is one experiment (:meth:`poromech.Experiment.from_csv`) of the file's
 [problem]; an entry may be a table that gives its own loading, the keys of [problem]
 replacing its own (``{ file = "creep-60.csv", load = "-60 kPa" }``), so that one file fits
@@ -40,6 +45,7 @@ import csv
 import dataclasses
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -451,8 +457,81 @@ def _posterior(c: Checker, value) -> dict | None:
     return out
 
 
+#: A samples table's header: a name and, in brackets or parentheses, its unit.
+_HEADER = re.compile(r"^\s*(?P<name>[^\[(]+?)\s*(?:[\[(](?P<unit>[^\])]*)[\])])?\s*$")
+
+
+def _sample_table(c, name, folder) -> dict | None:
+    """``fit.samples = "samples.csv"``: a CSV table beside the run file, a row per sample: its
+    name (column ``sample``), its data files (``data``, separated by ``;``), optionally its
+    ``L``, ``phi0`` and ``area`` (units in the header, as ``L [mm]``) and its levels of the
+    covariates (columns named after them). Returns the tables [fit.samples.NAME] would
+    hold, or None after noting what is wrong."""
+    name = c.inside("fit.samples", c.string("fit.samples", name, ".csv"))
+    if name is None:
+        return None
+    path = folder / name
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        c.add("fit.samples", name, f"a readable UTF-8 CSV file beside the run file ({exc})")
+        return None
+    lines = [line for line in text.splitlines() if line.strip()]
+    try:
+        dialect = csv.Sniffer().sniff(lines[0], delimiters=",;\t")
+    except (csv.Error, IndexError):
+        dialect = csv.excel
+    rows = list(csv.reader(lines, dialect))
+    if len(rows) < 2:
+        c.add("fit.samples", name, "a header line and a row per sample")
+        return None
+    heads = [_HEADER.match(h) for h in rows[0]]
+    keys = [(m["name"].strip(), (m["unit"] or "").strip()) if m else (h, "")
+            for m, h in zip(heads, rows[0], strict=True)]  # fmt: skip
+    names = [k for k, _ in keys]
+    for need in ("sample", "data"):
+        if need not in names:
+            c.add("fit.samples", name, f"a column named {need!r} (found {', '.join(names)})")
+            return None
+    out = {}
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != len(keys):
+            c.add(f"fit.samples ({name}, line {i})", row, f"{len(keys)} cells, as the header")
+            continue
+        entry, sample = {}, None
+        for (key, unit), cell in zip(keys, row, strict=True):
+            cell = cell.strip()
+            if key == "sample":
+                sample = cell
+            elif key == "data":
+                entry["data"] = [f.strip() for f in cell.split(";") if f.strip()]
+            elif key in ("L", "phi0", "area"):
+                entry[key] = f"{cell} {unit}" if unit else _number(cell)
+            else:
+                entry[key] = cell
+        if not sample:
+            c.add(f"fit.samples ({name}, line {i})", row, "the sample's name")
+        elif sample in out:
+            c.add(f"fit.samples ({name}, line {i})", sample, "a name no other row has")
+        else:
+            out[sample] = entry
+    return out
+
+
+def _number(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text  # (refused by the check of the key, naming it)
+
+
 def _samples(c, value, folder, problem, problem_section, observed, the_model, covariates):
-    """The samples of ``[fit.samples.NAME]`` tables: their data read, materials checked."""
+    """The samples of ``[fit.samples.NAME]`` tables (or of a CSV table of them,
+    :func:`_sample_table`): their data read, materials checked."""
+    if isinstance(value, str):
+        value = _sample_table(c, value, folder)
+        if value is None:
+            return ()
     if not isinstance(value, dict) or not value:
         c.add("fit.samples", value, "expected a table of samples: [fit.samples.NAME] with data")
         return ()

@@ -174,7 +174,9 @@ inputs = "study.inputs.toml"    # the resolved inputs
 #   covariates = ["bath"]       # optional: sample keys that shift the population
 #   pooling = { M = "partial", k0 = "shared" }   # or "per-sample"; default partial
 #   samples = { plug1 = { data = ["plug1.csv"], L = "1.1 mm", bath = "0.15 M" } }
-#                               # or a table [fit.samples.plug1] for each sample
+#                               # or a table [fit.samples.plug1] for each sample, or
+#                               # "samples.csv": a row per sample, columns sample,
+#                               # data (files split by ;), "L [mm]", phi0, area, bath
 """
 
 
