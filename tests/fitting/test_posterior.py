@@ -29,7 +29,7 @@ def permeation(points: int = 8, noise: float = 0.002, seed: int = 1) -> pm.Exper
 @pytest.mark.slow
 def test_the_posterior_agrees_with_the_fisher_interval_where_nearly_linear():
     post = pm.sample_posterior(
-        "nonlinear-kKC", permeation(), FREE, material=TRUE.replace(M=80e3), walkers=32,
+        "nonlinear-kKC", permeation(points=5), FREE, material=TRUE.replace(M=80e3), walkers=32,
         steps=2000, seed=0,
     )  # fmt: skip
     fit = post.fit
