@@ -182,8 +182,14 @@ def test_the_samples_as_a_csv_table_fit_as_the_tables_do(capsys, folder):
     from_csv = (folder / "table.population.md").read_text(encoding="utf-8")
     cut = from_csv.index("| sample |")  # (the tables' rows: the same numbers)
     assert from_csv[cut:].split("\n\n")[0] == tables[tables.index("| sample |") :].split("\n\n")[0]
-    (folder / "bad-samples.csv").write_text("sample,L [mm]\nplug1,1.1\n", encoding="utf-8")
     bad = RUN_FILE.replace('report = "plugs"', 'samples = "bad-samples.csv"')
     (folder / "bad-table.toml").write_text(bad, encoding="utf-8")
-    code, out, err = run(capsys, "fit", folder / "bad-table.toml")
-    assert code == 2 and "a column named 'data'" in err
+    for table, message in (
+        ("sample,L [mm]\nplug1,1.1\n", "a column named 'data'"),
+        ("sample,data,L [mm],L [m]\nplug1,plug1.csv,1.1,0.001\n", "given twice: L"),
+        ("sample,data,bath\nplug1,plug1.csv,\nplug2,plug2.csv,a\n", "a level of bath"),
+        ("sample;data\n\nplug1;plug1.csv;plug2.csv\n", "line 3"),
+    ):
+        (folder / "bad-samples.csv").write_text(table, encoding="utf-8")
+        code, out, err = run(capsys, "fit", folder / "bad-table.toml")
+        assert code == 2 and message in err, (table, err)

@@ -231,25 +231,35 @@ def test_a_failed_integration_is_the_same_failure(numba):
 
 def test_ctrl_c_between_the_compiled_calls_keeps_what_was_computed(numba, monkeypatch):
     """The landings run in compiled calls of at most LAND_STEPS steps: an interrupt between
-    two keeps the outputs landed on before it."""
+    two keeps the outputs landed on before it, as the whole run has them."""
     from poromech.engine import compiled
 
-    calls = {"n": 0}
+    m = pm.model("nonlinear-k0", phi0=0.5)
+    problem = pm.Consolidation(-0.5)
+    whole = pm.solve(m, problem, 1.0, T_EVAL, method="engine", rtol=1e-6)
     advance, start, land = compiled.functions()
+    calls = {"n": 0, "after": 3}
 
     def interrupt_late(*args):
         calls["n"] += 1
-        if calls["n"] > 3:
+        if calls["n"] > calls["after"]:
             raise KeyboardInterrupt
         return land(*args)
 
     monkeypatch.setattr(fast_radau, "LAND_STEPS", 1)  # (a call per interval here)
     monkeypatch.setattr(compiled, "functions", lambda: (advance, start, interrupt_late))
-    m = pm.model("nonlinear-k0", phi0=0.5)
-    with pytest.raises(KeyboardInterrupt) as info:
-        pm.solve(m, pm.Consolidation(-0.5), 1.0, T_EVAL, method="engine", rtol=1e-6)
-    partial = info.value.partial
-    assert not partial.success and 0 < partial.t.size < len(T_EVAL)
+    kept = {}
+    for after in (0, 3):
+        calls.update(n=0, after=after)
+        with pytest.raises(KeyboardInterrupt) as info:
+            pm.solve(m, problem, 1.0, T_EVAL, method="engine", rtol=1e-6)
+        partial = info.value.partial
+        n = kept[after] = partial.t.size
+        assert not partial.success and n < len(T_EVAL)
+        np.testing.assert_array_equal(partial.t, whole.t[:n])
+        # (the same states; their fields made in a batch of another size: to rounding)
+        np.testing.assert_allclose(partial.delta, whole.delta[:n], rtol=1e-13)
+    assert kept[3] > kept[0]  # the three calls' outputs, beyond the early layers' alone
 
 
 # --- the LU factorisations -------------------------------------------------------------------

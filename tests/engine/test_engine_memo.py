@@ -77,8 +77,8 @@ def test_a_runs_layers_do_not_depend_on_what_ran_before():
     """An expert run's layers are made to its rtol, a run to a tolerance's to the tightest:
     each is cached under its own tolerance, so a run gives the same bits whether or not the
     other ran first."""
-    m = pm.model("nonlinear-kKC", phi0=0.6)
-    problem = pm.Consolidation(load=-0.35)
+    m = pm.model("nonlinear-kKC", phi0=0.5)
+    problem = pm.Consolidation(load=-0.5)  # (its layer differs at 1e-8 and 1e-11: 2e-9)
     opts = dict(method="engine", rtol=1e-5, atol=1e-7)
     start.clear_layers()
     alone = pm.solve(m, problem, 1.0, T_EVAL, **opts)
@@ -86,6 +86,8 @@ def test_a_runs_layers_do_not_depend_on_what_ran_before():
     pm.solve(m, problem, 1.0, T_EVAL, method="engine", tol=1e-6)  # (the tightest layers)
     after = pm.solve(m, problem, 1.0, T_EVAL, **opts)
     np.testing.assert_array_equal(after.delta, alone.delta)
+    loose = start.layer(memo.formulation(m, True), 0.9, 1e-8)  # (the key holds the tolerance)
+    assert start.layer(memo.formulation(m, True), 0.9, 1e-11) is not loose
 
 
 @pytest.mark.parametrize(

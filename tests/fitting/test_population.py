@@ -126,6 +126,21 @@ def test_a_samples_draws_given_the_population_are_the_conjugate_normal():
         assert d[:, s, 0].var() == pytest.approx(var, rel=0.05)
     held = hierarchy.conditional(B[:3], np.zeros((3, 1)), U, C, np.ones((2, 1)), rng)
     assert np.all(held == 2.0)
+    # two correlated parameters, the second held at its mean m1: the first is the conjugate
+    # normal of its estimate corrected for the second's, u0 - C01/C11 (u1 - m1), with the
+    # conditional variance 1/Ci00
+    C2 = np.array([[[0.04, 0.03], [0.03, 0.09]]])
+    U2 = np.array([[1.0, 0.5]])
+    B2 = np.tile(np.array([[0.8, 0.2]]), (40000, 1, 1))
+    tau2 = np.tile(np.array([0.3, 0.0]), (40000, 1))
+    d2 = hierarchy.conditional(B2, tau2, U2, C2, np.ones((1, 1)), rng)
+    u_t = 1.0 - 0.03 / 0.09 * (0.5 - 0.2)
+    c_t = 1.0 / np.linalg.inv(C2[0])[0, 0]
+    var = 1 / (1 / c_t + 1 / 0.09)
+    mean = var * (u_t / c_t + 0.8 / 0.09)
+    assert np.all(d2[:, 0, 1] == 0.2)
+    assert d2[:, 0, 0].mean() == pytest.approx(mean, abs=4 * np.sqrt(var / 40000))
+    assert d2[:, 0, 0].var() == pytest.approx(var, rel=0.05)
     # the likelihood of many (B, tau) at once is the stacked one's, less its REML term
     X = np.ones((2, 1))
     ll = hierarchy.log_likelihood(B[:1], tau[:1], U, C, X)[0]

@@ -102,6 +102,7 @@ def test_a_prior_with_units_moves_the_posterior():
         (dict(priors={"M": pm.Normal("40 m", "1 m")}), "the prior of M"),
         (dict(seed=None), "seed must be"),
         (dict(seed=-1), "seed must be"),
+        (dict(client="localhost"), "client must be"),
     ],
 )
 def test_bad_input_is_refused(kwargs, match, monkeypatch):

@@ -476,12 +476,12 @@ def _sample_table(c, name, folder) -> dict | None:
     except (OSError, UnicodeDecodeError) as exc:
         c.add("fit.samples", name, f"a readable UTF-8 CSV file beside the run file ({exc})")
         return None
-    lines = [line for line in text.splitlines() if line.strip()]
+    numbered = [(i, line) for i, line in enumerate(text.splitlines(), start=1) if line.strip()]
     try:
-        dialect = csv.Sniffer().sniff(lines[0], delimiters=",;\t")
+        dialect = csv.Sniffer().sniff(numbered[0][1], delimiters=",;\t")
     except (csv.Error, IndexError):
         dialect = csv.excel
-    rows = list(csv.reader(lines, dialect))
+    rows = list(csv.reader([line for _, line in numbered], dialect))
     if len(rows) < 2:
         c.add("fit.samples", name, "a header line and a row per sample")
         return None
@@ -489,14 +489,20 @@ def _sample_table(c, name, folder) -> dict | None:
     keys = [(m["name"].strip(), (m["unit"] or "").strip()) if m else (h, "")
             for m, h in zip(heads, rows[0], strict=True)]  # fmt: skip
     names = [k for k, _ in keys]
+    twice = sorted({k for k in names if names.count(k) > 1})
+    if twice:
+        c.add("fit.samples", name, f"each column once (given twice: {', '.join(twice)})")
+        return None
     for need in ("sample", "data"):
         if need not in names:
             c.add("fit.samples", name, f"a column named {need!r} (found {', '.join(names)})")
             return None
     out = {}
-    for i, row in enumerate(rows[1:], start=2):
+    for (line, _), row in zip(numbered[1:], rows[1:], strict=True):
+        where = f"fit.samples ({name}, line {line})"
         if len(row) != len(keys):
-            c.add(f"fit.samples ({name}, line {i})", row, f"{len(keys)} cells, as the header")
+            quote = 'quote a cell that holds the delimiter: "a.csv;b.csv" in a ; table'
+            c.add(where, row, f"{len(keys)} cells, as the header ({quote})")
             continue
         entry, sample = {}, None
         for (key, unit), cell in zip(keys, row, strict=True):
@@ -505,14 +511,18 @@ def _sample_table(c, name, folder) -> dict | None:
                 sample = cell
             elif key == "data":
                 entry["data"] = [f.strip() for f in cell.split(";") if f.strip()]
+            elif not cell:  # an empty material cell: the run file's [material] value
+                if key not in ("L", "phi0", "area"):
+                    c.add(where, row, f"a level of {key} (an empty cell)")
             elif key in ("L", "phi0", "area"):
-                entry[key] = f"{cell} {unit}" if unit else _number(cell)
+                shown = unit if unit not in ("", "-", "1") else ""
+                entry[key] = f"{cell} {shown}" if shown else _number(cell)
             else:
-                entry[key] = cell
+                entry[key] = f"{cell} {unit}" if unit else cell
         if not sample:
-            c.add(f"fit.samples ({name}, line {i})", row, "the sample's name")
+            c.add(where, row, "the sample's name")
         elif sample in out:
-            c.add(f"fit.samples ({name}, line {i})", sample, "a name no other row has")
+            c.add(where, sample, "a name no other row has")
         else:
             out[sample] = entry
     return out

@@ -212,7 +212,8 @@ def _march(system, u, t_a, t_b, outs, record, rtol, atol, kind, bar=None):
     h = None
     try:
         done = 0
-        if outs is not None and bar is None:  # the compiled integrator lands on them all at once
+        # the compiled integrator lands on them all at once (where it applies)
+        if outs is not None and bar is None and kind == "numpy" and fast_radau.usable(system):
             integrator = _integrator(kind, system, t_a, u, targets[0], rtol, atol, h, True)
             if hasattr(integrator, "land"):
                 for target, state in integrator.land(targets):

@@ -42,8 +42,9 @@ INTS = ("nfev", "njev", "nlu", "current_jac", "lu_valid", "has_sol", "steps")
 #: imposed pressure drop or flux.
 KINDS = ("values", "wall flux")
 
-#: The most steps one compiled call of :meth:`CompiledRadau.land` takes (it returns at the
-#: end of that interval): between calls the interpreter sees an interrupt (Ctrl-C).
+#: One compiled call of :meth:`CompiledRadau.land` returns at the end of the first interval
+#: by which it has taken this many steps (an interval is not cut): between calls the
+#: interpreter sees an interrupt (Ctrl-C).
 LAND_STEPS = 200
 
 _F = {name: i for i, name in enumerate(FLOATS)}

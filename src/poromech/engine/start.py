@@ -18,6 +18,7 @@ is the similarity solution of the jump from the edge's value before the step, wh
 from __future__ import annotations
 
 import math
+import threading
 from collections import OrderedDict
 from functools import lru_cache
 
@@ -185,26 +186,30 @@ def layer(f, v_edge: float, tol: float = SIMILARITY_TOL) -> EdgeLayer:
         hash(key)
     except TypeError:  # a user law that cannot be hashed: no cache
         return EdgeLayer(f, v_edge, tol)
-    found = _LAYERS.get(key)
-    if found is not None:
-        _LAYERS.move_to_end(key)
-        return found
+    with _LOCK:  # (solves on threads share the cache)
+        found = _LAYERS.get(key)
+        if found is not None:
+            _LAYERS.move_to_end(key)
+            return found
     made = EdgeLayer(f, v_edge, tol)
-    _LAYERS[key] = made
-    _LAYERS.move_to_end(key)
-    while len(_LAYERS) > CACHED_LAYERS:
-        _LAYERS.popitem(last=False)
+    with _LOCK:
+        _LAYERS[key] = made
+        _LAYERS.move_to_end(key)
+        while len(_LAYERS) > CACHED_LAYERS:
+            _LAYERS.popitem(last=False)
     return made
 
 
 #: How many edge layers :func:`layer` keeps (the least recently used go first).
 CACHED_LAYERS = 64
 _LAYERS: OrderedDict = OrderedDict()
+_LOCK = threading.Lock()
 
 
 def clear_layers() -> None:
     """Forget the cached edge layers (the next run at each load fits its layer anew)."""
-    _LAYERS.clear()
+    with _LOCK:
+        _LAYERS.clear()
 
 
 def wall_layers(start, times, rtol, atol, record, problem):

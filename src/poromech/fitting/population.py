@@ -31,12 +31,14 @@ where its own data put it. Each sample's fits are independent of the others': wi
 
 from __future__ import annotations
 
+import contextlib
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from poromech.batch import connected
 from poromech.fitting import hierarchy
 from poromech.fitting.experiment import Experiment
 from poromech.fitting.fitter import (
@@ -240,23 +242,25 @@ def fit_population(
     tasks = [
         (n, m, e, free, bounds, options) for n, m, e in zip(names, models, experiments, strict=True)
     ]
-    independent = dict(zip(names, _map(client, _independent, tasks), strict=True))
-    params = independent[names[0]].parameters
-    pooled = [j for j, p in enumerate(params) if pools[p.name] != "per-sample"]
-    U = np.array([[independent[n].coordinates[j] for j in pooled] for n in names])
-    C = np.array([independent[n].fitted_covariance[np.ix_(pooled, pooled)] for n in names])
-    spread = [pools[params[j].name] == "partial" for j in pooled]
-    hyper = hierarchy.estimate(U, C, X, spread) if pooled else None
-    population = _population(params, pooled, pools, hyper, labels, groups)
-    tasks = []
-    for s, n in enumerate(names):
-        mean = np.full(len(params), np.nan)
-        width = np.full(len(params), np.inf)
-        if hyper is not None:
-            mean[pooled] = hyper.mean(X[s])
-            width[pooled] = _prior_width(hyper, X[s])
-        tasks.append((n, independent[n], params, mean, width, bounds, options))
-    shrunk = dict(zip(names, _map(client, _shrunk, tasks), strict=True))
+    with contextlib.ExitStack() as stack:  # (one cluster for both stages)
+        dask = None if client is None else stack.enter_context(connected(client))
+        independent = dict(zip(names, _map(dask, _independent, tasks), strict=True))
+        params = independent[names[0]].parameters
+        pooled = [j for j, p in enumerate(params) if pools[p.name] != "per-sample"]
+        U = np.array([[independent[n].coordinates[j] for j in pooled] for n in names])
+        C = np.array([independent[n].fitted_covariance[np.ix_(pooled, pooled)] for n in names])
+        spread = [pools[params[j].name] == "partial" for j in pooled]
+        hyper = hierarchy.estimate(U, C, X, spread) if pooled else None
+        population = _population(params, pooled, pools, hyper, labels, groups)
+        tasks = []
+        for s, n in enumerate(names):
+            mean = np.full(len(params), np.nan)
+            width = np.full(len(params), np.inf)
+            if hyper is not None:
+                mean[pooled] = hyper.mean(X[s])
+                width[pooled] = _prior_width(hyper, X[s])
+            tasks.append((n, independent[n], params, mean, width, bounds, options))
+        shrunk = dict(zip(names, _map(dask, _shrunk, tasks), strict=True))
     nsolves = sum(r.nsolves for r in (*independent.values(), *shrunk.values()))
     return PopulationFit(
         population=population,
@@ -358,13 +362,11 @@ def _design(covariates, names):
     return groups, np.column_stack(columns), labels
 
 
-def _map(client, function, tasks):
-    if client is None:
+def _map(dask, function, tasks):
+    """``function`` over ``tasks``, here or as one task each on a Dask client."""
+    if dask is None:
         return [function(t) for t in tasks]
-    from poromech.batch import connected
-
-    with connected(client) as dask:
-        return dask.gather(dask.map(function, tasks, pure=False))
+    return dask.gather(dask.map(function, tasks, pure=False))
 
 
 def _independent(task) -> FitResult:

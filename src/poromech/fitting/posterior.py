@@ -338,6 +338,8 @@ def sample_posterior(
         ) from exc
     from poromech.fitting.population import PopulationFit
 
+    if client is not None:
+        _check_client(client)
     if isinstance(model, PopulationFit):
         given = {"experiments": experiments, "free": free, "material": material,
                  "priors": priors, "bounds": bounds, "solver": solver, "client": client,
@@ -347,6 +349,11 @@ def sample_posterior(
             raise ValueError(
                 f"the posterior of a population takes no {', '.join(extra)}: its samples' "
                 "fits and the population's model give them"
+            )
+        if model.inputs is None or not len(model.inputs["params"]):
+            raise ValueError(
+                "the population has no pooled parameter (every one per-sample): its "
+                "posterior is each sample's own, pm.sample_posterior of its experiments"
             )
         check_settings(_population_dims(model), walkers, steps, seed)
         return _population_posterior(emcee, model, walkers, steps, seed, progress, started)
@@ -519,6 +526,19 @@ def _posterior(free, values, sampler, start, seed, started, solves) -> Posterior
         time=time.perf_counter() - started,
         nsolves=solves,
     )
+
+
+def _check_client(client) -> None:
+    """A ValueError for a ``client=`` that :func:`poromech.batch.connected` would refuse,
+    before any work."""
+    ok = (isinstance(client, str) and (client == "local" or "://" in client)) or (
+        hasattr(client, "map") and hasattr(client, "gather")
+    )
+    if not ok:
+        raise ValueError(
+            f'client must be a dask.distributed.Client, a scheduler\'s address or "local", '
+            f"got {client!r}"
+        )
 
 
 def _population_dims(fit) -> int:
