@@ -31,7 +31,7 @@ from poromech.results.solution import Solution
 from poromech.solving.options import resolve
 from poromech.solving.stepping import SolverError
 
-__all__ = ["BatchSolution", "connected", "solve_batch"]
+__all__ = ["BatchSolution", "check_client", "connected", "solve_batch"]
 
 #: How long connecting to a Dask scheduler given by its address may take [s].
 CONNECT_TIMEOUT = 30.0
@@ -225,6 +225,21 @@ def solve_batch(
     return _collect(outcomes, times)
 
 
+def check_client(client) -> None:
+    """A ValueError for a ``client=`` that :func:`connected` cannot use: not a Dask client
+    (something with ``map`` and ``gather``), a scheduler's address (``"tcp://host:8786"``)
+    or ``"local"``. Checked before any work."""
+    if isinstance(client, str):
+        ok = client == "local" or "://" in client
+    else:
+        ok = hasattr(client, "map") and hasattr(client, "gather")
+    if not ok:
+        raise ValueError(
+            f"client must be a dask.distributed.Client, a scheduler's address such as "
+            f'"tcp://host:8786" or "local", got {client!r}'
+        )
+
+
 @contextlib.contextmanager
 def connected(client):
     """The Dask client of a ``client=`` argument, for the length of a call.
@@ -240,12 +255,8 @@ def connected(client):
         For another value. ImportError without dask.distributed (``poromech[dask]``);
         OSError for an address that cannot be reached.
     """
+    check_client(client)
     if not isinstance(client, str):
-        if not hasattr(client, "map") or not hasattr(client, "gather"):
-            raise ValueError(
-                f'client must be a dask.distributed.Client, a scheduler\'s address or "local", '
-                f"got {client!r}"
-            )
         yield client
         return
     try:
@@ -259,11 +270,6 @@ def connected(client):
             with distributed.Client(cluster) as own:
                 yield own
         return
-    if "://" not in client:
-        raise ValueError(
-            f'client must be a Dask client, a scheduler\'s address such as "tcp://host:8786" '
-            f'or "local", got {client!r}'
-        )
     try:
         own = distributed.Client(client, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError) as exc:

@@ -13,7 +13,7 @@ import pytest
 
 import poromech as pm
 from poromech import config
-from poromech.config import RunFileError, fits
+from poromech.config import RunFileError, data, fits
 
 TRUE = pm.Material(phi0=0.8, M=50e3, poisson=0.25, k0=1e-14, mu=1e-3, L=1.2e-3)
 START = TRUE.replace(M=100e3, k0=2e-14)
@@ -252,7 +252,7 @@ def test_every_mistake_at_once_and_the_data_checked_by_run_too(folder):
 
 
 def test_a_data_file_is_read_only_below_its_size_limit(folder, monkeypatch):
-    monkeypatch.setattr(fits, "MAX_DATA_BYTES", 100)
+    monkeypatch.setattr(data, "MAX_DATA_BYTES", 100)
     with pytest.raises(RunFileError, match=r"bytes, more than a fit reads \(100 bytes"):
         load(folder, 'data = ["perm.csv"]\nfree = ["M"]\n')
     assert math.isfinite(fits.FIT_SOLVER["rtol"])

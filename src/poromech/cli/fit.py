@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from poromech import config, units
-from poromech.config.fits import CRITERIA, SEARCHES, DataFile, Fit, read_experiment
+from poromech.config.data import DataFile, read_experiment
+from poromech.config.fits import CRITERIA, SEARCHES, Fit
 from poromech.finite_volume import MAX_CELLS
 from poromech.fitting import FIT_SOLVER, OBSERVABLES
 from poromech.fitting.parameters import MATERIAL_RANGES, free_parameters, model_parameters

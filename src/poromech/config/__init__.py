@@ -38,16 +38,14 @@ A load is a constant (a number in SI units or a string with units), a ramp
 both are held at their last value afterwards.
 """
 
+from .fit_run import FitRun, execute_fit, fit_outputs
 from .fits import DataFile, Fit, read_experiment
 from .schema import Issue, RunFileError
 from .sections import OutputTimes
 from .study import (
-    FitRun,
     Study,
     dumps,
     execute,
-    execute_fit,
-    fit_outputs,
     from_dict,
     load,
     loads,

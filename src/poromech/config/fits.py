@@ -41,11 +41,9 @@ value that is not a number is reported with the others, by its key (``fit.data[1
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import math
 import os
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -57,8 +55,9 @@ from poromech.fitting.parameters import MATERIAL_RANGES, model_parameters
 from poromech.models import MODELS, model
 from poromech.solving.options import ALIASES, METHODS, canonical
 
-from .schema import MISSING, PROBLEM_KEYS, Checker, problem_table, with_unit
-from .sections import read_problem
+from .data import DataFile, read_data, read_experiment
+from .samples import Sample, read_covariates, read_pooling, read_posterior, read_samples
+from .schema import MISSING, Checker, problem_table, with_unit
 
 __all__ = [
     "DataFile",
@@ -89,62 +88,8 @@ FIT_KEYS = (
     "covariates",
     "posterior",
 )
-#: A sample's keys in ``[fit.samples.NAME]``: its data, its own material, its covariates'
-#: levels (the names of ``fit.covariates``).
-SAMPLE_KEYS = ("data", "L", "phi0", "area")
-#: ``fit.posterior``'s keys and their defaults (:func:`poromech.sample_posterior`).
-POSTERIOR_KEYS = {"walkers": 32, "steps": 2000, "seed": 0}
-#: The keys of a data entry given as a table: its file, its measured column, its loading.
-DATA_KEYS = ("file", "observed", *PROBLEM_KEYS)
 CRITERIA = ("aic", "bic")
 SEARCHES = ("multistart", "differential-evolution")
-#: The largest data file read [bytes]: far more points than a fit can use (a few thousand
-#: suffice), checked before the file is read.
-MAX_DATA_BYTES = 50_000_000
-#: The keys of a loading that exclude each other: an entry that gives one drops the other
-#: from the [problem] it starts from.
-EXCLUSIVE = {"load": "displacement", "displacement": "load", "flux": "pressure_drop"}
-EXCLUSIVE["pressure_drop"] = "flux"
-
-
-@dataclass(frozen=True)
-class DataFile:
-    """One data file of a fit: its name, the test's problem and what it measured.
-
-    Attributes
-    ----------
-    file : str
-        As written (in a run file: relative to its folder).
-    problem : Consolidation, FluidDriven or Protocol
-        The loading of the test: the [problem], or the entry's own.
-    observed : str or None
-        The measured column, where the file has several.
-    own : bool
-        Whether the entry gives its own loading (then written back as a table).
-    path : Path
-        Where it was read from (not compared).
-    experiment : Experiment
-        The data read (not compared).
-    """
-
-    file: str
-    problem: Any
-    observed: str | None = None
-    own: bool = False
-    path: Path = field(default=None, compare=False, repr=False)
-    experiment: Experiment = field(default=None, compare=False, repr=False)
-
-
-@dataclass(frozen=True)
-class Sample:
-    """One sample of a population fit (``[fit.samples.NAME]``): its tests, its material
-    (the [material] with the sample's own thickness, porosity and area) and its covariates'
-    levels."""
-
-    name: str
-    data: tuple[DataFile, ...]
-    material: Any
-    levels: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -263,48 +208,6 @@ class Fit:
         return ranking.best, ranking
 
 
-def read_experiment(
-    path: Path,
-    problem,
-    observed: str | None = None,
-    name: str = "",
-    choose: str = 'fit.observed = "NAME"',
-    area: float | None = None,
-) -> Experiment:
-    """One test from a CSV file (:meth:`poromech.Experiment.from_csv`), its size checked
-    before it is read; every failure a ValueError of one line naming the file.
-
-    ``name`` is how the file is named in messages (default: ``path``); ``choose`` how the
-    message for a file of several measured columns says to choose one; ``area`` the
-    sample's cross-section, to read forces and flow rates.
-    """
-    shown = name or str(path)
-    try:
-        size = path.stat().st_size
-    except FileNotFoundError:
-        raise ValueError(f"{shown}: no such file") from None
-    except OSError as exc:
-        raise ValueError(f"{shown}: cannot be read: {exc.strerror or exc}") from None
-    if not path.is_file():
-        raise ValueError(f"{shown}: not a file")
-    if size > MAX_DATA_BYTES:
-        raise ValueError(
-            f"{shown}: {size} bytes, more than a fit reads ({MAX_DATA_BYTES} bytes; a few "
-            "thousand points suffice)"
-        )
-    try:
-        return Experiment.from_csv(path, problem, observed=observed, area=area)
-    except UnicodeDecodeError:
-        raise ValueError(f"{shown}: cannot be read: not UTF-8 text") from None
-    except csv.Error as exc:
-        raise ValueError(f"{shown}: not a CSV file: {exc}") from None
-    except OSError as exc:
-        raise ValueError(f"{shown}: cannot be read: {exc.strerror or exc}") from None
-    except ValueError as exc:
-        text = " ".join(str(exc).split()).replace("pass observed=NAME", f"give {choose}")
-        raise ValueError(text if text.startswith(str(path)) else f"{shown}: {text}") from None
-
-
 # --- reading -----------------------------------------------------------------------------------
 
 
@@ -367,9 +270,9 @@ def read_fit(
     rtol = c.number("fit.rtol", t.get("rtol", FIT_SOLVER["rtol"]), "dimensionless", "in (0, 0.1]",
                     lambda v: 0 < v <= 0.1)  # fmt: skip
     report = c.inside("fit.report", c.string("fit.report", t.get("report", stem)))
-    covariates = _covariates(c, t.get("covariates", MISSING))
-    pooling = _pooling(c, t.get("pooling", MISSING), free or ())
-    posterior = _posterior(c, t.get("posterior", MISSING))
+    covariates = read_covariates(c, t.get("covariates", MISSING))
+    pooling = read_pooling(c, t.get("pooling", MISSING), free or ())
+    posterior = read_posterior(c, t.get("posterior", MISSING))
     samples, data = (), ()
     if posterior is not None and free and None not in posterior.values():
         from poromech.fitting.posterior import check_settings
@@ -384,10 +287,10 @@ def read_fit(
                 c.add(f"fit.{key}", t[key], "no such key beside fit.samples: a population "
                       "fit fits the [model] alone, by least squares with Fisher intervals, "
                       "to each sample's own data")  # fmt: skip
-        samples = _samples(c, t["samples"], folder, problem, problem_section, observed,
+        samples = read_samples(c, t["samples"], folder, problem, problem_section, observed,
                            the_model, covariates or ())  # fmt: skip
     else:
-        data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed,
+        data = read_data(c, t.get("data", MISSING), folder, problem, problem_section, observed,
                      the_model)  # fmt: skip
     if len(c.issues) > before:
         return None
@@ -409,172 +312,6 @@ def read_fit(
         covariates=covariates or (),
         posterior=posterior,
     )
-
-
-def _covariates(c: Checker, value) -> tuple[str, ...] | None:
-    if value is MISSING:
-        return ()
-    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
-        c.add("fit.covariates", value, 'expected a list of the samples\' keys, e.g. ["bath"]')
-        return None
-    return tuple(value)
-
-
-def _pooling(c: Checker, value, free) -> dict | None:
-    from poromech.fitting.population import POOLINGS
-
-    if value is MISSING:
-        return {}
-    if isinstance(value, str):
-        value = {name: value for name in free}
-    if not isinstance(value, dict):
-        c.add("fit.pooling", value, f"expected one of {', '.join(POOLINGS)} or a table of them")
-        return None
-    out = {}
-    for name, kind in value.items():
-        if name not in free:
-            c.add(f"fit.pooling.{name}", kind, f"a free parameter ({', '.join(free)})")
-            continue
-        choice = c.choice(f"fit.pooling.{name}", kind, POOLINGS)
-        if choice is not None:
-            out[name] = choice
-    return out
-
-
-def _posterior(c: Checker, value) -> dict | None:
-    if value is MISSING or value is False:
-        return None
-    if value is True:
-        return dict(POSTERIOR_KEYS)
-    if not isinstance(value, dict):
-        c.add("fit.posterior", value, "expected true or a table of walkers, steps and seed")
-        return None
-    t = c.table("fit.posterior", value, tuple(POSTERIOR_KEYS))
-    out = dict(POSTERIOR_KEYS)
-    for key, lo in (("walkers", 4), ("steps", 20), ("seed", 0)):
-        if key in t:
-            out[key] = c.integer(f"fit.posterior.{key}", t[key], lo)
-    return out
-
-
-#: A samples table's header: a name and, in brackets or parentheses, its unit.
-_HEADER = re.compile(r"^\s*(?P<name>[^\[(]+?)\s*(?:[\[(](?P<unit>[^\])]*)[\])])?\s*$")
-
-
-def _sample_table(c, name, folder) -> dict | None:
-    """``fit.samples = "samples.csv"``: a CSV table beside the run file, a row per sample: its
-    name (column ``sample``), its data files (``data``, separated by ``;``), optionally its
-    ``L``, ``phi0`` and ``area`` (units in the header, as ``L [mm]``) and its levels of the
-    covariates (columns named after them). Returns the tables [fit.samples.NAME] would
-    hold, or None after noting what is wrong."""
-    name = c.inside("fit.samples", c.string("fit.samples", name, ".csv"))
-    if name is None:
-        return None
-    path = folder / name
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as exc:
-        c.add("fit.samples", name, f"a readable UTF-8 CSV file beside the run file ({exc})")
-        return None
-    numbered = [(i, line) for i, line in enumerate(text.splitlines(), start=1) if line.strip()]
-    try:
-        dialect = csv.Sniffer().sniff(numbered[0][1], delimiters=",;\t")
-    except (csv.Error, IndexError):
-        dialect = csv.excel
-    rows = list(csv.reader([line for _, line in numbered], dialect))
-    if len(rows) < 2:
-        c.add("fit.samples", name, "a header line and a row per sample")
-        return None
-    heads = [_HEADER.match(h) for h in rows[0]]
-    keys = [(m["name"].strip(), (m["unit"] or "").strip()) if m else (h, "")
-            for m, h in zip(heads, rows[0], strict=True)]  # fmt: skip
-    names = [k for k, _ in keys]
-    twice = sorted({k for k in names if names.count(k) > 1})
-    if twice:
-        c.add("fit.samples", name, f"each column once (given twice: {', '.join(twice)})")
-        return None
-    for need in ("sample", "data"):
-        if need not in names:
-            c.add("fit.samples", name, f"a column named {need!r} (found {', '.join(names)})")
-            return None
-    out = {}
-    for (line, _), row in zip(numbered[1:], rows[1:], strict=True):
-        where = f"fit.samples ({name}, line {line})"
-        if len(row) != len(keys):
-            quote = 'quote a cell that holds the delimiter: "a.csv;b.csv" in a ; table'
-            c.add(where, row, f"{len(keys)} cells, as the header ({quote})")
-            continue
-        entry, sample = {}, None
-        for (key, unit), cell in zip(keys, row, strict=True):
-            cell = cell.strip()
-            if key == "sample":
-                sample = cell
-            elif key == "data":
-                entry["data"] = [f.strip() for f in cell.split(";") if f.strip()]
-            elif not cell:  # an empty material cell: the run file's [material] value
-                if key not in ("L", "phi0", "area"):
-                    c.add(where, row, f"a level of {key} (an empty cell)")
-            elif key in ("L", "phi0", "area"):
-                shown = unit if unit not in ("", "-", "1") else ""
-                entry[key] = f"{cell} {shown}" if shown else _number(cell)
-            else:
-                entry[key] = f"{cell} {unit}" if unit else cell
-        if not sample:
-            c.add(where, row, "the sample's name")
-        elif sample in out:
-            c.add(where, sample, "a name no other row has")
-        else:
-            out[sample] = entry
-    return out
-
-
-def _number(text: str):
-    try:
-        return float(text)
-    except ValueError:
-        return text  # (refused by the check of the key, naming it)
-
-
-def _samples(c, value, folder, problem, problem_section, observed, the_model, covariates):
-    """The samples of ``[fit.samples.NAME]`` tables (or of a CSV table of them,
-    :func:`_sample_table`): their data read, materials checked."""
-    if isinstance(value, str):
-        value = _sample_table(c, value, folder)
-        if value is None:
-            return ()
-    if not isinstance(value, dict) or not value:
-        c.add("fit.samples", value, "expected a table of samples: [fit.samples.NAME] with data")
-        return ()
-    out = []
-    base = None if the_model is None else the_model.material
-    for name, entry in value.items():
-        key = f"fit.samples.{name}"
-        t = c.table(key, entry, (*SAMPLE_KEYS, *covariates))
-        if not isinstance(entry, dict):
-            c.add(key, entry, "expected a table with the sample's data")
-            continue
-        own = {}
-        for k, unit in (("L", "m"), ("phi0", "dimensionless"), ("area", "m^2")):
-            if k in t:
-                own[k] = c.number(f"{key}.{k}", t[k], unit)
-        levels = {}
-        for k in covariates:
-            if k not in t:
-                c.add(f"{key}.{k}", MISSING, f"the sample's level of the covariate {k}")
-            else:
-                levels[k] = str(t[k])
-        if base is None or None in own.values():
-            continue
-        try:
-            material = base.replace(**own)
-        except ValueError as exc:
-            c.add(key, entry, str(exc))
-            continue
-        model = the_model.replace(material=material)
-        data = _data(c, t.get("data", MISSING), folder, problem, problem_section, observed,
-                     model, key=f"{key}.data")  # fmt: skip
-        out.append(Sample(str(name), data, material, levels))
-    return tuple(out)
 
 
 def _compare(c: Checker, value) -> tuple[str, ...] | None:
@@ -645,67 +382,6 @@ def _bounds(c: Checker, value, free) -> dict:
                 sides.append(c.number(f"{key} ({side})", v, unit))
         out[name] = tuple(sides)
     return out
-
-
-def _data(c, value, folder, problem, problem_section, observed, the_model, key="fit.data"):
-    want = 'a non-empty list of CSV files beside the run file, such as ["creep.csv"]'
-    if not isinstance(value, list) or not value:
-        c.add(key, value, f"expected {want}")
-        return ()
-    out = []
-    head = key
-    for i, entry in enumerate(value):
-        key = f"{head}[{i}]"
-        own = {}
-        entry_observed = observed
-        if isinstance(entry, dict):
-            c.table(key, entry, DATA_KEYS)
-            file = entry.get("file", MISSING)
-            if file is MISSING:
-                c.add(f"{key}.file", MISSING, "the data file's name")
-                continue
-            own = {k: entry[k] for k in PROBLEM_KEYS if k in entry}
-            if "observed" in entry:
-                entry_observed = c.choice(f"{key}.observed", entry["observed"], OBSERVABLES)
-        else:
-            file = entry
-        name = c.inside(key, c.string(key, file, ".csv"))
-        if name is None:
-            continue
-        test = problem
-        if own:
-            test = _own_problem(c, key, own, problem_section, the_model)
-        if test is None:
-            continue  # the problem's issues are noted already
-        path = folder / name
-        try:
-            area = None if the_model is None else the_model.material.area
-            experiment = read_experiment(path, test, entry_observed, name, area=area)
-        except ValueError as exc:
-            c.add(key, name, str(exc))
-            continue
-        out.append(DataFile(name, test, entry_observed, bool(own), path, experiment))
-    return tuple(out)
-
-
-def _own_problem(c, key, own, problem_section, the_model):
-    """An entry's loading: the [problem]'s keys, those of the entry replacing them (all of
-    them where the entry names another type of problem)."""
-    merged = dict(problem_section) if isinstance(problem_section, dict) else {}
-    flow = "pressure_drop" in merged or "flux" in merged
-    kind = merged.get("type", "fluid-driven" if flow else "consolidation")
-    if own.get("type", kind) != kind:
-        merged = {}
-    for k in own:
-        merged.pop(EXCLUSIVE.get(k, ""), None)
-    merged.update(own)
-    sub = Checker()
-    test = read_problem(sub, merged, the_model, True)
-    for issue in sub.issues:
-        name = issue.key.split(".", 1)[-1]
-        where = f"{key}.{name}" if name in own else issue.key
-        c.add(where, issue.value, issue.expected)
-    return test
 
 
 # --- writing -----------------------------------------------------------------------------------

@@ -339,7 +339,9 @@ def sample_posterior(
     from poromech.fitting.population import PopulationFit
 
     if client is not None:
-        _check_client(client)
+        from poromech.batch import check_client
+
+        check_client(client)
     if isinstance(model, PopulationFit):
         given = {"experiments": experiments, "free": free, "material": material,
                  "priors": priors, "bounds": bounds, "solver": solver, "client": client,
@@ -526,19 +528,6 @@ def _posterior(free, values, sampler, start, seed, started, solves) -> Posterior
         time=time.perf_counter() - started,
         nsolves=solves,
     )
-
-
-def _check_client(client) -> None:
-    """A ValueError for a ``client=`` that :func:`poromech.batch.connected` would refuse,
-    before any work."""
-    ok = (isinstance(client, str) and (client == "local" or "://" in client)) or (
-        hasattr(client, "map") and hasattr(client, "gather")
-    )
-    if not ok:
-        raise ValueError(
-            f'client must be a dask.distributed.Client, a scheduler\'s address or "local", '
-            f"got {client!r}"
-        )
 
 
 def _population_dims(fit) -> int:
