@@ -63,6 +63,8 @@ def batch_rows(n: int) -> list[str]:
                 pass
 
     t_loop, _ = clock(loop)
+    t_two, two = clock(lambda: pm.solve_batch(models, problems, 1.0, t, tol=1e-6, workers=2))
+    same = bool(np.array_equal(two.delta, batch.delta, equal_nan=True))
     failed = int(np.count_nonzero(~batch.ok))
     return [
         f"| solve_batch: {n} consolidations at tol 1e-6 ({held} loads held at half their "
@@ -70,6 +72,9 @@ def batch_rows(n: int) -> list[str]:
         f"{'met' if t_batch <= n / 1000 else 'not met'} |",
         f"| the loop of pm.solve, same members | {t_loop:.2f} s | batch 10x faster | "
         f"{t_loop / t_batch:.2f}x: {'met' if t_loop >= 10 * t_batch else 'not met'} |",
+        f"| solve_batch on two threads (workers=2; {'the same' if same else 'NOT the same'} "
+        f"numbers) | {t_two:.2f} s | batch 10x the loop | {t_loop / t_two:.2f}x: "
+        f"{'met' if t_loop >= 10 * t_two else 'not met'} |",
     ]
 
 
@@ -141,7 +146,8 @@ def main() -> int:
     ):
         rows += part()
         print(rows[-1], flush=True)
-    text = "\n".join([f"Measured on {_common.machine()}, one core for the solves.", "", *rows])
+    head = f"Measured on {_common.machine()}, one core for the solves (two threads where said)."
+    text = "\n".join([head, "", *rows])
     print(text)
     if args.write:
         _common.write_between(text, START, END)

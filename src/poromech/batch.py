@@ -8,12 +8,16 @@ reported alone, with what it computed before failing, and the others are unaffec
 The options are resolved once for the batch (:func:`poromech.solving.options.resolve`),
 so that a bad option is refused before any member runs.
 
-The members run one after another in this process, or spread over a Dask cluster
-(``client=``: one task per chunk of members, the chunks in order, the results the same
-numbers as the local run). Within a process the members take the engine's compiled path
-(the ``fast`` extra) or, without numba, its numpy path, with the same answers to rounding.
-This is the first version of the batch: each member is still a solve of its own, with
-its Python around the compiled intervals (measured in benchmarks/README.md, "Batches").
+The members run one after another in this process, on ``workers`` threads of it, or
+spread over a Dask cluster (``client=``: one task per chunk of members, the chunks in
+order, the results the same numbers as the local run). Within a process the members take
+the engine's compiled path (the ``fast`` extra) or, without numba, its numpy path, with
+the same answers to rounding. Each member is a solve of its own, its Python around the
+compiled intervals; the compiled integrator releases the interpreter, so threads run the
+intervals of two members at once. That pays where the intervals are most of a member's
+time (many nodes: loads near their limits, tight tolerances) and costs where they are not
+(the threads then queue for the interpreter): measured in benchmarks/README.md, "Batches".
+The answers do not depend on ``workers`` (each member's arithmetic is its own).
 """
 
 from __future__ import annotations
@@ -161,6 +165,7 @@ def solve_batch(
     *,
     client=None,
     chunks: int | None = None,
+    workers: int = 1,
     **options,
 ) -> BatchSolution:
     """Solve many members (a model and a problem each) at the same options.
@@ -180,6 +185,9 @@ def solve_batch(
         the members in order; the same numbers as the local run.
     chunks : int, optional
         How many tasks the members are cut into on the cluster.
+    workers : int, optional
+        Threads of this process that solve members at once (default 1: one after
+        another); with a client, the threads of each task.
 
     **options
         Options of :func:`poromech.solve` (``tol``, ``rtol``, ``atol``, ``nodes``,
@@ -214,14 +222,16 @@ def solve_batch(
     resolve(options.get("method"), **_option_names(options))  # the options, once
     models, problems = _broadcast(models, problems)
     ends, times = _times(t_end, t_eval, len(models))
+    if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
+        raise ValueError(f"workers must be a positive integer (threads), got {workers!r}")
     members = list(zip(models, problems, ends, times, strict=True))
     if client is None:
         if chunks is not None:
             raise ValueError("chunks cuts the members into tasks on a cluster: give a client")
-        outcomes = _run_members(members, options)
+        outcomes = _run_members(members, options, int(workers))
     else:
         with connected(client) as dask:
-            outcomes = _on_cluster(dask, members, options, chunks)
+            outcomes = _on_cluster(dask, members, options, chunks, int(workers))
     return _collect(outcomes, times)
 
 
@@ -287,12 +297,18 @@ def _option_names(options: dict) -> dict:
     return {k: options[k] for k in names if k in options}
 
 
-def _run_members(members, options: dict) -> list[tuple[Solution | None, str | None]]:
+def _run_members(
+    members, options: dict, workers: int = 1
+) -> list[tuple[Solution | None, str | None]]:
     """(solution, error) of each member, in order: the Solution, or the partial one and
-    the message of its SolverError, or None and a refusal's message. (Threads do not pay:
-    measured on 200 creep solves of fresh models, two threads took 4.1 ms a member against
-    3.1 ms on one, the Python of the set-up contending for the interpreter.)"""
-    return [_member(m, options) for m in members]
+    the message of its SolverError, or None and a refusal's message; on ``workers``
+    threads."""
+    if workers == 1 or len(members) < 2:
+        return [_member(m, options) for m in members]
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(min(workers, len(members))) as pool:
+        return list(pool.map(lambda m: _member(m, options), members))
 
 
 def _member(member, options: dict) -> tuple[Solution | None, str | None]:
@@ -307,7 +323,7 @@ def _member(member, options: dict) -> tuple[Solution | None, str | None]:
         return None, f"{type(exc).__name__}: {exc}"
 
 
-def _on_cluster(client, members, options: dict, chunks: int | None):
+def _on_cluster(client, members, options: dict, chunks: int | None, workers: int = 1):
     """The members on a Dask cluster, cut into ``chunks`` tasks in order."""
     if chunks is None:
         threads = sum(client.nthreads().values()) or 1
@@ -316,7 +332,8 @@ def _on_cluster(client, members, options: dict, chunks: int | None):
         raise ValueError(f"chunks must be a positive integer, got {chunks!r}")
     size = max(1, math.ceil(len(members) / chunks))
     parts = [members[i : i + size] for i in range(0, len(members), size)]
-    futures = client.map(_run_members, parts, [options] * len(parts), pure=False)
+    n = len(parts)
+    futures = client.map(_run_members, parts, [options] * n, [workers] * n, pure=False)
     return [o for part in client.gather(futures) for o in part]
 
 

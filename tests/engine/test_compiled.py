@@ -274,20 +274,22 @@ def test_the_lu_is_lapack_s_with_its_pivots(numba, dtype):
             A = A + 1j * rng.normal(size=(n, n))
         A[0, 0] = 0.0 if n > 1 else 1.0  # a pivot is needed at the first column
         lu, piv = scipy.linalg.lu_factor(A)
-        ours, pivots = A.copy(), np.empty(n, dtype=np.int64)
-        compiled._factor(ours, pivots)
-        np.testing.assert_array_equal(pivots, piv)
+        ours, pivots = np.asfortranarray(A), np.empty(n, dtype=compiled.PIVOT)
+        factor = compiled._factor_complex if dtype is complex else compiled._factor_real
+        factor(ours, pivots)
+        np.testing.assert_array_equal(pivots - 1, piv)  # (LAPACK's own: 1-based)
         np.testing.assert_allclose(ours, lu, rtol=0, atol=1e-12 * np.abs(lu).max())
         b = rng.normal(size=n).astype(dtype)
         x = b.copy()
         compiled._solve(ours, pivots, x)
+        np.testing.assert_allclose(x, scipy.linalg.lu_solve((lu, piv), b), rtol=1e-10)
         np.testing.assert_allclose(A @ x, b, rtol=0, atol=1e-11 * np.abs(b).max() * n)
 
 
 def test_a_singular_matrix_gives_non_finite_solutions(numba):
-    A = np.array([[1.0, 2.0], [2.0, 4.0]])
-    pivots = np.empty(2, dtype=np.int64)
-    compiled._factor(A, pivots)
+    A = np.asfortranarray([[1.0, 2.0], [2.0, 4.0]])
+    pivots = np.empty(2, dtype=compiled.PIVOT)
+    compiled._factor_real(A, pivots)
     x = np.array([1.0, 1.0])
     with np.errstate(all="ignore"):
         compiled._solve(A, pivots, x)

@@ -42,7 +42,8 @@ def test_batch_agrees_with_looped_solves_and_fails_members_alone():
     # one member past its limit: the pores would close (phi0 = 0.3, -5 M)
     members[17] = (pm.model("nonlinear-kKC", phi0=0.3), pm.Consolidation(load=-5.0))
     models, problems = zip(*members, strict=True)
-    batch = pm.solve_batch(list(models), list(problems), 1.0, T_EVAL, rtol=1e-6)
+    # on two threads: each member's arithmetic is its own, whatever runs beside it
+    batch = pm.solve_batch(list(models), list(problems), 1.0, T_EVAL, rtol=1e-6, workers=2)
     assert batch.delta.shape == batch.load.shape == (200, T_EVAL.size)
     assert not batch.ok[17] and "porosity" in batch.errors[17]
     assert np.all(np.isnan(batch.delta[17]))
@@ -107,6 +108,8 @@ def test_times_a_row_per_member_and_the_dataset():
         (dict(t_end=-1.0), "t_end must be a positive"),
         (dict(t_eval=np.array([0.1, np.nan])), "finite times"),
         (dict(chunks=2), "give a client"),
+        (dict(workers=0), "workers must be a positive integer"),
+        (dict(workers=1.5), "workers"),
     ],
 )
 def test_bad_arguments_are_refused_before_any_member_runs(kwargs, match, monkeypatch):

@@ -12,8 +12,8 @@ one compiled function that steps from t to the next output time: the stages of
 (:mod:`~poromech.engine.collocation`, the boundary data c constant over the interval)
 with the Kirchhoff potential G and the diffusivity D of the kernels
 (:mod:`~poromech.engine.kernels`: Eqs. 27, 32, 35, 36, 42-44), the real and the complex
-LU factorisations with partial pivoting (the pivots chosen as LAPACK's getrf chooses
-them), and the constants, the step control and the Newton iteration of
+LU factorisations by LAPACK's getrf (numba's binding of it, the library scipy.linalg
+calls), and the constants, the step control and the Newton iteration of
 :class:`~poromech.engine.radau.RadauIIA`, operation for operation. What can differ is
 the order of the sums (loops here, BLAS there): the two agree to rounding, step for step.
 
@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from numba.np.linalg import _LAPACK, F_INT_nptype
 
 from poromech.engine import kernels, radau
 from poromech.engine.fast_radau import FAILED, FINISHED, FLOATS, INTS, STOPPED
@@ -93,58 +94,51 @@ MAX_FACTOR = radau.MAX_FACTOR
 BIG = np.finfo(float).max  # np.nan_to_num's value for an infinite Jacobian entry
 
 
-@_jit
-def _abs1(x):
-    """|Re x| + |Im x|: the size LAPACK's pivot search compares (|x| for a real x)."""
-    return abs(x.real) + abs(x.imag)
+#: LAPACK's getrf for real and complex matrices, as numba's np.linalg binds it (the
+#: same library scipy.linalg calls, so the same factors and pivots as the numpy
+#: integrator's; bound by name, so the functions that call it stay cached).
+_DGETRF = _LAPACK().numba_xxgetrf(numba.types.float64)
+_ZGETRF = _LAPACK().numba_xxgetrf(numba.types.complex128)
+#: The pivots' integer type (LAPACK's, 1-based).
+PIVOT = F_INT_nptype
 
 
 @_jit
-def _factor(A, piv):
-    """A = P L U in place, partial pivoting (getrf's choice of pivots); a zero pivot is
-    left in place (the solves then give non-finite values, as getrs does)."""
+def _factor_real(A, piv):
+    """A = P L U in place by LAPACK's dgetrf (A real, n x n, in Fortran order; ``piv`` its
+    1-based pivots); a zero pivot is left in place (the solves then give non-finite
+    values, as getrs does)."""
     n = A.shape[0]
-    for k in range(n):
-        p = k
-        best = _abs1(A[k, k])
-        for i in range(k + 1, n):
-            a = _abs1(A[i, k])
-            if a > best:
-                best, p = a, i
-        piv[k] = p
-        if p != k:
-            for j in range(n):
-                A[k, j], A[p, j] = A[p, j], A[k, j]
-        d = A[k, k]
-        if d != 0:
-            r = 1.0 / d
-            for i in range(k + 1, n):
-                A[i, k] *= r
-        for i in range(k + 1, n):
-            m = A[i, k]
-            if m != 0:
-                for j in range(k + 1, n):
-                    A[i, j] -= m * A[k, j]
+    _DGETRF(ord("d"), n, n, A.ctypes, n, piv.ctypes)
+
+
+@_jit
+def _factor_complex(A, piv):
+    """:func:`_factor_real` for a complex A (zgetrf)."""
+    n = A.shape[0]
+    _ZGETRF(ord("z"), n, n, A.ctypes, n, piv.ctypes)
 
 
 @_jit
 def _solve(A, piv, x):
-    """x <- A^-1 x with the factors of :func:`_factor`, in place."""
+    """x <- A^-1 x with the factors of :func:`_factor_real` (or complex), in place, column
+    by column (as getrs's triangular solves go through a Fortran-ordered factor)."""
     n = A.shape[0]
     for k in range(n):
-        p = piv[k]
+        p = piv[k] - 1
         if p != k:
             x[k], x[p] = x[p], x[k]
-    for i in range(n):
-        s = x[i]
-        for j in range(i):
-            s -= A[i, j] * x[j]
-        x[i] = s
-    for i in range(n - 1, -1, -1):
-        s = x[i]
-        for j in range(i + 1, n):
-            s -= A[i, j] * x[j]
-        x[i] = s / A[i, i]
+    for j in range(n):  # L (unit diagonal)
+        xj = x[j]
+        if xj != 0:
+            for i in range(j + 1, n):
+                x[i] -= A[i, j] * xj
+    for j in range(n - 1, -1, -1):  # U
+        x[j] /= A[j, j]
+        xj = x[j]
+        if xj != 0:
+            for i in range(j):
+                x[i] -= A[i, j] * xj
 
 
 @_jit
@@ -309,14 +303,15 @@ def _step(y, f, J, LUr, pivr, LUc, pivc, Q, y_sol, fs, ints, ws, K, Kc, c, rule,
         converged = False
         while not converged:
             if ints[_LU_VALID] == 0:
-                for i in range(n):
-                    for j in range(n):
+                for j in range(n):  # (the factors are Fortran-ordered: by columns)
+                    for i in range(n):
                         LUr[i, j] = -J[i, j]
                         LUc[i, j] = -J[i, j]
+                for i in range(n):
                     LUr[i, i] += MU_REAL / h
                     LUc[i, i] += MU_COMPLEX / h
-                _factor(LUr, pivr)
-                _factor(LUc, pivc)
+                _factor_real(LUr, pivr)
+                _factor_complex(LUc, pivc)
                 ints[_NLU] += 2
                 ints[_LU_VALID] = 1
             converged, n_iter, rate = _newton(

@@ -104,8 +104,10 @@ class CompiledRadau:
         self.y = self._y.copy()
         self._f = np.empty(n)
         self._J = np.empty((n, n))
-        self._LUr, self._LUc = np.empty((n, n)), np.empty((n, n), dtype=complex)
-        self._pivr, self._pivc = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+        # (LAPACK's factors: Fortran-ordered, with its pivots)
+        self._LUr = np.empty((n, n), order="F")
+        self._LUc = np.empty((n, n), dtype=complex, order="F")
+        self._pivr, self._pivc = np.empty(n, compiled.PIVOT), np.empty(n, compiled.PIVOT)
         self._Q, self._y_sol = np.zeros((n, 3)), np.zeros(n)
         self._ws = (
             *(np.zeros((3, n)) for _ in range(4)),  # Z, W, F, dW
