@@ -26,10 +26,17 @@ from poromech.laws import (
 )
 from poromech.material import Material
 from poromech.models import MODELS, Model, model
-from poromech.problems import Consolidation, FluidDriven, SelfWeight
+from poromech.problems import Consolidation, FluidDriven, SelfWeight, Surcharge
 from poromech.problems.histories import Ramp, RampHold, Sine, Table
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
+from poromech.soil import (
+    LogCompression,
+    LogConductivity,
+    PowerCompression,
+    PowerConductivity,
+    soil_model,
+)
 from poromech.solver import SolverError, State, solve
 from poromech.solving.accuracy import AccuracyWarning, ErrorEstimate
 from poromech.steady import max_values, steady_state
@@ -160,6 +167,8 @@ __all__ = [
     "Hencky",
     "KozenyCarman",
     "LinearElastic",
+    "LogCompression",
+    "LogConductivity",
     "MODELS",
     "Material",
     "MaxValues",
@@ -167,6 +176,8 @@ __all__ = [
     "ModelComparison",
     "Oscillate",
     "Permeability",
+    "PowerCompression",
+    "PowerConductivity",
     "Protocol",
     "Ramp",
     "RampHold",
@@ -177,6 +188,7 @@ __all__ = [
     "SolverError",
     "State",
     "Step",
+    "Surcharge",
     "SteadyFields",
     "SteadyState",
     "Table",
@@ -197,6 +209,7 @@ __all__ = [
     "relaxation_time",
     "semi_discretize",
     "solve",
+    "soil_model",
     "solve_batch",
     "steady_state",
     "sweep",

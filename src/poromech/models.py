@@ -139,7 +139,8 @@ class Model:
         except Exception:  # a law that raises here is the solvers' to report, in place
             return
         ok = np.isfinite(s)
-        falls = np.flatnonzero(ok[:-1] & ok[1:] & (np.diff(s) < 0))
+        with np.errstate(invalid="ignore"):  # (inf - inf where a law overflows: not ok)
+            falls = np.flatnonzero(ok[:-1] & ok[1:] & (np.diff(s) < 0))
         if falls.size:
             i = int(falls[0])
             raise ValueError(
@@ -168,14 +169,12 @@ class Model:
             for x in (x0 - spread, x0, x0 + spread):
                 # the step within the variable's range: J > 1 - phi0, phi in (0, 1)
                 room = x - (1.0 - mat.phi0) if var == "J" else min(x, 1.0 - x)
-                h = DERIVATIVE_STEP * room
                 try:
+                    fd = _central_difference(f, x, DERIVATIVE_STEP * room, mat)
                     with np.errstate(all="ignore"):
-                        up, down = (float(np.asarray(f(x + step, mat))) for step in (h, -h))
                         d = float(np.asarray(df(x, mat)))
                 except Exception:  # a law that raises here is the solvers' to report, in place
                     continue
-                fd = (up - down) / (2 * h)
                 if not (np.isfinite(fd) and np.isfinite(d)):
                     continue  # (the law's own range: the relaxed-state checks speak of it)
                 if abs(d - fd) > DERIVATIVE_RTOL * max(abs(fd), abs(d), DERIVATIVE_FLOOR * scale):
@@ -370,6 +369,22 @@ MODELS: dict[str, ModelSpec] = {
 }
 
 
+def _central_difference(f, x: float, h: float, material) -> float:
+    """(f(x + h) - f(x - h)) / 2h, the step cut a hundredfold (up to twice) where f changes
+    by more than ``STEEP`` of itself across it (a law steep on the step's scale, such as
+    an exponential in the void ratio near phi = 1): NaN where even the smallest step
+    cannot resolve it, or would be lost in the rounding of x."""
+    for _ in range(3):
+        with np.errstate(all="ignore"):
+            up, down = (float(np.asarray(f(x + step, material))) for step in (h, -h))
+        if abs(up - down) <= STEEP * max(abs(up), abs(down)) or abs(up - down) == 0.0:
+            return (up - down) / (2 * h)
+        h /= 100.0
+        if h < 1e3 * np.spacing(x):
+            break
+    return float("nan")
+
+
 #: The derivative check of the laws (Model._check_derivatives): relative step of the
 #: central differences, the points' spread about the relaxed state (as a fraction of the
 #: smaller of the porosity and the solid fraction), the relative tolerance, and the floor
@@ -378,6 +393,9 @@ DERIVATIVE_STEP = 1e-6
 DERIVATIVE_SPREAD = 0.05
 DERIVATIVE_RTOL = 1e-4
 DERIVATIVE_FLOOR = 1e-6
+#: A central difference across which the law changes by more than this fraction of itself
+#: is taken again on a smaller step (:func:`_central_difference`).
+STEEP = 0.01
 
 
 #: The monotonicity check of a user's elasticity law (Model._check_monotone): the points

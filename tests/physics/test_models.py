@@ -17,7 +17,15 @@ from poromech.models import MATERIAL_PARAMETERS, MODELS, model_from_parts
 
 
 def test_shipped_laws_hold_no_parameter_the_material_owns():
-    shape = {"holmes-mow": {"beta"}}, {"exponential": {"m_k"}, "holmes-mow": {"kappa", "m_k"}}
+    shape = (
+        {"holmes-mow": {"beta"}, "log-void-ratio": {"Cc"}, "power-void-ratio": {"B"}},
+        {
+            "exponential": {"m_k"},
+            "holmes-mow": {"kappa", "m_k"},
+            "log-conductivity": {"Ck"},
+            "power-conductivity": {"D"},
+        },
+    )
     for registry, own in zip((ELASTICITY, PERMEABILITY), shape, strict=True):
         for name, cls in registry.items():
             names = {f.name for f in fields(cls)}
@@ -88,8 +96,18 @@ def test_laws_are_evaluated_with_the_material():
 
 
 def test_law_registry_by_name():
-    assert set(ELASTICITY) == {"linear", "hencky", "neo-hookean", "holmes-mow"}
-    assert set(PERMEABILITY) == {"constant", "kozeny-carman", "exponential", "holmes-mow"}
+    assert set(ELASTICITY) == {
+        "linear",
+        "hencky",
+        "neo-hookean",
+        "holmes-mow",
+        "log-void-ratio",
+        "power-void-ratio",
+    }
+    assert set(PERMEABILITY) == {
+        "constant", "kozeny-carman", "exponential", "holmes-mow", "log-conductivity",
+        "power-conductivity",
+    }  # fmt: skip
     assert elasticity_law("hencky") == pm.Hencky()
     assert permeability_law("kozeny-carman") == pm.KozenyCarman()
     assert law_name(pm.Hencky()) == "hencky" and law_name(object()) is None

@@ -24,7 +24,17 @@ PACKAGE = SRC / "poromech"
 LAYERS = [
     (
         "physics",
-        ["_validate", "_files", "units", "laws", "material", "models", "problems", "fields"],
+        [
+            "_validate",
+            "_files",
+            "units",
+            "laws",
+            "material",
+            "models",
+            "soil",
+            "problems",
+            "fields",
+        ],
     ),
     ("results", ["results"]),
     ("exact solutions", ["steady", "linear"]),

@@ -6,10 +6,12 @@ passed to every method. The shipped laws are registered by name here, the one
 place the command line, run files and sweeps look them up: the paper's (linear and
 Hencky elasticity, constant and Kozeny-Carman permeability) and the laws labs fit
 to soft tissues and gels (neo-Hookean and Holmes-Mow elasticity, exponential
-(Lai-Mow) and Holmes-Mow permeability). A law built by name has its default shape
-parameters unless others are given (``elasticity_law("holmes-mow", beta=0.5)``); the
-shape parameters are named as the laws' fields (:func:`law_parameters`), the names that
-run files, the command line and :func:`poromech.fit` use.
+(Lai-Mow) and Holmes-Mow permeability), and the void-ratio laws of geotechnics
+(:mod:`poromech.laws.soil`: log and power-law compression and conductivity). A law
+built by name has its default shape parameters unless others are given
+(``elasticity_law("holmes-mow", beta=0.5)``); the shape parameters are named as the laws'
+fields (:func:`law_parameters`), the names that run files, the command line and
+:func:`poromech.fit` use.
 """
 
 from __future__ import annotations
@@ -31,15 +33,28 @@ from poromech.laws.permeability import (
     KozenyCarman,
     Permeability,
 )
+from poromech.laws.soil import LogPermeability, LogVoidRatio, PowerPermeability, PowerVoidRatio
 
 #: The shipped elasticity laws by name.
 ELASTICITY: dict[str, type] = {
-    law.name: law for law in (LinearElastic, Hencky, NeoHookean, HolmesMowElasticity)
+    law.name: law
+    for law in (
+        LinearElastic,
+        Hencky,
+        NeoHookean,
+        HolmesMowElasticity,
+        LogVoidRatio,
+        PowerVoidRatio,
+    )
 }
 #: The shipped permeability laws by name.
 PERMEABILITY: dict[str, type] = {
-    law.name: law for law in (Constant, KozenyCarman, Exponential, HolmesMowPermeability)
-}
+    law.name: law
+    for law in (
+        Constant, KozenyCarman, Exponential, HolmesMowPermeability, LogPermeability,
+        PowerPermeability,
+    )
+}  # fmt: skip
 
 __all__ = [
     "ELASTICITY",
@@ -52,8 +67,12 @@ __all__ = [
     "HolmesMowPermeability",
     "KozenyCarman",
     "LinearElastic",
+    "LogPermeability",
+    "LogVoidRatio",
     "NeoHookean",
     "Permeability",
+    "PowerPermeability",
+    "PowerVoidRatio",
     "elasticity_law",
     "invert_stress",
     "law_name",

@@ -6,7 +6,8 @@ deformation under a pressure drop or a flux (:class:`FluidDriven`);
 :mod:`~poromech.problems.histories` the loads' histories in time (:class:`Ramp`,
 :class:`RampHold`, :class:`Sine`, :class:`Table`); :mod:`~poromech.problems.protocols`
 the lab protocols that chain them (:class:`Protocol` of :class:`Step`, :class:`RampTo`,
-:class:`Hold`, :class:`Oscillate`).
+:class:`Hold`, :class:`Oscillate`); :mod:`~poromech.problems.surcharge` a soil layer's
+surcharge in geotechnical terms (:class:`Surcharge`).
 """
 
 from poromech.problems.body_force import BodyForce, SelfWeight
@@ -22,6 +23,7 @@ from poromech.problems.slab import (
     Loads,
     Problem,
 )
+from poromech.problems.surcharge import Surcharge
 
 __all__ = [
     "check_problem",
@@ -47,6 +49,7 @@ __all__ = [
     "Segment",
     "Sine",
     "Step",
+    "Surcharge",
     "Table",
 ]
 

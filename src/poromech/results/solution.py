@@ -157,6 +157,12 @@ class Solution:
         return self.delta
 
     @property
+    def settlement(self) -> np.ndarray:
+        """The settlement of a layer's top surface [m], positive downward (as geotechnics
+        reports it): delta(t), the free edge's displacement toward the base."""
+        return self.delta
+
+    @property
     def force(self) -> np.ndarray | None:
         """Force on the piston, load times the material's area [N], negative in compression
         (the reaction under displacement control); None if the material has no area."""

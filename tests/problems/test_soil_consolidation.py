@@ -1,0 +1,102 @@
+"""Finite-strain consolidation of soils against the geotechnical benchmarks: Terzaghi's
+small-strain limit and Fox & Pu's large-strain benchmark without self-weight."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import poromech as pm
+
+YEAR = 365 * 86400.0  # (Fox & Pu's year: 365 days)
+
+
+def terzaghi_U(T):
+    """Terzaghi's average degree of consolidation U(T_v), from its series (written here)."""
+    m = np.arange(200)
+    M = 0.5 * np.pi * (2 * m + 1)
+    return 1.0 - np.sum(2.0 / M**2 * np.exp(-np.multiply.outer(T, M**2)), axis=-1)
+
+
+def test_the_series_gives_terzaghi_s_tabled_time_factors():
+    assert brentq(lambda T: terzaghi_U(T) - 0.5, 0.01, 1.0) == pytest.approx(0.1967, abs=1e-4)
+    assert brentq(lambda T: terzaghi_U(T) - 0.9, 0.1, 2.0) == pytest.approx(0.8481, abs=1e-4)
+
+
+LAYER = dict(
+    compression=pm.LogCompression(Cc=0.6, e_ref=1.5, sigma_ref=50e3),
+    conductivity=pm.LogConductivity(K_ref=1e-9, e_ref=1.5, Ck=0.6),
+    stress=50e3,
+    height=4.0,
+)
+
+
+@pytest.mark.parametrize("drainage", ["both", "top"])
+def test_a_small_surcharge_consolidates_as_terzaghi_s_layer(drainage):
+    soil = pm.soil_model(**LAYER)
+    mat = soil.material
+    c_v = mat.k0 * mat.M / mat.mu  # (k M / mu: Terzaghi's coefficient of consolidation)
+    drained = mat.L / 2 if drainage == "both" else mat.L  # the drainage path
+    T = np.array([0.05, 0.1967, 0.5, 0.8481, 1.5])
+    t = T * drained**2 / c_v
+    # an increment of 1e-5 of the stress: the large-strain terms are of that order
+    problem = pm.Surcharge(initial=50e3, final=50e3 * (1 + 1e-5), drainage=drainage)
+    run = pm.solve(soil, problem, t[-1], t, tol=1e-8)
+    final = pm.steady_state(soil, problem).delta
+    U = run.settlement / final
+    np.testing.assert_allclose(U, terzaghi_U(T), atol=2e-5)
+    assert abs(U[1] - 0.5) < 1e-4 and abs(U[3] - 0.9) < 1e-4
+    # the settlement's scale: the final one is H dsigma / M to first order
+    assert final == pytest.approx(mat.L * 0.5 / mat.M, rel=1e-4)
+
+
+# Fox & Pu (2015), "Benchmark problems for large strain consolidation", J. Geotech.
+# Geoenviron. Eng. 141(11), 06015008: a 10 m layer drained at both faces, loaded from 40 to
+# 440 kPa, e = 2.70 - 1.0 log10(sigma'/40 kPa), K = 2.0e-8 10^((e - 4.30)/1.30) m/s,
+# gamma_w = 9.81 kN/m^3, no self-weight (G_s = 1): their table's settlement [m] and average
+# degree of consolidation [%] against time [years].
+FOX_PU_YEARS = np.array([0.05, 0.1, 0.5, 1, 2, 3, 4, 5, 10, 20, 40, 60])
+FOX_PU_SETTLEMENT = np.array(
+    [0.215, 0.304, 0.679, 0.961, 1.358, 1.662, 1.910, 2.113, 2.642, 2.806, 2.815, 2.815]
+)
+FOX_PU_U = np.array(
+    [7.631, 10.792, 24.131, 34.126, 48.259, 59.043, 67.850, 75.057, 93.864, 99.705, 99.999, 100.0]
+)
+
+
+def fox_pu():
+    soil = pm.soil_model(
+        compression=pm.LogCompression(Cc=1.0, e_ref=2.70, sigma_ref="40 kPa"),
+        conductivity=pm.LogConductivity(K_ref="2.0e-8 m/s", e_ref=4.30, Ck=1.30),
+        stress="40 kPa",
+        height="10 m",
+        unit_weight_water="9.81 kN/m^3",
+    )
+    return soil, pm.Surcharge(initial="40 kPa", final="440 kPa", drainage="both")
+
+
+def test_fox_and_pu_s_large_strain_benchmark():
+    soil, surcharge = fox_pu()
+    run = pm.solve(soil, surcharge, 60 * YEAR, FOX_PU_YEARS * YEAR, tol=1e-6)
+    assert run.error.largest <= 1e-6
+    # the final settlement: H (e0 - e1)/(1 + e0), from the line itself
+    e0, e1 = 2.70, 2.70 - np.log10(440 / 40)
+    final = 10.0 * (e0 - e1) / (1 + e0)
+    assert pm.steady_state(soil, surcharge).delta == pytest.approx(final, rel=1e-10)
+    # the published settlement to its last digit (one unit of it: the table rounds its
+    # 1-year settlement up, 0.961, where its degree of consolidation, 34.126 % of 2.8146 m,
+    # gives 0.96051), and the degree of consolidation to the last of its five digits
+    np.testing.assert_allclose(run.settlement, FOX_PU_SETTLEMENT, atol=1e-3, rtol=0)
+    np.testing.assert_allclose(100 * run.settlement / final, FOX_PU_U, atol=1e-3, rtol=0)
+    # a year of 365.25 days is another problem: the check can tell them apart
+    other = pm.solve(soil, surcharge, 61 * YEAR, FOX_PU_YEARS * 365.25 * 86400, tol=1e-6)
+    assert np.max(np.abs(100 * other.settlement / final - FOX_PU_U)) > 1e-2
+
+
+def test_the_soil_s_solid_volume_is_conserved():
+    soil, surcharge = fox_pu()
+    run = pm.solve(soil, surcharge, 60 * YEAR, FOX_PU_YEARS * YEAR, tol=1e-6)
+    solid = run.solid_volume()
+    expected = (1 - soil.material.phi0) * soil.material.L  # Eq. 41, per unit area
+    np.testing.assert_allclose(solid, expected, rtol=1e-6)
