@@ -15,7 +15,17 @@ import pytest
 import poromech as pm
 from poromech.engine import kernels
 from poromech.engine.formulation import Lagrangian
-from poromech.laws import Constant, Hencky, HolmesMowElasticity, KozenyCarman, LinearElastic
+from poromech.laws import (
+    Constant,
+    Hencky,
+    HolmesMowElasticity,
+    KozenyCarman,
+    LinearElastic,
+    LogPermeability,
+    LogVoidRatio,
+    PowerPermeability,
+    PowerVoidRatio,
+)
 from poromech.models import MODELS, Model, model_from_parts
 from user_laws import StiffHencky
 
@@ -76,6 +86,38 @@ def test_kernels_agree_for_the_other_shipped_combinations(numba, monkeypatch, pa
     f = Lagrangian(model_from_parts(*parts, material=mat), compiled=True)
     for method in ("diffusivity", "potential"):
         _assert_agree(*_both(f, method, _grid(f), monkeypatch))
+
+
+SOIL_LAWS = [
+    (LogVoidRatio(Cc=0.7), LogPermeability(Ck=0.9)),
+    (PowerVoidRatio(B=-0.25), PowerPermeability(D=3.0)),
+    (LogVoidRatio(Cc=1.2), PowerPermeability(D=0.0)),
+]
+
+
+@pytest.mark.parametrize("laws", SOIL_LAWS, ids=repr)
+@pytest.mark.parametrize("kinematics", ["exact", "linear"])
+def test_kernels_agree_for_the_soils_laws(numba, monkeypatch, laws, kinematics):
+    mat = pm.Material(phi0=0.62, M=3e5, k0=2e-16, mu=1e-3, L=10.0)
+    f = Lagrangian(Model(mat, *laws, kinematics), compiled=True)
+    assert f.kernel is not None
+    for method in ("diffusivity", "potential"):
+        _assert_agree(*_both(f, method, _grid(f), monkeypatch))
+
+
+def test_a_soil_s_solve_takes_the_kernels_and_agrees():
+    soil = pm.soil_model(
+        pm.LogCompression(Cc=1.0, e_ref=2.7, sigma_ref=4e4),
+        pm.LogConductivity(K_ref=2e-8, e_ref=4.3, Ck=1.3),
+        stress=4e4,
+        height=10.0,
+    )
+    surcharge = pm.Surcharge(initial=4e4, final=4.4e5)
+    t = np.array([0.01, 0.1, 1.0]) * soil.material.T_pe
+    settings = dict(method="engine", rtol=1e-8, atol=1e-10)
+    on = pm.solve(soil, surcharge, t[-1], t, compiled=True, **settings)
+    off = pm.solve(soil, surcharge, t[-1], t, compiled=False, **settings)
+    np.testing.assert_allclose(on.delta, off.delta, rtol=1e-12, atol=0)
 
 
 @pytest.mark.parametrize("name", list(MODELS))

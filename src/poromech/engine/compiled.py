@@ -56,16 +56,18 @@ _point = numba.njit(cache=True, error_model="numpy", inline="always")(kernels._p
 
 
 @_jit
-def diffusivity(v, exact, elasticity, permeability, phi0, M, mu, kperm):
+def diffusivity(v, exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shape_k):
     """D at every v (a 1-D array)."""
     out = np.empty(v.size)
     for i in range(v.size):
-        out[i] = _point(v[i], exact, elasticity, permeability, phi0, M, mu, kperm)
+        out[i] = _point(v[i], exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shape_k)
     return out
 
 
 @_jit
-def potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, kperm):
+def potential(
+    v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shape_k
+):
     """G at every v (a 1-D array): span * sum_j w_j D(1 + span x_j), span = v - 1."""
     out = np.empty(v.size)
     for i in range(v.size):
@@ -73,7 +75,8 @@ def potential(v, nodes, weights, exact, elasticity, permeability, phi0, M, mu, k
         total = 0.0
         for j in range(nodes.size):
             x = 1.0 + span * nodes[j]
-            total += _point(x, exact, elasticity, permeability, phi0, M, mu, kperm) * weights[j]
+            d = _point(x, exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shape_k)
+            total += d * weights[j]
         out[i] = span * total
     return out
 
@@ -148,7 +151,7 @@ def _potential(v, nodes, weights, law):
     total = 0.0
     for j in range(nodes.size):
         x = 1.0 + span * nodes[j]
-        d = _point(x, law[0], law[1], law[2], law[3], law[4], law[5], law[6])
+        d = _point(x, law[0], law[1], law[2], law[3], law[4], law[5], law[6], law[7], law[8])
         total += d * weights[j]
     return span * total
 
@@ -171,7 +174,7 @@ def _jacobian(u, J, K, law):
     """J = K diag(D(u)), NaN as 0 and infinities as the largest floats (np.nan_to_num)."""
     n = u.size
     for j in range(n):
-        d = _point(u[j], law[0], law[1], law[2], law[3], law[4], law[5], law[6])
+        d = _point(u[j], law[0], law[1], law[2], law[3], law[4], law[5], law[6], law[7], law[8])
         for i in range(n):
             x = K[i, j] * d
             if np.isnan(x):

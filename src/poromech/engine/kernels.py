@@ -11,8 +11,11 @@ compiled loop (numba), for the shipped laws only:
 - elasticity: Hencky, :math:`\mathrm{d}\sigma'_{xx}/\mathrm{d}J = \mathcal{M}(1-\ln J)/J^2`
   (from Eq. 32, the law of Eq. 35's nonlinear models), or linear elasticity,
   :math:`\mathrm{d}\sigma'_{xx}/\mathrm{d}J = \mathcal{M}/J^2` (Eq. 44);
+  and the void-ratio laws of soils (:mod:`poromech.laws.soil`),
+  :math:`\mathcal{M} e^{-\beta(J-1)}` and :math:`\mathcal{M} r^{1/B-1}`;
 - permeability: constant, :math:`k = k_0`, or the normalised Kozeny-Carman law,
-  :math:`k = k_0 (1-\phi_{f,0})^2 \phi_f^3 / (\phi_{f,0}^3 (1-\phi_f)^2)` (Eqs. 12, 36);
+  :math:`k = k_0 (1-\phi_{f,0})^2 \phi_f^3 / (\phi_{f,0}^3 (1-\phi_f)^2)` (Eqs. 12, 36),
+  and the soils' :math:`k_0 10^{(e-e_0)/C_k}` and :math:`k_0 (e/e_0)^D`;
 - kinematics: exact, :math:`\mathcal{D} = k(\phi_f)\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}J)/(\mu J)`
   with :math:`\phi_f = 1 - (1-\phi_{f,0})/J` (Eq. 27), or linear,
   :math:`\mathcal{D} = (1-\phi_{f,0})\,k(\phi_{f,0})\,(\mathrm{d}\sigma'_{xx}/\mathrm{d}\phi_f)/\mu`
@@ -38,12 +41,19 @@ import numpy as np
 
 from poromech.laws.elasticity import Hencky, LinearElastic
 from poromech.laws.permeability import Constant, KozenyCarman
+from poromech.laws.soil import (
+    LN10,
+    LogPermeability,
+    LogVoidRatio,
+    PowerPermeability,
+    PowerVoidRatio,
+)
 
 __all__ = ["Kernel", "diffusivity", "kernel_for", "potential", "ready"]
 
 #: The elasticity laws and permeability laws with kernels, by their codes in the kernels.
-ELASTICITY_CODES = {LinearElastic: 0, Hencky: 1}
-PERMEABILITY_CODES = {Constant: 0, KozenyCarman: 1}
+ELASTICITY_CODES = {LinearElastic: 0, Hencky: 1, LogVoidRatio: 2, PowerVoidRatio: 3}
+PERMEABILITY_CODES = {Constant: 0, KozenyCarman: 1, LogPermeability: 2, PowerPermeability: 3}
 
 
 @dataclass(frozen=True)
@@ -51,11 +61,14 @@ class Kernel:
     """A model's laws as the kernels' arguments.
 
     exact : 1 for the exact kinematics (v = J), 0 for the linear model.
-    elasticity : 0 linear elasticity, 1 Hencky.
-    permeability : 0 constant, 1 Kozeny-Carman (exact kinematics only).
+    elasticity : 0 linear elasticity, 1 Hencky, 2 the log void ratio, 3 the power-law one.
+    permeability : 0 constant, 1 Kozeny-Carman, 2 the log conductivity, 3 the power-law
+        one (exact kinematics only: the linear model freezes k, code 0).
     phi0, M, mu : the material's [-], [Pa], [Pa s].
-    kperm : k0 (constant), k0 (1 - phi0)^2/phi0^3 (Kozeny-Carman's prefactor, as the
-        law computes it), or the frozen k(phi0) of the linear model [m^2].
+    kperm : k0 (constant, and the soils' laws), k0 (1 - phi0)^2/phi0^3 (Kozeny-Carman's
+        prefactor, as the law computes it), or the frozen k(phi0) of the linear model [m^2].
+    shape_e, shape_k : the elasticity's and the permeability's own parameter, as the laws
+        use it (beta of the log void ratio, 1/B of the power law; Ck, D), else 0.
     """
 
     exact: int
@@ -65,6 +78,8 @@ class Kernel:
     M: float
     mu: float
     kperm: float
+    shape_e: float = 0.0
+    shape_k: float = 0.0
 
     def arguments(self) -> tuple:
         return (
@@ -75,6 +90,8 @@ class Kernel:
             self.M,
             self.mu,
             self.kperm,
+            self.shape_e,
+            self.shape_k,
         )
 
 
@@ -86,13 +103,18 @@ def kernel_for(model) -> Kernel | None:
     if e is None or p is None:
         return None
     mat = model.material
+    shape_e = {2: lambda law: law.beta(mat), 3: lambda law: 1.0 / law.B}.get(e)
+    shape_k = {2: lambda law: law.Ck, 3: lambda law: law.D}.get(p)
+    shape_e = 0.0 if shape_e is None else float(shape_e(model.elasticity))
+    shape_k = 0.0 if shape_k is None else float(shape_k(model.permeability))
     if not model.exact:
-        kperm, p = float(model.permeability.k(mat.phi0, mat)), 0  # frozen (Eq. 43a)
+        kperm, p, shape_k = float(model.permeability.k(mat.phi0, mat)), 0, 0.0  # (Eq. 43a)
     elif p == 1:
         kperm = float(KozenyCarman._c(mat))
     else:
         kperm = float(mat.k0)
-    return Kernel(int(model.exact), e, p, float(mat.phi0), float(mat.M), float(mat.mu), kperm)
+    phi0, M, mu = float(mat.phi0), float(mat.M), float(mat.mu)
+    return Kernel(int(model.exact), e, p, phi0, M, mu, kperm, shape_e, shape_k)
 
 
 def diffusivity(v, kernel: Kernel):
@@ -115,7 +137,7 @@ def potential(v, kernel: Kernel, nodes: np.ndarray, weights: np.ndarray):
     return out.reshape(v.shape) if v.ndim else out[0]
 
 
-def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm):
+def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shape_k):
     """D at one v: the numpy path's operations in its order (Lagrangian.diffusivity, the laws)."""
     if exact:
         J = v  # v = J; phi of J by Eq. 27
@@ -123,6 +145,12 @@ def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm):
             phi = 1.0 - (1.0 - phi0) / v
             solid = 1.0 - phi
             k = kperm * (phi * phi * phi) / (solid * solid)
+        elif permeability == 2:  # LogPermeability.k
+            phi = 1.0 - (1.0 - phi0) / v
+            k = kperm * np.exp(LN10 * ((phi - phi0) / ((1.0 - phi) * (1.0 - phi0))) / shape_k)
+        elif permeability == 3:  # PowerPermeability.k
+            phi = 1.0 - (1.0 - phi0) / v
+            k = kperm * (phi * (1.0 - phi0) / ((1.0 - phi) * phi0)) ** shape_k
         else:  # Constant.k
             k = kperm
     else:  # the linearised J: phi of v, then J of phi (Eq. 27)
@@ -131,6 +159,10 @@ def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm):
         k = kperm
     if elasticity == 1:  # Hencky.dstress (from Eq. 32)
         ds = M * (1.0 - np.log(J)) / (J * J)
+    elif elasticity == 2:  # LogVoidRatio.dstress
+        ds = M * np.exp(-shape_e * (J - 1.0))
+    elif elasticity == 3:  # PowerVoidRatio.dstress
+        ds = M * ((J - 1.0 + phi0) / phi0) ** (shape_e - 1.0)
     else:  # LinearElastic.dstress (Eq. 44)
         ds = M / (J * J)
     if exact:  # k (d sigma'/dJ) / (mu J)

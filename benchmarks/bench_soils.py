@@ -1,0 +1,128 @@
+"""Soils: Fox & Pu's large-strain benchmark (no self-weight) at tol 1e-6, against a Gibson
+finite-difference solver written here, at equal accuracy, in one process.
+
+    python benchmarks/bench_soils.py            # about a minute; prints the table
+    python benchmarks/bench_soils.py --write    # and updates benchmarks/README.md
+
+The finite differences are Gibson, England & Hussey's (1967) equation in the reduced
+(solid) coordinate z, without self-weight,
+
+    de/dt = d/dz [ c(e) de/dz ],   c(e) = -K(e) (d sigma'/de) / (gamma_w (1 + e)),
+
+on a uniform grid with central differences (the discretisation of CS2, Fox & Berles 1997)
+and the face values of c from the mean of the nodes' e, integrated in time by scipy's
+BDF with the tridiagonal Jacobian's sparsity, at a time tolerance far below the grid's
+error; the settlement is the integral of e0 - e over z (the trapezoid rule, exact for the
+piecewise-linear e). Each grid's error is measured against poromech's run at tol 1e-10;
+the grids double until the error is within 1e-6 (relative, every output time), and that
+grid's time is the baseline. One core for both (OpenBLAS held to one thread).
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+from scipy.sparse import diags  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import _common  # noqa: E402
+
+import poromech as pm  # noqa: E402
+
+START, END = "<!-- soils:start -->", "<!-- soils:end -->"
+YEAR = 365 * 86400.0
+TIMES = np.array([0.05, 0.1, 0.5, 1, 2, 3, 4, 5, 10, 20, 40, 60]) * YEAR
+COMPRESSION = pm.LogCompression(Cc=1.0, e_ref=2.70, sigma_ref=40e3)
+CONDUCTIVITY = pm.LogConductivity(K_ref=2.0e-8, e_ref=4.30, Ck=1.30)
+GAMMA_W = 9.81e3
+H0, S0, S1 = 10.0, 40e3, 440e3
+
+
+def poromech_run(tol: float):
+    soil = pm.soil_model(COMPRESSION, CONDUCTIVITY, S0, H0, unit_weight_water=GAMMA_W)
+    return pm.solve(soil, pm.Surcharge(initial=S0, final=S1), TIMES[-1], TIMES, tol=tol)
+
+
+def gibson(n: int) -> np.ndarray:
+    """The settlement at TIMES on n intervals of the reduced coordinate."""
+    e0 = COMPRESSION.void_ratio(S0)
+    e1 = COMPRESSION.void_ratio(S1)
+    Z = H0 / (1.0 + e0)  # the solids' height
+    dz = Z / n
+    ln10 = np.log(10.0)
+
+    def c(e):  # -K dsigma'/de / (gamma_w (1 + e)), dsigma'/de = -ln10 sigma'/Cc
+        sigma = COMPRESSION.sigma_ref * 10.0 ** ((COMPRESSION.e_ref - e) / COMPRESSION.Cc)
+        K = CONDUCTIVITY.K_ref * 10.0 ** ((e - CONDUCTIVITY.e_ref) / CONDUCTIVITY.Ck)
+        return K * ln10 * sigma / (COMPRESSION.Cc * GAMMA_W * (1.0 + e))
+
+    def rhs(t, u):
+        e = np.concatenate([[e1], u, [e1]])
+        cf = c(0.5 * (e[1:] + e[:-1]))
+        flux = cf * np.diff(e)
+        return (flux[1:] - flux[:-1]) / dz**2
+
+    sparsity = diags([1, 1, 1], [-1, 0, 1], shape=(n - 1, n - 1))
+    run = solve_ivp(rhs, (0.0, TIMES[-1]), np.full(n - 1, e0), method="BDF", t_eval=TIMES,
+                    rtol=1e-10, atol=1e-12, jac_sparsity=sparsity)  # fmt: skip
+    if not run.success:
+        raise RuntimeError(run.message)
+    E = np.vstack([np.full(TIMES.size, e1), run.y, np.full(TIMES.size, e1)])
+    return np.trapezoid(e0 - E, dx=dz, axis=0)
+
+
+def rows() -> list[str]:
+    truth = poromech_run(1e-10).settlement
+    poromech_run(1e-6)  # (the layers and the kernels' first dispatch, outside the timing)
+    t_ours = _common.best_time(lambda: poromech_run(1e-6), repeat=7)
+    ours = poromech_run(1e-6)
+    err_ours = float(np.max(np.abs(ours.settlement - truth) / truth))
+    out = [
+        f"| poromech, tol 1e-6 (N = {ours.error.nodes}, estimate {ours.error.largest:.1e}) | "
+        f"{t_ours * 1e3:.1f} ms | {err_ours:.1e} | at most 20 ms: "
+        f"{'met' if t_ours <= 0.020 else 'not met'} |"
+    ]
+    n = 50
+    while True:
+        t0 = time.perf_counter()
+        s = gibson(n)
+        seconds = time.perf_counter() - t0
+        err = float(np.max(np.abs(s - truth) / truth))
+        out.append(f"| Gibson finite differences, {n} intervals | {seconds * 1e3:.0f} ms | "
+                   f"{err:.1e} | |")  # fmt: skip
+        print(out[-1], flush=True)
+        if err <= 1e-6 or n >= 12800:
+            break
+        n *= 2
+    met = err <= 1e-6
+    out.append(
+        f"| ratio at equal accuracy (1e-6) | {seconds / t_ours:.0f}x | | "
+        f"{'the grid of ' + str(n) if met else 'the finest grid did not reach 1e-6'} |"
+    )
+    return out
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--write", action="store_true")
+    args = parser.parse_args()
+    table = ["| run | time | largest error (settlement) | |", "|---|---:|---:|---|", *rows()]
+    text = "\n".join([f"Measured on {_common.machine()}, one core.", "", *table])
+    print(text)
+    if args.write:
+        _common.write_between(text, START, END)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
