@@ -35,6 +35,8 @@ from poromech import _validate, units
 from poromech.laws.soil import LogPermeability, LogVoidRatio, PowerPermeability, PowerVoidRatio
 from poromech.material import Material
 from poromech.models import Model
+from poromech.problems.body_force import SelfWeight
+from poromech.problems.rest import at_rest
 
 __all__ = [
     "WATER_UNIT_WEIGHT",
@@ -253,6 +255,7 @@ def soil_model(
     *,
     unit_weight_water=WATER_UNIT_WEIGHT,
     viscosity=WATER_VISCOSITY,
+    specific_gravity: float | None = None,
     poisson: float | None = None,
     area=None,
 ) -> Model:
@@ -266,10 +269,18 @@ def soil_model(
         The initial effective stress sigma'_0 [Pa], > 0, compression positive (as in
         geotechnics): the surcharge the layer is in equilibrium under.
     height : float or Quantity
-        The layer's height at that state [m] (the material's L).
+        The layer's height at that state [m] (the material's L); with a
+        ``specific_gravity``, its height at rest under its own weight and ``stress`` at
+        its top.
     unit_weight_water, viscosity : float or Quantity, optional
         The pore fluid's unit weight [Pa/m] (default 9.81 kN/m^3) and viscosity [Pa s]
         (default 1e-3), which turn the conductivity into a permeability.
+    specific_gravity : float, optional
+        G_s of the solids, >= 1, for a layer under its own weight: the material is then the
+        top's state (e0 = e(stress)) over the length L that holds the layer's solids,
+        L = (1 + e0) times their height, found so that the layer at rest under its weight
+        (:func:`poromech.problems.rest.at_rest`) is ``height`` high. Give the same to
+        :class:`~poromech.Surcharge`.
     poisson, area : optional
         As :class:`~poromech.Material` (the lateral stress; an area for forces).
 
@@ -298,13 +309,43 @@ def soil_model(
     e0 = float(compression.void_ratio(s0))
     mu = _positive("viscosity", viscosity, "Pa*s")
     k0 = permeability_of_conductivity(conductivity.conductivity(e0), unit_weight_water, mu)
-    material = Material(
-        phi0=e0 / (1.0 + e0),
-        M=float(compression.modulus(s0)),
-        k0=k0,
-        mu=mu,
-        L=_positive("height", height, "m"),
-        poisson=poisson,
-        area=area,
-    )
-    return Model(material, compression.law(), conductivity.law(), "exact", name="soil")
+    H = _positive("height", height, "m")
+    gamma_w = _positive("unit_weight_water", unit_weight_water, "Pa/m")
+
+    def make(L: float) -> Model:
+        material = Material(
+            phi0=e0 / (1.0 + e0),
+            M=float(compression.modulus(s0)),
+            k0=k0,
+            mu=mu,
+            L=L,
+            poisson=poisson,
+            area=area,
+        )
+        return Model(material, compression.law(), conductivity.law(), "exact", name="soil")
+
+    if specific_gravity is None:
+        return make(H)
+    gs = float(_validate.finite("specific_gravity", specific_gravity))
+    if gs < 1.0:
+        raise ValueError(
+            f"specific_gravity must be >= 1 (solids no lighter than the water), got "
+            f"{specific_gravity!r}"
+        )
+    return make(_length_at_rest(make, H, SelfWeight((gs - 1.0) * gamma_w)))
+
+
+def _length_at_rest(make, height: float, weight) -> float:
+    """The material's L whose layer at rest under ``weight`` is ``height`` high."""
+    from scipy.optimize import brentq
+
+    def excess(L: float) -> float:
+        model = make(L)
+        return (L - at_rest(model, weight).delta) - height
+
+    lo = hi = height
+    while excess(hi) < 0:  # (the layer settles under its weight: L above its height)
+        lo, hi = hi, 2.0 * hi
+    if hi == height:  # (no weight: the layer is its own reference)
+        return height
+    return float(brentq(excess, lo, hi, xtol=1e-14 * height, rtol=4 * np.finfo(float).eps))

@@ -114,7 +114,9 @@ def solve(
         (displacement control, or a protocol that starts under it; see
         :func:`~poromech.finite_volume.default_grid`).
     initial : State, optional
-        Start from this state instead of the relaxed one (phi = phi0, delta = 0).
+        Start from this state instead of the relaxed one (phi = phi0, delta = 0). A
+        :class:`~poromech.Surcharge` under self-weight starts, without it, from the layer at
+        rest under its weight (:func:`poromech.solving.state.state_at_rest`).
     progress : bool
         Show a progress bar on the terminal.
     method : {"engine", "finite-volume"}, optional
@@ -177,6 +179,14 @@ def solve(
             f"initial must be a poromech.State (e.g. solution.final_state), got "
             f"{type(initial).__name__}"
         )
+    if initial is None and getattr(problem, "at_rest", False) and problem.body_force is not None:
+        # a settled layer (a Surcharge under self-weight): from rest under its weight, on
+        # the engine's Chebyshev cells, or on cells much finer than the finite volumes'
+        # (which read a state's cells as constant)
+        from poromech.solving.state import REST_CELLS_FOR_CELLS, state_at_rest
+
+        cells = None if method == ENGINE else REST_CELLS_FOR_CELLS
+        initial = state_at_rest(model, problem.body_force, cells=cells)
     t_end, t_eval = _times(t_end, t_eval)
     _check_horizon(model, t_end)
     _check_corners(problem, t_end)

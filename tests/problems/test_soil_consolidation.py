@@ -8,6 +8,7 @@ import pytest
 from scipy.optimize import brentq
 
 import poromech as pm
+from poromech.problems.rest import at_rest
 
 YEAR = 365 * 86400.0  # (Fox & Pu's year: 365 days)
 
@@ -100,3 +101,72 @@ def test_the_soil_s_solid_volume_is_conserved():
     solid = run.solid_volume()
     expected = (1 - soil.material.phi0) * soil.material.L  # Eq. 41, per unit area
     np.testing.assert_allclose(solid, expected, rtol=1e-6)
+
+
+# Fox & Pu's second case: the same layer under its own weight, G_s = 2.78, 10 m high at rest
+# under 40 kPa at its top; their table's settlement [m].
+FOX_PU_SELF_WEIGHT = np.array(
+    [0.188, 0.265, 0.592, 0.835, 1.178, 1.439, 1.651, 1.826, 2.296, 2.462, 2.473, 2.473]
+)
+
+
+def self_weight_layer(gs=2.78):
+    soil = pm.soil_model(
+        pm.LogCompression(Cc=1.0, e_ref=2.70, sigma_ref=40e3),
+        pm.LogConductivity(K_ref=2.0e-8, e_ref=4.30, Ck=1.30),
+        stress=40e3,
+        height=10.0,
+        specific_gravity=gs,
+    )
+    return soil, pm.Surcharge(initial=40e3, final=440e3, specific_gravity=gs)
+
+
+def test_the_layer_at_rest_under_its_weight_is_the_curve_s_equilibrium():
+    soil, surcharge = self_weight_layer()
+    rest = at_rest(soil, surcharge.body_force)
+    assert soil.material.L - rest.delta == pytest.approx(10.0, rel=1e-12)
+    # the height of the solids Z and the void ratio down them, from the line written here:
+    # e(zeta) = 2.70 - log10(1 + a zeta), a = (G_s - 1) gamma_w / 40 kPa
+    Z = soil.material.L * (1 - soil.material.phi0)
+    a = 1.78 * 9.81e3 / 40e3
+    u = 1 + a * Z
+    height = Z * 3.70 - (u * np.log(u) - u + 1) / (a * np.log(10))
+    assert height == pytest.approx(10.0, rel=1e-10)
+    zeta = (1 - soil.material.phi0) * rest.X  # the solids above each face
+    e_faces = 2.70 - np.log10(1 + a * zeta)
+    cells = (rest.x[1:] - rest.x[:-1]) / (zeta[1:] - zeta[:-1]) - 1  # mean e of each cell
+    np.testing.assert_allclose(cells, 0.5 * (e_faces[1:] + e_faces[:-1]), rtol=1e-4)
+    # without weight the layer is its own reference
+    plain, _ = self_weight_layer(gs=1.0)
+    assert plain.material.L == 10.0
+
+
+def test_a_layer_at_rest_stays_at_rest():
+    """Held at its surcharge, the layer at rest under its weight moves only by the finite
+    volumes' error: second order in their cells."""
+    soil, _ = self_weight_layer()
+    held = pm.Surcharge(initial=40e3, final=40e3, specific_gravity=2.78)
+    drift = []
+    for cells in (100, 200):
+        run = pm.solve(soil, held, 10 * YEAR, [YEAR, 10 * YEAR], method="finite-volume",
+                       cells=cells, rtol=1e-10, atol=1e-12)  # fmt: skip
+        drift.append(np.max(np.abs(run.settlement)))
+    assert drift[1] < drift[0] / 3 and drift[1] < 1e-7 * 10.0  # (1e-7 of the height)
+
+
+def test_fox_and_pu_s_benchmark_under_self_weight():
+    soil, surcharge = self_weight_layer()
+    times = FOX_PU_YEARS * YEAR
+    run = pm.solve(soil, surcharge, times[-1], times, method="finite-volume", cells=800)
+    # the published settlement to one unit of its last digit
+    np.testing.assert_allclose(run.settlement, FOX_PU_SELF_WEIGHT, atol=1e-3, rtol=0)
+    coarse = pm.solve(soil, surcharge, times[-1], times, method="finite-volume", cells=400)
+    assert np.max(np.abs(coarse.settlement - run.settlement)) < 2e-4  # (the grid's error)
+    solid = run.solid_volume()
+    np.testing.assert_allclose(solid, (1 - soil.material.phi0) * soil.material.L, rtol=1e-9)
+
+
+def test_the_engine_says_where_a_self_weight_run_goes():
+    soil, surcharge = self_weight_layer()
+    with pytest.raises(ValueError, match="finite-volume"):
+        pm.solve(soil, surcharge, YEAR, [YEAR])

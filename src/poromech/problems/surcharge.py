@@ -6,7 +6,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from poromech import _validate, units
+from poromech.problems.body_force import SelfWeight
 from poromech.problems.slab import Consolidation
+from poromech.soil import WATER_UNIT_WEIGHT
 
 __all__ = ["Surcharge"]
 
@@ -32,12 +34,27 @@ class Surcharge(Consolidation):
     drainage : {"both", "top"}
         Two-way drainage (the top and the base drained), or one-way through the top (the
         base impermeable: Consolidation's ``"piston"``).
+    specific_gravity : float, optional
+        G_s of the solids [-], >= 1: the layer under its own weight, the buoyant unit weight
+        of its grains (G_s - 1) gamma_w (:class:`~poromech.SelfWeight`); the run then starts
+        from the layer at rest under its weight and ``initial`` at its top
+        (:func:`poromech.solving.state.state_at_rest`), and the model must be the one
+        :func:`poromech.soil_model` makes with the same ``specific_gravity``. None: no
+        self-weight (G_s = 1, as Fox & Pu's first benchmark).
+    unit_weight_water : float or Quantity, optional
+        gamma_w [Pa/m], 9.81 kN/m^3 by default.
     body_force : BodyForce, optional
-        As for :class:`Consolidation`.
+        As for :class:`Consolidation`, for another force than the self-weight (the run then
+        starts at rest under it, too).
     """
 
     initial: float = field(default=None)
     final: float = field(default=None)
+    specific_gravity: float | None = None
+    unit_weight_water: float = WATER_UNIT_WEIGHT
+
+    #: The run starts at rest under the body force (:func:`poromech.solve`).
+    at_rest = True
 
     def __post_init__(self):
         initial = _validate.positive("initial", units.to_si("initial", self.initial, "Pa"))
@@ -62,11 +79,37 @@ class Surcharge(Consolidation):
                 f"{', '.join(DRAINAGE_NAMES)}"
             )
         object.__setattr__(self, "drainage", drainage)
+        gamma_w = _validate.positive(
+            "unit_weight_water", units.to_si("unit_weight_water", self.unit_weight_water, "Pa/m")
+        )
+        object.__setattr__(self, "unit_weight_water", gamma_w)
+        if self.specific_gravity is not None:
+            gs = float(_validate.finite("specific_gravity", self.specific_gravity))
+            if gs < 1.0:
+                raise ValueError(
+                    f"specific_gravity must be >= 1 (solids no lighter than the water), got "
+                    f"{self.specific_gravity!r}"
+                )
+            weight = SelfWeight((gs - 1.0) * gamma_w)
+            if self.body_force is not None and self.body_force != weight:
+                raise ValueError(
+                    "give specific_gravity or a body_force, not both (specific_gravity makes "
+                    "the self-weight)"
+                )
+            object.__setattr__(self, "specific_gravity", gs)
+            object.__setattr__(self, "body_force", weight)
         super().__post_init__()
 
     def __repr__(self) -> str:
         shown = "top" if self.drainage == "piston" else self.drainage
-        force = "" if self.body_force is None else f", body_force={self.body_force!r}"
+        if self.specific_gravity is not None:
+            force = f", specific_gravity={self.specific_gravity!r}"
+            if self.unit_weight_water != WATER_UNIT_WEIGHT:
+                force += f", unit_weight_water={self.unit_weight_water!r}"
+        elif self.body_force is not None:
+            force = f", body_force={self.body_force!r}"
+        else:
+            force = ""
         return (
             f"Surcharge(initial={self.initial!r}, final={self.final!r}, drainage={shown!r}{force})"
         )

@@ -159,8 +159,15 @@ class Solution:
     @property
     def settlement(self) -> np.ndarray:
         """The settlement of a layer's top surface [m], positive downward (as geotechnics
-        reports it): delta(t), the free edge's displacement toward the base."""
-        return self.delta
+        reports it): the free edge's displacement toward the base since the loading began,
+        delta(t) less its position at rest under a :class:`~poromech.Surcharge`'s self-weight
+        (:func:`poromech.problems.rest.at_rest`; 0 without a body force)."""
+        force = getattr(self.problem, "body_force", None)
+        if not getattr(self.problem, "at_rest", False) or force is None:
+            return self.delta
+        from poromech.problems.rest import at_rest
+
+        return self.delta - at_rest(self.model, force).delta
 
     @property
     def force(self) -> np.ndarray | None:
