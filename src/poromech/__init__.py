@@ -13,7 +13,7 @@ import sys
 import warnings
 from typing import TYPE_CHECKING
 
-from poromech.analysis import relaxation_time
+from poromech.analysis import degree_of_consolidation, relaxation_time
 from poromech.batch import BatchSolution, solve_batch
 from poromech.finite_volume import semi_discretize
 from poromech.laws import (
@@ -193,6 +193,7 @@ __all__ = [
     "SteadyState",
     "Table",
     "compare_models",
+    "degree_of_consolidation",
     "dynamic_modulus",
     "fit",
     "fit_population",

@@ -48,6 +48,9 @@ def test_a_small_surcharge_consolidates_as_terzaghi_s_layer(drainage):
     U = run.settlement / final
     np.testing.assert_allclose(U, terzaghi_U(T), atol=2e-5)
     assert abs(U[1] - 0.5) < 1e-4 and abs(U[3] - 0.9) < 1e-4
+    # at small strain the two measures of U are one, Terzaghi's
+    for by in ("settlement", "pressure"):
+        np.testing.assert_allclose(pm.degree_of_consolidation(run, by), terzaghi_U(T), atol=2e-5)
     # the settlement's scale: the final one is H dsigma / M to first order
     assert final == pytest.approx(mat.L * 0.5 / mat.M, rel=1e-4)
 
@@ -90,6 +93,12 @@ def test_fox_and_pu_s_large_strain_benchmark():
     # gives 0.96051), and the degree of consolidation to the last of its five digits
     np.testing.assert_allclose(run.settlement, FOX_PU_SETTLEMENT, atol=1e-3, rtol=0)
     np.testing.assert_allclose(100 * run.settlement / final, FOX_PU_U, atol=1e-3, rtol=0)
+    U = pm.degree_of_consolidation(run)
+    np.testing.assert_allclose(100 * U, FOX_PU_U, atol=1e-3, rtol=0)
+    # at large strain the pore pressure lags the settlement (both 0 at the start, 1 at rest)
+    U_p = pm.degree_of_consolidation(run, by="pressure")
+    assert np.all(U_p[:-2] < U[:-2]) and U_p[3] < U[3] - 0.1  # (1 year: 21 % against 34 %)
+    assert U_p[-1] == pytest.approx(1.0, abs=1e-5)
     # a year of 365.25 days is another problem: the check can tell them apart
     other = pm.solve(soil, surcharge, 61 * YEAR, FOX_PU_YEARS * 365.25 * 86400, tol=1e-6)
     assert np.max(np.abs(100 * other.settlement / final - FOX_PU_U)) > 1e-2
@@ -170,3 +179,36 @@ def test_the_engine_says_where_a_self_weight_run_goes():
     soil, surcharge = self_weight_layer()
     with pytest.raises(ValueError, match="finite-volume"):
         pm.solve(soil, surcharge, YEAR, [YEAR])
+
+
+def test_the_degree_of_consolidation_under_self_weight_and_its_refusals():
+    soil, surcharge = self_weight_layer()
+    times = FOX_PU_YEARS[[1, 4, -1]] * YEAR
+    run = pm.solve(soil, surcharge, times[-1], times, method="finite-volume", cells=200)
+    U = pm.degree_of_consolidation(run)
+    final = 10.0 - (soil.material.L - at_rest(soil, surcharge.body_force, -400e3).delta)
+    np.testing.assert_allclose(U, run.settlement / final, rtol=1e-12)
+    assert U[-1] == pytest.approx(1.0, abs=1e-4) and 0 < U[0] < U[1] < 1
+    bad = [
+        (run, "measure", "by must be"),
+        (
+            pm.solve(
+                soil,
+                pm.FluidDriven(pressure_drop=1e3),
+                1e6,
+                [1e6],
+                method="finite-volume",
+                cells=50,
+            ),
+            "settlement",
+            "Consolidation under an applied load",
+        ),  # fmt: skip
+        (
+            pm.solve(pm.model("linear"), pm.Surcharge(initial=1.0, final=1.0), 1.0, [1.0]),
+            "settlement",
+            "does not change",
+        ),  # fmt: skip
+    ]
+    for solution, by, match in bad:
+        with pytest.raises(ValueError, match=match):
+            pm.degree_of_consolidation(solution, by)
