@@ -112,6 +112,7 @@ nav:
       - Exploring in the browser: tutorials/explore.md
       - Fitting material parameters: tutorials/fitting.md
       - "Many samples: populations, posteriors": tutorials/populations.md
+      - "Soils: finite-strain consolidation": tutorials/soils.md
       - Your own laws: tutorials/custom-laws.md
       - Parameter sweeps: tutorials/sweeps.md
       - Run files: tutorials/run-files.md
