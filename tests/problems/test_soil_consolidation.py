@@ -3,6 +3,8 @@ small-strain limit and Fox & Pu's large-strain benchmark without self-weight."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -212,3 +214,59 @@ def test_the_degree_of_consolidation_under_self_weight_and_its_refusals():
     for solution, by, match in bad:
         with pytest.raises(ValueError, match=match):
             pm.degree_of_consolidation(solution, by)
+
+
+# Xie & Leo (2004), "Analytical solutions of one-dimensional large strain consolidation of
+# saturated and homogeneous clays", Comput. Geotech. 31(4), 301-314: a constant coefficient
+# of volume compressibility in the logarithmic strain (a Hencky-type law, ln J = m_v
+# sigma', the paper's sign) and a permeability in proportion to the square of the
+# stretch, k = k0 J^2. The diffusivity of Eq. 35, k (d sigma'/dJ)/(mu J) = k0/(mu m_v), is
+# then constant: J obeys the heat equation in the material coordinate at any strain, and
+# the settlement is L (1 - J_f) times Terzaghi's U, J_f = exp(m_v sigma'*), exactly.
+@dataclasses.dataclass(frozen=True)
+class LogStrain:
+    """sigma' = M ln J (M = 1/m_v): the law of Xie & Leo's constant m_v."""
+
+    def stress(self, J, material):
+        return material.M * np.log(J)
+
+    def lateral_stress(self, J, material):
+        return material.Lambda * np.log(J)
+
+    def dstress(self, J, material):
+        return material.M / np.asarray(J, dtype=float)
+
+    def J_of_stress(self, s, material):
+        return np.exp(np.asarray(s, dtype=float) / material.M)
+
+
+@dataclasses.dataclass(frozen=True)
+class SquareOfStretch:
+    """k = k0 J^2, J = (1 - phi0)/(1 - phi) (Eq. 27)."""
+
+    def k(self, phi, material):
+        J = (1 - material.phi0) / (1 - np.asarray(phi, dtype=float))
+        return material.k0 * J**2
+
+    def dk(self, phi, material):
+        phi = np.asarray(phi, dtype=float)
+        return 2 * self.k(phi, material) / (1 - phi)
+
+
+@pytest.mark.parametrize("drainage", ["both", "piston"])
+def test_xie_and_leo_s_exact_large_strain_consolidation(drainage):
+    mat = pm.Material(phi0=0.8, M=2e5, k0=1e-16, mu=1e-3, L=5.0)
+    model = pm.Model(mat, LogStrain(), SquareOfStretch())
+    J_f = 0.5  # the layer halves: a strain no small-strain theory follows
+    load = mat.M * np.log(J_f)
+    c = mat.k0 * mat.M / mat.mu
+    path = mat.L / 2 if drainage == "both" else mat.L
+    T = np.array([0.005, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0])
+    t = T * path**2 / c
+    run = pm.solve(model, pm.Consolidation(load=load, drainage=drainage), t[-1], t, tol=1e-8)
+    exact = mat.L * (1 - J_f) * terzaghi_U(T)
+    np.testing.assert_allclose(run.delta, exact, rtol=1e-6, atol=0)
+    # the same problem on the finite volumes, to their second order
+    fv = pm.solve(model, pm.Consolidation(load=load, drainage=drainage), t[-1], t[2:],
+                  method="finite-volume", cells=400)  # fmt: skip
+    np.testing.assert_allclose(fv.delta, exact[2:], rtol=2e-4)
