@@ -28,6 +28,7 @@ from poromech.material import Material
 from poromech.models import MODELS, Model, model
 from poromech.problems import Consolidation, FluidDriven, SelfWeight, Surcharge
 from poromech.problems.histories import Ramp, RampHold, Sine, Table
+from poromech.problems.oedometer import oedometer_test
 from poromech.problems.protocols import Hold, Oscillate, Protocol, RampTo, Step
 from poromech.results import MaxValues, Solution, SteadyFields, SteadyState, read_netcdf
 from poromech.soil import (
@@ -206,6 +207,7 @@ __all__ = [
     "linear_solution",
     "max_values",
     "model",
+    "oedometer_test",
     "read_netcdf",
     "relaxation_time",
     "semi_discretize",

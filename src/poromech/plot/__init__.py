@@ -38,6 +38,9 @@ instrument
     :func:`instrument_history`.
 cyclic
     The dynamic modulus against frequency: :func:`modulus_spectrum`.
+soils
+    A soil layer's settlement against log time (:func:`settlement_curve`) and isochrones
+    against depth, depth downward (:func:`isochrones`).
 animation
     Animations of a run: :func:`animate`.
 figures
@@ -61,6 +64,7 @@ from poromech.plot.labels import (
 )
 from poromech.plot.run import PAPER_TIMES, default_times
 from poromech.plot.schematic import schematic
+from poromech.plot.soils import isochrones, settlement_curve
 from poromech.plot.steady import steady_profiles
 from poromech.plot.style import (
     CONSTANT_K_COLOR,
@@ -111,4 +115,6 @@ __all__ = [
     "steady_profiles",
     "sweep_curves",
     "sweep_result",
+    "isochrones",
+    "settlement_curve",
 ]

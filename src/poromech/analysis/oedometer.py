@@ -1,0 +1,178 @@
+r"""The classical readings of an oedometer stage: Casagrande's and Taylor's c_v.
+
+Each construction reads a stage's settlement curve s(t) (time since the stage began) as
+Terzaghi's, whose U(T_v) it matches at one point, and returns the coefficient of
+consolidation :math:`c_v = T H_\mathrm{dr}^2 / t` with the drainage path
+:math:`H_\mathrm{dr}` (half the sample's height drained at both faces, all of it drained
+at one):
+
+- **Casagrande (log time):** the curve's start d0 from its early parabola,
+  :math:`d_0 = 2 s(t_1) - s(4 t_1)`; its end d100 where the tangent at the inflection of
+  s against log t meets the line through its last points; :math:`t_{50}` where the curve
+  reaches :math:`(d_0 + d_{100})/2`, and :math:`T_{50} = 0.197`.
+- **Taylor (root time):** the straight start of s against :math:`\sqrt t`, fitted over its
+  first points, and the line through its intercept d0 with 1/1.15 of its slope; where the
+  curve meets that line, :math:`t_{90}`, and :math:`T_{90} = 0.848`.
+
+On Terzaghi's curve held to its end Casagrande's is exact (to the sampling), and Taylor's
+1.5% high: his 1.15 is 1.1545 rounded, and his line meets the curve at T = 0.8355, not
+0.848. At large strain they give a stage's apparent c_v. :func:`stage_curves` cuts a run
+of :func:`poromech.problems.oedometer.oedometer_test` into its stages.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["CvEstimate", "StageCurve", "casagrande", "stage_curves", "taylor"]
+
+#: Terzaghi's time factors of the constructions.
+T50, T90 = 0.197, 0.848
+#: Taylor's ratio of the slopes.
+TAYLOR_RATIO = 1.15
+
+
+@dataclass(frozen=True)
+class StageCurve:
+    """One stage of an oedometer run.
+
+    Attributes
+    ----------
+    stress : float
+        The stage's effective stress [Pa], compression positive.
+    t : ndarray
+        Times since the stage began [s] (from the first output after its start).
+    settlement : ndarray
+        The settlement since the stage began [m].
+    height : float
+        The sample's height at the stage's start [m].
+    """
+
+    stress: float
+    t: np.ndarray
+    settlement: np.ndarray
+    height: float
+
+
+@dataclass(frozen=True)
+class CvEstimate:
+    """A construction's reading of a stage.
+
+    Attributes
+    ----------
+    method : str
+        "casagrande" or "taylor".
+    c_v : float
+        The coefficient of consolidation [m^2/s].
+    t : float
+        t50 (Casagrande) or t90 (Taylor) [s].
+    d0, d100 : float
+        The corrected start and (Casagrande's) end of primary consolidation [m]; d100 is
+        NaN for Taylor's.
+    """
+
+    method: str
+    c_v: float
+    t: float
+    d0: float
+    d100: float
+
+
+def stage_curves(solution, initial: float) -> list[StageCurve]:
+    """The stages of an oedometer run (its problem a Protocol of Steps), each from an output
+    at its start (:func:`poromech.problems.oedometer.stage_times` gives such times);
+    ``initial`` is the test's initial stress [Pa]."""
+    protocol = solution.problem
+    starts = getattr(protocol, "starts", None)
+    if starts is None:
+        raise ValueError("stage_curves reads a run of an oedometer test (a Protocol)")
+    out = []
+    ends = [*starts[1:], np.inf]
+    L = solution.model.material.L
+    for segment, start, end in zip(protocol.segments, starts, ends, strict=True):
+        at = np.flatnonzero(np.isclose(solution.t, start, rtol=1e-12, atol=0))
+        if not at.size:
+            raise ValueError(
+                f"the run has no output at the stage's start t = {start:g} s: give output "
+                "times that hold each stage's start (poromech.problems.oedometer.stage_times)"
+            )
+        i0 = int(at[-1])
+        inside = (solution.t > start) & (solution.t <= end)
+        out.append(
+            StageCurve(
+                stress=float(initial - segment.value),
+                t=solution.t[inside] - start,
+                settlement=solution.delta[inside] - solution.delta[i0],
+                height=float(L - solution.delta[i0]),
+            )
+        )
+    return out
+
+
+def _path(height: float, drainage: str) -> float:
+    if drainage not in ("both", "top", "piston"):
+        raise ValueError(f"drainage must be 'both' or 'top', got {drainage!r}")
+    return 0.5 * height if drainage == "both" else height
+
+
+def _checked(t, s) -> tuple[np.ndarray, np.ndarray]:
+    t, s = np.asarray(t, dtype=float), np.asarray(s, dtype=float)
+    if t.ndim != 1 or t.shape != s.shape or t.size < 8:
+        raise ValueError("a stage's curve needs t and s of one shape, with at least 8 points")
+    if not (np.all(t > 0) and np.all(np.diff(t) > 0)):
+        raise ValueError("a stage's times must be positive and increasing")
+    return t, s
+
+
+def casagrande(t, s, height: float, drainage: str = "both", t1: float | None = None):
+    """Casagrande's c_v of a stage's curve s(t) [m] at times t [s] since it began.
+
+    ``t1`` is the early time of the parabola's correction (default: the last output before
+    the curve reaches a quarter of its final value); ``height`` is the sample's [m]. The
+    end line is the one through the last three outputs: a stage long enough for its end
+    (or its secondary compression) to show.
+    """
+    t, s = _checked(t, s)
+    path = _path(height, drainage)
+    lt = np.log(t)
+    if t1 is None:
+        early = np.flatnonzero(np.abs(s) < 0.25 * abs(s[-1]))
+        t1 = float(t[early[-1]]) if early.size else float(t[0])
+    s1, s4 = np.interp(np.log([t1, 4 * t1]), lt, s)
+    d0 = 2 * s1 - s4
+    slope = np.gradient(s, lt)
+    i = int(np.argmax(np.abs(slope)))  # the inflection: the steepest in log time
+    tail = slice(-3, None)  # the line through the last points (secondary compression's)
+    m_end, c_end = np.polyfit(lt[tail], s[tail], 1)
+    # the inflection's tangent s = s_i + m_i (lt - lt_i) meets s = c_end + m_end lt
+    x = (c_end - s[i] + slope[i] * lt[i]) / (slope[i] - m_end)
+    d100 = float(c_end + m_end * x)
+    d50 = 0.5 * (d0 + d100)
+    sign = 1.0 if s[-1] >= s[0] else -1.0  # (an unloading stage swells: s falls)
+    order = np.argsort(sign * s)
+    t50 = float(np.exp(np.interp(sign * d50, sign * s[order], lt[order])))
+    return CvEstimate("casagrande", T50 * path**2 / t50, t50, float(d0), d100)
+
+
+def taylor(t, s, height: float, drainage: str = "both", points: int | None = None):
+    """Taylor's c_v of a stage's curve s(t) [m] at times t [s] since it began; the straight
+    start is fitted over the outputs up to 40% of the final settlement (or the first
+    ``points``)."""
+    t, s = _checked(t, s)
+    path = _path(height, drainage)
+    r = np.sqrt(t)
+    if points is None:
+        start = np.flatnonzero(np.abs(s) <= 0.4 * abs(s[-1]))
+        points = max(3, start.size)
+    a, d0 = np.polyfit(r[:points], s[:points], 1)
+    gap = s - (d0 + (a / TAYLOR_RATIO) * r)  # the curve less the flatter line
+    cross = np.flatnonzero(np.sign(gap[1:]) != np.sign(gap[:-1]))
+    cross = cross[cross >= points // 2]
+    if not cross.size:
+        raise ValueError("the curve does not reach Taylor's line: a longer stage is needed")
+    j = int(cross[0])
+    f = gap[j] / (gap[j] - gap[j + 1])
+    t90 = float((r[j] + f * (r[j + 1] - r[j])) ** 2)
+    return CvEstimate("taylor", T90 * path**2 / t90, t90, float(d0), np.nan)
