@@ -79,8 +79,8 @@ def test_template_is_valid_and_shows_every_key():
     study = config.loads(config.template())
     text = config.template()
     data = tomllib.loads(text)
-    # the [sweep], the [[protocol]] and the [fit] are shown commented
-    assert set(data) == set(schema.SECTIONS) - {"sweep", "protocol", "fit"}
+    # the [sweep], the [[protocol]], the [fit] and the [soil] are shown commented
+    assert set(data) == set(schema.SECTIONS) - {"sweep", "protocol", "fit", "soil"}
     for keys in (
         schema.MATERIAL_KEYS,
         schema.MODEL_KEYS,

@@ -26,7 +26,9 @@ from poromech.units import SI_UNITS
 DEFAULT_TIMES = 200
 FIRST_TIME = 1e-4
 
-SECTIONS = ("title", "material", "model", "problem", "protocol", "run", "output", "sweep", "fit")
+SECTIONS = (
+    "title", "soil", "material", "model", "problem", "protocol", "run", "output", "sweep", "fit",
+)  # fmt: skip
 MATERIAL_KEYS = ("phi0", "M", "Lambda", "poisson", "k0", "mu", "L", "area")
 #: The shape parameters of the shipped laws, by the name a [model] gives them (flat, as the
 #: laws' fields and the free parameters of a fit name them).
@@ -39,7 +41,9 @@ LAW_PARAMETERS = tuple(
     )
 )
 MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics", *LAW_PARAMETERS)
-PROBLEM_KEYS = ("type", "load", "pressure_drop", "flux", "displacement", "drainage")
+PROBLEM_KEYS = (
+    "type", "load", "pressure_drop", "flux", "displacement", "drainage", "initial", "final",
+)  # fmt: skip
 SEGMENT_TYPES = ("step", "ramp", "hold", "sine")
 RUN_KEYS = ("t_end", "times", "method", "tol", "cells", "nodes", "rtol", "atol")
 OUTPUT_KEYS = ("netcdf", "inputs")

@@ -215,18 +215,27 @@ def read_problem(
     required: bool = True,
     why: str = "",
     has_protocol: bool = False,
+    soil=None,
 ):
     """The problem with its loads; a missing section is an issue if ``required``. With a
     [[protocol]] (``has_protocol``) the section holds only the drainage, returned as
-    ``_drainage_only`` for :func:`read_protocol`."""
+    ``_drainage_only`` for :func:`read_protocol`; ``type = "surcharge"`` loads the [soil]
+    (:func:`~poromech.config.soils.surcharge`)."""
     t = c.table("problem", section, PROBLEM_KEYS)
     expected = f"a [problem] table with a type and its loads{why}"
     if _absent(c, "problem", section, required, expected):
         return None
+    if t.get("type") == "surcharge":
+        from .soils import surcharge
+
+        return surcharge(c, t, soil)
+    for key in ("initial", "final"):
+        if key in t:
+            c.add(f"problem.{key}", t[key], 'a key of type = "surcharge" only')
     before = len(c.issues)
     given = [k for k in ("pressure_drop", "flux") if k in t]
     kind = t.get("type", "fluid-driven" if given else "consolidation")
-    kind = c.choice("problem.type", kind, PROBLEM_TYPES)
+    kind = c.choice("problem.type", kind, (*PROBLEM_TYPES, "surcharge"))
     loads = {k: read_loading(c, f"problem.{k}", t[k], LOAD_UNITS[k]) for k in LOAD_UNITS if k in t}
     drainage = c.choice("problem.drainage", t.get("drainage", "both"), DRAINAGES)
     if kind == "consolidation":

@@ -53,6 +53,7 @@ from .sections import (
     read_protocol,
     read_run,
 )
+from .soils import SoilSection, read_soil, soil_table, surcharge_table
 from .sweeps import Sweep, read_sweep
 
 
@@ -94,6 +95,8 @@ class Study:
     fit : Fit or None
         The [fit] section, its data read (run by :func:`~poromech.config.fit_run.execute_fit`).
     title : str
+    soil : SoilSection or None
+        The [soil] section (:mod:`~poromech.config.soils`), whose model is ``model``.
     source : str
         Where the study was read from (not compared).
     """
@@ -114,6 +117,7 @@ class Study:
     sweep: Sweep | None = None
     fit: Fit | None = None
     title: str = ""
+    soil: SoilSection | None = None
     source: str = field(default="", compare=False)
 
     def __post_init__(self):
@@ -237,18 +241,35 @@ def from_dict(
             not compares,
             " (the model whose parameters [fit] fits)",
         )
-    material, given = read_material(c, data.get("material", MISSING))
-    the_model = read_model(c, data.get("model", MISSING), material, model_required, why)
+    soil = None
+    if isinstance(data, dict) and "soil" in data:
+        for section in ("material", "model"):
+            if section in data:
+                c.add(section, data[section], "no table: the [soil] makes the material and model")
+        soil = read_soil(c, data["soil"])
+        material = None if soil is None else soil.model.material
+        the_model, given = (None if soil is None else soil.model), {}
+    else:
+        material, given = read_material(c, data.get("material", MISSING))
+        the_model = read_model(c, data.get("model", MISSING), material, model_required, why)
     problem_section = data.get("problem", MISSING)
     protocol = data.get("protocol", MISSING)
     if protocol is not MISSING and problem_section is MISSING:
         problem_section = {}
     problem = read_problem(
-        c, problem_section, the_model, required, why, has_protocol=protocol is not MISSING
-    )
+        c, problem_section, the_model, required, why, has_protocol=protocol is not MISSING,
+        soil=soil,
+    )  # fmt: skip
     if isinstance(problem, _drainage_only):
         problem = read_protocol(c, protocol, problem)
     run = read_run(c, data.get("run", MISSING), material)
+    if soil is not None and soil.specific_gravity is not None:
+        if run.get("method") in (None, "engine"):
+            c.add(
+                "run.method",
+                run.get("method", MISSING),
+                '"finite-volume": the engine does not take a soil\'s self-weight yet',
+            )
     out = read_output(c, data.get("output", MISSING), stem)
     the_sweep = None
     if has_sweep:
@@ -279,6 +300,7 @@ def from_dict(
         sweep=the_sweep,
         fit=the_fit,
         title=title,
+        soil=soil,
         source=source,
         **run,
         **out,
@@ -317,8 +339,11 @@ def to_dict(study: Study) -> dict:
         missing = "[model]" if study.model is None else "[problem]"
         raise ValueError(f"the study {study.source!r} has no single run: it has no {missing}")
     mat = study.material
-    parts = _model_parts(study.model)
-    prob, protocol = problem_table(study.problem)
+    if study.soil is not None:
+        prob, protocol = surcharge_table(study.problem), None
+    else:
+        parts = _model_parts(study.model)
+        prob, protocol = problem_table(study.problem)
     times = study.times
     if times.spacing == "list":
         times_value: Any = [with_unit(v, "s") for v in times.values]
@@ -327,29 +352,39 @@ def to_dict(study: Study) -> dict:
         if times.spacing == "log":
             first = FIRST_TIME * study.t_end if times.first is None else times.first
             times_value["first"] = with_unit(first, "s")
+    if study.soil is not None:
+        case = {"soil": soil_table(study.soil)}
+    else:
+        case = {
+            "material": _material_table(mat),
+            "model": {
+                "name": study.model.name,
+                "elasticity": parts[0],
+                "permeability": parts[1],
+                "kinematics": parts[2],
+                **law_parameters(study.model.elasticity),
+                **law_parameters(study.model.permeability),
+            },
+        }
     return {
         "title": study.title,
-        "material": {
-            "phi0": float(mat.phi0),
-            "M": with_unit(mat.M, "Pa"),
-            "Lambda": with_unit(mat.Lambda, "Pa"),
-            "k0": with_unit(mat.k0, "m^2"),
-            "mu": with_unit(mat.mu, "Pa*s"),
-            "L": with_unit(mat.L, "m"),
-            **({"area": with_unit(mat.area, "m^2")} if mat.area is not None else {}),
-        },
-        "model": {
-            "name": study.model.name,
-            "elasticity": parts[0],
-            "permeability": parts[1],
-            "kinematics": parts[2],
-            **law_parameters(study.model.elasticity),
-            **law_parameters(study.model.permeability),
-        },
+        **case,
         "problem": prob,
         **({"protocol": protocol} if protocol is not None else {}),
         "run": {"t_end": with_unit(study.t_end, "s"), "times": times_value, **_settings(study)},
         "output": {"netcdf": study.netcdf, "inputs": study.inputs},
+    }
+
+
+def _material_table(mat) -> dict:
+    return {
+        "phi0": float(mat.phi0),
+        "M": with_unit(mat.M, "Pa"),
+        "Lambda": with_unit(mat.Lambda, "Pa"),
+        "k0": with_unit(mat.k0, "m^2"),
+        "mu": with_unit(mat.mu, "Pa*s"),
+        "L": with_unit(mat.L, "m"),
+        **({"area": with_unit(mat.area, "m^2")} if mat.area is not None else {}),
     }
 
 

@@ -46,6 +46,10 @@ L = "5 mm"              # relaxed sample length, > 0 (default 1 m)
 #   beta = 0.25    # elasticity = "holmes-mow": exponential stiffening
 #   kappa = 2.0    # permeability = "holmes-mow": power-law exponent
 #   m_k = 1.5      # permeability = "holmes-mow" or "exponential": strain dependence
+# and the soils' void-ratio laws' (in the material's state; [soil] below makes
+# them from a soil's curves): elasticity = "log-void-ratio" (Cc = 0.5, the
+# compression index) or "power-void-ratio" (B = -0.2); permeability =
+# "log-conductivity" (Ck = 0.5) or "power-conductivity" (D = 4.0).
 name = "nonlinear-kKC"
 
 [problem]
@@ -86,6 +90,24 @@ drainage = "both"
 #   over = "100 s"
 #   # also: type = "step" with `load`; type = "sine" with `load` or
 #   # `displacement` (the amplitude), `frequency` [rad/s] and `cycles`
+# A soil layer in geotechnical terms: a [soil] section instead of [material]
+# and [model] (stresses compression positive, as geotechnics gives them), and a
+# surcharge from its stress to `final`, drained at "both" faces or the "top":
+#   [soil]
+#   stress = "40 kPa"           # the layer's initial effective stress
+#   height = "10 m"
+#   specific_gravity = 2.78     # optional: under its own weight (then the
+#                               # run's method = "finite-volume")
+#   unit_weight_water = "9.81 kN/m^3"   # (the default; viscosity = "1 mPa s")
+#   compression = { law = "log", Cc = 1.0, e_ref = 2.70, sigma_ref = "40 kPa" }
+#   conductivity = { law = "log", K_ref = "2e-8 m/s", e_ref = 4.30, Ck = 1.30 }
+#   # or { law = "power", A = 2.0, B = -0.2, Z = "1 kPa" } and
+#   # { law = "power", C = "1e-9 m/s", D = 4.0 }
+#   [problem]
+#   type = "surcharge"
+#   initial = "40 kPa"          # optional: the [soil]'s stress
+#   final = "440 kPa"
+#   drainage = "both"           # or "top"
 
 [run]
 t_end = "20 s"          # final time, > 0 (default: the poroelastic time

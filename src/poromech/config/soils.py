@@ -1,0 +1,204 @@
+"""The run file's [soil] section and its surcharge: a soil layer in geotechnical terms.
+
+A [soil] replaces [material] and [model]: its curves, the layer's initial effective stress
+and height (compression positive, as geotechnics gives them) make the model through
+:func:`poromech.soil_model`; a ``[problem] type = "surcharge"`` loads it from that stress
+to ``final``::
+
+    [soil]
+    stress = "40 kPa"            # the layer's initial effective stress
+    height = "10 m"
+    specific_gravity = 2.78      # optional: the layer under its own weight
+    compression = { law = "log", Cc = 1.0, e_ref = 2.70, sigma_ref = "40 kPa" }
+    conductivity = { law = "log", K_ref = "2e-8 m/s", e_ref = 4.30, Ck = 1.30 }
+
+    [problem]
+    type = "surcharge"
+    final = "440 kPa"
+    drainage = "both"            # or "top"
+
+The power laws are ``{ law = "power", A = ..., B = ..., Z = ... }`` and
+``{ law = "power", C = ..., D = ... }``. The resolved inputs write the [soil] back as read.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from poromech.models import Model
+from poromech.problems.surcharge import DRAINAGE_NAMES, Surcharge
+from poromech.soil import (
+    WATER_UNIT_WEIGHT,
+    WATER_VISCOSITY,
+    LogCompression,
+    LogConductivity,
+    PowerCompression,
+    PowerConductivity,
+    soil_model,
+)
+
+from .schema import MISSING, Checker, with_unit
+
+__all__ = ["SOIL_KEYS", "SoilSection", "read_soil", "soil_table", "surcharge", "surcharge_table"]
+
+SOIL_KEYS = (
+    "stress", "height", "specific_gravity", "unit_weight_water", "viscosity", "compression",
+    "conductivity",
+)  # fmt: skip
+#: The curves by law: their class and (key, unit) of each of its parameters.
+CURVES = {
+    "compression": {
+        "log": (LogCompression, (("Cc", ""), ("e_ref", ""), ("sigma_ref", "Pa"))),
+        "power": (PowerCompression, (("A", ""), ("B", ""), ("Z", "Pa"))),
+    },
+    "conductivity": {
+        "log": (LogConductivity, (("K_ref", "m/s"), ("e_ref", ""), ("Ck", ""))),
+        "power": (PowerConductivity, (("C", "m/s"), ("D", ""))),
+    },
+}
+
+
+@dataclass(frozen=True)
+class SoilSection:
+    """A checked [soil]: its curves, the layer's state and the model they make."""
+
+    compression: LogCompression | PowerCompression
+    conductivity: LogConductivity | PowerConductivity
+    stress: float
+    height: float
+    specific_gravity: float | None
+    unit_weight_water: float
+    viscosity: float
+    model: Model
+
+
+def _curve(c: Checker, kind: str, value: Any):
+    key = f"soil.{kind}"
+    if value is MISSING:
+        c.add(key, value, f'a table of the {kind} curve, e.g. {{ law = "log", ... }}')
+        return None
+    if not isinstance(value, dict):
+        c.add(key, value, "expected a table")
+        return None
+    law = value.get("law", MISSING)
+    if law not in CURVES[kind]:
+        c.add(f"{key}.law", law, f"one of {', '.join(map(repr, CURVES[kind]))}")
+        return None
+    cls, parameters = CURVES[kind][law]
+    names = [name for name, _ in parameters]
+    c.table(key, value, ("law", *names))
+    try:
+        return cls(**{k: v for k, v in value.items() if k != "law"})
+    except (TypeError, ValueError) as exc:
+        c.add(key, value, f"a valid {law} {kind} curve: {exc}")
+        return None
+
+
+def read_soil(c: Checker, section: Any) -> SoilSection | None:
+    """The [soil] section and its model, or None after noting what is wrong."""
+    t = c.table("soil", section, SOIL_KEYS)
+    curves = {kind: _curve(c, kind, t.get(kind, MISSING)) for kind in CURVES}
+    for key in ("stress", "height"):
+        if key not in t:
+            c.add(f"soil.{key}", MISSING, "required: " + (
+                "the layer's initial effective stress [Pa], compression positive"
+                if key == "stress" else "the layer's height [m]"
+            ))  # fmt: skip
+    if None in curves.values() or "stress" not in t or "height" not in t:
+        return None
+    options = {
+        "unit_weight_water": t.get("unit_weight_water", WATER_UNIT_WEIGHT),
+        "viscosity": t.get("viscosity", WATER_VISCOSITY),
+        "specific_gravity": t.get("specific_gravity"),
+    }
+    try:
+        model = soil_model(curves["compression"], curves["conductivity"], t["stress"],
+                           t["height"], **options)  # fmt: skip
+    except (TypeError, ValueError) as exc:
+        c.add("soil", section, f"a soil layer poromech can make: {exc}")
+        return None
+    from poromech import units
+
+    return SoilSection(
+        compression=curves["compression"],
+        conductivity=curves["conductivity"],
+        stress=float(units.to_si("stress", t["stress"], "Pa")),
+        height=float(units.to_si("height", t["height"], "m")),
+        specific_gravity=(
+            None if options["specific_gravity"] is None else float(options["specific_gravity"])
+        ),
+        unit_weight_water=float(
+            units.to_si("unit_weight_water", options["unit_weight_water"], "Pa/m")
+        ),  # fmt: skip
+        viscosity=float(units.to_si("viscosity", options["viscosity"], "Pa*s")),
+        model=model,
+    )
+
+
+def surcharge(c: Checker, t: dict, soil: SoilSection | None) -> Surcharge | None:
+    """The [problem] of ``type = "surcharge"`` on the [soil], or None after noting why."""
+    if soil is None:
+        c.add("problem.type", "surcharge", "a [soil] section: a surcharge loads a soil layer")
+        return None
+    for key in t:
+        if key not in ("type", "initial", "final", "drainage"):
+            c.add(f"problem.{key}", t[key], "not a key of a surcharge (initial, final, drainage)")
+    if "final" not in t:
+        c.add("problem.final", MISSING, "the surcharge's final effective stress [Pa]")
+        return None
+    drainage = t.get("drainage", "both")
+    if drainage not in DRAINAGE_NAMES:
+        c.add("problem.drainage", drainage, f"one of {', '.join(map(repr, DRAINAGE_NAMES))}")
+        return None
+    try:
+        problem = Surcharge(
+            initial=t.get("initial", soil.stress),
+            final=t["final"],
+            drainage=drainage,
+            specific_gravity=soil.specific_gravity,
+            unit_weight_water=soil.unit_weight_water,
+        )
+    except (TypeError, ValueError) as exc:
+        c.add("problem", t, f"a valid surcharge: {exc}")
+        return None
+    if abs(problem.initial - soil.stress) > 1e-12 * soil.stress:
+        c.add(
+            "problem.initial",
+            t.get("initial"),
+            f"the [soil]'s stress, {soil.stress:g} Pa, the state its model starts from (or "
+            "leave it out)",
+        )
+        return None
+    return problem
+
+
+def soil_table(soil: SoilSection) -> dict:
+    """The [soil] as a run file's table (SI, units named)."""
+    out: dict[str, Any] = {
+        "stress": with_unit(soil.stress, "Pa"),
+        "height": with_unit(soil.height, "m"),
+    }
+    if soil.specific_gravity is not None:
+        out["specific_gravity"] = soil.specific_gravity
+    out["unit_weight_water"] = f"{soil.unit_weight_water!r} Pa/m"
+    out["viscosity"] = with_unit(soil.viscosity, "Pa*s")
+    for kind, curve in (("compression", soil.compression), ("conductivity", soil.conductivity)):
+        law = next(name for name, (cls, _) in CURVES[kind].items() if isinstance(curve, cls))
+        _, parameters = CURVES[kind][law]
+        table: dict[str, Any] = {"law": law}
+        for name, unit in parameters:
+            value = float(getattr(curve, name))
+            table[name] = with_unit(value, unit) if unit else value
+        out[kind] = table
+    return out
+
+
+def surcharge_table(problem: Surcharge) -> dict:
+    """A surcharge as a [problem] table (the [soil] holds its self-weight)."""
+    return {
+        "type": "surcharge",
+        "initial": with_unit(problem.initial, "Pa"),
+        "final": with_unit(problem.final, "Pa"),
+        "drainage": "top" if problem.drainage == "piston" else "both",
+    }

@@ -1,0 +1,111 @@
+"""Run files of soils: a [soil] section and a surcharge, read as the API builds them, run,
+written back and read again to the same study."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import poromech as pm
+from poromech import cli, config
+from poromech.config import RunFileError
+
+SOIL = """
+title = "Fox & Pu's layer"
+
+[soil]
+stress = "40 kPa"
+height = "10 m"
+compression = { law = "log", Cc = 1.0, e_ref = 2.70, sigma_ref = "40 kPa" }
+conductivity = { law = "log", K_ref = "2e-8 m/s", e_ref = 4.30, Ck = 1.30 }
+{extra}
+
+[problem]
+type = "surcharge"
+final = "440 kPa"
+drainage = "both"
+
+[run]
+t_end = "60 year"
+times = ["0.1 year", "1 year", "10 year"]
+{run}
+"""
+
+
+def text(extra="", run=""):
+    return SOIL.replace("{extra}", extra).replace("{run}", run)
+
+
+CURVES = (
+    pm.LogCompression(Cc=1.0, e_ref=2.70, sigma_ref=40e3),
+    pm.LogConductivity(K_ref=2e-8, e_ref=4.30, Ck=1.30),
+)
+
+
+def test_a_soil_run_file_is_the_api_s_layer_and_writes_back_to_itself(tmp_path):
+    study = config.loads(text())
+    assert study.model == pm.soil_model(*CURVES, stress=40e3, height=10.0)
+    assert study.problem == pm.Surcharge(initial=40e3, final=440e3, drainage="both")
+    again = config.loads(config.dumps(study))
+    assert again == study and again.soil == study.soil
+    run = config.execute(study, tmp_path)
+    alone = pm.solve(study.model, study.problem, study.t_end, study.t_eval, tol=1e-6)
+    np.testing.assert_allclose(run.settlement, alone.settlement, rtol=1e-12)
+
+
+def test_a_layer_under_its_weight_takes_the_finite_volumes(tmp_path):
+    with pytest.raises(RunFileError, match="run.method") as caught:
+        config.loads(text("specific_gravity = 2.78"))
+    assert "self-weight" in str(caught.value)
+    study = config.loads(text("specific_gravity = 2.78", 'method = "finite-volume"\ncells = 100'))
+    assert study.problem.specific_gravity == 2.78 and study.model.material.L > 10.0
+    assert config.loads(config.dumps(study)) == study
+    path = tmp_path / "layer.toml"
+    path.write_text(text("specific_gravity = 2.78", 'method = "finite-volume"\ncells = 100'))
+    assert cli.main(["run", str(path)]) == 0
+    solution = pm.read_netcdf(tmp_path / "layer.nc", model=study.model)
+    assert solution.delta.shape == (3,) and np.all(np.diff(solution.delta) > 0)
+
+
+@pytest.mark.parametrize(
+    ("change", "key"),
+    [
+        (lambda s: s.replace("[soil]", "[material]\nphi0 = 0.5\n\n[soil]"), "material"),
+        (lambda s: s.replace('law = "log", Cc', 'law = "logarithmic", Cc'), "soil.compression.law"),
+        (lambda s: s.replace("Cc = 1.0", "Cc = 0.0"), "soil.compression"),
+        (lambda s: s.replace("Ck = 1.30", "Ck = 1.30, D = 2.0"), "soil.conductivity.D"),
+        (lambda s: s.replace('stress = "40 kPa"\n', ""), "soil.stress"),
+        (
+            lambda s: s.replace('final = "440 kPa"', 'final = "440 kPa"\ninitial = "30 kPa"'),
+            "problem.initial",
+        ),  # fmt: skip
+        (lambda s: s.replace('drainage = "both"', 'drainage = "piston"'), "problem.drainage"),
+        (lambda s: s.replace('final = "440 kPa"\n', ""), "problem.final"),
+        (
+            lambda s: s.replace('final = "440 kPa"', 'final = "440 kPa"\nload = -3.0'),
+            "problem.load",
+        ),  # fmt: skip
+    ],
+)
+def test_a_bad_soil_run_file_names_the_key(change, key):
+    with pytest.raises(RunFileError) as caught:
+        config.loads(change(text()))
+    assert any(issue.key == key for issue in caught.value.errors), caught.value
+
+
+def test_a_surcharge_needs_a_soil_and_initial_and_final_a_surcharge():
+    plain = """
+[material]
+phi0 = 0.5
+[model]
+name = "linear"
+[problem]
+type = "surcharge"
+final = 2.0
+[run]
+t_end = 1.0
+"""
+    with pytest.raises(RunFileError, match="a \\[soil\\] section"):
+        config.loads(plain)
+    with pytest.raises(RunFileError, match="surcharge"):
+        config.loads(plain.replace('type = "surcharge"\nfinal = 2.0', "load = -0.1\nfinal = 2.0"))
