@@ -187,7 +187,8 @@ def solve_batch(
         How many tasks the members are cut into on the cluster.
     workers : int, optional
         Threads of this process that solve members at once (default 1: one after
-        another); with a client, the threads of each task.
+        another); with a client, the threads of each task. The finite volumes run on one
+        (their check runs set the process's warning filters, which threads share).
 
     **options
         Options of :func:`poromech.solve` (``tol``, ``rtol``, ``atol``, ``nodes``,
@@ -219,11 +220,13 @@ def solve_batch(
             f"solve_batch got unexpected option(s) {', '.join(unknown)}; the options of "
             f"poromech.solve are {', '.join(SOLVE_OPTIONS)}"
         )
-    resolve(options.get("method"), **_option_names(options))  # the options, once
+    resolved = resolve(options.get("method"), **_option_names(options))  # the options, once
     models, problems = _broadcast(models, problems)
     ends, times = _times(t_end, t_eval, len(models))
     if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
         raise ValueError(f"workers must be a positive integer (threads), got {workers!r}")
+    if resolved.method != "engine":
+        workers = 1
     members = list(zip(models, problems, ends, times, strict=True))
     if client is None:
         if chunks is not None:

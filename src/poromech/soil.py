@@ -305,7 +305,10 @@ def soil_model(
             "conductivity must be a pm.LogConductivity or pm.PowerConductivity, got "
             f"{conductivity!r}"
         )
-    s0 = float(_stresses(stress))
+    s0 = _stresses(stress)
+    if s0.ndim:
+        raise ValueError(f"stress must be one effective stress [Pa], got {stress!r}")
+    s0 = float(s0)
     e0 = float(compression.void_ratio(s0))
     mu = _positive("viscosity", viscosity, "Pa*s")
     k0 = permeability_of_conductivity(conductivity.conductivity(e0), unit_weight_water, mu)

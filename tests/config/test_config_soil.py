@@ -109,3 +109,16 @@ t_end = 1.0
         config.loads(plain)
     with pytest.raises(RunFileError, match="surcharge"):
         config.loads(plain.replace('type = "surcharge"\nfinal = 2.0', "load = -0.1\nfinal = 2.0"))
+
+
+def test_a_soil_takes_a_surcharge_only():
+    consolidation = text().replace('type = "surcharge"\nfinal = "440 kPa"', 'load = "-4 kPa"')
+    with pytest.raises(RunFileError) as caught:
+        config.loads(consolidation)
+    assert any(e.key == "problem.type" for e in caught.value.errors)
+    protocol = text() + '\n[[protocol]]\ntype = "step"\nload = "-1 kPa"\n'
+    with pytest.raises(RunFileError) as caught:
+        config.loads(protocol)
+    assert any(e.key == "protocol" for e in caught.value.errors)
+    # G_s = 1 is no weight: the engine takes it
+    assert config.loads(text("specific_gravity = 1.0")).problem.body_force is None

@@ -118,12 +118,39 @@ def test_the_hydraulic_conductivity_converts_with_the_fluid():
         (lambda: _soil(CURVES[0][0], CURVES[0][0]), "conductivity must be"),
         (lambda: pm.Surcharge(initial=-1.0, final=2e4), "initial"),
         (lambda: pm.Surcharge(initial=1e4, final=2e4, drainage="bottom"), "top"),
-        (lambda: pm.Surcharge(initial=1e4, final=2e4, load=-5.0), "initial - final"),
+        (lambda: pm.Surcharge(final=2e4), "needs its initial"),
     ],
 )
 def test_bad_soils_are_refused_naming_the_parameter(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def test_a_surcharge_s_load_and_weight_are_made_from_it():
+    import dataclasses
+
+    s = pm.Surcharge(initial=4e4, final=4.4e5, specific_gravity=2.78)
+    assert s.body_force == pm.SelfWeight(1.78 * 9.81e3)
+    changed = dataclasses.replace(s, final=3e4, specific_gravity=2.5)
+    assert changed.load == 1e4 and changed.body_force == pm.SelfWeight(1.5 * 9.81e3)
+    assert pm.Surcharge(initial=4e4, final=5e4, specific_gravity=1.0).body_force is None
+    with pytest.raises(TypeError):
+        pm.Surcharge(initial=1e4, final=2e4, load=-5.0)  # (the load is the surcharge's)
+    # a power-law soil solves (its pores never close: no compressive limit) to its rest
+    soil = pm.soil_model(pm.PowerCompression(A=5.0, B=-0.2), pm.PowerConductivity(C=1e-8, D=4),
+                         40e3, 1.0)  # fmt: skip
+    loaded = pm.Surcharge(initial=40e3, final=80e3)
+    final = pm.steady_state(soil, loaded).delta
+    # e = A sigma^B: the layer's solids times the change of e, exactly
+    e0, e1 = 5.0 * 40e3**-0.2, 5.0 * 80e3**-0.2
+    assert final == pytest.approx(1.0 * (e0 - e1) / (1 + e0), rel=1e-10)
+    run = pm.solve(soil, loaded, 50 * soil.material.T_pe, [50 * soil.material.T_pe])
+    assert run.settlement[-1] == pytest.approx(final, rel=1e-6)
+    # its exponent is fitted below 0
+    from poromech.fitting.parameters import free_parameters
+
+    (B,) = free_parameters(soil, ["B"])
+    assert (B.lower, B.upper) == (-np.inf, 0.0)
 
 
 def test_a_surcharge_is_the_consolidation_of_its_change():

@@ -47,10 +47,23 @@ def test_the_isochrones_are_the_profiles_against_depth_downward(run, field):
         expected = {
             "p": 1e-3 * run.p[row],
             "void_ratio": run.phi[row] / (1 - run.phi[row]),
-            "stress": -1e-3 * run.sigma_xx[row],
+            "stress": 40.0 - 1e-3 * run.sigma_xx[row],  # (kPa, from the initial 40 kPa)
         }[field]
         np.testing.assert_allclose(line.get_xdata(), expected)
     assert depth[-1] == pytest.approx(10.0 - run.settlement[3])
     plot.close(fig)
     with pytest.raises(ValueError, match="field must be one of"):
         plot.isochrones(run, "porosity")
+
+
+def test_the_stress_is_the_surcharge_s_plus_its_change_and_a_change_elsewhere(run):
+    fig = plot.isochrones(run, "stress", times=[20 * YEAR])
+    line = fig.axes[0].get_lines()[0]
+    assert line.get_xdata()[0] == pytest.approx(440.0)  # (the top, at the final surcharge)
+    plot.close(fig)
+    plain = pm.solve(pm.model("linear"), pm.Consolidation(load=-0.1), 1.0, [0.0, 1.0])
+    fig = plot.isochrones(plain, "stress")
+    assert "change" in fig.axes[0].get_xlabel()
+    plot.close(fig)
+    with pytest.raises(ValueError, match="times > 0"):
+        plot.isochrones(pm.solve(pm.model("linear"), pm.Consolidation(load=-0.1), 1.0, [0.0]))

@@ -84,6 +84,9 @@ def stage_curves(solution, initial: float) -> list[StageCurve]:
     """The stages of an oedometer run (its problem a Protocol of Steps), each from an output
     at its start (:func:`poromech.problems.oedometer.stage_times` gives such times);
     ``initial`` is the test's initial stress [Pa]."""
+    from poromech import _validate, units
+
+    initial = _validate.positive("initial", units.to_si("initial", initial, "Pa"))
     protocol = solution.problem
     starts = getattr(protocol, "starts", None)
     if starts is None:

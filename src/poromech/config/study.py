@@ -254,6 +254,18 @@ def from_dict(
         the_model = read_model(c, data.get("model", MISSING), material, model_required, why)
     problem_section = data.get("problem", MISSING)
     protocol = data.get("protocol", MISSING)
+    if soil is not None or (isinstance(data, dict) and "soil" in data):
+        if protocol is not MISSING:
+            c.add(
+                "protocol",
+                protocol,
+                'no [[protocol]] with a [soil]: a [problem] type = "surcharge"',
+            )
+            protocol = MISSING
+        kind = problem_section.get("type") if isinstance(problem_section, dict) else None
+        if kind != "surcharge" and problem_section is not MISSING:
+            c.add("problem.type", kind if kind is not None else MISSING,
+                  '"surcharge": the [soil]\'s loading (from its stress to final)')  # fmt: skip
     if protocol is not MISSING and problem_section is MISSING:
         problem_section = {}
     problem = read_problem(
@@ -263,7 +275,7 @@ def from_dict(
     if isinstance(problem, _drainage_only):
         problem = read_protocol(c, protocol, problem)
     run = read_run(c, data.get("run", MISSING), material)
-    if soil is not None and soil.specific_gravity is not None:
+    if soil is not None and (soil.specific_gravity or 1.0) > 1.0:
         if run.get("method") in (None, "engine"):
             c.add(
                 "run.method",

@@ -41,14 +41,14 @@ L = "5 mm"              # relaxed sample length, > 0 (default 1 m)
 #   permeability = "kozeny-carman"   # the paper's "constant" or "kozeny-carman",
 #                              # or "exponential" (Lai-Mow), "holmes-mow"
 #   kinematics = "exact"       # or "linear" (linear poroelasticity)
-# The lab laws' shape parameters [-], all >= 0, are keys here too (default: the
+# The lab laws' shape parameters [-], >= 0, are keys here too (default: the
 # illustrative values shown, to be fitted or given):
 #   beta = 0.25    # elasticity = "holmes-mow": exponential stiffening
 #   kappa = 2.0    # permeability = "holmes-mow": power-law exponent
 #   m_k = 1.5      # permeability = "holmes-mow" or "exponential": strain dependence
 # and the soils' void-ratio laws' (in the material's state; [soil] below makes
 # them from a soil's curves): elasticity = "log-void-ratio" (Cc = 0.5, the
-# compression index) or "power-void-ratio" (B = -0.2); permeability =
+# compression index) or "power-void-ratio" (B = -0.2, < 0); permeability =
 # "log-conductivity" (Ck = 0.5) or "power-conductivity" (D = 4.0).
 name = "nonlinear-kKC"
 

@@ -162,7 +162,7 @@ def _point(v, exact, elasticity, permeability, phi0, M, mu, kperm, shape_e, shap
     elif elasticity == 2:  # LogVoidRatio.dstress
         ds = M * np.exp(-shape_e * (J - 1.0))
     elif elasticity == 3:  # PowerVoidRatio.dstress
-        ds = M * ((J - 1.0 + phi0) / phi0) ** (shape_e - 1.0)
+        ds = M * ((J - (1.0 - phi0)) / phi0) ** (shape_e - 1.0)
     else:  # LinearElastic.dstress (Eq. 44)
         ds = M / (J * J)
     if exact:  # k (d sigma'/dJ) / (mu J)

@@ -156,11 +156,14 @@ def free_parameters(model, free, bounds=None) -> tuple[FreeParameter, ...]:
         if owner == "material":
             lo, hi = MATERIAL_RANGES[name]
             unit = units.SI_UNITS[name]
-        else:  # the shipped laws' shape parameters are >= 0; a user law's are unbounded
+        else:  # the shipped laws' shape parameters are >= 0 (or their ``ranges``); a user
+            # law's are unbounded
             from poromech.laws import ELASTICITY, PERMEABILITY
 
-            shipped = type(getattr(model, owner)) in (*ELASTICITY.values(), *PERMEABILITY.values())
+            law = getattr(model, owner)
+            shipped = type(law) in (*ELASTICITY.values(), *PERMEABILITY.values())
             lo, hi = (0.0, math.inf) if shipped else (-math.inf, math.inf)
+            lo, hi = getattr(law, "ranges", {}).get(name, (lo, hi))  # (a law's own)
             unit = "dimensionless"
         if name in bounds:
             lo, hi = _bounds(name, bounds.pop(name), unit, lo, hi)

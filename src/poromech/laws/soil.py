@@ -137,6 +137,8 @@ class PowerVoidRatio:
 
     name: ClassVar[str] = "power-void-ratio"
     label: ClassVar[str] = "power-law void ratio"
+    #: The range of the shape parameter, for fits (the shipped laws' others are >= 0).
+    ranges: ClassVar[dict] = {"B": (-math.inf, 0.0)}
 
     def __post_init__(self):
         value = self.B
@@ -159,7 +161,7 @@ class PowerVoidRatio:
     @staticmethod
     def _ratio(J, material):
         phi0 = material.phi0
-        return (np.asarray(J, dtype=float) - 1.0 + phi0) / phi0
+        return (np.asarray(J, dtype=float) - (1.0 - phi0)) / phi0  # (0 at the closed pores)
 
     def stress(self, J, material):
         r = self._ratio(J, material)

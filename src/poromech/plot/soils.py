@@ -22,6 +22,8 @@ FIELDS = {
     "void_ratio": ("void ratio $e$", None),
     "stress": (r"effective stress $\sigma'$ [kPa] (compression positive)", -1e-3),
 }
+#: The stress's label where the run's initial stress is not known (not a Surcharge).
+CHANGE_LABEL = r"change of effective stress $-\Delta\sigma'_{xx}$ [kPa]"
 
 
 def _clock(t: np.ndarray) -> tuple[float, str]:
@@ -63,7 +65,9 @@ def isochrones(solution, field: str = "p", times=None, ax=None):
     ----------
     solution : Solution
     field : {"p", "void_ratio", "stress"}
-        The excess pore pressure, the void ratio phi/(1 - phi), or the effective stress.
+        The excess pore pressure, the void ratio phi/(1 - phi), or the effective stress
+        (a :class:`~poromech.Surcharge`'s initial stress plus the change; the change alone
+        for another problem, the laws being measured from the initial state).
     times : sequence of float, optional
         Output times to draw [s] (the nearest outputs); default: up to six, spread in log
         time.
@@ -76,12 +80,18 @@ def isochrones(solution, field: str = "p", times=None, ax=None):
     if field not in FIELDS:
         raise ValueError(f"field must be one of {', '.join(FIELDS)}, got {field!r}")
     t = np.asarray(solution.t, dtype=float)
+    if not np.any(t > 0):
+        raise ValueError("isochrones need outputs after the loading (times > 0)")
     if times is None:
         positive = np.flatnonzero(t > 0)
         rows = positive[np.unique(np.linspace(0, positive.size - 1, 6).round().astype(int))]
     else:
         rows = [int(np.argmin(np.abs(t - float(s)))) for s in times]
     label, factor = FIELDS[field]
+    # the laws of a soil are increments from its initial stress: a Surcharge's is known
+    start = getattr(solution.problem, "initial", None) if field == "stress" else 0.0
+    if start is None:
+        label, start = CHANGE_LABEL, 0.0
     scale, unit = _clock(t)
     if ax is None:
         fig, ax = _pyplot().subplots(figsize=(4.2, 4.8), layout="constrained")
@@ -93,6 +103,7 @@ def isochrones(solution, field: str = "p", times=None, ax=None):
             values = solution.phi[i] / (1.0 - solution.phi[i])
         else:
             values = factor * getattr(solution, "p" if field == "p" else "sigma_xx")[i]
+            values = values + (1e-3 * start if field == "stress" else 0.0)
         ax.plot(values, depth, label=f"t = {t[i] / scale:.3g} {unit}")
     ax.set_xlabel(label)
     ax.set_ylabel("depth below the top [m]")

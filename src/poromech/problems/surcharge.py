@@ -23,9 +23,10 @@ class Surcharge(Consolidation):
 
     Surcharges are compressive effective stresses given positive, as geotechnics gives
     them; poromech's loads are negative in compression (Eq. 37), so this is the
-    :class:`Consolidation` of load ``initial - final``. The model must be the layer's at
-    ``initial`` (:func:`poromech.soil_model` with ``stress=initial``): it holds the state the
-    layer starts from; only the change of the surcharge drives the run.
+    :class:`Consolidation` of load ``initial - final`` (``load`` and ``body_force`` are
+    made from the surcharge, not given). The model must be the layer's at ``initial``
+    (:func:`poromech.soil_model` with ``stress=initial``): it holds the state the layer
+    starts from; only the change of the surcharge drives the run.
 
     Parameters
     ----------
@@ -39,15 +40,14 @@ class Surcharge(Consolidation):
         of its grains (G_s - 1) gamma_w (:class:`~poromech.SelfWeight`); the run then starts
         from the layer at rest under its weight and ``initial`` at its top
         (:func:`poromech.solving.state.state_at_rest`), and the model must be the one
-        :func:`poromech.soil_model` makes with the same ``specific_gravity``. None: no
-        self-weight (G_s = 1, as Fox & Pu's first benchmark).
+        :func:`poromech.soil_model` makes with the same ``specific_gravity``. None (or 1):
+        no self-weight, as Fox & Pu's first benchmark.
     unit_weight_water : float or Quantity, optional
         gamma_w [Pa/m], 9.81 kN/m^3 by default.
-    body_force : BodyForce, optional
-        As for :class:`Consolidation`, for another force than the self-weight (the run then
-        starts at rest under it, too).
     """
 
+    load: float | None = field(default=None, init=False)
+    body_force: SelfWeight | None = field(default=None, init=False)
     initial: float = field(default=None)
     final: float = field(default=None)
     specific_gravity: float | None = None
@@ -57,6 +57,11 @@ class Surcharge(Consolidation):
     at_rest = True
 
     def __post_init__(self):
+        for key in ("initial", "final"):
+            if getattr(self, key) is None:
+                raise ValueError(
+                    f"a Surcharge needs its {key} effective stress [Pa] (compression positive)"
+                )
         initial = _validate.positive("initial", units.to_si("initial", self.initial, "Pa"))
         final = _validate.positive("final", units.to_si("final", self.final, "Pa"))
         object.__setattr__(self, "initial", initial)
@@ -65,13 +70,7 @@ class Surcharge(Consolidation):
             raise ValueError(
                 "a Surcharge imposes a stress: give initial and final, not a displacement"
             )
-        load = initial - final
-        if self.load is not None and self.load != load:  # (a copy by dataclasses.replace)
-            raise ValueError(
-                f"a Surcharge's load is initial - final = {load:g} Pa; give initial and final "
-                f"only (got load={self.load!r})"
-            )
-        object.__setattr__(self, "load", load)
+        object.__setattr__(self, "load", initial - final)
         drainage = DRAINAGE_NAMES.get(self.drainage, self.drainage)
         if drainage not in DRAINAGE_NAMES.values():
             raise ValueError(
@@ -90,26 +89,26 @@ class Surcharge(Consolidation):
                     f"specific_gravity must be >= 1 (solids no lighter than the water), got "
                     f"{self.specific_gravity!r}"
                 )
-            weight = SelfWeight((gs - 1.0) * gamma_w)
-            if self.body_force is not None and self.body_force != weight:
-                raise ValueError(
-                    "give specific_gravity or a body_force, not both (specific_gravity makes "
-                    "the self-weight)"
-                )
             object.__setattr__(self, "specific_gravity", gs)
-            object.__setattr__(self, "body_force", weight)
+            if gs > 1.0:
+                object.__setattr__(self, "body_force", SelfWeight((gs - 1.0) * gamma_w))
         super().__post_init__()
+
+    def held_at(self, t: float) -> Surcharge:
+        """Itself: a surcharge is constant."""
+        return self
+
+    def piece(self, t0: float, t1: float, scale: float = 1.0) -> Surcharge:
+        """Itself: a surcharge is constant."""
+        return self
 
     def __repr__(self) -> str:
         shown = "top" if self.drainage == "piston" else self.drainage
+        extra = ""
         if self.specific_gravity is not None:
-            force = f", specific_gravity={self.specific_gravity!r}"
-            if self.unit_weight_water != WATER_UNIT_WEIGHT:
-                force += f", unit_weight_water={self.unit_weight_water!r}"
-        elif self.body_force is not None:
-            force = f", body_force={self.body_force!r}"
-        else:
-            force = ""
+            extra += f", specific_gravity={self.specific_gravity!r}"
+        if self.unit_weight_water != WATER_UNIT_WEIGHT:
+            extra += f", unit_weight_water={self.unit_weight_water!r}"
         return (
-            f"Surcharge(initial={self.initial!r}, final={self.final!r}, drainage={shown!r}{force})"
+            f"Surcharge(initial={self.initial!r}, final={self.final!r}, drainage={shown!r}{extra})"
         )
