@@ -32,7 +32,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from poromech import _validate, units
-from poromech.laws.soil import LogPermeability, LogVoidRatio, PowerPermeability, PowerVoidRatio
+from poromech.laws.soil import (
+    LogPermeability,
+    LogVoidRatio,
+    PowerPermeability,
+    PowerVoidRatio,
+    RecompressionVoidRatio,
+)
 from poromech.material import Material
 from poromech.models import Model
 from poromech.problems.body_force import SelfWeight
@@ -90,7 +96,9 @@ def _out(x):
 @dataclass(frozen=True)
 class LogCompression:
     r"""The normal compression line,
-    :math:`e = e_\mathrm{ref} - C_c\log_{10}(\sigma'/\sigma'_\mathrm{ref})`.
+    :math:`e = e_\mathrm{ref} - C_c\log_{10}(\sigma'/\sigma'_\mathrm{ref})`, and, with ``Cr``,
+    the recompression line below the past maximum stress :math:`\sigma'_p`,
+    :math:`e = e_n(\sigma'_p) + C_r\log_{10}(\sigma'_p/\sigma')`.
 
     Parameters
     ----------
@@ -100,40 +108,87 @@ class LogCompression:
         The void ratio at the reference stress [-], > 0.
     sigma_ref : float or Quantity
         The reference effective stress [Pa], > 0 (compression positive).
+    Cr : float, optional
+        The recompression (swelling) index [-], 0 < Cr <= Cc: unloading and reloading
+        below the past maximum follow its line. None: the normal compression line both ways.
+    preconsolidation : float or Quantity, optional
+        The past maximum effective stress sigma'_p [Pa], > 0 (needs ``Cr``): below it the
+        soil is on its recompression line. None: normally consolidated (the past maximum is
+        the present stress).
     """
 
     Cc: float
     e_ref: float
     sigma_ref: float
+    Cr: float | None = None
+    preconsolidation: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "Cc", _positive("Cc", self.Cc, ""))
         object.__setattr__(self, "e_ref", _positive("e_ref", self.e_ref, ""))
         object.__setattr__(self, "sigma_ref", _positive("sigma_ref", self.sigma_ref, "Pa"))
+        if self.Cr is not None:
+            Cr = _positive("Cr", self.Cr, "")
+            if Cr > self.Cc:
+                raise ValueError(
+                    f"Cr = {Cr!r} exceeds Cc = {self.Cc!r}: the recompression line is flatter "
+                    "than the normal compression line (valid range: 0 < Cr <= Cc)"
+                )
+            object.__setattr__(self, "Cr", Cr)
+        if self.preconsolidation is not None:
+            if self.Cr is None:
+                raise ValueError(
+                    "preconsolidation needs Cr, the recompression index of the line below it"
+                )
+            p = _positive("preconsolidation", self.preconsolidation, "Pa")
+            object.__setattr__(self, "preconsolidation", p)
+
+    def _virgin(self, s):
+        return self.e_ref - self.Cc * np.log10(s / self.sigma_ref)
+
+    def _past(self, s) -> np.ndarray:
+        """The past maximum stress at each stress s (s itself above it)."""
+        p = self.preconsolidation
+        return s if p is None else np.maximum(s, p)
 
     def closing_stress(self) -> float:
         """The stress at which the line reaches e = 0 [Pa]."""
         return self.sigma_ref * 10.0 ** (self.e_ref / self.Cc)
 
     def void_ratio(self, stress):
-        """e at the effective stress(es) [Pa]."""
+        """e at the effective stress(es) [Pa]: on the recompression line below the
+        preconsolidation stress, on the normal compression line above it."""
         s = _stresses(stress)
-        return _out(
-            _checked_void_ratio(self, s, self.e_ref - self.Cc * np.log10(s / self.sigma_ref))
-        )
+        past = self._past(s)
+        e = self._virgin(past)
+        if self.Cr is not None:
+            e = e + self.Cr * np.log10(past / s)
+        return _out(_checked_void_ratio(self, s, e))
 
     def stress(self, e):
         """The effective stress [Pa] at the void ratio(s) e."""
         return _out(self.sigma_ref * 10.0 ** ((self.e_ref - np.asarray(e, dtype=float)) / self.Cc))
 
     def modulus(self, stress):
-        """The tangent constrained modulus d sigma'/d(-strain) = ln 10 (1 + e) sigma'/Cc [Pa]."""
+        """The tangent constrained modulus of loading, d sigma'/d(-strain) =
+        ln 10 (1 + e) sigma'/C [Pa], C the index of the line loading follows (Cr below the
+        preconsolidation stress, Cc on the normal compression line)."""
         s = _stresses(stress)
-        return _out(math.log(10.0) * (1.0 + np.asarray(self.void_ratio(s))) * s / self.Cc)
+        below = self._past(s) > s
+        index = np.where(below, self.Cr if self.Cr is not None else self.Cc, self.Cc)
+        return _out(math.log(10.0) * (1.0 + np.asarray(self.void_ratio(s))) * s / index)
 
-    def law(self) -> LogVoidRatio:
-        """The elasticity law of its increments (:class:`~poromech.laws.soil.LogVoidRatio`)."""
-        return LogVoidRatio(Cc=self.Cc)
+    def law(self, stress=None):
+        """The elasticity law of the increments from the state at ``stress`` [Pa]:
+        :class:`~poromech.laws.soil.LogVoidRatio` without ``Cr``, else
+        :class:`~poromech.laws.soil.RecompressionVoidRatio` (its ratio the past maximum
+        over the stress)."""
+        if self.Cr is None:
+            return LogVoidRatio(Cc=self.Cc)
+        if stress is None:
+            raise ValueError("the law of a soil with Cr is that of a state: give its stress")
+        s = float(_stresses(stress))
+        return RecompressionVoidRatio(Cc=self.Cc, Cr=self.Cr, ratio=float(self._past(s)) / s)
 
 
 @dataclass(frozen=True)
@@ -325,7 +380,10 @@ def soil_model(
             poisson=poisson,
             area=area,
         )
-        return Model(material, compression.law(), conductivity.law(), "exact", name="soil")
+        elasticity = (
+            compression.law(s0) if isinstance(compression, LogCompression) else compression.law()
+        )
+        return Model(material, elasticity, conductivity.law(), "exact", name="soil")
 
     if specific_gravity is None:
         return make(H)

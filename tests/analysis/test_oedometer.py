@@ -86,3 +86,81 @@ def test_an_oedometer_run_and_its_stages_read_as_the_clay_s_c_v():
 def test_bad_oedometer_input_is_refused(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+RECOMPRESSION = dict(
+    compression=pm.LogCompression(Cc=0.45, e_ref=1.2, sigma_ref=50e3, Cr=0.05),
+    conductivity=pm.LogConductivity(K_ref=2e-10, e_ref=1.2, Ck=0.45),
+)
+
+
+def test_loading_unloading_reloading_follows_the_recompression_line_back_to_the_virgin_one():
+    from poromech.analysis.oedometer import run_oedometer
+
+    day = 86400.0
+    stresses = [200e3, 400e3, 100e3, 400e3, 800e3]
+    run = run_oedometer(**RECOMPRESSION, initial=100e3, height=0.02,
+                        stages=[(s, day) for s in stresses], cells=200)  # fmt: skip
+    # the lines, written here: e_n = 1.2 - 0.45 log10(s/50 kPa), e_r from 400 kPa down
+    virgin = 1.2 - 0.45 * np.log10(np.array(stresses) / 50e3)
+    expected = virgin.copy()
+    expected[2] = virgin[1] + 0.05 * np.log10(400e3 / 100e3)  # unloaded: the swelling line
+    np.testing.assert_allclose(run.void_ratio, expected, rtol=1e-12)
+    assert run.void_ratio[3] == pytest.approx(run.void_ratio[1], rel=1e-12)  # back on it
+    # the heights hold the solids, (1 + e) times their height
+    solids = 0.02 / (1 + 1.2 - 0.45 * np.log10(2.0))
+    np.testing.assert_allclose(run.height, solids * (1 + expected), rtol=1e-12)
+    # each stage's settlement comes to its change of height at rest
+    starts = np.concatenate([[0.02], run.height[:-1]])
+    for stage, before, after in zip(run.stages, starts, run.height, strict=True):
+        assert stage.settlement[-1] == pytest.approx(before - after, rel=1e-4, abs=1e-9)
+    # unloading swells; reloading below the past maximum is the swelling line back, stiffer
+    # than the virgin line: it comes to rest sooner than the first loading of as much
+    assert run.stages[2].settlement[-1] < 0
+    u_reload = run.stages[3].settlement / run.stages[3].settlement[-1]
+    u_first = run.stages[1].settlement / run.stages[1].settlement[-1]
+    assert np.interp(0.5, u_reload, run.stages[3].t) < np.interp(0.5, u_first, run.stages[1].t)
+
+
+def test_an_overconsolidated_layer_loaded_past_its_preconsolidation_stress():
+    compression = pm.LogCompression(Cc=0.45, e_ref=1.2, sigma_ref=50e3, Cr=0.05,
+                                    preconsolidation=200e3)  # fmt: skip
+    soil = pm.soil_model(compression, RECOMPRESSION["conductivity"], 100e3, 0.02)
+    assert isinstance(soil.elasticity, pm.laws.RecompressionVoidRatio)
+    assert soil.elasticity.ratio == 2.0
+    surcharge = pm.Surcharge(initial=100e3, final=400e3)
+    e0 = 1.2 - 0.45 * np.log10(200e3 / 50e3) + 0.05 * np.log10(2.0)
+    e1 = 1.2 - 0.45 * np.log10(400e3 / 50e3)
+    final = 0.02 * (e0 - e1) / (1 + e0)
+    assert pm.steady_state(soil, surcharge).delta == pytest.approx(final, rel=1e-10)
+    T = soil.material.T_pe
+    with pytest.raises(ValueError, match="finite-volume"):  # (the lines' corner)
+        pm.solve(soil, surcharge, T, [T])
+    run = pm.solve(soil, surcharge, 100 * T, [100 * T], method="finite-volume", cells=100)
+    assert run.settlement[-1] == pytest.approx(final, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: pm.LogCompression(Cc=0.2, e_ref=1.0, sigma_ref=1e4, Cr=0.3), "Cr = 0.3 exceeds"),
+        (
+            lambda: pm.LogCompression(Cc=0.2, e_ref=1.0, sigma_ref=1e4, preconsolidation=2e4),
+            "needs Cr",
+        ),  # fmt: skip
+        (lambda: pm.LogCompression(Cc=0.2, e_ref=1.0, sigma_ref=1e4, Cr=-0.1), "Cr"),
+        (lambda: pm.laws.RecompressionVoidRatio(Cc=0.2, Cr=0.3), "exceeds"),
+        (lambda: pm.laws.RecompressionVoidRatio(ratio=0.5), "ratio"),
+    ],
+)
+def test_bad_recompression_is_refused(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
+
+
+def test_a_stage_not_held_to_rest_is_refused():
+    from poromech.analysis.oedometer import run_oedometer
+
+    with pytest.raises(ValueError, match="stage 1 .* not at rest"):
+        run_oedometer(**RECOMPRESSION, initial=100e3, height=0.02,
+                      stages=[(200e3, 86400.0), (400e3, 600.0)])  # fmt: skip

@@ -122,3 +122,13 @@ def test_a_soil_takes_a_surcharge_only():
     assert any(e.key == "protocol" for e in caught.value.errors)
     # G_s = 1 is no weight: the engine takes it
     assert config.loads(text("specific_gravity = 1.0")).problem.body_force is None
+
+
+def test_an_overconsolidated_soil_in_a_run_file():
+    oc = text().replace(
+        'sigma_ref = "40 kPa" }', 'sigma_ref = "40 kPa", Cr = 0.1, preconsolidation = "80 kPa" }'
+    )
+    oc = oc.replace('final = "440 kPa"', 'final = "60 kPa"')  # (below its past maximum)
+    study = config.loads(oc)
+    assert study.soil.compression.Cr == 0.1 and study.model.elasticity.ratio == 2.0
+    assert config.loads(config.dumps(study)) == study

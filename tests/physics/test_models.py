@@ -18,7 +18,12 @@ from poromech.models import MATERIAL_PARAMETERS, MODELS, model_from_parts
 
 def test_shipped_laws_hold_no_parameter_the_material_owns():
     shape = (
-        {"holmes-mow": {"beta"}, "log-void-ratio": {"Cc"}, "power-void-ratio": {"B"}},
+        {
+            "holmes-mow": {"beta"},
+            "log-void-ratio": {"Cc"},
+            "power-void-ratio": {"B"},
+            "recompression-void-ratio": {"Cc", "Cr", "ratio"},
+        },
         {
             "exponential": {"m_k"},
             "holmes-mow": {"kappa", "m_k"},
@@ -103,6 +108,7 @@ def test_law_registry_by_name():
         "holmes-mow",
         "log-void-ratio",
         "power-void-ratio",
+        "recompression-void-ratio",
     }
     assert set(PERMEABILITY) == {
         "constant", "kozeny-carman", "exponential", "holmes-mow", "log-conductivity",

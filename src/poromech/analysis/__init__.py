@@ -6,7 +6,7 @@ cyclic test, its harmonics and its simulation (:mod:`~poromech.analysis.lab_cycl
 """
 
 from poromech.analysis.consolidation import degree_of_consolidation
-from poromech.analysis.oedometer import casagrande, stage_curves, taylor
+from poromech.analysis.oedometer import casagrande, run_oedometer, stage_curves, taylor
 from poromech.analysis.relaxation import METHODS, Method, relaxation_time
 
 __all__ = [
@@ -15,6 +15,7 @@ __all__ = [
     "casagrande",
     "degree_of_consolidation",
     "relaxation_time",
+    "run_oedometer",
     "stage_curves",
     "taylor",
 ]

@@ -26,7 +26,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CvEstimate", "StageCurve", "casagrande", "stage_curves", "taylor"]
+__all__ = [
+    "CvEstimate",
+    "OedometerRun",
+    "StageCurve",
+    "casagrande",
+    "run_oedometer",
+    "stage_curves",
+    "taylor",
+]
 
 #: Terzaghi's time factors of the constructions.
 T50, T90 = 0.197, 0.848
@@ -179,3 +187,139 @@ def taylor(t, s, height: float, drainage: str = "both", points: int | None = Non
     f = gap[j] / (gap[j] - gap[j + 1])
     t90 = float((r[j] + f * (r[j + 1] - r[j])) ** 2)
     return CvEstimate("taylor", T90 * path**2 / t90, t90, float(d0), np.nan)
+
+
+@dataclass(frozen=True)
+class OedometerRun:
+    """An oedometer test run stage by stage (:func:`run_oedometer`).
+
+    Attributes
+    ----------
+    stages : tuple of StageCurve
+        Each stage's settlement against the time since it began, and the sample's height
+        at its start.
+    void_ratio : ndarray
+        The void ratio at rest at the end of each stage [-].
+    height : ndarray
+        The sample's height at rest at the end of each stage [m].
+    solutions : tuple of Solution
+        Each stage's run (the layer's model at the stage's start, its surcharge).
+    """
+
+    stages: tuple[StageCurve, ...]
+    void_ratio: np.ndarray
+    height: np.ndarray
+    solutions: tuple
+
+
+def run_oedometer(
+    compression,
+    conductivity,
+    initial,
+    height,
+    stages,
+    *,
+    drainage: str = "both",
+    points: int = 40,
+    first: float = 1e-4,
+    tol: float = 1e-6,
+    rest: float = 1e-3,
+    cells: int = 400,
+    **fluid,
+) -> OedometerRun:
+    """An incremental oedometer test of a soil, with its recompression: each stage a solve of
+    the sample at rest at the stage's start.
+
+    A stage held to the end of its primary consolidation leaves the sample at rest, every
+    point at the stage's stress with the same past maximum; the next stage is then a path
+    that is monotone at every point (:class:`~poromech.laws.soil.RecompressionVoidRatio`),
+    loading along the recompression line below the past maximum and the normal compression
+    line above it, unloading along the recompression line. So each stage is solved exactly
+    from its own start (:func:`poromech.soil_model` at the stage's stress, its past maximum
+    as ``preconsolidation``, and a :class:`~poromech.Surcharge` to the stage's stress), on
+    the engine to ``tol``, or on ``cells`` finite volumes for a stage that crosses its past
+    maximum or reaches it (the engine's start does not resolve the lines' meeting).
+
+    Parameters
+    ----------
+    compression : LogCompression
+        With ``Cr`` for recompression (without it, the normal compression line both ways);
+        its ``preconsolidation`` is the sample's past maximum at the start.
+    conductivity : LogConductivity or PowerConductivity
+    initial : float or Quantity
+        The sample's effective stress at rest at the start [Pa], > 0.
+    height : float or Quantity
+        Its height then [m].
+    stages : sequence of (stress, duration)
+        Each stage's effective stress [Pa] and how long it is held [s].
+    drainage : {"both", "top"}
+    points, first : int, float
+        Output times per stage: ``points`` from ``first`` of its duration to its end, in log
+        time.
+    tol, cells : float, int
+        The engine's tolerance; the finite volumes' cells.
+    rest : float
+        How near to rest a stage must end, in its degree of consolidation: a stage that ends
+        further from it is refused (the next one would not start at rest).
+    **fluid
+        ``unit_weight_water`` and ``viscosity`` for :func:`poromech.soil_model`.
+
+    Raises
+    ------
+    ValueError
+        For bad stages (as :func:`~poromech.problems.oedometer.oedometer_test`), or a stage
+        not held to rest, naming it and the degree of consolidation it reached.
+    """
+    import dataclasses
+
+    from poromech import _validate, units
+    from poromech.analysis.consolidation import degree_of_consolidation
+    from poromech.problems.oedometer import oedometer_test
+    from poromech.problems.rest import at_rest
+    from poromech.problems.surcharge import Surcharge
+    from poromech.soil import LogCompression, soil_model
+    from poromech.solver import solve
+
+    protocol = oedometer_test(initial, stages, drainage)  # (the checks of the stages)
+    stress = _validate.positive("initial", units.to_si("initial", initial, "Pa"))
+    H = _validate.positive("height", units.to_si("height", height, "m"))
+    recompression = isinstance(compression, LogCompression) and compression.Cr is not None
+    past = max(stress, compression.preconsolidation or stress) if recompression else stress
+    curves, ratios, heights, solutions = [], [], [], []
+    start = stress
+    for k, segment in enumerate(protocol.segments):
+        target = start - segment.value  # (the protocol's loads are from the start's stress)
+        state = (
+            dataclasses.replace(compression, preconsolidation=past)
+            if recompression
+            else (compression)
+        )
+        model = soil_model(state, conductivity, stress, H, **fluid)
+        surcharge = Surcharge(initial=stress, final=target, drainage=drainage)
+        d = segment.duration
+        t = np.concatenate([[0.0], np.geomspace(first * d, d, points)])
+        # a stage that reaches its past maximum from below meets the lines' corner (at the
+        # drained faces from the start: the engine's start does not resolve it)
+        crosses = recompression and stress < past <= target
+        options = dict(method="finite-volume", cells=cells) if crosses else dict(tol=tol)
+        run = solve(model, surcharge, d, t, **options)
+        U = float(degree_of_consolidation(run)[-1])
+        if abs(1.0 - U) > rest:
+            raise ValueError(
+                f"stage {k} ({target:g} Pa, held {d:g} s) ends at U = {U:.4g}, not at rest "
+                f"(within rest = {rest:g}): hold it to the end of its primary consolidation, "
+                "so that the next stage starts from rest"
+            )
+        settled = at_rest(model, None, surcharge.load).delta  # (its rest at the stage's end)
+        curves.append(StageCurve(target, run.t[1:], run.settlement[1:], H))
+        solutions.append(run)
+        past = max(past, target)
+        ends = (
+            dataclasses.replace(compression, preconsolidation=past)
+            if recompression
+            else (compression)
+        )
+        ratios.append(float(ends.void_ratio(target)))
+        H, stress = H - settled, target
+        heights.append(H)
+    return OedometerRun(tuple(curves), np.array(ratios), np.array(heights), tuple(solutions))

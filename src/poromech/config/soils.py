@@ -11,6 +11,7 @@ to ``final``::
     specific_gravity = 2.78      # optional: the layer under its own weight
     compression = { law = "log", Cc = 1.0, e_ref = 2.70, sigma_ref = "40 kPa" }
     conductivity = { law = "log", K_ref = "2e-8 m/s", e_ref = 4.30, Ck = 1.30 }
+    # (with recompression: Cr = 0.1 and, overconsolidated, preconsolidation = "80 kPa")
 
     [problem]
     type = "surcharge"
@@ -49,7 +50,16 @@ SOIL_KEYS = (
 #: The curves by law: their class and (key, unit) of each of its parameters.
 CURVES = {
     "compression": {
-        "log": (LogCompression, (("Cc", ""), ("e_ref", ""), ("sigma_ref", "Pa"))),
+        "log": (
+            LogCompression,
+            (
+                ("Cc", ""),
+                ("e_ref", ""),
+                ("sigma_ref", "Pa"),
+                ("Cr", ""),
+                ("preconsolidation", "Pa"),
+            ),
+        ),
         "power": (PowerCompression, (("A", ""), ("B", ""), ("Z", "Pa"))),
     },
     "conductivity": {
@@ -188,6 +198,8 @@ def soil_table(soil: SoilSection) -> dict:
         _, parameters = CURVES[kind][law]
         table: dict[str, Any] = {"law": law}
         for name, unit in parameters:
+            if getattr(curve, name) is None:  # (an optional one not given: Cr, preconsolidation)
+                continue
             value = float(getattr(curve, name))
             table[name] = with_unit(value, unit) if unit else value
         out[kind] = table

@@ -48,8 +48,10 @@ L = "5 mm"              # relaxed sample length, > 0 (default 1 m)
 #   m_k = 1.5      # permeability = "holmes-mow" or "exponential": strain dependence
 # and the soils' void-ratio laws' (in the material's state; [soil] below makes
 # them from a soil's curves): elasticity = "log-void-ratio" (Cc = 0.5, the
-# compression index) or "power-void-ratio" (B = -0.2, < 0); permeability =
-# "log-conductivity" (Ck = 0.5) or "power-conductivity" (D = 4.0).
+# compression index), "power-void-ratio" (B = -0.2, < 0) or
+# "recompression-void-ratio" (Cc = 0.5, Cr = 0.05, ratio = 2.0: the past maximum
+# stress over the present one); permeability = "log-conductivity" (Ck = 0.5) or
+# "power-conductivity" (D = 4.0).
 name = "nonlinear-kKC"
 
 [problem]
@@ -100,6 +102,7 @@ drainage = "both"
 #                               # run's method = "finite-volume")
 #   unit_weight_water = "9.81 kN/m^3"   # (the default; viscosity = "1 mPa s")
 #   compression = { law = "log", Cc = 1.0, e_ref = 2.70, sigma_ref = "40 kPa" }
+#   # (with its recompression: Cr = 0.1, and preconsolidation = "80 kPa")
 #   conductivity = { law = "log", K_ref = "2e-8 m/s", e_ref = 4.30, Ck = 1.30 }
 #   # or { law = "power", A = 2.0, B = -0.2, Z = "1 kPa" } and
 #   # { law = "power", C = "1e-9 m/s", D = 4.0 }

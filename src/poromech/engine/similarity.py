@@ -252,6 +252,9 @@ def _solve(formulation, cheb: Chebyshev, v_edge: float, scale: float, guess=None
             return F
         if lam < 1e-3:  # stalled at round-off: no damped step lowers the residual
             return F
-    raise RuntimeError(
-        f"the similarity solution of the edge layer (v = {v_edge:g}) did not converge"
+    raise ValueError(
+        f"the engine's start did not converge: the similarity solution of the edge layer "
+        f"(v = {v_edge:g}) assumes a diffusivity smooth across the layer, and this model's "
+        "jumps or turns too sharply there (a recompression law loaded past its "
+        'preconsolidation stress, where its two lines meet); solve it with method="finite-volume"'
     )

@@ -33,7 +33,13 @@ from poromech.laws.permeability import (
     KozenyCarman,
     Permeability,
 )
-from poromech.laws.soil import LogPermeability, LogVoidRatio, PowerPermeability, PowerVoidRatio
+from poromech.laws.soil import (
+    LogPermeability,
+    LogVoidRatio,
+    PowerPermeability,
+    PowerVoidRatio,
+    RecompressionVoidRatio,
+)
 
 #: The shipped elasticity laws by name.
 ELASTICITY: dict[str, type] = {
@@ -45,6 +51,7 @@ ELASTICITY: dict[str, type] = {
         HolmesMowElasticity,
         LogVoidRatio,
         PowerVoidRatio,
+        RecompressionVoidRatio,
     )
 }
 #: The shipped permeability laws by name.
@@ -73,6 +80,7 @@ __all__ = [
     "Permeability",
     "PowerPermeability",
     "PowerVoidRatio",
+    "RecompressionVoidRatio",
     "elasticity_law",
     "invert_stress",
     "law_name",

@@ -22,8 +22,14 @@ constrained modulus at the initial state and its ``phi0`` the initial porosity
 - :class:`LogPermeability`: :math:`k = k_0\,10^{(e - e_0)/C_k}`;
 - :class:`PowerPermeability`: :math:`k = k_0\,(e/e_0)^D` (from :math:`K = C e^D`).
 
-Unloading along a recompression line (a past maximum stress per material point) is not
-here: these laws are elastic, the same curve in loading and unloading.
+- :class:`RecompressionVoidRatio`: the normal compression line with a recompression line
+  below the past maximum stress, for a path that is monotone at every point from a
+  uniform state (a loading, or an unloading, from rest): the law of each stage of an
+  oedometer test held to its end (:func:`poromech.analysis.oedometer.run_oedometer`).
+
+A law is a function of the present J alone: a path that reverses at a point (an
+unloading before the layer has come to rest) is not followed along its recompression
+line there.
 """
 
 from __future__ import annotations
@@ -37,7 +43,13 @@ import numpy as np
 from poromech._validate import distinct
 from poromech.laws._parameters import shape_parameter
 
-__all__ = ["LogPermeability", "LogVoidRatio", "PowerPermeability", "PowerVoidRatio"]
+__all__ = [
+    "LogPermeability",
+    "LogVoidRatio",
+    "PowerPermeability",
+    "PowerVoidRatio",
+    "RecompressionVoidRatio",
+]
 
 LN10 = math.log(10.0)
 
@@ -108,6 +120,100 @@ class LogVoidRatio:
         if np.any(s >= top):
             raise _tension_error(self, s, top)
         out = 1.0 - np.log1p(-b * s / material.M) / b
+        return float(out) if out.ndim == 0 else out
+
+
+@dataclass(frozen=True)
+class RecompressionVoidRatio:
+    r"""The normal compression line with a recompression line below the past maximum stress.
+
+    From a uniform state at :math:`\sigma'_0` whose past maximum is
+    :math:`\sigma'_p = r\,\sigma'_0` (``ratio`` r >= 1), with
+    :math:`\beta_c = \ln 10/[(1-\phi_{f,0})C_c]` and :math:`\beta_r = \ln 10/[(1-\phi_{f,0})C_r]`,
+    the compressive stress is
+
+    .. math:: \sigma'_c = \sigma'_0\,e^{\beta_r(1 - J)} \quad (J \ge J_p), \qquad
+              \sigma'_c = \sigma'_p\,e^{\beta_c(J_p - J)} \quad (J < J_p),
+
+    :math:`J_p = 1 - \ln r/\beta_r`, where the recompression line meets the normal
+    compression line, and :math:`\sigma'_{xx} = \sigma'_0 - \sigma'_c`. The material's M is
+    the tangent modulus of loading at the start: :math:`\beta_r\sigma'_0` on the
+    recompression line (r > 1), :math:`\beta_c\sigma'_0` on the normal compression line
+    (r = 1, where unloading, J > 1, follows the recompression line). The stress's slope
+    jumps where the lines meet. Lateral stress as :class:`LogVoidRatio`'s.
+
+    Parameters
+    ----------
+    Cc, Cr : float
+        The compression and recompression indices [-], 0 < Cr <= Cc (defaults 0.5 and
+        0.05, illustrative: give them).
+    ratio : float
+        The past maximum stress over the present one [-], >= 1 (default 2, illustrative).
+    """
+
+    Cc: float = 0.5
+    Cr: float = 0.05
+    ratio: float = 2.0
+
+    name: ClassVar[str] = "recompression-void-ratio"
+    label: ClassVar[str] = "log void ratio with recompression"
+    ranges: ClassVar[dict] = {"ratio": (1.0, math.inf)}
+
+    def __post_init__(self):
+        shape_parameter(self, "Cc", "compression index", minimum=1e-12)
+        shape_parameter(self, "Cr", "recompression index", minimum=1e-12)
+        shape_parameter(self, "ratio", "overconsolidation ratio", minimum=1.0)
+        if self.Cr > self.Cc:
+            raise ValueError(
+                f"RecompressionVoidRatio: the recompression index Cr = {self.Cr!r} exceeds the "
+                f"compression index Cc = {self.Cc!r} (valid range: 0 < Cr <= Cc)"
+            )
+
+    def _betas(self, material) -> tuple[float, float]:
+        solid = 1.0 - material.phi0
+        return LN10 / (solid * self.Cc), LN10 / (solid * self.Cr)
+
+    def max_stress(self, material) -> float:
+        """The tensile stress approached as J -> inf: the initial stress [Pa]."""
+        b_c, b_r = self._betas(material)
+        return material.M / (b_r if self.ratio > 1.0 else b_c)
+
+    def _compressive(self, J, material):
+        """(sigma'_c, its slope -d sigma'_c/dJ) at J."""
+        J = np.asarray(J, dtype=float)
+        b_c, b_r = self._betas(material)
+        s0 = self.max_stress(material)
+        J_p = 1.0 - math.log(self.ratio) / b_r
+        with np.errstate(over="ignore"):
+            recompression = s0 * np.exp(b_r * (1.0 - J))
+            virgin = s0 * self.ratio * np.exp(b_c * (J_p - J))
+        on = J > J_p  # (at J = 1 on the loading branch: the start's slope is M)
+        return np.where(on, recompression, virgin), np.where(on, b_r * recompression, b_c * virgin)
+
+    def stress(self, J, material):
+        return self.max_stress(material) - self._compressive(J, material)[0]
+
+    def lateral_stress(self, J, material):
+        return (material.Lambda / material.M) * self.stress(J, material)
+
+    def dstress(self, J, material):
+        return self._compressive(J, material)[1]
+
+    def J_of_stress(self, s, material):
+        """Inverse of :meth:`stress`, branch by branch, for s below the initial stress."""
+        s = np.asarray(s, dtype=float)
+        s0 = self.max_stress(material)
+        if np.any(s >= s0):
+            raise _tension_error(self, s, s0)
+        b_c, b_r = self._betas(material)
+        J_p = 1.0 - math.log(self.ratio) / b_r
+        c = s0 - s
+        with np.errstate(divide="ignore"):
+            out = np.where(
+                c <= s0 * self.ratio,
+                1.0 - np.log(c / s0) / b_r,
+                J_p - np.log(c / (s0 * self.ratio)) / b_c,
+            )
         return float(out) if out.ndim == 0 else out
 
 
