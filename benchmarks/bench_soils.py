@@ -112,11 +112,51 @@ def rows() -> list[str]:
     return out
 
 
+def fit_rows() -> list[str]:
+    """A 10-stage oedometer test (loading to 1.6 MPa, unloading, reloading below the past
+    maximum), its settlement made by the forward model with 0.1 % noise, fitted for Cc, Cr,
+    K_ref and Ck from starts 30 % off."""
+    from poromech.analysis.oedometer import run_oedometer
+
+    day = 86400.0
+    stresses = [50e3, 100e3, 200e3, 400e3, 800e3, 1600e3, 800e3, 400e3, 800e3, 1200e3]
+    stages = [(s, day) for s in stresses]
+    times = [np.geomspace(60.0, day, 12)] * len(stages)
+    truth = (
+        pm.LogCompression(Cc=0.45, e_ref=1.2, sigma_ref=50e3, Cr=0.05),
+        pm.LogConductivity(K_ref=2e-10, e_ref=1.2, Ck=0.45),
+    )
+    run = run_oedometer(*truth, 25e3, 0.02, stages, times=times,
+                        options=dict(rtol=1e-8, atol=1e-10))  # fmt: skip
+    rng = np.random.default_rng(0)
+    data = [
+        (t, np.interp(t, s.t, s.settlement) * (1 + 1e-3 * rng.normal(size=t.size)))
+        for s, t in zip(run.stages, times, strict=True)
+    ]
+    start = (
+        pm.LogCompression(Cc=0.6, e_ref=1.2, sigma_ref=50e3, Cr=0.065),
+        pm.LogConductivity(K_ref=2.6e-10, e_ref=1.2, Ck=0.6),
+    )
+    t0 = time.perf_counter()
+    fit = pm.fit_oedometer(stages, data, *start, 25e3, 0.02)
+    seconds = time.perf_counter() - t0
+    found = ", ".join(f"{k} {v:.3g}" for k, v in fit.params.items())
+    return [
+        f"| fit_oedometer: 10 stages, Cc, Cr, K_ref, Ck ({found}) | {seconds:.1f} s | | "
+        f"at most 5 s: {'met' if seconds <= 5 else 'not met'} |"
+    ]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write", action="store_true")
     args = parser.parse_args()
-    table = ["| run | time | largest error (settlement) | |", "|---|---:|---:|---|", *rows()]
+    table = [
+        "| run | time | largest error (settlement) | |",
+        "|---|---:|---:|---|",
+        *rows(),
+        *fit_rows(),
+    ]
     text = "\n".join([f"Measured on {_common.machine()}, one core.", "", *table])
     print(text)
     if args.write:

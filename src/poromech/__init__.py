@@ -62,6 +62,7 @@ if TYPE_CHECKING:
         fit_population,
     )
     from poromech.fitting.indentation import IndentationTest, fit_indentation
+    from poromech.fitting.oedometer import OedometerFit, fit_oedometer
     from poromech.fitting.posterior import LogNormal, Normal, Posterior, Uniform, sample_posterior
     from poromech.linear import linear_solution
 
@@ -74,6 +75,8 @@ _LAZY = {
     "FlatPunch": "poromech.analysis.indentation",
     "indentation_force": "poromech.analysis.indentation",
     "fit_indentation": "poromech.fitting.indentation",
+    "fit_oedometer": "poromech.fitting.oedometer",
+    "OedometerFit": "poromech.fitting.oedometer",
     "IndentationTest": "poromech.fitting.indentation",
     "Experiment": "poromech.fitting",
     "FitResult": "poromech.fitting",
@@ -155,6 +158,8 @@ __all__ = [
     "FlatPunch",
     "SphericalIndenter",
     "fit_indentation",
+    "fit_oedometer",
+    "OedometerFit",
     "IndentationTest",
     "indentation_force",
     "Constant",

@@ -225,6 +225,8 @@ def run_oedometer(
     tol: float = 1e-6,
     rest: float = 1e-3,
     cells: int = 400,
+    times=None,
+    options: dict | None = None,
     **fluid,
 ) -> OedometerRun:
     """An incremental oedometer test of a soil, with its recompression: each stage a solve of
@@ -261,6 +263,12 @@ def run_oedometer(
     rest : float
         How near to rest a stage must end, in its degree of consolidation: a stage that ends
         further from it is refused (the next one would not start at rest).
+    times : sequence of arrays, optional
+        Each stage's output times since it began [s], in (0, its duration] (its end is
+        added); default: ``points`` in log time.
+    options : dict, optional
+        The engine's settings for its stages (:func:`poromech.solve`; default
+        ``tol=tol``).
     **fluid
         ``unit_weight_water`` and ``viscosity`` for :func:`poromech.soil_model`.
 
@@ -297,12 +305,19 @@ def run_oedometer(
         model = soil_model(state, conductivity, stress, H, **fluid)
         surcharge = Surcharge(initial=stress, final=target, drainage=drainage)
         d = segment.duration
-        t = np.concatenate([[0.0], np.geomspace(first * d, d, points)])
+        if times is None:
+            t = np.concatenate([[0.0], np.geomspace(first * d, d, points)])
+        else:
+            own = np.asarray(times[k], dtype=float)
+            if own.ndim != 1 or not np.all((own > 0) & (own <= d)):
+                raise ValueError(f"stage {k}'s times must lie in (0, {d:g}] s, its duration")
+            t = np.unique(np.concatenate([[0.0], own, [d]]))
         # a stage that reaches its past maximum from below meets the lines' corner (at the
         # drained faces from the start: the engine's start does not resolve it)
         crosses = recompression and stress < past <= target
-        options = dict(method="finite-volume", cells=cells) if crosses else dict(tol=tol)
-        run = solve(model, surcharge, d, t, **options)
+        engine = dict(tol=tol) if options is None else dict(options)
+        chosen = dict(method="finite-volume", cells=cells) if crosses else engine
+        run = solve(model, surcharge, d, t, **chosen)
         U = float(degree_of_consolidation(run)[-1])
         if abs(1.0 - U) > rest:
             raise ValueError(
