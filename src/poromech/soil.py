@@ -141,6 +141,11 @@ class LogCompression:
                     "preconsolidation needs Cr, the recompression index of the line below it"
                 )
             p = _positive("preconsolidation", self.preconsolidation, "Pa")
+            if p >= self.closing_stress():
+                raise ValueError(
+                    f"preconsolidation = {p:g} Pa is past the normal compression line's end, "
+                    f"where e = 0 (valid range: preconsolidation < {self.closing_stress():g} Pa)"
+                )
             object.__setattr__(self, "preconsolidation", p)
 
     def _virgin(self, s):

@@ -164,3 +164,23 @@ def test_a_stage_not_held_to_rest_is_refused():
     with pytest.raises(ValueError, match="stage 1 .* not at rest"):
         run_oedometer(**RECOMPRESSION, initial=100e3, height=0.02,
                       stages=[(200e3, 86400.0), (400e3, 600.0)])  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (dict(points=1), "points"),
+        (dict(first=0.0), "first"),
+        (dict(times=[np.array([10.0])]), "one array per stage"),
+        (dict(stages=[(200e3, 86400.0), (200e3, 86400.0)]), "stage 1's stress"),
+    ],
+)
+def test_bad_oedometer_runs_are_refused(kwargs, match):
+    from poromech.analysis.oedometer import run_oedometer
+
+    args = dict(initial=100e3, height=0.02, stages=[(200e3, 86400.0), (400e3, 86400.0)])
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        run_oedometer(**RECOMPRESSION, **args)
+    with pytest.raises(ValueError, match="past the normal compression line's end"):
+        pm.LogCompression(Cc=0.5, e_ref=1.0, sigma_ref=1e4, Cr=0.1, preconsolidation=1e7)

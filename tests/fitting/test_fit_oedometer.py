@@ -49,6 +49,21 @@ def test_the_fit_recovers_the_curves_within_its_intervals():
     assert set(held.params) == {"K_ref"} and held.compression.Cc == 0.45
 
 
+def test_a_parameter_the_stages_do_not_fix_is_said_so():
+    """Loading only, on the virgin line: nothing depends on Cr."""
+    stages, times = STAGES[:2], TIMES[:2]
+    run = run_oedometer(*TRUTH, 100e3, 0.02, stages, times=times,
+                        options=dict(rtol=1e-8, atol=1e-10))  # fmt: skip
+    data = [(t, np.interp(t, s.t, s.settlement)) for s, t in zip(run.stages, times, strict=True)]
+    fit = pm.fit_oedometer(stages, data, *TRUTH, 100e3, 0.02, free=["Cc", "Cr"], sigma=1e-6)
+    assert fit.ci95["Cr"] == (0.0, np.inf) and any("do not fix Cr" in w for w in fit.warnings)
+    assert fit.params["Cc"] == pytest.approx(0.45, rel=1e-4)
+    lo, hi = fit.ci95["Cc"]
+    assert 0 < lo < 0.45 < hi < np.inf
+    with pytest.raises(ValueError, match="cannot fix"):
+        pm.fit_oedometer(stages, [(t[:2], s[:2]) for t, s in data], *TRUTH, 100e3, 0.02)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [

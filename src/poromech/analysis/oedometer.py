@@ -282,13 +282,17 @@ def run_oedometer(
 
     from poromech import _validate, units
     from poromech.analysis.consolidation import degree_of_consolidation
-    from poromech.problems.oedometer import oedometer_test
+    from poromech.problems.oedometer import oedometer_test, stage_times
     from poromech.problems.rest import at_rest
     from poromech.problems.surcharge import Surcharge
     from poromech.soil import LogCompression, soil_model
     from poromech.solver import solve
 
     protocol = oedometer_test(initial, stages, drainage)  # (the checks of the stages)
+    if times is None:
+        stage_times(protocol, points, first)  # (the checks of points and first)
+    elif not isinstance(times, list | tuple) or len(times) != len(protocol.segments):
+        raise ValueError(f"times must hold one array per stage ({len(protocol.segments)})")
     stress = _validate.positive("initial", units.to_si("initial", initial, "Pa"))
     H = _validate.positive("height", units.to_si("height", height, "m"))
     recompression = isinstance(compression, LogCompression) and compression.Cr is not None
@@ -297,6 +301,8 @@ def run_oedometer(
     start = stress
     for k, segment in enumerate(protocol.segments):
         target = start - segment.value  # (the protocol's loads are from the start's stress)
+        if target == stress:
+            raise ValueError(f"stage {k}'s stress, {target:g} Pa, is the previous one's")
         state = (
             dataclasses.replace(compression, preconsolidation=past)
             if recompression
@@ -316,7 +322,10 @@ def run_oedometer(
         # drained faces from the start: the engine's start does not resolve it)
         crosses = recompression and stress < past <= target
         engine = dict(tol=tol) if options is None else dict(options)
-        chosen = dict(method="finite-volume", cells=cells) if crosses else engine
+        # (the finite volumes at the engine's tolerances where they are given)
+        fv = dict(method="finite-volume", cells=cells)
+        fv.update({key: engine[key] for key in ("rtol", "atol") if key in engine})
+        chosen = fv if crosses else engine
         run = solve(model, surcharge, d, t, **chosen)
         U = float(degree_of_consolidation(run)[-1])
         if abs(1.0 - U) > rest:

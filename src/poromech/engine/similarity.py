@@ -255,6 +255,6 @@ def _solve(formulation, cheb: Chebyshev, v_edge: float, scale: float, guess=None
     raise ValueError(
         f"the engine's start did not converge: the similarity solution of the edge layer "
         f"(v = {v_edge:g}) assumes a diffusivity smooth across the layer, and this model's "
-        "jumps or turns too sharply there (a recompression law loaded past its "
+        "jumps or turns too sharply there (such as a recompression law loaded past its "
         'preconsolidation stress, where its two lines meet); solve it with method="finite-volume"'
     )

@@ -24,11 +24,28 @@ from poromech import _validate, units
 from poromech.analysis.oedometer import casagrande, run_oedometer, taylor
 from poromech.fitting.statistics import lack_of_fit_warnings, quantile, uncertainty
 from poromech.soil import WATER_UNIT_WEIGHT, LogCompression, LogConductivity
+from poromech.solving.stepping import SolverError
 
 __all__ = ["FREE", "OedometerFit", "fit_oedometer"]
 
 #: The parameters a fit can free, and the curve each belongs to.
 FREE = {"Cc": "compression", "Cr": "compression", "K_ref": "conductivity", "Ck": "conductivity"}
+#: The fit's ranges of the parameters (Cr as its ratio to Cc), beyond any soil's.
+RANGES = {"Cc": (1e-3, 20.0), "Cr": (1e-4, 1.0), "K_ref": (1e-20, 1.0), "Ck": (1e-3, 100.0)}
+#: The relative step of least squares' differences, in the logarithms.
+DIFF_STEP = 1e-5
+#: The residual of a trial the forward model refuses.
+REFUSED = 1e6
+
+
+def _bounds(free, compression) -> tuple[np.ndarray, np.ndarray]:
+    """The fitted logarithms' bounds; a held Cr keeps a free Cc above it."""
+    lower = [math.log(RANGES[n][0]) for n in free]
+    upper = [math.log(RANGES[n][1]) for n in free]
+    if "Cc" in free and "Cr" not in free and compression.Cr is not None:
+        i = free.index("Cc")
+        lower[i] = max(lower[i], math.log(compression.Cr))
+    return np.array(lower), np.array(upper)
 
 
 @dataclass(frozen=True)
@@ -104,6 +121,7 @@ def fit_oedometer(
     sigma=None,
     drainage: str = "both",
     options: dict | None = None,
+    cells: int = 200,
     **fluid,
 ) -> OedometerFit:
     """Fit the soil's curves to the stages' settlement.
@@ -123,7 +141,9 @@ def fit_oedometer(
     sigma : float, optional
         The noise of the settlement [m]; estimated from the residuals when None.
     options : dict, optional
-        The engine's settings per stage (default ``rtol=1e-8, atol=1e-10``).
+        The engine's settings per stage (default ``rtol=1e-8, atol=1e-10``; a stage that
+        reaches its past maximum runs on ``cells`` finite volumes at its rtol and atol,
+        some hundred times the cost of an engine stage).
 
     Raises
     ------
@@ -155,6 +175,12 @@ def fit_oedometer(
     given = sigma is not None
     if given:
         sigma = _validate.positive("sigma", units.to_si("sigma", sigma, "m"))
+    points = sum(t.size for t, _ in data)
+    if not given and points <= len(free):
+        raise ValueError(
+            f"{points} points cannot fix {len(free)} parameters and the noise: give more "
+            "points than free parameters, or give sigma"
+        )
     engine = {"rtol": 1e-8, "atol": 1e-10} if options is None else dict(options)
     times = [t for t, _ in data]
     y = np.concatenate([s for _, s in data])
@@ -169,8 +195,10 @@ def fit_oedometer(
 
     def forward(u, rest=math.inf):
         comp, cond = curves(u)
-        run = run_oedometer(comp, cond, initial, height, stages, drainage=drainage,
-                            times=times, options=engine, rest=rest, **fluid)  # fmt: skip
+        run = run_oedometer(
+            comp, cond, initial, height, stages, drainage=drainage, times=times,
+            options=engine, rest=rest, cells=cells, **fluid,
+        )  # fmt: skip
         out = []
         for stage, (t, _) in zip(run.stages, data, strict=True):
             out.append(np.interp(t, stage.t, stage.settlement))  # (t is among stage.t)
@@ -183,10 +211,21 @@ def fit_oedometer(
         return math.log(getattr(owner, name))
 
     u0 = np.array([start(n) for n in free])
-    upper = np.array([0.0 if n == "Cr" else np.inf for n in free])
+    lower, upper = _bounds(free, compression)
+    if not np.all((lower <= u0) & (u0 <= upper)):
+        bad = free[int(np.argmax((u0 < lower) | (u0 > upper)))]
+        raise ValueError(f"the start of {bad} lies outside the fit's range of it")
     scale = sigma if given else max(float(np.max(np.abs(y))), 1e-30)
-    fit = least_squares(lambda u: (np.concatenate(forward(u)) - y) / scale, u0,
-                        bounds=(-np.inf, upper), x_scale=1.0, method="trf")  # fmt: skip
+
+    def residual(u):
+        try:
+            return (np.concatenate(forward(u)) - y) / scale
+        except (ValueError, SolverError):  # a trial the model refuses: far from the data
+            return np.full(y.size, REFUSED)
+
+    # (a relative step well above the forward runs' tolerances: their noise stays out of J)
+    fit = least_squares(residual, u0, bounds=(lower, upper), x_scale=1.0, method="trf",
+                        diff_step=DIFF_STEP)  # fmt: skip
     u = fit.x
     best = forward(u, rest=1e-3)  # (the best fit's stages must end at rest)
     r_all = np.concatenate(best) - y
@@ -200,13 +239,22 @@ def fit_oedometer(
     if "Cr" in free and "Cc" in free:
         A[free.index("Cr"), free.index("Cc")] = 1.0
     unc = uncertainty(J)
-    cov = A @ np.nan_to_num(unc.covariance, nan=0.0, posinf=np.inf) @ A.T
+    keep = ~unc.null
+    block = unc.covariance[np.ix_(keep, keep)]
     q = quantile(nfree, not given)
     comp, cond = curves(u)
     params, stderr, ci95 = {}, {}, {}
+    unfixed = []
     for j, name in enumerate(free):
         value = float(getattr(comp if FREE[name] == "compression" else cond, name))
-        se = math.sqrt(cov[j, j]) if np.isfinite(cov[j, j]) else math.inf
+        # the variance of ln(value): a combination of the fitted coordinates (A's row), inf
+        # where it involves one the data do not fix
+        if np.any(A[j, ~keep] != 0):
+            se = math.inf
+            unfixed.append(name)
+        else:
+            row = A[j, keep]
+            se = math.sqrt(max(float(row @ block @ row), 0.0))
         params[name], stderr[name] = value, value * se
         finite = math.isfinite(se)
         ci95[name] = (
@@ -216,6 +264,11 @@ def fit_oedometer(
     chisqr = float(sum(r @ r for r in residuals))
     warnings = lack_of_fit_warnings(chisqr, nfree, [np.concatenate(residuals)], [not given],
                                     ["the settlement"])  # fmt: skip
+    warnings += [
+        f"the data do not fix {name} (its interval is unbounded): the stages hardly depend on "
+        "it (Cr needs an unloading or a reloading below the past maximum)"
+        for name in unfixed
+    ]
     return OedometerFit(
         params=params,
         stderr=stderr,
