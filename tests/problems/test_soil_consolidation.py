@@ -270,3 +270,24 @@ def test_xie_and_leo_s_exact_large_strain_consolidation(drainage):
     fv = pm.solve(model, pm.Consolidation(load=load, drainage=drainage), t[-1], t[2:],
                   method="finite-volume", cells=400)  # fmt: skip
     np.testing.assert_allclose(fv.delta, exact[2:], rtol=2e-4)
+
+
+def test_a_freshly_placed_layer_consolidates_under_its_own_weight():
+    """A slurry placed at a uniform void ratio, drained at its top: it settles to rest under
+    its weight, the profile of poromech.problems.rest, and U measures the way there."""
+    soil = pm.soil_model(
+        pm.LogCompression(Cc=1.0, e_ref=2.70, sigma_ref=40e3),
+        pm.LogConductivity(K_ref=2e-8, e_ref=4.30, Ck=1.30),
+        stress=5e3,
+        height=4.0,
+    )
+    weight = pm.SelfWeight(1.7 * 9.81e3)
+    placed = pm.Consolidation(load=0.0, drainage="piston", body_force=weight)
+    T = soil.material.T_pe
+    t = np.array([0.05, 0.3, 1.0, 8.0]) * T
+    run = pm.solve(soil, placed, t[-1], t, method="finite-volume", cells=200)
+    final = at_rest(soil, weight).delta
+    assert final > 0 and run.settlement[-1] == pytest.approx(final, rel=1e-4)
+    for by in ("settlement", "pressure"):
+        U = pm.degree_of_consolidation(run, by)
+        assert np.all(np.diff(U) > 0) and 0 < U[0] and U[-1] == pytest.approx(1.0, abs=1e-3)

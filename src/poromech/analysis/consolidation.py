@@ -8,7 +8,10 @@ Two measures, equal in Terzaghi's small-strain theory and not at large strain:
 - by excess pore pressure, :math:`U_p(t) = 1 - \int_0^L u_e\,\mathrm{d}X \big/ \int_0^L
   u_e(0^+)\,\mathrm{d}X`, where :math:`u_e(0^+) = -\Delta\sigma'^\star`, the surcharge the
   fluid carries at the instant of loading (the load's change, as the paper's sign has it;
-  the integral over the material coordinate, the solids, as Gibson's reduced coordinate).
+  the integral over the material coordinate, the solids, as Gibson's reduced coordinate),
+  plus, in a freshly placed layer under its own weight (a :class:`~poromech.Consolidation`
+  with a body force, from the uniform state), the weight of the solids above,
+  :math:`(\mathrm{d}W/\mathrm{d}X)\,X`.
 """
 
 from __future__ import annotations
@@ -56,17 +59,21 @@ def degree_of_consolidation(solution, by: By = "settlement") -> np.ndarray:
     if not problem.is_constant:
         raise ValueError("the degree of consolidation needs a constant load (a step at t = 0+)")
     force = problem.body_force
-    start = at_rest(solution.model, force).delta if getattr(problem, "at_rest", False) else 0.0
+    settled = getattr(problem, "at_rest", False)  # (a Surcharge starts at rest under it)
+    weighs = force is not None and not settled  # (a fresh layer: its weight drives it too)
+    start = at_rest(solution.model, force).delta if settled else 0.0
     change = float(problem.load)  # (from rest at the reference: the load is the change)
-    if change == 0.0:
+    if change == 0.0 and not weighs:
         raise ValueError("the load does not change: there is nothing to consolidate")
     if by == "settlement":
         final = at_rest(solution.model, force, change).delta - start
         return (solution.delta - start) / final
-    # the excess pore pressure over the material, against the surcharge the fluid carried
+    # the excess pore pressure over the material, against what the fluid carried at 0+: the
+    # surcharge, and in a fresh layer the weight of the solids above, (dW/dX) X
     L = solution.model.material.L
     if is_engine_solution(solution):  # its Chebyshev nodes: Clenshaw-Curtis
         carried = solution.p @ Chebyshev(solution.X.shape[-1] - 1, L).weights
     else:
         carried = np.trapezoid(solution.p, np.asarray(solution.X, dtype=float), axis=-1)
-    return 1.0 - carried / (-change * L)
+    weight = 0.5 * float(force.per_length(solution.model)) * L**2 if weighs else 0.0
+    return 1.0 - carried / (-change * L + weight)
