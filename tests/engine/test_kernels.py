@@ -101,8 +101,17 @@ def test_kernels_agree_for_the_soils_laws(numba, monkeypatch, laws, kinematics):
     mat = pm.Material(phi0=0.62, M=3e5, k0=2e-16, mu=1e-3, L=10.0)
     f = Lagrangian(Model(mat, *laws, kinematics), compiled=True)
     assert f.kernel is not None
+    v = _grid(f)
+    # the power law's D ~ r^(1/B - 1) is singular as the pores close (r = e/e0 -> 0): the
+    # rounding of J - (1 - phi0), an ulp of 0.38 over phi0 r, is amplified 1/|B| + 1 = 5
+    # times, past 1e-13 for r below 4e-3; compared where r > 1e-2
+    where = True
+    if isinstance(laws[0], PowerVoidRatio):
+        with np.errstate(all="ignore"):
+            J = f.model.J_of_phi(f.phi_of_v(v))  # (the linearised v's J, Eq. 27)
+            where = (J - (1.0 - mat.phi0)) / mat.phi0 > 1e-2
     for method in ("diffusivity", "potential"):
-        _assert_agree(*_both(f, method, _grid(f), monkeypatch))
+        _assert_agree(*_both(f, method, v, monkeypatch), where=where)
 
 
 def test_a_soil_s_solve_takes_the_kernels_and_agrees():
