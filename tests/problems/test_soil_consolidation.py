@@ -291,3 +291,20 @@ def test_a_freshly_placed_layer_consolidates_under_its_own_weight():
     for by in ("settlement", "pressure"):
         U = pm.degree_of_consolidation(run, by)
         assert np.all(np.diff(U) > 0) and 0 < U[0] and U[-1] == pytest.approx(1.0, abs=1e-3)
+
+
+def test_a_soil_run_reads_back_from_its_file(tmp_path):
+    soil, surcharge = self_weight_layer()
+    run = pm.solve(soil, surcharge, 10 * YEAR, [YEAR, 10 * YEAR], method="finite-volume",
+                   cells=100)  # fmt: skip
+    run.to_netcdf(tmp_path / "layer.nc")
+    back = pm.read_netcdf(tmp_path / "layer.nc")
+    assert back.model == soil and back.problem == surcharge
+    np.testing.assert_allclose(back.settlement, run.settlement, rtol=1e-12)
+    np.testing.assert_allclose(pm.degree_of_consolidation(back), pm.degree_of_consolidation(run))
+    # a shipped law's own parameters read back too, a user's law is still refused by name
+    other = pm.models.model_from_parts("holmes-mow", "holmes-mow", "exact", pm.Material())
+    other = other.replace(elasticity=pm.laws.HolmesMowElasticity(beta=0.7))
+    plain = pm.solve(other, pm.Consolidation(load=-0.1), 1.0, [1.0])
+    plain.to_netcdf(tmp_path / "gel.nc")
+    assert pm.read_netcdf(tmp_path / "gel.nc").model.elasticity.beta == 0.7

@@ -285,6 +285,7 @@ def _hooks_of(solution) -> MethodHooks | None:
 
 _MATERIAL_ATTRS = ("phi0", "M", "Lambda", "k0", "mu", "L")
 _LOAD_ATTRS = ("load", "pressure_drop", "flux", "displacement")
+_SURCHARGE_ATTRS = ("initial", "final", "specific_gravity", "unit_weight_water")
 
 
 def _describe(model, problem) -> dict[str, Any]:
@@ -310,6 +311,10 @@ def _describe(model, problem) -> dict[str, Any]:
         if value is None:
             continue
         attrs[name] = repr(value) if callable(value) else float(value)
+    for name in _SURCHARGE_ATTRS:  # (a Surcharge: its stresses and its solids' weight)
+        value = getattr(problem, name, None)
+        if value is not None:
+            attrs[f"surcharge_{name}"] = float(value)
     return attrs
 
 
@@ -374,6 +379,31 @@ def read_netcdf(path, model=None) -> Solution:
     return dataclasses.replace(solution, error=error)
 
 
+def _shipped_law(text: str, registry: dict):
+    """The shipped law whose repr is ``text`` (its class and its shape parameters, as
+    ``Name(a=1.0, b=2.0)``), or None: a user's law, or a text that does not read back."""
+    import re
+
+    found = re.fullmatch(r"(\w+)\((.*)\)", text.strip())
+    if found is None:
+        return None
+    cls = next((c for c in registry.values() if c.__name__ == found.group(1)), None)
+    if cls is None:
+        return None
+    parameters = {}
+    for item in filter(None, (p.strip() for p in found.group(2).split(","))):
+        name, _, value = item.partition("=")
+        try:
+            parameters[name.strip()] = float(value)
+        except ValueError:
+            return None
+    try:
+        law = cls(**parameters)
+    except (TypeError, ValueError):
+        return None
+    return law if repr(law) == text.strip() else None
+
+
 def _model_of(attrs, path):
     from poromech.laws import ELASTICITY, PERMEABILITY
     from poromech.material import Material
@@ -382,13 +412,13 @@ def _model_of(attrs, path):
     laws = []
     for key, registry in (("elasticity", ELASTICITY), ("permeability", PERMEABILITY)):
         text = str(attrs.get(key, ""))
-        cls = next((c for c in registry.values() if text == repr(c())), None)
-        if cls is None:
+        law = _shipped_law(text, registry)
+        if law is None:
             raise ValueError(
                 f"{path} holds a model with the user-defined {key} law {text}, which a file "
                 "cannot rebuild; pass the model: read_netcdf(path, model=...)"
             )
-        laws.append(cls())
+        laws.append(law)
     material = Material(**{k: float(attrs[f"material_{k}"]) for k in _MATERIAL_ATTRS})
     if "material_area" in attrs:
         material = material.replace(area=float(attrs["material_area"]))
@@ -396,8 +426,13 @@ def _model_of(attrs, path):
 
 
 def _problem_of(attrs):
-    from poromech.problems import Consolidation, FluidDriven
+    from poromech.problems import Consolidation, FluidDriven, Surcharge
 
+    if str(attrs.get("problem", "")) == "Surcharge":
+        given = {k: float(attrs[f"surcharge_{k}"]) for k in _SURCHARGE_ATTRS
+                 if f"surcharge_{k}" in attrs}  # fmt: skip
+        drainage = "top" if str(attrs.get("drainage", "both")) == "piston" else "both"
+        return Surcharge(**given, drainage=drainage)
     kinds = {cls.__name__: cls for cls in (Consolidation, FluidDriven)}
     cls = kinds.get(str(attrs.get("problem", "")))
     loads = {k: attrs[k] for k in _LOAD_ATTRS if k in attrs}
