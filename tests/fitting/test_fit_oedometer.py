@@ -89,3 +89,21 @@ def test_bad_fits_are_refused(kwargs, match):
     no_cr = pm.LogCompression(Cc=0.45, e_ref=1.2, sigma_ref=50e3)
     with pytest.raises(ValueError, match="needs the compression's Cr"):
         pm.fit_oedometer(STAGES, args["data"], no_cr, TRUTH[1], 100e3, 0.02)
+
+
+def test_the_power_laws_constants_are_fitted_too():
+    compression = pm.PowerCompression(A=9.0, B=-0.15, Z=2e3)
+    conductivity = pm.PowerConductivity(C=4e-10, D=4.2)
+    stages, times = STAGES[:2], TIMES[:2]
+    run = run_oedometer(compression, conductivity, 100e3, 0.02, stages, times=times,
+                        options=dict(rtol=1e-8, atol=1e-10))  # fmt: skip
+    data = [(t, np.interp(t, s.t, s.settlement)) for s, t in zip(run.stages, times, strict=True)]
+    start = (pm.PowerCompression(A=9.0, B=-0.16, Z=2e3), pm.PowerConductivity(C=5e-10, D=4.2))
+    fit = pm.fit_oedometer(stages, data, *start, 100e3, 0.02, free=["B", "C"], sigma=1e-7)
+    assert fit.params["B"] == pytest.approx(-0.15, rel=1e-4)
+    assert fit.params["C"] == pytest.approx(4e-10, rel=1e-3)
+    lo, hi = fit.ci95["B"]
+    assert lo < -0.15 < hi < 0
+    assert all(row["fitted"] > 0 for row in fit.c_v)
+    with pytest.raises(ValueError, match="not one of PowerCompression's"):
+        pm.fit_oedometer(stages, data, *start, 100e3, 0.02, free=["Cc"])

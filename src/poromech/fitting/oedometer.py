@@ -2,7 +2,8 @@
 
 :func:`fit_oedometer` fits the compression and recompression indices and the conductivity's
 constants (``Cc``, ``Cr``, ``K_ref``, ``Ck`` of a :class:`~poromech.LogCompression` and a
-:class:`~poromech.LogConductivity`; any subset) to each stage's settlement, the forward
+:class:`~poromech.LogConductivity`, or ``A``, ``B``, ``C``, ``D`` of the power laws; any
+subset) to each stage's settlement, the forward
 model :func:`poromech.analysis.oedometer.run_oedometer` (every stage from rest). The
 parameters are fitted in logarithms (Cr as its ratio to Cc, at most 1), by scipy's
 ``least_squares``; the intervals are the Fisher ones of :mod:`poromech.fitting.statistics`
@@ -29,9 +30,17 @@ from poromech.solving.stepping import SolverError
 __all__ = ["FREE", "OedometerFit", "fit_oedometer"]
 
 #: The parameters a fit can free, and the curve each belongs to.
-FREE = {"Cc": "compression", "Cr": "compression", "K_ref": "conductivity", "Ck": "conductivity"}
-#: The fit's ranges of the parameters (Cr as its ratio to Cc), beyond any soil's.
-RANGES = {"Cc": (1e-3, 20.0), "Cr": (1e-4, 1.0), "K_ref": (1e-20, 1.0), "Ck": (1e-3, 100.0)}
+FREE = {
+    "Cc": "compression", "Cr": "compression", "K_ref": "conductivity", "Ck": "conductivity",
+    "A": "compression", "B": "compression", "C": "conductivity", "D": "conductivity",
+}  # fmt: skip
+#: The fit's ranges of the parameters (Cr as its ratio to Cc, B as -B), beyond any soil's.
+RANGES = {
+    "Cc": (1e-3, 20.0), "Cr": (1e-4, 1.0), "K_ref": (1e-20, 1.0), "Ck": (1e-3, 100.0),
+    "A": (1e-6, 1e6), "B": (1e-4, 10.0), "C": (1e-20, 1.0), "D": (1e-3, 50.0),
+}  # fmt: skip
+#: The parameters fitted as the logarithm of their negative.
+NEGATIVE = ("B",)
 #: The relative step of least squares' differences, in the logarithms.
 DIFF_STEP = 1e-5
 #: The residual of a trial the forward model refuses.
@@ -137,7 +146,9 @@ def fit_oedometer(
     initial, height
         The sample's stress at rest at the start [Pa] and its height then [m].
     free : sequence of str
-        Of ``Cc``, ``Cr`` (needs the compression's ``Cr``), ``K_ref``, ``Ck``.
+        Of ``Cc``, ``Cr`` (needs the compression's ``Cr``), ``K_ref``, ``Ck``, or the power
+        laws' ``A``, ``B`` (fitted as ln(-B)), ``C``, ``D``. The power law's B moves e0 with A
+        held: a start far off can stall in a local minimum.
     sigma : float, optional
         The noise of the settlement [m]; estimated from the residuals when None.
     options : dict, optional
@@ -157,6 +168,10 @@ def fit_oedometer(
             raise ValueError(f"free parameter {name!r}: the oedometer fit frees {', '.join(FREE)}")
     if len(set(free)) != len(free) or not free:
         raise ValueError(f"free must name one or more distinct parameters, got {free!r}")
+    for name in free:
+        curve = compression if FREE[name] == "compression" else conductivity
+        if name not in {f.name for f in dataclasses.fields(curve)}:
+            raise ValueError(f"free parameter {name!r} is not one of {type(curve).__name__}'s")
     if "Cr" in free and compression.Cr is None:
         raise ValueError("free parameter 'Cr' needs the compression's Cr (its start)")
     stages = list(stages)
@@ -187,6 +202,9 @@ def fit_oedometer(
 
     def curves(u):
         values = dict(zip(free, np.exp(u), strict=True))
+        for name in NEGATIVE:
+            if name in values:
+                values[name] = -values[name]
         if "Cr" in values:  # (fitted as its ratio to Cc, <= 1)
             values["Cr"] = values["Cr"] * values.get("Cc", compression.Cc)
         comp = {k: v for k, v in values.items() if FREE[k] == "compression"}
@@ -208,7 +226,8 @@ def fit_oedometer(
         if name == "Cr":
             return math.log(compression.Cr / compression.Cc)
         owner = compression if FREE[name] == "compression" else conductivity
-        return math.log(getattr(owner, name))
+        value = getattr(owner, name)
+        return math.log(-value if name in NEGATIVE else value)
 
     u0 = np.array([start(n) for n in free])
     lower, upper = _bounds(free, compression)
@@ -255,11 +274,18 @@ def fit_oedometer(
         else:
             row = A[j, keep]
             se = math.sqrt(max(float(row @ block @ row), 0.0))
-        params[name], stderr[name] = value, value * se
         finite = math.isfinite(se)
-        ci95[name] = (
-            (value * math.exp(-q * se), value * math.exp(q * se)) if finite else (0.0, math.inf)
-        )
+        params[name], stderr[name] = value, abs(value) * se
+        if name in NEGATIVE:  # (|B| log-normal: the interval of B below 0)
+            ci95[name] = (
+                (value * math.exp(q * se), value * math.exp(-q * se))
+                if finite
+                else (-math.inf, 0.0)
+            )
+        else:
+            ci95[name] = (
+                (value * math.exp(-q * se), value * math.exp(q * se)) if finite else (0.0, math.inf)
+            )
     residuals = tuple((b - s) / sigma for b, (_, s) in zip(best, data, strict=True))
     chisqr = float(sum(r @ r for r in residuals))
     warnings = lack_of_fit_warnings(chisqr, nfree, [np.concatenate(residuals)], [not given],
@@ -290,20 +316,24 @@ def fit_oedometer(
 
 def _readings(stages, data, comp, cond, initial, height, drainage, fluid) -> list[dict]:
     """Each stage's Casagrande and Taylor c_v from its data, and the fitted soil's tangent
-    c_v at its mean stress, K (1 + e) ln 10 sigma' / (C gamma_w)."""
+    c_v at its mean stress, K M / gamma_w (M the tangent constrained modulus of the stage's
+    line there: ln 10 (1 + e) sigma'/C for the log law)."""
     weight = fluid.get("unit_weight_water", WATER_UNIT_WEIGHT)
     gamma_w = float(units.to_si("unit_weight_water", weight, "Pa/m"))
     stress = float(units.to_si("initial", initial, "Pa"))
     H = float(units.to_si("height", height, "m"))
-    past = max(stress, comp.preconsolidation or stress)
+    recompression = getattr(comp, "Cr", None) is not None
+    past = max(stress, getattr(comp, "preconsolidation", None) or stress)
     rows = []
     for (target, _), (t, s) in zip(stages, data, strict=True):
         target = float(units.to_si("stress", target, "Pa"))
         mean = 0.5 * (stress + target)
-        state = dataclasses.replace(comp, preconsolidation=max(past, mean)) if comp.Cr else comp
+        # the state at the mean stress on the stage's line (below the past maximum: Cr's)
+        state = (
+            dataclasses.replace(comp, preconsolidation=max(past, mean)) if recompression else (comp)
+        )
         e = float(state.void_ratio(mean))
-        index = comp.Cc if (comp.Cr is None or mean >= past) else comp.Cr
-        fitted = float(cond.conductivity(e)) * (1 + e) * math.log(10) * mean / (index * gamma_w)
+        fitted = float(cond.conductivity(e)) * float(state.modulus(mean)) / gamma_w  # (K M/gw)
         row = {"stress": target, "fitted": fitted}
         for name, reading in (("casagrande", casagrande), ("taylor", taylor)):
             try:
