@@ -32,7 +32,7 @@ import numpy as np
 from poromech import _validate, units
 from poromech.results._frozen import _frozen_array
 from poromech.results.solution import Solution
-from poromech.solving.options import resolve
+from poromech.solving.options import ENGINE, resolve
 from poromech.solving.stepping import SolverError
 
 __all__ = ["BatchSolution", "check_client", "connected", "solve_batch"]
@@ -225,7 +225,7 @@ def solve_batch(
     ends, times = _times(t_end, t_eval, len(models))
     if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
         raise ValueError(f"workers must be a positive integer (threads), got {workers!r}")
-    if resolved.method != "engine":
+    if resolved.method != ENGINE:
         workers = 1
     members = list(zip(models, problems, ends, times, strict=True))
     if client is None:

@@ -51,7 +51,9 @@ __all__ = [
     "LogConductivity",
     "PowerCompression",
     "PowerConductivity",
+    "checked_specific_gravity",
     "permeability_of_conductivity",
+    "self_weight",
     "soil_model",
 ]
 
@@ -390,15 +392,30 @@ def soil_model(
         )
         return Model(material, elasticity, conductivity.law(), "exact", name="soil")
 
-    if specific_gravity is None:
-        return make(H)
-    gs = float(_validate.finite("specific_gravity", specific_gravity))
+    weight = self_weight(specific_gravity, gamma_w)
+    return make(H if weight is None else _length_at_rest(make, H, weight))
+
+
+def checked_specific_gravity(value) -> float | None:
+    """G_s as a float >= 1 (solids no lighter than the water), or None; a ValueError
+    naming it otherwise."""
+    if value is None:
+        return None
+    gs = float(_validate.finite("specific_gravity", value))
     if gs < 1.0:
         raise ValueError(
-            f"specific_gravity must be >= 1 (solids no lighter than the water), got "
-            f"{specific_gravity!r}"
+            f"specific_gravity must be >= 1 (solids no lighter than the water), got {value!r}"
         )
-    return make(_length_at_rest(make, H, SelfWeight((gs - 1.0) * gamma_w)))
+    return gs
+
+
+def self_weight(specific_gravity, unit_weight_water: float) -> SelfWeight | None:
+    """The buoyant weight of the grains, (G_s - 1) gamma_w, as a body force; None for no
+    G_s or G_s = 1 (no weight)."""
+    gs = checked_specific_gravity(specific_gravity)
+    if gs is None or gs == 1.0:
+        return None
+    return SelfWeight((gs - 1.0) * unit_weight_water)
 
 
 def _length_at_rest(make, height: float, weight) -> float:

@@ -26,6 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from poromech import _validate, units
+
 __all__ = [
     "CvEstimate",
     "OedometerRun",
@@ -92,8 +94,6 @@ def stage_curves(solution, initial: float) -> list[StageCurve]:
     """The stages of an oedometer run (its problem a Protocol of Steps), each from an output
     at its start (:func:`poromech.problems.oedometer.stage_times` gives such times);
     ``initial`` is the test's initial stress [Pa]."""
-    from poromech import _validate, units
-
     initial = _validate.positive("initial", units.to_si("initial", initial, "Pa"))
     protocol = solution.problem
     starts = getattr(protocol, "starts", None)
@@ -280,7 +280,6 @@ def run_oedometer(
     """
     import dataclasses
 
-    from poromech import _validate, units
     from poromech.analysis.consolidation import degree_of_consolidation
     from poromech.problems.oedometer import oedometer_test, stage_times
     from poromech.problems.rest import at_rest
@@ -297,18 +296,24 @@ def run_oedometer(
     H = _validate.positive("height", units.to_si("height", height, "m"))
     recompression = isinstance(compression, LogCompression) and compression.Cr is not None
     past = max(stress, compression.preconsolidation or stress) if recompression else stress
+
+    def below(p: float):
+        """The curve of a soil whose past maximum is p (with recompression)."""
+        return (
+            dataclasses.replace(compression, preconsolidation=p) if recompression else (compression)
+        )
+
+    engine = dict(tol=tol) if options is None else dict(options)
+    # (the finite volumes at the engine's tolerances where they are given)
+    fv = dict(method="finite-volume", cells=cells)
+    fv.update({key: engine[key] for key in ("rtol", "atol") if key in engine})
     curves, ratios, heights, solutions = [], [], [], []
     start = stress
     for k, segment in enumerate(protocol.segments):
         target = start - segment.value  # (the protocol's loads are from the start's stress)
         if target == stress:
             raise ValueError(f"stage {k}'s stress, {target:g} Pa, is the previous one's")
-        state = (
-            dataclasses.replace(compression, preconsolidation=past)
-            if recompression
-            else (compression)
-        )
-        model = soil_model(state, conductivity, stress, H, **fluid)
+        model = soil_model(below(past), conductivity, stress, H, **fluid)
         surcharge = Surcharge(initial=stress, final=target, drainage=drainage)
         d = segment.duration
         if times is None:
@@ -321,12 +326,7 @@ def run_oedometer(
         # a stage that reaches its past maximum from below meets the lines' corner (at the
         # drained faces from the start: the engine's start does not resolve it)
         crosses = recompression and stress < past <= target
-        engine = dict(tol=tol) if options is None else dict(options)
-        # (the finite volumes at the engine's tolerances where they are given)
-        fv = dict(method="finite-volume", cells=cells)
-        fv.update({key: engine[key] for key in ("rtol", "atol") if key in engine})
-        chosen = fv if crosses else engine
-        run = solve(model, surcharge, d, t, **chosen)
+        run = solve(model, surcharge, d, t, **(fv if crosses else engine))
         U = float(degree_of_consolidation(run)[-1])
         if abs(1.0 - U) > rest:
             raise ValueError(
@@ -338,12 +338,7 @@ def run_oedometer(
         curves.append(StageCurve(target, run.t[1:], run.settlement[1:], H))
         solutions.append(run)
         past = max(past, target)
-        ends = (
-            dataclasses.replace(compression, preconsolidation=past)
-            if recompression
-            else (compression)
-        )
-        ratios.append(float(ends.void_ratio(target)))
+        ratios.append(float(below(past).void_ratio(target)))
         H, stress = H - settled, target
         heights.append(H)
     return OedometerRun(tuple(curves), np.array(ratios), np.array(heights), tuple(solutions))

@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from poromech import units
 from poromech.models import Model
 from poromech.problems.surcharge import DRAINAGE_NAMES, Surcharge
 from poromech.soil import (
@@ -128,8 +129,6 @@ def read_soil(c: Checker, section: Any) -> SoilSection | None:
     except (TypeError, ValueError) as exc:
         c.add("soil", section, f"a soil layer poromech can make: {exc}")
         return None
-    from poromech import units
-
     return SoilSection(
         compression=curves["compression"],
         conductivity=curves["conductivity"],

@@ -26,6 +26,7 @@ from poromech.material import Material
 from poromech.models import Model
 from poromech.problems import Consolidation, FluidDriven
 from poromech.results import Solution
+from poromech.soil import self_weight
 from poromech.solver import SolverError, solve
 from poromech.solving.options import resolve
 
@@ -275,7 +276,7 @@ def from_dict(
     if isinstance(problem, _drainage_only):
         problem = read_protocol(c, protocol, problem)
     run = read_run(c, data.get("run", MISSING), material)
-    if soil is not None and (soil.specific_gravity or 1.0) > 1.0:
+    if soil is not None and self_weight(soil.specific_gravity, soil.unit_weight_water):
         if run.get("method") in (None, "engine"):
             c.add(
                 "run.method",

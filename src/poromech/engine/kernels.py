@@ -103,10 +103,9 @@ def kernel_for(model) -> Kernel | None:
     if e is None or p is None:
         return None
     mat = model.material
-    shape_e = {2: lambda law: law.beta(mat), 3: lambda law: 1.0 / law.B}.get(e)
-    shape_k = {2: lambda law: law.Ck, 3: lambda law: law.D}.get(p)
-    shape_e = 0.0 if shape_e is None else float(shape_e(model.elasticity))
-    shape_k = 0.0 if shape_k is None else float(shape_k(model.permeability))
+    el, perm = model.elasticity, model.permeability
+    shape_e = float(el.beta(mat)) if e == 2 else 1.0 / float(el.B) if e == 3 else 0.0
+    shape_k = float(perm.Ck) if p == 2 else float(perm.D) if p == 3 else 0.0
     if not model.exact:
         kperm, p, shape_k = float(model.permeability.k(mat.phi0, mat)), 0, 0.0  # (Eq. 43a)
     elif p == 1:

@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from poromech import _validate, units
 from poromech.problems.body_force import SelfWeight
 from poromech.problems.slab import Consolidation
-from poromech.soil import WATER_UNIT_WEIGHT
+from poromech.soil import WATER_UNIT_WEIGHT, checked_specific_gravity, self_weight
 
 __all__ = ["Surcharge"]
 
@@ -82,16 +82,9 @@ class Surcharge(Consolidation):
             "unit_weight_water", units.to_si("unit_weight_water", self.unit_weight_water, "Pa/m")
         )
         object.__setattr__(self, "unit_weight_water", gamma_w)
-        if self.specific_gravity is not None:
-            gs = float(_validate.finite("specific_gravity", self.specific_gravity))
-            if gs < 1.0:
-                raise ValueError(
-                    f"specific_gravity must be >= 1 (solids no lighter than the water), got "
-                    f"{self.specific_gravity!r}"
-                )
-            object.__setattr__(self, "specific_gravity", gs)
-            if gs > 1.0:
-                object.__setattr__(self, "body_force", SelfWeight((gs - 1.0) * gamma_w))
+        gs = checked_specific_gravity(self.specific_gravity)
+        object.__setattr__(self, "specific_gravity", gs)
+        object.__setattr__(self, "body_force", self_weight(gs, gamma_w))
         super().__post_init__()
 
     def held_at(self, t: float) -> Surcharge:
