@@ -17,7 +17,7 @@ import os
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 import poromech as pm
@@ -95,6 +95,8 @@ def test_maximum_values_are_finite_or_refused(name, phi0, load):
 
 
 @given(MODEL_NAMES, PHI0, problems())
+# (found by the search: a subnormal flux overflowed the closed forms' rounding estimate)
+@example("nonlinear-k0", 0.5, pm.FluidDriven(flux=5e-324))
 def test_relaxation_times_are_positive_or_refused(name, phi0, problem):
     m = pm.model(name, phi0=phi0)
     try:

@@ -51,7 +51,9 @@ def _closed_is_accurate(closed, method: str, ya, yb):
         return np.ones(ya.shape, dtype=bool)
     g1, g2 = closed.both(ya, yb)
     size = np.minimum(np.abs(g2 - g1), np.abs(g1))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    # (a vanishing difference, as under a subnormal flux, gives an infinite estimate: the
+    # closed forms are not used there)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         err = _ROUND * closed.magnitude(ya, yb) / size
     return err <= CLOSED_FORM_RTOL
 
