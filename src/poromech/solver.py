@@ -259,11 +259,17 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol):
         )
     if isinstance(problem, SphereConsolidation):
         _check_isotropic_rest(model, problem.load)
+    t_end, t_eval = _times(t_end, t_eval)
+    if isinstance(problem, UnconfinedCompression) and problem.controlled == "load":
+        from poromech.steady.radial import disc_rest
+
+        corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
+        for load in {problem.value(t) for t in corners} - {0.0}:
+            disc_rest(model, load=load)  # (a ValueError naming a load past the law's)
     from poromech.engine.radial import run_radial
 
     rtol = RADIAL_RTOL if rtol is None else _validate.positive("rtol", rtol)
     atol = RADIAL_ATOL if atol is None else _validate.positive("atol", atol)
-    t_end, t_eval = _times(t_end, t_eval)
     return run_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol)
 
 

@@ -34,6 +34,18 @@ def test_the_disc_s_relaxation_time_is_armstrong_lai_and_mow_s():
     assert tau * C * alpha**2 / MAT.L**2 == pytest.approx(1.0, abs=3e-4)
 
 
+def test_the_creeping_disc_s_relaxation_time_is_the_linear_creep_s_slowest_mode():
+    """Under a load the slowest mode is the creep's: the first zero of the disc's modulus
+    E(s) (test_unconfined.py's Laplace transform) on s = -c beta^2 / b^2, where
+    I0 -> J0 and I1/x -> J1(beta)/beta: 3 M J0(beta) = 8 G J1(beta)/beta. It is slower
+    than the relaxation's (a load lets the disc's height move with the fluid)."""
+    beta = brentq(lambda x: 3 * MAT.M * j0(x) - 8 * G * j1(x) / x, 0.5, 3.0)
+    alpha = brentq(lambda x: j1(x) - (1 - NU) / (1 - 2 * NU) * x * j0(x), 1.0, 3.8)
+    assert beta < alpha
+    tau = pm.relaxation_time(MODEL, pm.UnconfinedCompression(load=-1e-5 * MAT.M, thickness=0.1))
+    assert tau * C * beta**2 / MAT.L**2 == pytest.approx(1.0, abs=3e-4)
+
+
 def test_the_cavity_s_relaxation_time_is_its_transient_s_late_decay():
     tube = pm.Cylinder(inner=0.25, outer=1.0)
     flux = pm.steady_state(

@@ -78,3 +78,111 @@ def test_bad_discs_are_refused_naming_the_parameter():
         pm.UnconfinedCompression(displacement=lambda t: 0.01 + 0 * t, thickness=0.1)
     with pytest.raises(ValueError, match="finite and nonzero"):
         pm.UnconfinedCompression(displacement=0.0, thickness=0.1)
+
+
+def linear_creep(t, load, material, radius):
+    """The linear theory's axial strain of a disc under a step of the platens' load (over
+    its section) at t = 0+, by Talbot's inversion (mpmath) of its Laplace transform,
+    derived here as Armstrong, Lai & Mow derive the relaxation: with e the dilatation,
+    M de/dr = dp/dr and de/dt = c (1/r)(r e')' (c = k0 M / mu), so e = A I0(x r/b) and
+    u = A b I1(x r/b)/x - eps r/2 (x = b sqrt(s/c)); the free side, sigma'_r(b) = 0, gives
+    A = G eps / (M I0 - 2 G I1/x), and the force over the section,
+    F/(pi b^2) = 2 G eps + A (M I0 - 4 G I1/x), a modulus E(s) that is 3 G at once and
+    E drained. Under a load, eps(s) = load / (s E(s))."""
+    import mpmath
+
+    G = 0.5 * (material.M - material.Lambda)
+    M, c = material.M, material.k0 * material.M / material.mu
+
+    def strain(s):
+        x = radius * mpmath.sqrt(s / c)
+        i0, i1 = mpmath.besseli(0, x), mpmath.besseli(1, x)
+        modulus = G * (2 + (M * i0 - 4 * G * i1 / x) / (M * i0 - 2 * G * i1 / x))
+        return load / (s * modulus)
+
+    return np.array([float(mpmath.invertlaplace(strain, ti, method="talbot")) for ti in t])
+
+
+def test_a_small_creep_follows_the_linear_theory():
+    """A step of load at a strain of 1e-5: the axial strain 1 - lambda_z against the linear
+    theory's creep (its Laplace transform derived and inverted above), from 3 G's at once
+    to E's drained, to 1e-4 of the drained strain; and the platens' force, read from the
+    pressure, equal to the load."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    mat = model.material
+    G, nu, E = elastic_constants(mat)
+    load = -1e-5 * mat.M
+    t = np.array([0.01, 0.05, 0.2, 0.5, 1.0, 2.0, 30.0])
+    run = pm.solve(model, pm.UnconfinedCompression(load=load, thickness=0.1), t[-1], t)
+    assert run.success
+    strain = run.lambda_z - 1.0
+    drained = load / E
+    assert strain[-1] == pytest.approx(drained, rel=1e-4)
+    exact = linear_creep(t[:-1], load, mat, mat.L)
+    assert abs(load / (3 * G)) < abs(exact[0]) < abs(drained)  # (from 3 G's toward E's)
+    np.testing.assert_allclose(strain[:-1], exact, atol=1e-4 * abs(drained))
+    np.testing.assert_allclose(run.force, load * np.pi * mat.L**2, rtol=1e-6)
+
+
+def test_a_large_creep_settles_on_the_exact_rest_and_keeps_the_fluid_balance():
+    """A load of 0.1 M ramped over 0.2 and held: the platens carry it at every output (the
+    force read from the pressure), the disc settles on the exact uniaxial-stress rest
+    (found here: sigma'_r = sigma'_theta = 0 and sigma'_z l^2 = load), and the volume the
+    disc loses, pi h (B^2 - lambda_z r_B^2), is the fluid out through its side, the time
+    integral of 2 pi r_B h lambda_z w (Simpson's rule on each piece of the history, on
+    times that cluster at its corners, where the flux starts like sqrt(t): 241 even times
+    give 6e-4, these 4e-6)."""
+    from scipy.integrate import simpson
+
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    mat = model.material
+    load, h = -0.1 * mat.M, 0.1
+    history = pm.RampHold(load, 0.2)
+    ramp, hold = np.geomspace(1e-6, 0.2, 200), 0.2 + np.geomspace(1e-6, 5.8, 200)
+    t = np.concatenate([[0.0], ramp, hold])
+    run = pm.solve(model, pm.UnconfinedCompression(load=history, thickness=h), t[-1], t)
+    assert run.success
+    target = np.array([history(ti) for ti in t]) * np.pi * mat.L**2
+    np.testing.assert_allclose(run.force, target, atol=1e-7 * abs(target[-1]))
+
+    def stresses(lateral, axial):
+        return principal_stresses(model.elasticity, np.array([[lateral], [lateral], [axial]]),
+                                  mat)[:, 0]  # fmt: skip
+
+    def rest(axial):
+        lateral = brentq(lambda s: stresses(s, axial)[0], 0.9, 1.5, xtol=1e-15)
+        return stresses(lateral, axial)[2] * lateral**2 - load, lateral
+
+    axial = brentq(lambda a: rest(a)[0], 0.7, 0.99, xtol=1e-15)
+    assert run.lambda_z[-1] == pytest.approx(axial, rel=1e-8)
+    assert run.r[-1, -1] == pytest.approx(rest(axial)[1] * mat.L, rel=1e-8)
+    volume = np.pi * h * run.lambda_z * run.radius**2
+    out = 2.0 * np.pi * run.radius * h * run.lambda_z * run.outflow
+    assert volume[0] - volume[-1] > 0.05 * volume[0]  # large deformation
+    corner = ramp.size + 1
+    expelled = simpson(out[:corner], x=t[:corner]) + simpson(out[corner - 1 :], x=t[corner - 1 :])
+    assert expelled == pytest.approx(volume[0] - volume[-1], rel=2e-5)
+
+
+def test_creep_and_relaxation_need_one_of_displacement_and_load():
+    with pytest.raises(ValueError, match="exactly one of displacement"):
+        pm.UnconfinedCompression(thickness=0.1)
+    with pytest.raises(ValueError, match="exactly one of displacement"):
+        pm.UnconfinedCompression(displacement=0.01, load=-1.0, thickness=0.1)
+    with pytest.raises(ValueError, match="load must be finite and nonzero"):
+        pm.UnconfinedCompression(load=0.0, thickness=0.1)
+    with pytest.raises(ValueError, match="load history starts at 0.5 Pa"):
+        pm.UnconfinedCompression(load=lambda t: 0.5 + 0 * t, thickness=0.1)
+
+
+def test_a_load_past_what_the_disc_carries_is_refused_before_the_run():
+    """Hencky's uniaxial stress peaks in tension, and in compression the pores close: a load
+    past either is named with its valid range, before any step is taken."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    for load, kind in ((2.0, "tension"), (-50.0, "compression")):
+        problem = pm.UnconfinedCompression(load=load * model.material.M, thickness=0.1)
+        with pytest.raises(ValueError, match=f"carries in uniaxial {kind}.*valid range: load"):
+            pm.solve(model, problem, 1.0)
+    ramp = pm.UnconfinedCompression(load=pm.RampHold(2.0, 0.5), thickness=0.1)
+    with pytest.raises(ValueError, match="load = 2 Pa lies past"):
+        pm.solve(model, ramp, 1.0)

@@ -3,16 +3,23 @@ scipy's Radau: a solid sphere's consolidation (:class:`~poromech.SphereConsolida
 Cryer's problem) and the injection from a cavity at an imposed flux
 (:class:`~poromech.CavityInjection`), from rest.
 
-The unknown is the displacement u = r - R at the interior Chebyshev points of [A, B]
-(:mod:`~poromech.engine.chebyshev`); with the mixture's volume conserved, the solid moves
-at the rate
+The unknown is :math:`q = r\sqrt{\lambda_z} - R` at the interior Chebyshev points of
+[A, B] (:mod:`~poromech.engine.chebyshev`; :math:`\lambda_z = 1` but for a disc, so that
+q is the displacement u = r - R); with the mixture's volume conserved, the solid moves at
+the rate
 
-.. math:: \frac{\partial u}{\partial t}\Big|_R = \frac{C}{r^a}
+.. math:: \frac{1}{\sqrt{\lambda_z}}\frac{\partial q}{\partial t}\Big|_R =
+          \frac{\partial r}{\partial t}\Big|_R + \frac{\dot\lambda_z}{\lambda_z}\frac{r}{2}
+          = \frac{C}{r^a}
           + \frac{k(\phi_f)}{\mu\,\lambda_r}\left[\frac{\partial\sigma'_r}{\partial R}
           + a\lambda_r\frac{\sigma'_r - \sigma'_\theta}{r}\right]
 
 (C = r^a w the fluid injected through the inner edge, 0 through a centre; Eqs. 27, 29 and
-equilibrium, Eq. 10, in the radius). At a centre u = 0 and
+equilibrium, Eq. 10, in the radius). A disc's axial stretch drops out of the rate: it is
+imposed (its platens' displacement), or, under an imposed load, the root of the force
+balance (:class:`~poromech.UnconfinedCompression`) at every evaluation, so that a creep is
+an ordinary differential system in q as a relaxation is; a step of either is q = 0 at
+t = 0+ (undrained: the disc deforms at constant volume). At a centre u = 0 and
 :math:`\lambda_\theta = \lambda_r`; at an edge that carries a stress (a cavity's wall,
 :math:`\sigma'_r = 0`; a loaded surface, :math:`\sigma'_r =` load) the edge's value is the
 root of that condition in the edge's stretch (:math:`\lambda_r = 1 + (Du)_i`), solved at
@@ -48,6 +55,8 @@ NODES = 32
 MAX_EVALUATIONS = 200_000
 #: The relative step of the Jacobian's differences.
 JACOBIAN_STEP = 1.5e-8
+#: A loaded disc's Jacobian: its steps JACOBIAN_STEP of at least this fraction of the body.
+JACOBIAN_FLOOR = 1e-3
 #: The slowest rate's Jacobian: its steps JACOBIAN_STEP of this fraction of the body.
 EIGEN_STEP_SCALE = 0.1
 #: The Newton iterations of the surface's condition, and their tolerance: of the load, and
@@ -64,12 +73,15 @@ class _Radial:
     through the inner edge at the rate r^a w = C (0 through a centre)."""
 
     def __init__(self, model, geometry, nodes: int, load: float | None, C: float = 0.0,
-                 axial=None, stress: float = 0.0):  # fmt: skip
+                 disc=None, stress: float = 0.0):  # fmt: skip
         self.model, self.material, self.geometry = model, model.material, geometry
-        self.axial = axial  # (t -> (lambda_z, its rate over it): a disc's platens; or None)
-        self.lam_z, self.strain_rate = (1.0, 0.0) if axial is None else axial(0.0)
+        self.disc = disc  # (an UnconfinedCompression: its platens fix lambda_z; or None)
+        self.lam_z = 1.0
         self.a, self.A, self.B = geometry.metric, geometry.inner, geometry.outer
         self.cheb = Chebyshev(nodes, self.B - self.A)
+        # (the force's rise with lambda_z at q held, undrained: some 3 G pi B^2; the secant's
+        # start, then its last slope)
+        self.force_slope = 1.5 * (self.material.M - self.material.Lambda) * np.pi * self.B**2
         self.R = self.A + np.asarray(self.cheb.X)
         self.D = np.asarray(self.cheb.D1)
         self.to_outer = np.asarray(to_wall(nodes, self.B - self.A))  # int from R to B
@@ -99,9 +111,13 @@ class _Radial:
         return lam_r, lam_t, s[0], s[1], s[2]
 
     def full(self, y):
-        """The displacement at every point, the edges' from their conditions (the two
-        solved in turn until both hold: they couple only through d/dR's corners)."""
-        u = np.concatenate([[0.0], y, [0.0]])
+        """The displacement at every point from the interior's q at the current lambda_z,
+        the edges' from their conditions (the two solved in turn until both hold: they
+        couple only through d/dR's corners)."""
+        # (u = (R + q)/sqrt(lambda_z) - R without the cancellation, whose rounding of R
+        # would be the Jacobian's differences' noise at small strains)
+        shrink = np.expm1(-0.5 * np.log1p(self.lam_z - 1.0))
+        u = np.concatenate([[0.0], y / np.sqrt(self.lam_z) + self.R[1:-1] * shrink, [0.0]])
         ends = [i for i, free in ((0, self.A > 0.0), (-1, self.load is not None)) if free]
         for _ in range(SURFACE_ITERATIONS):
             for i in ends:
@@ -155,34 +171,115 @@ class _Radial:
         out[inside] = self.a * lam_r[inside] * (s_r - s_t)[inside] / r[inside]
         return out
 
-    def at(self, t: float) -> None:
-        """The platens' axial stretch and its rate at t (a disc's; else 1 and 0)."""
-        if self.axial is not None:
-            self.lam_z, self.strain_rate = self.axial(t)
+    def state(self, t: float, y):
+        """The displacement at every point at t: a disc's lambda_z set first (its platens',
+        or the root of its force balance at y)."""
+        disc = self.disc
+        if disc is not None:
+            if disc.controlled == "displacement":
+                self.lam_z = disc.axial(t)
+            else:
+                self._balance(y, disc.value(t) * np.pi * self.B**2)
+        return self.full(y)
 
-    def rates(self, t, y):
-        self.at(t)
+    def _flow(self, y) -> tuple[np.ndarray, float]:
+        """(the rates of q, the platens' force [N]) at the interior's q and the current
+        lambda_z. The force is 2 pi int (sigma'_z - (sigma'_r + sigma'_theta)/2) r dr, no
+        pressure needed (:class:`~poromech.UnconfinedCompression`)."""
         u = self.full(y)
-        lam_r, lam_t, s_r, s_t, _ = self.stresses(u)
+        lam_r, lam_t, s_r, s_t, s_z = self.stresses(u)
         J = lam_r * lam_t**self.a * self.lam_z
         phi = 1.0 - (1.0 - self.material.phi0) / J
         k = self.model.permeability.k(phi, self.material)
         r = self.R + u
         inner = slice(1, -1)
         bracket = (self.D @ s_r + self._shear(lam_r, s_r, s_t, r))[inner]
-        drift = self.C / r[inner] ** self.a - 0.5 * self.strain_rate * r[inner]
-        return drift + k[inner] / (self.material.mu * lam_r[inner]) * bracket
+        drift = self.C / r[inner] ** self.a
+        rate = drift + k[inner] / (self.material.mu * lam_r[inner]) * bracket
+        force = float(self.weights @ ((s_z - 0.5 * (s_r + s_t)) * 2.0 * np.pi * r * lam_r))
+        return np.sqrt(self.lam_z) * rate, force
+
+    def _balance(self, y, target: float) -> None:
+        """lambda_z at the interior's q such that the platens carry ``target`` [N]: by the
+        secant method from the last root (the force rises with lambda_z), else by brentq on
+        a bracket about it."""
+
+        def miss(lam: float) -> float:
+            self.lam_z = lam
+            try:
+                return self._flow(y)[1] - target
+            except ValueError:
+                return np.nan
+
+        tol = SURFACE_RTOL * abs(target) + SURFACE_ROUNDING * np.finfo(float).eps * (
+            self.material.M * np.pi * self.B**2
+        )
+        lam, m = self.lam_z, miss(self.lam_z)
+        slope = self.force_slope
+        for _ in range(SURFACE_ITERATIONS):
+            if not np.isfinite(m) or abs(m) <= tol:
+                break
+            step = -m / slope
+            nxt = lam + step
+            if not nxt > 0.0:
+                break
+            m_new = miss(nxt)
+            if not np.isfinite(m_new):
+                break
+            if m_new != m:
+                slope = (m_new - m) / step
+            lam, m = nxt, m_new
+        if not (np.isfinite(m) and abs(m) <= tol):
+            lo = hi = self.lam_z if np.isfinite(m) else 1.0
+            for _ in range(100):
+                lo *= 0.98
+                if miss(lo) < 0.0:
+                    break
+            for _ in range(100):
+                hi *= 1.02
+                if miss(hi) > 0.0:
+                    break
+            if not (miss(lo) < 0.0 < miss(hi)):
+                raise ValueError(
+                    f"the platens' force {target:g} N has no axial stretch on the disc's branch"
+                )
+            lam = brentq(miss, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        if slope > 0.0:
+            self.force_slope = slope
+        self.lam_z = lam
+
+    @property
+    def _loaded(self) -> bool:
+        """Whether lambda_z is the force balance's root (a disc under a load)."""
+        return self.disc is not None and self.disc.controlled == "load"
+
+    def rates(self, t, y):
+        self.state(t, y)
+        return self._flow(y)[0]
 
     def jacobian(self, t, y, scale: float) -> np.ndarray:
         """d(rates)/dy by forward differences, each step sqrt(eps) of the displacement's size
-        ``scale`` or of |y_j| (scipy's own steps, tied to atol, are far too small here)."""
-        f0 = self.rates(t, y)
+        ``scale`` or of |y_j| (scipy's own steps, tied to atol, are far too small here), at
+        the lambda_z of y; under a load, with lambda_z's own dependence on y by the implicit
+        function theorem, d lambda_z/dy = -(dF/dy)/(dF/d lambda_z), the force's derivatives
+        by the same differences (no balance solved per column, whose tolerance would be
+        the differences' noise)."""
+        self.state(t, y)
+        f0, F0 = self._flow(y)
         J = np.empty((y.size, y.size))
+        dF = np.empty(y.size)
         for j in range(y.size):
             h = JACOBIAN_STEP * max(abs(y[j]), scale)
             step = y.copy()
             step[j] += h
-            J[:, j] = (self.rates(t, step) - f0) / h
+            f, F = self._flow(step)
+            J[:, j], dF[j] = (f - f0) / h, (F - F0) / h
+        if self._loaded:
+            lam, h = self.lam_z, JACOBIAN_STEP * self.lam_z
+            self.lam_z = lam + h
+            f, F = self._flow(y)
+            self.lam_z = lam
+            J -= np.outer((f - f0) / h, dF / ((F - F0) / h))
         return J
 
     def fields(self, u) -> dict:
@@ -200,7 +297,7 @@ class _Radial:
         force = float(self.weights @ ((s_z - p) * 2.0 * np.pi * r * lam_r))
         return dict(u=u, r=r, lambda_r=lam_r, lambda_theta=lam_t, J=J, phi=phi,
                     sigma_r=s_r, sigma_theta=s_t, sigma_z=s_z, p=p, outflow=outflow,
-                    force=force)  # fmt: skip
+                    force=force, lambda_z=self.lam_z)  # fmt: skip
 
 
 def _bracketed(miss, target: float) -> float:
@@ -223,20 +320,22 @@ def _bracketed(miss, target: float) -> float:
 
 
 def _system(model, problem, nodes, t_end: float):
-    """(the collocated problem, the displacements' size, the start's interior values)."""
+    """(the collocated problem, the displacements' size): its start is q = 0 (rest, or a
+    disc's undrained step)."""
     n = NODES if nodes is None else nodes
     mat = model.material
-    y0 = None
     if isinstance(problem, SphereConsolidation):
         system = _Radial(model, problem.sphere(model), n, problem.load)
         scale = abs(problem.load) / mat.M * system.B
     elif isinstance(problem, UnconfinedCompression):
-        strain = max(abs(problem.axial(t)[0] - 1.0) for t in (0.0, *problem.breakpoints, t_end))
-        system = _Radial(model, problem.cylinder(model), n, 0.0, axial=problem.axial,
+        values = [abs(problem.value(t)) for t in (0.0, *problem.breakpoints, t_end)]
+        if problem.controlled == "displacement":
+            strain = max(values) / problem.thickness
+        else:  # (the drained strain's size under the load, |load|/E < 3 |load|/M)
+            strain = 3.0 * max(values) / mat.M
+        system = _Radial(model, problem.cylinder(model), n, 0.0, disc=problem,
                          stress=strain * mat.M)  # fmt: skip
         scale = max(strain, 1e-300) * system.B
-        if problem.step:  # (undrained at t = 0+: the volume kept, lambda_r = lambda_z^-1/2)
-            y0 = system.R[1:-1] * (system.lam_z**-0.5 - 1.0)
     else:
         geometry = problem.geometry
         C = problem.flux * geometry.inner**geometry.metric  # r^a w through every shell
@@ -246,9 +345,7 @@ def _system(model, problem, nodes, t_end: float):
         system = _Radial(model, geometry, n, 0.0 if problem.outer == "free" else None, C,
                          stress=drop)  # fmt: skip
         scale = drop / mat.M * geometry.outer
-    if y0 is None:
-        y0 = np.zeros(system.R.size - 2)
-    return system, scale, y0
+    return system, scale
 
 
 def slowest_rate(model, problem, *, nodes=None) -> float:
@@ -257,23 +354,29 @@ def slowest_rate(model, problem, *, nodes=None) -> float:
     its load, the disc's uniaxial-stress rest at its last axial stretch, the cavity's
     steady state), its real part."""
     from scipy.linalg import eigvals
-    from scipy.optimize import brentq
 
     late = max((*getattr(problem, "breakpoints", ()), 0.0)) + 1.0
-    system, scale, _ = _system(model, problem, nodes, late)
-    system.at(late)  # (the history held: its rate 0)
+    system, scale = _system(model, problem, nodes, late)
     R = system.R
 
-    def lateral(stretch: float, axial: float, target: float) -> float:
-        lam = system.geometry.stretches(np.array([stretch]), np.array([stretch]), axial)
-        return float(principal_stresses(model.elasticity, lam, model.material)[0, 0]) - target
-
     if isinstance(problem, SphereConsolidation):  # (isotropic: the axial is the hoop)
-        root = brentq(lambda s: lateral(s, s, problem.load), 0.05, 20.0, xtol=1e-15)
+
+        def lateral(stretch: float) -> float:
+            lam = np.full((3, 1), stretch)
+            return float(principal_stresses(model.elasticity, lam, model.material)[0, 0])
+
+        root = brentq(lambda s: lateral(s) - problem.load, 0.05, 20.0, xtol=1e-15)
         u = R * (root - 1.0)
     elif isinstance(problem, UnconfinedCompression):
-        root = brentq(lambda s: lateral(s, system.lam_z, 0.0), 0.2, 5.0, xtol=1e-15)
-        u = R * (root - 1.0)
+        from poromech.steady.radial import disc_rest
+
+        if problem.controlled == "displacement":
+            imposed = {"axial": problem.axial(late)}
+        else:
+            imposed = {"load": problem.value(late)}
+        lam_z, root = disc_rest(model, **imposed)
+        system.lam_z = lam_z
+        u = R * (root * np.sqrt(lam_z) - 1.0)  # (q, not u: r sqrt(lambda_z) - R)
     else:
         from poromech.steady.radial import radial_steady_state
 
@@ -290,13 +393,15 @@ def run_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol) -> RadialSol
     or a :class:`~poromech.CavityInjection` under an imposed flux, from rest (a disc's step:
     from its undrained state) to t_end, recorded at t_eval (a SolverError, with what was
     computed, where it fails)."""
-    system, scale, y0 = _system(model, problem, nodes, t_end)
+    system, scale = _system(model, problem, nodes, t_end)
+    # (the Jacobian's differences: under a load of the body's size JACOBIAN_FLOOR at least,
+    # the force's rounding (eps M B^2) else their noise through d lambda_z/dy)
+    jac_scale = max(scale, JACOBIAN_FLOOR * system.B) if system._loaded else scale
     rows: list[dict] = []
 
     def record(times, values):
         for t, y in zip(times, values.T, strict=True):
-            system.at(float(t))
-            rows.append({"t": float(t), **system.fields(system.full(y))})
+            rows.append({"t": float(t), **system.fields(system.state(float(t), y))})
 
     def failed(cause: str, t: float, kind: str, message: str):
         return SolverError(cause, t=t, kind=kind,
@@ -318,14 +423,14 @@ def run_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol) -> RadialSol
     # with scipy's Radau, each output recorded as its step is taken (a failure keeps them)
     corners = [t for t in getattr(problem, "breakpoints", ()) if 0.0 < t < t_end]
     edges = [0.0, *corners, t_end]
-    y, message = np.asarray(y0, dtype=float), "the integration reached t_end"
+    y, message = np.zeros(system.R.size - 2), "the integration reached t_end"
     if t_eval is not None and t_eval.size and t_eval[0] == 0.0:
         record([0.0], y[:, None])
     for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
         try:
             with np.errstate(all="ignore"):
                 stepper = Radau(rates, t0, y, t1, rtol=rtol, atol=atol * scale,
-                                jac=lambda t, y: system.jacobian(t, y, scale))  # fmt: skip
+                                jac=lambda t, y: system.jacobian(t, y, jac_scale))  # fmt: skip
                 while stepper.status == "running":
                     stepper.step()
                     if stepper.status == "failed":

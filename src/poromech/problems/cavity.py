@@ -140,7 +140,7 @@ class SphereConsolidation:
 class UnconfinedCompression:
     r"""A disc compressed between impermeable, frictionless platens, free and drained at its
     side (the cartilage test of Armstrong, Lai & Mow 1984), under an imposed displacement of
-    the platens.
+    the platens (stress relaxation) or an imposed load on them (creep).
 
     The disc's axial stretch is uniform, :math:`\lambda_z = 1 - \delta(t)/h`, and the fluid
     leaves radially; with the mixture's volume conserved,
@@ -152,22 +152,31 @@ class UnconfinedCompression:
 
     with r(0) = 0 and, at the side, p = 0 and :math:`\sigma'_r = 0`. The platens carry the
     force :math:`F = \int (\sigma'_z - p)\,2\pi r\,\mathrm{d}r` (negative in
-    compression).
+    compression); by radial equilibrium with the side free,
+    :math:`\int(\sigma_r+\sigma_\theta)\,r\,\mathrm{d}r = 0` for the total stresses, so
+    :math:`F = 2\pi\int(\sigma'_z - (\sigma'_r+\sigma'_\theta)/2)\,r\,\mathrm{d}r`, and under
+    an imposed load that condition fixes :math:`\lambda_z` at each instant.
 
     Parameters
     ----------
-    displacement : float, Quantity or history
+    displacement : float, Quantity or history, optional
         delta(t) [m], positive in compression (the paper's sign for an imposed edge
         displacement): a number is a step at t = 0+ (the disc then deforms at constant
         volume at once, lambda_r = lambda_z^-1/2), or a history from 0 such as
         :class:`~poromech.RampHold`; below the thickness.
+    load : float, Quantity or history, optional
+        Instead (creep): the platens' force over the disc's reference section,
+        :math:`F/(\pi B^2)` [Pa], the paper's sign (negative compresses); a number is a
+        step at t = 0+ (undrained at once, as for a displacement), or a history from 0.
+        Give one of the two.
     thickness : float or Quantity
         h [m], > 0.
     radius : float or Quantity, optional
         The disc's reference radius [m]; by default the material's L.
     """
 
-    displacement: object
+    displacement: object = None
+    load: object = None
     thickness: float
     radius: float | None = None
 
@@ -176,25 +185,14 @@ class UnconfinedCompression:
         if not (math.isfinite(h) and h > 0.0):
             raise ValueError(f"thickness must be a positive length [m], got {self.thickness!r}")
         object.__setattr__(self, "thickness", h)
-        d = self.displacement
-        if callable(d):
-            corners = [0.0, *getattr(d, "breakpoints", ())]
-            values = [float(d(t)) for t in corners]
-            if abs(values[0]) > 0.0:
-                raise ValueError(
-                    f"displacement history starts at {values[0]:g} m: it starts at 0 (give a "
-                    "number for a step)"
-                )
-        else:
-            d = float(units.to_si("displacement", d, "m"))
-            if not math.isfinite(d) or d == 0.0:
-                raise ValueError(
-                    f"displacement must be finite and nonzero, got {self.displacement!r}"
-                )
-            object.__setattr__(self, "displacement", d)
-            values = [d]
+        if (self.displacement is None) == (self.load is None):
+            raise ValueError(
+                "give exactly one of displacement [m] (stress relaxation) and load [Pa] (creep)"
+            )
+        name, unit = ("displacement", "m") if self.load is None else ("load", "Pa")
+        values = self._imposed(name, unit)
         bad = [v for v in values if not v < h]
-        if bad:
+        if name == "displacement" and bad:
             raise ValueError(
                 f"displacement = {bad[0]:g} m closes the disc (thickness {h:g} m; valid range: "
                 "displacement < thickness)"
@@ -202,25 +200,54 @@ class UnconfinedCompression:
         if self.radius is not None:
             object.__setattr__(self, "radius", float(Cylinder(outer=self.radius).outer))
 
+    def _imposed(self, name: str, unit: str) -> list[float]:
+        """The imposed quantity checked (a history from 0, or a finite nonzero step), in SI
+        units; its values at t = 0 and at the history's corners."""
+        d = getattr(self, name)
+        if callable(d):
+            corners = [0.0, *getattr(d, "breakpoints", ())]
+            values = [float(d(t)) for t in corners]
+            if abs(values[0]) > 0.0:
+                raise ValueError(
+                    f"{name} history starts at {values[0]:g} {unit}: it starts at 0 (give a "
+                    "number for a step)"
+                )
+            return values
+        d = float(units.to_si(name, d, unit))
+        if not math.isfinite(d) or d == 0.0:
+            raise ValueError(f"{name} must be finite and nonzero, got {getattr(self, name)!r}")
+        object.__setattr__(self, name, d)
+        return [d]
+
+    @property
+    def controlled(self) -> str:
+        """``"displacement"`` (stress relaxation) or ``"load"`` (creep): what is imposed."""
+        return "displacement" if self.load is None else "load"
+
+    @property
+    def imposed(self):
+        """The imposed displacement [m] or load [Pa]: a number (a step) or a history."""
+        return self.displacement if self.load is None else self.load
+
     @property
     def step(self) -> bool:
-        """Whether the displacement is a step at t = 0+ (a number)."""
-        return not callable(self.displacement)
+        """Whether the imposed quantity is a step at t = 0+ (a number)."""
+        return not callable(self.imposed)
 
     def cylinder(self, model) -> Cylinder:
         """The disc: of ``radius``, or of the model's L."""
         return Cylinder(outer=model.material.L if self.radius is None else self.radius)
 
-    def axial(self, t: float) -> tuple[float, float]:
-        """(lambda_z, d lambda_z/dt / lambda_z) at t."""
-        h = self.thickness
-        if self.step:
-            return 1.0 - self.displacement / h, 0.0
-        d = float(self.displacement(t))
-        rate = float(self.displacement.rate(t)) if hasattr(self.displacement, "rate") else 0.0
-        lam = 1.0 - d / h
-        return lam, -rate / h / lam
+    def value(self, t: float) -> float:
+        """The imposed displacement [m] or load [Pa] at t (a step's from t = 0+)."""
+        return self.imposed if self.step else float(self.imposed(t))
+
+    def axial(self, t: float) -> float:
+        """lambda_z at t under an imposed displacement, 1 - delta(t)/h."""
+        if self.load is not None:
+            raise ValueError("a disc under a load has its axial stretch from the force balance")
+        return 1.0 - self.value(t) / self.thickness
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
-        return () if self.step else tuple(getattr(self.displacement, "breakpoints", ()))
+        return () if self.step else tuple(getattr(self.imposed, "breakpoints", ()))

@@ -25,6 +25,7 @@ RADIAL_FIELDS = {
     "p": (("t", "R"), "Pa", "pore pressure over the outer surface's"),
     "force": (("t",), "N", "axial total stress over the section"),
     "outflow": (("t",), "m/s", "Darcy flux out through the outer surface"),
+    "lambda_z": (("t",), "1", "axial stretch"),
 }
 
 
@@ -119,6 +120,9 @@ class RadialSolution:
     outflow : ndarray
         The Darcy flux out through the surface [m/s], (nt,): the sphere's volume falls at
         the rate 4 pi r_B^2 outflow.
+    lambda_z : ndarray
+        A cylinder's axial stretch, (nt,): a disc's 1 - delta/h (imposed, or under a load
+        its creep); 1 for other bodies.
     geometry : Sphere or Cylinder
     message : str
     success : bool
@@ -138,6 +142,7 @@ class RadialSolution:
     p: np.ndarray
     force: np.ndarray
     outflow: np.ndarray
+    lambda_z: np.ndarray
     geometry: object
     message: str
     success: bool
@@ -148,7 +153,7 @@ class RadialSolution:
     )  # fmt: skip
 
     def __post_init__(self):
-        for name in ("t", "R", "outflow", "force", *self.NAMES):
+        for name in ("t", "R", "outflow", "force", "lambda_z", *self.NAMES):
             object.__setattr__(self, name, _frozen_array(getattr(self, name)))
 
     @classmethod
@@ -162,7 +167,7 @@ class RadialSolution:
         t = np.array([row["t"] for row in rows], dtype=float)
         series = {
             name: np.array([row[name] for row in rows], dtype=float)
-            for name in ("outflow", "force")
+            for name in ("outflow", "force", "lambda_z")
         }
         return cls(t=t, R=np.asarray(system.R), geometry=system.geometry, message=message,
                    success=success, **series, **fields)  # fmt: skip

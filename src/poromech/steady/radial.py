@@ -38,13 +38,13 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_bvp
-from scipy.optimize import root
+from scipy.optimize import brentq, root
 
 from poromech.laws.principal import principal_stresses
 from poromech.problems.cavity import CavityInjection
 from poromech.results.radial import RadialSteadyState
 
-__all__ = ["RADIAL_METHODS", "radial_steady_state"]
+__all__ = ["RADIAL_METHODS", "disc_rest", "radial_steady_state"]
 
 #: The methods, and the default.
 RADIAL_METHODS = ("collocation", "bvp")
@@ -294,3 +294,69 @@ def _bvp(scaled: _Scaled, problem, R_out) -> RadialSteadyState:
     u, e, p = scale * sol.sol(R_out)
     c = float(sol.p[0]) * scale if dp_given is not None else c_given
     return scaled.fields(R_out, R_out + u, 1.0 + e, c, p, "bvp", problem)
+
+
+def disc_rest(model, *, axial: float | None = None, load: float | None = None):
+    r"""The rest of a disc between frictionless platens (:class:`~poromech.UnconfinedCompression`
+    settled): the uniform stretches :math:`(\lambda, \lambda, \lambda_z)` with the side
+    free, :math:`\sigma'_r = \sigma'_\theta = 0`, at the axial stretch ``axial``, or
+    (creep) with the platens' force over the reference section,
+    :math:`\sigma'_z\lambda^2 =` ``load`` [Pa]. Returns (lambda_z, lambda).
+
+    Raises
+    ------
+    ValueError
+        Naming the load where the law carries no such uniaxial stress (past its tensile
+        peak, or the pores closed first).
+    """
+    from poromech.problems.geometry import Cylinder
+
+    disc = Cylinder(outer=1.0)
+
+    def stresses(lateral: float, lam_z: float) -> np.ndarray:
+        lam = disc.stretches(np.array([lateral]), np.array([lateral]), lam_z)
+        return principal_stresses(model.elasticity, lam, model.material)[:, 0]
+
+    def lateral(lam_z: float) -> float:  # (the side free: the lateral stretch)
+        return brentq(lambda s: stresses(s, lam_z)[0], 0.2, 5.0, xtol=1e-15, rtol=1e-15)
+
+    if (axial is None) == (load is None):
+        raise ValueError("give exactly one of axial and load")
+    if load is not None:
+        axial = _uniaxial_root(model, load, lateral, stresses)
+    return float(axial), float(lateral(axial))
+
+
+def _uniaxial_root(model, load: float, lateral, stresses) -> float:
+    """lambda_z of the uniaxial stress ``load`` over the reference section: walked from 1
+    toward the load while the stress moves toward it, then brentq."""
+
+    closed = 1.0 - model.material.phi0  # (J where the pores close)
+
+    def carried(lam_z: float) -> float:
+        try:
+            with np.errstate(all="ignore"):
+                s = lateral(lam_z)
+                if not lam_z * s * s > closed:
+                    return np.nan
+                return float(stresses(s, lam_z)[2]) * s * s
+        except ValueError:  # (no free lateral stretch: the law refuses)
+            return np.nan
+
+    factor = 0.98 if load < 0 else 1.02
+    lo, value, peak = 1.0, 0.0, 0.0
+    for _ in range(2000):
+        nxt = lo * factor
+        new = carried(nxt)
+        if not np.isfinite(new) or (new - value) * load <= 0.0:
+            kind = "compression" if load < 0 else "tension"
+            raise ValueError(
+                f"load = {load:g} Pa lies past what model {model.name!r} carries in uniaxial "
+                f"{kind}: the disc has no rest under it (its stress reaches {peak:.6g} Pa "
+                f"on its stable branch{' before the pores close' if load < 0 else ''}; valid "
+                f"range: {'load > ' if load < 0 else 'load < '}{peak:.6g} Pa)"
+            )
+        if (new - load) * load >= 0.0:
+            return brentq(lambda a: carried(a) - load, lo, nxt, xtol=1e-15, rtol=1e-15)
+        lo, value, peak = nxt, new, new
+    raise ValueError(f"load = {load:g} Pa: no uniaxial rest found")
