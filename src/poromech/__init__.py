@@ -75,7 +75,6 @@ if TYPE_CHECKING:
     from poromech.fitting.indentation import IndentationTest, fit_indentation
     from poromech.fitting.oedometer import OedometerFit, fit_oedometer
     from poromech.fitting.posterior import LogNormal, Normal, Posterior, Uniform, sample_posterior
-    from poromech.fitting.unconfined import UnconfinedFit, fit_unconfined
     from poromech.linear import linear_solution
 
 #: Public names imported on first use (PEP 562), by their modules: the fitting and the
@@ -89,8 +88,6 @@ _LAZY = {
     "fit_indentation": "poromech.fitting.indentation",
     "fit_oedometer": "poromech.fitting.oedometer",
     "OedometerFit": "poromech.fitting.oedometer",
-    "fit_unconfined": "poromech.fitting.unconfined",
-    "UnconfinedFit": "poromech.fitting.unconfined",
     "IndentationTest": "poromech.fitting.indentation",
     "Experiment": "poromech.fitting",
     "FitResult": "poromech.fitting",
@@ -173,8 +170,6 @@ __all__ = [
     "SphericalIndenter",
     "fit_indentation",
     "fit_oedometer",
-    "fit_unconfined",
-    "UnconfinedFit",
     "OedometerFit",
     "IndentationTest",
     "indentation_force",

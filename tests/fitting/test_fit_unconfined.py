@@ -1,6 +1,9 @@
-"""Fitting M, Poisson's ratio and k0 to an unconfined ramp-and-hold relaxation
-(poromech.fitting.unconfined): synthetic data from the forward model with noise, a start
-some 15 % off, the truth inside the 95 % intervals; and bad input."""
+"""Unconfined compression tests in pm.fit (an Experiment of a pm.UnconfinedCompression):
+a disc's force relaxation gives back M, Poisson's ratio and k0 with intervals; a confined
+creep alone cannot fix Poisson's ratio (its axial stress is M's alone), and a joint fit
+with a disc's creep of the same material fixes all three, the truth inside the 95 %
+intervals (the classical way to identify Poisson's ratio); and bad tests are refused.
+The data are the forward model's with noise, the starts some 15 % off."""
 
 from __future__ import annotations
 
@@ -9,39 +12,72 @@ import pytest
 
 import poromech as pm
 
+TRUTH = {"M": 1.0, "poisson": 0.25, "k0": 1.0}
+
 
 def disc_model(M, poisson, k0):
     return pm.model("nonlinear-kKC", material=pm.Material(phi0=0.5, M=M, poisson=poisson, k0=k0))
 
 
+START = disc_model(1.15, 0.21, 0.85)
 DISC = pm.UnconfinedCompression(displacement=pm.RampHold(0.005, 0.05), thickness=0.1)
 T = np.concatenate([np.linspace(0.01, 0.05, 4), np.geomspace(0.07, 1.5, 14)])
 
 
-@pytest.mark.slow  # (some forty forward runs: 5-10 s)
-def test_a_relaxation_gives_back_m_poisson_and_k0_with_intervals():
-    truth = {"M": 1.0, "poisson": 0.25, "k0": 1.0}
-    force = pm.solve(disc_model(**truth), DISC, T[-1], T, nodes=24, rtol=1e-9).force
-    rng = np.random.default_rng(3)
-    data = force + 2e-3 * np.max(np.abs(force)) * rng.normal(size=T.size)
-    fit = pm.fit_unconfined([(DISC, T, data)], disc_model(1.15, 0.21, 0.85), rtol=1e-5)
+def noisy(values, level, seed):
+    rng = np.random.default_rng(seed)
+    sigma = level * np.max(np.abs(values))
+    return values + sigma * rng.normal(size=values.size), sigma
+
+
+def assert_recovers(fit, names):
     assert fit.success
-    for name, value in truth.items():
+    for name in names:
         lo, hi = fit.ci95[name]
-        assert lo < value < hi, (name, fit.ci95[name])
-        assert abs(fit.params[name] - value) < 4 * fit.stderr[name]
-    # the noise is estimated near the one put in (2e-3 of the peak force)
-    assert fit.sigma == pytest.approx(2e-3 * np.max(np.abs(force)), rel=0.5)
-    assert "poisson" in fit.report()
+        assert lo < TRUTH[name] < hi, (name, fit.ci95[name])
 
 
-def test_bad_unconfined_fits_are_refused():
-    start = disc_model(1.0, 0.25, 1.0)
-    with pytest.raises(ValueError, match="free parameter 'E'"):
-        pm.fit_unconfined([(DISC, T, T)], start, free=("E",))
-    with pytest.raises(ValueError, match="UnconfinedCompression"):
-        pm.fit_unconfined([(pm.Consolidation(load=-0.1), T, T)], start)
-    with pytest.raises(ValueError, match="of one length"):
-        pm.fit_unconfined([(DISC, T, T[:-1])], start)
-    with pytest.raises(ValueError, match="at least one test"):
-        pm.fit_unconfined([], start)
+@pytest.mark.slow  # (some thirty forward runs of the disc: 3-6 s)
+def test_a_relaxation_gives_back_m_poisson_and_k0_with_intervals():
+    run = pm.solve(disc_model(**TRUTH), DISC, T[-1], T, nodes=24, rtol=1e-9)
+    data, sigma = noisy(DISC.measured(run, "load"), 2e-3, 3)
+    test = pm.Experiment(DISC, T, load=data)  # (the noise estimated)
+    fit = pm.fit(START, test, free=["M", "poisson", "k0"])
+    assert_recovers(fit, TRUTH)
+    assert fit.sigma[0][0] == pytest.approx(sigma, rel=0.5)
+    assert "unconfined compression load" in fit.report()
+
+
+@pytest.mark.slow  # (a disc's creep and a confined creep: 4-8 s)
+def test_a_joint_fit_with_confined_compression_fixes_poisson_s_ratio():
+    truth = disc_model(**TRUTH)
+    confined = pm.Consolidation(load=-0.1)
+    tc = np.geomspace(0.02, 2.0, 20)
+    delta, sc = noisy(pm.solve(truth, confined, tc[-1], tc).delta, 5e-3, 4)
+    confined_test = pm.Experiment(confined, tc, delta=delta, sigma=sc)
+    alone = pm.fit(START, confined_test, free=["M", "poisson", "k0"])
+    assert any("poisson" in w for w in alone.warnings), alone.warnings
+    creep = pm.UnconfinedCompression(load=-0.05, thickness=0.1)
+    td = np.geomspace(0.01, 3.0, 20)
+    run = pm.solve(truth, creep, td[-1], td, nodes=24, rtol=1e-9)
+    delta_d, sd = noisy(creep.measured(run, "delta"), 5e-3, 5)
+    disc_test = pm.Experiment(creep, td, delta=delta_d, sigma=sd)
+    joint = pm.fit(START, [confined_test, disc_test], free=["M", "poisson", "k0"])
+    assert_recovers(joint, TRUTH)
+    assert not any("poisson" in w for w in joint.warnings), joint.warnings
+
+
+def test_bad_unconfined_tests_are_refused_naming_what():
+    with pytest.raises(ValueError, match="delta is imposed by the problem"):
+        pm.Experiment(DISC, T, delta=T)
+    creep = pm.UnconfinedCompression(load=-0.05, thickness=0.1)
+    with pytest.raises(ValueError, match="load is imposed by the problem"):
+        pm.Experiment(creep, T, load=T)
+    with pytest.raises(ValueError, match="unconfined compression test is transient"):
+        pm.Experiment(DISC, load=[1.0, 2.0])
+    run = pm.solve(disc_model(**TRUTH), DISC, 0.1, [0.05, 0.1], nodes=12, rtol=1e-5)
+    with pytest.raises(ValueError, match="measures delta or load, not 'flux'"):
+        DISC.measured(run, "flux")
+    # a disc's measured displacement and load are its platens': h (1 - lambda_z), F / (pi b^2)
+    np.testing.assert_allclose(DISC.measured(run, "delta"), 0.005, rtol=1e-12)
+    np.testing.assert_allclose(DISC.measured(run, "load"), run.force / np.pi, rtol=1e-15)

@@ -88,6 +88,11 @@ class _Radial:
         self.weights = np.asarray(self.cheb.weights)  # int over [A, B]
         self.load, self.C = load, C  # (load None: the outer edge held)
         self.lam = {0: 1.0, -1: 1.0}  # (each edge's last root, its stretch: Newton's start)
+        self._last = None  # (a load's balance: its last trial, (lambda_z, its flow))
+        self.edge_slope: dict[int, float] = {}  # (each edge's last d sigma'_r / d lambda_r)
+        # (the law's own principal stresses, called without the generic checks on the hot
+        # path of the edges)
+        self._principal = getattr(model.elasticity, "principal_stresses", None)
         # (the edges' tolerance: of the stresses' size, ``stress`` or the load's, and of
         # their rounding)
         scale = max(abs(load or 0.0), stress)
@@ -133,8 +138,9 @@ class _Radial:
 
     def _edge(self, u, i: int) -> None:
         """u[i] from its edge's condition, the others held: sought in the edge's radial
-        stretch, u_i = (lambda_r - 1 - rest) / D_ii, by Newton's method from the last root,
-        else by brentq on a bracket of the compressive branch."""
+        stretch, u_i = (lambda_r - 1 - rest) / D_ii, by the secant method from the last root
+        and slope (its first step Newton's, by a difference), else by brentq on a bracket
+        of the compressive branch. u[i] is left at the root."""
         rest = self.D[i] @ u - self.D[i, i] * u[i]
         target = self._target(i)
 
@@ -142,26 +148,39 @@ class _Radial:
             u[i] = (lam - 1.0 - rest) / self.D[i, i]
             return self._stress(u, i) - target
 
-        lam = self.lam[i]
+        lam, slope = self.lam[i], self.edge_slope.get(i)
+        m = miss(lam)
         for _ in range(SURFACE_ITERATIONS):
-            m = miss(lam)
             if not np.isfinite(m) or abs(m) <= self.edge_tol:
                 break
-            h = 1e-7 * lam
-            lam -= m / ((miss(lam + h) - m) / h)
-            if not lam > 0.0:
+            if slope is None:
+                h = 1e-7 * lam
+                slope = (miss(lam + h) - m) / h
+            nxt = lam - m / slope
+            if not nxt > 0.0:
                 break
-        if not (lam > 0.0 and abs(miss(lam)) <= self.edge_tol):
+            m_new = miss(nxt)
+            if np.isfinite(m_new) and m_new != m:
+                slope = (m_new - m) / (nxt - lam)
+            lam, m = nxt, m_new
+        if not (np.isfinite(m) and abs(m) <= self.edge_tol):
             lam = _bracketed(miss, target)
-        miss(lam)
+            miss(lam)
+            slope = None
+        elif slope is not None and slope > 0.0:
+            self.edge_slope[i] = slope
         self.lam[i] = lam
 
     def _stress(self, u, i: int) -> float:
+        """sigma'_r at point i (NaN where a stretch is not positive)."""
         lam_r = 1.0 + self.D[i] @ u
         lam_t = 1.0 + u[i] / self.R[i]
-        lam = self.geometry.stretches(np.array([lam_r]), np.array([lam_t]), self.lam_z)
-        if not np.all(lam > 0):
+        third = lam_t if self.a == 2 else self.lam_z
+        if not (lam_r > 0.0 and lam_t > 0.0 and third > 0.0):
             return np.nan
+        lam = np.array([[lam_r], [lam_t], [third]])
+        if self._principal is not None:
+            return float(self._principal(lam, self.material)[0, 0])
         return float(principal_stresses(self.model.elasticity, lam, self.material)[0, 0])
 
     def _shear(self, lam_r, s_r, s_t, r):
@@ -207,9 +226,10 @@ class _Radial:
         def miss(lam: float) -> float:
             self.lam_z = lam
             try:
-                return self._flow(y)[1] - target
+                self._last = (lam, self._flow(y))
             except ValueError:
                 return np.nan
+            return self._last[1][1] - target
 
         tol = SURFACE_RTOL * abs(target) + SURFACE_ROUNDING * np.finfo(float).eps * (
             self.material.M * np.pi * self.B**2
@@ -254,7 +274,11 @@ class _Radial:
         return self.disc is not None and self.disc.controlled == "load"
 
     def rates(self, t, y):
+        self._last = None
         self.state(t, y)
+        last = self._last  # (a balance's last trial: this y at this lambda_z)
+        if last is not None and last[0] == self.lam_z:
+            return last[1][0]
         return self._flow(y)[0]
 
     def jacobian(self, t, y, scale: float) -> np.ndarray:

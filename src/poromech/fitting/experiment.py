@@ -29,6 +29,7 @@ import numpy as np
 from poromech import units
 from poromech.fitting.tables import NO_UNIT, in_si
 from poromech.problems import Consolidation, FluidDriven
+from poromech.problems.cavity import UnconfinedCompression
 from poromech.problems.protocols import Protocol
 from poromech.problems.surcharge import Surcharge
 
@@ -53,6 +54,8 @@ def inputs(problem) -> dict[str, object]:
         return {problem.control: getattr(problem, problem.control)}
     if isinstance(problem, FluidDriven):
         return {problem.imposed: getattr(problem, problem.imposed), "load": problem.load}
+    if isinstance(problem, UnconfinedCompression):
+        return {problem.controlled: problem.imposed}
     return {}
 
 
@@ -60,6 +63,8 @@ def imposed(problem) -> tuple[str, ...]:
     """The observables a problem imposes (which a test of it therefore cannot measure)."""
     names = set(inputs(problem)) & set(OBSERVABLES)
     if isinstance(problem, Consolidation) and problem.control == "displacement":
+        names.add("delta")
+    if isinstance(problem, UnconfinedCompression) and problem.controlled == "displacement":
         names.add("delta")
     if isinstance(problem, Consolidation | Protocol):
         names.add(problem.imposed)  # the wall's pressure drop (0) or its flux (0)
@@ -72,6 +77,8 @@ def default_observed(problem) -> str:
     if isinstance(problem, FluidDriven):
         return "flux" if problem.imposed == "pressure_drop" else "pressure_drop"
     if isinstance(problem, Consolidation) and problem.control == "displacement":
+        return "load"
+    if isinstance(problem, UnconfinedCompression) and problem.controlled == "displacement":
         return "load"
     return "delta"
 
@@ -102,9 +109,13 @@ class Experiment:
 
     Parameters
     ----------
-    problem : Consolidation, FluidDriven or Protocol
+    problem : Consolidation, FluidDriven, Protocol or UnconfinedCompression
         The loading of the test. A steady test (no ``t``) needs constant loads, the
-        varying one an array with a value per point.
+        varying one an array with a value per point. A disc's test
+        (:class:`~poromech.UnconfinedCompression`) is transient: it measures the platens'
+        displacement ``delta`` [m] under a load (creep), or their force over the disc's
+        reference section ``load`` [Pa] under a displacement (stress relaxation; a force
+        in N is read from a CSV file with ``area`` = pi b^2).
     t : array_like, optional
         Times of the measurements [s] (a pint quantity is converted), >= 0 and strictly
         increasing. Without ``t`` the test is steady.
@@ -137,7 +148,7 @@ class Experiment:
         an observable the problem imposes, or loads that do not fit a steady test.
     """
 
-    problem: Consolidation | FluidDriven | Protocol
+    problem: Consolidation | FluidDriven | Protocol | UnconfinedCompression
     t: np.ndarray | None
     observed: str
     data: np.ndarray
@@ -156,9 +167,10 @@ class Experiment:
         sigma=None,
         name: str | None = None,
     ):
-        if not isinstance(problem, Consolidation | FluidDriven | Protocol):
+        if not isinstance(problem, Consolidation | FluidDriven | Protocol | UnconfinedCompression):
             raise ValueError(
-                f"problem must be a Consolidation, FluidDriven or Protocol, got {problem!r}"
+                "problem must be a Consolidation, FluidDriven, Protocol or "
+                f"UnconfinedCompression, got {problem!r}"
             )
         given = {
             k: v
@@ -358,6 +370,11 @@ def _times(t, n: int, observed: str) -> np.ndarray:
 
 def _check_steady(problem, n: int, observed: str) -> None:
     """A steady test: constant loads, whose shapes broadcast to one value per point."""
+    if isinstance(problem, UnconfinedCompression):
+        raise ValueError(
+            "an unconfined compression test is transient: give its times t (its rest is "
+            "poromech.steady.radial.disc_rest)"
+        )
     if isinstance(problem, Protocol) or not problem.is_constant:
         raise ValueError(
             f"without t the test is steady, and its problem needs constant loads (numbers or "

@@ -50,6 +50,7 @@ import numpy as np
 from poromech.engine.sensitivity import Variants
 from poromech.fitting.experiment import inputs
 from poromech.fitting.parameters import FreeParameter, apply
+from poromech.problems.cavity import UnconfinedCompression
 from poromech.problems.protocols import Protocol
 from poromech.solver import SolverError, sensitivities, solve
 from poromech.solving.options import DEFAULT_METHOD, ENGINE, canonical
@@ -177,15 +178,15 @@ def evaluate(
             run = solve(
                 model.replace(elasticity=law), target.problem, float(t[-1]), t_eval=t, **options
             )
-            values = np.array(getattr(run, target.observed), dtype=float)
-            if target.observed == "delta":
+            values = np.array(_measured(target, run), dtype=float)
+            if target.observed == "delta" and not _radial(target):
                 rate = np.array(run.v_s[:, 0], dtype=float)
     except SolverError as exc:
         failure = f"{exc.kind} failure at t = {exc.t:.4g} s: {exc.cause}"
         partial = exc.partial
         if partial is not None and partial.t.size:
             n = partial.t.size
-            values[:n] = getattr(partial, target.observed)
+            values[:n] = _measured(target, partial)
     except ModelRaised as exc:  # raised while the integrator starts (its first step size)
         failure = f"evaluating the model raised {type(exc.exc).__name__}: {exc.exc}"
     except (ValueError, ArithmeticError, BudgetExceeded) as exc:
@@ -199,9 +200,29 @@ def evaluate(
     return Outcome(values, rate, failure, 0 if law is None else law.used)
 
 
+#: The Chebyshev intervals of a disc's forward runs unless ``solver`` gives ``nodes``: its
+#: force to some 1e-4 of itself at rtol 1e-5, below a lab's noise.
+RADIAL_NODES = 16
+
+
+def _radial(target) -> bool:
+    return isinstance(target.problem, UnconfinedCompression)
+
+
+def _measured(target, run) -> np.ndarray:
+    """The measured quantity of a run (a disc's from its platens: its problem says how)."""
+    if _radial(target):
+        return target.problem.measured(run, target.observed)
+    return getattr(run, target.observed)
+
+
 def run_options(problem, solver: dict) -> dict:
     """The options of :func:`poromech.solve` for one test: ``solver``'s, with the method's own
-    resolution only (``nodes`` for the engine, ``cells`` for the finite volumes)."""
+    resolution only (``nodes`` for the engine, ``cells`` for the finite volumes); a disc's
+    collocation takes ``nodes`` (:data:`RADIAL_NODES` by default), ``rtol`` and ``atol``."""
+    if isinstance(problem, UnconfinedCompression):
+        options = {k: v for k, v in solver.items() if k in ("nodes", "rtol", "atol")}
+        return {"nodes": RADIAL_NODES, **options}
     options = dict(solver)
     method = canonical(options.get("method")) or DEFAULT_METHOD
     options["method"] = method
@@ -221,6 +242,8 @@ def scale_exponents(model, target, name: str) -> tuple[float, float] | None:
     """(a_Y, a_T) such that d y / d ln(name) = a_Y y - a_T t dy/dt for this test, or None
     where the parameter changes the dimensionless problem (or the rate is not known)."""
     if name not in EXPONENTS["time"] or isinstance(target.problem, Protocol):
+        return None
+    if _radial(target):  # (a disc's radius and thickness need not scale with L)
         return None
     if not _shipped(model):
         return None
@@ -247,7 +270,7 @@ def _sensitive_columns(
     if target.t is None or not len(columns):
         return {}
     options = run_options(target.problem, solver)
-    if options.get("method") != "engine" or isinstance(target.problem, Protocol):
+    if _radial(target) or options.get("method") != "engine" or isinstance(target.problem, Protocol):
         return {}  # (a protocol's segments start from the state reached: not differentiated)
     plus, minus, taken = [], [], []
     h = SENSITIVITY_STEP

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 from poromech import units
 from poromech.problems.geometry import Cylinder, Radial, Sphere
@@ -180,6 +181,8 @@ class UnconfinedCompression:
     thickness: float
     radius: float | None = None
 
+    name: ClassVar[str] = "unconfined compression"
+
     def __post_init__(self):
         h = float(units.to_si("thickness", self.thickness, "m"))
         if not (math.isfinite(h) and h > 0.0):
@@ -251,3 +254,15 @@ class UnconfinedCompression:
     @property
     def breakpoints(self) -> tuple[float, ...]:
         return () if self.step else tuple(getattr(self.imposed, "breakpoints", ()))
+
+    def measured(self, solution, observed: str):
+        """What a test measures from a run of it: the platens' displacement ``"delta"`` [m],
+        h (1 - lambda_z), or their force over the reference section ``"load"`` [Pa] (the
+        sign of :attr:`load`)."""
+        import numpy as np
+
+        if observed == "delta":
+            return self.thickness * (1.0 - np.asarray(solution.lambda_z))
+        if observed == "load":
+            return np.asarray(solution.force) / (np.pi * float(solution.geometry.outer) ** 2)
+        raise ValueError(f"an unconfined compression test measures delta or load, not {observed!r}")
