@@ -24,6 +24,7 @@ from poromech.problems.cavity import CavityInjection, SphereConsolidation, Uncon
 from poromech.problems.filling import Filling
 from poromech.problems.histories import Sine
 from poromech.problems.protocols import Protocol, RampTo
+from poromech.problems.swelling import FreeSwelling
 from poromech.results import Solution, register
 from poromech.solving.options import (
     DEFAULT_ATOL,
@@ -168,7 +169,9 @@ def solve(
     # (the options of the time-dependent methods, which the own collocations refuse)
     refused = {"method": method, "cells": cells, "grading": grading, "relax": relax,
                "initial": initial, "tol": tol, "compiled": compiled}  # fmt: skip
-    if isinstance(problem, SphereConsolidation | CavityInjection | UnconfinedCompression):
+    if isinstance(
+        problem, SphereConsolidation | CavityInjection | UnconfinedCompression | FreeSwelling
+    ):
         _refuse(refused, f"a {type(problem).__name__}", "of the radius (poromech.engine.radial)")
         return _solve_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol)
     if isinstance(problem, Filling):
@@ -257,55 +260,26 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol):
             f"model {model.name!r} has linear kinematics: a {name} in time takes a model with "
             "exact kinematics"
         )
+    # (a ValueError naming a load past what the law carries at rest, before the run)
+    from poromech.steady import radial as rest
+
     if isinstance(problem, SphereConsolidation):
-        _check_isotropic_rest(model, problem.load)
+        rest.isotropic_rest(model, problem.load)
+    if isinstance(problem, FreeSwelling):
+        if problem.isotropic:
+            rest.isotropic_rest(model, problem.bath_pressure, "bath_pressure")
+        else:
+            rest.plane_rest(model, problem.bath_pressure)
     t_end, t_eval = _times(t_end, t_eval)
     if isinstance(problem, UnconfinedCompression) and problem.controlled == "load":
-        from poromech.steady.radial import disc_rest
-
         corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
         for load in {problem.value(t) for t in corners} - {0.0}:
-            disc_rest(model, load=load)  # (a ValueError naming a load past the law's)
+            rest.disc_rest(model, load=load)
     from poromech.engine.radial import run_radial
 
     rtol = RADIAL_RTOL if rtol is None else _validate.positive("rtol", rtol)
     atol = RADIAL_ATOL if atol is None else _validate.positive("atol", atol)
     return run_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol)
-
-
-def _check_isotropic_rest(model: Model, load: float) -> None:
-    """A ValueError naming the load unless the sphere has a rest state under it: an
-    isotropic stretch whose principal stress is the load, on the stable branch from 1."""
-    from poromech.laws.principal import principal_stresses
-
-    def stress(stretch: float) -> float:
-        lam = np.full((3, 1), stretch)
-        return float(principal_stresses(model.elasticity, lam, model.material)[0, 0])
-
-    # walk from the reference toward the load's side while the stress moves toward it
-    step, stretch, value = (0.98 if load < 0 else 1.02), 1.0, 0.0
-    phi0 = model.material.phi0
-    closed = (1.0 - phi0) ** (1.0 / 3.0)  # (the pores close: J = 1 - phi0)
-    peak = 0.0
-    for _ in range(2000):
-        nxt = stretch * step
-        if load < 0 and nxt <= closed:
-            break
-        with np.errstate(all="ignore"):
-            new = stress(nxt)
-        if not np.isfinite(new) or (new - value) * load <= 0:  # (past the branch's turn)
-            break
-        stretch, value = nxt, new
-        peak = value
-        if (value - load) * load >= 0:
-            return
-    kind = "compression" if load < 0 else "tension"
-    raise ValueError(
-        f"load = {load:g} Pa lies past what model {model.name!r} carries in isotropic "
-        f"{kind}: the sphere has no rest state under it (the stress reaches {peak:.6g} Pa "
-        f"on its stable branch{' before the pores close' if load < 0 else ''}; valid range: "
-        f"{'load > ' if load < 0 else 'load < '}{peak:.6g} Pa)"
-    )
 
 
 def _check_reachable(model: Model, problem, t_end: float) -> None:

@@ -35,8 +35,8 @@ from poromech.engine import Lagrangian
 from poromech.engine.modes import converged_rate
 from poromech.finite_volume import Grid, System, semi_discretize
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven
-from poromech.problems.cavity import CavityInjection, SphereConsolidation, UnconfinedCompression
+from poromech.problems import RADIAL_PROBLEMS, Consolidation, FluidDriven
+from poromech.problems.cavity import CavityInjection
 from poromech.solver import solve
 
 #: Grids (cells) on which the eigenvalue is computed and extrapolated.
@@ -119,8 +119,9 @@ def relaxation_time(
     model, problem
         The problem must have constant scalar loads. A radial body
         (:class:`~poromech.SphereConsolidation`, :class:`~poromech.UnconfinedCompression`,
-        a :class:`~poromech.CavityInjection` at a flux) gives the slowest eigenvalue of its
-        collocation at its final state (:func:`poromech.engine.radial.slowest_rate`).
+        :class:`~poromech.FreeSwelling`, a :class:`~poromech.CavityInjection` at a flux)
+        gives the slowest eigenvalue of its collocation at its final state
+        (:func:`poromech.engine.radial.slowest_rate`).
     method : {"spectral", "eigenvalue", "fit"}
         See the module docstring: the spectral Sturm-Liouville mode (default),
         the finite volumes' slowest eigenvalue, or a fit to a solved run.
@@ -140,7 +141,7 @@ def relaxation_time(
         largest number of nodes (a steady state very near a limit); the message names
         the methods that do.
     """
-    if isinstance(problem, SphereConsolidation | UnconfinedCompression | CavityInjection):
+    if isinstance(problem, RADIAL_PROBLEMS):
         return _radial(model, problem, method)
     if method not in METHODS:
         valid = ", ".join(repr(m) for m in METHODS)

@@ -42,6 +42,8 @@ from scipy.optimize import brentq
 from poromech.engine.chebyshev import Chebyshev, to_wall
 from poromech.laws.principal import principal_stresses
 from poromech.problems.cavity import SphereConsolidation, UnconfinedCompression
+from poromech.problems.geometry import Cylinder
+from poromech.problems.swelling import FreeSwelling
 from poromech.results.radial import RadialSolution
 from poromech.solving.stepping import SolverError
 
@@ -55,8 +57,6 @@ NODES = 32
 MAX_EVALUATIONS = 200_000
 #: The relative step of the Jacobian's differences.
 JACOBIAN_STEP = 1.5e-8
-#: A loaded disc's Jacobian: its steps JACOBIAN_STEP of at least this fraction of the body.
-JACOBIAN_FLOOR = 1e-3
 #: The slowest rate's Jacobian: its steps JACOBIAN_STEP of this fraction of the body.
 EIGEN_STEP_SCALE = 0.1
 #: The Newton iterations of the surface's condition, and their tolerance: of the load, and
@@ -73,9 +73,11 @@ class _Radial:
     through the inner edge at the rate r^a w = C (0 through a centre)."""
 
     def __init__(self, model, geometry, nodes: int, load: float | None, C: float = 0.0,
-                 disc=None, stress: float = 0.0):  # fmt: skip
+                 axial=None, axial_force=None, stress: float = 0.0):  # fmt: skip
         self.model, self.material, self.geometry = model, model.material, geometry
-        self.disc = disc  # (an UnconfinedCompression: its platens fix lambda_z; or None)
+        # (a cylinder's lambda_z: t -> lambda_z imposed (a disc's platens), or t -> the
+        # axial force [N] it carries, lambda_z then the balance's root; else 1)
+        self.axial, self.axial_force = axial, axial_force
         self.lam_z = 1.0
         self.a, self.A, self.B = geometry.metric, geometry.inner, geometry.outer
         self.cheb = Chebyshev(nodes, self.B - self.A)
@@ -191,20 +193,20 @@ class _Radial:
         return out
 
     def state(self, t: float, y):
-        """The displacement at every point at t: a disc's lambda_z set first (its platens',
-        or the root of its force balance at y)."""
-        disc = self.disc
-        if disc is not None:
-            if disc.controlled == "displacement":
-                self.lam_z = disc.axial(t)
-            else:
-                self._balance(y, disc.value(t) * np.pi * self.B**2)
+        """The displacement at every point at t: a cylinder's lambda_z set first (imposed,
+        or the root of its axial force balance at y)."""
+        if self.axial is not None:
+            self.lam_z = self.axial(t)
+        elif self.axial_force is not None:
+            self._balance(y, self.axial_force(t))
         return self.full(y)
 
     def _flow(self, y) -> tuple[np.ndarray, float]:
-        """(the rates of q, the platens' force [N]) at the interior's q and the current
+        """(the rates of q, the axial force [N]) at the interior's q and the current
         lambda_z. The force is 2 pi int (sigma'_z - (sigma'_r + sigma'_theta)/2) r dr, no
-        pressure needed (:class:`~poromech.UnconfinedCompression`)."""
+        pressure needed: with the side free of total traction, radial equilibrium makes
+        int (sigma_r + sigma_theta) r dr vanish (:class:`~poromech.UnconfinedCompression`;
+        :class:`~poromech.FreeSwelling` free to lengthen carries 0)."""
         u = self.full(y)
         lam_r, lam_t, s_r, s_t, s_z = self.stresses(u)
         J = lam_r * lam_t**self.a * self.lam_z
@@ -270,8 +272,9 @@ class _Radial:
 
     @property
     def _loaded(self) -> bool:
-        """Whether lambda_z is the force balance's root (a disc under a load)."""
-        return self.disc is not None and self.disc.controlled == "load"
+        """Whether lambda_z is the force balance's root (a disc under a load, a cylinder
+        free to lengthen)."""
+        return self.axial_force is not None
 
     def rates(self, t, y):
         self._last = None
@@ -357,9 +360,20 @@ def _system(model, problem, nodes, t_end: float):
             strain = max(values) / problem.thickness
         else:  # (the drained strain's size under the load, |load|/E < 3 |load|/M)
             strain = 3.0 * max(values) / mat.M
-        system = _Radial(model, problem.cylinder(model), n, 0.0, disc=problem,
-                         stress=strain * mat.M)  # fmt: skip
+        B = problem.cylinder(model).outer
+        control = (
+            {"axial": problem.axial} if problem.controlled == "displacement"
+            else {"axial_force": lambda t: problem.value(t) * np.pi * B**2}
+        )  # fmt: skip
+        system = _Radial(model, problem.cylinder(model), n, 0.0, stress=strain * mat.M,
+                         **control)  # fmt: skip
         scale = max(strain, 1e-300) * system.B
+    elif isinstance(problem, FreeSwelling):
+        pressure = problem.bath_pressure
+        free = isinstance(problem.geometry, Cylinder) and problem.axial == "free"
+        control = {"axial_force": lambda t: 0.0} if free else {}
+        system = _Radial(model, problem.geometry, n, pressure, **control)
+        scale = abs(pressure) / mat.M * system.B
     else:
         geometry = problem.geometry
         C = problem.flux * geometry.inner**geometry.metric  # r^a w through every shell
@@ -375,37 +389,37 @@ def _system(model, problem, nodes, t_end: float):
 def slowest_rate(model, problem, *, nodes=None) -> float:
     """The slowest decay rate [1/s] of the approach to the final state: the eigenvalue of
     the collocated rates' Jacobian nearest 0 at that state (the sphere's uniform rest under
-    its load, the disc's uniaxial-stress rest at its last axial stretch, the cavity's
-    steady state), its real part."""
+    its load, a swelling body's uniform rest, the disc's uniaxial-stress rest at its last
+    axial stretch or under its last load, the cavity's steady state), its real part."""
     from scipy.linalg import eigvals
 
     late = max((*getattr(problem, "breakpoints", ()), 0.0)) + 1.0
     system, scale = _system(model, problem, nodes, late)
     R = system.R
 
-    if isinstance(problem, SphereConsolidation):  # (isotropic: the axial is the hoop)
+    from poromech.steady import radial as rest
 
-        def lateral(stretch: float) -> float:
-            lam = np.full((3, 1), stretch)
-            return float(principal_stresses(model.elasticity, lam, model.material)[0, 0])
-
-        root = brentq(lambda s: lateral(s) - problem.load, 0.05, 20.0, xtol=1e-15)
-        u = R * (root - 1.0)
+    if isinstance(problem, SphereConsolidation):
+        u = R * (rest.isotropic_rest(model, problem.load) - 1.0)
+    elif isinstance(problem, FreeSwelling):
+        pressure = problem.bath_pressure
+        if problem.isotropic:  # (a free cylinder's q: r sqrt(lambda_z) - R, lambda_z = s)
+            stretch = rest.isotropic_rest(model, pressure, "bath_pressure")
+            system.lam_z = stretch if system._loaded else 1.0
+        else:
+            stretch = rest.plane_rest(model, pressure)
+        u = R * (stretch * np.sqrt(system.lam_z) - 1.0)
     elif isinstance(problem, UnconfinedCompression):
-        from poromech.steady.radial import disc_rest
-
         if problem.controlled == "displacement":
             imposed = {"axial": problem.axial(late)}
         else:
             imposed = {"load": problem.value(late)}
-        lam_z, root = disc_rest(model, **imposed)
+        lam_z, root = rest.disc_rest(model, **imposed)
         system.lam_z = lam_z
         u = R * (root * np.sqrt(lam_z) - 1.0)  # (q, not u: r sqrt(lambda_z) - R)
     else:
-        from poromech.steady.radial import radial_steady_state
-
         s = (R - R[0]) / (R[-1] - R[0])
-        u = radial_steady_state(model, problem, s, "collocation").r - R
+        u = rest.radial_steady_state(model, problem, s, "collocation").r - R
     # (the differences' steps of the body's size, not the load's: at a small load the
     # rates' rounding would swamp steps of the displacements' size)
     jacobian = system.jacobian(late, u[1:-1], EIGEN_STEP_SCALE * (system.B - system.A))
@@ -418,9 +432,6 @@ def run_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol) -> RadialSol
     from its undrained state) to t_end, recorded at t_eval (a SolverError, with what was
     computed, where it fails)."""
     system, scale = _system(model, problem, nodes, t_end)
-    # (the Jacobian's differences: under a load of the body's size JACOBIAN_FLOOR at least,
-    # the force's rounding (eps M B^2) else their noise through d lambda_z/dy)
-    jac_scale = max(scale, JACOBIAN_FLOOR * system.B) if system._loaded else scale
     rows: list[dict] = []
 
     def record(times, values):
@@ -454,7 +465,7 @@ def run_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol) -> RadialSol
         try:
             with np.errstate(all="ignore"):
                 stepper = Radau(rates, t0, y, t1, rtol=rtol, atol=atol * scale,
-                                jac=lambda t, y: system.jacobian(t, y, jac_scale))  # fmt: skip
+                                jac=lambda t, y: system.jacobian(t, y, scale))  # fmt: skip
                 while stepper.status == "running":
                     stepper.step()
                     if stepper.status == "failed":

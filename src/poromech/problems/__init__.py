@@ -29,8 +29,14 @@ from poromech.problems.slab import (
     Problem,
 )
 from poromech.problems.surcharge import Surcharge
+from poromech.problems.swelling import FreeSwelling
+
+#: The problems of radial bodies, solved on their own collocation of the radius
+#: (:mod:`poromech.engine.radial`), not on the slab's methods.
+RADIAL_PROBLEMS = (SphereConsolidation, CavityInjection, UnconfinedCompression, FreeSwelling)
 
 __all__ = [
+    "RADIAL_PROBLEMS",
     "check_problem",
     "DRAINAGES",
     "PROBLEMS",
@@ -43,6 +49,7 @@ __all__ = [
     "Slab",
     "Sphere",
     "SphereConsolidation",
+    "FreeSwelling",
     "Consolidation",
     "Filling",
     "FluidDriven",

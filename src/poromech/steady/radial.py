@@ -44,7 +44,7 @@ from poromech.laws.principal import principal_stresses
 from poromech.problems.cavity import CavityInjection
 from poromech.results.radial import RadialSteadyState
 
-__all__ = ["RADIAL_METHODS", "disc_rest", "radial_steady_state"]
+__all__ = ["RADIAL_METHODS", "disc_rest", "isotropic_rest", "plane_rest", "radial_steady_state"]
 
 #: The methods, and the default.
 RADIAL_METHODS = ("collocation", "bvp")
@@ -296,6 +296,67 @@ def _bvp(scaled: _Scaled, problem, R_out) -> RadialSteadyState:
     return scaled.fields(R_out, R_out + u, 1.0 + e, c, p, "bvp", problem)
 
 
+def _stresses(model, lam_r: float, lam_t: float, lam_z: float) -> np.ndarray:
+    """The law's principal stresses at one uniform stretch (lam_r, lam_t, lam_z)."""
+    lam = np.array([[lam_r], [lam_t], [lam_z]])
+    return principal_stresses(model.elasticity, lam, model.material)[:, 0]
+
+
+def _walk(model, target: float, carried, name: str, kind: str) -> float:
+    """The stretch x at which ``carried(x)`` (a stress, NaN where the pores close or the law
+    refuses) is ``target``: walked from x = 1 toward the target's side by 2 % steps while
+    the stress moves toward it, then brentq. A ValueError naming ``name`` and its range
+    where the stable branch turns, or the pores close, first."""
+    factor = 0.98 if target < 0 else 1.02
+    x, value, peak = 1.0, 0.0, 0.0
+    for _ in range(2000):
+        nxt = x * factor
+        with np.errstate(all="ignore"):
+            new = carried(nxt)
+        if not np.isfinite(new) or (new - value) * target <= 0.0:
+            side = "compression" if target < 0 else "tension"
+            raise ValueError(
+                f"{name} = {target:g} Pa lies past what model {model.name!r} carries in "
+                f"{kind} {side}: the body has no rest under it (its stress reaches "
+                f"{peak:.6g} Pa on its stable branch"
+                f"{' before the pores close' if target < 0 else ''}; valid range: "
+                f"{name + ' > ' if target < 0 else name + ' < '}{peak:.6g} Pa)"
+            )
+        if (new - target) * target >= 0.0:
+            return brentq(lambda a: carried(a) - target, x, nxt, xtol=1e-15, rtol=1e-15)
+        x, value, peak = nxt, new, new
+    raise ValueError(f"{name} = {target:g} Pa: no rest found")
+
+
+def _guarded(model, stress, volume):
+    """``stress(x)`` where the volume ratio ``volume(x)`` leaves the pores open, else NaN
+    (also where the law refuses)."""
+    closed = 1.0 - model.material.phi0
+
+    def carried(x: float) -> float:
+        try:
+            return float(stress(x)) if volume(x) > closed else np.nan
+        except ValueError:
+            return np.nan
+
+    return carried
+
+
+def isotropic_rest(model, stress: float, name: str = "load") -> float:
+    """The stretch of the uniform isotropic rest whose effective principal stresses are
+    ``stress`` [Pa] (a loaded sphere's, a swelling sphere's or free cylinder's), on the
+    stable branch from 1; a ValueError naming ``name`` past it."""
+    carried = _guarded(model, lambda s: _stresses(model, s, s, s)[0], lambda s: s**3)
+    return _walk(model, stress, carried, name, "isotropic")
+
+
+def plane_rest(model, stress: float, name: str = "bath_pressure") -> float:
+    """The stretch of the uniform rest in plane strain (lambda_z = 1) whose radial and hoop
+    effective stresses are ``stress`` [Pa] (a swelling cylinder held at its length)."""
+    carried = _guarded(model, lambda s: _stresses(model, s, s, 1.0)[0], lambda s: s**2)
+    return _walk(model, stress, carried, name, "plane-strain")
+
+
 def disc_rest(model, *, axial: float | None = None, load: float | None = None):
     r"""The rest of a disc between frictionless platens (:class:`~poromech.UnconfinedCompression`
     settled): the uniform stretches :math:`(\lambda, \lambda, \lambda_z)` with the side
@@ -309,54 +370,17 @@ def disc_rest(model, *, axial: float | None = None, load: float | None = None):
         Naming the load where the law carries no such uniaxial stress (past its tensile
         peak, or the pores closed first).
     """
-    from poromech.problems.geometry import Cylinder
-
-    disc = Cylinder(outer=1.0)
-
-    def stresses(lateral: float, lam_z: float) -> np.ndarray:
-        lam = disc.stretches(np.array([lateral]), np.array([lateral]), lam_z)
-        return principal_stresses(model.elasticity, lam, model.material)[:, 0]
 
     def lateral(lam_z: float) -> float:  # (the side free: the lateral stretch)
-        return brentq(lambda s: stresses(s, lam_z)[0], 0.2, 5.0, xtol=1e-15, rtol=1e-15)
+        return brentq(lambda s: _stresses(model, s, s, lam_z)[0], 0.2, 5.0, xtol=1e-15, rtol=1e-15)
+
+    def nominal(lam_z: float) -> float:
+        s = lateral(lam_z)
+        return _stresses(model, s, s, lam_z)[2] * s * s
 
     if (axial is None) == (load is None):
         raise ValueError("give exactly one of axial and load")
     if load is not None:
-        axial = _uniaxial_root(model, load, lateral, stresses)
+        carried = _guarded(model, nominal, lambda a: a * lateral(a) ** 2)
+        axial = _walk(model, load, carried, "load", "uniaxial")
     return float(axial), float(lateral(axial))
-
-
-def _uniaxial_root(model, load: float, lateral, stresses) -> float:
-    """lambda_z of the uniaxial stress ``load`` over the reference section: walked from 1
-    toward the load while the stress moves toward it, then brentq."""
-
-    closed = 1.0 - model.material.phi0  # (J where the pores close)
-
-    def carried(lam_z: float) -> float:
-        try:
-            with np.errstate(all="ignore"):
-                s = lateral(lam_z)
-                if not lam_z * s * s > closed:
-                    return np.nan
-                return float(stresses(s, lam_z)[2]) * s * s
-        except ValueError:  # (no free lateral stretch: the law refuses)
-            return np.nan
-
-    factor = 0.98 if load < 0 else 1.02
-    lo, value, peak = 1.0, 0.0, 0.0
-    for _ in range(2000):
-        nxt = lo * factor
-        new = carried(nxt)
-        if not np.isfinite(new) or (new - value) * load <= 0.0:
-            kind = "compression" if load < 0 else "tension"
-            raise ValueError(
-                f"load = {load:g} Pa lies past what model {model.name!r} carries in uniaxial "
-                f"{kind}: the disc has no rest under it (its stress reaches {peak:.6g} Pa "
-                f"on its stable branch{' before the pores close' if load < 0 else ''}; valid "
-                f"range: {'load > ' if load < 0 else 'load < '}{peak:.6g} Pa)"
-            )
-        if (new - load) * load >= 0.0:
-            return brentq(lambda a: carried(a) - load, lo, nxt, xtol=1e-15, rtol=1e-15)
-        lo, value, peak = nxt, new, new
-    raise ValueError(f"load = {load:g} Pa: no uniaxial rest found")
