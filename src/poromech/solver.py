@@ -19,7 +19,7 @@ import numpy as np
 
 from poromech import _validate, units
 from poromech.models import Model, check_model
-from poromech.problems import Consolidation, FluidDriven, check_problem
+from poromech.problems import RADIAL_PROBLEMS, Consolidation, FluidDriven, check_problem
 from poromech.problems.cavity import CavityInjection, SphereConsolidation, UnconfinedCompression
 from poromech.problems.filling import Filling
 from poromech.problems.histories import Sine
@@ -30,6 +30,8 @@ from poromech.solving.options import (
     DEFAULT_ATOL,
     DEFAULT_RTOL,
     ENGINE,
+    FINITE_VOLUME,
+    canonical,
     check_geometry,
     resolve,
 )
@@ -169,11 +171,15 @@ def solve(
     # (the options of the time-dependent methods, which the own collocations refuse)
     refused = {"method": method, "cells": cells, "grading": grading, "relax": relax,
                "initial": initial, "tol": tol, "compiled": compiled}  # fmt: skip
-    if isinstance(
-        problem, SphereConsolidation | CavityInjection | UnconfinedCompression | FreeSwelling
-    ):
-        _refuse(refused, f"a {type(problem).__name__}", "of the radius (poromech.engine.radial)")
-        return _solve_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol)
+    if isinstance(problem, RADIAL_PROBLEMS):
+        fv = canonical(method) == FINITE_VOLUME
+        if fv:  # (the second method: finite volumes of the radius, which take cells)
+            refused = {**refused, "method": None, "cells": None, "nodes": nodes}
+        _refuse(refused, f"a {type(problem).__name__}",
+                "of the radius (poromech.engine.radial; or method='finite-volume' with cells)"
+                if not fv else "(poromech.finite_volume.radial)")  # fmt: skip
+        return _solve_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol,
+                             cells=cells if fv else False)  # fmt: skip
     if isinstance(problem, Filling):
         _refuse(refused, "a Filling", "of the growing layer (poromech.engine.layer)")
         return _solve_filling(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol,
@@ -221,15 +227,18 @@ RADIAL_RTOL, RADIAL_ATOL = 1e-8, 1e-10
 
 
 def _refuse(refused: dict, what: str, where: str) -> None:
-    """A ValueError naming the options given that a problem's own collocation does not
-    take (it takes nodes, rtol and atol; ``method="engine"`` is allowed)."""
+    """A ValueError naming the options given that a problem's own discretisation does not
+    take (its collocation takes nodes, rtol and atol, ``method="engine"`` allowed; a radial
+    body's finite volumes cells, rtol and atol)."""
     given = [name for name, value in refused.items() if value is not None]
     if refused["method"] == ENGINE:
         given.remove("method")
     if given:
+        takes = "cells" if "nodes" in refused else "nodes"
+        kind = "finite volumes" if takes == "cells" else "Chebyshev collocation"
         raise ValueError(
-            f"{what} runs on its own Chebyshev collocation {where}, which takes nodes, rtol "
-            f"and atol; got {', '.join(given)}"
+            f"{what} runs on its own {kind} {where}, which take{'s' if takes == 'nodes' else ''} "
+            f"{takes}, rtol and atol; got {', '.join(given)}"
         )
 
 
@@ -244,7 +253,7 @@ def _solve_filling(model, problem, t_end, t_eval, *, nodes, rtol, atol, progress
     return run_filling(model, problem, t_end, t_eval, nodes, rtol, atol, progress)
 
 
-def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol):
+def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol, cells=False):
     """A :class:`~poromech.SphereConsolidation`, an :class:`~poromech.UnconfinedCompression`
     or a :class:`~poromech.CavityInjection` at an imposed flux, on its collocation of the
     radius (:mod:`poromech.engine.radial`)."""
@@ -275,10 +284,16 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol):
         corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
         for load in {problem.value(t) for t in corners} - {0.0}:
             rest.disc_rest(model, load=load)
-    from poromech.engine.radial import run_radial
-
     rtol = RADIAL_RTOL if rtol is None else _validate.positive("rtol", rtol)
     atol = RADIAL_ATOL if atol is None else _validate.positive("atol", atol)
+    if cells is not False:  # (the finite volumes, the second method)
+        from poromech.finite_volume.radial import run_radial_fv
+
+        if cells is not None and not (isinstance(cells, int | np.integer) and cells >= 4):
+            raise ValueError(f"cells must be an integer >= 4, got {cells!r}")
+        return run_radial_fv(model, problem, t_end, t_eval, cells=cells, rtol=rtol, atol=atol)
+    from poromech.engine.radial import run_radial
+
     return run_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol)
 
 

@@ -28,9 +28,11 @@ step load is taken at t = 0+: the surface's point jumps at once (by some
 :math:`|\text{load}|/(\mathcal{M} D_{BB})`, shrinking like 1/N^2) and the interior follows on
 the integrator's first, very short steps.
 
-This is the radial problems' first method: it runs on scipy's ``Radau`` (step by step) with its own
-finite-difference Jacobian, not on the engine's compiled Radau or a similarity start;
-its accuracy is the tolerances' and the points' (``nodes``).
+This is the radial problems' first method: it runs on scipy's ``Radau`` (step by step) with
+its own finite-difference Jacobian, not on the engine's compiled Radau or a similarity
+start; its accuracy is the tolerances' and the points' (``nodes``). The second,
+:mod:`poromech.finite_volume.radial` (``method="finite-volume"``), shares only the laws
+with it and checks it (tests/finite_volume/test_radial.py).
 """
 
 from __future__ import annotations
