@@ -32,7 +32,7 @@ This is the radial problems' first method: it runs on scipy's ``Radau`` (step by
 its own finite-difference Jacobian, not on the engine's compiled Radau or a similarity
 start; its accuracy is the tolerances' and the points' (``nodes``). The second,
 :mod:`poromech.finite_volume.radial` (``method="finite-volume"``), shares only the laws
-with it and checks it (tests/finite_volume/test_radial.py).
+with it and checks it (tests/finite_volume/test_radial_volumes.py).
 """
 
 from __future__ import annotations

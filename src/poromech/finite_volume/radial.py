@@ -27,7 +27,7 @@ A disc's :math:`\lambda_z` is imposed, or under a load the root of the force bal
 :math:`F = \sum_i (\sigma'_z - (\sigma'_r + \sigma'_\theta)/2)_i\,\pi(r_i^2 - r_{i-1}^2)`
 at every evaluation; its rate then follows from the balance's derivative along the
 motion. The time integration is scipy's ``solve_ivp`` (Radau) with the Jacobian's banded
-sparsity. Second order in the cells (measured in tests/finite_volume/test_radial.py).
+sparsity. Second order in the cells (measured in tests/finite_volume/test_radial_volumes.py).
 """
 
 from __future__ import annotations
