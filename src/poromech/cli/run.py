@@ -15,6 +15,7 @@ from poromech.config.schema import DEFAULT_TIMES, FIRST_TIME
 from poromech.problems import Consolidation
 from poromech.problems.protocols import Protocol
 from poromech.results.filling import FillingSolution
+from poromech.results.radial import RadialSolution
 from poromech.solver import SolverError, solve
 from poromech.solving.options import (
     ALIASES,
@@ -304,6 +305,24 @@ def filling_summary(solution, problem, out) -> str:
     return textwrap.fill(text, width=78, break_on_hyphens=False, break_long_words=False)
 
 
+def radial_summary(solution, problem, out) -> str:
+    """The summary of a radial body's run (:class:`~poromech.results.radial.RadialSolution`):
+    its outer radius, inner edge's pressure and (a cylinder's) axial stretch at the end."""
+    t = float(solution.t[-1])
+    body = solution.geometry
+    edge = "centre" if body.inner == 0.0 else "cavity"
+    axial = (f", axial stretch {num(float(solution.lambda_z[-1]))}, platen force "
+             f"{num(float(solution.force[-1]))} N" if body.metric == 1 else "")  # fmt: skip
+    text = (
+        f"Ran a {type(problem).__name__} of a {body.name} (outer radius {num(body.outer)} m) on "
+        f"{solution.R.size} points of the radius to t = {num(t)} s. At t = {num(t)} s: outer "
+        f"radius {num(float(solution.radius[-1]))} m, pressure at the {edge} "
+        f"{num(float(solution.centre_pressure[-1]))} Pa{axial}. Wrote {solution.t.size} output "
+        f"times to {out}."
+    )
+    return textwrap.fill(text, width=78, break_on_hyphens=False, break_long_words=False)
+
+
 def oedometer_summary(run, out) -> str:
     """The summary of an oedometer test's run: a line per stage, with the constructions'
     c_v (:meth:`~poromech.analysis.oedometer.OedometerRun.c_v`)."""
@@ -451,6 +470,8 @@ def _run_study(args: argparse.Namespace) -> int:
         print(filling_summary(solution, study.problem, args.out))
     elif isinstance(solution, OedometerRun):
         print(oedometer_summary(solution, args.out))
+    elif isinstance(solution, RadialSolution):
+        print(radial_summary(solution, study.problem, args.out))
     else:
         print(run_summary(solution, args))
     print(f"Wrote the resolved inputs to {folder / study.inputs}.")

@@ -20,7 +20,9 @@ The file's sections and keys::
     [model]     name | elasticity, permeability, kinematics (and a name label),
                 the laws' shape parameters beta, kappa, m_k
     [problem]   type = "consolidation" | "fluid-driven", load,
-                pressure_drop | flux
+                pressure_drop | flux; a [soil]'s "surcharge" | "filling" | "oedometer"
+                (:mod:`poromech.config.soils`); a radial body's "sphere" | "unconfined" |
+                "swelling" | "cavity" (:mod:`poromech.config.radial`)
     [run]       t_end, times, method = "finite-volume" (cells, rtol, atol) |
                 "engine" (tol | rtol, atol, nodes)
     [output]    netcdf, inputs

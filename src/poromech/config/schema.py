@@ -43,7 +43,8 @@ LAW_PARAMETERS = tuple(
 MODEL_KEYS = ("name", "elasticity", "permeability", "kinematics", *LAW_PARAMETERS)
 PROBLEM_KEYS = (
     "type", "load", "pressure_drop", "flux", "displacement", "drainage", "initial", "final",
-    "rate", "specific_gravity", "stages", "points", "first",
+    "rate", "specific_gravity", "stages", "points", "first", "radius", "thickness", "geometry",
+    "bath_pressure", "axial", "inner", "outer",
 )  # fmt: skip
 #: The [problem] types of a [soil], and the keys each takes besides its type.
 SOIL_PROBLEMS = {

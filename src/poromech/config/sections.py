@@ -226,6 +226,15 @@ def read_problem(
     expected = f"a [problem] table with a type and its loads{why}"
     if _absent(c, "problem", section, required, expected):
         return None
+    from .radial import RADIAL_TYPES, radial_problem
+
+    if isinstance(t.get("type"), str) and t["type"] in RADIAL_TYPES:
+        L = the_model.material.L if the_model is not None else None
+        return radial_problem(c, t, t["type"], L)
+    for kind, keys in RADIAL_TYPES.items():
+        for key in keys:
+            if key in t and key not in LOAD_UNITS:
+                c.add(f"problem.{key}", t[key], f'a key of type = "{kind}" only')
     if isinstance(t.get("type"), str) and t["type"] in SOIL_PROBLEMS:
         from .soils import filling, oedometer, surcharge
 
@@ -238,7 +247,7 @@ def read_problem(
     before = len(c.issues)
     given = [k for k in ("pressure_drop", "flux") if k in t]
     kind = t.get("type", "fluid-driven" if given else "consolidation")
-    kind = c.choice("problem.type", kind, (*PROBLEM_TYPES, *SOIL_PROBLEMS))
+    kind = c.choice("problem.type", kind, (*PROBLEM_TYPES, *SOIL_PROBLEMS, *RADIAL_TYPES))
     loads = {k: read_loading(c, f"problem.{k}", t[k], LOAD_UNITS[k]) for k in LOAD_UNITS if k in t}
     drainage = c.choice("problem.drainage", t.get("drainage", "both"), DRAINAGES)
     if kind == "consolidation":

@@ -24,13 +24,14 @@ from poromech._files import replacing, write_text
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters, registered_name
 from poromech.material import Material
 from poromech.models import Model
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import RADIAL_PROBLEMS, Consolidation, FluidDriven
 from poromech.problems.filling import Filling
 from poromech.results import Solution
 from poromech.solver import SolverError, solve
 from poromech.solving.options import resolve
 
 from .fits import Fit, read_fit
+from .radial import RADIAL_RUN_KEYS, radial_table  # noqa: E402
 from .schema import (
     FIRST_TIME,
     MISSING,
@@ -135,7 +136,7 @@ class Study:
     source: str = field(default="", compare=False)
 
     def __post_init__(self):
-        if isinstance(self.problem, Filling):  # (its own collocation: nodes, rtol, atol)
+        if isinstance(self.problem, (Filling, *RADIAL_PROBLEMS)):  # (their own methods)
             return
         # the method and its settings by the rules of every entry point, defaults filled in
         given = {k: getattr(self, k) for k in ("cells", "rtol", "atol", "tol", "nodes")}
@@ -149,6 +150,8 @@ class Study:
         keys = ("method", "tol", "cells", "rtol", "atol", "nodes")
         if isinstance(self.problem, Filling):
             keys = FILLING_RUN_KEYS
+        elif isinstance(self.problem, RADIAL_PROBLEMS):
+            keys = RADIAL_RUN_KEYS
         return {k: getattr(self, k) for k in keys if getattr(self, k) is not None}
 
     @property
@@ -307,6 +310,17 @@ def from_dict(
                 )
         # (the defaults of the other methods do not apply: only what was given)
         run = run | {k: (raw.get(k) if k in FILLING_RUN_KEYS else None) for k in RUN_SETTINGS}
+    if isinstance(problem, RADIAL_PROBLEMS):
+        raw = data.get("run") if isinstance(data.get("run"), dict) else {}
+        if "tol" in raw:
+            c.add("run.tol", raw["tol"], "no value with a radial body: it takes "
+                  f"{', '.join(RADIAL_RUN_KEYS)} (a collocation, or finite volumes)")  # fmt: skip
+        if "method" in raw and raw["method"] not in ("engine", "finite-volume"):
+            c.add("run.method", raw["method"], "one of engine, finite-volume")
+        # (the defaults of the slab's methods do not apply: only what was given)
+        run = run | {k: (raw.get(k) if k in RADIAL_RUN_KEYS else None) for k in RUN_SETTINGS}
+        if run.get("method") == "engine":
+            run["method"] = None
     if isinstance(problem, OedometerSection):
         raw = data.get("run") if isinstance(data.get("run"), dict) else {}
         for key in ("t_end", "times"):
@@ -396,7 +410,10 @@ def to_dict(study: Study) -> dict:
         prob, protocol = table(study.problem), None
     else:
         parts = _model_parts(study.model)
-        prob, protocol = problem_table(study.problem)
+        if isinstance(study.problem, RADIAL_PROBLEMS):
+            prob, protocol = radial_table(study.problem), None
+        else:
+            prob, protocol = problem_table(study.problem)
     times = study.times
     if times.spacing == "list":
         times_value: Any = [with_unit(v, "s") for v in times.values]

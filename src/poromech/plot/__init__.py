@@ -41,6 +41,9 @@ cyclic
 soils
     A soil layer's settlement against log time (:func:`settlement_curve`) and isochrones
     against depth, depth downward (:func:`isochrones`).
+radial
+    A sphere's or cylinder's fields against the current radius (:func:`radial_profiles`)
+    and its radius, pressure and axial stretch against time (:func:`radial_history`).
 animation
     Animations of a run: :func:`animate`.
 figures
@@ -62,6 +65,7 @@ from poromech.plot.labels import (
     UNITS,
     axis_label,
 )
+from poromech.plot.radial import radial_history, radial_profiles
 from poromech.plot.run import PAPER_TIMES, default_times
 from poromech.plot.schematic import schematic
 from poromech.plot.soils import isochrones, settlement_curve
@@ -116,5 +120,7 @@ __all__ = [
     "sweep_curves",
     "sweep_result",
     "isochrones",
+    "radial_history",
+    "radial_profiles",
     "settlement_curve",
 ]
