@@ -34,8 +34,9 @@ nodes = 16
 PROBLEMS = {
     "sphere": ('type = "sphere"\nload = "-300 Pa"',
                pm.SphereConsolidation(load=-300.0)),
-    "unconfined": ('type = "unconfined"\nload = { type = "ramp", end = "-50 Pa", duration = "0.1 s" }'
-                   '\nthickness = "0.2 mm"\nradius = "1.5 mm"',
+    "unconfined": ('type = "unconfined"\n'
+                   'load = { type = "ramp", end = "-50 Pa", duration = "0.1 s" }\n'
+                   'thickness = "0.2 mm"\nradius = "1.5 mm"',
                    pm.UnconfinedCompression(load=pm.Ramp(0.0, -50.0, 0.1), thickness=2e-4,
                                             radius=1.5e-3)),
     "swelling": ('type = "swelling"\ngeometry = "cylinder"\nbath_pressure = "150 Pa"',
