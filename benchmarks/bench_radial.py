@@ -9,7 +9,9 @@ phi0 = 0.5, outer/inner = 4), best of five, each method's largest difference fro
 other in r (of the outer radius) beside it. Cryer's sphere is timed at the defaults (32
 points, rtol 1e-8) at a load of 1e-5 M, its centre pressure against Cryer's series (the
 one of tests/problems/test_sphere.py), and at 0.3 M to rest (c t / b^2 = 40); an
-unconfined ramp-and-hold relaxation and a cavity injection transient at the defaults.
+unconfined ramp-and-hold relaxation, a creep and a cavity injection transient at the
+defaults. Then each transient by the collocation and by the finite volumes
+(``method="finite-volume"``) at equal accuracy, and the ratio of their times.
 """
 
 from __future__ import annotations
@@ -77,15 +79,66 @@ def sphere_rows() -> list[str]:
     ).flux
     fed = pm.CavityInjection(geometry=tube, flux=flux, outer="fixed")
     inject = _common.best_time(lambda: pm.solve(MODEL, fed, 20.0, [0.1, 1.0, 20.0]), repeat=3)
+    creep = pm.UnconfinedCompression(load=pm.RampHold(-0.05, 0.2), thickness=0.1)
+    crept = _common.best_time(lambda: pm.solve(MODEL, creep, 20.0, [0.2, 1.0, 20.0]), repeat=3)
     return [
         f"| Cryer's sphere, load 1e-5 M, to c t/b^2 = 0.5 | {seconds * 1e3:.0f} ms | | "
         f"{err:.1e} (centre pressure / load, against the series) | |",
         f"| Cryer's sphere, load 0.3 M, to rest (c t/b^2 = 40) | {big * 1e3:.0f} ms | | | |",
         f"| unconfined ramp-and-hold, 10% strain, to c t/b^2 = 20 | {relax * 1e3:.0f} ms | | | "
         "target 20 ms: not met |",
+        f"| unconfined creep, ramp to 0.05 M and hold, to c t/b^2 = 20 | {crept * 1e3:.0f} ms "
+        "| | | |",
         f"| cavity injection at a flux (tube, held outside), to steady | {inject * 1e3:.0f} ms "
         "| | | target 20 ms: not met |",
     ]
+
+
+#: The accuracy the two methods are timed at: the inner edge's pressure to this fraction of
+#: the stress scale, at every output, against a converged collocation (64 points, 1e-11).
+TARGET = 1e-4
+NODES = (8, 12, 16, 24, 32, 48)
+CELLS = (25, 50, 100, 200, 400, 800)
+
+
+def _cheapest(problem, t, reference, scale, method):
+    """(the resolution, its time, its error) of the first that meets TARGET."""
+    for n in NODES if method == "engine" else CELLS:
+        options = {"nodes": n} if method == "engine" else {"method": method, "cells": n}
+
+        def run(o=options):
+            return pm.solve(MODEL, problem, t[-1], t, rtol=1e-9, **o)
+
+        err = float(np.max(np.abs(run().centre_pressure - reference.centre_pressure))) / scale
+        if err < TARGET:
+            return n, _common.best_time(run, repeat=3), err
+    return None, float("nan"), err
+
+
+def method_rows() -> list[str]:
+    """Each transient by the collocation and by the finite volumes at equal accuracy."""
+    rod = pm.Cylinder(outer=1.0)
+    cases = {
+        "Cryer's sphere, load 0.3 M": (pm.SphereConsolidation(load=-0.3), 0.3),
+        "disc ramp-and-hold, 10%": (
+            pm.UnconfinedCompression(displacement=pm.RampHold(0.01, 0.2), thickness=0.1),
+            0.1,
+        ),
+        "disc creep, load 0.05 M": (pm.UnconfinedCompression(load=-0.05, thickness=0.1), 0.05),
+        "free rod drying, 0.3 M": (pm.FreeSwelling(geometry=rod, bath_pressure=-0.3), 0.3),
+    }
+    t = np.array([0.05, 0.3, 1.0])
+    out = []
+    for name, (problem, scale) in cases.items():
+        reference = pm.solve(MODEL, problem, t[-1], t, nodes=64, rtol=1e-11, atol=1e-13)
+        n, col, e1 = _cheapest(problem, t, reference, scale, "engine")
+        c, fv, e2 = _cheapest(problem, t, reference, scale, "finite-volume")
+        out.append(
+            f"| {name} | {n} points: {col * 1e3:.0f} ms ({e1:.0e}) | {c} cells: "
+            f"{fv * 1e3:.0f} ms ({e2:.0e}) | {fv / col:.1f}x |"
+        )
+        print(out[-1], flush=True)
+    return out
 
 
 def main() -> int:
@@ -98,7 +151,18 @@ def main() -> int:
         *steady_rows(),
         *sphere_rows(),
     ]
-    text = "\n".join([f"Measured on {_common.machine()}, one core.", "", *table])
+    methods = [
+        "",
+        f"The transients by the two methods at equal accuracy: each at the fewest points or "
+        f"cells (of {NODES} and {CELLS}) whose inner-edge pressure is within {TARGET:g} of the "
+        "stress scale of a converged collocation at every output (t = 0.05, 0.3, 1), rtol "
+        "1e-9, best of three:",
+        "",
+        "| run | collocation | finite volumes | ratio |",
+        "|---|---:|---:|---:|",
+        *method_rows(),
+    ]
+    text = "\n".join([f"Measured on {_common.machine()}, one core.", "", *table, *methods])
     print(text)
     if args.write:
         _common.write_between(text, START, END)
