@@ -58,6 +58,7 @@ from poromech.units import with_units
 
 if TYPE_CHECKING:
     from poromech.analysis.cyclic import dynamic_modulus
+    from poromech.analysis.disc_cycles import disc_modulus
     from poromech.analysis.indentation import (
         ConicalIndenter,
         FlatPunch,
@@ -82,6 +83,7 @@ if TYPE_CHECKING:
 #: linear model's series are not needed to solve, and importing them costs start-up time.
 _LAZY = {
     "dynamic_modulus": "poromech.analysis.cyclic",
+    "disc_modulus": "poromech.analysis.disc_cycles",
     "SphericalIndenter": "poromech.analysis.indentation",
     "ConicalIndenter": "poromech.analysis.indentation",
     "FlatPunch": "poromech.analysis.indentation",
@@ -220,6 +222,7 @@ __all__ = [
     "compare_models",
     "degree_of_consolidation",
     "dynamic_modulus",
+    "disc_modulus",
     "fit",
     "fit_population",
     "sample_posterior",

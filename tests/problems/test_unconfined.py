@@ -186,3 +186,33 @@ def test_a_load_past_what_the_disc_carries_is_refused_before_the_run():
     ramp = pm.UnconfinedCompression(load=pm.RampHold(2.0, 0.5), thickness=0.1)
     with pytest.raises(ValueError, match="load = 2 Pa lies past"):
         pm.solve(model, ramp, 1.0)
+
+
+def test_the_disc_s_dynamic_modulus_is_the_linear_theory_s_and_a_simulation_s():
+    """pm.disc_modulus: its closed form is the transform above at s = i omega (3 G at high
+    frequency, E drained at low), and a simulated dynamic test of the full problem (a sine
+    stroke of strain 1e-4, the first harmonic over the last period) measures it to 1e-6:
+    the first harmonic's correction is of the stroke's square."""
+    import mpmath
+
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    mat = model.material
+    G, nu, E = elastic_constants(mat)
+    omega = np.array([0.1, 1.0, 10.0])
+    closed = pm.disc_modulus(model, omega)
+    c = mat.k0 * mat.M / mat.mu
+    for w, value in zip(omega, closed.modulus, strict=True):
+        x = mat.L * mpmath.sqrt(1j * w / c)
+        i0, i1 = mpmath.besseli(0, x), mpmath.besseli(1, x)
+        exact = G * (2 + (mat.M * i0 - 4 * G * i1 / x) / (mat.M * i0 - 2 * G * i1 / x))
+        assert abs(value - complex(exact)) < 1e-12
+    ends = pm.disc_modulus(model, [1e-8, 1e8]).modulus
+    assert ends[0].real == pytest.approx(E, rel=1e-7)
+    assert ends[1].real == pytest.approx(3 * G, rel=1e-3)
+    assert np.all(closed.loss > 0) and np.all(np.diff(closed.storage) > 0)
+    simulated = pm.disc_modulus(model, omega, method="simulation")
+    np.testing.assert_allclose(simulated.modulus, closed.modulus, rtol=1e-6)
+    with pytest.raises(ValueError, match="amplitude must lie in"):
+        pm.disc_modulus(model, 1.0, amplitude=0.7)
+    with pytest.raises(ValueError, match="unknown method 'fft'"):
+        pm.disc_modulus(model, 1.0, method="fft")

@@ -57,6 +57,8 @@ NODES = 32
 #: The most evaluations of the rates before the run is stopped (a tolerance below the
 #: stresses' rounding makes the steps shrink without end).
 MAX_EVALUATIONS = 200_000
+#: The samples of an imposed history over the run that measure its size (the tolerances').
+SIZE_SAMPLES = 257
 #: The relative step of the Jacobian's differences.
 JACOBIAN_STEP = 1.5e-8
 #: The slowest rate's Jacobian: its steps JACOBIAN_STEP of this fraction of the body.
@@ -357,7 +359,10 @@ def _system(model, problem, nodes, t_end: float):
         system = _Radial(model, problem.sphere(model), n, problem.load)
         scale = abs(problem.load) / mat.M * system.B
     elif isinstance(problem, UnconfinedCompression):
-        values = [abs(problem.value(t)) for t in (0.0, *problem.breakpoints, t_end)]
+        # (the imposed quantity's size: at its corners and on a grid between, which a sine
+        # needs: it is 0 at whole periods)
+        grid = np.linspace(0.0, t_end, SIZE_SAMPLES)
+        values = [abs(problem.value(t)) for t in (*problem.breakpoints, *grid)]
         if problem.controlled == "displacement":
             strain = max(values) / problem.thickness
         else:  # (the drained strain's size under the load, |load|/E < 3 |load|/M)
