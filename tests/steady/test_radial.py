@@ -112,6 +112,24 @@ def test_injection_past_what_the_law_carries_has_no_steady_state():
             pm.steady_state(model, problem, method=method)
 
 
+@pytest.mark.parametrize("name", ["cylinder", "sphere"])
+def test_a_steady_state_never_has_a_porosity_outside_0_1(name):
+    """A tube or shell held outside and injected at 3 M compacts toward the outer surface
+    (the porosity there some 0.02): the collocation's Newton iteration once converged on
+    a root of the discrete equations with a porosity of -0.8, a state no material has.
+    Trials with closed pores are refused now, the steady state found is physical, and the
+    flux still rises with the pressure drop, toward the largest flux."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    states = [
+        pm.steady_state(model, pm.CavityInjection(geometry=GEOMETRIES[name], pressure_drop=dp,
+                                                  outer="fixed"))
+        for dp in (1.0, 3.0)
+    ]  # fmt: skip
+    assert all(np.all((s.phi > 0) & (s.phi < 1)) for s in states)
+    assert states[1].phi.min() < 0.05  # (strongly compacted)
+    assert states[1].flux > states[0].flux
+
+
 @pytest.mark.parametrize(
     ("make", "match"),
     [

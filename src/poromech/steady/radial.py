@@ -83,15 +83,26 @@ class _Scaled:
         return s[0], s[1]
 
     def permeability(self, J):
-        """k / k0 at the volume ratio J (Eq. 27's porosity)."""
+        """k / k0 at the volume ratio J (Eq. 27's porosity); NaN where the porosity leaves
+        (0, 1) (pores closed: a trial of the iterations, never a steady state)."""
         mat = self.material
         phi = 1.0 - (1.0 - mat.phi0) / J
-        return self.model.permeability.k(phi, mat) / mat.k0, phi
+        inside = (phi > 0.0) & (phi < 1.0)
+        with np.errstate(all="ignore"):
+            k = np.where(inside, self.model.permeability.k(np.where(inside, phi, mat.phi0),
+                                                           mat), np.nan)  # fmt: skip
+        return k / mat.k0, phi
 
     def fields(self, R, r, lam_r, c, p, method: str, problem) -> RadialSteadyState:
         lam_t = r / R
         J = lam_r * lam_t**self.a
         k, phi = self.permeability(J)
+        bad = ~((phi > 0.0) & (phi < 1.0))
+        if np.any(bad):  # (a root of the discrete equations that no material has)
+            i = int(np.flatnonzero(bad)[0])
+            where = R[i] * self.geometry.outer
+            raise _failure(problem, f"the porosity {phi[i]:.3g} at R = {where:.4g} m leaves "
+                           "(0, 1) on the way")  # fmt: skip
         s_r, s_t = self.stresses(lam_r, lam_t)
         M, B = self.material.M, self.geometry.outer
         mat = self.material
