@@ -175,7 +175,7 @@ def solve(
         fv = canonical(method) == FINITE_VOLUME
         if fv:  # (the second method: finite volumes of the radius, which take cells)
             refused = {**refused, "method": None, "cells": None, "nodes": nodes}
-        _refuse(refused, f"a {type(problem).__name__}",
+        _refuse(refused, _a(type(problem).__name__),
                 "of the radius (poromech.engine.radial; or method='finite-volume' with cells)"
                 if not fv else "(poromech.finite_volume.radial)")  # fmt: skip
         return _solve_radial(model, problem, t_end, t_eval, nodes=nodes, rtol=rtol, atol=atol,
@@ -226,6 +226,11 @@ FILLING_RTOL, FILLING_ATOL = 1e-8, 1e-10
 RADIAL_RTOL, RADIAL_ATOL = 1e-8, 1e-10
 
 
+def _a(name: str) -> str:
+    """``name`` with its indefinite article."""
+    return f"{'an' if name[0] in 'AEIOU' else 'a'} {name}"
+
+
 def _refuse(refused: dict, what: str, where: str) -> None:
     """A ValueError naming the options given that a problem's own discretisation does not
     take (its collocation takes nodes, rtol and atol, ``method="engine"`` allowed; a radial
@@ -266,7 +271,7 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol, cells=Fal
     check_model(model)
     if not model.exact:
         raise ValueError(
-            f"model {model.name!r} has linear kinematics: a {name} in time takes a model with "
+            f"model {model.name!r} has linear kinematics: {_a(name)} in time takes a model with "
             "exact kinematics"
         )
     # (a ValueError naming a load past what the law carries at rest, before the run)

@@ -148,3 +148,23 @@ def test_bad_swelling_is_refused_naming_the_parameter():
         pm.solve(MODEL, pm.FreeSwelling(geometry=SPHERE, bath_pressure=0.5), 1.0)
     with pytest.raises(ValueError, match=r"bath_pressure = 2 Pa lies past .* plane-strain"):
         pm.solve(MODEL, pm.FreeSwelling(geometry=ROD, bath_pressure=2.0, axial="fixed"), 1.0)
+
+
+def test_what_is_not_a_number_is_named_not_a_type_error():
+    """Found probing as a hostile user: None or a list where a number goes came back as a
+    TypeError from float(); each is now a ValueError naming the parameter, and a disc's
+    measurement refuses a run of another body."""
+    tube = pm.Cylinder(inner=0.2, outer=1.0)
+    for make, match in (
+        (lambda: pm.FreeSwelling(geometry=SPHERE, bath_pressure=None), "bath_pressure must"),
+        (lambda: pm.SphereConsolidation(load=None), "load must be a finite"),
+        (lambda: pm.UnconfinedCompression(load=-1.0, thickness=None), "thickness must be"),
+        (lambda: pm.UnconfinedCompression(load=[1, 2], thickness=0.1), r"load must .* \[1, 2\]"),
+        (lambda: pm.CavityInjection(geometry=tube, flux=[1]), r"flux must be finite, got \[1\]"),
+    ):
+        with pytest.raises(ValueError, match=match):
+            make()
+    sphere = pm.solve(MODEL, pm.SphereConsolidation(load=-0.1), 0.1, [0.1], nodes=8)
+    disc = pm.UnconfinedCompression(load=-0.05, thickness=0.1)
+    with pytest.raises(ValueError, match="the run is of a sphere .* not of this disc"):
+        disc.measured(sphere, "delta")

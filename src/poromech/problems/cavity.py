@@ -37,6 +37,15 @@ __all__ = ["OUTER_CONDITIONS", "CavityInjection", "SphereConsolidation", "Unconf
 OUTER_CONDITIONS = ("free", "fixed")
 
 
+def si(name: str, value, unit: str) -> float:
+    """``value`` in SI units as a float; NaN for what is not a number (None, a list), which
+    the caller's own check then names."""
+    try:
+        return float(units.to_si(name, value, unit))
+    except TypeError:
+        return math.nan
+
+
 @dataclass(frozen=True, kw_only=True)
 class CavityInjection:
     """Fluid injected from the cavity of a hollow cylinder or sphere, drained outside.
@@ -78,9 +87,9 @@ class CavityInjection:
             value = getattr(self, name)
             if value is None:
                 continue
-            value = float(units.to_si(name, value, unit))
+            given, value = value, si(name, value, unit)
             if not math.isfinite(value):
-                raise ValueError(f"{name} must be finite, got {value!r}")
+                raise ValueError(f"{name} must be finite, got {given!r}")
             object.__setattr__(self, name, value)
         if self.outer not in OUTER_CONDITIONS:
             raise ValueError(
@@ -125,7 +134,7 @@ class SphereConsolidation:
     radius: float | None = None
 
     def __post_init__(self):
-        load = float(units.to_si("load", self.load, "Pa"))
+        load = si("load", self.load, "Pa")
         if not math.isfinite(load) or load == 0.0:
             raise ValueError(f"load must be a finite, nonzero stress [Pa], got {self.load!r}")
         object.__setattr__(self, "load", load)
@@ -184,7 +193,7 @@ class UnconfinedCompression:
     name: ClassVar[str] = "unconfined compression"
 
     def __post_init__(self):
-        h = float(units.to_si("thickness", self.thickness, "m"))
+        h = si("thickness", self.thickness, "m")
         if not (math.isfinite(h) and h > 0.0):
             raise ValueError(f"thickness must be a positive length [m], got {self.thickness!r}")
         object.__setattr__(self, "thickness", h)
@@ -216,7 +225,7 @@ class UnconfinedCompression:
                     "number for a step)"
                 )
             return values
-        d = float(units.to_si(name, d, unit))
+        d = si(name, d, unit)
         if not math.isfinite(d) or d == 0.0:
             raise ValueError(f"{name} must be finite and nonzero, got {getattr(self, name)!r}")
         object.__setattr__(self, name, d)
@@ -258,8 +267,18 @@ class UnconfinedCompression:
     def measured(self, solution, observed: str):
         """What a test measures from a run of it: the platens' displacement ``"delta"`` [m],
         h (1 - lambda_z), or their force over the reference section ``"load"`` [Pa] (the
-        sign of :attr:`load`)."""
+        sign of :attr:`load`). A run of another body (not a solid cylinder, or of another
+        radius) is refused."""
         import numpy as np
+
+        body = solution.geometry
+        if not (isinstance(body, Cylinder) and body.inner == 0.0) or (
+            self.radius is not None and not math.isclose(body.outer, self.radius, rel_tol=1e-12)
+        ):
+            raise ValueError(
+                f"the run is of a {body.name} of radius {body.outer:g} m, not of this disc"
+                f"{'' if self.radius is None else f' (radius {self.radius:g} m)'}"
+            )
 
         if observed == "delta":
             return self.thickness * (1.0 - np.asarray(solution.lambda_z))

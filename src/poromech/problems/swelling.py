@@ -24,7 +24,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from poromech import units
+from poromech.problems.cavity import si
 from poromech.problems.geometry import Cylinder, Radial, Sphere
 
 __all__ = ["AXIAL_CONDITIONS", "FreeSwelling"]
@@ -68,7 +68,7 @@ class FreeSwelling:
                 f"free swelling takes a solid {self.geometry.name} (inner = 0; got inner = "
                 f"{self.geometry.inner:g} m)"
             )
-        value = float(units.to_si("bath_pressure", self.bath_pressure, "Pa"))
+        value = si("bath_pressure", self.bath_pressure, "Pa")
         if not math.isfinite(value) or value == 0.0:
             raise ValueError(
                 f"bath_pressure must be a finite, nonzero stress [Pa], got {self.bath_pressure!r}"
