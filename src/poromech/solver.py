@@ -222,8 +222,9 @@ def solve(
 #: A Filling's default time tolerances: relative, and absolute in units of W L.
 FILLING_RTOL, FILLING_ATOL = 1e-8, 1e-10
 #: A radial body's: relative, and absolute in units of the displacements' size (|load| B/M,
-#: or the linear pressure drop's B/M).
-RADIAL_RTOL, RADIAL_ATOL = 1e-8, 1e-10
+#: or the linear pressure drop's B/M); with only rtol given, atol is RADIAL_ATOL_RATIO of it
+#: (a loose rtol with the default atol spent its steps on digits it did not ask for).
+RADIAL_RTOL, RADIAL_ATOL, RADIAL_ATOL_RATIO = 1e-8, 1e-10, 1e-2
 
 
 def _a(name: str) -> str:
@@ -289,8 +290,10 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol, cells=Fal
         corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
         for load in {problem.value(t) for t in corners} - {0.0}:
             rest.disc_rest(model, load=load)
+    if atol is None:
+        atol = RADIAL_ATOL if rtol is None else RADIAL_ATOL_RATIO * _validate.positive("rtol", rtol)
     rtol = RADIAL_RTOL if rtol is None else _validate.positive("rtol", rtol)
-    atol = RADIAL_ATOL if atol is None else _validate.positive("atol", atol)
+    atol = _validate.positive("atol", atol)
     if cells is not False:  # (the finite volumes, the second method)
         from poromech.finite_volume.radial import run_radial_fv
 

@@ -81,3 +81,30 @@ def test_bad_unconfined_tests_are_refused_naming_what():
     # a disc's measured displacement and load are its platens': h (1 - lambda_z), F / (pi b^2)
     np.testing.assert_allclose(DISC.measured(run, "delta"), 0.005, rtol=1e-12)
     np.testing.assert_allclose(DISC.measured(run, "load"), run.force / np.pi, rtol=1e-15)
+
+
+def test_a_disc_s_force_in_a_csv_file_its_prediction_and_its_posterior(tmp_path):
+    """The rest of the fitting machinery takes discs too (found probing: the prediction
+    refused a disc's problem, and the posterior asked the slab's batched engine for it): a
+    CSV file's force [mN] is read as the load over the section with area = pi b^2; a fit's
+    prediction of a creep carries a band; a short posterior chain runs, one run per
+    walker, and stays near the truth."""
+    truth = disc_model(**TRUTH)
+    t = np.geomspace(0.01, 1.5, 10)
+    run = pm.solve(truth, DISC, t[-1], t, nodes=12, rtol=1e-7)
+    path = tmp_path / "disc.csv"
+    rows = [f"{float(ti)!r},{float(Fi) * 1e3!r}\n" for ti, Fi in zip(t, run.force, strict=True)]
+    path.write_text("time (s),force [mN]\n" + "".join(rows))
+    test = pm.Experiment.from_csv(path, DISC, area=np.pi * 1.0**2, sigma=1e-4)
+    np.testing.assert_allclose(test.data, DISC.measured(run, "load"), rtol=1e-12)
+    solver = {"nodes": 12, "rtol": 1e-6}
+    fit = pm.fit(disc_model(1.0, 0.25, 0.9), test, free=["k0"], solver=solver)
+    assert fit.params["k0"] == pytest.approx(1.0, rel=1e-3)
+    creep = pm.UnconfinedCompression(load=-0.05, thickness=0.1)
+    prediction = fit.predict(creep, np.array([0.1, 1.0]), observed="delta")
+    assert np.all(prediction.lower < prediction.value) and np.all(
+        prediction.value < prediction.upper
+    )
+    post = pm.sample_posterior(fit.model, test, ["k0"], walkers=4, steps=20, seed=1,
+                               solver={"nodes": 8, "rtol": 1e-4})  # fmt: skip
+    assert np.all(np.abs(np.asarray(post.chain)[-1] / 1.0 - 1.0) < 0.05)

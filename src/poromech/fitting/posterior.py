@@ -487,11 +487,13 @@ class _LogPosterior:
 
     def _responses(self, e, models) -> np.ndarray:
         """(walkers, points): the response of each model to the experiment (NaN where a run
-        failed); one solve_batch for a transient test."""
+        failed); one solve_batch for a transient test of the slab (a radial body's, which the
+        batched engine does not take, one run per walker)."""
         from poromech.batch import solve_batch
+        from poromech.problems import RADIAL_PROBLEMS
 
         self.solves += len(models)
-        if e.t is None:  # a steady test: the exact steady states
+        if e.t is None or isinstance(e.problem, RADIAL_PROBLEMS):  # (a steady test: exact)
             return np.array([evaluate(m, e, self.options).values for m in models])
         options = run_options(e.problem, self.options)
         batch = solve_batch(models, e.problem, float(e.t[-1]), e.t, client=self.client, **options)

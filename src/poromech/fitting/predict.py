@@ -25,6 +25,7 @@ from poromech.fitting.experiment import (
 from poromech.fitting.forward import evaluate, jacobian
 from poromech.fitting.statistics import LEVEL, quantile
 from poromech.problems import Consolidation, FluidDriven
+from poromech.problems.cavity import UnconfinedCompression
 from poromech.problems.protocols import Protocol
 
 __all__ = ["Prediction", "predict"]
@@ -106,7 +107,7 @@ def predict(result, test, t=None, *, observed: str | None = None, level: float =
     """
     if isinstance(test, Experiment):
         problem, t, observed = test.problem, test.t, observed or test.observed
-    elif isinstance(test, Consolidation | FluidDriven | Protocol):
+    elif isinstance(test, Consolidation | FluidDriven | Protocol | UnconfinedCompression):
         problem = test
     else:
         raise ValueError(f"test must be an Experiment or a problem, got {test!r}")
