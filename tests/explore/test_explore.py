@@ -16,7 +16,7 @@ from poromech.explore import controls as ctl
 from poromech.explore import scripts, views
 from poromech.models import MODELS, model
 from poromech.plot.style import PALETTES
-from poromech.problems import Consolidation, FluidDriven
+from poromech.problems import Consolidation, FluidDriven, SphereConsolidation, UnconfinedCompression
 from poromech.problems.histories import RampHold
 from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.solver import SolverError, solve
@@ -550,3 +550,35 @@ def test_a_served_page_shows_only_its_latest_request():
     page._arrive(latest)
     assert page.outcome is latest
     np.testing.assert_array_equal(page.frames_data.data["delta"], latest.solution.delta)
+
+
+# --- the radial bodies -----------------------------------------------------------------------
+
+
+def test_a_disc_and_a_sphere_are_solved_and_drawn_along_their_radius(page):
+    """The disc's and the sphere's loadings: their problems, their frames along the radius
+    (the drained surface the edge drawn, the platens' strain and force or the shrinkage and
+    the surface's stress the series), and the page's labels for each."""
+    disc = ctl.Controls(loading="disc", level=0.1, timescale=0.2)
+    s = ctl.setup(disc)
+    assert s.problem == UnconfinedCompression(displacement=RampHold(0.1, 0.2), thickness=1.0)
+    run = ctl.outcome(disc)
+    assert run.ok and run.describe().startswith(f"solved by the engine ({ctl.RADIAL_NODES + 1} ")
+    f = views.frames(run.solution)
+    assert f.body == "disc" and f.X[0, 0] == 0.0 and f.X[0, -1] == 1.0
+    np.testing.assert_allclose(f.delta[-1], 0.1, rtol=1e-12)  # (held at the level)
+    np.testing.assert_allclose(f.load, run.solution.force / np.pi, rtol=1e-12)
+    data = views.columns(f)
+    np.testing.assert_array_equal(data["edge"], run.solution.radius)  # (b = L = 1)
+    assert "F/(πb²M)" in data["readout"][-1] and "φ_f at the surface" in data["readout"][-1]
+    page.loading.value = "sphere"
+    page.refresh()
+    assert page.outcome.ok and page.outcome.controls.loading == "sphere"
+    assert isinstance(ctl.setup(page.outcome.controls).problem, SphereConsolidation)
+    assert page.delta_fig.yaxis.axis_label == "shrinkage 1 − r_B/b"
+    assert page.profile_figs["sigma"].xaxis.axis_label == "reference radius R/b"
+    assert page.sample_fig.title.text.startswith("the sphere along its radius")
+    assert page.drainage.disabled and not page.timescale.visible
+    page.loading.value = "creep"
+    page.refresh()
+    assert page.delta_fig.yaxis.axis_label == views.AXES["delta"]

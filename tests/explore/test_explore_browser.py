@@ -197,3 +197,23 @@ def test_the_benchmark_measures_in_this_browser(chromium):
     assert text.startswith("## Explorer")
     for row in ("first plot, from the start of the command", "time slider, one step"):
         assert f"| {row} |" in text
+
+
+def test_a_sphere_is_solved_and_drawn_in_the_browser(view):
+    """The sphere's loading in a real browser: its run arrives, the readout tells its
+    shrinkage, and the sample (its strips along the radius) ends at its drained surface."""
+    page = view.page
+    before = page.evaluate(READOUT)
+    select(page, "loading").select_option(label=ctl.LOADINGS["sphere"].label)
+    page.wait_for_function(f"() => ({READOUT})().includes('1 − r_B/b')")
+    assert changed(page, before) != before
+    run = ctl.outcome(ctl.Controls(loading="sphere"))
+    assert run.ok
+    # (the server's run and this one: the same adaptive steps up to rounding, which the
+    # radial collocation's matrix products may order otherwise: equal to the tolerance)
+    shrink = page.evaluate(DATA, "delta")
+    assert shrink[-1] == pytest.approx(1.0 - float(run.solution.radius[-1]), rel=ctl.RTOL)
+    right = page.evaluate(SOURCE, ["cells", "right"])
+    assert right[-1] == pytest.approx(float(run.solution.radius[-1]), rel=ctl.RTOL)
+    title = page.evaluate("() => Bokeh.documents[0].get_model_by_name('sample_plot').title.text")
+    assert title.startswith("the sphere along its radius")

@@ -11,7 +11,7 @@ from .output import PROG, error_line, wrap
 
 _EXPLORE_DESCRIPTION = f"""\
 Serve a web page to explore the models: pick a model, the relaxed porosity
-phi0, a loading (creep, relaxation, fluid-driven or cyclic), its level and the
+phi0, a loading (creep, relaxation, fluid-driven or cyclic; a disc or a sphere), its level and the
 drainage, and watch delta(t), the load, the porosity, stress and pressure
 profiles and the deforming sample, with a time slider and a play button. Every
 change runs the solver (coarse: the engine for constant loads, the moving grid

@@ -1,7 +1,8 @@
 """``poromech explore``: a local web app to try the models, loadings and drainages.
 
-Pick a model, phi0, a loading (creep, relaxation, fluid-driven, cyclic), its
-level and the drainage; the page runs :func:`poromech.solve` on every change
+Pick a model, phi0, a loading (creep, relaxation, fluid-driven, cyclic; a disc between
+platens or a sphere, drawn along its radius), its level and the drainage; the page runs
+:func:`poromech.solve` on every change
 (coarse and cached, off the server's event loop, the latest change winning)
 and shows delta(t), the load, the porosity, stress and pressure profiles with
 a time slider and a play button, and the deforming sample. A setting the library refuses, or a run

@@ -63,6 +63,16 @@ SERIES_COLUMNS = ("t", "delta", "load", "edge", "readout")
 #: One row of n points per output time, sent flat (n = their length over the times').
 PROFILE_COLUMNS = ("X", "phi", "sigma", "p", "left", "right")
 
+#: The sample's title for each body (:attr:`~poromech.explore.controls.Loading.body`).
+SAMPLE_TITLES = {
+    "slab": "the sample: porosity (colour), material lines (white), free edge x = δ (orange), "
+    "wall x = L (dashed: permeable, solid: sealed)",
+    "disc": "the disc along its radius, centre at 0: porosity (colour), material lines "
+    "(white), drained side r = r_B (orange), its reference radius b (black)",
+    "sphere": "the sphere along its radius, centre at 0: porosity (colour), material lines "
+    "(white), drained surface r = r_B (orange), its reference radius b (black)",
+}
+
 _ERROR_STYLE = {
     "color": "#8b0000",
     "background-color": "#fff0f0",
@@ -295,10 +305,7 @@ class Explorer:
             y_range=(-0.25, 1.25),
             width=3 * PLOT_WIDTH,
         )
-        sample.title.text = (
-            "the sample: porosity (colour), material lines (white), free edge x = δ (orange), "
-            "wall x = L (dashed: permeable, solid: sealed)"
-        )
+        sample.title.text = SAMPLE_TITLES["slab"]
         sample.yaxis.visible = False
         sample.ygrid.visible = False
         sample.quad(
@@ -455,7 +462,14 @@ class Explorer:
         self.outcome = result
         spec = ctl.LOADINGS[result.controls.loading]
         self.title.text = f"{result.controls.describe()}: {result.describe()}"
-        self.load_fig.yaxis.axis_label = views.AXES[spec.series]
+        body = spec.body
+        self.load_fig.yaxis.axis_label = views.axis(spec.series, body)
+        self.delta_fig.yaxis.axis_label = views.axis("delta", body)
+        for key, fig in self.profile_figs.items():
+            fig.xaxis.axis_label = views.axis("X", body)
+            fig.yaxis.axis_label = views.axis(key, body)
+        self.sample_fig.xaxis.axis_label = views.axis("x", body)
+        self.sample_fig.title.text = SAMPLE_TITLES[body]
         sealed = spec.drained and result.controls.drainage == "piston"
         self.wall.glyph.line_dash = "solid" if sealed else "dashed"
         if result.ok:
@@ -493,7 +507,9 @@ class Explorer:
         self.edge.line_color = _hex(colors.edge)
         if self.outcome is None or self.outcome.solution is None:
             return
-        color = _hex(model_style(self.outcome.solution.model, self.palette)["color"])
+        solved = self.outcome.solution  # (a radial body's run does not carry its model)
+        the_model = getattr(solved, "model", None) or ctl.setup(self.outcome.controls).model
+        color = _hex(model_style(the_model, self.palette)["color"])
         for line in self.lines:
             line.glyph.line_color = color
 

@@ -18,7 +18,15 @@ The four loadings (:data:`LOADINGS`):
   then held (the load is the reaction);
 - fluid-driven: a pressure drop Delta p*/M = level across the sample;
 - cyclic: the load steps to half the level, then oscillates between 0 and the
-  level with the given period (a :class:`~poromech.Protocol`).
+  level with the given period (a :class:`~poromech.Protocol`);
+- disc: a disc of radius L between frictionless platens, the platens pushed to
+  delta/h = level over the ramp time, then held (:class:`~poromech.UnconfinedCompression`,
+  the load its platens' force over the section);
+- sphere: a solid sphere of radius L under a step of the total radial stress at its
+  drained surface (:class:`~poromech.SphereConsolidation`, Cryer's problem).
+
+The radial bodies run on their own collocation of the radius (:data:`RADIAL_NODES`
+intervals), their finite volumes where it fails, and are drawn along their radius.
 """
 
 from __future__ import annotations
@@ -32,7 +40,13 @@ import numpy as np
 
 from poromech.material import Material
 from poromech.models import MODELS, Model
-from poromech.problems import DRAINAGES, Consolidation, FluidDriven
+from poromech.problems import (
+    DRAINAGES,
+    Consolidation,
+    FluidDriven,
+    SphereConsolidation,
+    UnconfinedCompression,
+)
 from poromech.problems.histories import RampHold
 from poromech.problems.protocols import Oscillate, Protocol, Step
 from poromech.results import Solution
@@ -113,6 +127,9 @@ class Loading:
         The Solution series the "load" view draws.
     spacing : {"log", "linear"}
         Output times log-spaced (a step load: layers grow as sqrt t) or equally spaced.
+    body : {"slab", "disc", "sphere"}
+        The sample: the paper's confined slab, or a radial body (a disc between
+        frictionless platens, a solid sphere), drawn along its radius.
     """
 
     label: str
@@ -121,6 +138,7 @@ class Loading:
     drained: bool
     series: Literal["load", "pressure_drop"]
     spacing: Literal["log", "linear"]
+    body: Literal["slab", "disc", "sphere"] = "slab"
 
 
 #: The loadings by name, in the order of the page.
@@ -157,7 +175,27 @@ LOADINGS = {
         "load",
         "linear",
     ),
+    "disc": Loading(
+        "unconfined disc (ramp and hold)",
+        Slider("platen displacement δ/h (positive: compression)", 0.0, 0.4, 0.01, 0.1),
+        Slider("ramp time t₀/T_pe", 0.01, 2.0, 0.01, 0.2),
+        False,
+        "load",
+        "linear",
+        "disc",
+    ),
+    "sphere": Loading(
+        "sphere (Cryer: step load)",
+        Slider("surface stress σ*/M (negative: compression)", -1.0, 0.15, 0.01, -0.3),
+        None,
+        False,
+        "load",
+        "log",
+        "sphere",
+    ),
 }
+#: The Chebyshev intervals of a radial body's runs (its own collocation, coarse).
+RADIAL_NODES = 12
 
 #: The phi0 slider.
 PHI0 = Slider("relaxed porosity φ_f,0", 0.05, 0.95, 0.05, 0.5)
@@ -239,7 +277,7 @@ class Setup:
     """What :func:`poromech.solve` is asked: the model, the problem, t_end and the output times."""
 
     model: Model
-    problem: Consolidation | FluidDriven | Protocol
+    problem: Consolidation | FluidDriven | Protocol | UnconfinedCompression | SphereConsolidation
     t_end: float
     t_eval: np.ndarray = field(compare=False)
 
@@ -262,6 +300,10 @@ def setup(controls: Controls) -> Setup:
         problem = Consolidation(displacement=RampHold(c.level, c.timescale), drainage=c.drainage)
     elif c.loading == "fluid-driven":
         problem = FluidDriven(pressure_drop=c.level)
+    elif c.loading == "disc":  # (of thickness L: delta/h is the level)
+        problem = UnconfinedCompression(displacement=RampHold(c.level, c.timescale), thickness=1.0)
+    elif c.loading == "sphere":
+        problem = SphereConsolidation(load=c.level)
     else:  # cyclic: half the level, then between 0 and the level
         half = 0.5 * c.level
         omega = 2.0 * math.pi / c.timescale
@@ -314,13 +356,16 @@ class Outcome:
         if self.message:  # a failed integration: the part until then
             return f"failed on {how} after {self.seconds:.2f} s, at t = {self.solution.t[-1]:.4g} s"
         if self.solution is not None and self.solution.t.size:
-            points = self.solution.x.shape[-1]
+            radial = hasattr(self.solution, "geometry")
+            points = self.solution.R.size if radial else self.solution.x.shape[-1]
             how += f" ({points} points)" if self.method == ENGINE else f" ({CELLS} cells)"
         return f"solved by {how} in {self.seconds:.2f} s"
 
 
 def _solve(s: Setup, method: str) -> Solution:
     options = {"cells": CELLS} if method == GRID else {}
+    if isinstance(s.problem, UnconfinedCompression | SphereConsolidation) and method != GRID:
+        options = {"nodes": RADIAL_NODES}
     return solve(s.model, s.problem, s.t_end, s.t_eval, rtol=RTOL, method=method, **options)
 
 

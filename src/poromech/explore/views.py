@@ -15,7 +15,10 @@ import numpy as np
 
 from poromech.results import Solution
 
-__all__ = ["AXES", "MATERIAL_LINES", "Frames", "columns", "frames", "profile", "readout", "sample"]
+__all__ = [
+    "AXES", "MATERIAL_LINES", "RADIAL_AXES", "Frames", "axis", "columns", "frames", "profile",
+    "readout", "sample",
+]  # fmt: skip
 
 #: Material lines drawn in the sample, equally spaced in X.
 MATERIAL_LINES = 21
@@ -32,6 +35,21 @@ AXES = {
     "sigma": "effective stress σ′_xx/M",
     "p": "pressure p/M",
 }
+#: A radial body's labels where they differ: (disc, sphere).
+RADIAL_AXES = {
+    "delta": ("platen displacement δ/h", "shrinkage 1 − r_B/b"),
+    "load": ("platen force over the section F/(πb²M)", "surface stress σ*/M"),
+    "X": ("reference radius R/b", "reference radius R/b"),
+    "x": ("radius r/b", "radius r/b"),
+    "sigma": ("radial effective stress σ′_r/M", "radial effective stress σ′_r/M"),
+}
+
+
+def axis(name: str, body: str = "slab") -> str:
+    """The label of a view's axis for a body ("slab", "disc" or "sphere")."""
+    if body == "slab" or name not in RADIAL_AXES:
+        return AXES[name]
+    return RADIAL_AXES[name][0 if body == "disc" else 1]
 
 
 @dataclass(frozen=True)
@@ -39,7 +57,11 @@ class Frames:
     """A run in the paper's groups: series of shape (nt,), profiles (nt, n).
 
     ``load`` is the series the loading is told by (``series``: the effective
-    stress at the piston, or the pressure drop), over M.
+    stress at the piston, or the pressure drop), over M. A radial body's (``body``
+    "disc" or "sphere") are along its radius from the centre: X = R/b, x = r/b, sigma
+    the radial effective stress; delta the platens' strain 1 - lambda_z (a disc) or the
+    shrinkage 1 - r_B/b (a sphere), load the platens' force over the section (a disc)
+    or the surface's stress (a sphere), over M.
     """
 
     tau: np.ndarray
@@ -51,6 +73,7 @@ class Frames:
     phi: np.ndarray
     sigma: np.ndarray
     p: np.ndarray
+    body: str = "slab"
 
     @property
     def size(self) -> int:
@@ -71,6 +94,8 @@ def frames(solution: Solution, series: str = "load") -> Frames:
     series : {"load", "pressure_drop"}
         The series drawn as the loading.
     """
+    if hasattr(solution, "geometry"):  # a radial body's RadialSolution
+        return _radial_frames(solution)
     mat = solution.model.material
 
     def arr(name, scale=1.0):
@@ -86,6 +111,31 @@ def frames(solution: Solution, series: str = "load") -> Frames:
         phi=arr("phi"),
         sigma=arr("sigma_xx", mat.M),
         p=arr("p", mat.M),
+    )
+
+
+def _radial_frames(solution) -> Frames:
+    """A radial body's frames: lengths over its radius b; times and stresses as they are,
+    the explorer's material being the paper's groups (M = L = k0 = mu = 1)."""
+    b, M = float(solution.geometry.outer), 1.0
+    disc = solution.geometry.metric == 1
+    r_B = np.asarray(solution.radius, dtype=float)
+    return Frames(
+        tau=np.asarray(solution.t, dtype=float),
+        delta=1.0 - np.asarray(solution.lambda_z) if disc else 1.0 - r_B / b,
+        load=(
+            np.asarray(solution.force) / (np.pi * b**2)
+            if disc
+            else np.asarray(solution.sigma_r[:, -1])
+        )
+        / M,  # fmt: skip
+        series="load",
+        X=np.asarray(solution.R / b)[None, :].repeat(solution.t.size, axis=0),
+        x=np.asarray(solution.r) / b,
+        phi=np.asarray(solution.phi, dtype=float),
+        sigma=np.asarray(solution.sigma_r) / M,
+        p=np.asarray(solution.p) / M,
+        body="disc" if disc else "sphere",
     )
 
 
@@ -120,6 +170,12 @@ def sample(f: Frames, k: int, lines: int = MATERIAL_LINES) -> tuple[dict, dict]:
 def readout(f: Frames, k: int) -> str:
     """One line of the values at output time k."""
     k = f.clip(k)
+    if f.body != "slab":
+        strain, load = ("δ/h", "F/(πb²M)") if f.body == "disc" else ("1 − r_B/b", "σ*/M")
+        return (
+            f"t/T_pe = {f.tau[k]:.4g} · {strain} = {f.delta[k]:.4f} · {load} = {f.load[k]:.4f}"
+            f" · φ_f at the surface = {f.phi[k][-1]:.4f} · at the centre = {f.phi[k][0]:.4f}"
+        )
     name = "σ′/M" if f.series == "load" else "Δp/M"
     return (
         f"t/T_pe = {f.tau[k]:.4g} · δ/L = {f.delta[k]:.4f} · {name} = {f.load[k]:.4f}"
@@ -142,7 +198,7 @@ def columns(f: Frames) -> dict:
         "t": f.tau,
         "delta": f.delta,
         "load": f.load,
-        "edge": f.x[:, 0].copy(),
+        "edge": (f.x[:, 0] if f.body == "slab" else f.x[:, -1]).copy(),
         "readout": [readout(f, k) for k in range(f.size)],
         "X": f.X,
         "phi": f.phi,

@@ -313,4 +313,4 @@ def _solution(body, rows, message: str, success: bool) -> RadialSolution:
         R = np.concatenate([[body.Rf[0]], body.Rc, [body.Rf[-1]]])
         geometry = body.geometry
 
-    return RadialSolution.of(_Points, rows, message, success)
+    return RadialSolution.of(_Points, rows, message, success, "finite-volume")

@@ -126,6 +126,9 @@ class RadialSolution:
     geometry : Sphere or Cylinder
     message : str
     success : bool
+    method : str
+        ``"engine"`` (the collocation of :mod:`poromech.engine.radial`) or
+        ``"finite-volume"`` (:mod:`poromech.finite_volume.radial`).
     """
 
     t: np.ndarray
@@ -146,6 +149,7 @@ class RadialSolution:
     geometry: object
     message: str
     success: bool
+    method: str = "engine"
 
     NAMES = (
         "u", "r", "lambda_r", "lambda_theta", "J", "phi", "sigma_r", "sigma_theta", "sigma_z",
@@ -157,7 +161,9 @@ class RadialSolution:
             object.__setattr__(self, name, _frozen_array(getattr(self, name)))
 
     @classmethod
-    def of(cls, system, rows: list, message: str, success: bool) -> RadialSolution:
+    def of(
+        cls, system, rows: list, message: str, success: bool, method: str = "engine"
+    ) -> RadialSolution:
         """The solution of a run's recorded rows (each a dict of the fields at one time)."""
         n = np.asarray(system.R).size
         fields = {
@@ -170,7 +176,7 @@ class RadialSolution:
             for name in ("outflow", "force", "lambda_z")
         }
         return cls(t=t, R=np.asarray(system.R), geometry=system.geometry, message=message,
-                   success=success, **series, **fields)  # fmt: skip
+                   success=success, method=method, **series, **fields)  # fmt: skip
 
     def to_xarray(self):
         """The solution as an xarray Dataset: dimensions ``t`` and ``R`` (the reference
@@ -188,7 +194,8 @@ class RadialSolution:
             coords={"t": ("t", np.asarray(self.t), {"units": "s"}),
                     "R": ("R", np.asarray(self.R), {"units": "m"})},
             attrs={"geometry": geometry.name, "inner": geometry.inner, "outer": geometry.outer,
-                   "message": self.message, "success": int(self.success)},
+                   "message": self.message, "success": int(self.success),
+                   "method": self.method},
         )  # fmt: skip
 
     def to_netcdf(self, path) -> None:
