@@ -11,7 +11,7 @@ not run (imposed displacements, protocols) or where it fails. Everything is in t
 paper's dimensionless groups: the default material (M = L = k0 = mu = 1) with
 the chosen phi0, so times are t/T_pe, lengths x/L and stresses over M.
 
-The four loadings (:data:`LOADINGS`):
+The loadings (:data:`LOADINGS`):
 
 - creep: the effective stress sigma'*/M steps to the level at t = 0+ and is held;
 - relaxation: the free edge is pushed to delta/L = level over the ramp time,
