@@ -124,6 +124,27 @@ drainage = "both"
 #   stages = [["50 kPa", "1 day"], ["100 kPa", "1 day"], ["50 kPa", "1 day"]]
 #   drainage = "both"           # or "top"
 #   points = 40                 # optional; and first = 1e-4 of each stage's duration
+# A cylinder or a sphere of the [material] (poromech.config.radial; [run] takes nodes,
+# rtol and atol, or method = "finite-volume" with cells): Cryer's sphere,
+#   [problem]
+#   type = "sphere"
+#   load = "-3 kPa"             # the total radial stress at the drained surface
+#   radius = "5 mm"             # optional: the material's L
+# a disc between frictionless platens (a displacement, or a load: creep),
+#   type = "unconfined"
+#   displacement = { type = "ramp", end = "0.1 mm", duration = "2 s" }
+#   thickness = "1 mm"
+# a solid sphere or cylinder swelling after a step of its bath's pressure,
+#   type = "swelling"
+#   geometry = "cylinder"       # or "sphere"
+#   bath_pressure = "500 Pa"    # positive swells, negative dries
+#   axial = "free"              # a cylinder free to lengthen, or "fixed"
+# or the injection from a cavity at a flux, from rest,
+#   type = "cavity"
+#   geometry = "sphere"
+#   inner = "1 mm"              # the cavity's radius (radius: the outer one)
+#   flux = "1e-7 m/s"
+#   outer = "free"              # the outer surface free, or "fixed"
 
 [run]
 t_end = "20 s"          # final time, > 0 (default: the poroelastic time
