@@ -290,6 +290,16 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol, cells=Fal
         corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
         for load in {problem.value(t) for t in corners} - {0.0}:
             rest.disc_rest(model, load=load)
+    if isinstance(problem, UnconfinedCompression) and problem.controlled == "displacement":
+        corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
+        for t in corners:
+            try:
+                rest.disc_rest(model, axial=problem.axial(t))
+            except ValueError as exc:
+                raise ValueError(
+                    f"displacement = {problem.value(t):g} m (thickness {problem.thickness:g} m) "
+                    f"lies past what model {model.name!r} holds drained: {exc}"
+                ) from None
     if atol is None:
         atol = RADIAL_ATOL if rtol is None else RADIAL_ATOL_RATIO * _validate.positive("rtol", rtol)
     rtol = RADIAL_RTOL if rtol is None else _validate.positive("rtol", rtol)

@@ -112,3 +112,22 @@ def test_a_radial_key_in_a_slab_s_problem_is_named():
     with pytest.raises(RunFileError) as caught:
         config.loads(text)
     assert any(issue.key == "problem.thickness" for issue in caught.value.errors)
+
+
+def test_radial_studies_write_back_what_they_hold():
+    """Found in review: a disc under a RampHold could not be written, a Study with
+    method="engine" read back unequal, a tol was kept and then dropped, and a cavity at a
+    pressure drop failed inside the writer. A RampHold is written as the ramp it is, the
+    collocation's method is written as none, a tol is refused, and so is the cavity."""
+    study = config.loads(CASE.format(problem=PROBLEMS["sphere"][0]))
+    disc = pm.UnconfinedCompression(displacement=pm.RampHold(1e-5, 0.1), thickness=1e-3)
+    back = config.loads(config.dumps(study.replace(problem=disc))).problem
+    assert back.displacement == pm.Ramp(0.0, 1e-5, 0.1)
+    assert all(back.value(t) == disc.value(t) for t in (0.0, 0.05, 0.1, 1.0))
+    engine = study.replace(method="engine")
+    assert engine.method is None and config.loads(config.dumps(engine)) == engine
+    with pytest.raises(ValueError, match="tol = 1e-06: a radial body takes"):
+        study.replace(tol=1e-6)
+    shell = pm.CavityInjection(geometry=pm.Sphere(inner=2e-4, outer=1e-3), pressure_drop=10.0)
+    with pytest.raises(ValueError, match="no transient to write"):
+        config.dumps(study.replace(problem=shell))

@@ -108,3 +108,16 @@ def test_a_disc_s_force_in_a_csv_file_its_prediction_and_its_posterior(tmp_path)
     post = pm.sample_posterior(fit.model, test, ["k0"], walkers=4, steps=20, seed=1,
                                solver={"nodes": 8, "rtol": 1e-4})  # fmt: skip
     assert np.all(np.abs(np.asarray(post.chain)[-1] / 1.0 - 1.0) < 0.05)
+
+
+def test_a_disc_s_forward_run_spends_its_budget_of_law_evaluations():
+    """Found in review: the fits' guard against crawling runs counted the slab's law calls
+    only, so a disc's runs spent none of their budget; its principal stresses count now,
+    and a run past its budget stops as a failure."""
+    from poromech.fitting.forward import evaluate
+
+    test = pm.Experiment(DISC, T, load=np.ones(T.size))
+    done = evaluate(disc_model(**TRUTH), test, {"nodes": 8, "rtol": 1e-5})
+    assert done.failure is None and done.work > 1000
+    starved = evaluate(disc_model(**TRUTH), test, {"nodes": 8, "rtol": 1e-5}, budget=100)
+    assert starved.failure is not None and "budget" in starved.failure

@@ -48,3 +48,11 @@ def test_the_history_of_a_disc_has_its_axial_stretch_and_force(disc):
 def test_a_field_that_is_not_a_profile_is_refused(disc):
     with pytest.raises(ValueError, match="field 'force' is not a profile"):
         plot.radial_profiles(disc, fields=("force",))
+
+
+def test_a_run_of_one_output_at_t_0_is_drawn():
+    """Found in review: five log-spaced rows of none after t = 0 raised from numpy."""
+    rest = pm.solve(MODEL, pm.SphereConsolidation(load=-0.1), 0.1, [0.0], nodes=8)
+    fig = plot.radial_profiles(rest)
+    np.testing.assert_array_equal(fig.axes[0].get_lines()[0].get_ydata(), rest.p[0])
+    plot.close(fig)

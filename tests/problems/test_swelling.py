@@ -168,3 +168,21 @@ def test_what_is_not_a_number_is_named_not_a_type_error():
     disc = pm.UnconfinedCompression(load=-0.05, thickness=0.1)
     with pytest.raises(ValueError, match="the run is of a sphere .* not of this disc"):
         disc.measured(sphere, "delta")
+
+
+def test_a_rod_s_axial_force_is_its_rest_s_and_zero_when_free():
+    """The axial force is the total stress's, the bath's pressure included (found in
+    review: it was the effective stress's over the bath's datum): a free rod carries none
+    at any time, and a held one at rest carries (sigma'_z - bath) over its section, found
+    here at the plane-strain rest."""
+    pressure = -0.3
+    free = pm.solve(MODEL, pm.FreeSwelling(geometry=ROD, bath_pressure=pressure), 5.0,
+                    [0.05, 5.0])  # fmt: skip
+    np.testing.assert_allclose(free.force, 0.0, atol=1e-9)
+    held = pm.solve(MODEL, pm.FreeSwelling(geometry=ROD, bath_pressure=pressure, axial="fixed"),
+                    80.0, [80.0])  # fmt: skip
+    stretch = brentq(lambda s: stresses(s, 1.0)[0] - pressure, 0.6, 1.39, xtol=1e-15)
+    expected = (stresses(stretch, 1.0)[2] - pressure) * np.pi * stretch**2
+    assert held.force[-1] == pytest.approx(expected, rel=1e-8)
+    sphere = pm.solve(MODEL, pm.FreeSwelling(geometry=SPHERE, bath_pressure=0.1), 0.1, [0.1])
+    assert np.isnan(sphere.force).all()  # (a sphere has no axial direction)

@@ -216,3 +216,16 @@ def test_the_disc_s_dynamic_modulus_is_the_linear_theory_s_and_a_simulation_s():
         pm.disc_modulus(model, 1.0, amplitude=0.7)
     with pytest.raises(ValueError, match="unknown method 'fft'"):
         pm.disc_modulus(model, 1.0, method="fft")
+
+
+def test_a_displacement_past_the_drained_rest_and_a_history_in_the_wrong_unit_are_refused():
+    """Found in review: a disc squeezed to 10 % of its height ran on with a negative
+    porosity (its drained rest has closed pores); it is refused before the run, naming the
+    displacement. A RampHold given in Pa as a displacement was taken as metres."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    with pytest.raises(ValueError, match=r"displacement = 0.09 m .* the pores close"):
+        pm.solve(model, pm.UnconfinedCompression(displacement=0.09, thickness=0.1), 1.0)
+    with pytest.raises(ValueError, match="has a peak in Pa"):
+        pm.UnconfinedCompression(displacement=pm.RampHold("-5 kPa", "2 s"), thickness=0.1)
+    with pytest.raises(ValueError, match="has a peak in m"):
+        pm.UnconfinedCompression(load=pm.RampHold("0.1 mm", "2 s"), thickness=0.1)

@@ -311,7 +311,8 @@ def radial_summary(solution, problem, out) -> str:
     t = float(solution.t[-1])
     body = solution.geometry
     edge = "centre" if body.inner == 0.0 else "cavity"
-    axial = (f", axial stretch {num(float(solution.lambda_z[-1]))}, platen force "
+    force = "platen force" if type(problem).__name__ == "UnconfinedCompression" else "axial force"
+    axial = (f", axial stretch {num(float(solution.lambda_z[-1]))}, {force} "
              f"{num(float(solution.force[-1]))} N" if body.metric == 1 else "")  # fmt: skip
     text = (
         f"Ran a {type(problem).__name__} of a {body.name} (outer radius {num(body.outer)} m) on "

@@ -152,6 +152,11 @@ def radial_table(problem) -> dict[str, Any]:
                "axial": problem.axial}  # fmt: skip
         radius = problem.geometry.outer
     else:
+        if problem.imposed != "flux":
+            raise ValueError(
+                "a cavity at an imposed pressure drop has no transient to write to a run file "
+                "(its steady state: poromech steady); give its flux"
+            )
         g = problem.geometry
         out = {"type": "cavity", "geometry": g.name, "inner": with_unit(g.inner, "m"),
                "flux": with_unit(problem.flux, "m/s"), "outer": problem.outer}  # fmt: skip

@@ -18,7 +18,7 @@ from poromech import units
 from poromech.laws import ELASTICITY, PERMEABILITY, law_parameters
 from poromech.material import RANGES, describe_range, in_range
 from poromech.models import MODELS
-from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Ramp, Table
+from poromech.problems import PROBLEMS, Consolidation, FluidDriven, Ramp, RampHold, Table
 from poromech.problems.protocols import Hold, Protocol, RampTo, Step
 from poromech.units import SI_UNITS
 
@@ -269,7 +269,10 @@ def with_unit(value: float, unit: str) -> str:
 
 
 def loading_value(value, unit: str):
-    """A constant load, a Ramp or a Table as a run file's value (SI, units named)."""
+    """A constant load, a Ramp (a RampHold is one from 0) or a Table as a run file's value
+    (SI, units named)."""
+    if isinstance(value, RampHold):  # (the same history: a ramp from 0, then held)
+        value = Ramp(0.0, value.peak, value.ramp_time)
     if isinstance(value, Ramp):
         return {
             "type": "ramp",

@@ -136,7 +136,15 @@ class Study:
     source: str = field(default="", compare=False)
 
     def __post_init__(self):
-        if isinstance(self.problem, (Filling, *RADIAL_PROBLEMS)):  # (their own methods)
+        if isinstance(self.problem, RADIAL_PROBLEMS):  # (a collocation, or finite volumes)
+            if self.tol is not None:
+                raise ValueError(
+                    f"tol = {self.tol!r}: a radial body takes {', '.join(RADIAL_RUN_KEYS)}"
+                )
+            if self.method == "engine":  # (the collocation: the default, written as none)
+                object.__setattr__(self, "method", None)
+            return
+        if isinstance(self.problem, Filling):  # (its own collocation: nodes, rtol, atol)
             return
         # the method and its settings by the rules of every entry point, defaults filled in
         given = {k: getattr(self, k) for k in ("cells", "rtol", "atol", "tol", "nodes")}
@@ -315,8 +323,6 @@ def from_dict(
         if "tol" in raw:
             c.add("run.tol", raw["tol"], "no value with a radial body: it takes "
                   f"{', '.join(RADIAL_RUN_KEYS)} (a collocation, or finite volumes)")  # fmt: skip
-        if "method" in raw and raw["method"] not in ("engine", "finite-volume"):
-            c.add("run.method", raw["method"], "one of engine, finite-volume")
         # (the defaults of the slab's methods do not apply: only what was given)
         run = run | {k: (raw.get(k) if k in RADIAL_RUN_KEYS else None) for k in RUN_SETTINGS}
         if run.get("method") == "engine":

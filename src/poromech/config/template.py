@@ -124,7 +124,7 @@ drainage = "both"
 #   stages = [["50 kPa", "1 day"], ["100 kPa", "1 day"], ["50 kPa", "1 day"]]
 #   drainage = "both"           # or "top"
 #   points = 40                 # optional; and first = 1e-4 of each stage's duration
-# A cylinder or a sphere of the [material] (poromech.config.radial; [run] takes nodes,
+# A cylinder or a sphere of the [material] (poromech.config.radial; its run takes nodes,
 # rtol and atol, or method = "finite-volume" with cells): Cryer's sphere,
 #   [problem]
 #   type = "sphere"

@@ -77,7 +77,8 @@ class _Radial:
     through the inner edge at the rate r^a w = C (0 through a centre)."""
 
     def __init__(self, model, geometry, nodes: int, load: float | None, C: float = 0.0,
-                 axial=None, axial_force=None, stress: float = 0.0):  # fmt: skip
+                 axial=None, axial_force=None, stress: float = 0.0,
+                 bath: float = 0.0):  # fmt: skip
         self.model, self.material, self.geometry = model, model.material, geometry
         # (a cylinder's lambda_z: t -> lambda_z imposed (a disc's platens), or t -> the
         # axial force [N] it carries, lambda_z then the balance's root; else 1)
@@ -93,6 +94,7 @@ class _Radial:
         self.to_outer = np.asarray(to_wall(nodes, self.B - self.A))  # int from R to B
         self.weights = np.asarray(self.cheb.weights)  # int over [A, B]
         self.load, self.C = load, C  # (load None: the outer edge held)
+        self.bath = bath  # (the pore pressure at the surface over the total stress there)
         self.lam = {0: 1.0, -1: 1.0}  # (each edge's last root, its stretch: Newton's start)
         self._last = None  # (a load's balance: its last trial, (lambda_z, its flow))
         self.edge_slope: dict[int, float] = {}  # (each edge's last d sigma'_r / d lambda_r)
@@ -221,6 +223,8 @@ class _Radial:
         bracket = (self.D @ s_r + self._shear(lam_r, s_r, s_t, r))[inner]
         drift = self.C / r[inner] ** self.a
         rate = drift + k[inner] / (self.material.mu * lam_r[inner]) * bracket
+        if not np.all((phi > 0.0) & (phi < 1.0)):  # (a trial with closed pores: no material's)
+            rate = np.full_like(rate, np.nan)
         force = float(self.weights @ ((s_z - 0.5 * (s_r + s_t)) * 2.0 * np.pi * r * lam_r))
         return np.sqrt(self.lam_z) * rate, force
 
@@ -280,6 +284,21 @@ class _Radial:
         free to lengthen)."""
         return self.axial_force is not None
 
+    def closed(self, t: float, y) -> str:
+        """Why the state at t is not a material's (the porosity outside (0, 1) at a point,
+        the pores closed or the solid gone), or "" for a valid one."""
+        lam_r, lam_t, _, _, _ = self.stresses(self.state(t, y))
+        J = lam_r * lam_t**self.a * self.lam_z
+        phi = 1.0 - (1.0 - self.material.phi0) / J
+        bad = np.flatnonzero(~((phi > 0.0) & (phi < 1.0)))
+        if not bad.size:
+            return ""
+        i = int(bad[0])
+        return (
+            f"the porosity leaves (0, 1): {phi[i]:.4g} at R = {self.R[i]:.4g} m (the pores "
+            "close there: the load or displacement is past what the body can carry drained)"
+        )
+
     def rates(self, t, y):
         self._last = None
         self.state(t, y)
@@ -324,8 +343,11 @@ class _Radial:
         # the Darcy flux out through the outer surface, w = -(k/mu) dp/dr
         k = self.model.permeability.k(phi[-1], self.material)
         outflow = -k / self.material.mu * ((self.D[-1] @ s_r) + shear[-1]) / lam_r[-1]
-        # the platens' force, int (sigma'_z - p) 2 pi r dr over the current section
-        force = float(self.weights @ ((s_z - p) * 2.0 * np.pi * r * lam_r))
+        # a cylinder's axial force, int (sigma'_z - p) 2 pi r dr over the current section,
+        # p the pore pressure itself (the surface's, a bath's, added); none for a sphere
+        force = np.nan
+        if self.a == 1:
+            force = float(self.weights @ ((s_z - p - self.bath) * 2.0 * np.pi * r * lam_r))
         return dict(u=u, r=r, lambda_r=lam_r, lambda_theta=lam_t, J=J, phi=phi,
                     sigma_r=s_r, sigma_theta=s_t, sigma_z=s_z, p=p, outflow=outflow,
                     force=force, lambda_z=self.lam_z)  # fmt: skip
@@ -379,7 +401,7 @@ def _system(model, problem, nodes, t_end: float):
         pressure = problem.bath_pressure
         free = isinstance(problem.geometry, Cylinder) and problem.axial == "free"
         control = {"axial_force": lambda t: 0.0} if free else {}
-        system = _Radial(model, problem.geometry, n, pressure, **control)
+        system = _Radial(model, problem.geometry, n, pressure, bath=pressure, **control)
         scale = abs(pressure) / mat.M * system.B
     else:
         geometry = problem.geometry
@@ -478,6 +500,9 @@ def run_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol) -> RadialSol
                     if stepper.status == "failed":
                         break
                     t_old, t_new = stepper.t_old, stepper.t
+                    closed = system.closed(t_new, stepper.y)
+                    if closed:
+                        raise failed(closed, t_new, "porosity", closed)
                     if t_eval is None:
                         record([t_new], stepper.y[:, None])
                         continue

@@ -59,6 +59,7 @@ class _Cells:
         self.model, self.material = model, model.material
         geometry, load, C, axial, force = _conditions(model, problem)
         self.geometry, self.load, self.C = geometry, load, C
+        self.bath = problem.bath_pressure if isinstance(problem, FreeSwelling) else 0.0
         self.axial, self.force = axial, force  # (t -> lambda_z, or t -> the force [N])
         self.axial_rate = _axial_rate(problem)
         self.a, A, B = geometry.metric, geometry.inner, geometry.outer
@@ -85,6 +86,8 @@ class _Cells:
         lam_t = (r[1:] + r[:-1]) / (self.Rf[1:] + self.Rf[:-1])
         third = lam_t if a == 2 else np.full_like(lam_t, lam_z)
         lam_r = J / (lam_t * third)
+        if not np.all(J > 1.0 - self.material.phi0):  # (closed pores: a trial, no material)
+            raise ValueError("the pores close in a cell")
         s = principal_stresses(self.model.elasticity, np.stack([lam_r, lam_t, third]),
                                self.material)  # fmt: skip
         return lam_r, lam_t, J, s
@@ -161,8 +164,10 @@ class _Cells:
             lam_f[face] = extra @ lam_r[[c1, c2]]
             k_f[face] = extra @ k[[c1, c2]]
             shear_e = extra @ shear_c[[c1, c2]]
-            if edge is None:  # (a held surface: the stress there is not given)
-                grad[face] = _slope(R_e, x1, x2) @ s[0][[c1, c2]] + shear_e
+            if edge is None:  # (a held surface does not move: all the mixture's flux is the
+                # fluid's there, w = C/(lambda_z r^a), and the pressure's gradient Darcy's)
+                w_edge = self.C / (lam_z * r[face] ** a)
+                grad[face] = -w_edge * self.material.mu * lam_f[face] / k_f[face]
             else:
                 grad[face] = _quadratic_slope(R_e, x1, x2) @ [edge, s[0][c1], s[0][c2]] + shear_e
         w = -k_f / self.material.mu * grad / lam_f
@@ -206,7 +211,11 @@ class _Cells:
                                    [hi if last is None else last]])  # fmt: skip
 
         sigma_r = padded(s[0], 0.0 if self.moving[0] else None, self.load)
-        force = self.axial_force(r, lam_z) if self.a == 1 else np.nan
+        # a cylinder's axial force from the cells' own pressure, int (sigma'_z - p) dA with
+        # p the pore pressure itself (a bath's added); none for a sphere
+        force = np.nan
+        if self.a == 1:
+            force = float(np.sum((s[2] - p - self.bath) * np.pi * np.diff(r**2)))
         return dict(u=rc - R, r=rc, lambda_r=padded(lam_r), lambda_theta=padded(lam_t),
                     J=padded(J), phi=padded(phi), sigma_r=sigma_r, sigma_theta=padded(s[1]),
                     sigma_z=padded(s[2]), p=padded(p, last=0.0), outflow=float(w[-1]),
@@ -234,10 +243,6 @@ def _axial_rate(problem):
 def _extrapolate(x, x1, x2) -> np.ndarray:
     """The weights of the line through (x1, x2) at x."""
     return np.array([(x - x2) / (x1 - x2), (x - x1) / (x2 - x1)])
-
-
-def _slope(x, x1, x2) -> np.ndarray:
-    return np.array([1.0 / (x1 - x2), 1.0 / (x2 - x1)])
 
 
 def _quadratic_slope(x0, x1, x2) -> np.ndarray:
@@ -284,13 +289,14 @@ def run_radial_fv(model, problem, t_end, t_eval, *, cells, rtol, atol) -> Radial
     scale = atol * (body.Rf[-1] - body.Rf[0])
     corners = [t for t in getattr(problem, "breakpoints", ()) if 0.0 < t < t_end]
     edges = [0.0, *corners, t_end]
-    times = np.asarray(t_eval if t_eval is not None else [t_end], dtype=float)
+    every = t_eval is None  # (then every step is an output, as on the collocation)
+    times = np.asarray([] if every else t_eval, dtype=float)
     rows: list[dict] = []
     if times.size and times[0] == 0.0:
         rows.append({"t": 0.0, **body.fields(0.0, y)})
     for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
         wanted = times[(times > t0) & (times <= t1)]
-        grid = np.unique(np.concatenate([wanted, [t1]]))
+        grid = None if every else np.unique(np.concatenate([wanted, [t1]]))
         try:
             with np.errstate(all="ignore"):
                 sol = solve_ivp(body.rates, (t0, t1), y, method="Radau", rtol=rtol, atol=scale,
@@ -299,7 +305,7 @@ def run_radial_fv(model, problem, t_end, t_eval, *, cells, rtol, atol) -> Radial
             raise SolverError(str(exc), t=t0, kind="model",
                               partial=_solution(body, rows, str(exc), False)) from None  # fmt: skip
         rows += [{"t": float(t), **body.fields(float(t), sol.y[:, k])}
-                 for k, t in enumerate(sol.t) if t in wanted]  # fmt: skip
+                 for k, t in enumerate(sol.t) if (t > t0 if every else t in wanted)]  # fmt: skip
         if sol.status != 0:
             raise SolverError(f"the integration failed: {sol.message}", t=float(sol.t[-1]),
                               kind="integration",

@@ -118,7 +118,8 @@ class BudgetExceeded(RuntimeError):
 class Budgeted:
     """An elasticity law that counts its evaluations and stops a run past ``budget``.
 
-    Delegates everything to ``law``; ``stress``, ``lateral_stress`` and ``dstress`` count.
+    Delegates everything to ``law``; ``stress``, ``lateral_stress``, ``dstress`` and (where
+    the law has them) ``principal_stresses`` count.
     Past the budget they raise :class:`BudgetExceeded`, which :func:`poromech.solve`
     reports as a failure of the model (a :class:`~poromech.SolverError`).
     """
@@ -127,6 +128,12 @@ class Budgeted:
         self._law = law
         self._budget = budget
         self.used = 0
+        if hasattr(law, "principal_stresses"):  # (a radial body's runs ask for these)
+            self.principal_stresses = self._principal_stresses
+
+    def _principal_stresses(self, stretches, material):
+        self._spend()
+        return self._law.principal_stresses(stretches, material)
 
     def __getattr__(self, name):
         return getattr(self._law, name)

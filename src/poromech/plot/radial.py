@@ -30,8 +30,9 @@ def _times(solution, times) -> np.ndarray:
         raise ValueError("the solution has no output times to draw")
     if times is None:
         later = np.flatnonzero(t > 0)
-        pick = later[np.unique(np.round(np.geomspace(1, later.size, 5)).astype(int) - 1)]
-        return pick if later.size else np.array([0])
+        if not later.size:  # (only t = 0)
+            return np.array([0])
+        return later[np.unique(np.round(np.geomspace(1, later.size, 5)).astype(int) - 1)]
     return np.array([int(np.argmin(np.abs(t - float(ti)))) for ti in np.atleast_1d(times)])
 
 

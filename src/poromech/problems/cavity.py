@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from poromech import units
+from poromech.problems import histories
 from poromech.problems.geometry import Cylinder, Radial, Sphere
 
 __all__ = ["OUTER_CONDITIONS", "CavityInjection", "SphereConsolidation", "UnconfinedCompression"]
@@ -217,6 +218,7 @@ class UnconfinedCompression:
         units; its values at t = 0 and at the history's corners."""
         d = getattr(self, name)
         if callable(d):
+            histories.check_unit(name, d)  # (a RampHold's peak in Pa given as a displacement)
             corners = [0.0, *getattr(d, "breakpoints", ())]
             values = [float(d(t)) for t in corners]
             if abs(values[0]) > 0.0:
@@ -267,8 +269,8 @@ class UnconfinedCompression:
     def measured(self, solution, observed: str):
         """What a test measures from a run of it: the platens' displacement ``"delta"`` [m],
         h (1 - lambda_z), or their force over the reference section ``"load"`` [Pa] (the
-        sign of :attr:`load`). A run of another body (not a solid cylinder, or of another
-        radius) is refused."""
+        sign of :attr:`load`). A run of another body (not a solid cylinder, or, where this
+        disc's radius is given, of another radius) is refused."""
         import numpy as np
 
         body = solution.geometry

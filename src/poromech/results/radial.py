@@ -23,7 +23,7 @@ RADIAL_FIELDS = {
     "sigma_theta": (("t", "R"), "Pa", "hoop effective stress"),
     "sigma_z": (("t", "R"), "Pa", "third principal effective stress"),
     "p": (("t", "R"), "Pa", "pore pressure over the outer surface's"),
-    "force": (("t",), "N", "axial total stress over the section"),
+    "force": (("t",), "N", "a cylinder's axial force: the axial total stress over its section"),
     "outflow": (("t",), "m/s", "Darcy flux out through the outer surface"),
     "lambda_z": (("t",), "1", "axial stretch"),
 }
@@ -115,8 +115,8 @@ class RadialSolution:
     p : ndarray
         The fluid's pressure over the surface's [Pa].
     force : ndarray
-        A disc's platen force, the axial total stress over its section [N], (nt,); for other
-        bodies the same integral, without a meaning of its own.
+        A cylinder's axial force, the axial total stress over its current section [N], (nt,)
+        (a disc's platens'; a swelling rod's with the bath's pressure); NaN for a sphere.
     outflow : ndarray
         The Darcy flux out through the surface [m/s], (nt,): the sphere's volume falls at
         the rate 4 pi r_B^2 outflow.

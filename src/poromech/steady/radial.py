@@ -394,4 +394,14 @@ def disc_rest(model, *, axial: float | None = None, load: float | None = None):
     if load is not None:
         carried = _guarded(model, nominal, lambda a: a * lateral(a) ** 2)
         axial = _walk(model, load, carried, "load", "uniaxial")
-    return float(axial), float(lateral(axial))
+    try:
+        side = lateral(axial)
+    except ValueError:
+        side = np.nan
+    closed = 1.0 - model.material.phi0
+    if not axial * side * side > closed:  # (NaN too: no free side at all)
+        raise ValueError(
+            f"axial stretch {axial:g}: the disc has no drained rest (its volume ratio there, "
+            f"{axial * side * side:.4g}, is at or below 1 - phi0 = {closed:g}: the pores close)"
+        )
+    return float(axial), float(side)
