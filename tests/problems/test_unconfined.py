@@ -229,3 +229,33 @@ def test_a_displacement_past_the_drained_rest_and_a_history_in_the_wrong_unit_ar
         pm.UnconfinedCompression(displacement=pm.RampHold("-5 kPa", "2 s"), thickness=0.1)
     with pytest.raises(ValueError, match="has a peak in m"):
         pm.UnconfinedCompression(load=pm.RampHold("0.1 mm", "2 s"), thickness=0.1)
+
+
+def test_an_incremental_stress_relaxation_settles_on_each_step_s_rest():
+    """The cartilage lab's protocol: steps of 5 % strain, each ramped over 0.1 and held for
+    8 (some thirty of the disc's relaxation times), as one Table of the displacement; at
+    the end of each hold the disc is at the exact uniaxial-stress rest of that strain
+    (found here), its force that rest's, and the peak at each ramp's end above it."""
+    model = pm.model("nonlinear-kKC", phi0=0.5)
+    mat = model.material
+    points = [(0.0, 0.0)]
+    for k in range(1, 4):
+        points += [(8.0 * (k - 1) + 0.1, 0.005 * k), (8.0 * k, 0.005 * k)]
+    table = pm.Table(tuple(p[0] for p in points), tuple(p[1] for p in points))
+    disc = pm.UnconfinedCompression(displacement=table, thickness=0.1)
+    peaks, ends = np.array([0.1, 8.1, 16.1]), np.array([8.0, 16.0, 24.0])
+    run = pm.solve(model, disc, 24.0, np.sort(np.concatenate([peaks, ends])))
+    assert run.success
+    for k, end in enumerate(ends):
+        axial = 1.0 - 0.05 * (k + 1)
+
+        def lateral(s, axial=axial):
+            return principal_stresses(model.elasticity, np.array([[s], [s], [axial]]), mat)
+
+        side = brentq(lambda s: lateral(s)[0, 0], 0.9, 1.5, xtol=1e-15)
+        i, j = int(np.flatnonzero(run.t == end)[0]), int(np.flatnonzero(run.t == peaks[k])[0])
+        assert run.lambda_z[i] == pytest.approx(axial, rel=1e-12)
+        assert run.radius[i] == pytest.approx(side * mat.L, rel=1e-8)
+        rest = lateral(side)[2, 0] * np.pi * (side * mat.L) ** 2
+        assert run.force[i] == pytest.approx(rest, rel=1e-7)
+        assert abs(run.force[j]) > abs(run.force[i])  # (it relaxes from the ramp's end)
