@@ -286,19 +286,19 @@ def _solve_radial(model, problem, t_end, t_eval, *, nodes, rtol, atol, cells=Fal
         else:
             rest.plane_rest(model, problem.bath_pressure)
     t_end, t_eval = _times(t_end, t_eval)
-    if isinstance(problem, UnconfinedCompression) and problem.controlled == "load":
-        corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
-        for load in {problem.value(t) for t in corners} - {0.0}:
-            rest.disc_rest(model, load=load)
-    if isinstance(problem, UnconfinedCompression) and problem.controlled == "displacement":
-        corners = (*problem.breakpoints, t_end) if not problem.step else (t_end,)
-        for t in corners:
+    if isinstance(problem, UnconfinedCompression):  # (at each corner of its history)
+        for t in (t_end,) if problem.step else (*problem.breakpoints, t_end):
+            value = problem.value(t)
+            if problem.controlled == "load":
+                if value != 0.0:
+                    rest.disc_rest(model, load=value)
+                continue
             try:
                 rest.disc_rest(model, axial=problem.axial(t))
             except ValueError as exc:
                 raise ValueError(
-                    f"displacement = {problem.value(t):g} m (thickness {problem.thickness:g} m) "
-                    f"lies past what model {model.name!r} holds drained: {exc}"
+                    f"displacement = {value:g} m (thickness {problem.thickness:g} m) lies past "
+                    f"what model {model.name!r} holds drained: {exc}"
                 ) from None
     if atol is None:
         atol = RADIAL_ATOL if rtol is None else RADIAL_ATOL_RATIO * _validate.positive("rtol", rtol)

@@ -43,8 +43,8 @@ from scipy.optimize import brentq
 
 from poromech.engine.chebyshev import Chebyshev, to_wall
 from poromech.laws.principal import principal_stresses
-from poromech.problems.cavity import SphereConsolidation, UnconfinedCompression
-from poromech.problems.geometry import Cylinder
+from poromech.problems.cavity import CavityInjection, SphereConsolidation, UnconfinedCompression
+from poromech.problems.radial import radial_conditions
 from poromech.problems.swelling import FreeSwelling
 from poromech.results.radial import RadialSolution
 from poromech.solving.stepping import SolverError
@@ -191,6 +191,11 @@ class _Radial:
             return float(self._principal(lam, self.material)[0, 0])
         return float(principal_stresses(self.model.elasticity, lam, self.material)[0, 0])
 
+    def _porosity(self, lam_r, lam_t):
+        """(J, phi) at the points' stretches (Eq. 27: J = lambda_r lambda_theta^a lambda_z)."""
+        J = lam_r * lam_t**self.a * self.lam_z
+        return J, 1.0 - (1.0 - self.material.phi0) / J
+
     def _shear(self, lam_r, s_r, s_t, r):
         """a lambda_r (sigma'_r - sigma'_theta) / r, 0 at a centre (isotropic there)."""
         out = np.zeros_like(r)
@@ -215,8 +220,7 @@ class _Radial:
         :class:`~poromech.FreeSwelling` free to lengthen carries 0)."""
         u = self.full(y)
         lam_r, lam_t, s_r, s_t, s_z = self.stresses(u)
-        J = lam_r * lam_t**self.a * self.lam_z
-        phi = 1.0 - (1.0 - self.material.phi0) / J
+        _, phi = self._porosity(lam_r, lam_t)
         k = self.model.permeability.k(phi, self.material)
         r = self.R + u
         inner = slice(1, -1)
@@ -288,8 +292,7 @@ class _Radial:
         """Why the state at t is not a material's (the porosity outside (0, 1) at a point,
         the pores closed or the solid gone), or "" for a valid one."""
         lam_r, lam_t, _, _, _ = self.stresses(self.state(t, y))
-        J = lam_r * lam_t**self.a * self.lam_z
-        phi = 1.0 - (1.0 - self.material.phi0) / J
+        _, phi = self._porosity(lam_r, lam_t)
         bad = np.flatnonzero(~((phi > 0.0) & (phi < 1.0)))
         if not bad.size:
             return ""
@@ -334,12 +337,11 @@ class _Radial:
 
     def fields(self, u) -> dict:
         lam_r, lam_t, s_r, s_t, s_z = self.stresses(u)
-        J = lam_r * lam_t**self.a * self.lam_z
+        J, phi = self._porosity(lam_r, lam_t)
         r = self.R + u
         shear = self._shear(lam_r, s_r, s_t, r)
         # p from equilibrium, dp/dR = d sigma'_r/dR + shear, and p(B) = 0
         p = s_r - s_r[-1] - self.to_outer @ shear
-        phi = 1.0 - (1.0 - self.material.phi0) / J
         # the Darcy flux out through the outer surface, w = -(k/mu) dp/dr
         k = self.model.permeability.k(phi[-1], self.material)
         outflow = -k / self.material.mu * ((self.D[-1] @ s_r) + shear[-1]) / lam_r[-1]
@@ -377,10 +379,9 @@ def _system(model, problem, nodes, t_end: float):
     disc's undrained step)."""
     n = NODES if nodes is None else nodes
     mat = model.material
-    if isinstance(problem, SphereConsolidation):
-        system = _Radial(model, problem.sphere(model), n, problem.load)
-        scale = abs(problem.load) / mat.M * system.B
-    elif isinstance(problem, UnconfinedCompression):
+    c = radial_conditions(model, problem)
+    B = c.geometry.outer
+    if isinstance(problem, UnconfinedCompression):
         # (the imposed quantity's size: at its corners and on a grid between, which a sine
         # needs: it is 0 at whole periods)
         grid = np.linspace(0.0, t_end, SIZE_SAMPLES)
@@ -389,29 +390,16 @@ def _system(model, problem, nodes, t_end: float):
             strain = max(values) / problem.thickness
         else:  # (the drained strain's size under the load, |load|/E < 3 |load|/M)
             strain = 3.0 * max(values) / mat.M
-        B = problem.cylinder(model).outer
-        control = (
-            {"axial": problem.axial} if problem.controlled == "displacement"
-            else {"axial_force": lambda t: problem.value(t) * np.pi * B**2}
-        )  # fmt: skip
-        system = _Radial(model, problem.cylinder(model), n, 0.0, stress=strain * mat.M,
-                         **control)  # fmt: skip
-        scale = max(strain, 1e-300) * system.B
-    elif isinstance(problem, FreeSwelling):
-        pressure = problem.bath_pressure
-        free = isinstance(problem.geometry, Cylinder) and problem.axial == "free"
-        control = {"axial_force": lambda t: 0.0} if free else {}
-        system = _Radial(model, problem.geometry, n, pressure, bath=pressure, **control)
-        scale = abs(pressure) / mat.M * system.B
-    else:
-        geometry = problem.geometry
-        C = problem.flux * geometry.inner**geometry.metric  # r^a w through every shell
+        stress, scale = strain * mat.M, max(strain, 1e-300) * B
+    elif isinstance(problem, CavityInjection):
         # (the displacements' size: the linear pressure drop mu C int R^-a dR / k0, over M)
-        R = np.linspace(geometry.inner, geometry.outer, 201)
-        drop = mat.mu * abs(C) * np.trapezoid(R ** (-geometry.metric), R) / mat.k0
-        system = _Radial(model, geometry, n, 0.0 if problem.outer == "free" else None, C,
-                         stress=drop)  # fmt: skip
-        scale = drop / mat.M * geometry.outer
+        R = np.linspace(c.geometry.inner, B, 201)
+        stress = mat.mu * abs(c.C) * np.trapezoid(R ** (-c.geometry.metric), R) / mat.k0
+        scale = stress / mat.M * B
+    else:  # (a load or a bath's pressure at the surface: the edge's stress)
+        stress, scale = 0.0, abs(c.load) / mat.M * B
+    system = _Radial(model, c.geometry, n, c.load, c.C, axial=c.axial,
+                     axial_force=c.axial_force, stress=stress, bath=c.bath)  # fmt: skip
     return system, scale
 
 

@@ -37,10 +37,10 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 from scipy.sparse import diags
 
+from poromech.finite_volume.edges import bracket, secant
 from poromech.laws.principal import principal_stresses
-from poromech.problems.cavity import CavityInjection, SphereConsolidation, UnconfinedCompression
-from poromech.problems.geometry import Cylinder
-from poromech.problems.swelling import FreeSwelling
+from poromech.problems.cavity import UnconfinedCompression
+from poromech.problems.radial import radial_conditions
 from poromech.results.radial import RadialSolution
 from poromech.solving.stepping import SolverError
 
@@ -48,6 +48,8 @@ __all__ = ["CELLS", "run_radial_fv"]
 
 #: The cells by default.
 CELLS = 200
+#: The axial stretches a load's balance seeks its root in.
+LAMBDA_Z_RANGE = (1e-3, 1e3)
 #: The relative step of the difference that gives a loaded disc's d lambda_z/dt.
 RATE_STEP = 1e-7
 
@@ -57,9 +59,8 @@ class _Cells:
 
     def __init__(self, model, problem, cells: int):
         self.model, self.material = model, model.material
-        geometry, load, C, axial, force = _conditions(model, problem)
+        geometry, load, C, axial, force, self.bath = radial_conditions(model, problem)
         self.geometry, self.load, self.C = geometry, load, C
-        self.bath = problem.bath_pressure if isinstance(problem, FreeSwelling) else 0.0
         self.axial, self.force = axial, force  # (t -> lambda_z, or t -> the force [N])
         self.axial_rate = _axial_rate(problem)
         self.a, A, B = geometry.metric, geometry.inner, geometry.outer
@@ -115,30 +116,16 @@ class _Cells:
             except ValueError:
                 return np.nan
 
-        # the secant method from the last root and slope, else brentq on a bracket
-        tol = 4 * np.finfo(float).eps * self.material.M * np.pi * self.Rf[-1] ** 2
-        lam, m = self.lam_z, miss(self.lam_z)
-        for _ in range(20):
-            if not np.isfinite(m) or abs(m) <= tol:
-                break
-            nxt = lam - m / self.slope
-            m_new = miss(nxt)
-            if not np.isfinite(m_new):
-                break
-            if m_new != m:
-                self.slope = (m_new - m) / (nxt - lam)
-            lam, m = nxt, m_new
-        if not (np.isfinite(m) and abs(m) <= tol):
-            lo, hi = self.lam_z * 0.999, self.lam_z * 1.001
-            for _ in range(200):
-                if miss(lo) < 0.0:
-                    break
-                lo *= 0.99
-            for _ in range(200):
-                if miss(hi) > 0.0:
-                    break
-                hi *= 1.01
-            lam = brentq(miss, lo, hi, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        # the secant method from the last root and slope (finite_volume.edges), else brentq
+        # on a bracket walked from it (the force rises with lambda_z)
+        lam, slope = secant(miss, self.lam_z, *LAMBDA_Z_RANGE, self.slope)
+        if lam is None:
+            found = bracket(lambda x: -miss(x), self.lam_z, *LAMBDA_Z_RANGE)
+            if found is None:
+                raise ValueError(f"the axial force {target:g} N has no axial stretch")
+            lam = brentq(miss, *found, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        else:
+            self.slope = slope
         self.lam_z = lam
         return lam
 
@@ -252,27 +239,6 @@ def _quadratic_slope(x0, x1, x2) -> np.ndarray:
         (x0 - x2) / ((x1 - x0) * (x1 - x2)),
         (x0 - x1) / ((x2 - x0) * (x2 - x1)),
     ])  # fmt: skip
-
-
-def _conditions(model, problem):
-    """(geometry, the outer edge's sigma'_r or None (held), C, t -> lambda_z or None,
-    t -> the axial force [N] or None) of a radial problem."""
-    if isinstance(problem, SphereConsolidation):
-        return problem.sphere(model), problem.load, 0.0, None, None
-    if isinstance(problem, FreeSwelling):
-        free = isinstance(problem.geometry, Cylinder) and problem.axial == "free"
-        force = (lambda t: 0.0) if free else None
-        return problem.geometry, problem.bath_pressure, 0.0, None, force
-    if isinstance(problem, UnconfinedCompression):
-        disc = problem.cylinder(model)
-        if problem.controlled == "displacement":
-            return disc, 0.0, 0.0, problem.axial, None
-        return disc, 0.0, 0.0, None, lambda t: problem.value(t) * np.pi * disc.outer**2
-    if isinstance(problem, CavityInjection) and problem.imposed == "flux":
-        g = problem.geometry
-        load = 0.0 if problem.outer == "free" else None
-        return g, load, problem.flux * g.inner**g.metric, None, None
-    raise ValueError(f"the radial finite volumes do not take {problem!r}")
 
 
 def run_radial_fv(model, problem, t_end, t_eval, *, cells, rtol, atol) -> RadialSolution:
